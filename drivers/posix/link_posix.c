@@ -1,0 +1,292 @@
+/* link_posix.c - the parallel-interface byte stream on the host
+ * (port_link.h): a pty, a FIFO pair, or nothing.
+ *
+ * Receive is interrupt driven: the descriptors are O_ASYNC, SIGIO is the
+ * link interrupt, its body (posix_irq.h) reads everything available and
+ * hands it to pio_rx_isr(). Transmit is non-blocking; a full peer returns 0.
+ *
+ * pty: the INS keeps the slave open itself, so a peer that closes and
+ * reopens the slave finds the link as it left it (and the master never
+ * reads EIO); a peer should flush the slave's input when it opens it.
+ * FIFO pair: ec2ins is opened O_RDWR (the INS is always one of its writers,
+ * so an EC that closes never causes end-of-file storms); ins2ec is opened
+ * O_WRONLY|O_NONBLOCK, which fails while no EC reads it. Until an EC opens
+ * it, and again after a write finds the reader gone (EPIPE), output is
+ * discarded and counted and the background retries the open. */
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include "pio.h"
+#include "port_link.h"
+#include "posix_irq.h"
+
+typedef enum { LINK_NONE = 0, LINK_PTY, LINK_FIFO } link_kind_t;
+
+static link_kind_t s_kind;
+static int s_rx_fd = -1;
+static atomic_int s_tx_fd = -1;
+static atomic_int s_dead_fd = -1;     /* tx fd found dead, closed by the background */
+static int s_slave_fd = -1;
+static char s_link_path[512];         /* pty symlink we made */
+static char s_tx_path[512];
+static char s_desc[1200];
+
+static void rx_body(void)
+{
+    uint8_t buf[512];
+    if (s_rx_fd < 0) {
+        return;
+    }
+    for (;;) {
+        ssize_t n = read(s_rx_fd, buf, sizeof buf);
+        if (n > 0) {
+            pio_rx_isr(buf, (size_t)n);
+            continue;
+        }
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        return;   /* EAGAIN: drained; 0/other errors: nothing to read now */
+    }
+}
+
+static void sigio_isr(int sig)
+{
+    (void)sig;
+    int saved = errno;
+    posix_irq_raise(POSIX_IRQ_LINK);
+    errno = saved;
+}
+
+static int set_async(int fd)
+{
+    int fl = fcntl(fd, F_GETFL);
+    if (fl < 0 || fcntl(fd, F_SETFL, fl | O_NONBLOCK | O_ASYNC) != 0 ||
+        fcntl(fd, F_SETOWN, getpid()) != 0) {
+        return -errno;
+    }
+    return 0;
+}
+
+static int install_isr(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = sigio_isr;
+    sa.sa_flags = SA_RESTART;
+    sigemptyset(&sa.sa_mask);
+    posix_irq_register(POSIX_IRQ_LINK, rx_body);
+    return sigaction(SIGIO, &sa, NULL) == 0 ? 0 : -errno;
+}
+
+static int open_pty(const char *path)
+{
+    int m = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (m < 0) {
+        return -errno;
+    }
+    if (grantpt(m) != 0 || unlockpt(m) != 0) {
+        int e = -errno;
+        close(m);
+        return e;
+    }
+    const char *slave = ptsname(m);
+    if (slave == NULL) {
+        close(m);
+        return -ENOTTY;
+    }
+    char sname[128];
+    snprintf(sname, sizeof sname, "%s", slave);
+    int s = open(sname, O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (s < 0) {
+        int e = -errno;
+        close(m);
+        return e;
+    }
+    struct termios tio;
+    if (tcgetattr(s, &tio) == 0) {
+        cfmakeraw(&tio);
+        tcsetattr(s, TCSANOW, &tio);
+    }
+    if (path != NULL && path[0] != '\0') {
+        struct stat st;
+        if (lstat(path, &st) == 0) {
+            if (!S_ISLNK(st.st_mode)) {
+                close(s);
+                close(m);
+                return -EEXIST;   /* never replace a real file */
+            }
+            unlink(path);
+        }
+        if (symlink(sname, path) != 0) {
+            int e = -errno;
+            close(s);
+            close(m);
+            return e;
+        }
+        snprintf(s_link_path, sizeof s_link_path, "%s", path);
+    }
+    int rc = set_async(m);
+    if (rc != 0) {
+        close(s);
+        close(m);
+        return rc;
+    }
+    s_slave_fd = s;
+    s_rx_fd = m;
+    atomic_store(&s_tx_fd, m);
+    snprintf(s_desc, sizeof s_desc, "pty %s%s%s", sname,
+             s_link_path[0] ? " <- " : "", s_link_path);
+    return 0;
+}
+
+static int make_fifo(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        return S_ISFIFO(st.st_mode) ? 0 : -EEXIST;
+    }
+    return mkfifo(path, 0600) == 0 ? 0 : -errno;
+}
+
+static void try_open_tx(void)
+{
+    if (atomic_load(&s_tx_fd) >= 0 || s_kind != LINK_FIFO) {
+        return;
+    }
+    int fd = open(s_tx_path, O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) {
+        atomic_store(&s_tx_fd, fd);
+    }
+}
+
+static int open_fifo(const char *dir)
+{
+    char rx[512];
+    struct stat st;
+    if (stat(dir, &st) != 0) {
+        if (mkdir(dir, 0700) != 0) {
+            return -errno;
+        }
+    } else if (!S_ISDIR(st.st_mode)) {
+        return -ENOTDIR;
+    }
+    if (snprintf(rx, sizeof rx, "%s/ec2ins", dir) >= (int)sizeof rx ||
+        snprintf(s_tx_path, sizeof s_tx_path, "%s/ins2ec", dir) >= (int)sizeof s_tx_path) {
+        return -ENAMETOOLONG;
+    }
+    int rc = make_fifo(rx);
+    if (rc == 0) {
+        rc = make_fifo(s_tx_path);
+    }
+    if (rc != 0) {
+        return rc;
+    }
+    int fd = open(rx, O_RDWR | O_NONBLOCK);
+    if (fd < 0) {
+        return -errno;
+    }
+    rc = set_async(fd);
+    if (rc != 0) {
+        close(fd);
+        return rc;
+    }
+    s_rx_fd = fd;
+    try_open_tx();
+    snprintf(s_desc, sizeof s_desc, "fifo %s (ec2ins, ins2ec)", dir);
+    return 0;
+}
+
+int port_link_open(const char *spec)
+{
+    if (spec == NULL || strcmp(spec, "none") == 0) {
+        s_kind = LINK_NONE;
+        snprintf(s_desc, sizeof s_desc, "none");
+        return 0;
+    }
+    int rc = install_isr();
+    if (rc != 0) {
+        return rc;
+    }
+    if (strncmp(spec, "pty:", 4) == 0) {
+        s_kind = LINK_PTY;
+        return open_pty(spec + 4);
+    }
+    if (strncmp(spec, "fifo:", 5) == 0 && spec[5] != '\0') {
+        s_kind = LINK_FIFO;
+        return open_fifo(spec + 5);
+    }
+    return -EINVAL;
+}
+
+void port_link_close(void)
+{
+    int fd = atomic_exchange(&s_tx_fd, -1);
+    if (fd >= 0 && fd != s_rx_fd) {
+        close(fd);
+    }
+    if (s_rx_fd >= 0) {
+        close(s_rx_fd);
+        s_rx_fd = -1;
+    }
+    if (s_slave_fd >= 0) {
+        close(s_slave_fd);
+        s_slave_fd = -1;
+    }
+    if (s_link_path[0] != '\0') {
+        unlink(s_link_path);
+        s_link_path[0] = '\0';
+    }
+    s_kind = LINK_NONE;
+}
+
+int port_link_write(const uint8_t *buf, size_t len)
+{
+    if (s_kind == LINK_NONE) {
+        return (int)len;     /* nothing attached: the words go nowhere */
+    }
+    int fd = atomic_load(&s_tx_fd);
+    if (fd < 0) {
+        return 0;            /* peer absent */
+    }
+    ssize_t n = write(fd, buf, len);
+    if (n >= 0) {
+        return (int)n;
+    }
+    if (errno == EAGAIN || errno == EINTR) {
+        return 0;
+    }
+    if (errno == EPIPE && s_kind == LINK_FIFO) {
+        /* the EC closed its end: hand the fd to the background to close */
+        atomic_store(&s_dead_fd, atomic_exchange(&s_tx_fd, -1));
+        return 0;
+    }
+    return -errno;
+}
+
+void port_link_service(void)
+{
+    rx_body();
+}
+
+void port_link_poll(void)
+{
+    int dead = atomic_exchange(&s_dead_fd, -1);
+    if (dead >= 0) {
+        close(dead);
+    }
+    try_open_tx();
+}
+
+const char *port_link_describe(void)
+{
+    return s_desc[0] ? s_desc : "none";
+}

@@ -1,0 +1,434 @@
+/* main_posix.c - the ins program on the host: options, start-up, the
+ * background loop (events, trace writer, status line), shutdown and the
+ * executive's statistics. The frames run on the frame thread
+ * (timer_posix.c); this thread is the background and never holds them up. */
+#include <errno.h>
+#include <getopt.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "alert.h"
+#include "evt.h"
+#include "exec.h"
+#include "ins.h"
+#include "pio.h"
+#include "port_clock.h"
+#include "port_link.h"
+#include "port_timer.h"
+#include "posix_irq.h"
+#include "simtime.h"
+
+#define EXIT_USAGE 2
+#define EXIT_PARAMS 3
+#define EXIT_BIT 4
+#define MAX_PARAM_FILE 65536
+
+typedef struct {
+    int sea_state;
+    const char *params;
+    const char *gmt;
+    int virtual_time;
+    double duration_s;
+    const char *trace;
+    long trace_every;
+    const char *link;
+    int rt_priority;
+    int ignore_bit;
+    int quiet;
+} opts_t;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ins [options]\n"
+        "  --sea-state N         sea state 1-7 of the defaults (default 3)\n"
+        "  --params FILE         parameter file (operator.md 4)\n"
+        "  --gmt HH:MM:SS        GMT at frame 0 (default: the host clock)\n"
+        "  --virtual-time        release frames back to back, as fast as possible\n"
+        "  --duration SECONDS    stop after this much simulation time\n"
+        "  --trace FILE          CSV trace of the motion (see --trace-every)\n"
+        "  --trace-every FRAMES  frames between trace rows (default 384)\n"
+        "  --link SPEC           pty:PATH | fifo:DIR | none (default none)\n"
+        "  --rt-priority N       run the frame thread SCHED_FIFO at priority N\n"
+        "  --ignore-bit          start even if initial BIT failed\n"
+        "  --quiet               no status line\n"
+        "  --help                this text\n"
+        "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
+        "1 other errors\n");
+}
+
+static int parse_opts(int argc, char **argv, opts_t *o)
+{
+    static const struct option lo[] = {
+        {"sea-state", required_argument, NULL, 's'},
+        {"params", required_argument, NULL, 'p'},
+        {"gmt", required_argument, NULL, 'g'},
+        {"virtual-time", no_argument, NULL, 'v'},
+        {"duration", required_argument, NULL, 'd'},
+        {"trace", required_argument, NULL, 't'},
+        {"trace-every", required_argument, NULL, 'e'},
+        {"link", required_argument, NULL, 'l'},
+        {"rt-priority", required_argument, NULL, 'r'},
+        {"ignore-bit", no_argument, NULL, 'i'},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    memset(o, 0, sizeof *o);
+    o->sea_state = PARAM_SEA_STATE_DEFAULT;
+    o->trace_every = 384;
+    o->link = "none";
+    int c;
+    char *end;
+    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+        switch (c) {
+        case 's':
+            o->sea_state = (int)strtol(optarg, &end, 10);
+            if (*end != '\0' || o->sea_state < 1 || o->sea_state > 7) {
+                fprintf(stderr, "ins: --sea-state must be 1 to 7\n");
+                return -1;
+            }
+            break;
+        case 'p': o->params = optarg; break;
+        case 'g': o->gmt = optarg; break;
+        case 'v': o->virtual_time = 1; break;
+        case 'd':
+            o->duration_s = strtod(optarg, &end);
+            if (*end != '\0' || !(o->duration_s > 0.0) || o->duration_s > 1e9) {
+                fprintf(stderr, "ins: --duration must be a positive number of seconds\n");
+                return -1;
+            }
+            break;
+        case 't': o->trace = optarg; break;
+        case 'e':
+            o->trace_every = strtol(optarg, &end, 10);
+            if (*end != '\0' || o->trace_every < 1 || o->trace_every > 100000000) {
+                fprintf(stderr, "ins: --trace-every must be a positive number of frames\n");
+                return -1;
+            }
+            break;
+        case 'l': o->link = optarg; break;
+        case 'r':
+            o->rt_priority = (int)strtol(optarg, &end, 10);
+            if (*end != '\0' || o->rt_priority < 1 || o->rt_priority > 99) {
+                fprintf(stderr, "ins: --rt-priority must be 1 to 99\n");
+                return -1;
+            }
+            break;
+        case 'i': o->ignore_bit = 1; break;
+        case 'q': o->quiet = 1; break;
+        case 'h': usage(stdout); exit(0);
+        default: return -1;
+        }
+    }
+    if (optind != argc) {
+        fprintf(stderr, "ins: unexpected argument '%s'\n", argv[optind]);
+        return -1;
+    }
+    if (o->virtual_time && o->duration_s == 0.0) {
+        fprintf(stderr, "ins: --virtual-time needs --duration\n");
+        return -1;
+    }
+    return 0;
+}
+
+static char *read_file(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        fprintf(stderr, "ins: %s: %s\n", path, strerror(errno));
+        return NULL;
+    }
+    char *buf = malloc(MAX_PARAM_FILE + 1);
+    size_t n = buf != NULL ? fread(buf, 1, MAX_PARAM_FILE + 1, f) : 0;
+    int err = ferror(f);
+    fclose(f);
+    if (buf == NULL || err) {
+        fprintf(stderr, "ins: %s: read error\n", path);
+        free(buf);
+        return NULL;
+    }
+    if (n > MAX_PARAM_FILE) {
+        fprintf(stderr, "ins: %s: larger than %d bytes\n", path, MAX_PARAM_FILE);
+        free(buf);
+        return NULL;
+    }
+    buf[n] = '\0';
+    *len = n;
+    return buf;
+}
+
+/* ---- background ---- */
+
+typedef struct {
+    FILE *trace;
+    int trace_error;
+    int quiet;
+    int real_time;
+    uint64_t next_status_ns;
+} bg_t;
+
+static void print_event(const evt_t *e)
+{
+    char gmt[16];
+    simtime_fmt_gmt(e->gmt_ms, gmt, sizeof gmt);
+    if (e->kind == EVT_ALERT) {
+        printf("%s ALERT %s", gmt, alert_text((alert_id_t)e->code));
+        if (e->name[0] != '\0') {
+            printf(": %s", e->name);
+        }
+        if (e->has_value) {
+            printf(" = %.10g", e->value);
+        }
+        if (e->text[0] != '\0') {
+            printf(" (%s)", e->text);
+        }
+        printf("\n");
+    } else if (e->kind == EVT_REPLY) {
+        printf("%s %s = %.10g %s\n", gmt, e->name, e->value, e->text);
+    } else if (e->kind == EVT_CONSOLE && e->code == EVT_CON_QUIT) {
+        port_timer_stop();
+    }
+}
+
+static void drain(bg_t *bg)
+{
+    evt_t e;
+    while (evt_pop(&e)) {
+        print_event(&e);
+    }
+    trace_sample_t s;
+    char line[1024];
+    while (ins_trace_pop(&s)) {
+        int n = trace_format(&s, 0, line, sizeof line);
+        if (bg->trace != NULL && n > 0 && !bg->trace_error &&
+            fwrite(line, 1, (size_t)n, bg->trace) != (size_t)n) {
+            bg->trace_error = errno != 0 ? errno : EIO;
+            fprintf(stderr, "ins: trace write error: %s (trace stopped, simulation goes on)\n",
+                    strerror(bg->trace_error));
+        }
+    }
+}
+
+static void status_line(const ins_snapshot_t *s)
+{
+    char gmt[16];
+    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
+    const motion_state_t *m = &s->motion;
+    printf("%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
+           "lat %.5f lon %.5f link %s\n",
+           gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
+           m->pitch_deg, m->lat_rad * 57.29577951308232, m->lon_rad * 57.29577951308232,
+           proto_link_name(s->link));
+    fflush(stdout);
+}
+
+static void bg_step(bg_t *bg)
+{
+    drain(bg);
+    port_link_poll();
+    if (bg->real_time && !bg->quiet) {
+        ins_snapshot_t snap;
+        if (ins_snapshot_ready(&snap)) {
+            status_line(&snap);
+        }
+        uint64_t now = port_clock_ns();
+        if (now >= bg->next_status_ns) {
+            ins_snapshot_request();
+            bg->next_status_ns = now + 1000000000u;
+        }
+    }
+    fflush(stdout);
+}
+
+static void print_stats(void)
+{
+    const exec_t *ex = ins_exec();
+    double cpu = port_cycles_per_us();
+    port_timer_stats_t ts;
+    port_timer_get_stats(&ts);
+    fprintf(stderr, "executive: %llu frames, frame time mean %.3f us max %.3f us, "
+            "%llu frames over 2.56 ms\n",
+            (unsigned long long)ex->frames,
+            ex->frames ? (double)ex->frame_total_cyc / cpu / (double)ex->frames : 0.0,
+            (double)ex->frame_max_cyc / cpu, (unsigned long long)ex->frame_overruns);
+    fprintf(stderr, "  %-13s %10s %10s %10s %9s %9s\n", "task", "runs", "mean_us",
+            "max_us", "budget_us", "overruns");
+    for (uint32_t i = 0; i < ex->nrows; i++) {
+        const exec_task_stats_t *t = &ex->task[i];
+        fprintf(stderr, "  %-13s %10llu %10.3f %10.3f %9u %9llu\n", ex->rows[i].name,
+                (unsigned long long)t->runs,
+                t->runs ? (double)t->total_cyc / cpu / (double)t->runs : 0.0,
+                (double)t->max_cyc / cpu, ex->rows[i].budget_us,
+                (unsigned long long)t->overruns);
+    }
+    fprintf(stderr, "timer: released %llu, run %llu, slips %llu, skipped %llu, "
+            "release latency mean %.1f us max %.1f us\n",
+            (unsigned long long)ts.released, (unsigned long long)ts.run,
+            (unsigned long long)ts.slips, (unsigned long long)ts.skipped,
+            ts.run ? (double)ts.lat_sum_ns / 1000.0 / (double)ts.run : 0.0,
+            (double)ts.lat_max_ns / 1000.0);
+    const proto_counters_t *pc = proto_counters();
+    const pio_counters_t *io = pio_counters();
+    fprintf(stderr, "link: %s, state %s; words rx %u tx %u, link errors %u, "
+            "protocol errors %u, NAK rx %u tx %u, timeouts %u, retransmissions %u, "
+            "drops %u, tx overflow %u\n",
+            port_link_describe(), proto_link_name(proto_link_state()),
+            io->rx_words, io->tx_words, io->link_errors, pc->protocol_errors,
+            pc->naks_received, pc->naks_sent, pc->timeouts, pc->retransmissions,
+            pc->drops, io->tx_overflow);
+    fprintf(stderr, "queues: events dropped %u, trace dropped %u\n", evt_dropped(),
+            ins_trace_dropped());
+}
+
+int main(int argc, char **argv)
+{
+    /* Before any thread exists: this thread never takes the frame and link
+     * signals, and SIGINT/SIGTERM are taken synchronously below. */
+    sigset_t irq, term;
+    posix_irq_sigset(&irq);
+    pthread_sigmask(SIG_BLOCK, &irq, NULL);
+    sigemptyset(&term);
+    sigaddset(&term, SIGINT);
+    sigaddset(&term, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &term, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    setvbuf(stdout, NULL, _IOLBF, 0);
+
+    opts_t o;
+    if (parse_opts(argc, argv, &o) != 0) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+
+    ins_config_t cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sea_state = o.sea_state;
+    cfg.ignore_bit = o.ignore_bit != 0;
+    cfg.block_when_full = o.virtual_time != 0;
+    cfg.trace_every = o.trace != NULL ? (uint32_t)o.trace_every : 0;
+    char *ptext = NULL;
+    if (o.params != NULL) {
+        ptext = read_file(o.params, &cfg.params_len);
+        if (ptext == NULL) {
+            return EXIT_PARAMS;
+        }
+        cfg.params_text = ptext;
+        cfg.params_name = o.params;
+    }
+    if (o.gmt != NULL) {
+        if (simtime_parse_gmt(o.gmt, &cfg.gmt0_ms) != 0) {
+            fprintf(stderr, "ins: --gmt wants HH:MM:SS\n");
+            return EXIT_USAGE;
+        }
+    } else if (port_gmt_ms_now(&cfg.gmt0_ms) != 0) {
+        cfg.gmt0_ms = 0;
+    }
+
+    /* Initial BIT is not built yet (issue 5): bit word 0 = "not run". */
+    uint16_t bit_word = 0;
+    param_file_error_t perr;
+    int rc = ins_init(&cfg, bit_word, &perr);
+    if (rc == INS_E_PARAM) {
+        if (perr.line > 0) {
+            fprintf(stderr, "ins: %s:%d: %s: %s", o.params, perr.line, perr.name,
+                    param_strerror(perr.code));
+        } else {
+            fprintf(stderr, "ins: %s: %s", perr.name, param_strerror(perr.code));
+        }
+        if (perr.code == PARAM_E_RANGE) {
+            const param_info_t *pi = param_info((param_id_t)param_lookup(perr.name));
+            fprintf(stderr, " (%.10g not in [%g, %g])", perr.value, pi->min, pi->max);
+        }
+        fprintf(stderr, "\nins: Invalid Set Parameter Change Request: the simulation does not start\n");
+        free(ptext);
+        return EXIT_PARAMS;
+    }
+    if (rc == INS_E_BIT) {
+        fprintf(stderr, "ins: initial BIT failed; --ignore-bit starts anyway\n");
+        free(ptext);
+        return EXIT_BIT;
+    }
+    if (rc != 0) {
+        fprintf(stderr, "ins: initialization failed (%d)\n", rc);
+        free(ptext);
+        return 1;
+    }
+
+    rc = port_link_open(o.link);
+    if (rc != 0) {
+        fprintf(stderr, "ins: --link %s: %s\n", o.link, strerror(-rc));
+        free(ptext);
+        return rc == -EINVAL ? EXIT_USAGE : 1;
+    }
+    printf("ins: link %s\n", port_link_describe());
+
+    bg_t bg;
+    memset(&bg, 0, sizeof bg);
+    bg.quiet = o.quiet;
+    bg.real_time = !o.virtual_time;
+    if (o.trace != NULL) {
+        bg.trace = fopen(o.trace, "w");
+        if (bg.trace == NULL) {
+            fprintf(stderr, "ins: --trace %s: %s\n", o.trace, strerror(errno));
+            port_link_close();
+            free(ptext);
+            return 1;
+        }
+        fputs(trace_header(), bg.trace);
+    }
+
+    port_timer_cfg_t tc = {
+        .period_us = EXEC_FRAME_US,
+        .mode = o.virtual_time ? PORT_TIMER_VIRTUAL : PORT_TIMER_REAL,
+        .max_frames = simtime_frames(o.duration_s),
+        .max_catchup = 8,
+        .rt_priority = o.rt_priority,
+        .fn = ins_frame,
+        .ctx = NULL,
+    };
+    uint64_t wall0 = port_clock_ns();
+    rc = port_timer_start(&tc);
+    if (rc != 0) {
+        fprintf(stderr, "ins: frame timer: %s\n", strerror(-rc));
+        port_link_close();
+        free(ptext);
+        return 1;
+    }
+
+    struct timespec tick = {0, 5000000};   /* background period: 5 ms */
+    while (!port_timer_done()) {
+        bg_step(&bg);
+        int sig = sigtimedwait(&term, NULL, &tick);
+        if (sig == SIGINT || sig == SIGTERM) {
+            port_timer_stop();
+        }
+    }
+    int jrc = port_timer_join();
+    double wall_s = (double)(port_clock_ns() - wall0) / 1e9;
+    drain(&bg);
+    if (jrc == -EPERM) {
+        fprintf(stderr, "ins: warning: SCHED_FIFO refused; ran at normal priority\n");
+    } else if (jrc != 0) {
+        fprintf(stderr, "ins: frame timer failed: %s\n", strerror(-jrc));
+    }
+    int exit_code = 0;
+    if (bg.trace != NULL) {
+        if (fclose(bg.trace) != 0 || bg.trace_error) {
+            fprintf(stderr, "ins: trace file incomplete\n");
+            exit_code = 1;
+        }
+    }
+    const exec_t *ex = ins_exec();
+    fprintf(stderr, "ins: %.3f s simulated in %.3f s wall (x%.0f)\n",
+            simtime_s(ex->frames), wall_s, wall_s > 0 ? simtime_s(ex->frames) / wall_s : 0.0);
+    print_stats();
+    port_link_close();
+    free(ptext);
+    return exit_code;
+}

@@ -1,0 +1,109 @@
+/* ins.h - the INS application: initialization (BIT, parameters), the frame
+ * (the schedule table of ins_sched.c), and the interfaces between the frame
+ * context and the background (console, DX writer, trace writer):
+ *   background -> frame : command lines (ins_submit_line)
+ *   frame -> background : events (evt.h), trace samples, state snapshots
+ * Platform entry points (drivers/<port>/main) call these. */
+#ifndef INS_H
+#define INS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "exec.h"
+#include "motion.h"
+#include "msg.h"
+#include "param.h"
+#include "proto.h"
+#include "trace.h"
+
+typedef struct {
+    int sea_state;              /* 1..7, used when the file has no SEA_STATE */
+    const char *params_name;    /* dataset name for DX, NULL = "defaults" */
+    const char *params_text;    /* parameter file contents, NULL = none */
+    size_t params_len;
+    uint32_t gmt0_ms;           /* GMT at frame 0, ms of day */
+    uint32_t trace_every;       /* frames between trace samples, 0 = off */
+    bool ignore_bit;            /* start even if initial BIT failed */
+    bool block_when_full;       /* virtual time: the frame waits for the background */
+} ins_config_t;
+
+#define INS_E_PARAM (-4001)     /* parameter file error (see perr) */
+#define INS_E_BIT   (-4002)     /* initial BIT failed and not ignored */
+#define INS_E_SCHED (-4003)     /* the schedule table failed its check */
+
+typedef enum { INS_DX_OFF = 0, INS_DX_ON, INS_DX_ERROR } ins_dx_state_t;
+
+/* A consistent copy of the state for the background, taken by the frame
+ * context at the end of one frame (never torn between two frames). */
+typedef struct {
+    uint64_t frame;
+    double t_s;
+    uint32_t gmt_ms, tgr_ms;
+    motion_state_t motion;
+    int sea_state;
+    proto_link_t link;
+    uint16_t data_id;
+    proto_counters_t proto;
+    uint16_t status, bit_word;
+    uint32_t fault_active;      /* msg_faults_t.active */
+    ins_dx_state_t dx;
+    uint32_t evt_dropped;
+    uint32_t trace_dropped;
+    uint32_t cmd_dropped;
+} ins_snapshot_t;
+
+/* The whole application state (one instance; exposed for tests). */
+typedef struct {
+    ins_config_t cfg;
+    param_set_t db;
+    motion_t motion;
+    exec_t exec;
+    int sea_state;
+    uint32_t gmt0_ms;
+    uint32_t tgr_ms;
+    uint64_t frame;             /* current frame */
+    uint16_t bit_word;          /* BIT_WORD of interface.md 3.6 */
+    bool ibit_passed;
+    bool rtbit_latched;
+    msg_faults_t faults;
+    ins_dx_state_t dx;
+    msg_buf_t out_att, out_nav; /* the output buffers runtime BIT checks */
+    bool out_att_valid, out_nav_valid;
+} ins_t;
+
+/* Initialize: initial BIT (bit.h) result given, parameters, motion at frame
+ * 0, the executive. Returns 0, INS_E_PARAM (perr filled), INS_E_BIT or
+ * INS_E_SCHED. Posts the start-up alerts and the DX DATASET record. */
+int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr);
+/* The frame function (port_frame_fn_t). */
+void ins_frame(void *ctx, uint64_t frame);
+ins_t *ins_state(void);
+const exec_t *ins_exec(void);
+
+/* The schedule (ins_sched.c) and the rates it must meet (motion.md 2). */
+extern const exec_row_t ins_schedule[];
+extern const uint32_t ins_schedule_rows;
+extern const exec_rate_t ins_required_rates[];
+extern const uint32_t ins_required_rate_count;
+
+/* Current STATUS word (interface.md 3.6). */
+uint16_t ins_status_word(void);
+
+/* ---- background side ---- */
+/* Queue an operator command line for the frame context. Returns 0 or
+ * -ENOSPC (queue full: the line is refused, counted). */
+int ins_submit_line(const char *line);
+/* Frame side: take the next queued line (the command task). */
+bool ins_take_line(char *buf, size_t len);
+/* Ask for a snapshot; returns true with *out filled once the frame context
+ * has published one taken after the request (poll until then). */
+void ins_snapshot_request(void);
+bool ins_snapshot_ready(ins_snapshot_t *out);
+/* Fill a snapshot directly (frame context, or when no frame runs). */
+void ins_snapshot_take(ins_snapshot_t *out);
+bool ins_trace_pop(trace_sample_t *out);
+uint32_t ins_trace_dropped(void);
+
+#endif

@@ -1,0 +1,39 @@
+/* pio.h - the parallel-interface word driver (the INS side): received bytes
+ * become words through the sliding-resynchronisation decoder and go to the
+ * protocol; words to send become frames in a bounded transmit queue that is
+ * pushed to the link without ever blocking (a full or absent peer is counted).
+ * pio_rx_isr() is the receive handler: the link driver calls it from its
+ * interrupt (SIGIO / UART IRQ) with the link interrupt masked. */
+#ifndef PIO_H
+#define PIO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "pio_frame.h"
+
+#ifndef PIO_TX_QUEUE_BYTES
+#define PIO_TX_QUEUE_BYTES 2048u    /* power of two; 512 words */
+#endif
+
+typedef struct {
+    uint32_t rx_bytes;
+    uint32_t rx_words;
+    uint32_t link_errors;     /* bytes discarded by resynchronisation */
+    uint32_t tx_words;
+    uint32_t tx_overflow;     /* words refused: the transmit queue was full */
+    uint32_t tx_blocked;      /* pushes that found the peer full or absent */
+    uint32_t tx_errors;       /* write errors reported by the link */
+} pio_counters_t;
+
+void pio_init(void);
+/* Receive handler: bytes from the link. */
+void pio_rx_isr(const uint8_t *bytes, size_t n);
+/* Queue one word and push what the link takes. Returns 0 or -ENOSPC. */
+int pio_tx_word(pio_kind_t kind, uint16_t word);
+/* Push queued bytes to the link (also done by pio_tx_word). */
+void pio_tx_kick(void);
+uint32_t pio_tx_pending(void);
+const pio_counters_t *pio_counters(void);
+
+#endif

@@ -1,0 +1,29 @@
+/* port_link.h - the parallel-interface byte stream (interface.md 1): the whole
+ * hardware boundary of the link. Bytes carry 4-byte word frames (pio.h).
+ *
+ * Receive is interrupt driven: the driver's handler (SIGIO on the host, the
+ * UART RX IRQ on the board) reads what has arrived and calls pio_rx_isr().
+ * Transmit never blocks: port_link_write() takes what fits and returns at once.
+ */
+#ifndef PORT_LINK_H
+#define PORT_LINK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* spec: host "pty:PATH", "fifo:DIR", "none"; board "uart1"; test "loop".
+ * Returns 0 or a negative errno (unknown kind: -EINVAL). */
+int port_link_open(const char *spec);
+void port_link_close(void);
+/* Non-blocking. Returns bytes accepted (0..len; 0 = peer full or absent) or a
+ * negative errno. Called with the link interrupt masked (port_crit). */
+int port_link_write(const uint8_t *buf, size_t len);
+/* Drain received bytes into pio_rx_isr() now (a safety net the frame calls
+ * under port_crit in case an interrupt was missed). */
+void port_link_service(void);
+/* Background housekeeping: reopen a peer that went away. Never blocks. */
+void port_link_poll(void);
+/* Human-readable description ("pty /dev/pts/3 -> /tmp/ins.pty"). */
+const char *port_link_describe(void);
+
+#endif

@@ -1,0 +1,23 @@
+/* txt.h - the lexical rules shared by the command language and the parameter
+ * file (operator.md 2, 4): case folded, blanks and tabs ignored everywhere,
+ * decimal numbers with optional sign and fraction. No stdio, no allocation:
+ * usable in frame context. */
+#ifndef TXT_H
+#define TXT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+/* Copy src[0..n) into dst (capacity cap, NUL terminated), dropping blanks,
+ * tabs, CR and LF and folding letters to upper case.
+ * Returns the length written, or -ENOSPC if it does not fit. */
+int txt_normalize(const char *src, size_t n, char *dst, size_t cap);
+/* Parse a whole decimal number: [+|-] digits [. digits] | [+|-] . digits.
+ * No exponent, no hex, no inf/nan. Returns 0 or -EINVAL. */
+int txt_parse_number(const char *s, size_t n, double *out);
+/* True if s begins with the given (upper case) prefix. */
+bool txt_starts(const char *s, const char *prefix);
+/* Bounded copy, always NUL terminated (cap > 0). Returns the length. */
+size_t txt_copy(char *dst, size_t cap, const char *src);
+
+#endif

@@ -1,0 +1,411 @@
+/* ins.c - the INS application: init, frame tasks, background interfaces
+ * (see ins.h). */
+#include "ins.h"
+
+#include <errno.h>
+#include <stdatomic.h>
+#include <string.h>
+
+#include "alert.h"
+#include "cmd.h"
+#include "evt.h"
+#include "ins_tasks.h"
+#include "pio.h"
+#include "port_clock.h"
+#include "port_crit.h"
+#include "port_link.h"
+#include "ring.h"
+#include "rtbit.h"
+#include "simtime.h"
+#include "txt.h"
+
+#ifndef INS_TRACE_QUEUE_LEN
+#define INS_TRACE_QUEUE_LEN 4096u
+#endif
+#ifndef INS_CMD_QUEUE_LEN
+#define INS_CMD_QUEUE_LEN 16u
+#endif
+#define INS_LINE_LEN 128u
+
+static ins_t g;
+
+static trace_sample_t s_trace_store[INS_TRACE_QUEUE_LEN];
+static ring_t s_trace;
+
+typedef struct {
+    char text[INS_LINE_LEN];
+} line_t;
+static line_t s_cmd_store[INS_CMD_QUEUE_LEN];
+static ring_t s_cmd;
+
+/* snapshot hand-over: the background raises req, the frame fills buf, clears
+ * req and bumps seq; the background reads buf only after seq moved. */
+static ins_snapshot_t s_snap;
+static atomic_uint s_snap_req;
+static atomic_uint s_snap_seq;
+static unsigned s_snap_seen;
+
+ins_t *ins_state(void)
+{
+    return &g;
+}
+
+const exec_t *ins_exec(void)
+{
+    return &g.exec;
+}
+
+/* ---- status ---- */
+
+uint16_t ins_status_word(void)
+{
+    uint16_t st = 0;
+    if (proto_link_state() == PROTO_ENABLED) {
+        st |= MSG_ST_COMMS_ENABLED;
+    }
+    if (g.ibit_passed) {
+        st |= MSG_ST_IBIT_PASSED;
+    }
+    if (g.rtbit_latched) {
+        st |= MSG_ST_RTBIT_FAIL;
+    }
+    if (g.motion.s.turning) {
+        st |= MSG_ST_TURN;
+    }
+    if (g.motion.s.speed_changing) {
+        st |= MSG_ST_SPEED_CHANGE;
+    }
+    if (g.faults.active != 0) {
+        st |= MSG_ST_FAULT_ACTIVE;
+    }
+    if (g.dx == INS_DX_ON) {
+        st |= MSG_ST_DX_ON;
+    }
+    st |= (uint16_t)(((unsigned)g.sea_state << MSG_ST_SEA_SHIFT) & MSG_ST_SEA_MASK);
+    return st;
+}
+
+/* ---- messages: the data of the current frame ---- */
+
+static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
+{
+    (void)ctx;
+    const motion_state_t *m = &g.motion.s;
+    double v[MSG_F_COUNT];
+    memset(v, 0, sizeof v);
+    uint32_t gmt = simtime_gmt_ms(g.gmt0_ms, g.frame);
+    uint16_t status = ins_status_word();
+    switch (type) {
+    case MSG_TYPE_ATTITUDE:
+        v[MSG_F_ATT_TIME_TAG] = gmt;
+        v[MSG_F_ROLL] = m->roll_deg;
+        v[MSG_F_PITCH] = m->pitch_deg;
+        v[MSG_F_HEADING] = m->heading_deg;
+        v[MSG_F_ROLL_RATE] = m->roll_rate_dps;
+        v[MSG_F_PITCH_RATE] = m->pitch_rate_dps;
+        v[MSG_F_HEADING_RATE] = m->heading_rate_dps;
+        v[MSG_F_VEL_NORTH] = m->vel_n_fps;
+        v[MSG_F_VEL_EAST] = m->vel_e_fps;
+        v[MSG_F_VEL_VERTICAL] = m->vel_z_fps;
+        break;
+    case MSG_TYPE_NAV:
+        v[MSG_F_NAV_TIME_TAG] = gmt;
+        v[MSG_F_LATITUDE] = motion_lat_deg(&g.motion);
+        v[MSG_F_LONGITUDE] = motion_lon_deg(&g.motion);
+        v[MSG_F_VEL_INT_NORTH] = m->vi_n_ft;
+        v[MSG_F_VEL_INT_EAST] = m->vi_e_ft;
+        v[MSG_F_SPEED] = m->speed_kt;
+        v[MSG_F_NAV_STATUS] = status;
+        break;
+    case MSG_TYPE_TIME_STATUS:
+        v[MSG_F_GMT] = gmt;
+        v[MSG_F_TGR] = g.tgr_ms;
+        v[MSG_F_TS_STATUS] = status;
+        v[MSG_F_BIT_WORD] = g.bit_word;
+        v[MSG_F_DATA_ID] = proto_data_id();
+        break;
+    case MSG_TYPE_TEST:
+        msg_build_test(out);
+        return 0;
+    default:
+        return -EINVAL;
+    }
+    int rc = msg_build(out, type, v, &g.faults);
+    if (rc != 0) {
+        return rc;
+    }
+    /* these are the output buffers that runtime BIT checks */
+    if (type == MSG_TYPE_ATTITUDE) {
+        g.out_att = *out;
+        g.out_att_valid = true;
+    } else if (type == MSG_TYPE_NAV) {
+        g.out_nav = *out;
+        g.out_nav_valid = true;
+    }
+    return 0;
+}
+
+static int send_word(void *ctx, pio_kind_t kind, uint16_t word)
+{
+    (void)ctx;
+    return pio_tx_word(kind, word);
+}
+
+/* ---- init ---- */
+
+static const struct {
+    uint16_t bit;
+    alert_id_t alert;
+} k_bit_alerts[] = {
+    {MSG_BW_REGISTER, ALERT_IBIT_REGISTER},
+    {MSG_BW_ADDRESS, ALERT_IBIT_ADDRESS},
+    {MSG_BW_ARITHMETIC, ALERT_IBIT_ARITHMETIC},
+    {MSG_BW_CHECKSUM, ALERT_IBIT_CHECKSUM},
+};
+
+int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr)
+{
+    memset(&g, 0, sizeof g);
+    g.cfg = *cfg;
+    evt_init(cfg->block_when_full);
+    (void)ring_init(&s_trace, s_trace_store, sizeof s_trace_store[0], INS_TRACE_QUEUE_LEN);
+    (void)ring_init(&s_cmd, s_cmd_store, sizeof s_cmd_store[0], INS_CMD_QUEUE_LEN);
+    atomic_store(&s_snap_req, 0);
+    atomic_store(&s_snap_seq, 0);
+    s_snap_seen = 0;
+    g.gmt0_ms = cfg->gmt0_ms % SIMTIME_DAY_MS;
+    simtime_set_now(0, g.gmt0_ms);
+
+    /* initial BIT: its result, reported before parameter initialization.
+     * Without MSG_BW_IBIT_RUN the caller did not run it: no BIT alert, and
+     * STATUS does not claim a pass. */
+    g.bit_word = bit_word;
+    bool bit_ran = (bit_word & MSG_BW_IBIT_RUN) != 0;
+    bool bit_failed = false;
+    for (size_t i = 0; i < sizeof k_bit_alerts / sizeof k_bit_alerts[0]; i++) {
+        if (g.bit_word & k_bit_alerts[i].bit) {
+            evt_alert(k_bit_alerts[i].alert, NULL, NULL);
+            bit_failed = true;
+        }
+    }
+    if (bit_ran && !bit_failed) {
+        evt_alert(ALERT_IBIT_OK, NULL, NULL);
+    }
+    g.ibit_passed = bit_ran && !bit_failed;
+    if (bit_failed && !cfg->ignore_bit) {
+        return INS_E_BIT;
+    }
+
+    /* parameter initialization (spec 3.2) */
+    param_file_error_t local;
+    if (perr == NULL) {
+        perr = &local;
+    }
+    memset(perr, 0, sizeof *perr);
+    int rc;
+    if (cfg->params_text != NULL) {
+        rc = param_parse_file(cfg->params_text, cfg->params_len, cfg->sea_state, &g.db, perr);
+    } else {
+        rc = param_defaults(&g.db, cfg->sea_state);
+        if (rc != 0) {
+            perr->code = rc;
+            txt_copy(perr->name, sizeof perr->name, "SEA_STATE");
+            perr->value = cfg->sea_state;
+        }
+    }
+    if (rc != 0) {
+        if (perr->code == PARAM_E_RANGE || perr->code == PARAM_E_SEA) {
+            evt_alert_value(ALERT_INVALID_SET, perr->name, perr->value);
+        } else {
+            evt_alert(ALERT_INVALID_SET, perr->name, param_strerror(perr->code));
+        }
+        return INS_E_PARAM;
+    }
+    g.sea_state = (int)g.db.v[PARAM_SEA_STATE];
+    motion_init(&g.motion, &g.db);
+    /* spec 3.1: the time of gyro reset is the clock time at initialization */
+    g.tgr_ms = g.gmt0_ms;
+
+    rc = exec_init(&g.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
+                   ins_required_rate_count, port_cycles_per_us());
+    if (rc != 0) {
+        return INS_E_SCHED;
+    }
+
+    pio_init();
+    proto_hooks_t hooks = {.build = build_message, .send = send_word, .ctx = NULL};
+    proto_init(&hooks);
+    rtbit_init();
+    cmd_init();
+
+    evt_alert(ALERT_PARAM_INIT_COMPLETE, cfg->params_name, NULL);
+    evt_dx_value(DX_EV_DATASET, cfg->params_name != NULL ? cfg->params_name : "defaults",
+                 (double)g.sea_state);
+    evt_dx(DX_EV_COMMS, NULL, proto_link_name(proto_link_state()));
+    return 0;
+}
+
+/* ---- the frame ---- */
+
+void ins_frame(void *ctx, uint64_t frame)
+{
+    (void)ctx;
+    g.frame = frame;
+    simtime_set_now(frame, simtime_gmt_ms(g.gmt0_ms, frame));
+    exec_frame(&g.exec, frame);
+}
+
+void ins_task_commands(uint64_t frame)
+{
+    char line[INS_LINE_LEN];
+    /* a few lines per frame at most, so that a burst cannot overrun it */
+    for (int i = 0; i < 4 && ins_take_line(line, sizeof line); i++) {
+        cmd_execute(line, frame);
+    }
+}
+
+void ins_task_attitude(uint64_t frame)
+{
+    motion_attitude_update(&g.motion, simtime_s(frame));
+}
+
+void ins_task_heading(uint64_t frame)
+{
+    motion_heading_update(&g.motion, simtime_s(frame));
+}
+
+void ins_task_speed(uint64_t frame)
+{
+    motion_speed_update(&g.motion, simtime_s(frame));
+}
+
+void ins_task_displacement(uint64_t frame)
+{
+    motion_displacement_update(&g.motion, simtime_s(frame));
+}
+
+void ins_task_velocity(uint64_t frame)
+{
+    motion_velocity_update(&g.motion, simtime_s(frame));
+}
+
+void ins_task_position(uint64_t frame)
+{
+    motion_position_update(&g.motion, simtime_s(frame));
+}
+
+void ins_task_msg_output(uint64_t frame)
+{
+    port_crit_t c = port_crit_enter();
+    port_link_service();
+    proto_frame(frame);
+    port_crit_exit(c);
+}
+
+void ins_task_rtbit(uint64_t frame)
+{
+    (void)frame;
+    if (proto_link_state() == PROTO_ENABLED) {
+        rtbit_run();
+    }
+}
+
+static void fill_snapshot(ins_snapshot_t *s)
+{
+    s->frame = g.frame;
+    s->t_s = simtime_s(g.frame);
+    s->gmt_ms = simtime_gmt_ms(g.gmt0_ms, g.frame);
+    s->tgr_ms = g.tgr_ms;
+    s->motion = g.motion.s;
+    s->sea_state = g.sea_state;
+    port_crit_t c = port_crit_enter();
+    s->link = proto_link_state();
+    s->data_id = proto_data_id();
+    s->proto = *proto_counters();
+    port_crit_exit(c);
+    s->status = ins_status_word();
+    s->bit_word = g.bit_word;
+    s->fault_active = g.faults.active;
+    s->dx = g.dx;
+    s->evt_dropped = evt_dropped();
+    s->trace_dropped = ring_dropped(&s_trace);
+    s->cmd_dropped = ring_dropped(&s_cmd);
+}
+
+void ins_snapshot_take(ins_snapshot_t *out)
+{
+    fill_snapshot(out);
+}
+
+void ins_task_publish(uint64_t frame)
+{
+    if (g.cfg.trace_every != 0 && frame % g.cfg.trace_every == 0) {
+        const motion_state_t *m = &g.motion.s;
+        trace_sample_t t = {
+            .frame = frame, .t_s = simtime_s(frame),
+            .gmt_ms = simtime_gmt_ms(g.gmt0_ms, frame),
+            .roll_deg = m->roll_deg, .pitch_deg = m->pitch_deg, .yaw_deg = m->yaw_deg,
+            .heading_deg = m->heading_deg, .course_deg = m->course_deg,
+            .roll_rate_dps = m->roll_rate_dps, .pitch_rate_dps = m->pitch_rate_dps,
+            .heading_rate_dps = m->heading_rate_dps, .speed_kt = m->speed_kt,
+            .surge_ft = m->surge_ft, .sway_ft = m->sway_ft, .heave_ft = m->heave_ft,
+            .vel_n_fps = m->vel_n_fps, .vel_e_fps = m->vel_e_fps, .vel_z_fps = m->vel_z_fps,
+            .vi_n_ft = m->vi_n_ft, .vi_e_ft = m->vi_e_ft,
+            .lat_deg = motion_lat_deg(&g.motion), .lon_deg = motion_lon_deg(&g.motion),
+        };
+        while (!ring_push(&s_trace, &t) && g.cfg.block_when_full) {
+            port_yield();   /* virtual time: wait for the writer, lose nothing */
+        }
+    }
+    if (atomic_load_explicit(&s_snap_req, memory_order_acquire) != 0) {
+        fill_snapshot(&s_snap);
+        atomic_store_explicit(&s_snap_req, 0, memory_order_relaxed);
+        atomic_fetch_add_explicit(&s_snap_seq, 1, memory_order_release);
+    }
+}
+
+/* ---- background side ---- */
+
+int ins_submit_line(const char *line)
+{
+    line_t l;
+    txt_copy(l.text, sizeof l.text, line);
+    return ring_push(&s_cmd, &l) ? 0 : -ENOSPC;
+}
+
+bool ins_take_line(char *buf, size_t len)
+{
+    line_t l;
+    if (!ring_pop(&s_cmd, &l)) {
+        return false;
+    }
+    txt_copy(buf, len, l.text);
+    return true;
+}
+
+void ins_snapshot_request(void)
+{
+    s_snap_seen = atomic_load_explicit(&s_snap_seq, memory_order_acquire);
+    atomic_store_explicit(&s_snap_req, 1, memory_order_release);
+}
+
+bool ins_snapshot_ready(ins_snapshot_t *out)
+{
+    unsigned seq = atomic_load_explicit(&s_snap_seq, memory_order_acquire);
+    if (seq == s_snap_seen) {
+        return false;
+    }
+    *out = s_snap;
+    s_snap_seen = seq;
+    return true;
+}
+
+bool ins_trace_pop(trace_sample_t *out)
+{
+    return ring_pop(&s_trace, out);
+}
+
+uint32_t ins_trace_dropped(void)
+{
+    return ring_dropped(&s_trace);
+}

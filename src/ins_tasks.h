@@ -1,0 +1,18 @@
+/* ins_tasks.h - the task functions of the schedule (private to src/). */
+#ifndef INS_TASKS_H
+#define INS_TASKS_H
+
+#include <stdint.h>
+
+void ins_task_commands(uint64_t frame);
+void ins_task_attitude(uint64_t frame);
+void ins_task_heading(uint64_t frame);
+void ins_task_speed(uint64_t frame);
+void ins_task_displacement(uint64_t frame);
+void ins_task_velocity(uint64_t frame);
+void ins_task_position(uint64_t frame);
+void ins_task_msg_output(uint64_t frame);
+void ins_task_rtbit(uint64_t frame);
+void ins_task_publish(uint64_t frame);
+
+#endif

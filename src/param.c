@@ -1,0 +1,289 @@
+/* param.c - parameter database, staging and the parameter file (param.h). */
+#include "param.h"
+
+#include <errno.h>
+#include <string.h>
+
+#include "txt.h"
+
+#define S PARAM_F_SET
+#define F PARAM_F_FILE
+
+static const param_info_t k_info[PARAM_COUNT] = {
+    [PARAM_HEAVE_AMP]   = {"HEAVE_AMP", "FT", 0.0, 11.0, S | F},
+    [PARAM_HEAVE_FREQ]  = {"HEAVE_FREQ", "RAD/S", 0.0, 0.4, S | F},
+    [PARAM_HEAVE_PHASE] = {"HEAVE_PHASE", "DEG", 0.0, 360.0, S | F},
+    [PARAM_LAC_A]       = {"LAC_A", "FT", -250.0, 250.0, S | F},
+    [PARAM_LAC_B]       = {"LAC_B", "FT", -25.0, 25.0, S | F},
+    [PARAM_LAC_C]       = {"LAC_C", "FT", -25.0, 25.0, S | F},
+    [PARAM_LIST]        = {"LIST", "DEG", -2.0, 2.0, S | F},
+    [PARAM_PITCH_AMP]   = {"PITCH_AMP", "DEG", 0.0, 3.0, S | F},
+    [PARAM_PITCH_FREQ]  = {"PITCH_FREQ", "RAD/S", 0.0, 0.4, S | F},
+    [PARAM_PITCH_PHASE] = {"PITCH_PHASE", "DEG", 0.0, 360.0, S | F},
+    [PARAM_ROLL_AMP]    = {"ROLL_AMP", "DEG", 0.0, 28.6, S | F},
+    [PARAM_ROLL_FREQ]   = {"ROLL_FREQ", "RAD/S", 0.0, 0.4, S | F},
+    [PARAM_ROLL_PHASE]  = {"ROLL_PHASE", "DEG", 0.0, 360.0, S | F},
+    [PARAM_SHIP_COURSE] = {"SHIP_COURSE", "DEG", 0.0, 360.0, S | F},
+    [PARAM_SURGE_AMP]   = {"SURGE_AMP", "FT", 0.0, 10.0, S | F},
+    [PARAM_SURGE_FREQ]  = {"SURGE_FREQ", "RAD/S", 0.0, 0.4, S | F},
+    [PARAM_SURGE_PHASE] = {"SURGE_PHASE", "DEG", 0.0, 360.0, S | F},
+    [PARAM_SWAY_AMP]    = {"SWAY_AMP", "FT", 0.0, 15.0, S | F},
+    [PARAM_SWAY_FREQ]   = {"SWAY_FREQ", "RAD/S", 0.0, 0.4, S | F},
+    [PARAM_SWAY_PHASE]  = {"SWAY_PHASE", "DEG", 0.0, 360.0, S | F},
+    [PARAM_TRIM]        = {"TRIM", "DEG", -2.0, 2.0, S | F},
+    [PARAM_YAW_AMP]     = {"YAW_AMP", "DEG", 0.0, 5.0, S | F},
+    [PARAM_YAW_FREQ]    = {"YAW_FREQ", "RAD/S", 0.0, 0.4, S | F},
+    [PARAM_YAW_PHASE]   = {"YAW_PHASE", "DEG", 0.0, 360.0, S | F},
+    /* ship position is held inside +-89.99 deg (motion.md 7) */
+    [PARAM_LATITUDE]    = {"LATITUDE", "DEG", -89.99, 89.99, F},
+    [PARAM_LONGITUDE]   = {"LONGITUDE", "DEG", -180.0, 180.0, F},
+    [PARAM_SPEED]       = {"SPEED", "KT", 0.0, 40.0, F},
+    [PARAM_SEA_STATE]   = {"SEA_STATE", "", 1.0, 7.0, F | PARAM_F_INT},
+};
+
+#undef S
+#undef F
+
+/* Table 3 (appendix 12), columns sea state 1..7. */
+enum { T3_A, T3_W, T3_P };
+static const double k_heave[3][7] = {
+    {0.0, 0.5, 0.8, 1.2, 2.1, 4.9, 10.7},
+    {0.0, 0.21, 0.27, 0.32, 0.37, 0.37, 0.37},
+    {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+static const double k_pitch[3][7] = {
+    {0.0, 0.2, 0.4, 0.7, 1.0, 1.7, 2.9},
+    {0.0, 0.21, 0.27, 0.32, 0.37, 0.37, 0.37},
+    {60.0, 60.0, 60.0, 60.0, 60.0, 60.0, 60.0}};
+static const double k_roll[3][7] = {
+    {0.0, 1.0, 3.0, 5.0, 13.4, 19.5, 28.6},
+    {0.0, 0.21, 0.27, 0.32, 0.37, 0.37, 0.37},
+    {120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0}};
+static const double k_sway[3][7] = {
+    {0.0, 1.0, 1.8, 2.6, 4.5, 7.9, 14.8},
+    {0.0, 0.21, 0.27, 0.32, 0.37, 0.37, 0.37},
+    {180.0, 180.0, 180.0, 180.0, 180.0, 180.0, 180.0}};
+static const double k_yaw[3][7] = {
+    {0.0, 0.3, 0.6, 0.9, 2.1, 3.2, 5.0},
+    {0.0, 0.21, 0.27, 0.32, 0.37, 0.37, 0.37},
+    {240.0, 240.0, 240.0, 240.0, 240.0, 240.0, 240.0}};
+static const double k_surge[3][7] = {
+    {0.0, 1.0, 1.9, 3.0, 3.2, 5.4, 9.7},
+    {0.0, 0.21, 0.27, 0.32, 0.37, 0.37, 0.37},
+    {300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 300.0}};
+
+const param_info_t *param_info(param_id_t id)
+{
+    if ((int)id < 0 || id >= PARAM_COUNT) {
+        return NULL;
+    }
+    return &k_info[id];
+}
+
+int param_lookup(const char *name)
+{
+    for (int i = 0; i < PARAM_COUNT; i++) {
+        if (strcmp(k_info[i].name, name) == 0) {
+            return i;
+        }
+    }
+    return PARAM_E_NAME;
+}
+
+int param_check(param_id_t id, double value)
+{
+    const param_info_t *pi = param_info(id);
+    if (pi == NULL) {
+        return PARAM_E_NAME;
+    }
+    /* written so that NaN fails */
+    if (!(value >= pi->min && value <= pi->max)) {
+        return PARAM_E_RANGE;
+    }
+    if ((pi->flags & PARAM_F_INT) && value != (double)(long)value) {
+        return PARAM_E_RANGE;
+    }
+    return 0;
+}
+
+static void load_sine(param_set_t *p, param_id_t amp, const double t[3][7], int col)
+{
+    p->v[amp] = t[T3_A][col];
+    p->v[amp + 1] = t[T3_W][col];
+    p->v[amp + 2] = t[T3_P][col];
+}
+
+int param_defaults(param_set_t *out, int sea_state)
+{
+    if (sea_state < PARAM_SEA_STATE_MIN || sea_state > PARAM_SEA_STATE_MAX) {
+        return PARAM_E_SEA;
+    }
+    int c = sea_state - 1;
+    memset(out, 0, sizeof *out);
+    load_sine(out, PARAM_HEAVE_AMP, k_heave, c);
+    load_sine(out, PARAM_PITCH_AMP, k_pitch, c);
+    load_sine(out, PARAM_ROLL_AMP, k_roll, c);
+    load_sine(out, PARAM_SURGE_AMP, k_surge, c);
+    load_sine(out, PARAM_SWAY_AMP, k_sway, c);
+    load_sine(out, PARAM_YAW_AMP, k_yaw, c);
+    /* motion.md 8: list, trim, lever arm, course, position, speed all zero */
+    out->v[PARAM_SEA_STATE] = (double)sea_state;
+    return 0;
+}
+
+int param_stage(param_stage_t *st, param_id_t id, double value)
+{
+    const param_info_t *pi = param_info(id);
+    if (pi == NULL || !(pi->flags & PARAM_F_SET)) {
+        return PARAM_E_NAME;
+    }
+    int rc = param_check(id, value);
+    if (rc != 0) {
+        return rc;
+    }
+    st->v[id] = value;
+    st->mask |= (uint64_t)1 << id;
+    return 0;
+}
+
+void param_stage_clear(param_stage_t *st)
+{
+    st->mask = 0;
+}
+
+bool param_stage_empty(const param_stage_t *st)
+{
+    return st->mask == 0;
+}
+
+int param_commit(param_set_t *db, param_stage_t *st, param_cb_t on_change,
+                 param_cb_t on_reject, void *ctx)
+{
+    int applied = 0;
+    for (int i = 0; i < PARAM_COUNT; i++) {
+        if (!(st->mask & ((uint64_t)1 << i))) {
+            continue;
+        }
+        if (param_check((param_id_t)i, st->v[i]) != 0) {
+            if (on_reject != NULL) {
+                on_reject(ctx, (param_id_t)i, st->v[i]);
+            }
+            continue;
+        }
+        db->v[i] = st->v[i];
+        applied++;
+        if (on_change != NULL) {
+            on_change(ctx, (param_id_t)i, st->v[i]);
+        }
+    }
+    st->mask = 0;
+    return applied;
+}
+
+const char *param_strerror(int code)
+{
+    switch (code) {
+    case 0: return "ok";
+    case PARAM_E_NAME: return "unknown parameter name";
+    case PARAM_E_NUMBER: return "not a number";
+    case PARAM_E_RANGE: return "value out of range";
+    case PARAM_E_SYNTAX: return "expected NAME = VALUE";
+    case PARAM_E_SEA: return "sea state must be a whole number from 1 to 7";
+    default: return "unknown parameter error";
+    }
+}
+
+/* One line, normalized. Returns 0 with *id and *value, 1 for a blank line,
+ * or a PARAM_E_ code with err->name filled. */
+static int parse_line(const char *line, size_t n, int *id, double *value,
+                      param_file_error_t *err)
+{
+    char buf[96];
+    size_t cut = n;
+    for (size_t i = 0; i < n; i++) {
+        if (line[i] == '#') {
+            cut = i;
+            break;
+        }
+    }
+    int len = txt_normalize(line, cut, buf, sizeof buf);
+    if (len < 0) {
+        txt_copy(err->name, sizeof err->name, "(line too long)");
+        return PARAM_E_SYNTAX;
+    }
+    if (len == 0) {
+        return 1;
+    }
+    char *eq = strchr(buf, '=');
+    if (eq == NULL || eq == buf) {
+        txt_copy(err->name, sizeof err->name, buf);
+        return PARAM_E_SYNTAX;
+    }
+    *eq = '\0';
+    txt_copy(err->name, sizeof err->name, buf);
+    int pid = param_lookup(buf);
+    if (pid < 0 || !(k_info[pid].flags & PARAM_F_FILE)) {
+        return PARAM_E_NAME;
+    }
+    const char *num = eq + 1;
+    if (txt_parse_number(num, strlen(num), value) != 0) {
+        return PARAM_E_NUMBER;
+    }
+    err->value = *value;
+    if (param_check((param_id_t)pid, *value) != 0) {
+        return pid == PARAM_SEA_STATE ? PARAM_E_SEA : PARAM_E_RANGE;
+    }
+    *id = pid;
+    return 0;
+}
+
+/* Walk the lines; pass 0 applies SEA_STATE only, pass 1 everything else. */
+static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
+                     param_file_error_t *err)
+{
+    size_t pos = 0;
+    int lineno = 0;
+    while (pos < len) {
+        size_t end = pos;
+        while (end < len && text[end] != '\n') {
+            end++;
+        }
+        lineno++;
+        int id = -1;
+        double v = 0.0;
+        int rc = parse_line(text + pos, end - pos, &id, &v, err);
+        if (rc < 0) {
+            err->line = lineno;
+            err->code = rc;
+            return rc;
+        }
+        if (rc == 0) {
+            if (pass == 0 && id == PARAM_SEA_STATE) {
+                (void)param_defaults(out, (int)v);
+            } else if (pass == 1 && id != PARAM_SEA_STATE) {
+                out->v[id] = v;
+            }
+        }
+        pos = end + 1;
+    }
+    return 0;
+}
+
+int param_parse_file(const char *text, size_t len, int default_sea_state,
+                     param_set_t *out, param_file_error_t *err)
+{
+    memset(err, 0, sizeof *err);
+    int rc = param_defaults(out, default_sea_state);
+    if (rc != 0) {
+        err->code = rc;
+        txt_copy(err->name, sizeof err->name, "SEA_STATE");
+        return rc;
+    }
+    rc = file_pass(text, len, 0, out, err);
+    if (rc == 0) {
+        rc = file_pass(text, len, 1, out, err);
+    }
+    if (rc != 0) {
+        (void)param_defaults(out, default_sea_state);
+    }
+    return rc;
+}

@@ -1,0 +1,90 @@
+/* pio.c - the word driver (see pio.h). Runs in the link handler or in the
+ * frame under port_crit: never both at once. */
+#include "pio.h"
+
+#include <errno.h>
+#include <string.h>
+
+#include "port_link.h"
+#include "proto.h"
+#include "simtime.h"
+
+static pio_dec_t s_dec;
+static uint8_t s_tx[PIO_TX_QUEUE_BYTES];
+static uint32_t s_tx_head, s_tx_tail;   /* free-running byte indices */
+static pio_counters_t s_cnt;
+
+void pio_init(void)
+{
+    pio_dec_init(&s_dec);
+    s_tx_head = s_tx_tail = 0;
+    memset(&s_cnt, 0, sizeof s_cnt);
+}
+
+void pio_rx_isr(const uint8_t *bytes, size_t n)
+{
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    for (size_t i = 0; i < n; i++) {
+        pio_kind_t kind;
+        uint16_t word;
+        s_cnt.rx_bytes++;
+        if (pio_dec_push(&s_dec, bytes[i], &kind, &word)) {
+            s_cnt.rx_words++;
+            proto_on_word(kind, word, frame);
+        }
+    }
+    s_cnt.link_errors = s_dec.discarded;
+}
+
+void pio_tx_kick(void)
+{
+    while (s_tx_head != s_tx_tail) {
+        uint32_t off = s_tx_tail & (PIO_TX_QUEUE_BYTES - 1u);
+        uint32_t len = s_tx_head - s_tx_tail;
+        if (len > PIO_TX_QUEUE_BYTES - off) {
+            len = PIO_TX_QUEUE_BYTES - off;     /* up to the wrap */
+        }
+        int rc = port_link_write(s_tx + off, len);
+        if (rc < 0) {
+            s_cnt.tx_errors++;
+            return;
+        }
+        if (rc == 0) {
+            s_cnt.tx_blocked++;
+            return;
+        }
+        s_tx_tail += (uint32_t)rc;
+    }
+}
+
+int pio_tx_word(pio_kind_t kind, uint16_t word)
+{
+    if (PIO_TX_QUEUE_BYTES - (s_tx_head - s_tx_tail) < PIO_FRAME_BYTES) {
+        pio_tx_kick();
+        if (PIO_TX_QUEUE_BYTES - (s_tx_head - s_tx_tail) < PIO_FRAME_BYTES) {
+            s_cnt.tx_overflow++;
+            return -ENOSPC;
+        }
+    }
+    uint8_t f[PIO_FRAME_BYTES];
+    pio_frame_encode(f, kind, word);
+    for (unsigned i = 0; i < PIO_FRAME_BYTES; i++) {
+        s_tx[(s_tx_head + i) & (PIO_TX_QUEUE_BYTES - 1u)] = f[i];
+    }
+    s_tx_head += PIO_FRAME_BYTES;
+    s_cnt.tx_words++;
+    pio_tx_kick();
+    return 0;
+}
+
+uint32_t pio_tx_pending(void)
+{
+    return s_tx_head - s_tx_tail;
+}
+
+const pio_counters_t *pio_counters(void)
+{
+    return &s_cnt;
+}

@@ -1,0 +1,545 @@
+/* proto.c - the INS side of the EF protocol (interface.md 2, 4; see proto.h).
+ *
+ * Two independent machines share the link: input (EC -> INS transfers: SOM
+ * select data, SOTM test message) and output (INS -> EC: periodic messages,
+ * time and status, the INS test message during enabling). T_RESP is counted
+ * in frames: a timer started by the frame task in frame n expires in frame
+ * n + 4 (it started on the boundary), one started by the handler during frame
+ * n expires in frame n + 5: the first boundary at least 10.24 ms later. */
+#include "proto.h"
+
+#include <string.h>
+
+#include "alert.h"
+#include "evt.h"
+
+typedef enum { IN_IDLE = 0, IN_RECEIVING } in_state_t;
+typedef enum { OUT_IDLE = 0, OUT_WAIT_RTR, OUT_WAIT_ACK } out_state_t;
+/* enabling (4.4): step 2 = INS test message out, step 3 = time and status */
+typedef enum { EN_NONE = 0, EN_TEST = 2, EN_TIME_STATUS = 3 } en_step_t;
+
+/* pending output slots in priority order (4.2) */
+enum { SLOT_ATT = 0, SLOT_NAV, SLOT_TS, SLOT_COUNT };
+static const uint8_t k_slot_type[SLOT_COUNT] = {
+    MSG_TYPE_ATTITUDE, MSG_TYPE_NAV, MSG_TYPE_TIME_STATUS};
+
+typedef struct {
+    proto_hooks_t h;
+    proto_link_t link;
+    uint16_t data_id;          /* selection in force */
+    uint64_t sel_frame;        /* frame it took effect */
+    bool sel_pending;          /* accepted, takes effect next frame */
+    uint16_t sel_new;
+    bool ts_request;           /* RESET GYRO: one time and status message */
+
+    in_state_t in;
+    uint16_t in_ef;            /* PIO_EF_SOM or PIO_EF_SOTM */
+    uint16_t in_w[PROTO_MAX_IN_WORDS];
+    uint32_t in_n;             /* words received, beyond 32 included */
+    uint64_t in_deadline;
+
+    out_state_t out;
+    msg_buf_t out_msg;         /* the transfer open, kept for retransmission */
+    bool out_test;             /* sent after SOTM */
+    int out_attempt;           /* 0 first, 1 retransmission */
+    uint64_t out_deadline;
+    en_step_t en;
+
+    bool pend[SLOT_COUNT];
+    msg_buf_t pend_msg[SLOT_COUNT];
+    uint32_t drops_in_row;
+
+    proto_counters_t c;
+} proto_t;
+
+static proto_t P;
+
+const char *proto_link_name(proto_link_t s)
+{
+    switch (s) {
+    case PROTO_DOWN: return "DOWN";
+    case PROTO_UP: return "UP";
+    case PROTO_ENABLED: return "ENABLED";
+    case PROTO_DISABLED: return "DISABLED";
+    default: return "?";
+    }
+}
+
+void proto_init(const proto_hooks_t *hooks)
+{
+    memset(&P, 0, sizeof P);
+    P.h = *hooks;
+    P.link = PROTO_DOWN;
+}
+
+proto_link_t proto_link_state(void)
+{
+    return P.link;
+}
+
+uint16_t proto_data_id(void)
+{
+    return P.data_id;
+}
+
+const proto_counters_t *proto_counters(void)
+{
+    return &P.c;
+}
+
+/* ---- sending ---- */
+
+static void send(pio_kind_t kind, uint16_t word)
+{
+    if (P.h.send(P.h.ctx, kind, word) != 0) {
+        P.c.tx_overflow++;
+    } else {
+        P.c.words_sent++;
+    }
+}
+
+static void send_ef(uint16_t ef)
+{
+    send(PIO_EF, ef);
+    if (ef == PIO_EF_NAK) {
+        P.c.naks_sent++;
+    } else if (ef == PIO_EF_ACK) {
+        P.c.acks_sent++;
+    } else if (ef == PIO_EF_ATTN1) {
+        P.c.attn1_sent++;
+    }
+}
+
+/* deadline of a T_RESP started now: see the file comment */
+static uint64_t deadline(uint64_t frame, bool on_boundary)
+{
+    return frame + PROTO_T_RESP_FRAMES + (on_boundary ? 0u : 1u);
+}
+
+/* ---- link state ---- */
+
+static void set_link(proto_link_t s)
+{
+    if (s == P.link) {
+        return;
+    }
+    P.link = s;
+    evt_dx(DX_EV_COMMS, NULL, proto_link_name(s));
+}
+
+static void clear_output_queue(void)
+{
+    for (int i = 0; i < SLOT_COUNT; i++) {
+        P.pend[i] = false;
+    }
+    P.ts_request = false;
+    P.sel_pending = false;
+}
+
+static void abort_output(void)
+{
+    if (P.out != OUT_IDLE) {
+        P.c.aborted++;
+        P.out = OUT_IDLE;
+    }
+    P.en = EN_NONE;
+}
+
+/* Link lost or reset: everything stops, the selection is forgotten. */
+static void go_down(void)
+{
+    bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
+    abort_output();
+    clear_output_queue();
+    P.data_id = 0;
+    P.drops_in_row = 0;
+    set_link(PROTO_DOWN);
+    if (was_up) {
+        evt_alert(ALERT_EC_COMMS_DOWN, NULL, NULL);
+    }
+}
+
+/* ATTN4 or select 0 (4.6) */
+static void disable(void)
+{
+    bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
+    P.in = IN_IDLE;
+    abort_output();
+    clear_output_queue();
+    P.data_id = 0;
+    P.drops_in_row = 0;
+    set_link(PROTO_DISABLED);
+    if (was_up) {
+        evt_alert(ALERT_EC_COMMS_DOWN, NULL, NULL);
+    }
+}
+
+/* ---- output machine ---- */
+
+static void start_transfer(uint64_t frame, bool on_boundary)
+{
+    send_ef(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM);
+    P.out = OUT_WAIT_RTR;
+    P.out_deadline = deadline(frame, on_boundary);
+}
+
+static void start_message(const msg_buf_t *m, bool test, uint64_t frame, bool on_boundary)
+{
+    P.out_msg = *m;
+    P.out_test = test;
+    P.out_attempt = 0;
+    start_transfer(frame, on_boundary);
+}
+
+static void start_next(uint64_t frame, bool on_boundary)
+{
+    if (P.out != OUT_IDLE || P.link != PROTO_ENABLED) {
+        return;
+    }
+    for (int i = 0; i < SLOT_COUNT; i++) {
+        if (P.pend[i]) {
+            P.pend[i] = false;
+            start_message(&P.pend_msg[i], false, frame, on_boundary);
+            return;
+        }
+    }
+}
+
+static void start_enabling_step(en_step_t step, uint64_t frame, bool on_boundary)
+{
+    msg_buf_t m;
+    uint8_t type = step == EN_TEST ? MSG_TYPE_TEST : MSG_TYPE_TIME_STATUS;
+    if (P.h.build(P.h.ctx, type, &m) != 0) {
+        go_down();
+        return;
+    }
+    P.en = step;
+    start_message(&m, step == EN_TEST, frame, on_boundary);
+}
+
+static void output_done(uint64_t frame, bool on_boundary)
+{
+    uint8_t type = (uint8_t)(P.out_msg.w[0] >> 8);
+    P.c.acks_received++;
+    P.c.msgs_sent[type & 7u]++;
+    P.out = OUT_IDLE;
+    P.drops_in_row = 0;
+    if (P.en == EN_TEST) {
+        start_enabling_step(EN_TIME_STATUS, frame, on_boundary);
+        return;
+    }
+    if (P.en == EN_TIME_STATUS) {
+        P.en = EN_NONE;
+        set_link(PROTO_ENABLED);
+        evt_alert(ALERT_EC_COMMS_ENABLED, NULL, NULL);
+    }
+    start_next(frame, on_boundary);
+}
+
+/* A failed attempt: T_RESP expiry or NAK (the alert is raised by the caller). */
+static void output_failed(uint64_t frame, bool on_boundary)
+{
+    if (P.en == EN_TEST) {
+        /* 4.4 step 2: not retransmitted; the EC restarts from step 1 */
+        P.out = OUT_IDLE;
+        go_down();
+        return;
+    }
+    if (P.out_attempt == 0) {
+        P.out_attempt = 1;
+        P.c.retransmissions++;
+        start_transfer(frame, on_boundary);
+        return;
+    }
+    P.out = OUT_IDLE;
+    P.c.drops++;
+    evt_alert(ALERT_RETRANSMISSION_FAILED, NULL, NULL);
+    if (P.en == EN_TIME_STATUS) {
+        go_down();          /* enabling failed at step 3 */
+        return;
+    }
+    if (++P.drops_in_row >= 2) {
+        go_down();          /* two messages dropped in a row: link lost */
+        return;
+    }
+    start_next(frame, on_boundary);
+}
+
+static void on_rtr(uint64_t frame)
+{
+    if (P.out != OUT_WAIT_RTR) {
+        P.c.protocol_errors++;
+        return;
+    }
+    for (unsigned i = 0; i < P.out_msg.n; i++) {
+        send(PIO_DATA, P.out_msg.w[i]);
+    }
+    send_ef(PIO_EF_EOM);
+    P.out = OUT_WAIT_ACK;
+    P.out_deadline = deadline(frame, false);
+}
+
+/* ---- input machine ---- */
+
+static void start_input(uint16_t ef, uint64_t frame)
+{
+    if (P.in == IN_RECEIVING) {
+        P.c.protocol_errors++;      /* the open transfer is abandoned */
+    }
+    P.in = IN_RECEIVING;
+    P.in_ef = ef;
+    P.in_n = 0;
+    send_ef(PIO_EF_RTR);
+    P.in_deadline = deadline(frame, false);
+}
+
+/* 4.3: returns 0 or the alert of the first failed check */
+static int validate(void)
+{
+    const uint16_t *w = P.in_w;
+    uint32_t n = P.in_n;
+    uint8_t want = P.in_ef == PIO_EF_SOTM ? MSG_TYPE_TEST : MSG_TYPE_SELECT;
+    unsigned N = msg_type_words(want);
+    if (n < 1 || (w[0] >> 8) != want ||
+        (want == MSG_TYPE_SELECT && n >= 3 && (w[2] & ~MSG_SEL_VALID_MASK) != 0)) {
+        return ALERT_INVALID_MSG_TYPE;
+    }
+    if ((w[0] & 0xFFu) != N || n != N) {
+        return ALERT_INVALID_WORD_COUNT;
+    }
+    if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1] != MSG_TEST_WORD_LAST) {
+        return ALERT_INVALID_TEST_PATTERN;
+    }
+    if (want == MSG_TYPE_TEST) {
+        for (unsigned i = 0; i < N; i++) {
+            if (w[i] != msg_test_word(i)) {
+                return ALERT_INVALID_TEST_PATTERN;
+            }
+        }
+    }
+    return 0;
+}
+
+static void accept_select(uint16_t id)
+{
+    uint16_t current = P.sel_pending ? P.sel_new : P.data_id;
+    send_ef(PIO_EF_ACK);
+    P.c.msgs_received[MSG_TYPE_SELECT]++;
+    if (id == current) {
+        return;                     /* same selection: ignored */
+    }
+    if (id == 0) {
+        disable();
+        return;
+    }
+    P.sel_new = id;
+    P.sel_pending = true;
+    /* a type no longer selected is not sent */
+    if (!(id & MSG_SEL_ATTITUDE)) {
+        P.pend[SLOT_ATT] = false;
+    }
+    if (!(id & MSG_SEL_NAV)) {
+        P.pend[SLOT_NAV] = false;
+    }
+    evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
+}
+
+static void on_eom(uint64_t frame)
+{
+    if (P.in != IN_RECEIVING) {
+        P.c.protocol_errors++;
+        return;
+    }
+    P.in = IN_IDLE;
+    int bad = validate();
+    if (bad != 0) {
+        send_ef(PIO_EF_NAK);
+        evt_alert((alert_id_t)bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
+        return;
+    }
+    if (P.in_ef == PIO_EF_SOTM) {
+        send_ef(PIO_EF_ACK);
+        P.c.msgs_received[MSG_TYPE_TEST]++;
+        set_link(PROTO_UP);
+        evt_alert(ALERT_EC_COMMS_UP, NULL, NULL);
+        start_enabling_step(EN_TEST, frame, false);
+        return;
+    }
+    if (P.link != PROTO_ENABLED) {
+        /* enabling was restarted during the transfer */
+        send_ef(PIO_EF_NAK);
+        return;
+    }
+    accept_select(P.in_w[2]);
+}
+
+/* SOTM in any state restarts enabling from step 1 (4.4) */
+static void on_sotm(uint64_t frame)
+{
+    bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
+    abort_output();
+    clear_output_queue();
+    P.data_id = 0;
+    P.drops_in_row = 0;
+    set_link(PROTO_DOWN);
+    if (was_up) {
+        evt_alert(ALERT_EC_COMMS_DOWN, NULL, NULL);
+    }
+    start_input(PIO_EF_SOTM, frame);
+}
+
+static void on_attn1(void)
+{
+    bool any = P.in == IN_RECEIVING || P.out != OUT_IDLE;
+    if (!any) {
+        P.c.protocol_errors++;
+        return;
+    }
+    P.in = IN_IDLE;
+    bool enabling = P.en != EN_NONE;
+    if (P.out != OUT_IDLE) {
+        P.c.aborted++;
+        P.out = OUT_IDLE;
+    }
+    evt_alert(ALERT_ATTN1_RECEIVED, NULL, NULL);
+    if (enabling) {
+        go_down();
+    }
+}
+
+void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
+{
+    P.c.words_received++;
+    if (kind == PIO_DATA) {
+        if (P.link == PROTO_DISABLED) {
+            P.c.ignored++;
+        } else if (P.in == IN_RECEIVING) {
+            if (P.in_n < PROTO_MAX_IN_WORDS) {
+                P.in_w[P.in_n] = word;
+            } else {
+                P.c.excess_words++;
+            }
+            P.in_n++;
+            P.in_deadline = deadline(frame, false);
+        } else {
+            P.c.stray_data++;
+        }
+        return;
+    }
+    if (P.link == PROTO_DISABLED && word != PIO_EF_ATTN2 && word != PIO_EF_SOTM) {
+        P.c.ignored++;
+        return;
+    }
+    switch (word) {
+    case PIO_EF_SOM:
+        if (P.link != PROTO_ENABLED) {
+            if (P.in == IN_RECEIVING) {
+                P.c.protocol_errors++;
+                P.in = IN_IDLE;
+            }
+            send_ef(PIO_EF_NAK);
+        } else {
+            start_input(PIO_EF_SOM, frame);
+        }
+        break;
+    case PIO_EF_SOTM:
+        on_sotm(frame);
+        break;
+    case PIO_EF_EOM:
+        on_eom(frame);
+        break;
+    case PIO_EF_RTR:
+        on_rtr(frame);
+        break;
+    case PIO_EF_ACK:
+        if (P.out == OUT_WAIT_ACK) {
+            output_done(frame, false);
+        } else {
+            P.c.protocol_errors++;
+        }
+        break;
+    case PIO_EF_NAK:
+        if (P.out != OUT_IDLE) {
+            P.c.naks_received++;
+            evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
+            output_failed(frame, false);
+        } else {
+            P.c.protocol_errors++;
+        }
+        break;
+    case PIO_EF_ATTN1:
+        P.c.attn1_received++;
+        on_attn1();
+        break;
+    case PIO_EF_ATTN2:
+        P.c.attn2_received++;
+        P.in = IN_IDLE;
+        go_down();
+        break;
+    case PIO_EF_ATTN4:
+        P.c.attn4_received++;
+        disable();
+        break;
+    default:
+        P.c.unknown_ef++;
+        P.c.protocol_errors++;
+        break;
+    }
+}
+
+/* ---- frame ---- */
+
+static void make_due(int slot, uint64_t frame)
+{
+    (void)frame;
+    msg_buf_t m;
+    if (P.h.build(P.h.ctx, k_slot_type[slot], &m) != 0) {
+        return;
+    }
+    if (P.pend[slot]) {
+        P.c.replaced++;             /* the newest data wins */
+    }
+    P.pend_msg[slot] = m;
+    P.pend[slot] = true;
+}
+
+void proto_frame(uint64_t frame)
+{
+    if (P.in == IN_RECEIVING && frame >= P.in_deadline) {
+        P.in = IN_IDLE;
+        P.c.timeouts++;
+        send_ef(PIO_EF_ATTN1);
+        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "input", NULL);
+    }
+    if (P.out != OUT_IDLE && frame >= P.out_deadline) {
+        P.c.timeouts++;
+        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "RTR" : "ACK", NULL);
+        output_failed(frame, true);
+    }
+    if (P.link == PROTO_ENABLED) {
+        if (P.sel_pending) {
+            P.data_id = P.sel_new;
+            P.sel_frame = frame;
+            P.sel_pending = false;
+        }
+        uint64_t k = frame - P.sel_frame;
+        if ((P.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0) {
+            make_due(SLOT_ATT, frame);
+        }
+        if ((P.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0) {
+            make_due(SLOT_NAV, frame);
+        }
+        if (P.ts_request) {
+            P.ts_request = false;
+            make_due(SLOT_TS, frame);
+        }
+        start_next(frame, true);
+    }
+}
+
+void proto_request_time_status(void)
+{
+    if (P.link == PROTO_ENABLED) {
+        P.ts_request = true;
+    }
+}

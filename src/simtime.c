@@ -1,0 +1,116 @@
+/* simtime.c - the frame-counted clock (see simtime.h). */
+#include "simtime.h"
+
+#include <errno.h>
+
+#include "exec.h"
+#include "port_crit.h"
+
+static uint64_t s_now_frame;
+static uint32_t s_now_gmt;
+
+void simtime_set_now(uint64_t frame, uint32_t gmt_ms)
+{
+    port_crit_t c = port_crit_enter();
+    s_now_frame = frame;
+    s_now_gmt = gmt_ms;
+    port_crit_exit(c);
+}
+
+void simtime_now(uint64_t *frame, uint32_t *gmt_ms)
+{
+    port_crit_t c = port_crit_enter();
+    *frame = s_now_frame;
+    *gmt_ms = s_now_gmt;
+    port_crit_exit(c);
+}
+
+double simtime_s(uint64_t frame)
+{
+    /* n * 2560 us is exact in 64 bits; one rounding in the division */
+    return (double)(frame * EXEC_FRAME_US) / 1e6;
+}
+
+uint64_t simtime_us(uint64_t frame)
+{
+    return frame * EXEC_FRAME_US;
+}
+
+uint32_t simtime_gmt_ms(uint32_t gmt0_ms, uint64_t frame)
+{
+    uint64_t t_ms = (frame * EXEC_FRAME_US + 500u) / 1000u;
+    return (uint32_t)(((uint64_t)gmt0_ms + t_ms) % SIMTIME_DAY_MS);
+}
+
+uint64_t simtime_frames(double seconds)
+{
+    if (!(seconds > 0.0)) {
+        return 0;
+    }
+    return (uint64_t)(seconds * 1e6 / (double)EXEC_FRAME_US + 0.5);
+}
+
+static char *put_num(char *p, uint32_t v, int digits)
+{
+    for (int i = digits - 1; i >= 0; i--) {
+        p[i] = (char)('0' + v % 10u);
+        v /= 10u;
+    }
+    return p + digits;
+}
+
+char *simtime_fmt_gmt(uint32_t ms, char *buf, size_t len)
+{
+    if (len < 13) {
+        if (len > 0) {
+            buf[0] = '\0';
+        }
+        return buf;
+    }
+    ms %= SIMTIME_DAY_MS;
+    char *p = buf;
+    p = put_num(p, ms / 3600000u, 2);
+    *p++ = ':';
+    p = put_num(p, ms / 60000u % 60u, 2);
+    *p++ = ':';
+    p = put_num(p, ms / 1000u % 60u, 2);
+    *p++ = '.';
+    p = put_num(p, ms % 1000u, 3);
+    *p = '\0';
+    return buf;
+}
+
+static int get_num(const char **s, int digits, uint32_t *out)
+{
+    uint32_t v = 0;
+    for (int i = 0; i < digits; i++) {
+        char c = (*s)[i];
+        if (c < '0' || c > '9') {
+            return -EINVAL;
+        }
+        v = v * 10u + (uint32_t)(c - '0');
+    }
+    *s += digits;
+    *out = v;
+    return 0;
+}
+
+int simtime_parse_gmt(const char *s, uint32_t *ms_of_day)
+{
+    uint32_t h, m, sec, frac = 0;
+    if (s == NULL || get_num(&s, 2, &h) != 0 || *s++ != ':' ||
+        get_num(&s, 2, &m) != 0 || *s++ != ':' || get_num(&s, 2, &sec) != 0) {
+        return -EINVAL;
+    }
+    if (*s == '.') {
+        s++;
+        if (get_num(&s, 3, &frac) != 0) {
+            return -EINVAL;
+        }
+    }
+    if (*s != '\0' || h > 23 || m > 59 || sec > 59) {
+        return -EINVAL;
+    }
+    *ms_of_day = ((h * 60u + m) * 60u + sec) * 1000u + frac;
+    return 0;
+}

@@ -1,0 +1,117 @@
+/* txt.c - lexical rules (see txt.h). */
+#include "txt.h"
+
+#include <errno.h>
+#include <stdint.h>
+
+int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
+{
+    size_t k = 0;
+    if (cap == 0) {
+        return -ENOSPC;
+    }
+    for (size_t i = 0; i < n && src[i] != '\0'; i++) {
+        char c = src[i];
+        if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+            continue;
+        }
+        if (c >= 'a' && c <= 'z') {
+            c = (char)(c - 'a' + 'A');
+        }
+        if (k + 1 >= cap) {
+            dst[0] = '\0';
+            return -ENOSPC;
+        }
+        dst[k++] = c;
+    }
+    dst[k] = '\0';
+    return (int)k;
+}
+
+int txt_parse_number(const char *s, size_t n, double *out)
+{
+    size_t i = 0;
+    bool neg = false;
+    if (n == 0) {
+        return -EINVAL;
+    }
+    if (s[0] == '+' || s[0] == '-') {
+        neg = s[0] == '-';
+        i++;
+    }
+    /* Accumulate up to 18 significant digits in an integer, then scale
+     * once: exact for every input the command language needs. */
+    uint64_t mant = 0;
+    int sig = 0, scale = 0, digits = 0;
+    bool dot = false;
+    for (; i < n; i++) {
+        char c = s[i];
+        if (c == '.') {
+            if (dot) {
+                return -EINVAL;
+            }
+            dot = true;
+            continue;
+        }
+        if (c < '0' || c > '9') {
+            return -EINVAL;
+        }
+        digits++;
+        if (sig < 18) {
+            if (mant != 0 || c != '0') {
+                sig++;
+            }
+            mant = mant * 10u + (uint64_t)(c - '0');
+            if (dot) {
+                scale--;
+            }
+        } else if (!dot) {
+            scale++;
+        }
+    }
+    if (digits == 0) {
+        return -EINVAL;
+    }
+    double v = (double)mant;
+    static const double p10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8,
+                                 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    while (scale < 0) {
+        int k = -scale > 22 ? 22 : -scale;
+        v /= p10[k];
+        scale += k;
+    }
+    while (scale > 0) {
+        int k = scale > 22 ? 22 : scale;
+        v *= p10[k];
+        scale -= k;
+    }
+    *out = neg ? -v : v;
+    return 0;
+}
+
+bool txt_starts(const char *s, const char *prefix)
+{
+    while (*prefix != '\0') {
+        if (*s++ != *prefix++) {
+            return false;
+        }
+    }
+    return true;
+}
+
+size_t txt_copy(char *dst, size_t cap, const char *src)
+{
+    size_t k = 0;
+    if (cap == 0) {
+        return 0;
+    }
+    if (src != NULL) {
+        while (src[k] != '\0' && k + 1 < cap) {
+            dst[k] = src[k];
+            k++;
+        }
+    }
+    dst[k] = '\0';
+    return k;
+}

@@ -1,0 +1,29 @@
+# Every tests/<suite>/test_*.c is one program and one ctest case labelled
+# <suite> (unit, conformance); tests/e2e/*.sh run the real programs (e2e).
+add_library(tcheck STATIC common/tcheck.c)
+target_include_directories(tcheck PUBLIC common)
+
+function(ins_add_c_tests suite)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/test_*.c)
+  foreach(src ${srcs})
+    get_filename_component(name ${src} NAME_WE)
+    set(exe ${suite}_${name})
+    add_executable(${exe} ${src})
+    target_link_libraries(${exe} PRIVATE tcheck)
+    ins_link_port(${exe} ins_testport)
+    add_test(NAME ${suite}.${name} COMMAND ${exe})
+    set_tests_properties(${suite}.${name} PROPERTIES LABELS ${suite} TIMEOUT 300)
+  endforeach()
+endfunction()
+
+ins_add_c_tests(unit)
+ins_add_c_tests(conformance)
+
+# End-to-end: scripts get the build's programs as environment variables.
+file(GLOB e2e_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
+foreach(script ${e2e_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME e2e.${name} COMMAND bash ${script})
+  set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600
+    ENVIRONMENT "INS_BIN=$<TARGET_FILE:ins>;INS_BUILD_DIR=${CMAKE_BINARY_DIR};INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
