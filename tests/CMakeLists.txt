@@ -2,6 +2,10 @@
 # <suite> (unit, conformance); tests/e2e/*.sh run the real programs (e2e).
 add_library(tcheck STATIC common/tcheck.c)
 target_include_directories(tcheck PUBLIC common)
+# the scripted external computer of the conformance suite
+add_library(tharness STATIC common/echarness.c)
+target_include_directories(tharness PUBLIC common ${CMAKE_SOURCE_DIR}/include
+                           ${CMAKE_SOURCE_DIR}/drivers/test)
 
 function(ins_add_c_tests suite)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/test_*.c)
@@ -9,7 +13,7 @@ function(ins_add_c_tests suite)
     get_filename_component(name ${src} NAME_WE)
     set(exe ${suite}_${name})
     add_executable(${exe} ${src})
-    target_link_libraries(${exe} PRIVATE tcheck)
+    target_link_libraries(${exe} PRIVATE tharness tcheck)
     ins_link_port(${exe} ins_testport)
     add_test(NAME ${suite}.${name} COMMAND ${exe})
     set_tests_properties(${suite}.${name} PROPERTIES LABELS ${suite} TIMEOUT 300)

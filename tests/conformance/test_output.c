@@ -1,0 +1,248 @@
+/* Conformance: interface.md 4.2 (output transfer): nominal, T_RESP expiry
+ * and NAK with one retransmission, drop, link loss, priority, replacement. */
+#include <string.h>
+
+#include "cmd.h"
+#include "echarness.h"
+#include "ins.h"
+#include "pio.h"
+#include "proto.h"
+#include "tcheck.h"
+#include "test_port.h"
+
+/* Enabled with attitude selected; returns with the first attitude SOM read
+ * (sent by the frame task in frame n = h_now()). */
+static void attitude_due(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE);
+    h_alerts_clear();
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);
+}
+
+static void nominal_output(void)
+{
+    attitude_due();
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    CHECK_EQ(msg_check_frame(&m, MSG_TYPE_ATTITUDE), 0);
+    h_send_ef(PIO_EF_ACK);
+    EXPECT_NOTHING();
+    CHECK_EQ(proto_counters()->msgs_sent[MSG_TYPE_ATTITUDE], 1);
+    h_frames(23);
+    EXPECT_NOTHING();
+    h_frames(1);                /* 24 frames later */
+    EXPECT_EF(PIO_EF_SOM);
+    CHECK_EQ(h_alert_total(), 0);
+}
+
+/* A T_RESP started by the frame task in frame n expires in frame n + 4. */
+static void rtr_timeout_retransmits_once(void)
+{
+    attitude_due();
+    h_frames(3);
+    EXPECT_NOTHING();
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);      /* the retransmission, from SOM */
+    CHECK_EQ(h_alert_count(ALERT_EC_RESPONSE_TIMEOUT), 1);
+    CHECK_EQ(proto_counters()->retransmissions, 1);
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    h_send_ef(PIO_EF_ACK);
+    CHECK_EQ(proto_counters()->msgs_sent[MSG_TYPE_ATTITUDE], 1);
+    CHECK_EQ(proto_counters()->drops, 0);
+}
+
+static void ack_timeout_retransmits(void)
+{
+    attitude_due();
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t first;
+    CHECK_EQ(READ_MESSAGE(&first), MSG_N_ATTITUDE);
+    /* EOM was sent by the handler: the ACK timer expires 5 frames later */
+    h_frames(4);
+    EXPECT_NOTHING();
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);
+    CHECK_EQ(h_alert_count(ALERT_EC_RESPONSE_TIMEOUT), 1);
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t second;
+    CHECK_EQ(READ_MESSAGE(&second), MSG_N_ATTITUDE);
+    /* the same contents, although 5 frames of motion have passed */
+    CHECK(memcmp(first.w, second.w, sizeof first.w) == 0);
+    h_send_ef(PIO_EF_ACK);
+}
+
+static void nak_retransmits(void)
+{
+    attitude_due();
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    h_send_ef(PIO_EF_NAK);
+    EXPECT_EF(PIO_EF_SOM);      /* at once */
+    CHECK_EQ(h_alert_count(ALERT_NAK_RECEIVED), 1);
+    CHECK_EQ(proto_counters()->naks_received, 1);
+    h_send_ef(PIO_EF_RTR);
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    h_send_ef(PIO_EF_ACK);
+    CHECK_EQ(proto_counters()->drops, 0);
+    CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+}
+
+static void two_failures_drop(void)
+{
+    attitude_due();
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    h_send_ef(PIO_EF_NAK);
+    EXPECT_EF(PIO_EF_SOM);
+    h_send_ef(PIO_EF_RTR);
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    h_send_ef(PIO_EF_NAK);
+    EXPECT_NOTHING();           /* dropped: no third attempt */
+    CHECK_EQ(h_alert_count(ALERT_RETRANSMISSION_FAILED), 1);
+    CHECK_EQ(proto_counters()->drops, 1);
+    CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+    /* one drop is not a lost link: the next attitude goes out */
+    h_frames(24);
+    EXPECT_EF(PIO_EF_SOM);
+    h_send_ef(PIO_EF_RTR);
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    h_send_ef(PIO_EF_ACK);
+    CHECK_EQ(proto_counters()->msgs_sent[MSG_TYPE_ATTITUDE], 1);
+}
+
+static void two_drops_link_down(void)
+{
+    attitude_due();
+    /* the EC is silent: SOM, timeout, SOM, timeout: dropped; twice */
+    h_frames(4);
+    EXPECT_EF(PIO_EF_SOM);
+    h_frames(4);
+    EXPECT_NOTHING();
+    CHECK_EQ(proto_counters()->drops, 1);
+    CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+    h_frames(16);               /* next attitude due 24 frames after the first */
+    EXPECT_EF(PIO_EF_SOM);
+    h_frames(4);
+    EXPECT_EF(PIO_EF_SOM);
+    h_frames(4);
+    CHECK_EQ(proto_counters()->drops, 2);
+    CHECK_EQ(proto_link_state(), PROTO_DOWN);
+    CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 1);
+    CHECK_EQ(h_alert_count(ALERT_RETRANSMISSION_FAILED), 2);
+    CHECK_EQ(h_alert_count(ALERT_EC_RESPONSE_TIMEOUT), 4);
+    /* periodic output has stopped */
+    h_frames(400);
+    EXPECT_NOTHING();
+    CHECK_EQ(proto_data_id(), 0);
+    /* and the EC can enable again */
+    ENABLE(MSG_SEL_ATTITUDE);
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);
+}
+
+static void priority_attitude_then_navigation(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);
+    h_frames(1);                /* both due in this frame */
+    EXPECT_EF(PIO_EF_SOM);
+    EXPECT_NOTHING();           /* one output transfer at a time */
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    CHECK_EQ(m.w[0], 0x010E);
+    h_send_ef(PIO_EF_ACK);
+    EXPECT_EF(PIO_EF_SOM);      /* the navigation message follows */
+    h_send_ef(PIO_EF_RTR);
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_NAV);
+    CHECK_EQ(m.w[0], 0x020F);
+    h_send_ef(PIO_EF_ACK);
+    EXPECT_NOTHING();
+}
+
+static void priority_all_three(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);
+    /* RESET GYRO asks for a time and status message in the same frame as
+     * the first attitude and navigation messages */
+    cmd_execute("RESET GYRO", h_now());
+    h_frames(1);
+    static const uint16_t order[] = {0x010E, 0x020F, 0x030A};
+    for (int i = 0; i < 3; i++) {
+        EXPECT_EF(PIO_EF_SOM);
+        h_send_ef(PIO_EF_RTR);
+        msg_buf_t m;
+        READ_MESSAGE(&m);
+        CHECK_EQ(m.w[0], order[i]);
+        h_send_ef(PIO_EF_ACK);
+    }
+    EXPECT_NOTHING();
+}
+
+static void replacement_of_waiting_message(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE);
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);      /* attitude in progress, the EC slow */
+    /* two RESET GYROs in two frames while the attitude transfer is open:
+     * the second time and status message replaces the waiting first */
+    cmd_execute("RESET GYRO", h_now());
+    h_frames(1);
+    uint32_t tgr1 = ins_state()->tgr_ms;
+    cmd_execute("RESET GYRO", h_now());
+    h_frames(1);
+    uint32_t tgr2 = ins_state()->tgr_ms;
+    CHECK(tgr2 > tgr1);
+    CHECK_EQ(proto_counters()->replaced, 1);
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    h_send_ef(PIO_EF_ACK);
+    EXPECT_EF(PIO_EF_SOM);
+    h_send_ef(PIO_EF_RTR);
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_TIME_STATUS);
+    double tgr;
+    CHECK_EQ(msg_get_field(&m, MSG_F_TGR, &tgr), 0);
+    CHECK_EQ((uint32_t)tgr, tgr2);     /* the newest data wins */
+    h_send_ef(PIO_EF_ACK);
+    EXPECT_NOTHING();           /* only one time and status message */
+}
+
+static void full_peer_is_counted_not_waited_for(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE);
+    test_link_set_capacity(0);  /* the peer takes nothing */
+    uint64_t before = ins_exec()->frames;
+    h_frames(200);              /* frames run on; output is queued, then counted */
+    CHECK_EQ(ins_exec()->frames, before + 200);
+    CHECK(pio_counters()->tx_blocked > 0);
+    /* nothing reached the EC, so the messages were dropped and the link lost */
+    CHECK_EQ(proto_link_state(), PROTO_DOWN);
+    CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 1);
+    test_link_set_capacity((size_t)-1);
+}
+
+int main(void)
+{
+    nominal_output();
+    rtr_timeout_retransmits_once();
+    ack_timeout_retransmits();
+    nak_retransmits();
+    two_failures_drop();
+    two_drops_link_down();
+    priority_attitude_then_navigation();
+    priority_all_three();
+    replacement_of_waiting_message();
+    full_peer_is_counted_not_waited_for();
+    return tcheck_done();
+}
