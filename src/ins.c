@@ -322,6 +322,7 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->link = proto_link_state();
     s->data_id = proto_data_id();
     s->proto = *proto_counters();
+    s->proto.link_errors = pio_counters()->link_errors;
     port_crit_exit(c);
     s->status = ins_status_word();
     s->bit_word = g.bit_word;

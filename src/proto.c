@@ -509,11 +509,11 @@ void proto_frame(uint64_t frame)
         P.in = IN_IDLE;
         P.c.timeouts++;
         send_ef(PIO_EF_ATTN1);
-        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "input", NULL);
+        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "no EOM", NULL);
     }
     if (P.out != OUT_IDLE && frame >= P.out_deadline) {
         P.c.timeouts++;
-        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "RTR" : "ACK", NULL);
+        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK", NULL);
         output_failed(frame, true);
     }
     if (P.link == PROTO_ENABLED) {
