@@ -40,7 +40,7 @@ static const char *const k_text[ALERT_COUNT] = {
 
 const char *alert_text(alert_id_t id)
 {
-    if ((int)id < 0 || id >= ALERT_COUNT) {
+    if ((unsigned)id >= (unsigned)ALERT_COUNT) {
         return "?";
     }
     return k_text[id];

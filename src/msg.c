@@ -167,7 +167,7 @@ bool msg_enc_representable(msg_enc_t enc, double v)
 
 const msg_field_t *msg_field(msg_field_id_t id)
 {
-    if ((int)id < 0 || id >= MSG_F_COUNT) {
+    if ((unsigned)id >= (unsigned)MSG_F_COUNT) {
         return NULL;
     }
     return &k_fields[id];

@@ -73,7 +73,7 @@ static const double k_surge[3][7] = {
 
 const param_info_t *param_info(param_id_t id)
 {
-    if ((int)id < 0 || id >= PARAM_COUNT) {
+    if ((unsigned)id >= (unsigned)PARAM_COUNT) {
         return NULL;
     }
     return &k_info[id];
