@@ -20,7 +20,9 @@ typedef struct {
 /* The CSV header line, with a newline. */
 const char *trace_header(void);
 /* Format one row (with newline) into buf; numbers with 12 significant
- * digits (hex floats when exact is set). Returns the length or -ENOSPC. */
+ * digits; when exact is set, t and every value as its IEEE-754 bits in 16
+ * hex digits, formatted without stdio (same bytes on every target).
+ * Returns the length or -ENOSPC. */
 int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len);
 
 #endif

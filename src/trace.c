@@ -1,8 +1,11 @@
-/* trace.c - trace rows (see trace.h). Background context only (snprintf). */
+/* trace.c - trace rows (see trace.h). Background context only (snprintf).
+ * The exact mode formats without stdio, so that the host and the board
+ * (newlib) print the same bytes for the same values. */
 #include "trace.h"
 
 #include <errno.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "simtime.h"
 
@@ -13,19 +16,66 @@ const char *trace_header(void)
            "latitude,longitude\n";
 }
 
+/* "," and the IEEE-754 bits of v as 16 hex digits: 17 bytes at p. */
+static char *put_bits(char *p, double v)
+{
+    static const char k_hex[] = "0123456789abcdef";
+    uint64_t b;
+    memcpy(&b, &v, sizeof b);
+    *p++ = ',';
+    for (int i = 15; i >= 0; i--) {
+        p[i] = k_hex[b & 0xfu];
+        b >>= 4;
+    }
+    return p + 16;
+}
+
+static int format_exact(const trace_sample_t *s, const double *v, size_t nv, char *buf,
+                        size_t len)
+{
+    /* frame (<= 20 digits), t, gmt (12), the values, newline, NUL */
+    if (len < 20u + 17u + 13u + 17u * nv + 2u) {
+        return -ENOSPC;
+    }
+    char digits[20];
+    int nd = 0;
+    uint64_t f = s->frame;
+    do {
+        digits[nd++] = (char)('0' + (int)(f % 10u));
+        f /= 10u;
+    } while (f != 0);
+    char *p = buf;
+    while (nd > 0) {
+        *p++ = digits[--nd];
+    }
+    p = put_bits(p, s->t_s);
+    *p++ = ',';
+    simtime_fmt_gmt(s->gmt_ms, p, 13);
+    p += strlen(p);
+    for (size_t i = 0; i < nv; i++) {
+        p = put_bits(p, v[i]);
+    }
+    *p++ = '\n';
+    *p = '\0';
+    return (int)(p - buf);
+}
+
 int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
 {
-    char gmt[16];
-    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     const double v[] = {s->roll_deg, s->pitch_deg, s->yaw_deg, s->heading_deg,
                         s->course_deg, s->roll_rate_dps, s->pitch_rate_dps,
                         s->heading_rate_dps, s->speed_kt, s->surge_ft, s->sway_ft,
                         s->heave_ft, s->vel_n_fps, s->vel_e_fps, s->vel_z_fps,
                         s->vi_n_ft, s->vi_e_ft, s->lat_deg, s->lon_deg};
+    if (exact) {
+        return format_exact(s, v, sizeof v / sizeof v[0], buf, len);
+    }
+    char gmt[16];
+    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     int n = snprintf(buf, len, "%llu,%.12g,%s", (unsigned long long)s->frame,
                      s->t_s, gmt);
     for (size_t i = 0; i < sizeof v / sizeof v[0] && n >= 0 && (size_t)n < len; i++) {
-        n += snprintf(buf + n, len - (size_t)n, exact ? ",%a" : ",%.12g", v[i]);
+        n += snprintf(buf + n, len - (size_t)n, ",%.12g", v[i]);
     }
     if (n < 0 || (size_t)n + 1 >= len) {
         return -ENOSPC;
