@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "alert.h"
+#include "bit.h"
 #include "evt.h"
 #include "exec.h"
 #include "ins.h"
@@ -36,6 +37,7 @@ typedef struct {
     double duration_s;
     const char *trace;
     long trace_every;
+    int trace_exact;
     const char *link;
     int rt_priority;
     int ignore_bit;
@@ -53,6 +55,7 @@ static void usage(FILE *f)
         "  --duration SECONDS    stop after this much simulation time\n"
         "  --trace FILE          CSV trace of the motion (see --trace-every)\n"
         "  --trace-every FRAMES  frames between trace rows (default 384)\n"
+        "  --trace-exact         trace values as IEEE-754 bits, 16 hex digits\n"
         "  --link SPEC           pty:PATH | fifo:DIR | none (default none)\n"
         "  --rt-priority N       run the frame thread SCHED_FIFO at priority N\n"
         "  --ignore-bit          start even if initial BIT failed\n"
@@ -72,6 +75,7 @@ static int parse_opts(int argc, char **argv, opts_t *o)
         {"duration", required_argument, NULL, 'd'},
         {"trace", required_argument, NULL, 't'},
         {"trace-every", required_argument, NULL, 'e'},
+        {"trace-exact", no_argument, NULL, 'x'},
         {"link", required_argument, NULL, 'l'},
         {"rt-priority", required_argument, NULL, 'r'},
         {"ignore-bit", no_argument, NULL, 'i'},
@@ -112,6 +116,7 @@ static int parse_opts(int argc, char **argv, opts_t *o)
                 return -1;
             }
             break;
+        case 'x': o->trace_exact = 1; break;
         case 'l': o->link = optarg; break;
         case 'r':
             o->rt_priority = (int)strtol(optarg, &end, 10);
@@ -168,6 +173,7 @@ static char *read_file(const char *path, size_t *len)
 typedef struct {
     FILE *trace;
     int trace_error;
+    int trace_exact;
     int quiet;
     int real_time;
     uint64_t next_status_ns;
@@ -205,7 +211,7 @@ static void drain(bg_t *bg)
     trace_sample_t s;
     char line[1024];
     while (ins_trace_pop(&s)) {
-        int n = trace_format(&s, 0, line, sizeof line);
+        int n = trace_format(&s, bg->trace_exact, line, sizeof line);
         if (bg->trace != NULL && n > 0 && !bg->trace_error &&
             fwrite(line, 1, (size_t)n, bg->trace) != (size_t)n) {
             bg->trace_error = errno != 0 ? errno : EIO;
@@ -330,8 +336,7 @@ int main(int argc, char **argv)
         cfg.gmt0_ms = 0;
     }
 
-    /* Initial BIT is not built yet (issue 5): bit word 0 = "not run". */
-    uint16_t bit_word = 0;
+    uint16_t bit_word = bit_run(NULL);   /* initial BIT (bit.h), before anything runs */
     param_file_error_t perr;
     int rc = ins_init(&cfg, bit_word, &perr);
     if (rc == INS_E_PARAM) {
@@ -350,6 +355,10 @@ int main(int argc, char **argv)
         return EXIT_PARAMS;
     }
     if (rc == INS_E_BIT) {
+        evt_t e;
+        while (evt_pop(&e)) {
+            print_event(&e);    /* the failed tests' alerts */
+        }
         fprintf(stderr, "ins: initial BIT failed; --ignore-bit starts anyway\n");
         free(ptext);
         return EXIT_BIT;
@@ -371,6 +380,7 @@ int main(int argc, char **argv)
     bg_t bg;
     memset(&bg, 0, sizeof bg);
     bg.quiet = o.quiet;
+    bg.trace_exact = o.trace_exact;
     bg.real_time = !o.virtual_time;
     if (o.trace != NULL) {
         bg.trace = fopen(o.trace, "w");
