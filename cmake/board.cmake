@@ -1,0 +1,110 @@
+# The board build (INS_TARGET=board; cmake --preset board): the same
+# src/ and bit/ (INS_CORE_SOURCES) with drivers/board/ for the QEMU
+# mps2-an385, linked with linker/mps2_an385.ld, stamped with initial BIT's
+# reference checksum and sized. Included by the top CMakeLists.txt.
+#
+# Targets:
+#   ins                 ins.elf, the firmware
+#   ins_bit_<test>      ins_bit_{register,address,arithmetic}.elf, test-only
+#                       images with a fault for one BIT test
+#                       (bit/inject/bit_inject.c)
+#   ins_host            this source tree built for the host
+#                       (build/board/host): elfcrc for the post-link step,
+#                       and the host ins, ins_bitfault_* and tools (ecsim)
+#                       the board tests run against the image
+#   board_perf          not a test: runs the image under QEMU and prints the
+#                       footprint and frame timing (docs/performance-board.md)
+# Tests (label board, tests/board/): ctest --preset board.
+
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_C_COMPILER MATCHES "arm-none-eabi")
+  message(FATAL_ERROR "INS_TARGET=board needs the cross toolchain: "
+                      "cmake --preset board (cmake/arm-none-eabi.cmake)")
+endif()
+
+# Queue sizes for 32 KiB of RAM (the defaults in src/ are the host's).
+# Events: a second of alerts at start-up fits; trace: the background empties
+# it every frame it gets; transmit: 256 words, several messages.
+set(INS_BOARD_DEFS
+    INS_EVT_QUEUE_LEN=64u
+    INS_TRACE_QUEUE_LEN=32u
+    INS_CMD_QUEUE_LEN=8u
+    PIO_TX_QUEUE_BYTES=1024u
+    BIT_TEST_AREA_BYTES=8192u)
+
+add_library(ins_core STATIC ${INS_CORE_SOURCES})
+target_include_directories(ins_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_compile_definitions(ins_core PUBLIC ${INS_BOARD_DEFS})
+
+# ---- the host side: elfcrc (post-link), and what the tests compare with ----
+include(ExternalProject)
+set(INS_HOST_DIR ${CMAKE_BINARY_DIR}/host)
+set(INS_ELFCRC ${INS_HOST_DIR}/tools/elfcrc)
+ExternalProject_Add(ins_host
+  SOURCE_DIR ${CMAKE_SOURCE_DIR}
+  BINARY_DIR ${INS_HOST_DIR}
+  CMAKE_ARGS -DINS_TARGET=host -DINS_TESTS=OFF -DINS_BOARD_HOST_HELPERS=ON
+             -DCMAKE_BUILD_TYPE=Release
+  INSTALL_COMMAND ""
+  BUILD_ALWAYS ON
+  BUILD_BYPRODUCTS ${INS_ELFCRC})
+
+# ---- the images ----
+file(GLOB INS_BOARD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/drivers/board/*.c)
+set(INS_BOARD_LD ${CMAKE_SOURCE_DIR}/linker/mps2_an385.ld)
+find_program(INS_ARM_SIZE NAMES arm-none-eabi-size REQUIRED)
+
+function(ins_board_image name)
+  add_executable(${name} ${INS_BOARD_SOURCES} ${ARGN})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${INS_BOARD_LD})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/drivers/board)
+  target_link_options(${name} PRIVATE
+    -T${INS_BOARD_LD}
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map
+    -Wl,--print-memory-usage
+    -u _printf_float)            # the console prints doubles (newlib-nano)
+  target_link_libraries(${name} PRIVATE ins_core m)
+  add_dependencies(${name} ins_host)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${INS_ELFCRC} $<TARGET_FILE:${name}>
+    COMMAND ${INS_ARM_SIZE} $<TARGET_FILE:${name}>
+    VERBATIM)
+endfunction()
+
+ins_board_image(ins)
+
+set(_n 1)
+foreach(_fault register address arithmetic)
+  ins_board_image(ins_bit_${_fault} ${CMAKE_SOURCE_DIR}/bit/inject/bit_inject.c)
+  target_compile_definitions(ins_bit_${_fault} PRIVATE BIT_INJECT=${_n})
+  math(EXPR _n "${_n} + 1")
+endforeach()
+
+# ---- QEMU ----
+find_program(INS_QEMU NAMES qemu-system-arm)
+if(NOT INS_QEMU)
+  message(WARNING "qemu-system-arm not found: the board tests will fail "
+                  "(apt-get install qemu-system-arm)")
+  set(INS_QEMU qemu-system-arm)
+endif()
+
+# What the board scripts get (tests/board/*.sh).
+set(INS_BOARD_ENV
+    QEMU=${INS_QEMU}
+    INS_ELF=$<TARGET_FILE:ins>
+    INS_BOARD_DIR=${CMAKE_BINARY_DIR}
+    INS_HOST_DIR=${INS_HOST_DIR}
+    INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+    INS_ARM_SIZE=${INS_ARM_SIZE})
+
+add_custom_target(board_perf
+  COMMAND ${CMAKE_COMMAND} -E env ${INS_BOARD_ENV}
+          bash ${CMAKE_SOURCE_DIR}/tests/board/board_perf.sh
+  DEPENDS ins ins_host
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  USES_TERMINAL
+  VERBATIM)
+
+if(INS_TESTS)
+  enable_testing()
+  add_subdirectory(tests/board)
+endif()

@@ -1,0 +1,406 @@
+/* main_board.c - the ins firmware on the mps2-an385: options from the
+ * semihosting command line, initial BIT, start-up, the background loop
+ * (events, trace rows, console lines, status line) and the executive's
+ * statistics at the end. Frames run in the SysTick handler
+ * (timer_board.c); this loop is the background and sleeps (WFI) when it
+ * has nothing to do.
+ *
+ * Options (QEMU: -append "..."): the host program's, where they make sense:
+ *   --sea-state N  --params FILE (a host file, by semihosting)
+ *   --gmt HH:MM:SS (default 00:00:00: the board has no clock)
+ *   --duration SECONDS (default: until QUIT)  --ignore-bit  --quiet
+ *   --trace-every FRAMES: trace rows on the console, "TRACE " + the row
+ *   --trace-exact: those rows in trace.h's exact format
+ * Exit status (semihosting): 0 ok, 1 error, 2 usage, 3 bad parameter
+ * file, 4 initial BIT failed, 5 fault (startup_board.c). */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "alert.h"
+#include "bit.h"
+#include "board.h"
+#include "evt.h"
+#include "exec.h"
+#include "ins.h"
+#include "pio.h"
+#include "port_clock.h"
+#include "port_link.h"
+#include "port_timer.h"
+#include "simtime.h"
+
+#define EXIT_USAGE 2
+#define EXIT_PARAMS 3
+#define EXIT_BIT 4
+#define MAX_PARAM_FILE 2048u
+#define CMDLINE_MAX 512u
+
+typedef struct {
+    int sea_state;
+    const char *params;
+    uint32_t gmt0_ms;
+    double duration_s;
+    uint32_t trace_every;
+    int trace_exact;
+    int ignore_bit;
+    int quiet;
+} opts_t;
+
+static char s_cmdline[CMDLINE_MAX];
+static char s_params[MAX_PARAM_FILE + 1];
+
+static void usage(void)
+{
+    board_con_puts(
+        "usage (QEMU -append): [--sea-state N] [--params FILE] [--gmt HH:MM:SS]\n"
+        "  [--duration SECONDS] [--trace-every FRAMES] [--trace-exact]\n"
+        "  [--ignore-bit] [--quiet]\n");
+}
+
+/* Split the command line in place; the first word is the image's name
+ * when it is not an option. */
+static int split(char *s, char **argv, int max)
+{
+    int n = 0;
+    for (char *p = s; *p != '\0' && n < max;) {
+        while (*p == ' ' || *p == '\t') {
+            *p++ = '\0';
+        }
+        if (*p == '\0') {
+            break;
+        }
+        argv[n++] = p;
+        while (*p != '\0' && *p != ' ' && *p != '\t') {
+            p++;
+        }
+    }
+    return n;
+}
+
+static int parse_opts(opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->sea_state = PARAM_SEA_STATE_DEFAULT;
+    if (board_cmdline(s_cmdline, sizeof s_cmdline) != 0) {
+        return 0;    /* no command line: the defaults */
+    }
+    char *argv[32];
+    int argc = split(s_cmdline, argv, 32);
+    int i = argc > 0 && strncmp(argv[0], "--", 2) != 0 ? 1 : 0;
+    for (; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        char *end = NULL;
+        if (strcmp(a, "--ignore-bit") == 0) {
+            o->ignore_bit = 1;
+            continue;
+        }
+        if (strcmp(a, "--quiet") == 0) {
+            o->quiet = 1;
+            continue;
+        }
+        if (strcmp(a, "--trace-exact") == 0) {
+            o->trace_exact = 1;
+            continue;
+        }
+        if (strcmp(a, "--help") == 0) {
+            usage();
+            board_exit(0);
+        }
+        if (v == NULL) {
+            board_con_printf("ins: %s: missing value\n", a);
+            return -1;
+        }
+        i++;
+        if (strcmp(a, "--sea-state") == 0) {
+            long n = strtol(v, &end, 10);
+            if (*end != '\0' || n < 1 || n > 7) {
+                board_con_puts("ins: --sea-state must be 1 to 7\n");
+                return -1;
+            }
+            o->sea_state = (int)n;
+        } else if (strcmp(a, "--params") == 0) {
+            o->params = v;
+        } else if (strcmp(a, "--gmt") == 0) {
+            if (simtime_parse_gmt(v, &o->gmt0_ms) != 0) {
+                board_con_puts("ins: --gmt wants HH:MM:SS\n");
+                return -1;
+            }
+        } else if (strcmp(a, "--duration") == 0) {
+            o->duration_s = strtod(v, &end);
+            if (*end != '\0' || !(o->duration_s > 0.0) || o->duration_s > 1e9) {
+                board_con_puts("ins: --duration must be a positive number of seconds\n");
+                return -1;
+            }
+        } else if (strcmp(a, "--trace-every") == 0) {
+            long n = strtol(v, &end, 10);
+            if (*end != '\0' || n < 1 || n > 100000000) {
+                board_con_puts("ins: --trace-every must be a positive number of frames\n");
+                return -1;
+            }
+            o->trace_every = (uint32_t)n;
+        } else {
+            board_con_printf("ins: unknown option '%s'\n", a);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* ---- background ---- */
+
+static void print_event(const evt_t *e)
+{
+    char gmt[16];
+    simtime_fmt_gmt(e->gmt_ms, gmt, sizeof gmt);
+    if (e->kind == EVT_ALERT) {
+        board_con_printf("%s ALERT %s", gmt, alert_text((alert_id_t)e->code));
+        if (e->name[0] != '\0') {
+            board_con_printf(": %s", e->name);
+        }
+        if (e->has_value) {
+            board_con_printf(" = %.10g", e->value);
+        }
+        if (e->text[0] != '\0') {
+            board_con_printf(" (%s)", e->text);
+        }
+        board_con_puts("\n");
+    } else if (e->kind == EVT_REPLY) {
+        board_con_printf("%s %s = %.10g %s\n", gmt, e->name, e->value, e->text);
+    } else if (e->kind == EVT_CONSOLE && e->code == EVT_CON_QUIT) {
+        port_timer_stop();
+    }
+    /* EVT_DX, EVT_DX_CTRL: the board has no files for data extraction */
+}
+
+typedef struct {
+    int quiet;
+    int trace_exact;
+    uint64_t next_status_ns;
+} bg_t;
+
+static bool drain(const bg_t *bg)
+{
+    bool did = false;
+    evt_t e;
+    while (evt_pop(&e)) {
+        print_event(&e);
+        did = true;
+    }
+    trace_sample_t s;
+    char line[600];
+    while (ins_trace_pop(&s)) {
+        int n = trace_format(&s, bg->trace_exact, line, sizeof line);
+        if (n > 0) {
+            board_con_write("TRACE ", 6);
+            board_con_write(line, (size_t)n);
+        }
+        did = true;
+    }
+    return did;
+}
+
+static void status_line(const ins_snapshot_t *s)
+{
+    char gmt[16];
+    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
+    const motion_state_t *m = &s->motion;
+    board_con_printf("%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
+                     "lat %.5f lon %.5f link %s\n",
+                     gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
+                     m->pitch_deg, m->lat_rad * 57.29577951308232,
+                     m->lon_rad * 57.29577951308232, proto_link_name(s->link));
+}
+
+static bool bg_step(bg_t *bg)
+{
+    bool did = drain(bg);
+    did |= board_console_poll();
+    if (!bg->quiet) {
+        ins_snapshot_t snap;
+        if (ins_snapshot_ready(&snap)) {
+            status_line(&snap);
+            did = true;
+        }
+        uint64_t now = port_clock_ns();
+        if (now >= bg->next_status_ns) {
+            ins_snapshot_request();
+            bg->next_status_ns = now + 1000000000u;
+        }
+    }
+    return did;
+}
+
+static void print_bit_report(const bit_report_t *r)
+{
+    if (r->bit_word & MSG_BW_REGISTER) {
+        board_con_printf("bit: register test: %u-bit walk, bit %u: wrote 0x%08lx%08lx read "
+                         "0x%08lx%08lx\n",
+                         r->reg_width, r->reg_index, (unsigned long)(r->reg_expected >> 32),
+                         (unsigned long)r->reg_expected, (unsigned long)(r->reg_read >> 32),
+                         (unsigned long)r->reg_read);
+    }
+    if (r->bit_word & MSG_BW_ADDRESS) {
+        board_con_printf("bit: address test: %lu mismatches, first in %s at 0x%08lx: wrote "
+                         "0x%08lx read 0x%08lx\n",
+                         (unsigned long)r->mem_failures,
+                         bit_region_name((bit_region_t)r->mem_region),
+                         (unsigned long)r->mem_addr, (unsigned long)r->mem_expected,
+                         (unsigned long)r->mem_read);
+    }
+    if (r->bit_word & MSG_BW_ARITHMETIC) {
+        board_con_printf("bit: arithmetic test: %s gave %.17g, not 0.5\n",
+                         r->arith_which == 0 ? "sin(30 deg)"
+                         : r->arith_which == 1 ? "cos(60 deg)" : "sqrt(0.25)",
+                         r->arith_value);
+    }
+    if (r->bit_word & MSG_BW_CHECKSUM) {
+        board_con_printf("bit: checksum test: %s (stored 0x%08lx, computed 0x%08lx)\n",
+                         bit_crc_strerror(r->crc_status), (unsigned long)r->crc_stored,
+                         (unsigned long)r->crc_computed);
+    }
+    board_con_printf("bit: %lu words marched, %lu bytes checksummed, BIT_WORD 0x%04x\n",
+                     (unsigned long)r->mem_words, (unsigned long)r->crc_bytes, r->bit_word);
+}
+
+static void print_stats(void)
+{
+    const exec_t *ex = ins_exec();
+    double cpu = port_cycles_per_us();
+    port_timer_stats_t ts;
+    port_timer_get_stats(&ts);
+    board_con_printf("executive: %lu frames, frame time mean %.3f us max %.3f us "
+                     "(%lu cycles), %lu frames over 2.56 ms\n",
+                     (unsigned long)ex->frames,
+                     ex->frames ? (double)ex->frame_total_cyc / cpu / (double)ex->frames : 0.0,
+                     (double)ex->frame_max_cyc / cpu, (unsigned long)ex->frame_max_cyc,
+                     (unsigned long)ex->frame_overruns);
+    board_con_printf("  %-13s %10s %10s %10s %9s %9s\n", "task", "runs", "mean_us", "max_us",
+                     "budget_us", "overruns");
+    for (uint32_t i = 0; i < ex->nrows; i++) {
+        const exec_task_stats_t *t = &ex->task[i];
+        board_con_printf("  %-13s %10lu %10.3f %10.3f %9lu %9lu\n", ex->rows[i].name,
+                         (unsigned long)t->runs,
+                         t->runs ? (double)t->total_cyc / cpu / (double)t->runs : 0.0,
+                         (double)t->max_cyc / cpu, (unsigned long)ex->rows[i].budget_us,
+                         (unsigned long)t->overruns);
+    }
+    board_con_printf("timer: released %lu, run %lu, slips %lu, "
+                     "release latency mean %.1f us max %.1f us\n",
+                     (unsigned long)ts.released, (unsigned long)ts.run, (unsigned long)ts.slips,
+                     ts.run ? (double)ts.lat_sum_ns / 1000.0 / (double)ts.run : 0.0,
+                     (double)ts.lat_max_ns / 1000.0);
+    const proto_counters_t *pc = proto_counters();
+    const pio_counters_t *io = pio_counters();
+    board_con_printf("link: %s, state %s; words rx %lu tx %lu, link errors %lu, "
+                     "protocol errors %lu, NAK rx %lu tx %lu, timeouts %lu, "
+                     "retransmissions %lu, drops %lu, tx overflow %lu\n",
+                     port_link_describe(), proto_link_name(proto_link_state()),
+                     (unsigned long)io->rx_words, (unsigned long)io->tx_words,
+                     (unsigned long)io->link_errors, (unsigned long)pc->protocol_errors,
+                     (unsigned long)pc->naks_received, (unsigned long)pc->naks_sent,
+                     (unsigned long)pc->timeouts, (unsigned long)pc->retransmissions,
+                     (unsigned long)pc->drops, (unsigned long)io->tx_overflow);
+    board_con_printf("queues: events dropped %lu, trace dropped %lu, console input dropped "
+                     "%lu\n",
+                     (unsigned long)evt_dropped(), (unsigned long)ins_trace_dropped(),
+                     (unsigned long)board_console_rx_dropped());
+    board_con_printf("board: stack used %lu of %lu bytes, heap used %lu of %lu bytes\n",
+                     (unsigned long)board_stack_used(), (unsigned long)board_stack_size(),
+                     (unsigned long)board_heap_used(), (unsigned long)board_heap_size());
+}
+
+int main(void)
+{
+    /* Initial BIT first: nothing else has run, no interrupt is enabled
+     * (it writes test patterns into every global). */
+    bit_report_t rep;
+    uint16_t bit_word = bit_run(&rep);
+
+    board_console_init();
+    board_timebase_start();
+    board_con_printf("ins: board mps2-an385 (Cortex-M3, 25 MHz)\nins: %s\n", bit_banner);
+    opts_t o;
+    if (parse_opts(&o) != 0) {
+        usage();
+        return EXIT_USAGE;
+    }
+    print_bit_report(&rep);
+
+    ins_config_t cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sea_state = o.sea_state;
+    cfg.ignore_bit = o.ignore_bit != 0;
+    cfg.block_when_full = false;    /* the frame is an interrupt: it never waits */
+    cfg.trace_every = o.trace_every;
+    cfg.gmt0_ms = o.gmt0_ms;
+    if (o.params != NULL) {
+        long n = board_host_read_file(o.params, s_params, MAX_PARAM_FILE);
+        if (n < 0) {
+            board_con_printf("ins: %s: %s\n", o.params,
+                             n == -EFBIG ? "larger than 2048 bytes" : "cannot read");
+            return EXIT_PARAMS;
+        }
+        s_params[n] = '\0';
+        cfg.params_text = s_params;
+        cfg.params_len = (size_t)n;
+        cfg.params_name = o.params;
+    }
+
+    bg_t bg = {.quiet = o.quiet, .trace_exact = o.trace_exact};
+    param_file_error_t perr;
+    int rc = ins_init(&cfg, bit_word, &perr);
+    (void)drain(&bg);
+    if (rc == INS_E_PARAM) {
+        board_con_printf("ins: %s: %s\n", perr.name, param_strerror(perr.code));
+        board_con_puts("ins: Invalid Set Parameter Change Request: the simulation does not "
+                       "start\n");
+        return EXIT_PARAMS;
+    }
+    if (rc == INS_E_BIT) {
+        board_con_puts("ins: initial BIT failed; --ignore-bit starts anyway\n");
+        return EXIT_BIT;
+    }
+    if (rc != 0) {
+        board_con_printf("ins: initialization failed (%d)\n", rc);
+        return 1;
+    }
+    rc = port_link_open("uart1");
+    if (rc != 0) {
+        board_con_printf("ins: link uart1: error %d\n", rc);
+        return 1;
+    }
+    board_con_printf("ins: link %s\n", port_link_describe());
+    if (o.trace_every != 0) {
+        board_con_write("TRACE ", 6);
+        board_con_puts(trace_header());
+    }
+
+    port_timer_cfg_t tc = {
+        .period_us = EXEC_FRAME_US,
+        .mode = PORT_TIMER_REAL,
+        .max_frames = simtime_frames(o.duration_s),
+        .max_catchup = 1,
+        .fn = ins_frame,
+        .ctx = NULL,
+    };
+    uint64_t t0 = port_clock_ns();
+    rc = port_timer_start(&tc);
+    if (rc != 0) {
+        board_con_printf("ins: frame timer: error %d\n", rc);
+        return 1;
+    }
+    while (!port_timer_done()) {
+        if (!bg_step(&bg)) {
+            board_wait_for_interrupt();
+        }
+    }
+    (void)port_timer_join();
+    (void)drain(&bg);
+    double run_s = (double)(port_clock_ns() - t0) / 1e9;
+    board_con_printf("ins: %.3f s simulated in %.3f s of board time\n",
+                     simtime_s(ins_exec()->frames), run_s);
+    print_stats();
+    port_link_close();
+    return 0;
+}

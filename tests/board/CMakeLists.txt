@@ -1,0 +1,15 @@
+# The board tests (label board): scripts that run the cross-compiled image
+# under qemu-system-arm -M mps2-an385 and compare it with the host build of
+# the same sources (build/board/host). Registered by cmake/board.cmake;
+# the host build never reads this directory.
+set(_board_tests
+    boot_motion      # (a) boots, passes BIT, motion equals the host's
+    ec_link          # (b) UART1 on a pty, tools/ecsim enables and receives
+    bit_failures)    # (c) each BIT failure on the board as on the host
+foreach(_t ${_board_tests})
+  add_test(NAME board.${_t}
+           COMMAND ${CMAKE_COMMAND} -E env ${INS_BOARD_ENV}
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.sh)
+  set_tests_properties(board.${_t} PROPERTIES LABELS board TIMEOUT 600
+                       SKIP_RETURN_CODE 77)
+endforeach()
