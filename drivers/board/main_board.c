@@ -11,6 +11,8 @@
  *   --duration SECONDS (default: until QUIT)  --ignore-bit  --quiet
  *   --trace-every FRAMES: trace rows on the console, "TRACE " + the row
  *   --trace-exact: those rows in trace.h's exact format
+ *   --fault-test: tests only - read unmapped memory after start-up, to
+ *   exercise the HardFault report and exit (startup_board.c)
  * Exit status (semihosting): 0 ok, 1 error, 2 usage, 3 bad parameter
  * file, 4 initial BIT failed, 5 fault (startup_board.c). */
 #include <errno.h>
@@ -44,6 +46,7 @@ typedef struct {
     int trace_exact;
     int ignore_bit;
     int quiet;
+    int fault_test;
 } opts_t;
 
 static char s_cmdline[CMDLINE_MAX];
@@ -54,7 +57,7 @@ static void usage(void)
     board_con_puts(
         "usage (QEMU -append): [--sea-state N] [--params FILE] [--gmt HH:MM:SS]\n"
         "  [--duration SECONDS] [--trace-every FRAMES] [--trace-exact]\n"
-        "  [--ignore-bit] [--quiet]\n");
+        "  [--ignore-bit] [--quiet] [--fault-test]\n");
 }
 
 /* Split the command line in place; the first word is the image's name
@@ -101,6 +104,10 @@ static int parse_opts(opts_t *o)
         }
         if (strcmp(a, "--trace-exact") == 0) {
             o->trace_exact = 1;
+            continue;
+        }
+        if (strcmp(a, "--fault-test") == 0) {
+            o->fault_test = 1;
             continue;
         }
         if (strcmp(a, "--help") == 0) {
@@ -384,6 +391,13 @@ int main(void)
         .fn = ins_frame,
         .ctx = NULL,
     };
+    if (o.fault_test) {
+        /* a read where the AN385 has no memory: a precise BusFault,
+         * escalated to HardFault (the configurable faults stay disabled) */
+        board_con_printf("ins: --fault-test: reading 0x%08lx\n", 0x30000000ul);
+        board_con_printf("ins: read 0x%08lx\n",
+                         (unsigned long)*(volatile uint32_t *)(uintptr_t)0x30000000u);
+    }
     uint64_t t0 = port_clock_ns();
     rc = port_timer_start(&tc);
     if (rc != 0) {

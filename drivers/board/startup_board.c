@@ -74,7 +74,8 @@ void board_reset_isr(void)
     for (volatile uint32_t *p = __stack_limit; (uintptr_t)p < sp - 64u; p++) {
         *p = STACK_PAINT;
     }
-    /* trap integer division by zero instead of returning 0 */
+    /* trap integer division by zero instead of returning 0 (hardware;
+     * QEMU 7.2 does not model the trap) */
     SCB_CCR |= 1u << 4;
     /* constructors, if any library has some */
     for (void (*const *f)(void) = __init_array_start; f < __init_array_end; f++) {

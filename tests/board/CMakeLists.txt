@@ -4,8 +4,10 @@
 # the host build never reads this directory.
 set(_board_tests
     boot_motion      # (a) boots, passes BIT, motion equals the host's
-    ec_link          # (b) UART1 on a pty, tools/ecsim enables and receives
-    bit_failures)    # (c) each BIT failure on the board as on the host
+    link_pty         # UART1 through a pty: SOM in, NAK out
+    ec_link          # (b) tools/ecsim enables and receives (skips without it)
+    bit_failures     # (c) each BIT failure on the board as on the host
+    hardfault)       # the HardFault handler reports and exits 5
 foreach(_t ${_board_tests})
   add_test(NAME board.${_t}
            COMMAND ${CMAKE_COMMAND} -E env ${INS_BOARD_ENV}

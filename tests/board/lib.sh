@@ -39,3 +39,40 @@ qemu_run() {
     qemu_rc=$?
     tr -d '\r' <"$out.raw" >"$out"
 }
+
+# qemu_start_pty ELF CONSOLE_FILE ARGS: QEMU in the background, in real time
+# (-icount shift=6,align=on: the virtual clock kept with the host's), UART1
+# on a new pty. Sets $qemu_pid and $qemu_pty; returns 1 if no pty appeared.
+qemu_start_pty() {
+    local elf=$1 out=$2 args=$3
+    "$QEMU" -M mps2-an385 -nodefaults -nic none -display none \
+        -icount shift=6,align=on -semihosting-config enable=on,target=native \
+        -serial "file:$out.raw" -serial pty \
+        -kernel "$elf" -append "$args" >"$out.qemu" 2>&1 &
+    qemu_pid=$!
+    qemu_pty=""
+    for _ in $(seq 100); do
+        qemu_pty=$(sed -n 's/^char device redirected to \(\/dev\/[^ ]*\) (label serial1)$/\1/p' \
+                   "$out.qemu")
+        [ -n "$qemu_pty" ] && return 0
+        sleep 0.1
+    done
+    return 1
+}
+
+# qemu_wait SECONDS: wait for the background QEMU to exit (kill it after);
+# sets $qemu_rc; the console without carriage returns in $1's file.
+qemu_wait() {
+    local secs=$1 out=$2
+    for _ in $(seq $((secs * 10))); do
+        kill -0 "$qemu_pid" 2>/dev/null || break
+        sleep 0.1
+    done
+    if kill -0 "$qemu_pid" 2>/dev/null; then
+        kill "$qemu_pid"
+        echo "(QEMU did not exit by itself: killed)"
+    fi
+    wait "$qemu_pid"
+    qemu_rc=$?
+    tr -d '\r' <"$out.raw" >"$out"
+}

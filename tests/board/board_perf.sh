@@ -1,0 +1,57 @@
+#!/bin/bash
+# Footprint and frame timing of the board image (not a test: prints figures
+# for docs/performance-board.md). cmake --build --preset board --target board_perf
+#  1. flash and RAM use from the ELF's sections, against the budgets
+#  2. the executive's frame times over 60 s of a ship under way
+#     (tests/board/motion.params), at -icount shift=6 (15.6 MIPS, the rate
+#     the tests use) and shift=5 (31 MIPS, an optimistic bound), side by side
+#  3. with tools/ecsim attached in real time (both messages enabled), when
+#     ecsim is part of the build
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/lib.sh"
+: "${INS_ARM_SIZE:=arm-none-eabi-size}"
+tmp=$(mktemp -d)
+qemu_pid=""
+trap '[ -n "$qemu_pid" ] && kill "$qemu_pid" 2>/dev/null; rm -rf "$tmp"' EXIT
+
+echo "== footprint of $INS_ELF"
+"$INS_ARM_SIZE" -A "$INS_ELF" | awk '
+    $1 == ".text" || $1 == ".init_array" || $1 == ".ARM.exidx" { code += $2 }
+    $1 == ".data" { data = $2 }
+    $1 == ".bss" { bss = $2 }
+    $1 == ".heap" { heap = $2 }
+    $1 == ".stack" { stack = $2 }
+    $1 == ".bit_test_area" { bit = $2 }
+    END {
+        flash = code + data; ram = data + bss + heap + stack
+        printf "flash: %6d bytes (code+rodata %d, .data image %d) of 131072 (%.1f%%)\n",
+               flash, code, data, 100 * flash / 131072
+        printf "RAM:   %6d bytes (.data %d, .bss %d, heap %d, stack %d) of 32768 (%.1f%%)\n",
+               ram, data, bss, heap, stack, 100 * ram / 32768
+        printf "BIT test area: %d bytes (besides the RAM budget)\n", bit
+    }'
+
+args="--duration 60 --gmt 12:00:00 --quiet --params $here/motion.params"
+for shift in 6 5; do
+    BOARD_ICOUNT="shift=$shift,sleep=off" qemu_run "$INS_ELF" "$tmp/run$shift" null "$args"
+done
+echo
+echo "== frame timing, 60 s (23438 frames), link idle: shift=6 (15.6 MIPS) | shift=5 (31 MIPS)"
+paste -d '|' <(sed -n '/^executive:/,/^timer:/p' "$tmp/run6") \
+             <(sed -n '/^executive:/,/^timer:/p' "$tmp/run5" | sed 's/^/  /')
+grep "^board:" "$tmp/run6"
+
+ECSIM="$INS_HOST_DIR/tools/ecsim"
+echo
+if [ -x "$ECSIM" ]; then
+    echo "== frame timing with tools/ecsim attached, both messages, 20 s real time (shift=6,align=on)"
+    if qemu_start_pty "$INS_ELF" "$tmp/ec" "--duration 25 --gmt 12:00:00 --quiet --params $here/motion.params"; then
+        "$ECSIM" --link "pty:$qemu_pty" --select both --duration 20 --quiet \
+            --summary "$tmp/summary" >/dev/null 2>&1
+        echo "ecsim exit $?: $(tr '\n' ' ' <"$tmp/summary")"
+        qemu_wait 40 "$tmp/ec"
+        sed -n '/^executive:/,/^board:/p' "$tmp/ec"
+    fi
+else
+    echo "== with the EC simulator: not measured ($ECSIM is not built)"
+fi
