@@ -7,7 +7,8 @@ set(_board_tests
     link_pty         # UART1 through a pty: SOM in, NAK out
     ec_link          # (b) tools/ecsim enables and receives (skips without it)
     bit_failures     # (c) each BIT failure on the board as on the host
-    hardfault)       # the HardFault handler reports and exits 5
+    hardfault        # the HardFault handler reports and exits 5
+    console)         # UART0 line console: commands, alerts, QUIT
 foreach(_t ${_board_tests})
   add_test(NAME board.${_t}
            COMMAND ${CMAKE_COMMAND} -E env ${INS_BOARD_ENV}
