@@ -109,6 +109,11 @@ bool board_console_poll(void);
 bool board_console_rx_pending(void);
 uint32_t board_console_rx_dropped(void);
 
+/* ---- a stopwatch: CMSDK APB timer 0 (0x40000000) free running at 25 MHz,
+ * no interrupt; times what runs before SysTick does (initial BIT) ---- */
+void board_stopwatch_start(void);
+uint32_t board_stopwatch_cycles(void);   /* since start; wraps after 171 s */
+
 /* ---- the frame timer's time base ---- */
 /* Start SysTick (interrupts on): call after initial BIT. */
 void board_timebase_start(void);

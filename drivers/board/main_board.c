@@ -322,7 +322,9 @@ int main(void)
     /* Initial BIT first: nothing else has run, no interrupt is enabled
      * (it writes test patterns into every global). */
     bit_report_t rep;
+    board_stopwatch_start();
     uint16_t bit_word = bit_run(&rep);
+    uint32_t bit_cycles = board_stopwatch_cycles();
 
     board_console_init();
     board_timebase_start();
@@ -333,6 +335,8 @@ int main(void)
         return EXIT_USAGE;
     }
     print_bit_report(&rep);
+    board_con_printf("bit: ran in %.1f ms (%lu cycles)\n",
+                     (double)bit_cycles / (double)BOARD_CPU_HZ * 1e3, (unsigned long)bit_cycles);
 
     ins_config_t cfg;
     memset(&cfg, 0, sizeof cfg);

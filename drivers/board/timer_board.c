@@ -27,6 +27,23 @@ static port_timer_cfg_t s_cfg;
 static uint64_t s_next;                    /* number of the next frame */
 static port_timer_stats_t s_stats;
 
+#define TIMER0_CTRL BOARD_REG(0x40000000u)
+#define TIMER0_VALUE BOARD_REG(0x40000004u)
+#define TIMER0_RELOAD BOARD_REG(0x40000008u)
+
+void board_stopwatch_start(void)
+{
+    TIMER0_CTRL = 0;
+    TIMER0_RELOAD = 0xffffffffu;
+    TIMER0_VALUE = 0xffffffffu;
+    TIMER0_CTRL = 1u;        /* enable, system clock, no interrupt */
+}
+
+uint32_t board_stopwatch_cycles(void)
+{
+    return 0xffffffffu - TIMER0_VALUE;
+}
+
 void board_timebase_start(void)
 {
     SYST_CSR = 0;
