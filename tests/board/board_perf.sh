@@ -40,6 +40,11 @@ echo "== frame timing, 60 s (23438 frames), link idle: shift=6 (15.6 MIPS) | shi
 paste -d '|' <(sed -n '/^executive:/,/^timer:/p' "$tmp/run6") \
              <(sed -n '/^executive:/,/^timer:/p' "$tmp/run5" | sed 's/^/  /')
 grep "^board:" "$tmp/run6"
+grep "^bit: ran" "$tmp/run6" | sed 's/^bit: ran/initial BIT at shift=6: ran/'
+grep "^bit: ran" "$tmp/run5" | sed 's/^bit: ran/initial BIT at shift=5: ran/'
+"$INS_HOST_DIR/ins" --virtual-time $args >/dev/null 2>"$tmp/host"
+echo "host build, same 60 s (virtual time, this machine):"
+grep "^executive:" "$tmp/host"
 
 ECSIM="$INS_HOST_DIR/tools/ecsim"
 echo
