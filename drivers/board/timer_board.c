@@ -88,12 +88,14 @@ int port_timer_start(const port_timer_cfg_t *cfg)
     if (cfg->mode != PORT_TIMER_REAL) {
         return -ENOTSUP;     /* the board runs frames on SysTick only */
     }
+    port_crit_t c = port_crit_enter();     /* the SysTick handler reads these */
     s_cfg = *cfg;
     memset(&s_stats, 0, sizeof s_stats);
     s_next = 0;
     s_stop = false;
     s_done = false;
     s_running = true;        /* the next tick runs frame 0 */
+    port_crit_exit(c);
     return 0;
 }
 
