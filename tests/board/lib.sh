@@ -1,0 +1,78 @@
+# lib.sh - shared by the board test scripts (sourced).
+# Environment (cmake/board.cmake): QEMU, INS_ELF, INS_BOARD_DIR, INS_HOST_DIR,
+# INS_SOURCE_DIR.
+set -u
+: "${QEMU:?}" "${INS_ELF:?}" "${INS_BOARD_DIR:?}" "${INS_HOST_DIR:?}" "${INS_SOURCE_DIR:?}"
+
+# -icount shift=6: every guest instruction advances the virtual clock by
+# 2^6 = 64 ns, 15.6 million instructions per second against the 25 MHz
+# clock of SysTick: 1.6 cycles an instruction, a rate a Cortex-M3 running
+# this soft-float code can sustain (shift=5 would be 31 MIPS, more than one
+# instruction per cycle, which the M3 cannot do). sleep=off: when the CPU
+# waits (WFI) the virtual clock jumps to the next timer, so a run of N
+# frames takes the same instructions however fast the host is.
+BOARD_ICOUNT=${BOARD_ICOUNT:-shift=6,sleep=off}
+
+board_fails=0
+check() {   # check DESCRIPTION COMMAND...
+    local what=$1; shift
+    if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; board_fails=$((board_fails + 1)); fi
+}
+finish() {
+    echo "$board_fails failure(s)"
+    test "$board_fails" -eq 0
+}
+
+if ! command -v "$QEMU" >/dev/null 2>&1; then
+    echo "FAIL: $QEMU not found (apt-get install qemu-system-arm)"
+    exit 1
+fi
+
+# qemu_run ELF CONSOLE_FILE UART1_SPEC ARGS -> $qemu_rc; the console (UART0)
+# without carriage returns in CONSOLE_FILE.
+qemu_run() {
+    local elf=$1 out=$2 uart1=$3 args=$4
+    timeout "${BOARD_TIMEOUT:-300}" "$QEMU" -M mps2-an385 -nodefaults -nic none -display none \
+        -icount "$BOARD_ICOUNT" -semihosting-config enable=on,target=native \
+        -serial "file:$out.raw" -serial "$uart1" \
+        -kernel "$elf" -append "$args" 2>"$out.qemu"
+    qemu_rc=$?
+    tr -d '\r' <"$out.raw" >"$out"
+}
+
+# qemu_start_pty ELF CONSOLE_FILE ARGS: QEMU in the background, in real time
+# (-icount shift=6,align=on: the virtual clock kept with the host's), UART1
+# on a new pty. Sets $qemu_pid and $qemu_pty; returns 1 if no pty appeared.
+qemu_start_pty() {
+    local elf=$1 out=$2 args=$3
+    "$QEMU" -M mps2-an385 -nodefaults -nic none -display none \
+        -icount shift=6,align=on -semihosting-config enable=on,target=native \
+        -serial "file:$out.raw" -serial pty \
+        -kernel "$elf" -append "$args" >"$out.qemu" 2>&1 &
+    qemu_pid=$!
+    qemu_pty=""
+    for _ in $(seq 100); do
+        qemu_pty=$(sed -n 's/^char device redirected to \(\/dev\/[^ ]*\) (label serial1)$/\1/p' \
+                   "$out.qemu")
+        [ -n "$qemu_pty" ] && return 0
+        sleep 0.1
+    done
+    return 1
+}
+
+# qemu_wait SECONDS: wait for the background QEMU to exit (kill it after);
+# sets $qemu_rc; the console without carriage returns in $1's file.
+qemu_wait() {
+    local secs=$1 out=$2
+    for _ in $(seq $((secs * 10))); do
+        kill -0 "$qemu_pid" 2>/dev/null || break
+        sleep 0.1
+    done
+    if kill -0 "$qemu_pid" 2>/dev/null; then
+        kill "$qemu_pid"
+        echo "(QEMU did not exit by itself: killed)"
+    fi
+    wait "$qemu_pid"
+    qemu_rc=$?
+    tr -d '\r' <"$out.raw" >"$out"
+}
