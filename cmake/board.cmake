@@ -29,7 +29,9 @@ set(INS_BOARD_DEFS
     INS_TRACE_QUEUE_LEN=32u
     INS_CMD_QUEUE_LEN=8u
     PIO_TX_QUEUE_BYTES=1024u
-    BIT_TEST_AREA_BYTES=8192u)
+    BIT_TEST_AREA_BYTES=8192u
+    # soft double precision on a 25 MHz M3: task budgets ten times the host's
+    INS_BUDGET_SCALE=10)
 
 add_library(ins_core STATIC ${INS_CORE_SOURCES})
 target_include_directories(ins_core PUBLIC ${CMAKE_SOURCE_DIR}/include)

@@ -5,20 +5,32 @@
 
 #include "ins_tasks.h"
 
-/* budgets: generous multiples of the host's measured times (docs/performance.md) */
+/* Budgets are the host's, with a margin over the measured maxima
+ * (docs/performance.md); a slower CPU scales them (the board: its soft
+ * double precision is about ten times the host's budget), never beyond the
+ * minor frame. */
+#ifndef INS_BUDGET_SCALE
+#define INS_BUDGET_SCALE 1
+#endif
+#define BUDGET(us) ((us) * INS_BUDGET_SCALE > EXEC_FRAME_US ? EXEC_FRAME_US \
+                                                            : (us) * INS_BUDGET_SCALE)
+
 const exec_row_t ins_schedule[] = {
     /* name           function            period offset budget_us */
-    {"commands",     ins_task_commands,      1,   0, 200},
-    {"attitude",     ins_task_attitude,      1,   0, 100},
-    {"heading",      ins_task_heading,       1,   0, 50},
-    {"speed",        ins_task_speed,        16,   0, 50},
-    {"displacement", ins_task_displacement, 16,   0, 100},
-    {"velocity",     ins_task_velocity,     16,   0, 100},
-    {"position",     ins_task_position,    508,   0, 100},
-    {"msg_output",   ins_task_msg_output,    1,   0, 300},
-    /* offset 192: away from the navigation message's first due frame */
-    {"rtbit",        ins_task_rtbit,       384, 192, 500},
-    {"publish",      ins_task_publish,       1,   0, 100},
+    {"commands",     ins_task_commands,      1,   0, BUDGET(200)},
+    {"attitude",     ins_task_attitude,      1,   0, BUDGET(100)},
+    {"heading",      ins_task_heading,       1,   0, BUDGET(50)},
+    {"speed",        ins_task_speed,        16,   0, BUDGET(50)},
+    {"displacement", ins_task_displacement, 16,   0, BUDGET(100)},
+    {"velocity",     ins_task_velocity,     16,   0, BUDGET(100)},
+    /* offset 1: an odd offset never meets the 16-frame rows (508 = 12 mod
+     * 16), which on the board would put the two heaviest loads in one frame */
+    {"position",     ins_task_position,    508,   1, BUDGET(150)},
+    {"msg_output",   ins_task_msg_output,    1,   0, BUDGET(300)},
+    /* offset 200: even (never a position frame) and 8 mod 16 (never a
+     * 16-frame row) */
+    {"rtbit",        ins_task_rtbit,       384, 200, BUDGET(500)},
+    {"publish",      ins_task_publish,       1,   0, BUDGET(100)},
 };
 const uint32_t ins_schedule_rows = sizeof ins_schedule / sizeof ins_schedule[0];
 

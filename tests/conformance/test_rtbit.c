@@ -24,7 +24,7 @@ static void serve_frame(void)
     }
 }
 
-/* Frames until the next runtime BIT pass has run (row: every 384, offset 192). */
+/* Frames until the next runtime BIT pass has run (row: every 384). */
 static void run_to_next_rtbit(void)
 {
     uint32_t runs = rtbit_runs();
