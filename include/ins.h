@@ -15,6 +15,7 @@
 #include "motion.h"
 #include "msg.h"
 #include "param.h"
+#include "pio.h"
 #include "proto.h"
 #include "trace.h"
 
@@ -52,6 +53,10 @@ typedef struct {
     uint32_t evt_dropped;
     uint32_t trace_dropped;
     uint32_t cmd_dropped;
+    pio_counters_t pio;         /* word driver: link errors, words */
+    param_set_t db;             /* the parameter database in force */
+    uint16_t staged_params;     /* SET waiting for ENTER (cmd.h) */
+    uint16_t staged_faults;     /* FAULT names waiting for ENTER */
 } ins_snapshot_t;
 
 /* The whole application state (one instance; exposed for tests). */

@@ -258,6 +258,7 @@ void ins_frame(void *ctx, uint64_t frame)
 void ins_task_commands(uint64_t frame)
 {
     char line[INS_LINE_LEN];
+    cmd_frame(frame);   /* DX session reports, script lines due now */
     /* a few lines per frame at most, so that a burst cannot overrun it */
     for (int i = 0; i < 4 && ins_take_line(line, sizeof line); i++) {
         cmd_execute(line, frame);
@@ -322,6 +323,7 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->link = proto_link_state();
     s->data_id = proto_data_id();
     s->proto = *proto_counters();
+    s->pio = *pio_counters();
     port_crit_exit(c);
     s->status = ins_status_word();
     s->bit_word = g.bit_word;
@@ -330,6 +332,8 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->evt_dropped = evt_dropped();
     s->trace_dropped = ring_dropped(&s_trace);
     s->cmd_dropped = ring_dropped(&s_cmd);
+    s->db = g.db;
+    cmd_staged(&s->staged_params, &s->staged_faults);
 }
 
 void ins_snapshot_take(ins_snapshot_t *out)
