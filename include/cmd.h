@@ -1,14 +1,82 @@
 /* cmd.h - the operator command language (operator.md 2), executed in the
- * frame context: lines arrive through ins_submit_line(); results leave as
- * events (alerts, replies, DX records). No stdio, no allocation. */
+ * frame context: lines arrive through ins_submit_line() (typed) or from the
+ * script table (cmd_script_*); results leave as events: alerts with the
+ * reason (name / value / text), replies for the input display area, console
+ * requests, DX control requests and DX records. No stdio, no allocation.
+ *
+ * Staging (spec 3.3.2.2, 3.3.2.4, 3.5): SET and FAULT stage, ENTER applies
+ * (parameters range checked again; "Parameter Changes Completed" / "Fault
+ * Changes Completed"; DX PARAM / FAULT records at the ENTER's time; the
+ * runtime BIT latch is cleared), CANCEL discards. A rejected command changes
+ * nothing. */
 #ifndef CMD_H
 #define CMD_H
 
+#include <stddef.h>
 #include <stdint.h>
 
+#include "msg.h"
+#include "param.h"
+
+#define CMD_LINE_MAX 127u          /* characters of one command line */
+
+/* EVT_REPLY codes (evt_t.code) */
+#define CMD_REPLY_SHOW 0u          /* SHOW <NAME>: name, value, text = unit */
+#define CMD_REPLY_ALL 1u           /* one parameter of SHOW ALL */
+#define CMD_REPLY_ECHO 2u          /* a script line being executed: text */
+
+/* Reset staging, the DX session and the script table (ins_init calls it). */
 void cmd_init(void);
 /* Execute one command line at this frame. Returns 0 if accepted, or the
  * alert_id_t it raised (> 0) when rejected. */
 int cmd_execute(const char *line, uint64_t frame);
+/* Start of the commands task: follow the DX writer's reports (a failed
+ * session puts the frame-side state to INS_DX_ERROR) and run the script
+ * lines due at this frame. */
+void cmd_frame(uint64_t frame);
+
+/* ---- staged state (for the snapshot and for tests) ---- */
+typedef struct {
+    uint32_t set_mask;             /* bit i: field i to be held at value[i] */
+    uint32_t off_mask;             /* bit i: hold of field i to be removed */
+    int all_off;                   /* FAULT ALL = OFF staged */
+    double value[MSG_F_COUNT];
+} cmd_fault_stage_t;
+
+param_stage_t *cmd_param_stage(void);
+cmd_fault_stage_t *cmd_fault_stage(void);
+/* Number of staged parameters and of staged fault names (ALL counts one). */
+void cmd_staged(uint16_t *params, uint16_t *faults);
+/* The current DX session number (incremented by every accepted DX ON). */
+uint32_t cmd_dx_session(void);
+
+/* ---- scripts (ins --script): "@<simulation seconds> <command>" lines ----
+ * Loaded once before the frames start (background), executed by the frame
+ * context at the first frame starting at or after the time (a few lines per
+ * frame: a burst runs in consecutive frames, always the same ones). */
+#define CMD_SCRIPT_MAX_LINES 256u
+#define CMD_SCRIPT_PER_FRAME 4u
+
+#define CMD_E_SCRIPT_SYNTAX (-5001)  /* not "@<seconds> <command>" */
+#define CMD_E_SCRIPT_TIME   (-5002)  /* time not a number >= 0 */
+#define CMD_E_SCRIPT_LONG   (-5003)  /* command longer than CMD_LINE_MAX */
+#define CMD_E_SCRIPT_FULL   (-5004)  /* more than CMD_SCRIPT_MAX_LINES lines */
+
+typedef struct {
+    int line;                      /* 1-based line of the first error */
+    int code;                      /* CMD_E_SCRIPT_* */
+} cmd_script_error_t;
+
+/* Parse a whole script held in memory into the table (blank lines and
+ * lines starting with '#' are skipped). Returns 0 or CMD_E_SCRIPT_* with
+ * *err filled; on error the table is left empty. */
+int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err);
+const char *cmd_script_strerror(int code);
+/* Frame context: execute the lines due at this frame. */
+void cmd_script_run(uint64_t frame);
+uint32_t cmd_script_lines(void);       /* lines loaded */
+uint32_t cmd_script_done(void);        /* lines executed so far */
+/* Frame of line i (sorted order), for tests. */
+uint64_t cmd_script_frame(uint32_t i);
 
 #endif

@@ -1,23 +1,170 @@
-/* cmd.c - operator commands (see cmd.h): motion commands and RESET GYRO.
- * Input is normalized first (blanks and tabs dropped, upper case), so
- * "turn to port at 1 until course 270" and "TURNTOPORTAT1UNTILCOURSE270"
- * are the same command. */
+/* cmd.c - the operator command language (see cmd.h), frame context.
+ *
+ * A line is normalized first (blanks and tabs dropped, letters upper case:
+ * operator.md 2 means it literally), so "turn to port at 1 until course 270"
+ * and "TURNTOPORTAT1UNTILCOURSE270" are the same command. The first keyword
+ * decides the command and so the alert of every error in it; a line that
+ * starts with no keyword is an "Invalid Entry". Every rejection names its
+ * reason (evt name / value / text) and changes nothing. */
 #include "cmd.h"
 
 #include <string.h>
 
 #include "alert.h"
+#include "dx.h"
 #include "evt.h"
 #include "ins.h"
+#include "motion.h"
+#include "msg.h"
+#include "param.h"
 #include "proto.h"
+#include "rtbit.h"
 #include "simtime.h"
 #include "txt.h"
 
-void cmd_init(void)
+static param_stage_t s_pstage;
+static cmd_fault_stage_t s_fstage;
+static uint32_t s_dx_session;      /* never reset: a stale report cannot match */
+
+/* the reason of a rejection, posted with the alert */
+typedef struct {
+    char name[EVT_NAME_LEN];
+    char text[EVT_TEXT_LEN];
+    bool has_value;
+    double value;
+} why_t;
+
+/* ---- bounded text building without stdio ---- */
+
+typedef struct {
+    char *p;
+    size_t cap, n;
+} sb_t;
+
+static void sb_init(sb_t *b, char *p, size_t cap)
 {
+    b->p = p;
+    b->cap = cap;
+    b->n = 0;
+    p[0] = '\0';
 }
 
-/* Length of the number at s (sign, digits, point), 0 if none. */
+static void sb_ch(sb_t *b, char c)
+{
+    if (b->n + 1 < b->cap) {
+        b->p[b->n++] = c;
+        b->p[b->n] = '\0';
+    }
+}
+
+static void sb_str(sb_t *b, const char *s)
+{
+    while (s != NULL && *s != '\0') {
+        sb_ch(b, *s++);
+    }
+}
+
+/* A plain decimal: up to 6 fraction digits, trailing zeros trimmed. Good
+ * for the bounded values of ranges and replies (|v| < 1e15). */
+static void sb_num(sb_t *b, double v)
+{
+    if (v != v) {
+        sb_str(b, "nan");
+        return;
+    }
+    if (v < 0) {
+        sb_ch(b, '-');
+        v = -v;
+    }
+    if (v >= 1e15) {
+        sb_str(b, "huge");
+        return;
+    }
+    uint64_t ip, fp;
+    if (v >= 1e12) {
+        ip = (uint64_t)(v + 0.5);      /* no room for a fraction in 64 bits */
+        fp = 0;
+    } else {
+        uint64_t scaled = (uint64_t)(v * 1e6 + 0.5);
+        ip = scaled / 1000000u;
+        fp = scaled % 1000000u;
+    }
+    char d[24];
+    int k = 0;
+    do {
+        d[k++] = (char)('0' + ip % 10u);
+        ip /= 10u;
+    } while (ip != 0 && k < (int)sizeof d);
+    while (k > 0) {
+        sb_ch(b, d[--k]);
+    }
+    if (fp != 0) {
+        char f[7];
+        for (int i = 5; i >= 0; i--) {
+            f[i] = (char)('0' + fp % 10u);
+            fp /= 10u;
+        }
+        int last = 5;
+        while (last > 0 && f[last] == '0') {
+            last--;
+        }
+        sb_ch(b, '.');
+        for (int i = 0; i <= last; i++) {
+            sb_ch(b, f[i]);
+        }
+    }
+}
+
+static void why_name(why_t *w, const char *s, size_t n)
+{
+    size_t k = n < sizeof w->name - 1 ? n : sizeof w->name - 1;
+    memcpy(w->name, s, k);
+    w->name[k] = '\0';
+}
+
+static void why_text(why_t *w, const char *s)
+{
+    txt_copy(w->text, sizeof w->text, s);
+}
+
+static void why_value(why_t *w, double v)
+{
+    w->has_value = true;
+    w->value = v;
+}
+
+static void post_alert(alert_id_t id, const why_t *w)
+{
+    evt_t e;
+    memset(&e, 0, sizeof e);
+    e.kind = EVT_ALERT;
+    e.code = (uint16_t)id;
+    if (w != NULL) {
+        txt_copy(e.name, sizeof e.name, w->name);
+        txt_copy(e.text, sizeof e.text, w->text);
+        e.has_value = w->has_value ? 1 : 0;
+        e.value = w->value;
+    }
+    (void)evt_post(&e);
+}
+
+static void post_reply(uint16_t code, const char *name, const char *text,
+                       bool has_value, double value)
+{
+    evt_t e;
+    memset(&e, 0, sizeof e);
+    e.kind = EVT_REPLY;
+    e.code = code;
+    e.has_value = has_value ? 1 : 0;
+    e.value = value;
+    txt_copy(e.name, sizeof e.name, name);
+    txt_copy(e.text, sizeof e.text, text);
+    (void)evt_post(&e);
+}
+
+/* ---- lexing of the normalized line ---- */
+
+/* Length of the number at s (sign, digits, points), 0 if none. */
 static size_t number_len(const char *s)
 {
     size_t i = 0;
@@ -41,6 +188,13 @@ static int take_number(const char **s, double *v)
     return 0;
 }
 
+/* The whole rest s is one number. */
+static int whole_number(const char *s, double *v)
+{
+    size_t n = strlen(s);
+    return n > 0 && txt_parse_number(s, n, v) == 0 ? 0 : -1;
+}
+
 static int take(const char **s, const char *word)
 {
     if (!txt_starts(*s, word)) {
@@ -50,47 +204,430 @@ static int take(const char **s, const char *word)
     return 0;
 }
 
-static int cmd_turn(const char *s, uint64_t frame)
+/* ---- SET ---- */
+
+static void range_text(why_t *w, const char *lead, double lo, double hi,
+                       bool hi_open, const char *unit)
+{
+    sb_t b;
+    sb_init(&b, w->text, sizeof w->text);
+    sb_str(&b, lead);
+    sb_str(&b, " [");
+    sb_num(&b, lo);
+    sb_str(&b, ", ");
+    sb_num(&b, hi);
+    sb_ch(&b, hi_open ? ')' : ']');
+    if (unit != NULL && unit[0] != '\0') {
+        sb_ch(&b, ' ');
+        sb_str(&b, unit);
+    }
+}
+
+static int cmd_set(const char *s, why_t *w)
+{
+    const char *eq = strchr(s, '=');
+    if (eq == NULL || eq == s) {
+        why_name(w, s, strlen(s));
+        why_text(w, "expected SET NAME = VALUE");
+        return ALERT_INVALID_SET;
+    }
+    char name[32];
+    size_t nl = (size_t)(eq - s);
+    why_name(w, s, nl);
+    if (nl >= sizeof name) {
+        why_text(w, "unknown parameter");
+        return ALERT_INVALID_SET;
+    }
+    memcpy(name, s, nl);
+    name[nl] = '\0';
+    int id = param_lookup(name);
+    if (id < 0) {
+        why_text(w, "unknown parameter");
+        return ALERT_INVALID_SET;
+    }
+    const param_info_t *pi = param_info((param_id_t)id);
+    if (!(pi->flags & PARAM_F_SET)) {
+        why_text(w, "not settable: parameter file only");
+        return ALERT_INVALID_SET;
+    }
+    double v;
+    if (whole_number(eq + 1, &v) != 0) {
+        why_text(w, "value not a number");
+        return ALERT_INVALID_SET;
+    }
+    if (param_stage(&s_pstage, (param_id_t)id, v) != 0) {
+        why_value(w, v);
+        range_text(w, "out of range", pi->min, pi->max, false, pi->unit);
+        return ALERT_INVALID_SET;
+    }
+    post_reply(CMD_REPLY_SHOW, pi->name, "staged (ENTER applies)", true, v);
+    return 0;
+}
+
+/* ---- FAULT ---- */
+
+static const char *const k_enc_name[MSG_ENC_COUNT] = {
+    [MSG_ENC_BAM16S] = "BAM16s", [MSG_ENC_BAM16U] = "BAM16u",
+    [MSG_ENC_RATE16] = "RATE16", [MSG_ENC_VEL16] = "VEL16",
+    [MSG_ENC_BAM32S] = "BAM32s", [MSG_ENC_DIST32] = "DIST32",
+    [MSG_ENC_SPEED16] = "SPEED16", [MSG_ENC_TIME32] = "TIME32",
+    [MSG_ENC_RAW16] = "RAW16",
+};
+
+static uint32_t field_bits(const msg_field_id_t *ids, int n)
+{
+    uint32_t m = 0;
+    for (int i = 0; i < n; i++) {
+        m |= (uint32_t)1 << ids[i];
+    }
+    return m;
+}
+
+static int cmd_fault(const char *s, why_t *w)
+{
+    const char *eq = strchr(s, '=');
+    if (eq == NULL || eq == s) {
+        why_name(w, s, strlen(s));
+        why_text(w, "expected FAULT FIELD = VALUE|OFF");
+        return ALERT_INVALID_FAULT;
+    }
+    char name[32];
+    size_t nl = (size_t)(eq - s);
+    why_name(w, s, nl);
+    if (nl >= sizeof name) {
+        why_text(w, "unknown message field");
+        return ALERT_INVALID_FAULT;
+    }
+    memcpy(name, s, nl);
+    name[nl] = '\0';
+    const char *rhs = eq + 1;
+    bool off = strcmp(rhs, "OFF") == 0;
+    if (strcmp(name, "ALL") == 0) {
+        if (!off) {
+            why_text(w, "FAULT ALL takes only OFF");
+            return ALERT_INVALID_FAULT;
+        }
+        s_fstage.all_off = 1;
+        s_fstage.set_mask = 0;
+        s_fstage.off_mask = 0;
+        post_reply(CMD_REPLY_SHOW, "ALL", "OFF staged (ENTER applies)", false, 0.0);
+        return 0;
+    }
+    msg_field_id_t ids[4];
+    int k = msg_field_lookup(name, ids, 4);
+    if (k <= 0 || k > 4) {
+        why_text(w, "unknown message field");
+        return ALERT_INVALID_FAULT;
+    }
+    uint32_t bits = field_bits(ids, k);
+    if (off) {
+        s_fstage.off_mask |= bits;
+        s_fstage.set_mask &= ~bits;
+        post_reply(CMD_REPLY_SHOW, name, "OFF staged (ENTER applies)", false, 0.0);
+        return 0;
+    }
+    double v;
+    if (whole_number(rhs, &v) != 0) {
+        why_text(w, "value not a number or OFF");
+        return ALERT_INVALID_FAULT;
+    }
+    for (int i = 0; i < k; i++) {
+        msg_enc_t enc = msg_field(ids[i])->enc;
+        if (!msg_enc_representable(enc, v)) {
+            double lo, hi;
+            bool open;
+            msg_enc_range(enc, &lo, &hi, &open);
+            why_value(w, v);
+            bool whole = enc == MSG_ENC_TIME32 || enc == MSG_ENC_RAW16;
+            sb_t b;
+            char lead[24];
+            sb_init(&b, lead, sizeof lead);
+            sb_str(&b, k_enc_name[enc]);
+            sb_str(&b, whole ? " holds whole" : " holds");
+            range_text(w, lead, lo, hi, open, NULL);
+            return ALERT_INVALID_FAULT;
+        }
+    }
+    for (int i = 0; i < k; i++) {
+        s_fstage.value[ids[i]] = v;
+    }
+    s_fstage.set_mask |= bits;
+    s_fstage.off_mask &= ~bits;
+    post_reply(CMD_REPLY_SHOW, name, "fault staged (ENTER applies)", true, v);
+    return 0;
+}
+
+static bool fault_stage_empty(void)
+{
+    return !s_fstage.all_off && s_fstage.set_mask == 0 && s_fstage.off_mask == 0;
+}
+
+static void fault_stage_clear(void)
+{
+    memset(&s_fstage, 0, sizeof s_fstage);
+}
+
+/* ---- ENTER / CANCEL (the database update, spec 3.5) ---- */
+
+static void on_param_change(void *ctx, param_id_t id, double value)
+{
+    (void)ctx;
+    if (id == PARAM_SHIP_COURSE) {
+        /* the course is live: the ship takes it now, a turn ends */
+        motion_set_course(&ins_state()->motion, value);
+    }
+    (void)evt_dx_value(DX_EV_PARAM, param_info(id)->name, value);
+}
+
+static void on_param_reject(void *ctx, param_id_t id, double value)
+{
+    (void)ctx;
+    const param_info_t *pi = param_info(id);
+    why_t w;
+    memset(&w, 0, sizeof w);
+    txt_copy(w.name, sizeof w.name, pi->name);
+    why_value(&w, value);
+    range_text(&w, "at ENTER: out of range", pi->min, pi->max, false, NULL);
+    post_alert(ALERT_INVALID_SET, &w);
+}
+
+/* true when field i is the first field of its name (TIME_TAG and STATUS
+ * are two fields each: one record, one count) */
+static bool first_of_name(int i)
+{
+    for (int j = 0; j < i; j++) {
+        if (strcmp(msg_field((msg_field_id_t)j)->name,
+                   msg_field((msg_field_id_t)i)->name) == 0) {
+            return false;
+        }
+    }
+    return true;
+}
+
+static void count_text(char *out, size_t cap, int n, const char *what)
+{
+    sb_t b;
+    sb_init(&b, out, cap);
+    sb_num(&b, (double)n);
+    sb_ch(&b, ' ');
+    sb_str(&b, what);
+}
+
+static void apply_faults(void)
+{
+    ins_t *g = ins_state();
+    msg_faults_t f = g->faults;
+    if (s_fstage.all_off) {
+        f.active = 0;
+        (void)evt_dx(DX_EV_FAULT, "ALL", "OFF");
+    }
+    f.active &= ~s_fstage.off_mask;
+    int names = s_fstage.all_off ? 1 : 0;
+    for (int i = 0; i < MSG_F_COUNT; i++) {
+        uint32_t bit = (uint32_t)1 << i;
+        if (s_fstage.set_mask & bit) {
+            f.value[i] = s_fstage.value[i];
+            f.active |= bit;
+        }
+        if (!first_of_name(i)) {
+            continue;
+        }
+        const char *name = msg_field((msg_field_id_t)i)->name;
+        if (s_fstage.set_mask & bit) {
+            (void)evt_dx_value(DX_EV_FAULT, name, s_fstage.value[i]);
+            names++;
+        } else if (s_fstage.off_mask & bit) {
+            (void)evt_dx(DX_EV_FAULT, name, "OFF");
+            names++;
+        }
+    }
+    g->faults = f;     /* msg_build applies it from the next message */
+    char text[EVT_TEXT_LEN];
+    count_text(text, sizeof text, names, names == 1 ? "change" : "changes");
+    evt_alert(ALERT_FAULT_CHANGES_COMPLETED, NULL, text);
+}
+
+static int cmd_enter(why_t *w)
+{
+    bool params = !param_stage_empty(&s_pstage);
+    bool faults = !fault_stage_empty();
+    if (!params && !faults) {
+        why_text(w, "nothing staged");
+        return ALERT_INVALID_ENTER;
+    }
+    if (params) {
+        int n = param_commit(&ins_state()->db, &s_pstage, on_param_change,
+                             on_param_reject, NULL);
+        if (n > 0) {
+            char text[EVT_TEXT_LEN];
+            count_text(text, sizeof text, n, n == 1 ? "parameter" : "parameters");
+            evt_alert(ALERT_PARAM_CHANGES_COMPLETED, NULL, text);
+        }
+    }
+    if (faults) {
+        apply_faults();
+        fault_stage_clear();
+    }
+    /* interface.md 6: the runtime BIT latch holds until the next ENTER */
+    rtbit_clear_latch();
+    return 0;
+}
+
+static void cmd_cancel(void)
+{
+    uint16_t p, f;
+    cmd_staged(&p, &f);
+    param_stage_clear(&s_pstage);
+    fault_stage_clear();
+    char text[EVT_TEXT_LEN];
+    count_text(text, sizeof text, p + f, "staged changes discarded");
+    post_reply(CMD_REPLY_SHOW, "CANCEL", text, false, 0.0);
+}
+
+/* ---- SHOW ---- */
+
+/* The value SHOW reports: live values for the ship's course and position. */
+static double current_value(param_id_t id)
+{
+    ins_t *g = ins_state();
+    switch (id) {
+    case PARAM_SHIP_COURSE: return g->motion.s.course_deg;
+    case PARAM_LATITUDE: return motion_lat_deg(&g->motion);
+    case PARAM_LONGITUDE: return motion_lon_deg(&g->motion);
+    case PARAM_SPEED: return g->motion.s.speed_kt;
+    case PARAM_SEA_STATE: return (double)g->sea_state;
+    default: return g->db.v[id];
+    }
+}
+
+static int cmd_show(const char *s, why_t *w)
+{
+    if (strcmp(s, "ALL") == 0) {
+        evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
+        for (int i = 0; i < PARAM_COUNT; i++) {
+            const param_info_t *pi = param_info((param_id_t)i);
+            post_reply(CMD_REPLY_ALL, pi->name, pi->unit, true, current_value((param_id_t)i));
+        }
+        return 0;
+    }
+    why_name(w, s, strlen(s));
+    if (s[0] == '\0') {
+        why_text(w, "expected SHOW NAME or SHOW ALL");
+        return ALERT_INVALID_SHOW;
+    }
+    int id = param_lookup(s);
+    if (id < 0) {
+        why_text(w, "unknown parameter");
+        return ALERT_INVALID_SHOW;
+    }
+    const param_info_t *pi = param_info((param_id_t)id);
+    char text[EVT_TEXT_LEN];
+    sb_t b;
+    sb_init(&b, text, sizeof text);
+    sb_str(&b, pi->unit);
+    if (s_pstage.mask & ((uint64_t)1 << id)) {
+        sb_str(&b, pi->unit[0] != '\0' ? " (staged " : "(staged ");
+        sb_num(&b, s_pstage.v[id]);
+        sb_ch(&b, ')');
+    }
+    post_reply(CMD_REPLY_SHOW, pi->name, text, true, current_value((param_id_t)id));
+    return 0;
+}
+
+/* ---- TURN, INCREASE / DECREASE SPEED, RESET GYRO ---- */
+
+static int cmd_turn(const char *s, uint64_t frame, why_t *w)
 {
     ins_t *g = ins_state();
     motion_turn_dir_t dir;
     double rate, course;
+    if (take(&s, "TO") != 0) {
+        why_text(w, "expected TURN TO PORT|STARBOARD");
+        return ALERT_INVALID_TURN_COMMAND;
+    }
     if (take(&s, "PORT") == 0) {
         dir = MOTION_PORT;
     } else if (take(&s, "STARBOARD") == 0) {
         dir = MOTION_STARBOARD;
     } else {
+        why_text(w, "expected PORT or STARBOARD");
         return ALERT_INVALID_TURN_COMMAND;
     }
-    if (take(&s, "AT") != 0 || take_number(&s, &rate) != 0 ||
-        take(&s, "UNTILCOURSE") != 0) {
+    if (take(&s, "AT") != 0) {
+        why_text(w, "expected AT <rate>");
         return ALERT_INVALID_TURN_COMMAND;
     }
-    if (take_number(&s, &course) != 0 || *s != '\0') {
+    if (take_number(&s, &rate) != 0) {
+        why_text(w, "rate not a number");
+        return ALERT_INVALID_TURN_COMMAND;
+    }
+    if (take(&s, "UNTILCOURSE") != 0) {
+        why_text(w, "expected UNTIL COURSE <course>");
+        return ALERT_INVALID_TURN_COMMAND;
+    }
+    if (*s == '\0') {
+        why_text(w, "course missing");
+        return ALERT_INVALID_TURN_COMMAND;
+    }
+    txt_copy(w->name, sizeof w->name, "COURSE");
+    if (whole_number(s, &course) != 0) {
+        why_text(w, "course not a number");
         return ALERT_INVALID_COURSE_CHANGE;
     }
     int rc = motion_turn(&g->motion, dir, rate, course, simtime_s(frame));
     if (rc == MOTION_E_RATE) {
+        txt_copy(w->name, sizeof w->name, "RATE");
+        why_value(w, rate);
+        why_text(w, "not in (0, 2] deg/s");
         return ALERT_INVALID_TURN_COMMAND;
     }
     if (rc != 0) {
+        why_value(w, course);
+        why_text(w, "not in [0, 360] deg");
         return ALERT_INVALID_COURSE_CHANGE;
     }
     return 0;
 }
 
-static int cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame)
+static int cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why_t *w)
 {
     ins_t *g = ins_state();
     double kt, minutes;
-    if (take_number(&s, &kt) != 0 || take(&s, "IN") != 0 ||
-        take_number(&s, &minutes) != 0 || *s != '\0') {
+    if (take(&s, "SPEEDTO") != 0) {
+        why_text(w, "expected SPEED TO <kt> IN <min>");
         return ALERT_INVALID_SPEED_CHANGE;
     }
-    if (motion_speed_change(&g->motion, dir, kt, minutes, simtime_s(frame)) != 0) {
+    if (take_number(&s, &kt) != 0) {
+        why_text(w, "speed not a number");
         return ALERT_INVALID_SPEED_CHANGE;
     }
-    return 0;
+    if (take(&s, "IN") != 0) {
+        why_text(w, "expected IN <minutes>");
+        return ALERT_INVALID_SPEED_CHANGE;
+    }
+    if (whole_number(s, &minutes) != 0) {
+        why_text(w, "minutes not a number");
+        return ALERT_INVALID_SPEED_CHANGE;
+    }
+    int rc = motion_speed_change(&g->motion, dir, kt, minutes, simtime_s(frame));
+    if (rc == 0) {
+        return 0;
+    }
+    if (rc == MOTION_E_TIME) {
+        txt_copy(w->name, sizeof w->name, "MINUTES");
+        why_value(w, minutes);
+        why_text(w, "not in [0, 120]");
+    } else if (!(kt >= 0.0 && kt <= MOTION_SPEED_MAX_KT)) {
+        txt_copy(w->name, sizeof w->name, "SPEED");
+        why_value(w, kt);
+        why_text(w, "not in [0, 40] kt");
+    } else {
+        txt_copy(w->name, sizeof w->name, "SPEED");
+        why_value(w, kt);
+        why_text(w, dir == MOTION_INCREASE ? "INCREASE: below the current speed"
+                                           : "DECREASE: above the current speed");
+    }
+    return ALERT_INVALID_SPEED_CHANGE;
 }
 
 static void reset_gyro(uint64_t frame)
@@ -101,30 +638,148 @@ static void reset_gyro(uint64_t frame)
     proto_request_time_status();
 }
 
+/* ---- DX ON / DX OFF ---- */
+
+static void post_dx_ctrl(evt_dx_ctrl_t what, const char *name)
+{
+    evt_t e;
+    memset(&e, 0, sizeof e);
+    e.kind = EVT_DX_CTRL;
+    e.code = (uint16_t)what;
+    e.has_value = 1;
+    e.value = (double)s_dx_session;
+    txt_copy(e.text, sizeof e.text, name);
+    (void)evt_post(&e);
+}
+
+static int cmd_dx(const char *s, why_t *w)
+{
+    ins_t *g = ins_state();
+    if (strcmp(s, "OFF") == 0) {
+        if (g->dx == INS_DX_OFF) {
+            why_text(w, "already off");
+            return ALERT_INVALID_DX_REQUEST;
+        }
+        /* from ERROR too: the operator acknowledges, the state is OFF */
+        g->dx = INS_DX_OFF;
+        post_dx_ctrl(EVT_DX_OFF, NULL);
+        return 0;
+    }
+    if (take(&s, "ON") != 0) {
+        why_text(w, "expected DX ON <file> or DX OFF");
+        return ALERT_INVALID_DX_REQUEST;
+    }
+    if (g->dx == INS_DX_ON) {
+        why_text(w, "already on");
+        return ALERT_INVALID_DX_REQUEST;
+    }
+    char name[DX_NAME_MAX + 1];
+    if (dx_name_check(s, name, sizeof name) != 0) {
+        why_name(w, s, strlen(s));
+        why_text(w, "1-32 of A-Z 0-9 _ - . (no path)");
+        return ALERT_INVALID_DX_FILE;
+    }
+    s_dx_session++;
+    g->dx = INS_DX_ON;
+    post_dx_ctrl(EVT_DX_ON, name);
+    return 0;
+}
+
+/* ---- dispatch ---- */
+
 int cmd_execute(const char *line, uint64_t frame)
 {
-    char buf[128];
+    char buf[CMD_LINE_MAX + 2];
+    why_t w;
+    memset(&w, 0, sizeof w);
     int n = txt_normalize(line, strlen(line), buf, sizeof buf);
     int alert = 0;
     const char *s = buf;
-    if (n <= 0) {
-        return n == 0 ? 0 : ALERT_INVALID_ENTRY;
-    }
-    if (take(&s, "TURNTO") == 0) {
-        alert = cmd_turn(s, frame);
-    } else if (take(&s, "INCREASESPEEDTO") == 0) {
-        alert = cmd_speed(s, MOTION_INCREASE, frame);
-    } else if (take(&s, "DECREASESPEEDTO") == 0) {
-        alert = cmd_speed(s, MOTION_DECREASE, frame);
-    } else if (strcmp(buf, "RESETGYRO") == 0) {
-        reset_gyro(frame);
+    if (n < 0) {
+        why_text(&w, "line too long");
+        alert = ALERT_INVALID_ENTRY;
+    } else if (n == 0) {
+        return 0;      /* an empty line is no command */
+    } else if (strcmp(buf, "ENTER") == 0) {
+        alert = cmd_enter(&w);
+    } else if (strcmp(buf, "CANCEL") == 0) {
+        cmd_cancel();
+    } else if (strcmp(buf, "RESUME") == 0) {
+        evt_simple(EVT_CONSOLE, EVT_CON_RESUME, NULL);
     } else if (strcmp(buf, "QUIT") == 0) {
         evt_simple(EVT_CONSOLE, EVT_CON_QUIT, NULL);
+    } else if (strcmp(buf, "RESETGYRO") == 0) {
+        reset_gyro(frame);
+    } else if (take(&s, "SET") == 0) {
+        alert = cmd_set(s, &w);
+    } else if (take(&s, "FAULT") == 0) {
+        alert = cmd_fault(s, &w);
+    } else if (take(&s, "SHOW") == 0) {
+        alert = cmd_show(s, &w);
+    } else if (take(&s, "TURN") == 0) {
+        alert = cmd_turn(s, frame, &w);
+    } else if (take(&s, "INCREASE") == 0) {
+        alert = cmd_speed(s, MOTION_INCREASE, frame, &w);
+    } else if (take(&s, "DECREASE") == 0) {
+        alert = cmd_speed(s, MOTION_DECREASE, frame, &w);
+    } else if (take(&s, "DX") == 0) {
+        alert = cmd_dx(s, &w);
     } else {
+        /* the line as typed is the best description of what is wrong */
+        txt_copy(w.text, sizeof w.text, line);
         alert = ALERT_INVALID_ENTRY;
     }
     if (alert != 0) {
-        evt_alert((alert_id_t)alert, NULL, line);
+        post_alert((alert_id_t)alert, &w);
     }
     return alert;
+}
+
+void cmd_init(void)
+{
+    param_stage_clear(&s_pstage);
+    fault_stage_clear();
+    cmd_script_load("", 0, NULL);
+}
+
+void cmd_frame(uint64_t frame)
+{
+    ins_t *g = ins_state();
+    if (g->dx == INS_DX_ON && s_dx_session != 0 && dx_failed_session() == s_dx_session) {
+        g->dx = INS_DX_ERROR;
+    }
+    cmd_script_run(frame);
+}
+
+param_stage_t *cmd_param_stage(void)
+{
+    return &s_pstage;
+}
+
+cmd_fault_stage_t *cmd_fault_stage(void)
+{
+    return &s_fstage;
+}
+
+void cmd_staged(uint16_t *params, uint16_t *faults)
+{
+    uint16_t p = 0, f = s_fstage.all_off ? 1 : 0;
+    for (int i = 0; i < PARAM_COUNT; i++) {
+        if (s_pstage.mask & ((uint64_t)1 << i)) {
+            p++;
+        }
+    }
+    uint32_t m = s_fstage.set_mask | s_fstage.off_mask;
+    for (int i = 0; i < MSG_F_COUNT; i++) {
+        if ((m & ((uint32_t)1 << i)) && first_of_name(i)) {
+            f++;
+        }
+    }
+    *params = p;
+    *faults = f;
+}
+
+uint32_t cmd_dx_session(void)
+{
+    return s_dx_session;
 }

@@ -1,7 +1,13 @@
 /* main_posix.c - the ins program on the host: options, start-up, the
- * background loop (events, trace writer, status line), shutdown and the
- * executive's statistics. The frames run on the frame thread
- * (timer_posix.c); this thread is the background and never holds them up. */
+ * background loop (the operator console with its alert list and DX writer,
+ * the trace writer), shutdown and the executive's statistics. The frames
+ * run on the frame thread (timer_posix.c); this thread is the background
+ * and never holds them up.
+ *
+ * Console: the curses screen when stdin and stdout are a terminal, else
+ * (or with --headless) plain lines: commands from stdin, alerts, replies
+ * and the status on stdout. Scripts (--script) are executed by the frame
+ * context at their frames (cmd.h), so virtual-time runs repeat exactly. */
 #include <errno.h>
 #include <getopt.h>
 #include <pthread.h>
@@ -13,11 +19,15 @@
 #include <unistd.h>
 
 #include "alert.h"
+#include "cmd.h"
+#include "con.h"
+#include "dx_posix.h"
 #include "evt.h"
 #include "exec.h"
 #include "ins.h"
 #include "pio.h"
 #include "port_clock.h"
+#include "port_console.h"
 #include "port_link.h"
 #include "port_timer.h"
 #include "posix_irq.h"
@@ -27,6 +37,7 @@
 #define EXIT_PARAMS 3
 #define EXIT_BIT 4
 #define MAX_PARAM_FILE 65536
+#define MAX_SCRIPT_FILE (1 << 20)
 
 typedef struct {
     int sea_state;
@@ -40,6 +51,9 @@ typedef struct {
     int rt_priority;
     int ignore_bit;
     int quiet;
+    int headless;
+    const char *script;
+    const char *dx_dir;
 } opts_t;
 
 static void usage(FILE *f)
@@ -57,6 +71,11 @@ static void usage(FILE *f)
         "  --rt-priority N       run the frame thread SCHED_FIFO at priority N\n"
         "  --ignore-bit          start even if initial BIT failed\n"
         "  --quiet               no status line\n"
+        "  --headless            no curses screen: commands from stdin, alerts and\n"
+        "                        status as lines on stdout (the default when stdin\n"
+        "                        or stdout is not a terminal)\n"
+        "  --script FILE         timed commands, one '@<sim seconds> <command>' a line\n"
+        "  --dx-dir DIR          directory of DX files (default: the working directory)\n"
         "  --help                this text\n"
         "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
         "1 other errors\n");
@@ -76,6 +95,9 @@ static int parse_opts(int argc, char **argv, opts_t *o)
         {"rt-priority", required_argument, NULL, 'r'},
         {"ignore-bit", no_argument, NULL, 'i'},
         {"quiet", no_argument, NULL, 'q'},
+        {"headless", no_argument, NULL, 'H'},
+        {"script", required_argument, NULL, 'S'},
+        {"dx-dir", required_argument, NULL, 'D'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
@@ -83,6 +105,7 @@ static int parse_opts(int argc, char **argv, opts_t *o)
     o->sea_state = PARAM_SEA_STATE_DEFAULT;
     o->trace_every = 384;
     o->link = "none";
+    o->dx_dir = ".";
     int c;
     char *end;
     while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
@@ -122,6 +145,9 @@ static int parse_opts(int argc, char **argv, opts_t *o)
             break;
         case 'i': o->ignore_bit = 1; break;
         case 'q': o->quiet = 1; break;
+        case 'H': o->headless = 1; break;
+        case 'S': o->script = optarg; break;
+        case 'D': o->dx_dir = optarg; break;
         case 'h': usage(stdout); exit(0);
         default: return -1;
         }
@@ -137,15 +163,15 @@ static int parse_opts(int argc, char **argv, opts_t *o)
     return 0;
 }
 
-static char *read_file(const char *path, size_t *len)
+static char *read_file(const char *path, size_t *len, size_t max)
 {
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
         fprintf(stderr, "ins: %s: %s\n", path, strerror(errno));
         return NULL;
     }
-    char *buf = malloc(MAX_PARAM_FILE + 1);
-    size_t n = buf != NULL ? fread(buf, 1, MAX_PARAM_FILE + 1, f) : 0;
+    char *buf = malloc(max + 1);
+    size_t n = buf != NULL ? fread(buf, 1, max + 1, f) : 0;
     int err = ferror(f);
     fclose(f);
     if (buf == NULL || err) {
@@ -153,8 +179,8 @@ static char *read_file(const char *path, size_t *len)
         free(buf);
         return NULL;
     }
-    if (n > MAX_PARAM_FILE) {
-        fprintf(stderr, "ins: %s: larger than %d bytes\n", path, MAX_PARAM_FILE);
+    if (n > max) {
+        fprintf(stderr, "ins: %s: larger than %zu bytes\n", path, max);
         free(buf);
         return NULL;
     }
@@ -168,40 +194,21 @@ static char *read_file(const char *path, size_t *len)
 typedef struct {
     FILE *trace;
     int trace_error;
-    int quiet;
-    int real_time;
-    uint64_t next_status_ns;
+    con_t con;
 } bg_t;
 
-static void print_event(const evt_t *e)
+static void bg_warn(bg_t *bg, const char *text)
 {
-    char gmt[16];
-    simtime_fmt_gmt(e->gmt_ms, gmt, sizeof gmt);
-    if (e->kind == EVT_ALERT) {
-        printf("%s ALERT %s", gmt, alert_text((alert_id_t)e->code));
-        if (e->name[0] != '\0') {
-            printf(": %s", e->name);
-        }
-        if (e->has_value) {
-            printf(" = %.10g", e->value);
-        }
-        if (e->text[0] != '\0') {
-            printf(" (%s)", e->text);
-        }
-        printf("\n");
-    } else if (e->kind == EVT_REPLY) {
-        printf("%s %s = %.10g %s\n", gmt, e->name, e->value, e->text);
-    } else if (e->kind == EVT_CONSOLE && e->code == EVT_CON_QUIT) {
-        port_timer_stop();
+    if (bg->con.port != NULL && bg->con.port->screen) {
+        con_notice(&bg->con, text);
+    } else {
+        fprintf(stderr, "ins: %s\n", text);
     }
 }
 
 static void drain(bg_t *bg)
 {
-    evt_t e;
-    while (evt_pop(&e)) {
-        print_event(&e);
-    }
+    con_drain(&bg->con, port_clock_ns());
     trace_sample_t s;
     char line[1024];
     while (ins_trace_pop(&s)) {
@@ -209,40 +216,21 @@ static void drain(bg_t *bg)
         if (bg->trace != NULL && n > 0 && !bg->trace_error &&
             fwrite(line, 1, (size_t)n, bg->trace) != (size_t)n) {
             bg->trace_error = errno != 0 ? errno : EIO;
-            fprintf(stderr, "ins: trace write error: %s (trace stopped, simulation goes on)\n",
-                    strerror(bg->trace_error));
+            char msg[160];
+            snprintf(msg, sizeof msg, "trace write error: %s (trace stopped, simulation goes on)",
+                     strerror(bg->trace_error));
+            bg_warn(bg, msg);
         }
     }
-}
-
-static void status_line(const ins_snapshot_t *s)
-{
-    char gmt[16];
-    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
-    const motion_state_t *m = &s->motion;
-    printf("%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
-           "lat %.5f lon %.5f link %s\n",
-           gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
-           m->pitch_deg, m->lat_rad * 57.29577951308232, m->lon_rad * 57.29577951308232,
-           proto_link_name(s->link));
-    fflush(stdout);
 }
 
 static void bg_step(bg_t *bg)
 {
     drain(bg);
+    uint64_t now = port_clock_ns();
+    con_poll_input(&bg->con, now);
+    con_step(&bg->con, now);
     port_link_poll();
-    if (bg->real_time && !bg->quiet) {
-        ins_snapshot_t snap;
-        if (ins_snapshot_ready(&snap)) {
-            status_line(&snap);
-        }
-        uint64_t now = port_clock_ns();
-        if (now >= bg->next_status_ns) {
-            ins_snapshot_request();
-            bg->next_status_ns = now + 1000000000u;
-        }
-    }
     fflush(stdout);
 }
 
@@ -289,13 +277,15 @@ static void print_stats(void)
 int main(int argc, char **argv)
 {
     /* Before any thread exists: this thread never takes the frame and link
-     * signals, and SIGINT/SIGTERM are taken synchronously below. */
+     * signals, and SIGINT/SIGTERM (and SIGWINCH for the curses screen) are
+     * taken synchronously below, so no handler ever runs in the frame thread. */
     sigset_t irq, term;
     posix_irq_sigset(&irq);
     pthread_sigmask(SIG_BLOCK, &irq, NULL);
     sigemptyset(&term);
     sigaddset(&term, SIGINT);
     sigaddset(&term, SIGTERM);
+    sigaddset(&term, SIGWINCH);
     pthread_sigmask(SIG_BLOCK, &term, NULL);
     signal(SIGPIPE, SIG_IGN);
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -314,7 +304,7 @@ int main(int argc, char **argv)
     cfg.trace_every = o.trace != NULL ? (uint32_t)o.trace_every : 0;
     char *ptext = NULL;
     if (o.params != NULL) {
-        ptext = read_file(o.params, &cfg.params_len);
+        ptext = read_file(o.params, &cfg.params_len, MAX_PARAM_FILE);
         if (ptext == NULL) {
             return EXIT_PARAMS;
         }
@@ -360,9 +350,35 @@ int main(int argc, char **argv)
         return 1;
     }
 
+    /* the script: loaded now (after ins_init, which clears the table),
+     * executed by the frame context at its frames */
+    if (o.script != NULL) {
+        size_t slen = 0;
+        char *stext = read_file(o.script, &slen, MAX_SCRIPT_FILE);
+        if (stext == NULL) {
+            free(ptext);
+            return EXIT_USAGE;
+        }
+        cmd_script_error_t serr;
+        rc = cmd_script_load(stext, slen, &serr);
+        free(stext);
+        if (rc != 0) {
+            fprintf(stderr, "ins: %s:%d: %s\n", o.script, serr.line, cmd_script_strerror(rc));
+            free(ptext);
+            return EXIT_USAGE;
+        }
+    }
+    rc = dx_posix_open_dir(o.dx_dir);
+    if (rc != 0) {
+        fprintf(stderr, "ins: --dx-dir %s: %s\n", o.dx_dir, strerror(-rc));
+        free(ptext);
+        return EXIT_USAGE;
+    }
+
     rc = port_link_open(o.link);
     if (rc != 0) {
         fprintf(stderr, "ins: --link %s: %s\n", o.link, strerror(-rc));
+        dx_posix_close_dir();
         free(ptext);
         return rc == -EINVAL ? EXIT_USAGE : 1;
     }
@@ -370,18 +386,48 @@ int main(int argc, char **argv)
 
     bg_t bg;
     memset(&bg, 0, sizeof bg);
-    bg.quiet = o.quiet;
-    bg.real_time = !o.virtual_time;
     if (o.trace != NULL) {
         bg.trace = fopen(o.trace, "w");
         if (bg.trace == NULL) {
             fprintf(stderr, "ins: --trace %s: %s\n", o.trace, strerror(errno));
             port_link_close();
+            dx_posix_close_dir();
             free(ptext);
             return 1;
         }
         fputs(trace_header(), bg.trace);
     }
+
+    /* the console: the curses screen on a terminal, else plain lines */
+    con_cfg_t ccfg = {
+        .port = NULL,
+        .dx_sink = dx_posix_sink(),
+        .dataset_name = o.params,
+        .link_desc = port_link_describe(),
+        .status_lines = !o.virtual_time && !o.quiet,
+    };
+    rc = -ENOTTY;
+    if (!o.headless && port_con_screen() != NULL && isatty(STDIN_FILENO) &&
+        isatty(STDOUT_FILENO)) {
+        ccfg.port = port_con_screen();
+        rc = con_init(&bg.con, &ccfg);
+        if (rc != 0) {
+            fprintf(stderr, "ins: no usable terminal for the screen (%s): headless console\n",
+                    strerror(-rc));
+        }
+    }
+    if (rc != 0) {
+        ccfg.port = port_con_lines();
+        rc = con_init(&bg.con, &ccfg);
+        if (rc != 0) {
+            fprintf(stderr, "ins: console: %s\n", strerror(-rc));
+            port_link_close();
+            dx_posix_close_dir();
+            free(ptext);
+            return 1;
+        }
+    }
+    bool screen = bg.con.port->screen;
 
     port_timer_cfg_t tc = {
         .period_us = EXEC_FRAME_US,
@@ -395,8 +441,10 @@ int main(int argc, char **argv)
     uint64_t wall0 = port_clock_ns();
     rc = port_timer_start(&tc);
     if (rc != 0) {
+        con_close(&bg.con);
         fprintf(stderr, "ins: frame timer: %s\n", strerror(-rc));
         port_link_close();
+        dx_posix_close_dir();
         free(ptext);
         return 1;
     }
@@ -404,14 +452,32 @@ int main(int argc, char **argv)
     struct timespec tick = {0, 5000000};   /* background period: 5 ms */
     while (!port_timer_done()) {
         bg_step(&bg);
+        if (con_quit_requested(&bg.con)) {
+            port_timer_stop();
+        }
         int sig = sigtimedwait(&term, NULL, &tick);
         if (sig == SIGINT || sig == SIGTERM) {
             port_timer_stop();
+        } else if (sig == SIGWINCH) {
+            con_key(&bg.con, CON_KEY_RESIZE, port_clock_ns());
         }
     }
     int jrc = port_timer_join();
     double wall_s = (double)(port_clock_ns() - wall0) / 1e9;
+    /* everything the frames posted, then the final state */
+    while (con_drain(&bg.con, port_clock_ns()) > 0) {
+    }
     drain(&bg);
+    ins_snapshot_t fin;
+    ins_snapshot_take(&fin);
+    con_snapshot(&bg.con, &fin);
+    if (!screen && !o.quiet) {
+        char line[256];
+        con_fmt_status_line(line, sizeof line, &fin, con_dx(&bg.con));
+        printf("%s (end)\n", line);
+    }
+    con_close(&bg.con);
+    fflush(stdout);
     if (jrc == -EPERM) {
         fprintf(stderr, "ins: warning: SCHED_FIFO refused; ran at normal priority\n");
     } else if (jrc != 0) {
@@ -428,7 +494,26 @@ int main(int argc, char **argv)
     fprintf(stderr, "ins: %.3f s simulated in %.3f s wall (x%.0f)\n",
             simtime_s(ex->frames), wall_s, wall_s > 0 ? simtime_s(ex->frames) / wall_s : 0.0);
     print_stats();
+    const dx_writer_t *dxw = con_dx(&bg.con);
+    const alert_list_t *al = con_alerts(&bg.con);
+    fprintf(stderr, "console: %s; lines submitted %u, refused %u; alerts raised %llu, "
+            "dropped (list full) %llu, pending %u\n",
+            bg.con.port->name, bg.con.lines_submitted, bg.con.lines_refused,
+            (unsigned long long)al->raised, (unsigned long long)al->dropped,
+            (unsigned)alert_list_pending(al));
+    if (dxw->name[0] != '\0') {
+        fprintf(stderr, "dx: %s/%s, state %s, %llu records written, %llu lost%s%s\n",
+                dx_posix_dir(), dxw->name, dx_state_name(dxw->state),
+                (unsigned long long)dxw->records, (unsigned long long)dxw->lost,
+                dxw->state == DX_STATE_ERROR ? ", error: " : "",
+                dxw->state == DX_STATE_ERROR ? strerror(-dxw->err) : "");
+    }
+    if (o.script != NULL && cmd_script_done() < cmd_script_lines()) {
+        fprintf(stderr, "ins: script: %u of %u lines not run (after the end of the run)\n",
+                cmd_script_lines() - cmd_script_done(), cmd_script_lines());
+    }
     port_link_close();
+    dx_posix_close_dir();
     free(ptext);
     return exit_code;
 }

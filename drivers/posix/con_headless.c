@@ -1,0 +1,112 @@
+/* con_headless.c - the headless console back end (port_console.h): the
+ * same command lines from stdin, alerts, replies and the status as plain
+ * lines on stdout. For tests, pipes and scripted runs.
+ *
+ * stdin is polled (poll with a zero timeout, then read): it is never made
+ * O_NONBLOCK, which would change the file description the shell shares.
+ * Keys: '\n' or '\r' ends a line ("\r\n" counts once), BS/DEL erase, ESC
+ * (0x1b) shows the next alert, a tab is a blank; other control bytes are
+ * ignored. End of input stops the reading, not the program. */
+#include <errno.h>
+#include <poll.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include "port_console.h"
+
+static unsigned char s_buf[512];
+static size_t s_n, s_pos;
+static int s_eof;
+static int s_last_cr;
+
+static int hl_open(void)
+{
+    s_n = s_pos = 0;
+    s_eof = 0;
+    s_last_cr = 0;
+    return 0;
+}
+
+static void hl_close(void)
+{
+    fflush(stdout);
+}
+
+static int fill(void)
+{
+    if (s_eof) {
+        return CON_KEY_NONE;
+    }
+    struct pollfd p = {.fd = STDIN_FILENO, .events = POLLIN};
+    int r = poll(&p, 1, 0);
+    if (r <= 0) {
+        return CON_KEY_NONE;
+    }
+    ssize_t n = read(STDIN_FILENO, s_buf, sizeof s_buf);
+    if (n > 0) {
+        s_n = (size_t)n;
+        s_pos = 0;
+        return 0;
+    }
+    if (n < 0 && (errno == EINTR || errno == EAGAIN)) {
+        return CON_KEY_NONE;
+    }
+    s_eof = 1;             /* end of input, or an error reading it */
+    return CON_KEY_EOF;
+}
+
+static int hl_getkey(void)
+{
+    for (;;) {
+        if (s_pos == s_n) {
+            int r = fill();
+            if (r != 0) {
+                return r;
+            }
+        }
+        unsigned char c = s_buf[s_pos++];
+        int was_cr = s_last_cr;
+        s_last_cr = c == '\r';
+        if (c == '\n' && was_cr) {
+            continue;
+        }
+        if (c == '\n' || c == '\r') {
+            return CON_KEY_ENTER;
+        }
+        if (c == 0x1b) {
+            return CON_KEY_ESC;
+        }
+        if (c == 0x7f || c == 0x08) {
+            return CON_KEY_BACKSPACE;
+        }
+        if (c == '\t' || (c >= 0x20 && c <= 0x7e)) {
+            return c;
+        }
+        /* other control bytes and 8-bit bytes: not part of the language */
+    }
+}
+
+static int hl_write_line(const char *line)
+{
+    if (fputs(line, stdout) == EOF || fputc('\n', stdout) == EOF) {
+        return -EIO;
+    }
+    return 0;
+}
+
+static const port_con_t k_headless = {
+    .name = "headless",
+    .screen = false,
+    .open = hl_open,
+    .close = hl_close,
+    .getkey = hl_getkey,
+    .write_line = hl_write_line,
+    .size = NULL,
+    .draw = NULL,
+    .bell = NULL,
+};
+
+const port_con_t *port_con_lines(void)
+{
+    return &k_headless;
+}

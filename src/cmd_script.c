@@ -1,0 +1,178 @@
+/* cmd_script.c - timed command scripts (ins --script, see cmd.h).
+ *
+ * The script is loaded before the frames start into a bounded table sorted
+ * by frame (stable: lines of one time keep their order) and executed by the
+ * frame context at the first frame starting at or after each line's time.
+ * So a run in virtual time is repeatable to the frame: nothing depends on
+ * when the background happens to run. */
+#include "cmd.h"
+
+#include <string.h>
+
+#include "evt.h"
+#include "exec.h"
+#include "txt.h"
+
+typedef struct {
+    uint64_t frame;
+    char text[CMD_LINE_MAX + 1];
+} script_line_t;
+
+static script_line_t s_lines[CMD_SCRIPT_MAX_LINES];
+static uint32_t s_n;
+static uint32_t s_next;
+
+static bool is_blank(char c)
+{
+    return c == ' ' || c == '\t' || c == '\r';
+}
+
+/* First frame starting at or after t_s: frame n starts at n x 2.56 ms. */
+static uint64_t frame_at(double t_s)
+{
+    double us = t_s * 1e6;
+    uint64_t whole = (uint64_t)(us + 0.5);      /* microsecond resolution */
+    return (whole + EXEC_FRAME_US - 1u) / EXEC_FRAME_US;
+}
+
+static int parse_line(const char *p, size_t n, script_line_t *out)
+{
+    size_t i = 0;
+    while (i < n && is_blank(p[i])) {
+        i++;
+    }
+    if (i == n || p[i] == '#') {
+        return 1;   /* blank or comment */
+    }
+    if (p[i] != '@') {
+        return CMD_E_SCRIPT_SYNTAX;
+    }
+    i++;
+    size_t t0 = i;
+    while (i < n && !is_blank(p[i])) {
+        i++;
+    }
+    double t;
+    /* 1e9 s (31 years) keeps the frame arithmetic exact */
+    if (i == t0 || txt_parse_number(p + t0, i - t0, &t) != 0 || !(t >= 0.0) || t > 1e9) {
+        return CMD_E_SCRIPT_TIME;
+    }
+    while (i < n && is_blank(p[i])) {
+        i++;
+    }
+    size_t end = n;
+    while (end > i && is_blank(p[end - 1])) {
+        end--;
+    }
+    if (end == i) {
+        return CMD_E_SCRIPT_SYNTAX;
+    }
+    if (end - i > CMD_LINE_MAX) {
+        return CMD_E_SCRIPT_LONG;
+    }
+    for (size_t k = i; k < end; k++) {
+        if (p[k] == '\0') {
+            return CMD_E_SCRIPT_SYNTAX;
+        }
+    }
+    memcpy(out->text, p + i, end - i);
+    out->text[end - i] = '\0';
+    out->frame = frame_at(t);
+    return 0;
+}
+
+int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
+{
+    cmd_script_error_t local;
+    if (err == NULL) {
+        err = &local;
+    }
+    memset(err, 0, sizeof *err);
+    s_n = 0;
+    s_next = 0;
+    size_t pos = 0;
+    int lineno = 0;
+    while (pos < len) {
+        size_t end = pos;
+        while (end < len && text[end] != '\n') {
+            end++;
+        }
+        lineno++;
+        script_line_t l;
+        int rc = parse_line(text + pos, end - pos, &l);
+        if (rc == 0 && s_n >= CMD_SCRIPT_MAX_LINES) {
+            rc = CMD_E_SCRIPT_FULL;
+        }
+        if (rc < 0) {
+            err->line = lineno;
+            err->code = rc;
+            s_n = 0;
+            return rc;
+        }
+        if (rc == 0) {
+            /* insertion keeps equal times in file order */
+            uint32_t k = s_n;
+            while (k > 0 && s_lines[k - 1].frame > l.frame) {
+                s_lines[k] = s_lines[k - 1];
+                k--;
+            }
+            s_lines[k] = l;
+            s_n++;
+        }
+        pos = end + 1;
+    }
+    return 0;
+}
+
+const char *cmd_script_strerror(int code)
+{
+    switch (code) {
+    case 0: return "ok";
+    case CMD_E_SCRIPT_SYNTAX: return "expected @<simulation seconds> <command>";
+    case CMD_E_SCRIPT_TIME: return "time must be a number of seconds >= 0";
+    case CMD_E_SCRIPT_LONG: return "command longer than 127 characters";
+    case CMD_E_SCRIPT_FULL: return "more than 256 command lines";
+    default: return "script error";
+    }
+}
+
+/* The line as it runs, for the console's log (name then text: 62 chars). */
+static void post_echo(const char *line)
+{
+    evt_t e;
+    memset(&e, 0, sizeof e);
+    e.kind = EVT_REPLY;
+    e.code = CMD_REPLY_ECHO;
+    size_t n = strlen(line);
+    size_t a = n < EVT_NAME_LEN - 1 ? n : EVT_NAME_LEN - 1;
+    memcpy(e.name, line, a);
+    e.name[a] = '\0';
+    txt_copy(e.text, sizeof e.text, line + a);
+    e.has_value = n > a + (EVT_TEXT_LEN - 1) ? 1 : 0;   /* 1: cut short */
+    (void)evt_post(&e);
+}
+
+void cmd_script_run(uint64_t frame)
+{
+    for (uint32_t k = 0; k < CMD_SCRIPT_PER_FRAME && s_next < s_n &&
+                         s_lines[s_next].frame <= frame; k++) {
+        post_echo(s_lines[s_next].text);
+        (void)cmd_execute(s_lines[s_next].text, frame);
+        s_next++;
+    }
+}
+
+uint32_t cmd_script_lines(void)
+{
+    return s_n;
+}
+
+uint32_t cmd_script_done(void)
+{
+    return s_next;
+}
+
+uint64_t cmd_script_frame(uint32_t i)
+{
+    return i < s_n ? s_lines[i].frame : 0;
+}

@@ -1,0 +1,518 @@
+/* con.c - the operator console, background side (see con.h). */
+#include "con.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "simtime.h"
+#include "txt.h"
+
+#define DRAIN_MAX 4096u     /* events per con_drain call: the loop stays responsive */
+
+static bool screen_mode(const con_t *c)
+{
+    return c->port != NULL && c->port->screen;
+}
+
+static void emit(con_t *c, const char *line)
+{
+    if (c->port != NULL && c->port->write_line != NULL) {
+        (void)c->port->write_line(line);
+    }
+}
+
+static void emit_at(con_t *c, uint32_t gmt, const char *text)
+{
+    char g[16], line[CON_COLS * 2];
+    simtime_fmt_gmt(gmt, g, sizeof g);
+    snprintf(line, sizeof line, "%s %s", g, text);
+    emit(c, line);
+}
+
+/* A line stamped with the GMT of the frame now (background messages). */
+static void emit_now(con_t *c, const char *text)
+{
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    emit_at(c, gmt, text);
+}
+
+/* A notice about an event: stamped with the event's time, so that a
+ * virtual-time run prints the same lines every time. */
+static void notice_at(con_t *c, uint32_t gmt, const char *text)
+{
+    if (screen_mode(c)) {
+        txt_copy(c->reply, sizeof c->reply, text);
+        c->input_dirty = true;
+    } else {
+        emit_at(c, gmt, text);
+    }
+}
+
+void con_notice(con_t *c, const char *text)
+{
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    notice_at(c, gmt, text);
+}
+
+/* ---- alerts ---- */
+
+static void dx_failed(con_t *c, int rc, uint64_t now_ns);
+
+static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
+{
+    alert_t removed;
+    int r = alert_list_add(&c->alerts, a, &removed);
+    char value[ALERT_DETAIL_LEN + 40];
+    snprintf(value, sizeof value, "%s%s", a->detail,
+             r == ALERT_DROPPED ? (a->detail[0] ? " [not listed: list full]"
+                                                : "[not listed: list full]") : "");
+    int rc = dx_record(&c->dx, DX_EV_ALERT, a->gmt_ms, a->frame, alert_text(a->id), value);
+    if (rc == 0 && r == ALERT_REPLACED) {
+        /* removed by the replacement: at the time of the alert that replaced it */
+        rc = dx_record(&c->dx, DX_EV_ALERT_REMOVED, a->gmt_ms, a->frame,
+                       alert_text(removed.id), NULL);
+    }
+    if (!screen_mode(c)) {
+        char line[160];
+        con_fmt_alert_line(line, sizeof line, a);
+        emit(c, line);
+    }
+    c->bell_until_ns = now_ns + CON_BELL_NS;
+    c->next_bell_ns = now_ns;
+    c->alerts_dirty = true;
+    if (rc != 0) {
+        dx_failed(c, rc, now_ns);
+    }
+}
+
+void con_raise(con_t *c, alert_id_t id, const char *detail, uint64_t now_ns)
+{
+    alert_t a;
+    memset(&a, 0, sizeof a);
+    a.id = id;
+    simtime_now(&a.frame, &a.gmt_ms);
+    txt_copy(a.detail, sizeof a.detail, detail);
+    add_alert(c, &a, now_ns);
+}
+
+static void next_alert(con_t *c)
+{
+    alert_t removed;
+    if (alert_list_next(&c->alerts, &removed) != 1) {
+        return;
+    }
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    int rc = dx_record(&c->dx, DX_EV_ALERT_REMOVED, gmt, frame, alert_text(removed.id), NULL);
+    c->alerts_dirty = true;
+    if (!screen_mode(c)) {
+        char text[128];
+        snprintf(text, sizeof text, "ESC: %s removed, %u pending", alert_text(removed.id),
+                 (unsigned)alert_list_pending(&c->alerts));
+        emit_now(c, text);
+    }
+    if (rc != 0) {
+        dx_failed(c, rc, 0);
+    }
+}
+
+/* ---- DX ---- */
+
+static void dx_failed(con_t *c, int rc, uint64_t now_ns)
+{
+    const dx_writer_t *w = &c->dx;
+    char detail[ALERT_DETAIL_LEN];
+    snprintf(detail, sizeof detail, "%s: %s", w->name, strerror(-rc));
+    bool open = w->err_op != NULL && strcmp(w->err_op, "open") == 0;
+    con_raise(c, open ? ALERT_UNABLE_TO_OPEN_DX : ALERT_DX_WRITE_ERROR, detail, now_ns);
+}
+
+static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
+{
+    char text[96];
+    if (e->code == EVT_DX_ON) {
+        uint32_t session = e->has_value ? (uint32_t)e->value : 0;
+        /* without a sink (a platform with no file system) the open fails */
+        int rc = dx_start(&c->dx, session, e->text);
+        if (rc != 0) {
+            dx_failed(c, rc, now_ns);
+            return;
+        }
+        snprintf(text, sizeof text, "DX ON %s", c->dx.name);
+        notice_at(c, e->gmt_ms, text);
+    } else if (e->code == EVT_DX_OFF) {
+        bool was_on = c->dx.state == DX_STATE_ON;
+        int rc = dx_stop(&c->dx);
+        if (rc != 0) {
+            dx_failed(c, rc, now_ns);
+            return;
+        }
+        if (was_on) {
+            snprintf(text, sizeof text, "DX OFF %s (%llu records)", c->dx.name,
+                     (unsigned long long)c->dx.records);
+        } else {
+            snprintf(text, sizeof text, "DX OFF");
+        }
+        notice_at(c, e->gmt_ms, text);
+    }
+}
+
+/* ---- events ---- */
+
+static void reply(con_t *c, const evt_t *e)
+{
+    char text[CON_COLS * 2];
+    if (e->code == CMD_REPLY_ECHO) {
+        char line[CMD_LINE_MAX + 8];
+        snprintf(line, sizeof line, "%s%s%s", e->name, e->text, e->has_value ? "..." : "");
+        if (screen_mode(c)) {
+            snprintf(text, sizeof text, "script> %s", line);
+            txt_copy(c->reply, sizeof c->reply, text);
+            c->input_dirty = true;
+        } else {
+            char g[16];
+            simtime_fmt_gmt(e->gmt_ms, g, sizeof g);
+            snprintf(text, sizeof text, "%s > %s", g, line);
+            emit(c, text);
+        }
+        return;
+    }
+    if (e->code == CMD_REPLY_ALL && screen_mode(c)) {
+        return;      /* the SHOW ALL page is drawn from the snapshot */
+    }
+    char r[CON_COLS + 40];
+    con_fmt_reply(r, sizeof r, e);
+    if (screen_mode(c)) {
+        txt_copy(c->reply, sizeof c->reply, r);
+        c->input_dirty = true;
+    } else {
+        char g[16];
+        simtime_fmt_gmt(e->gmt_ms, g, sizeof g);
+        snprintf(text, sizeof text, "%s %s", g, r);
+        emit(c, text);
+    }
+}
+
+void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
+{
+    switch (e->kind) {
+    case EVT_ALERT: {
+        alert_t a;
+        memset(&a, 0, sizeof a);
+        a.id = e->code < ALERT_COUNT ? (alert_id_t)e->code : ALERT_INVALID_ENTRY;
+        a.gmt_ms = e->gmt_ms;
+        a.frame = e->frame;
+        con_fmt_alert_detail(a.detail, sizeof a.detail, e);
+        add_alert(c, &a, now_ns);
+        break;
+    }
+    case EVT_DX: {
+        int rc = dx_event(&c->dx, e);
+        if (rc != 0) {
+            dx_failed(c, rc, now_ns);
+        }
+        break;
+    }
+    case EVT_REPLY:
+        reply(c, e);
+        break;
+    case EVT_CONSOLE:
+        if (e->code == EVT_CON_SHOW_ALL) {
+            c->show_all = true;
+            c->next_snap_ns = 0;     /* the page at once, not in up to a second */
+            c->status_dirty = true;
+        } else if (e->code == EVT_CON_RESUME) {
+            c->show_all = false;
+            c->next_snap_ns = 0;
+            c->status_dirty = true;
+        } else if (e->code == EVT_CON_QUIT) {
+            c->quit = true;
+        }
+        break;
+    case EVT_DX_CTRL:
+        dx_control(c, e, now_ns);
+        break;
+    default:
+        break;
+    }
+}
+
+uint32_t con_drain(con_t *c, uint64_t now_ns)
+{
+    evt_t e;
+    uint32_t n = 0;
+    while (n < DRAIN_MAX && evt_pop(&e)) {
+        con_event(c, &e, now_ns);
+        n++;
+    }
+    return n;
+}
+
+/* ---- input ---- */
+
+int con_submit(con_t *c, const char *line)
+{
+    if (line[0] == '\0') {
+        return 0;
+    }
+    if (!screen_mode(c)) {
+        char text[CMD_LINE_MAX + 8];
+        snprintf(text, sizeof text, "> %s", line);
+        emit_now(c, text);
+    }
+    int rc = ins_submit_line(line);
+    if (rc != 0) {
+        c->lines_refused++;
+        con_notice(c, "command queue full: line refused, type it again");
+        return rc;
+    }
+    c->lines_submitted++;
+    return 0;
+}
+
+void con_key(con_t *c, int key, uint64_t now_ns)
+{
+    (void)now_ns;
+    if (key == CON_KEY_ESC) {
+        next_alert(c);
+        return;
+    }
+    if (key == CON_KEY_EOF) {
+        c->eof = true;
+        return;
+    }
+    if (key == CON_KEY_REDRAW) {
+        c->scr.dirty = (1u << CON_ROWS) - 1u;
+        return;
+    }
+    if (key == CON_KEY_RESIZE) {
+        int rows = CON_ROWS, cols = CON_COLS;
+        if (c->port != NULL && c->port->size != NULL && c->port->size(&rows, &cols) == 0) {
+            con_screen_size(&c->scr, rows, cols);
+        }
+        c->scr.dirty = (1u << CON_ROWS) - 1u;
+        return;
+    }
+    char line[CON_EDIT_MAX + 1];
+    bool overflow = false;
+    int r = con_edit_key(&c->edit, key, line, sizeof line, &overflow);
+    if (r == CON_EDIT_SUBMIT) {
+        if (overflow) {
+            con_notice(c, "line longer than 127 characters: not executed");
+        } else {
+            if (screen_mode(c)) {
+                c->reply[0] = '\0';
+            }
+            (void)con_submit(c, line);
+        }
+    } else if (r == CON_EDIT_REFUSED && screen_mode(c) && c->port->bell != NULL) {
+        c->port->bell();
+    }
+    c->input_dirty = true;
+}
+
+void con_poll_input(con_t *c, uint64_t now_ns)
+{
+    if (c->port == NULL || c->port->getkey == NULL || c->eof) {
+        return;
+    }
+    /* bounded: a pasted burst is taken over a few steps */
+    for (int i = 0; i < 512; i++) {
+        int k = c->port->getkey();
+        if (k == CON_KEY_NONE) {
+            break;
+        }
+        con_key(c, k, now_ns);
+        if (k == CON_KEY_EOF) {
+            break;
+        }
+    }
+}
+
+/* ---- the screen ---- */
+
+static void render(con_t *c)
+{
+    con_screen_t *s = &c->scr;
+    if (s->small) {
+        con_screen_put(s, 0, s->small_msg);
+        for (int r = 1; r < CON_ROWS; r++) {
+            con_screen_put(s, r, "");
+        }
+        s->cur_row = 0;
+        s->cur_col = 0;
+        return;
+    }
+    char rows[CON_STATUS_ROWS][CON_COLS + 1];
+    if (c->have_snap) {
+        if (c->show_all) {
+            con_fmt_show_all(rows, &c->snap);
+        } else {
+            con_fmt_status(rows, &c->snap);
+        }
+        for (int r = 0; r < CON_STATUS_ROWS; r++) {
+            con_screen_put(s, CON_STATUS_ROW + r, rows[r]);
+        }
+    } else {
+        con_screen_put(s, CON_STATUS_ROW, "waiting for the first state snapshot...");
+    }
+    con_screen_put(s, CON_INPUT_LABEL_ROW,
+                   "-- INPUT -----------------------------------------------------------------------");
+    char in[CON_COLS + 8];
+    int col = 0;
+    con_fmt_input(in, sizeof in, con_edit_line(&c->edit), con_edit_cursor(&c->edit), &col);
+    con_screen_put(s, CON_INPUT_ROW, in);
+    con_screen_put(s, CON_REPLY_ROW, c->reply);
+    con_screen_put(s, CON_ALERT_LABEL_ROW,
+                   "-- ALERT -----------------------------------------------------------------------");
+    char ar[2][CON_COLS + 1];
+    con_fmt_alert(ar, &c->alerts);
+    con_screen_put(s, CON_ALERT_ROW, ar[0]);
+    con_screen_put(s, CON_ALERT_DETAIL_ROW, ar[1]);
+    con_screen_put(s, CON_DX_LABEL_ROW,
+                   "-- DX / INTERFACE --------------------------------------------------------------");
+    char dr[4][CON_COLS + 1];
+    con_fmt_dx_link(dr, &c->snap, c->have_snap, &c->dx, c->cfg.link_desc);
+    for (int r = 0; r < 4; r++) {
+        con_screen_put(s, CON_DX_ROW + r, dr[r]);
+    }
+    char help[CON_COLS + 40];
+    snprintf(help, sizeof help,
+             "ESC next alert | SHOW ALL, RESUME | QUIT    lost: events %u lines %u trace %u",
+             c->have_snap ? (unsigned)c->snap.evt_dropped : 0u,
+             c->have_snap ? (unsigned)c->snap.cmd_dropped : 0u,
+             c->have_snap ? (unsigned)c->snap.trace_dropped : 0u);
+    con_screen_put(s, CON_HELP_ROW, help);
+    s->cur_row = CON_INPUT_ROW;
+    s->cur_col = col;
+}
+
+void con_snapshot(con_t *c, const ins_snapshot_t *s)
+{
+    c->snap = *s;
+    c->have_snap = true;
+    c->status_dirty = true;
+    if (!screen_mode(c) && c->cfg.status_lines) {
+        char line[256];
+        con_fmt_status_line(line, sizeof line, s, &c->dx);
+        emit(c, line);
+    }
+}
+
+void con_step(con_t *c, uint64_t now_ns)
+{
+    ins_snapshot_t snap;
+    if (c->snap_wanted && ins_snapshot_ready(&snap)) {
+        c->snap_wanted = false;
+        con_snapshot(c, &snap);
+    }
+    if (now_ns >= c->next_snap_ns && !c->snap_wanted) {
+        ins_snapshot_request();
+        c->snap_wanted = true;
+        c->next_snap_ns = now_ns + CON_STATUS_PERIOD_NS;
+    }
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    int rc = dx_note_lost(&c->dx, evt_dropped(), gmt, frame);
+    if (rc == 0) {
+        rc = dx_flush(&c->dx);
+    }
+    if (rc != 0) {
+        dx_failed(c, rc, now_ns);
+    }
+    if (!screen_mode(c)) {
+        return;
+    }
+    if (now_ns < c->bell_until_ns && now_ns >= c->next_bell_ns) {
+        if (c->port->bell != NULL) {
+            c->port->bell();
+        }
+        c->bells++;
+        c->next_bell_ns = now_ns + CON_BELL_PERIOD_NS;
+    }
+    render(c);
+    if (c->scr.dirty != 0 || c->input_dirty) {
+        if (c->port->draw != NULL) {
+            (void)c->port->draw(&c->scr);
+        }
+        c->scr.dirty = 0;
+    }
+    c->alerts_dirty = c->input_dirty = c->status_dirty = false;
+}
+
+/* ---- life cycle ---- */
+
+int con_init(con_t *c, const con_cfg_t *cfg)
+{
+    memset(c, 0, sizeof *c);
+    c->cfg = *cfg;
+    c->port = cfg->port;
+    alert_list_init(&c->alerts, ALERT_LIST_MIN);
+    con_edit_init(&c->edit);
+    dx_init(&c->dx, cfg->dx_sink, cfg->dataset_name);
+    con_screen_init(&c->scr);
+    if (c->port != NULL && c->port->open != NULL) {
+        int rc = c->port->open();
+        if (rc != 0) {
+            return rc;
+        }
+    }
+    if (screen_mode(c) && c->port->size != NULL) {
+        int rows = CON_ROWS, cols = CON_COLS;
+        if (c->port->size(&rows, &cols) == 0) {
+            con_screen_size(&c->scr, rows, cols);
+        }
+    }
+    return 0;
+}
+
+void con_close(con_t *c)
+{
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    int rc = dx_note_lost(&c->dx, evt_dropped(), gmt, frame);
+    if (rc == 0) {
+        rc = dx_stop(&c->dx);
+    }
+    if (rc != 0) {
+        dx_failed(c, rc, 0);
+    }
+    if (screen_mode(c)) {
+        render(c);
+        if (c->port->draw != NULL) {
+            (void)c->port->draw(&c->scr);
+        }
+    }
+    if (c->port != NULL && c->port->close != NULL) {
+        c->port->close();
+    }
+}
+
+bool con_quit_requested(const con_t *c)
+{
+    return c->quit;
+}
+
+const alert_list_t *con_alerts(const con_t *c)
+{
+    return &c->alerts;
+}
+
+const dx_writer_t *con_dx(const con_t *c)
+{
+    return &c->dx;
+}
+
+const con_screen_t *con_screen(const con_t *c)
+{
+    return &c->scr;
+}

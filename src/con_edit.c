@@ -1,0 +1,128 @@
+/* con_edit.c - the console's line editor (see con_edit.h). */
+#include "con_edit.h"
+
+#include <string.h>
+
+#include "txt.h"
+
+void con_edit_init(con_edit_t *e)
+{
+    memset(e, 0, sizeof *e);
+}
+
+static void set_line(con_edit_t *e, const char *s)
+{
+    e->len = (uint32_t)txt_copy(e->line, sizeof e->line, s);
+    e->cur = e->len;
+}
+
+static void remember(con_edit_t *e)
+{
+    if (e->len == 0) {
+        return;
+    }
+    if (e->nhist > 0 && strcmp(e->hist[e->nhist - 1], e->line) == 0) {
+        return;   /* no duplicates in a row */
+    }
+    if (e->nhist == CON_HISTORY) {
+        memmove(e->hist[0], e->hist[1], sizeof e->hist[0] * (CON_HISTORY - 1));
+        e->nhist--;
+    }
+    txt_copy(e->hist[e->nhist++], sizeof e->hist[0], e->line);
+}
+
+int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed)
+{
+    if (key == '\t') {
+        key = ' ';   /* blanks and tabs are the same to the language */
+    }
+    if (key >= 0x20 && key <= 0x7e) {
+        if (e->len >= CON_EDIT_MAX) {
+            e->overflow = true;
+            return CON_EDIT_REFUSED;
+        }
+        memmove(e->line + e->cur + 1, e->line + e->cur, e->len - e->cur + 1);
+        e->line[e->cur++] = (char)key;
+        e->len++;
+        e->hpos = e->nhist;
+        return CON_EDIT_NONE;
+    }
+    switch (key) {
+    case CON_KEY_ENTER:
+        txt_copy(out, cap, e->line);
+        if (overflowed != NULL) {
+            *overflowed = e->overflow;
+        }
+        remember(e);
+        e->len = e->cur = 0;
+        e->line[0] = '\0';
+        e->overflow = false;
+        e->hpos = e->nhist;
+        return CON_EDIT_SUBMIT;
+    case CON_KEY_BACKSPACE:
+        if (e->cur == 0) {
+            return CON_EDIT_REFUSED;
+        }
+        memmove(e->line + e->cur - 1, e->line + e->cur, e->len - e->cur + 1);
+        e->cur--;
+        e->len--;
+        return CON_EDIT_NONE;
+    case CON_KEY_DELETE:
+        if (e->cur == e->len) {
+            return CON_EDIT_REFUSED;
+        }
+        memmove(e->line + e->cur, e->line + e->cur + 1, e->len - e->cur);
+        e->len--;
+        return CON_EDIT_NONE;
+    case CON_KEY_LEFT:
+        if (e->cur > 0) {
+            e->cur--;
+        }
+        return CON_EDIT_NONE;
+    case CON_KEY_RIGHT:
+        if (e->cur < e->len) {
+            e->cur++;
+        }
+        return CON_EDIT_NONE;
+    case CON_KEY_HOME:
+        e->cur = 0;
+        return CON_EDIT_NONE;
+    case CON_KEY_END:
+        e->cur = e->len;
+        return CON_EDIT_NONE;
+    case CON_KEY_KILL:
+        e->len = e->cur = 0;
+        e->line[0] = '\0';
+        e->overflow = false;
+        return CON_EDIT_NONE;
+    case CON_KEY_UP:
+        if (e->hpos == 0 || e->nhist == 0) {
+            return CON_EDIT_REFUSED;
+        }
+        if (e->hpos > e->nhist) {
+            e->hpos = e->nhist;
+        }
+        e->hpos--;
+        set_line(e, e->hist[e->hpos]);
+        return CON_EDIT_NONE;
+    case CON_KEY_DOWN:
+        if (e->hpos >= e->nhist) {
+            return CON_EDIT_REFUSED;
+        }
+        e->hpos++;
+        set_line(e, e->hpos < e->nhist ? e->hist[e->hpos] : "");
+        return CON_EDIT_NONE;
+    default:
+        return CON_EDIT_OTHER;
+    }
+}
+
+const char *con_edit_line(const con_edit_t *e)
+{
+    return e->line;
+}
+
+uint32_t con_edit_cursor(const con_edit_t *e)
+{
+    return e->cur;
+}
