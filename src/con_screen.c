@@ -329,8 +329,8 @@ void con_fmt_status_line(char *out, size_t cap, const ins_snapshot_t *s,
                                  : (s->dx == INS_DX_ON ? "ON" : "OFF");
     snprintf(out, cap,
              "%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
-             "lat %.5f lon %.5f link %s dx %s",
+             "lat %.5f lon %.5f link %s dx %s status 0x%04X",
              gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
              m->pitch_deg, m->lat_rad * RAD2DEG, m->lon_rad * RAD2DEG,
-             proto_link_name(s->link), dxs);
+             proto_link_name(s->link), dxs, (unsigned)s->status);
 }
