@@ -12,6 +12,7 @@
 #ifndef CMD_H
 #define CMD_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -49,6 +50,10 @@ cmd_fault_stage_t *cmd_fault_stage(void);
 void cmd_staged(uint16_t *params, uint16_t *faults);
 /* The current DX session number (incremented by every accepted DX ON). */
 uint32_t cmd_dx_session(void);
+/* QUIT was executed (frame context). The host's frame function stops the
+ * timer after that frame, so a scripted QUIT ends a virtual-time run at
+ * the same frame every time; the background also gets EVT_CON_QUIT. */
+bool cmd_quit_requested(void);
 
 /* ---- scripts (ins --script): "@<simulation seconds> <command>" lines ----
  * Loaded once before the frames start (background), executed by the frame

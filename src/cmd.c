@@ -25,6 +25,7 @@
 static param_stage_t s_pstage;
 static cmd_fault_stage_t s_fstage;
 static uint32_t s_dx_session;      /* never reset: a stale report cannot match */
+static bool s_quit;
 
 /* the reason of a rejection, posted with the alert */
 typedef struct {
@@ -707,6 +708,7 @@ int cmd_execute(const char *line, uint64_t frame)
     } else if (strcmp(buf, "RESUME") == 0) {
         evt_simple(EVT_CONSOLE, EVT_CON_RESUME, NULL);
     } else if (strcmp(buf, "QUIT") == 0) {
+        s_quit = true;
         evt_simple(EVT_CONSOLE, EVT_CON_QUIT, NULL);
     } else if (strcmp(buf, "RESETGYRO") == 0) {
         reset_gyro(frame);
@@ -737,6 +739,7 @@ int cmd_execute(const char *line, uint64_t frame)
 
 void cmd_init(void)
 {
+    s_quit = false;
     param_stage_clear(&s_pstage);
     fault_stage_clear();
     cmd_script_load("", 0, NULL);
@@ -782,4 +785,9 @@ void cmd_staged(uint16_t *params, uint16_t *faults)
 uint32_t cmd_dx_session(void)
 {
     return s_dx_session;
+}
+
+bool cmd_quit_requested(void)
+{
+    return s_quit;
 }

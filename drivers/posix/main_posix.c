@@ -189,6 +189,16 @@ static char *read_file(const char *path, size_t *len, size_t max)
     return buf;
 }
 
+/* The frame function: the INS's frame, then a QUIT executed in it stops
+ * the timer after this very frame (deterministic in virtual time). */
+static void host_frame(void *ctx, uint64_t frame)
+{
+    ins_frame(ctx, frame);
+    if (cmd_quit_requested()) {
+        port_timer_stop();
+    }
+}
+
 /* ---- background ---- */
 
 typedef struct {
@@ -435,7 +445,7 @@ int main(int argc, char **argv)
         .max_frames = simtime_frames(o.duration_s),
         .max_catchup = 8,
         .rt_priority = o.rt_priority,
-        .fn = ins_frame,
+        .fn = host_frame,
         .ctx = NULL,
     };
     uint64_t wall0 = port_clock_ns();

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cmd.h"
 #include "con_edit.h"
 #include "con_screen.h"
 #include "con_testkit.h"
@@ -307,6 +308,7 @@ static void test_console_screen(void)
     kit_key(CON_KEY_ENTER);
     kit_run(2);
     CHECK(con_quit_requested(&kit_con));
+    CHECK(cmd_quit_requested());   /* the host stops the timer after this frame */
     con_close(&kit_con);
 }
 
