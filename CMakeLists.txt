@@ -69,6 +69,9 @@ include(cmake/ins_postlink.cmake OPTIONAL)
 
 add_subdirectory(tools)
 add_subdirectory(bench)
+if(INS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(INS_TESTS)
   enable_testing()
