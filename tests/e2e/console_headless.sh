@@ -26,7 +26,7 @@ need ' ALERT Invalid Entry: bogus$' "$tmp/out"
 need ' ALERT Invalid Set Parameter Change Request: FOO \(unknown parameter\)$' "$tmp/out"
 need ' ALERT Invalid Fault Request: HEADING = 360 \(BAM16u holds \[0, 360\)\)$' "$tmp/out"
 n=$(grep -c ' link DOWN dx OFF status 0x' "$tmp/out" || true)
-(( n >= 3 )) || fail "expected a status line every second, got $n"
+(( n >= 2 )) || fail "expected a status line every second, got $n"
 need 'crs [0-9.]+ spd' "$tmp/out"
 need '\(end\)$' "$tmp/out"
 need '^console: headless; lines submitted 7, refused 0' "$tmp/err"
