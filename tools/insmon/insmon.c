@@ -1,0 +1,588 @@
+/* insmon.c - the external monitoring system of spec 2.3: a relay between the
+ * INS and the EC that passes every byte both ways unchanged and writes a
+ * log of every word it passes, time-tagged in microseconds of
+ * CLOCK_MONOTONIC (the spec asks for 1 ms or better).
+ *
+ * Topology (works with `ins --link pty:PATH`):
+ *
+ *     ins --link pty:INS_PATH          insmon --ins INS_PATH --ec EC_PATH
+ *       [pty master]==[slave INS_PATH]<->insmon<->[master]==[slave EC_PATH]
+ *                                                        ecsim --link pty:EC_PATH
+ *
+ * insmon opens the INS's pty slave as its INS-side port, and creates a new
+ * pty for the EC side, keeping its slave open itself (so the EC may close
+ * and reopen it) and making EC_PATH a symbolic link to it.
+ *
+ * Log: one word a line,
+ *     <t_us> <dir> <line> 0x<value> <decode>
+ * dir I>E (INS to EC) or E>I (EC to INS); line EF or D (data); decode the EF
+ * name, or the word's place in the message being transferred and the field
+ * it carries (msg.h), decoded on its last word. Bytes the resynchronisation
+ * discards are logged as "<t_us> <dir> BAD <n>". Lines starting '#' are
+ * comments. Timestamps are taken when the read that completed the word
+ * returned. */
+#include <errno.h>
+#include <fcntl.h>
+#include <getopt.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "msg.h"
+#include "pio_frame.h"
+
+#define EXIT_USAGE 2
+
+static volatile sig_atomic_t s_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    s_stop = 1;
+}
+
+static uint64_t now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+/* ---- byte queue toward one side ---- */
+
+typedef struct {
+    uint8_t *b;
+    size_t off, len, cap;
+} bq_t;
+
+static int bq_put(bq_t *q, const uint8_t *p, size_t n)
+{
+    if (q->off > 0 && q->off + q->len + n > q->cap) {
+        memmove(q->b, q->b + q->off, q->len);
+        q->off = 0;
+    }
+    if (q->len + n > q->cap) {
+        size_t cap = q->cap ? q->cap : 8192;
+        while (cap < q->len + n) {
+            cap *= 2;
+        }
+        uint8_t *nb = realloc(q->b, cap);
+        if (nb == NULL) {
+            return -ENOMEM;
+        }
+        q->b = nb;
+        q->cap = cap;
+    }
+    memcpy(q->b + q->off + q->len, p, n);
+    q->len += n;
+    return 0;
+}
+
+/* Write what the fd takes. Returns 0 or a negative errno (peer gone). */
+static int bq_flush(bq_t *q, int fd)
+{
+    while (q->len > 0) {
+        ssize_t n = write(fd, q->b + q->off, q->len);
+        if (n > 0) {
+            q->off += (size_t)n;
+            q->len -= (size_t)n;
+            continue;
+        }
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n < 0 && errno == EAGAIN) {
+            return 0;
+        }
+        return n < 0 ? -errno : -EIO;
+    }
+    q->off = 0;
+    return 0;
+}
+
+/* ---- one direction's decoder and message tracker ---- */
+
+typedef struct {
+    const char *name;        /* "I>E" or "E>I" */
+    pio_dec_t dec;
+    bool open;               /* between SOM/SOTM and EOM */
+    unsigned idx;            /* words of the open transfer so far */
+    uint8_t type;
+    msg_buf_t m;
+    uint64_t words, bad_bytes;
+} dir_t;
+
+static const char *type_tag(uint8_t type)
+{
+    switch (type) {
+    case MSG_TYPE_ATTITUDE: return "ATT";
+    case MSG_TYPE_NAV: return "NAV";
+    case MSG_TYPE_TIME_STATUS: return "TS";
+    case MSG_TYPE_TEST: return "TEST";
+    case MSG_TYPE_SELECT: return "SELECT";
+    case MSG_TYPE_NAVSAT: return "NAVSAT";
+    default: return "type?";
+    }
+}
+
+static void fmt_value(char *out, size_t len, msg_enc_t enc, double v)
+{
+    switch (enc) {
+    case MSG_ENC_TIME32: {
+        uint32_t ms = (uint32_t)v;
+        snprintf(out, len, "%02u:%02u:%02u.%03u", ms / 3600000u, ms / 60000u % 60u,
+                 ms / 1000u % 60u, ms % 1000u);
+        break;
+    }
+    case MSG_ENC_RAW16: snprintf(out, len, "0x%04X", (unsigned)v); break;
+    case MSG_ENC_BAM32S: snprintf(out, len, "%.7f", v); break;
+    case MSG_ENC_DIST32: snprintf(out, len, "%.3f", v); break;
+    default: snprintf(out, len, "%.4f", v); break;
+    }
+}
+
+/* The decode column of a data word: word i (1-based) of the open transfer. */
+static void decode_data(dir_t *d, uint16_t w, char *out, size_t len)
+{
+    if (!d->open) {
+        snprintf(out, len, "stray (no transfer open)");
+        return;
+    }
+    unsigned i = ++d->idx;
+    if (i <= MSG_MAX_WORDS) {
+        d->m.w[i - 1] = w;
+        d->m.n = (uint8_t)i;
+    }
+    if (i == 1) {
+        d->type = (uint8_t)(w >> 8);
+        unsigned n = msg_type_words(d->type);
+        snprintf(out, len, "w1 header %s n=%u%s", type_tag(d->type), w & 0xFFu,
+                 n != 0 && (w & 0xFFu) == n ? "" : " (bad)");
+        return;
+    }
+    unsigned N = msg_type_words(d->type);
+    if (i == 2) {
+        snprintf(out, len, "w2 test%s", w == MSG_TEST_WORD_FIRST ? "" : " (bad)");
+        return;
+    }
+    if (N != 0 && i == N) {
+        snprintf(out, len, "w%u test%s", i, w == MSG_TEST_WORD_LAST ? "" : " (bad)");
+        return;
+    }
+    if (N == 0 || i > N) {
+        snprintf(out, len, "w%u (beyond the message)", i);
+        return;
+    }
+    if (d->type == MSG_TYPE_TEST) {
+        snprintf(out, len, "w%u pattern%s", i, w == msg_test_word(i - 1) ? "" : " (bad)");
+        return;
+    }
+    if (d->type == MSG_TYPE_SELECT) {
+        snprintf(out, len, "w%u DATA_ID=0x%04X", i, w);
+        return;
+    }
+    for (int f = 0; f < MSG_F_COUNT; f++) {
+        const msg_field_t *fd = msg_field((msg_field_id_t)f);
+        if (fd->type != d->type) {
+            continue;
+        }
+        unsigned nw = msg_enc_words(fd->enc);
+        if (i == fd->word && nw == 2) {
+            snprintf(out, len, "w%u %s (msw)", i, fd->name);
+            return;
+        }
+        if (i == fd->word + nw - 1) {
+            /* the field is complete: decode it from the words so far */
+            msg_buf_t full = d->m;
+            full.n = (uint8_t)N;
+            double v;
+            char vb[40] = "?";
+            if (msg_get_field(&full, (msg_field_id_t)f, &v) == 0) {
+                fmt_value(vb, sizeof vb, fd->enc, v);
+            }
+            snprintf(out, len, "w%u %s=%s", i, fd->name, vb);
+            return;
+        }
+    }
+    snprintf(out, len, "w%u", i);
+}
+
+static void decode_ef(dir_t *d, uint16_t w, char *out, size_t len)
+{
+    const char *name = pio_ef_name(w);
+    if (w == PIO_EF_SOM || w == PIO_EF_SOTM) {
+        d->open = true;
+        d->idx = 0;
+        d->type = 0;
+        memset(&d->m, 0, sizeof d->m);
+        snprintf(out, len, "%s", name);
+    } else if (w == PIO_EF_EOM) {
+        if (d->open) {
+            snprintf(out, len, "EOM (%s, %u words)", type_tag(d->type), d->idx);
+        } else {
+            snprintf(out, len, "EOM (no transfer open)");
+        }
+        d->open = false;
+    } else if (w == PIO_EF_ATTN1 || w == PIO_EF_ATTN2 || w == PIO_EF_ATTN4) {
+        d->open = false;
+        snprintf(out, len, "%s", name);
+    } else if (name != NULL) {
+        snprintf(out, len, "%s", name);
+    } else {
+        snprintf(out, len, "unknown EF");
+    }
+}
+
+/* Bytes passed in one direction at time t: log every completed word. */
+static void log_bytes(FILE *log, dir_t *d, const uint8_t *b, size_t n, uint64_t t_ns)
+{
+    uint64_t us = t_ns / 1000u;
+    uint32_t before = d->dec.discarded;
+    for (size_t i = 0; i < n; i++) {
+        pio_kind_t kind;
+        uint16_t w;
+        uint32_t disc = d->dec.discarded;
+        if (!pio_dec_push(&d->dec, b[i], &kind, &w)) {
+            continue;
+        }
+        if (d->dec.discarded != disc && log != NULL) {
+            /* garbage right before this word: keep the order in the log */
+            fprintf(log, "%llu %s BAD %u\n", (unsigned long long)us, d->name,
+                    d->dec.discarded - before);
+            before = d->dec.discarded;
+        }
+        d->words++;
+        char dec[160];
+        if (kind == PIO_EF) {
+            decode_ef(d, w, dec, sizeof dec);
+        } else {
+            decode_data(d, w, dec, sizeof dec);
+        }
+        if (log != NULL) {
+            fprintf(log, "%llu %s %s 0x%04X %s\n", (unsigned long long)us, d->name,
+                    kind == PIO_EF ? "EF" : "D", w, dec);
+        }
+    }
+    if (d->dec.discarded != before && log != NULL) {
+        fprintf(log, "%llu %s BAD %u\n", (unsigned long long)us, d->name,
+                d->dec.discarded - before);
+    }
+    d->bad_bytes = d->dec.discarded;
+}
+
+/* ---- ports ---- */
+
+static int raw_tty(int fd)
+{
+    struct termios tio;
+    if (tcgetattr(fd, &tio) != 0) {
+        return -errno;
+    }
+    cfmakeraw(&tio);
+    tio.c_cc[VMIN] = 1;
+    tio.c_cc[VTIME] = 0;
+    return tcsetattr(fd, TCSANOW, &tio) == 0 ? 0 : -errno;
+}
+
+/* The INS side: the INS's pty slave. -EAGAIN: not there yet. */
+static int open_ins(const char *path)
+{
+    int fd = open(path, O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (fd < 0) {
+        return errno == ENOENT || errno == EIO || errno == ENXIO ? -EAGAIN : -errno;
+    }
+    if (!isatty(fd) || raw_tty(fd) != 0) {
+        close(fd);
+        return -ENOTTY;
+    }
+    tcflush(fd, TCIOFLUSH);
+    return fd;
+}
+
+typedef struct {
+    int master, slave;
+    char slave_name[128];
+    char link[512];
+} ec_pty_t;
+
+static int open_ec_pty(ec_pty_t *p, const char *path)
+{
+    int m = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (m < 0) {
+        return -errno;
+    }
+    if (grantpt(m) != 0 || unlockpt(m) != 0 || ptsname(m) == NULL) {
+        int e = -errno;
+        close(m);
+        return e;
+    }
+    snprintf(p->slave_name, sizeof p->slave_name, "%s", ptsname(m));
+    int s = open(p->slave_name, O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (s < 0) {
+        int e = -errno;
+        close(m);
+        return e;
+    }
+    if (raw_tty(s) != 0) {
+        close(s);
+        close(m);
+        return -ENOTTY;
+    }
+    struct stat st;
+    if (lstat(path, &st) == 0) {
+        if (!S_ISLNK(st.st_mode)) {
+            close(s);
+            close(m);
+            return -EEXIST;     /* never replace a real file */
+        }
+        unlink(path);
+    }
+    if (symlink(p->slave_name, path) != 0) {
+        int e = -errno;
+        close(s);
+        close(m);
+        return e;
+    }
+    snprintf(p->link, sizeof p->link, "%s", path);
+    p->master = m;
+    p->slave = s;
+    return 0;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: insmon --ins PATH --ec PATH [options]\n"
+        "  --ins PATH              the INS's pty (the symlink of ins --link pty:PATH)\n"
+        "  --ec PATH               create a pty for the EC; PATH becomes a symlink to it\n"
+        "  --log FILE              the word log (default: standard output)\n"
+        "  --duration SECONDS      stop after this long (default: until SIGINT)\n"
+        "  --connect-timeout SECONDS  wait this long for the INS's pty (default 10)\n"
+        "  --help                  this text\n"
+        "log: <t_us CLOCK_MONOTONIC> <I>E|E>I> <EF|D> 0x<word> <decode>;\n"
+        "     <t_us> <dir> BAD <n> for bytes the resynchronisation discarded\n");
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option lo[] = {
+        {"ins", required_argument, NULL, 'i'},
+        {"ec", required_argument, NULL, 'e'},
+        {"log", required_argument, NULL, 'l'},
+        {"duration", required_argument, NULL, 'd'},
+        {"connect-timeout", required_argument, NULL, 'c'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    const char *ins_path = NULL, *ec_path = NULL, *log_path = NULL;
+    double duration_s = 0, connect_s = 10;
+    int c;
+    char *end;
+    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+        switch (c) {
+        case 'i': ins_path = optarg; break;
+        case 'e': ec_path = optarg; break;
+        case 'l': log_path = optarg; break;
+        case 'd':
+            duration_s = strtod(optarg, &end);
+            if (*end != '\0' || !(duration_s > 0)) {
+                fprintf(stderr, "insmon: --duration wants a positive number of seconds\n");
+                return EXIT_USAGE;
+            }
+            break;
+        case 'c':
+            connect_s = strtod(optarg, &end);
+            if (*end != '\0' || !(connect_s >= 0)) {
+                fprintf(stderr, "insmon: --connect-timeout wants a number of seconds\n");
+                return EXIT_USAGE;
+            }
+            break;
+        case 'h': usage(stdout); return 0;
+        default: usage(stderr); return EXIT_USAGE;
+        }
+    }
+    if (ins_path == NULL || ec_path == NULL || optind != argc) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+
+    FILE *log = stdout;
+    if (log_path != NULL) {
+        log = fopen(log_path, "w");
+        if (log == NULL) {
+            fprintf(stderr, "insmon: %s: %s\n", log_path, strerror(errno));
+            return 1;
+        }
+    }
+    static char logbuf[1 << 16];
+    setvbuf(log, logbuf, _IOFBF, sizeof logbuf);
+
+    uint64_t t0 = now_ns();
+    int ins_fd = -1;
+    while (!s_stop) {
+        ins_fd = open_ins(ins_path);
+        if (ins_fd >= 0 || ins_fd != -EAGAIN) {
+            break;
+        }
+        if (now_ns() - t0 > (uint64_t)(connect_s * 1e9)) {
+            break;
+        }
+        struct timespec ts = {0, 20000000};
+        nanosleep(&ts, NULL);
+    }
+    if (ins_fd < 0) {
+        fprintf(stderr, "insmon: %s: %s\n", ins_path,
+                ins_fd == -EAGAIN ? "did not appear" : strerror(-ins_fd));
+        return 1;
+    }
+    ec_pty_t ec;
+    int rc = open_ec_pty(&ec, ec_path);
+    if (rc != 0) {
+        fprintf(stderr, "insmon: --ec %s: %s\n", ec_path, strerror(-rc));
+        close(ins_fd);
+        return 1;
+    }
+    fprintf(stderr, "insmon: INS side %s, EC side pty %s <- %s\n", ins_path, ec.slave_name,
+            ec_path);
+    fprintf(log, "# insmon: INS side %s, EC side %s <- %s\n", ins_path, ec.slave_name, ec_path);
+    fprintf(log, "# t_us(CLOCK_MONOTONIC) dir(I>E: INS to EC, E>I: EC to INS) line value decode\n");
+    fflush(log);
+
+    dir_t ie = {.name = "I>E"}, ei = {.name = "E>I"};
+    pio_dec_init(&ie.dec);
+    pio_dec_init(&ei.dec);
+    bq_t to_ec = {0}, to_ins = {0};
+    uint64_t end_ns = duration_s > 0 ? t0 + (uint64_t)(duration_s * 1e9) : 0;
+    uint64_t last_flush = now_ns();
+    uint64_t bytes_ie = 0, bytes_ei = 0, ins_reopens = 0;
+    int exit_code = 0;
+
+    while (!s_stop) {
+        uint64_t now = now_ns();
+        if (end_ns != 0 && now >= end_ns) {
+            break;
+        }
+        if (ins_fd < 0) {
+            /* the INS went away: wait for it to come back on the same path */
+            ins_fd = open_ins(ins_path);
+            if (ins_fd < 0) {
+                struct timespec ts = {0, 20000000};
+                nanosleep(&ts, NULL);
+                continue;
+            }
+            ins_reopens++;
+            pio_dec_init(&ie.dec);
+            ie.open = false;
+            fprintf(log, "# %llu INS side reopened\n", (unsigned long long)(now / 1000u));
+        }
+        struct pollfd pf[2] = {
+            {ins_fd, (short)(POLLIN | (to_ins.len ? POLLOUT : 0)), 0},
+            {ec.master, (short)(POLLIN | (to_ec.len ? POLLOUT : 0)), 0},
+        };
+        int pr = poll(pf, 2, 20);
+        if (pr < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            fprintf(stderr, "insmon: poll: %s\n", strerror(errno));
+            exit_code = 1;
+            break;
+        }
+        uint8_t buf[8192];
+        bool ins_gone = false;
+        if (pf[0].revents & (POLLIN | POLLHUP | POLLERR)) {
+            for (;;) {
+                ssize_t n = read(ins_fd, buf, sizeof buf);
+                if (n > 0) {
+                    uint64_t t = now_ns();
+                    bytes_ie += (uint64_t)n;
+                    if (bq_put(&to_ec, buf, (size_t)n) != 0) {
+                        fprintf(stderr, "insmon: out of memory\n");
+                        return 1;
+                    }
+                    /* relay first, log after: the log never delays a word */
+                    bq_flush(&to_ec, ec.master);
+                    log_bytes(log, &ie, buf, (size_t)n, t);
+                    continue;
+                }
+                if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
+                    break;
+                }
+                ins_gone = true;
+                break;
+            }
+        }
+        if (pf[1].revents & POLLIN) {
+            for (;;) {
+                ssize_t n = read(ec.master, buf, sizeof buf);
+                if (n > 0) {
+                    uint64_t t = now_ns();
+                    bytes_ei += (uint64_t)n;
+                    if (bq_put(&to_ins, buf, (size_t)n) != 0) {
+                        fprintf(stderr, "insmon: out of memory\n");
+                        return 1;
+                    }
+                    if (ins_fd >= 0 && bq_flush(&to_ins, ins_fd) != 0) {
+                        ins_gone = true;
+                    }
+                    log_bytes(log, &ei, buf, (size_t)n, t);
+                    continue;
+                }
+                break;  /* EAGAIN; the master never hangs up: we hold the slave */
+            }
+        }
+        if (!ins_gone && to_ins.len && bq_flush(&to_ins, ins_fd) != 0) {
+            ins_gone = true;
+        }
+        if (to_ec.len) {
+            bq_flush(&to_ec, ec.master);
+        }
+        if (ins_gone) {
+            fprintf(stderr, "insmon: the INS side closed; waiting for it to come back\n");
+            fprintf(log, "# %llu INS side closed\n", (unsigned long long)(now_ns() / 1000u));
+            close(ins_fd);
+            ins_fd = -1;
+            to_ins.len = to_ins.off = 0;
+        }
+        if (now_ns() - last_flush > 100000000u) {
+            fflush(log);
+            last_flush = now_ns();
+        }
+    }
+    fprintf(log, "# end: I>E %llu bytes %llu words %llu discarded; E>I %llu bytes %llu words "
+            "%llu discarded\n", (unsigned long long)bytes_ie, (unsigned long long)ie.words,
+            (unsigned long long)ie.bad_bytes, (unsigned long long)bytes_ei,
+            (unsigned long long)ei.words, (unsigned long long)ei.bad_bytes);
+    if (fflush(log) != 0 || (log != stdout && fclose(log) != 0)) {
+        fprintf(stderr, "insmon: log write error\n");
+        exit_code = 1;
+    }
+    fprintf(stderr, "insmon: I>E %llu words (%llu bytes discarded), E>I %llu words (%llu "
+            "discarded), INS side reopened %llu times\n", (unsigned long long)ie.words,
+            (unsigned long long)ie.bad_bytes, (unsigned long long)ei.words,
+            (unsigned long long)ei.bad_bytes, (unsigned long long)ins_reopens);
+    if (ins_fd >= 0) {
+        close(ins_fd);
+    }
+    unlink(ec.link);
+    close(ec.slave);
+    close(ec.master);
+    free(to_ec.b);
+    free(to_ins.b);
+    return exit_code;
+}
