@@ -8,8 +8,11 @@
  * pty: the INS keeps the slave open itself, so a peer that closes and
  * reopens the slave finds the link as it left it (and the master never
  * reads EIO); a peer should flush the slave's input when it opens it.
- * FIFO pair: ec2ins is opened O_RDWR (the INS is always one of its writers,
- * so an EC that closes never causes end-of-file storms); ins2ec is opened
+ * FIFO pair: ec2ins is opened O_RDONLY (the SIGIO fd) and once more
+ * O_WRONLY (never written: the INS is always one of its writers, so an EC
+ * that closes never causes end-of-file storms). Not one O_RDWR fd: Linux
+ * signals a pipe's O_ASYNC writers after every read, even one that returns
+ * EAGAIN, so an O_RDWR O_ASYNC fd raises SIGIO forever. ins2ec is opened
  * O_WRONLY|O_NONBLOCK, which fails while no EC reads it. Until an EC opens
  * it, and again after a write finds the reader gone (EPIPE), output is
  * discarded and counted and the background retries the open. */
@@ -35,6 +38,7 @@ static int s_rx_fd = -1;
 static atomic_int s_tx_fd = -1;
 static atomic_int s_dead_fd = -1;     /* tx fd found dead, closed by the background */
 static int s_slave_fd = -1;
+static int s_fifo_keep_fd = -1;       /* ec2ins held open for writing, never written */
 static char s_link_path[512];         /* pty symlink we made */
 static char s_tx_path[512];
 static char s_desc[1200];
@@ -190,16 +194,24 @@ static int open_fifo(const char *dir)
     if (rc != 0) {
         return rc;
     }
-    int fd = open(rx, O_RDWR | O_NONBLOCK);
+    int fd = open(rx, O_RDONLY | O_NONBLOCK);
     if (fd < 0) {
         return -errno;
     }
+    int keep = open(rx, O_WRONLY | O_NONBLOCK);   /* succeeds: fd is a reader */
+    if (keep < 0) {
+        rc = -errno;
+        close(fd);
+        return rc;
+    }
     rc = set_async(fd);
     if (rc != 0) {
+        close(keep);
         close(fd);
         return rc;
     }
     s_rx_fd = fd;
+    s_fifo_keep_fd = keep;
     try_open_tx();
     snprintf(s_desc, sizeof s_desc, "fifo %s (ec2ins, ins2ec)", dir);
     return 0;
@@ -240,6 +252,10 @@ void port_link_close(void)
     if (s_slave_fd >= 0) {
         close(s_slave_fd);
         s_slave_fd = -1;
+    }
+    if (s_fifo_keep_fd >= 0) {
+        close(s_fifo_keep_fd);
+        s_fifo_keep_fd = -1;
     }
     if (s_link_path[0] != '\0') {
         unlink(s_link_path);
