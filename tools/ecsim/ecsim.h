@@ -28,6 +28,7 @@ typedef enum {
     ECF_BADPATTERN,  /* @T: select data with a wrong test word */
     ECF_BADTEST,     /* (none): first K enabling attempts; @T: an attempt now */
     ECF_GARBAGE,     /* @T: BYTES bytes that never form a frame */
+    ECF_RAWGARBAGE,  /* @T: BYTES random bytes, frames or not */
     ECF_HALFFRAME,   /* @T: the first two bytes of a frame */
     ECF_FLOOD,       /* @T: WORDS stray data words */
     ECF_EFFLOOD,     /* @T: WORDS unknown EF words */
@@ -180,7 +181,8 @@ typedef struct {
     uint32_t retransmissions_seen, ec_retransmissions, drops, silences, disconnects;
     uint32_t unexpected_acks, words_while_disabled, ignored_words, faults_injected;
     uint32_t out_queue_full, enable_failures;
-    uint64_t words_rx, words_tx, garbage_bytes, flood_words;
+    uint64_t words_rx, words_tx, garbage_bytes, flood_words, rawgarbage_bytes;
+    uint64_t last_anomaly_ns, last_msg_rx_ns;
     double resp_max_ms;
     uint32_t warnings;
     /* the state when the run ended, before ecsim's own closing ATTN4 */

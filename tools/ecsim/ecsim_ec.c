@@ -24,6 +24,7 @@
 #define ENABLE_RETRY_NS (1000 * NS_PER_MS)    /* a failed enabling is retried */
 #define ENABLE_WATCHDOG_NS (1000 * NS_PER_MS) /* UP without ENABLED this long */
 #define DISABLED_GRACE_NS (50 * NS_PER_MS)    /* words already in flight */
+#define SETTLE_NS (100 * NS_PER_MS)           /* see ecsim_ec_connected */
 #define MAX_WARNINGS 200u
 #define MAX_FIRES_PER_TICK 1000
 
@@ -65,6 +66,7 @@ static void warn(ecsim_t *ec, uint64_t now, const char *fmt, ...)
 static void warn(ecsim_t *ec, uint64_t now, const char *fmt, ...)
 {
     ec->warnings++;
+    ec->last_anomaly_ns = now;
     if (ec->warnings > MAX_WARNINGS) {
         if (ec->warnings == MAX_WARNINGS + 1) {
             fprintf(stderr, "ecsim: further warnings suppressed (see the summary)\n");
@@ -445,10 +447,25 @@ static void resp_time(ecsim_t *ec, uint64_t now)
     }
 }
 
+/* An answer (RTR, ACK, NAK, ATTN1) the output machine is not waiting for.
+ * While DOWN it is a stale word of an earlier session (a peer that went
+ * away and came back), ignored; otherwise a protocol error. */
+static bool unexpected_answer(ecsim_t *ec)
+{
+    if (ec->state == EC_DOWN || ec->state == EC_DISABLED) {
+        ec->ignored_words++;
+        return false;
+    }
+    ec->protocol_errors++;
+    return true;
+}
+
 static void on_rtr(ecsim_t *ec, uint64_t now)
 {
     if (ec->out != O_WAIT_RTR) {
-        ec->protocol_errors++;
+        if (!unexpected_answer(ec)) {
+            return;
+        }
         warn(ec, now, "RTR with nothing awaiting it");
         return;
     }
@@ -465,7 +482,9 @@ static void on_rtr(ecsim_t *ec, uint64_t now)
 static void on_ack(ecsim_t *ec, uint64_t now)
 {
     if (ec->out != O_WAIT_ACK) {
-        ec->protocol_errors++;
+        if (!unexpected_answer(ec)) {
+            return;
+        }
         warn(ec, now, "ACK with nothing awaiting it");
         return;
     }
@@ -476,7 +495,9 @@ static void on_ack(ecsim_t *ec, uint64_t now)
 static void on_nak(ecsim_t *ec, uint64_t now)
 {
     if (ec->out == O_IDLE) {
-        ec->protocol_errors++;
+        if (!unexpected_answer(ec)) {
+            return;
+        }
         warn(ec, now, "NAK with nothing awaiting it");
         return;
     }
@@ -674,6 +695,7 @@ static void became_enabled(ecsim_t *ec, uint64_t now)
 static void on_message(ecsim_t *ec, const msg_buf_t *m, bool retrans, uint64_t now)
 {
     uint8_t type = (uint8_t)(m->w[0] >> 8);
+    ec->last_msg_rx_ns = now;
     char line[512];
     snprintf(line, sizeof line, "#%u %s%s", ec->in.no, type_tag(type), retrans ? " (again)" : "");
     check_fields(ec, m, now, line, sizeof line);
@@ -733,7 +755,9 @@ static void on_eom(ecsim_t *ec, uint64_t now)
         return;
     }
     uint8_t type = (uint8_t)(m.w[0] >> 8);
-    bool retrans = ec->have_last[type] && memcmp(&ec->last[type], &m, sizeof m) == 0;
+    /* the test message is the same every time: never a "retransmission" */
+    bool retrans = type != MSG_TYPE_TEST && ec->have_last[type] &&
+                   memcmp(&ec->last[type], &m, sizeof m) == 0;
     ec->last[type] = m;
     ec->have_last[type] = true;
     if (retrans) {
@@ -761,10 +785,19 @@ static void on_eom(ecsim_t *ec, uint64_t now)
 
 static void on_attn1(ecsim_t *ec, uint64_t now)
 {
+    /* the INS times out only on its input, which opens with its RTR: before
+     * the words of ours it waits for, an ATTN1 is not about us */
+    if (ec->out != O_WAIT_ACK) {
+        if (unexpected_answer(ec)) {
+            warn(ec, now, "ATTN1 with no transfer of ours awaiting it");
+        }
+        return;
+    }
     ec->attn1_received++;
     warn(ec, now, "ATTN1 from the INS: it timed out on our transfer");
-    in_abort(ec);
-    if (ec->out != O_IDLE) {
+    /* it abandoned its input, our output; a transfer of its own toward us
+     * goes on (the INS keeps it open) */
+    {
         if (ec->cur.purpose == OT_TEST) {
             enable_retry_later(ec, now);
         } else {
@@ -867,6 +900,22 @@ static void fire(ecsim_t *ec, ecsim_fault_t *f, uint64_t now)
         }
         shadow_flush(ec);
         break;
+    case ECF_RAWGARBAGE:
+        /* anything, line codes included: it may form frames and break
+         * transfers; the shadow follows, so our own frames stay whole */
+        if (ecsim_link_pending(ec->link) > ECSIM_QUEUE_SOFT_CAP) {
+            ec->link->tx_dropped += f->count;
+            break;
+        }
+        for (uint32_t i = 0; i < f->count; i++) {
+            uint8_t b = (uint8_t)rnd(ec);
+            pio_kind_t k;
+            uint16_t w;
+            (void)pio_dec_push(&ec->shadow, b, &k, &w);
+            queue_raw(ec, &b, 1);
+        }
+        ec->rawgarbage_bytes += f->count;
+        break;
     case ECF_HALFFRAME: {
         static const uint8_t half[2] = {PIO_LINE_DATA, 0xAA};
         shadow_flush(ec);
@@ -947,7 +996,11 @@ void ecsim_ec_connected(ecsim_t *ec, uint64_t now)
 {
     pio_dec_init(&ec->shadow);
     note(ec, now, "connected: %s", ec->link->desc);
-    enable_start(ec, now, false, false);
+    /* Enabling starts a little later: what the INS sent before we came is
+     * drained meanwhile, and with a FIFO pair the INS opens ins2ec for
+     * writing from its background, a few ms after we opened it for reading
+     * (until then its answers would wait). */
+    ec->retry_at_ns = now + SETTLE_NS;
 }
 
 void ecsim_ec_disconnected(ecsim_t *ec, uint64_t now)
@@ -1133,7 +1186,12 @@ void ecsim_ec_summary(const ecsim_t *ec, FILE *f, uint64_t now)
     fprintf(f, "words_tx=%llu\n", (unsigned long long)ec->words_tx);
     fprintf(f, "garbage_bytes=%llu\n", (unsigned long long)ec->garbage_bytes);
     fprintf(f, "flood_words=%llu\n", (unsigned long long)ec->flood_words);
+    fprintf(f, "rawgarbage_bytes=%llu\n", (unsigned long long)ec->rawgarbage_bytes);
     fprintf(f, "garbage_not_sent_bytes=%llu\n", (unsigned long long)ec->link->tx_dropped);
+    fprintf(f, "last_anomaly_s=%.6f\n", ec->last_anomaly_ns
+            ? (double)(ec->last_anomaly_ns - ec->t_start_ns) / 1e9 : -1.0);
+    fprintf(f, "last_msg_s=%.6f\n", ec->last_msg_rx_ns
+            ? (double)(ec->last_msg_rx_ns - ec->t_start_ns) / 1e9 : -1.0);
     fprintf(f, "faults_injected=%u\n", ec->faults_injected);
     fprintf(f, "resp_max_ms=%.4f\n", ec->resp_max_ms);
     fprintf(f, "exit=%d\n", ecsim_ec_exit_status(ec));

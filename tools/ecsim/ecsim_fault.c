@@ -24,6 +24,7 @@ static const char *const k_names[ECF_COUNT] = {
     [ECF_BADPATTERN] = "badpattern",
     [ECF_BADTEST] = "badtest",
     [ECF_GARBAGE] = "garbage",
+    [ECF_RAWGARBAGE] = "rawgarbage",
     [ECF_HALFFRAME] = "halfframe",
     [ECF_FLOOD] = "flood",
     [ECF_EFFLOOD] = "efflood",
@@ -199,9 +200,10 @@ int ecsim_fault_parse(const char *spec, ecsim_fault_t *f, char *err, size_t errl
     case ECF_ATTN1:
     case ECF_BADTEST:
     case ECF_GARBAGE:
+    case ECF_RAWGARBAGE:
     case ECF_FLOOD:
     case ECF_EFFLOOD: {
-        uint32_t dflt = f->kind == ECF_GARBAGE ? 64u : (f->kind == ECF_FLOOD ||
+        uint32_t dflt = (f->kind == ECF_GARBAGE || f->kind == ECF_RAWGARBAGE) ? 64u : (f->kind == ECF_FLOOD ||
                         f->kind == ECF_EFFLOOD) ? 1000u : 1u;
         f->count = dflt;
         if (arg != NULL) {

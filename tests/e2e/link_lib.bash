@@ -1,0 +1,184 @@
+# link_lib.bash - shared by tests/e2e/link_*.sh (sourced, not a test itself:
+# ctest runs tests/e2e/*.sh only). Real time, the real ins and tools/ecsim.
+#
+# Environment (set by ctest): INS_BIN, INS_BUILD_DIR, INS_SOURCE_DIR.
+# The checks use ecsim's summary (key=value) and exit status, and the INS's
+# end-of-run statistics line on stderr ("link: ..., link errors N, protocol
+# errors N, NAK rx N tx N, timeouts N, retransmissions N, drops N, tx
+# overflow N"); never the INS's status line.
+
+set -u
+
+: "${INS_BIN:?INS_BIN is not set (run through ctest)}"
+: "${INS_BUILD_DIR:?INS_BUILD_DIR is not set (run through ctest)}"
+ECSIM="$INS_BUILD_DIR/tools/ecsim"
+[ -x "$ECSIM" ] || { echo "FAIL: $ECSIM not built"; exit 1; }
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/ins-e2e.XXXXXX")
+PIDS=()
+FAILS=0
+
+cleanup() {
+    for p in "${PIDS[@]}"; do
+        kill "$p" 2>/dev/null
+    done
+    sleep 0.2
+    for p in "${PIDS[@]}"; do
+        kill -9 "$p" 2>/dev/null
+    done
+    if [ "$FAILS" -eq 0 ] && [ -z "${KEEP_WORK:-}" ]; then
+        rm -rf "$WORK"
+    else
+        echo "(files kept in $WORK)"
+    fi
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+fail() {
+    echo "FAIL: $*"
+    FAILS=$((FAILS + 1))
+}
+
+pass() {
+    echo "ok: $*"
+}
+
+# start_ins NAME LINKSPEC [ins options...]: the INS in the background, its
+# stdout in $WORK/NAME.out, stderr in $WORK/NAME.err; pid in INS_PID.
+start_ins() {
+    local name=$1 link=$2
+    shift 2
+    "$INS_BIN" --link "$link" --quiet "$@" </dev/null >"$WORK/$name.out" 2>"$WORK/$name.err" &
+    INS_PID=$!
+    PIDS+=("$INS_PID")
+}
+
+# wait_path PATH: until the INS made its pty symlink or FIFOs (5 s at most).
+wait_path() {
+    local i
+    for i in $(seq 1 100); do
+        [ -e "$1" ] && return 0
+        sleep 0.05
+    done
+    fail "$1 did not appear"
+    return 1
+}
+
+# stop_ins NAME: SIGTERM, wait; the INS prints its statistics and exits 0.
+stop_ins() {
+    local name=$1 rc
+    kill -TERM "$INS_PID" 2>/dev/null
+    wait "$INS_PID"
+    rc=$?
+    if [ "$rc" -ne 0 ]; then
+        fail "ins ($name) exited with status $rc"
+        sed 's/^/  ins: /' "$WORK/$name.err" | tail -20
+    fi
+}
+
+# key FILE KEY: the value of KEY in a key=value file.
+key() {
+    sed -n "s/^$2=//p" "$1" | tail -1
+}
+
+# ins_counter NAME LABEL: a counter of the INS's "link:" statistics line,
+# e.g. ins_counter ins "link errors".
+ins_counter() {
+    local v
+    v=$(grep '^link:' "$WORK/$1.err" | tail -1 | sed -n "s/.*[ ,]$2 \([0-9][0-9]*\).*/\1/p")
+    echo "${v:-missing}"
+}
+
+# check_ins_clean NAME: every anomaly counter of the INS is zero.
+check_ins_clean() {
+    local name=$1 c v
+    if ! grep -q '^link:' "$WORK/$name.err"; then
+        fail "ins ($name): no link statistics line on stderr"
+        return
+    fi
+    for c in "link errors" "protocol errors" "NAK rx" "timeouts" "retransmissions" "drops" \
+             "tx overflow"; do
+        v=$(ins_counter "$name" "$c")
+        [ "$v" = "0" ] || fail "ins ($name): $c = $v, want 0"
+    done
+    v=$(grep '^link:' "$WORK/$name.err" | tail -1 | sed -n 's/.*NAK rx [0-9]* tx \([0-9]*\).*/\1/p')
+    [ "$v" = "0" ] || fail "ins ($name): NAKs sent = ${v:-missing}, want 0"
+}
+
+# num_check DESC VALUE OP LIMIT: awk comparison of floats.
+num_check() {
+    if awk -v v="$2" -v l="$4" "BEGIN { exit !(v $3 l) }"; then
+        pass "$1 = $2 ($3 $4)"
+    else
+        fail "$1 = $2, want $3 $4"
+    fi
+}
+
+# check_ec_clean SUMMARY: the agreed zero-error keys of ecsim.
+check_ec_clean() {
+    local s=$1 k
+    [ "$(key "$s" enabled)" = "1" ] || fail "ecsim: the link was not enabled"
+    for k in naks_sent naks_received timeouts link_errors protocol_errors invalid_msgs \
+             gaps retransmissions_seen drops range_errors silences disconnects \
+             words_while_disabled unexpected_acks; do
+        [ "$(key "$s" $k)" = "0" ] || fail "ecsim: $k = $(key "$s" $k), want 0"
+    done
+}
+
+# check_periods SUMMARY: both messages, counts and periods.
+check_periods() {
+    local s=$1 t att nav
+    t=$(key "$s" select_time_s)
+    att=$(key "$s" att_msgs)
+    nav=$(key "$s" nav_msgs)
+    # selected for t seconds: floor(t / period) + 1 messages, +-1 for the ends
+    num_check "attitude messages vs expected $(awk -v t="$t" 'BEGIN{printf "%d", t/0.06144+1}')" \
+        "$(awk -v t="$t" -v n="$att" 'BEGIN{d=n-(int(t/0.06144)+1); print d<0?-d:d}')" "<=" 1
+    num_check "navigation messages vs expected $(awk -v t="$t" 'BEGIN{printf "%d", t/0.98304+1}')" \
+        "$(awk -v t="$t" -v n="$nav" 'BEGIN{d=n-(int(t/0.98304)+1); print d<0?-d:d}')" "<=" 1
+    num_check "attitude period mean error (ms)" \
+        "$(awk -v m="$(key "$s" att_period_mean_ms)" 'BEGIN{d=m-61.44; print d<0?-d:d}')" "<" 0.1
+    num_check "navigation period mean error (ms)" \
+        "$(awk -v m="$(key "$s" nav_period_mean_ms)" 'BEGIN{d=m-983.04; print d<0?-d:d}')" "<" 1.0
+    num_check "attitude period max deviation (ms)" "$(key "$s" att_period_max_dev_ms)" "<" 15
+    num_check "navigation period max deviation (ms)" "$(key "$s" nav_period_max_dev_ms)" "<" 15
+}
+
+# run_ecsim NAME LINKSPEC [ecsim options...]: in the foreground; summary in
+# $WORK/NAME.sum, output in $WORK/NAME.out/.err; status in EC_RC.
+run_ecsim() {
+    local name=$1 link=$2
+    shift 2
+    "$ECSIM" --link "$link" --quiet --summary "$WORK/$name.sum" "$@" \
+        >"$WORK/$name.out" 2>"$WORK/$name.err"
+    EC_RC=$?
+    if [ -s "$WORK/$name.err" ]; then
+        sed 's/^/  /' "$WORK/$name.err" | head -20
+    fi
+}
+
+finish() {
+    if [ "$FAILS" -ne 0 ]; then
+        echo "$FAILS check(s) failed"
+        exit 1
+    fi
+    echo "all checks passed"
+    exit 0
+}
+
+# wait_alert NAME TEXT COUNT: until the INS printed alert TEXT COUNT times (5 s).
+wait_alert() {
+    local i
+    for i in $(seq 1 100); do
+        [ "$(grep -c "ALERT $2" "$WORK/$1.out")" -ge "$3" ] && return 0
+        sleep 0.05
+    done
+    fail "the INS did not raise '$2' (${3}x) within 5 s"
+    return 1
+}
+
+# alert_count NAME TEXT
+alert_count() {
+    grep -c "ALERT $2" "$WORK/$1.out"
+}

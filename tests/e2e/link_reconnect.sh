@@ -1,0 +1,43 @@
+#!/bin/bash
+# e2e: the peer disappears and comes back. ecsim is killed (SIGKILL, no
+# ATTN4) while the link is enabled: the INS's transfers time out, two
+# messages are dropped and the link goes DOWN; a new ecsim enables it again
+# without restarting the INS, and runs clean. Over a pty and a FIFO pair.
+. "$(dirname "$0")/link_lib.bash"
+
+reconnect_case() {
+    local kind=$1 spec=$2 path=$3
+    echo "--- $kind"
+    start_ins "ins_$kind" "$spec" --duration 60
+    wait_path "$path" || return
+    "$ECSIM" --link "$spec" --quiet >"$WORK/a_$kind.out" 2>&1 &
+    local a=$!
+    PIDS+=("$a")
+    wait_alert "ins_$kind" "EC Communications Enabled" 1 || return
+    sleep 1
+    kill -9 "$a"
+    wait "$a" 2>/dev/null
+    wait_alert "ins_$kind" "EC Communications Down" 1 && pass "$kind: link DOWN after the EC vanished"
+    [ "$(alert_count "ins_$kind" "Message Retransmission Failed")" -eq 2 ] \
+        && pass "$kind: two messages dropped" \
+        || fail "$kind: 'Message Retransmission Failed' raised $(alert_count "ins_$kind" "Message Retransmission Failed") times, want 2"
+    sleep 0.5
+    run_ecsim "b_$kind" "$spec" --select both --duration 4
+    stop_ins "ins_$kind"
+    [ "$EC_RC" -eq 0 ] && pass "$kind: second ecsim exit status 0" \
+        || fail "$kind: second ecsim exit status $EC_RC"
+    check_ec_clean "$WORK/b_$kind.sum"
+    check_periods "$WORK/b_$kind.sum"
+    [ "$(alert_count "ins_$kind" "EC Communications Enabled")" -eq 2 ] \
+        && pass "$kind: enabled again without restarting the INS" \
+        || fail "$kind: 'EC Communications Enabled' raised $(alert_count "ins_$kind" "EC Communications Enabled") times, want 2"
+    local d
+    d=$(ins_counter "ins_$kind" drops)
+    [ "$d" = "2" ] && pass "$kind: INS drops = 2" || fail "$kind: INS drops = $d, want 2"
+    d=$(ins_counter "ins_$kind" "link errors")
+    [ "$d" = "0" ] && pass "$kind: INS link errors = 0" || fail "$kind: INS link errors = $d, want 0"
+}
+
+reconnect_case pty "pty:$WORK/ins.pty" "$WORK/ins.pty"
+reconnect_case fifo "fifo:$WORK/fifo" "$WORK/fifo/ins2ec"
+finish
