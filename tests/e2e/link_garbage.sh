@@ -10,42 +10,46 @@
 #     clean and enabled for the last seconds of the run.
 . "$(dirname "$0")/link_lib.bash"
 
-echo "--- framed garbage"
-start_ins ins "pty:$WORK/ins.pty" --duration 60
-wait_path "$WORK/ins.pty" || finish
-run_ecsim ec "pty:$WORK/ins.pty" --select both --duration 10.5 \
-    --fault 'garbage@1s-9s/2ms:200' --fault 'halfframe@1.5s-8.5s/250ms' \
-    --fault 'flood@2s-8s/1s:1000' --fault 'efflood@5s:50'
-stop_ins ins
-check_ec_clean "$WORK/ec.sum"
-check_periods "$WORK/ec.sum"
-g=$(key "$WORK/ec.sum" garbage_bytes)
-num_check "garbage bytes sent" "$g" ">" 700000
-le=$(ins_counter ins "link errors")
-[ "$le" = "$g" ] && pass "INS link errors = garbage bytes sent ($g): no frame lost" \
-    || fail "INS link errors = $le, garbage bytes sent = $g"
-pe=$(ins_counter ins "protocol errors")
-[ "$pe" = "50" ] && pass "INS protocol errors = 50 unknown EFs" || fail "INS protocol errors = $pe, want 50"
-for c in timeouts retransmissions drops "NAK rx" "tx overflow"; do
-    v=$(ins_counter ins "$c")
-    [ "$v" = "0" ] && pass "INS $c = 0" || fail "INS $c = $v, want 0"
-done
-[ "$(alert_count ins "EC Communications Down")" -eq 1 ] \
-    && pass "the link stayed up through the flood (one 'Down': the closing ATTN4)" \
-    || fail "'EC Communications Down' raised $(alert_count ins "EC Communications Down") times, want 1"
+case_body() {
+    echo "--- framed garbage"
+    start_ins ins "pty:$WORK/ins.pty" --duration 60
+    wait_path "$WORK/ins.pty" || return
+    run_ecsim ec "pty:$WORK/ins.pty" --select both --duration 10.5 \
+        --fault 'garbage@1s-9s/2ms:200' --fault 'halfframe@1.5s-8.5s/250ms' \
+        --fault 'flood@2s-8s/1s:1000' --fault 'efflood@5s:50'
+    stop_ins ins
+    check_ec_clean "$WORK/ec.sum"
+    check_periods "$WORK/ec.sum"
+    g=$(key "$WORK/ec.sum" garbage_bytes)
+    num_check "garbage bytes sent" "$g" ">" 700000
+    le=$(ins_counter ins "link errors")
+    [ "$le" = "$g" ] && pass "INS link errors = garbage bytes sent ($g): no frame lost" \
+        || fail "INS link errors = $le, garbage bytes sent = $g"
+    pe=$(ins_counter ins "protocol errors")
+    [ "$pe" = "50" ] && pass "INS protocol errors = 50 unknown EFs" || fail "INS protocol errors = $pe, want 50"
+    for c in timeouts retransmissions drops "NAK rx" "tx overflow"; do
+        v=$(ins_counter ins "$c")
+        [ "$v" = "0" ] && pass "INS $c = 0" || fail "INS $c = $v, want 0"
+    done
+    [ "$(alert_count ins "EC Communications Down")" -eq 1 ] \
+        && pass "the link stayed up through the flood (one 'Down': the closing ATTN4)" \
+        || fail "'EC Communications Down' raised $(alert_count ins "EC Communications Down") times, want 1"
 
-echo "--- raw random bytes"
-start_ins ins2 "pty:$WORK/ins2.pty" --duration 60
-wait_path "$WORK/ins2.pty" || finish
-run_ecsim ec2 "pty:$WORK/ins2.pty" --select both --duration 8 \
-    --fault 'rawgarbage@1s-3s/2ms:200'
-kill -0 "$INS_PID" 2>/dev/null && pass "the INS survived the raw flood" || fail "the INS died"
-stop_ins ins2
-num_check "raw garbage bytes sent" "$(key "$WORK/ec2.sum" rawgarbage_bytes)" ">" 150000
-[ "$(key "$WORK/ec2.sum" state)" = "ENABLED" ] && pass "enabled at the end" \
-    || fail "state at the end $(key "$WORK/ec2.sum" state), want ENABLED"
-num_check "last anomaly seen by ecsim (s)" "$(key "$WORK/ec2.sum" last_anomaly_s)" "<" 5.5
-num_check "last message received (s)" "$(key "$WORK/ec2.sum" last_msg_s)" ">" 7.8
-le=$(ins_counter ins2 "link errors")
-num_check "INS link errors" "$le" ">" 100000
+    echo "--- raw random bytes"
+    start_ins ins2 "pty:$WORK/ins2.pty" --duration 60
+    wait_path "$WORK/ins2.pty" || return
+    run_ecsim ec2 "pty:$WORK/ins2.pty" --select both --duration 8 \
+        --fault 'rawgarbage@1s-3s/2ms:200'
+    kill -0 "$INS_PID" 2>/dev/null && pass "the INS survived the raw flood" || fail "the INS died"
+    stop_ins ins2
+    num_check "raw garbage bytes sent" "$(key "$WORK/ec2.sum" rawgarbage_bytes)" ">" 150000
+    [ "$(key "$WORK/ec2.sum" state)" = "ENABLED" ] && pass "enabled at the end" \
+        || fail "state at the end $(key "$WORK/ec2.sum" state), want ENABLED"
+    num_check "last anomaly seen by ecsim (s)" "$(key "$WORK/ec2.sum" last_anomaly_s)" "<" 5.5
+    num_check "last message received (s)" "$(key "$WORK/ec2.sum" last_msg_s)" ">" 7.8
+    le=$(ins_counter ins2 "link errors")
+    num_check "INS link errors" "$le" ">" 100000
+}
+
+attempt case_body
 finish

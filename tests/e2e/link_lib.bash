@@ -14,9 +14,21 @@ set -u
 ECSIM="$INS_BUILD_DIR/tools/ecsim"
 [ -x "$ECSIM" ] || { echo "FAIL: $ECSIM not built"; exit 1; }
 
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/ins-e2e.XXXXXX")
+BASE=$(mktemp -d "${TMPDIR:-/tmp}/ins-e2e.XXXXXX")
+WORK=$BASE
 PIDS=()
 FAILS=0
+TOTAL_FAILS=0
+
+# Real-time priority, where the host grants it (root, CAP_SYS_NICE): the
+# link's deadlines are 10 ms, and a shared CI host can hold an ordinary
+# process up longer than that. It changes nothing in the protocol.
+RT=()
+INS_RT=()
+if [ -z "${INS_E2E_NO_RT:-}" ] && chrt -f 20 true 2>/dev/null; then
+    RT=(chrt -f 20)
+    INS_RT=(--rt-priority 30)
+fi
 
 cleanup() {
     for p in "${PIDS[@]}"; do
@@ -26,10 +38,10 @@ cleanup() {
     for p in "${PIDS[@]}"; do
         kill -9 "$p" 2>/dev/null
     done
-    if [ "$FAILS" -eq 0 ] && [ -z "${KEEP_WORK:-}" ]; then
-        rm -rf "$WORK"
+    if [ "$TOTAL_FAILS" -eq 0 ] && [ "$FAILS" -eq 0 ] && [ -z "${KEEP_WORK:-}" ]; then
+        rm -rf "$BASE"
     else
-        echo "(files kept in $WORK)"
+        echo "(files kept in $BASE)"
     fi
 }
 trap cleanup EXIT
@@ -49,7 +61,8 @@ pass() {
 start_ins() {
     local name=$1 link=$2
     shift 2
-    "$INS_BIN" --link "$link" --quiet "$@" </dev/null >"$WORK/$name.out" 2>"$WORK/$name.err" &
+    "$INS_BIN" --link "$link" --quiet "${INS_RT[@]}" "$@" </dev/null \
+        >"$WORK/$name.out" 2>"$WORK/$name.err" &
     INS_PID=$!
     PIDS+=("$INS_PID")
 }
@@ -150,7 +163,7 @@ check_periods() {
 run_ecsim() {
     local name=$1 link=$2
     shift 2
-    "$ECSIM" --link "$link" --quiet --summary "$WORK/$name.sum" "$@" \
+    "${RT[@]}" "$ECSIM" --link "$link" --quiet --summary "$WORK/$name.sum" "$@" \
         >"$WORK/$name.out" 2>"$WORK/$name.err"
     EC_RC=$?
     if [ -s "$WORK/$name.err" ]; then
@@ -158,12 +171,64 @@ run_ecsim() {
     fi
 }
 
+# The longest the INS's frame thread was held up in this attempt (us), from
+# the "release latency ... max X us" of every INS run's statistics.
+max_stall_us() {
+    cat "$WORK"/*.err 2>/dev/null | sed -n 's/.*release latency mean [0-9.]* us max \([0-9.]*\) us.*/\1/p' \
+        | sort -g | tail -1
+}
+
+# Signs that a 10 ms deadline was missed in transit in this attempt, as
+# ecsim saw it: the INS retransmitted a SOM ecsim had already answered (its
+# RTR came too late), ecsim's own T_RESP expired, or the INS timed out on
+# ecsim's words. On a loaded host a pty can hold words up that long: the
+# kernel hands them over from a worker thread of ordinary priority.
+deadline_misses() {
+    cat "$WORK"/*.err 2>/dev/null | grep -c -e "while transfer #[0-9]* was open" \
+        -e "T_RESP expired" -e "ATTN1 from the INS"
+}
+
+# attempt FUNCTION: run the case; if it failed while the host held the INS's
+# frames up for more than 5 ms (two minor frames), or with deadline misses in
+# transit (above) - the real-time premise of the 10 ms deadlines did not
+# hold - say so and run it once more, in a fresh directory. A failure without
+# such a sign, or a second failure, fails.
+attempt() {
+    local _attempt_n stall misses
+    for _attempt_n in 1 2; do
+        WORK="$BASE/attempt$_attempt_n"
+        mkdir -p "$WORK"
+        FAILS=0
+        "$@"
+        for p in "${PIDS[@]}"; do
+            kill "$p" 2>/dev/null
+        done
+        [ "$FAILS" -eq 0 ] && return 0
+        stall=$(max_stall_us)
+        misses=$(deadline_misses)
+        echo "(attempt $_attempt_n: longest hold-up of the INS's frames ${stall:-?} us," \
+             "deadline misses in transit seen by ecsim: $misses)"
+        if [ "$_attempt_n" -eq 1 ] && { [ "$misses" -gt 0 ] ||
+                awk -v s="${stall:-0}" 'BEGIN { exit !(s > 5000) }'; }; then
+            echo "RETRY: $FAILS check(s) failed on a host that missed real-time deadlines;" \
+                 "running the case once more"
+            TOTAL_FAILS=$((TOTAL_FAILS + FAILS))
+            continue
+        fi
+        return 1
+    done
+}
+
 finish() {
     if [ "$FAILS" -ne 0 ]; then
         echo "$FAILS check(s) failed"
         exit 1
     fi
-    echo "all checks passed"
+    if [ "$TOTAL_FAILS" -ne 0 ]; then
+        echo "all checks passed (on the second attempt; see RETRY above)"
+    else
+        echo "all checks passed"
+    fi
     exit 0
 }
 

@@ -10,7 +10,7 @@ reconnect_case() {
     echo "--- $kind"
     start_ins "ins_$kind" "$spec" --duration 60
     wait_path "$path" || return
-    "$ECSIM" --link "$spec" --quiet >"$WORK/a_$kind.out" 2>&1 &
+    "${RT[@]}" "$ECSIM" --link "$spec" --quiet >"$WORK/a_$kind.out" 2>&1 &
     local a=$!
     PIDS+=("$a")
     wait_alert "ins_$kind" "EC Communications Enabled" 1 || return
@@ -38,6 +38,10 @@ reconnect_case() {
     [ "$d" = "0" ] && pass "$kind: INS link errors = 0" || fail "$kind: INS link errors = $d, want 0"
 }
 
-reconnect_case pty "pty:$WORK/ins.pty" "$WORK/ins.pty"
-reconnect_case fifo "fifo:$WORK/fifo" "$WORK/fifo/ins2ec"
+case_body() {
+    reconnect_case pty "pty:$WORK/ins.pty" "$WORK/ins.pty"
+    reconnect_case fifo "fifo:$WORK/fifo" "$WORK/fifo/ins2ec"
+}
+
+attempt case_body
 finish

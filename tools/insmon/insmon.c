@@ -38,6 +38,7 @@
 #include "pio_frame.h"
 
 #define EXIT_USAGE 2
+#define EC_QUEUE_CAP (1u << 20)     /* bytes waiting for an absent EC */
 
 static volatile sig_atomic_t s_stop;
 
@@ -469,7 +470,7 @@ int main(int argc, char **argv)
     bq_t to_ec = {0}, to_ins = {0};
     uint64_t end_ns = duration_s > 0 ? t0 + (uint64_t)(duration_s * 1e9) : 0;
     uint64_t last_flush = now_ns();
-    uint64_t bytes_ie = 0, bytes_ei = 0, ins_reopens = 0;
+    uint64_t bytes_ie = 0, bytes_ei = 0, ins_reopens = 0, ec_dropped = 0;
     int exit_code = 0;
 
     while (!s_stop) {
@@ -511,6 +512,13 @@ int main(int argc, char **argv)
                 if (n > 0) {
                     uint64_t t = now_ns();
                     bytes_ie += (uint64_t)n;
+                    if (to_ec.len > EC_QUEUE_CAP) {
+                        /* no EC reads its side: what the INS sends is lost
+                         * on the wire, as it would be; logged all the same */
+                        ec_dropped += (uint64_t)n;
+                        log_bytes(log, &ie, buf, (size_t)n, t);
+                        continue;
+                    }
                     if (bq_put(&to_ec, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
                         return 1;
@@ -573,9 +581,10 @@ int main(int argc, char **argv)
         exit_code = 1;
     }
     fprintf(stderr, "insmon: I>E %llu words (%llu bytes discarded), E>I %llu words (%llu "
-            "discarded), INS side reopened %llu times\n", (unsigned long long)ie.words,
-            (unsigned long long)ie.bad_bytes, (unsigned long long)ei.words,
-            (unsigned long long)ei.bad_bytes, (unsigned long long)ins_reopens);
+            "discarded), INS side reopened %llu times, %llu bytes for an absent EC dropped\n",
+            (unsigned long long)ie.words, (unsigned long long)ie.bad_bytes,
+            (unsigned long long)ei.words, (unsigned long long)ei.bad_bytes,
+            (unsigned long long)ins_reopens, (unsigned long long)ec_dropped);
     if (ins_fd >= 0) {
         close(ins_fd);
     }

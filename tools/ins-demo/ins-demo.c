@@ -1,0 +1,378 @@
+/* ins-demo.c - one command that shows the link working: starts the INS in
+ * the foreground with a pty link and tools/ecsim attached to it (optionally
+ * through tools/insmon), prints where ecsim's log is, a progress line every
+ * few seconds, and ecsim's summary at the end.
+ *
+ *   ins-demo [--fifo] [--monitor] [--duration S] [--select SEL]
+ *            [--no-progress] [-- INS_OPTIONS...]
+ *
+ * The programs are found next to this one in the build tree (build/host/ins,
+ * build/host/tools/ecsim, build/host/tools/insmon); INS_BIN overrides the INS.
+ * The INS keeps the terminal (its console, when it has one); ecsim and
+ * insmon run in their own process groups with their output in log files, so
+ * Ctrl-C stops the INS and ins-demo then stops them. */
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <signal.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define MAX_ARGS 64
+#define DIR_MAX 2048        /* directories; file paths in them get PATH_MAX */
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ins-demo [options] [-- INS_OPTIONS...]\n"
+        "  --fifo           a FIFO pair instead of a pty\n"
+        "  --monitor        put tools/insmon between the INS and ecsim (word log)\n"
+        "  --duration S     stop the INS after S seconds (default: until Ctrl-C / QUIT)\n"
+        "  --select SEL     what ecsim selects: att, nav, both (default), none, 0xNNNN\n"
+        "  --no-progress    no progress line every 5 s\n"
+        "  --progress       a progress line every 5 s (the default unless the INS\n"
+        "                   has a terminal console)\n"
+        "Everything after -- goes to the INS (e.g. -- --sea-state 5).\n");
+}
+
+static char s_dir[DIR_MAX];
+static char s_self_dir[DIR_MAX];
+
+static void self_dir(void)
+{
+    char exe[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) {
+        snprintf(s_self_dir, sizeof s_self_dir, ".");
+        return;
+    }
+    exe[n] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (slash != NULL) {
+        *slash = '\0';
+    }
+    if (strlen(exe) >= sizeof s_self_dir) {
+        snprintf(s_self_dir, sizeof s_self_dir, ".");
+        return;
+    }
+    memcpy(s_self_dir, exe, strlen(exe) + 1);
+}
+
+static bool executable(const char *p)
+{
+    return access(p, X_OK) == 0;
+}
+
+/* fork + exec; out: file for stdout and stderr (NULL: inherit); own_group:
+ * its own process group (the terminal's Ctrl-C does not reach it). */
+static pid_t spawn(char *const argv[], const char *out, bool own_group)
+{
+    pid_t p = fork();
+    if (p < 0) {
+        return -1;
+    }
+    if (p == 0) {
+        if (own_group) {
+            setpgid(0, 0);
+            int nul = open("/dev/null", O_RDONLY);
+            if (nul >= 0) {
+                dup2(nul, 0);
+                close(nul);
+            }
+        }
+        if (out != NULL) {
+            int fd = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            if (fd < 0) {
+                _exit(127);
+            }
+            dup2(fd, 1);
+            dup2(fd, 2);
+            close(fd);
+        }
+        signal(SIGINT, SIG_DFL);
+        signal(SIGTERM, SIG_DFL);
+        execv(argv[0], argv);
+        fprintf(stderr, "ins-demo: %s: %s\n", argv[0], strerror(errno));
+        _exit(127);
+    }
+    return p;
+}
+
+static bool wait_path(const char *path, pid_t alive, double seconds)
+{
+    for (int i = 0; i < (int)(seconds * 50); i++) {
+        if (access(path, F_OK) == 0) {
+            return true;
+        }
+        if (alive > 0 && waitpid(alive, NULL, WNOHANG) == alive) {
+            return false;
+        }
+        struct timespec ts = {0, 20000000};
+        nanosleep(&ts, NULL);
+    }
+    return false;
+}
+
+static void stop(pid_t p)
+{
+    if (p <= 0) {
+        return;
+    }
+    kill(p, SIGTERM);
+    for (int i = 0; i < 150; i++) {
+        if (waitpid(p, NULL, WNOHANG) == p) {
+            return;
+        }
+        struct timespec ts = {0, 20000000};
+        nanosleep(&ts, NULL);
+    }
+    kill(p, SIGKILL);
+    waitpid(p, NULL, 0);
+}
+
+/* Progress from ecsim's log: counts of its message lines and warnings. */
+typedef struct {
+    long off;
+    unsigned att, nav, warnings;
+    char state[16];
+    char partial[1024];
+    size_t plen;
+} progress_t;
+
+static void scan_line(progress_t *p, const char *l)
+{
+    if (strstr(l, " ATT ") != NULL && strchr(l, '#') != NULL) {
+        p->att++;
+    } else if (strstr(l, " NAV ") != NULL && strchr(l, '#') != NULL) {
+        p->nav++;
+    } else if (strncmp(l, "ecsim: ", 7) == 0) {
+        p->warnings++;
+    }
+    const char *s = strstr(l, " link ");
+    if (s != NULL && strchr(l, '#') == NULL) {
+        snprintf(p->state, sizeof p->state, "%s", s + 6);
+        p->state[strcspn(p->state, " \n")] = '\0';
+    }
+}
+
+static void scan_log(progress_t *p, const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        return;
+    }
+    if (fseek(f, p->off, SEEK_SET) == 0) {
+        int c;
+        while ((c = fgetc(f)) != EOF) {
+            p->off++;
+            if (c == '\n') {
+                p->partial[p->plen] = '\0';
+                scan_line(p, p->partial);
+                p->plen = 0;
+            } else if (p->plen + 1 < sizeof p->partial) {
+                p->partial[p->plen++] = (char)c;
+            }
+        }
+    }
+    fclose(f);
+}
+
+static int ins_has_console(const char *ins)
+{
+    /* an INS with the curses console takes --headless (console issue) */
+    char cmd[PATH_MAX + 64];
+    snprintf(cmd, sizeof cmd, "'%s' --help 2>/dev/null | grep -q -- --headless", ins);
+    return system(cmd) == 0;
+}
+
+int main(int argc, char **argv)
+{
+    bool fifo = false, monitor = false;
+    int progress = -1;
+    const char *duration = NULL, *select = "both";
+    int ins_extra = argc;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--") == 0) {
+            ins_extra = i + 1;
+            break;
+        } else if (strcmp(argv[i], "--fifo") == 0) {
+            fifo = true;
+        } else if (strcmp(argv[i], "--monitor") == 0) {
+            monitor = true;
+        } else if (strcmp(argv[i], "--progress") == 0) {
+            progress = 1;
+        } else if (strcmp(argv[i], "--no-progress") == 0) {
+            progress = 0;
+        } else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
+            duration = argv[++i];
+        } else if (strcmp(argv[i], "--select") == 0 && i + 1 < argc) {
+            select = argv[++i];
+        } else if (strcmp(argv[i], "--help") == 0) {
+            usage(stdout);
+            return 0;
+        } else {
+            fprintf(stderr, "ins-demo: unknown option '%s'\n", argv[i]);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (fifo && monitor) {
+        fprintf(stderr, "ins-demo: --monitor works over a pty only\n");
+        return 2;
+    }
+
+    self_dir();
+    char ins[PATH_MAX], ecsim[PATH_MAX], insmon[PATH_MAX];
+    const char *env_ins = getenv("INS_BIN");
+    if (env_ins != NULL && env_ins[0] != '\0') {
+        snprintf(ins, sizeof ins, "%s", env_ins);
+    } else {
+        snprintf(ins, sizeof ins, "%s/../ins", s_self_dir);
+    }
+    snprintf(ecsim, sizeof ecsim, "%s/ecsim", s_self_dir);
+    snprintf(insmon, sizeof insmon, "%s/insmon", s_self_dir);
+    if (!executable(ins) || !executable(ecsim) || (monitor && !executable(insmon))) {
+        fprintf(stderr, "ins-demo: cannot find %s, %s%s%s (build the host preset first)\n",
+                ins, ecsim, monitor ? " or " : "", monitor ? insmon : "");
+        return 1;
+    }
+    if (progress < 0) {
+        progress = !(isatty(1) && isatty(0) && ins_has_console(ins));
+    }
+
+    const char *tmp = getenv("TMPDIR");
+    if (tmp == NULL || tmp[0] == '\0' || strlen(tmp) > 1024) {
+        tmp = "/tmp";
+    }
+    snprintf(s_dir, sizeof s_dir, "%s/ins-demo.XXXXXX", tmp);
+    if (mkdtemp(s_dir) == NULL) {
+        fprintf(stderr, "ins-demo: mkdtemp: %s\n", strerror(errno));
+        return 1;
+    }
+    char link_spec[PATH_MAX + 8], ins_path[PATH_MAX], ec_path[PATH_MAX], ec_spec[PATH_MAX + 8];
+    char ec_log[PATH_MAX], ec_sum[PATH_MAX], mon_log[PATH_MAX], mon_err[PATH_MAX];
+    if (fifo) {
+        snprintf(ins_path, sizeof ins_path, "%s/fifo/ins2ec", s_dir);
+        snprintf(link_spec, sizeof link_spec, "fifo:%s/fifo", s_dir);
+        snprintf(ec_spec, sizeof ec_spec, "%s", link_spec);
+    } else {
+        snprintf(ins_path, sizeof ins_path, "%s/ins.pty", s_dir);
+        snprintf(link_spec, sizeof link_spec, "pty:%s", ins_path);
+        snprintf(ec_path, sizeof ec_path, "%s/ec.pty", s_dir);
+        snprintf(ec_spec, sizeof ec_spec, "pty:%s", monitor ? ec_path : ins_path);
+    }
+    snprintf(ec_log, sizeof ec_log, "%s/ecsim.log", s_dir);
+    snprintf(ec_sum, sizeof ec_sum, "%s/ecsim.summary", s_dir);
+    snprintf(mon_log, sizeof mon_log, "%s/insmon.log", s_dir);
+    snprintf(mon_err, sizeof mon_err, "%s/insmon.err", s_dir);
+
+    printf("ins-demo: the INS with tools/ecsim (the external computer) attached over %s%s.\n"
+           "ins-demo: ecsim's log, one line per message: %s   (tail -f it)\n",
+           fifo ? "a FIFO pair" : "a pty", monitor ? ", through tools/insmon" : "", ec_log);
+    if (monitor) {
+        printf("ins-demo: insmon's word log: %s\n", mon_log);
+    }
+    printf("ins-demo: stop with Ctrl-C%s.\n\n", duration ? " or wait" : "");
+    fflush(stdout);
+
+    /* the INS: foreground, the terminal is its own */
+    char *iargv[MAX_ARGS];
+    int ia = 0;
+    iargv[ia++] = ins;
+    iargv[ia++] = "--link";
+    iargv[ia++] = link_spec;
+    if (duration != NULL) {
+        iargv[ia++] = "--duration";
+        iargv[ia++] = (char *)duration;
+    }
+    for (int i = ins_extra; i < argc && ia < MAX_ARGS - 1; i++) {
+        iargv[ia++] = argv[i];
+    }
+    iargv[ia] = NULL;
+    signal(SIGINT, SIG_IGN);    /* Ctrl-C is for the INS; we clean up after */
+    signal(SIGQUIT, SIG_IGN);
+    pid_t ins_pid = spawn(iargv, NULL, false);
+    if (ins_pid < 0 || !wait_path(ins_path, ins_pid, 10)) {
+        fprintf(stderr, "ins-demo: the INS did not start (link %s)\n", link_spec);
+        stop(ins_pid);
+        return 1;
+    }
+
+    pid_t mon_pid = -1;
+    if (monitor) {
+        char *margv[] = {insmon, "--ins", ins_path, "--ec", ec_path, "--log", mon_log, NULL};
+        mon_pid = spawn(margv, mon_err, true);
+        if (mon_pid < 0 || !wait_path(ec_path, mon_pid, 10)) {
+            fprintf(stderr, "ins-demo: insmon did not start (see %s)\n", mon_err);
+            stop(mon_pid);
+            stop(ins_pid);
+            return 1;
+        }
+    }
+    char *eargv[] = {ecsim, "--link", ec_spec, "--select", (char *)select, "--summary", ec_sum,
+                     NULL};
+    pid_t ec_pid = spawn(eargv, ec_log, true);
+
+    progress_t pr;
+    memset(&pr, 0, sizeof pr);
+    snprintf(pr.state, sizeof pr.state, "DOWN");
+    int status = 0;
+    time_t next = time(NULL) + 5;
+    for (;;) {
+        pid_t w = waitpid(ins_pid, &status, WNOHANG);
+        if (w == ins_pid) {
+            break;
+        }
+        if (progress && time(NULL) >= next) {
+            scan_log(&pr, ec_log);
+            printf("ins-demo: ecsim: link %s, %u attitude + %u navigation messages received, "
+                   "%u anomalies\n", pr.state, pr.att, pr.nav, pr.warnings);
+            fflush(stdout);
+            next += 5;
+        }
+        struct timespec ts = {0, 50000000};
+        nanosleep(&ts, NULL);
+    }
+    /* the INS ended: ecsim sees its link go; stop it for its summary */
+    stop(ec_pid);
+    stop(mon_pid);
+
+    printf("\nins-demo: ecsim's summary (%s):\n", ec_sum);
+    FILE *f = fopen(ec_sum, "r");
+    if (f != NULL) {
+        char line[256];
+        bool disc = false;
+        static const char *const show[] = {
+            "enabled=", "enable_time_s=", "att_msgs=", "nav_msgs=", "att_period_mean_ms=",
+            "att_period_max_dev_ms=", "nav_period_mean_ms=", "nav_period_max_dev_ms=",
+            "naks_sent=", "naks_received=", "timeouts=", "link_errors=", "protocol_errors=",
+            "invalid_msgs=", "disconnects=", NULL};
+        while (fgets(line, sizeof line, f) != NULL) {
+            for (int i = 0; show[i] != NULL; i++) {
+                if (strncmp(line, show[i], strlen(show[i])) == 0) {
+                    printf("  %s", line);
+                    if (strncmp(line, "disconnects=", 12) == 0 && atoi(line + 12) != 0) {
+                        disc = true;
+                    }
+                }
+            }
+        }
+        fclose(f);
+        if (disc) {
+            printf("  (a disconnect at the end is the INS stopping before ecsim)\n");
+        }
+        printf("  full summary and logs in %s\n", s_dir);
+    } else {
+        printf("  none: ecsim did not write one; see %s\n", ec_log);
+    }
+    if (WIFEXITED(status)) {
+        return WEXITSTATUS(status);
+    }
+    return 1;
+}
