@@ -12,8 +12,11 @@
 # side: attitude and navigation periods (mean error, p99 and max |deviation|
 # from 61.44 / 983.04 ms) and the response latencies (p50, p99, max); and
 # whether the INS lost any frame under the flood (its link errors must equal
-# the garbage bytes ecsim sent). --rt runs the INS frame thread SCHED_FIFO
-# and insmon and ecsim under chrt -f (where permitted).
+# the garbage bytes ecsim sent). Beside each run, at the same time, the
+# host's own noise: a bare 2.56 ms timer (link_hostjitter) and a bare pty
+# round trip every 10 ms (link_ptyecho). --rt runs the INS frame thread
+# SCHED_FIFO and insmon, ecsim and the two probes under real-time priority
+# (where permitted).
 set -u
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build/host"
@@ -33,7 +36,8 @@ done
 ins="$build/ins"; ecsim="$build/tools/ecsim"; insmon="$build/tools/insmon"
 stats="$build/bench/link_stats"
 jitter="$build/bench/link_hostjitter"
-for p in "$ins" "$ecsim" "$insmon" "$stats" "$jitter"; do
+echo_="$build/bench/link_ptyecho"
+for p in "$ins" "$ecsim" "$insmon" "$stats" "$jitter" "$echo_"; do
     [ -x "$p" ] || { echo "$p: not built (cmake --build --preset host)"; exit 1; }
 done
 work=$(mktemp -d /tmp/link-bench.XXXXXX)
@@ -53,6 +57,9 @@ run() {
     # the host's own timer noise, at the same time (see link_hostjitter.c)
     "$jitter" --seconds "$secs" --kv "${J_RT[@]}" >"$d/host.kv" &
     local jp=$!
+    # and the round trip through a bare pty pair (see link_ptyecho.c)
+    "$echo_" --seconds "$secs" --kv "${J_RT[@]}" >"$d/echo.kv" &
+    local ep=$!
     "$ins" --link "pty:$d/ins.pty" --quiet "${INS_RT[@]}" </dev/null >"$d/ins.out" 2>"$d/ins.err" &
     local ip=$!
     pids+=("$ip")
@@ -67,7 +74,7 @@ run() {
         --fault "select@1s-$((secs + 1))s/50ms:both" "$@" >"$d/ecsim.out" 2>"$d/ecsim.err"
     sleep 0.2
     kill -TERM "$mp" "$ip"
-    wait "$mp" "$ip" "$jp"
+    wait "$mp" "$ip" "$jp" "$ep"
     "$stats" --kv "$d/insmon.log" >"$d/stats.kv"
     grep '^link:' "$d/ins.err" >"$d/ins.link"
     grep '^timer:' "$d/ins.err" >"$d/ins.timer"
@@ -80,6 +87,7 @@ run flood --fault "$flood"
 
 v() { sed -n "s/^$2=//p" "$work/$1/stats.kv"; }
 h() { sed -n "s/^$2=//p" "$work/$1/host.kv"; }
+x() { sed -n "s/^$2=//p" "$work/$1/echo.kv"; }
 e() { sed -n "s/^$2=//p" "$work/$1/ecsim.sum"; }
 ic() { sed -n "s/.*[ ,]$2 \([0-9][0-9]*\).*/\1/p" "$work/$1/ins.link"; }
 row() { printf "| %-50s | %-26s | %-26s |\n" "$1" "$2" "$3"; }
@@ -109,6 +117,9 @@ for l in som_rtr eom_ack rtr_data; do
         "$(v nominal ${l}_p50_us) / $(v nominal ${l}_p99_us) / $(v nominal ${l}_max_us)" \
         "$(v flood ${l}_p50_us) / $(v flood ${l}_p99_us) / $(v flood ${l}_max_us)"
 done
+row "  bare pty round trip, same time: p50/p99/max (us)" \
+    "$(x nominal rtt_p50_us) / $(x nominal rtt_p99_us) / $(x nominal rtt_max_us)" \
+    "$(x flood rtt_p50_us) / $(x flood rtt_p99_us) / $(x flood rtt_max_us)"
 row "garbage bytes sent by ecsim" "$(e nominal garbage_bytes)" "$(e flood garbage_bytes)"
 row "INS link errors" "$(ic nominal "link errors")" "$(ic flood "link errors")"
 row "INS protocol errors / timeouts" "$(ic nominal "protocol errors") / $(ic nominal timeouts)" \
