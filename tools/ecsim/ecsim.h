@@ -72,7 +72,7 @@ typedef enum { ECL_PTY = 0, ECL_FIFO } ecsim_link_kind_t;
 typedef struct {
     ecsim_link_kind_t kind;
     char path[512];         /* pty path or FIFO directory */
-    char desc[600];
+    char desc[1024];
     int rx_fd, tx_fd;       /* the same fd for a pty; -1 when closed */
     uint8_t *q;             /* output queue */
     size_t q_off, q_len, q_cap;
