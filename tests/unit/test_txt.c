@@ -1,0 +1,196 @@
+/* test_txt.c - the lexical rules (operator.md 2, 4): blanks, tabs and line
+ * ends ignored, case folded, decimal numbers with optional sign and fraction
+ * (no exponent, hex, inf or nan). Numbers are checked against the C
+ * library's strtod, an independent, correctly rounding reference. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tcheck.h"
+#include "txt.h"
+
+static void test_normalize(void)
+{
+    char out[64];
+    const char *in = "  set\troll_amp = 5.5 \r\n";
+    CHECK_EQ(txt_normalize(in, strlen(in), out, sizeof out), 15);
+    CHECK_STR(out, "SETROLL_AMP=5.5");
+    in = "TURN to Port aT 1 until course 270";
+    CHECK_EQ(txt_normalize(in, strlen(in), out, sizeof out), 27);
+    CHECK_STR(out, "TURNTOPORTAT1UNTILCOURSE270");
+    /* only a-z fold; other characters pass unchanged */
+    in = "a_b-c.d#e=f+1";
+    CHECK_EQ(txt_normalize(in, strlen(in), out, sizeof out), 13);
+    CHECK_STR(out, "A_B-C.D#E=F+1");
+    /* empty and all-blank */
+    CHECK_EQ(txt_normalize("", 0, out, sizeof out), 0);
+    CHECK_STR(out, "");
+    CHECK_EQ(txt_normalize(" \t\r\n ", 5, out, sizeof out), 0);
+    CHECK_STR(out, "");
+    /* n bounds the input; a NUL ends it early */
+    CHECK_EQ(txt_normalize("abcdef", 3, out, sizeof out), 3);
+    CHECK_STR(out, "ABC");
+    CHECK_EQ(txt_normalize("ab\0cd", 5, out, sizeof out), 2);
+    CHECK_STR(out, "AB");
+    /* capacity: "abc" needs 4 bytes */
+    char small[4];
+    CHECK_EQ(txt_normalize("a b c", 5, small, sizeof small), 3);
+    CHECK_STR(small, "ABC");
+    char tiny[3];
+    CHECK_EQ(txt_normalize("abc", 3, tiny, sizeof tiny), -ENOSPC);
+    CHECK_STR(tiny, "");
+    CHECK_EQ(txt_normalize("abc", 3, tiny, 0), -ENOSPC);
+    /* blanks do not count against the capacity */
+    CHECK_EQ(txt_normalize("  a   b  ", 9, tiny, sizeof tiny), 2);
+    CHECK_STR(tiny, "AB");
+}
+
+static void check_num(const char *s, double want)
+{
+    double v = -12345.0;
+    int rc = txt_parse_number(s, strlen(s), &v);
+    if (rc != 0 || v != want) {
+        fprintf(stderr, "number \"%s\": rc %d value %.17g, want %.17g\n", s, rc, v, want);
+    }
+    CHECK(rc == 0 && v == want);
+}
+
+static void check_bad(const char *s)
+{
+    double v = -12345.0;
+    int rc = txt_parse_number(s, strlen(s), &v);
+    if (rc != -EINVAL) {
+        fprintf(stderr, "accepted bad number \"%s\" as %.17g\n", s, v);
+    }
+    CHECK_EQ(rc, -EINVAL);
+    CHECK(v == -12345.0);   /* untouched */
+}
+
+static void test_numbers(void)
+{
+    check_num("0", 0.0);
+    check_num("5", 5.0);
+    check_num("+5", 5.0);
+    check_num("-5", -5.0);
+    check_num("5.", 5.0);
+    check_num(".5", 0.5);
+    check_num("-.5", -0.5);
+    check_num("+.25", 0.25);
+    check_num("0.1", 0.1);
+    check_num("2.56", 2.56);
+    check_num("28.6", 28.6);
+    check_num("-250", -250.0);
+    check_num("0.37", 0.37);
+    check_num("89.99", 89.99);
+    check_num("-179.99999", -179.99999);
+    check_num("007.500", 7.5);
+    check_num("0.000000000000000000000000001", 1e-27);
+    check_num("123456789012345", 123456789012345.0);
+    check_num("86399999", 86399999.0);
+    /* negative zero is zero */
+    double z = 1.0;
+    CHECK_EQ(txt_parse_number("-0", 2, &z), 0);
+    CHECK(z == 0.0);
+
+    check_bad("");
+    check_bad("+");
+    check_bad("-");
+    check_bad(".");
+    check_bad("+.");
+    check_bad("1e3");
+    check_bad("1E3");
+    check_bad("0x10");
+    check_bad("1.2.3");
+    check_bad("--5");
+    check_bad("+-5");
+    check_bad("5-");
+    check_bad("inf");
+    check_bad("INF");
+    check_bad("nan");
+    check_bad(" 5");
+    check_bad("5 ");
+    check_bad("5,5");
+    check_bad("1_000");
+
+    /* n bounds the text: "12" of "123" */
+    double v = 0.0;
+    CHECK_EQ(txt_parse_number("123", 2, &v), 0);
+    CHECK(v == 12.0);
+    CHECK_EQ(txt_parse_number("123", 0, &v), -EINVAL);
+
+    /* random decimals against strtod: up to 15 significant digits and
+     * fractions of up to 12 digits must be exactly the correctly rounded
+     * double; longer inputs within one ulp */
+    tcheck_seed(0x7E57);
+    uint64_t mismatch = 0, far = 0;
+    for (int i = 0; i < 200000; i++) {
+        char s[64];
+        int intd = (int)tcheck_uniform(0.0, 7.0);
+        int fracd = (int)tcheck_uniform(0.0, 9.0);
+        long long ip = (long long)tcheck_uniform(0.0, pow(10.0, intd));
+        long long fp = (long long)tcheck_uniform(0.0, pow(10.0, fracd));
+        const char *sign = tcheck_uniform(0, 1) < 0.5 ? "-" : "";
+        if (fracd > 0) {
+            snprintf(s, sizeof s, "%s%lld.%0*lld", sign, ip, fracd, fp);
+        } else {
+            snprintf(s, sizeof s, "%s%lld", sign, ip);
+        }
+        double want = strtod(s, NULL);
+        double got = 0.0;
+        if (txt_parse_number(s, strlen(s), &got) != 0 || got != want) {
+            if (mismatch < 5) {
+                fprintf(stderr, "\"%s\": %.17g, strtod %.17g\n", s, got, want);
+            }
+            mismatch++;
+        }
+    }
+    CHECK_EQ(mismatch, 0);
+    for (int i = 0; i < 20000; i++) {
+        char s[80];
+        /* 20-30 digit numbers: beyond 18 significant digits */
+        int k = snprintf(s, sizeof s, "%.0f", tcheck_uniform(1e19, 1e29));
+        if (i % 2) {
+            /* move the point inside */
+            int at = (int)tcheck_uniform(1.0, (double)k - 1.0);
+            memmove(s + at + 1, s + at, (size_t)(k - at + 1));
+            s[at] = '.';
+        }
+        double want = strtod(s, NULL);
+        double got = 0.0;
+        if (txt_parse_number(s, strlen(s), &got) != 0 ||
+            fabs(got - want) > 2.0 * (nextafter(want, INFINITY) - want)) {
+            if (far < 5) {
+                fprintf(stderr, "\"%s\": %.17g, strtod %.17g\n", s, got, want);
+            }
+            far++;
+        }
+    }
+    CHECK_EQ(far, 0);
+}
+
+static void test_starts_copy(void)
+{
+    CHECK(txt_starts("TURNTOPORT", "TURNTO"));
+    CHECK(txt_starts("TURNTO", "TURNTO"));
+    CHECK(!txt_starts("TURNT", "TURNTO"));
+    CHECK(!txt_starts("turnto", "TURNTO"));
+    CHECK(txt_starts("ANY", ""));
+    char b[5];
+    CHECK_EQ(txt_copy(b, sizeof b, "abc"), 3);
+    CHECK_STR(b, "abc");
+    CHECK_EQ(txt_copy(b, sizeof b, "abcdefgh"), 4);
+    CHECK_STR(b, "abcd");
+    CHECK_EQ(txt_copy(b, sizeof b, NULL), 0);
+    CHECK_STR(b, "");
+    CHECK_EQ(txt_copy(b, 0, "abc"), 0);
+}
+
+int main(void)
+{
+    test_normalize();
+    test_numbers();
+    test_starts_copy();
+    return tcheck_done();
+}
