@@ -7,6 +7,13 @@
 #define DEG2RAD (3.14159265358979323846 / 180.0)
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
+/* Frame times are n x 2.56 ms held in doubles, so t - t0 carries rounding
+ * of a few ulps of t (1.5e-11 s at 24 h). A turn or ramp whose end falls on
+ * a frame start must end in that frame, not one update later: an end within
+ * 1 us after the time of an update belongs to that update (frames are
+ * 2560 us apart, and ulp(t) stays below 1 us for over a century). */
+#define END_EPS_S 1e-6
+
 double motion_wrap360(double deg)
 {
     double r = fmod(deg, 360.0);
@@ -47,8 +54,9 @@ void motion_heading_update(motion_t *m, double t)
 {
     motion_state_t *s = &m->s;
     if (s->turning) {
-        double swept = s->turn_rate_dps * (t - s->turn_t0_s);
-        if (swept >= s->turn_total_deg) {
+        double elapsed = t - s->turn_t0_s;
+        double swept = s->turn_rate_dps * elapsed;
+        if (elapsed >= s->turn_total_deg / s->turn_rate_dps - END_EPS_S) {
             s->course_deg = s->turn_to_deg;   /* held exactly */
             s->course_rate_dps = 0.0;
             s->turning = false;
@@ -67,11 +75,12 @@ void motion_speed_update(motion_t *m, double t)
     if (!s->speed_changing) {
         return;
     }
-    double frac = s->spd_dur_s > 0.0 ? (t - s->spd_t0_s) / s->spd_dur_s : 1.0;
-    if (frac >= 1.0) {
+    double elapsed = t - s->spd_t0_s;
+    if (elapsed >= s->spd_dur_s - END_EPS_S) {
         s->speed_kt = s->spd_to_kt;
         s->speed_changing = false;
     } else {
+        double frac = elapsed / s->spd_dur_s;
         s->speed_kt = s->spd_from_kt + (s->spd_to_kt - s->spd_from_kt) * frac;
     }
 }
