@@ -137,19 +137,31 @@ void motion_rhumb_step(double *lat_rad, double *lon_rad, double alpha_deg,
     const double pi = 3.14159265358979323846;
     double al = alpha_deg * DEG2RAD;
     double f1 = *lat_rad, l1 = *lon_rad;
-    double f2 = f1 + d_ft * cos(al) / MOTION_RE_FT;
+    /* the latitude step as intended, not as the rounded difference of two
+     * stored latitudes: near 090/270 tan(alpha) multiplies that rounding */
+    double dphi = d_ft * cos(al) / MOTION_RE_FT;
+    double f2 = f1 + dphi;
     if (f2 > limit) {
         f2 = limit;      /* a ship does not sail over the pole */
+        dphi = f2 - f1;
     } else if (f2 < -limit) {
         f2 = -limit;
+        dphi = f2 - f1;
     }
     double l2;
-    if (fabs(f2 - f1) < 1e-12) {
-        /* case 2: along the parallel */
+    if (fabs(dphi) < 1e-12) {
+        /* case 2: along the parallel, phi2 = phi1 exactly */
+        f2 = f1;
         l2 = l1 + d_ft * sin(al) / (MOTION_RE_FT * cos(f1));
     } else {
-        l2 = l1 + tan(al) * (log(tan(pi / 4.0 + f2 / 2.0)) -
-                             log(tan(pi / 4.0 + f1 / 2.0)));
+        /* case 1: tan(alpha) (ln tan(A) - ln tan(B)), A = pi/4 + phi2/2,
+         * B = pi/4 + phi1/2, written as log1p(tan A / tan B - 1) with
+         * tan A - tan B = sin(A - B) / (cos A cos B): the difference of the
+         * two logarithms cancels to a few digits when the step is short in
+         * latitude (headings near 090/270), this form does not */
+        double a = pi / 4.0 + f2 / 2.0, b = pi / 4.0 + f1 / 2.0;
+        double dpsi = log1p(sin(dphi / 2.0) / (cos(a) * sin(b)));
+        l2 = l1 + tan(al) * dpsi;
     }
     /* wrap to [-pi, pi) in radians: no round trip through degrees */
     while (l2 >= pi) {
