@@ -490,6 +490,34 @@ static void test_integrals_frames(void)
     }
 }
 
+/* Frames the host timer skips after a stall beyond its catch-up bound
+ * (timer_posix.c: the counter jumps so that frame n is still t = n x 2.56 ms)
+ * must not lose motion: the trapezoid spans the time since the last update
+ * that ran, so a constant velocity still integrates to V t. */
+static void test_integrals_skipped_frames(void)
+{
+    const char *text = "SEA_STATE = 1\nSPEED = 20\nSHIP_COURSE = 30\n";
+    ins_config_t cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sea_state = 3;
+    cfg.params_text = text;
+    cfg.params_len = strlen(text);
+    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
+    ins_t *g = ins_state();
+    double vn = 20.0 * FPS_PER_KT * cos(30.0 * D2R), ve = 20.0 * FPS_PER_KT * sin(30.0 * D2R);
+    evt_t e;
+    for (uint64_t n = 0; n <= 1024; n++) {
+        if (n >= 500 && n < 530) {
+            continue;   /* skipped: velocity frames 512 and 528 never run */
+        }
+        ins_frame(NULL, n);
+        while (evt_pop(&e)) {
+        }
+    }
+    CHECK_NEAR(g->motion.s.vi_n_ft, vn * simtime_s(1024), 1e-9);
+    CHECK_NEAR(g->motion.s.vi_e_ft, ve * simtime_s(1024), 1e-9);
+}
+
 int main(void)
 {
     test_closed_forms();
@@ -497,5 +525,6 @@ int main(void)
     test_lever_arm();
     test_integrals_direct();
     test_integrals_frames();
+    test_integrals_skipped_frames();
     return tcheck_done();
 }

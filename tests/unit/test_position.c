@@ -338,6 +338,37 @@ static void test_update_rules(void)
     CHECK_NEAR(motion_lat_deg(&m), 12.0, 1e-12);
 }
 
+/* Frames skipped by the host timer after a stall (the counter jumps, frame
+ * n is still t = n x 2.56 ms): a skipped position frame must not lose its
+ * step; the next step covers the time since the last one. */
+static void test_skipped_frames(void)
+{
+    const char *text = "SEA_STATE = 1\nSPEED = 30\nSHIP_COURSE = 0\nLATITUDE = 10\n";
+    ins_config_t cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sea_state = 3;
+    cfg.params_text = text;
+    cfg.params_len = strlen(text);
+    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
+    ins_t *g = ins_state();
+    evt_t e;
+    for (uint64_t n = 0; n <= 1524; n++) {
+        if (n >= 505 && n < 512) {
+            continue;   /* position frame 508 never runs */
+        }
+        ins_frame(NULL, n);
+        while (evt_pop(&e)) {
+        }
+        if (n == 1016) {
+            /* 1016 frames = 2.60096 s sailed due north */
+            double want = 10 * D2R + 30.0 * FPS_PER_KT * simtime_s(1016) / RE_FT;
+            CHECK_NEAR(g->motion.s.lat_rad, want, 1e-15);
+        }
+    }
+    double want = 10 * D2R + 30.0 * FPS_PER_KT * simtime_s(1524) / RE_FT;
+    CHECK_NEAR(g->motion.s.lat_rad, want, 1e-15);
+}
+
 int main(void)
 {
     test_north_south();
@@ -348,5 +379,6 @@ int main(void)
     test_frames(1);
     test_frames(7);
     test_update_rules();
+    test_skipped_frames();
     return tcheck_done();
 }
