@@ -59,6 +59,8 @@ typedef struct {
     /* velocity integral state */
     bool vi_have_prev;
     double vel_n_prev, vel_e_prev;
+    double vel_t_prev_s;          /* time of the last velocity update */
+    double pos_t_prev_s;          /* time of the last position step (0 at start) */
     uint64_t pos_updates;
 } motion_state_t;
 
