@@ -93,9 +93,16 @@ void motion_displacement_update(motion_t *m, double t)
     sine(m->p, PARAM_HEAVE_AMP, t, &s->heave_ft, &s->heave_vel_fps);
 }
 
+/* The time since the previous update: exactly the nominal interval when it
+ * is one (t - t_prev of two frame times carries rounding), else the time
+ * that passed (frames skipped by the host timer after a stall). */
+static double interval(double elapsed, double nominal)
+{
+    return fabs(elapsed - nominal) < END_EPS_S ? nominal : elapsed;
+}
+
 void motion_velocity_update(motion_t *m, double t)
 {
-    (void)t;
     motion_state_t *s = &m->s;
     const param_set_t *p = m->p;
     double a = p->v[PARAM_LAC_A], b = p->v[PARAM_LAC_B], c = p->v[PARAM_LAC_C];
@@ -120,13 +127,16 @@ void motion_velocity_update(motion_t *m, double t)
     s->vel_n_fps = ca * x2 - sa * y1;
     s->vel_e_fps = sa * x2 + ca * y1;
     s->vel_z_fps = z2;
-    /* trapezoid integrals over the 40.96 ms since the previous update */
+    /* trapezoid integrals over the 40.96 ms since the previous update, or
+     * over the time since it when the host timer skipped frames */
     if (s->vi_have_prev) {
-        s->vi_n_ft += (s->vel_n_prev + s->vel_n_fps) * 0.5 * MOTION_VEL_DT_S;
-        s->vi_e_ft += (s->vel_e_prev + s->vel_e_fps) * 0.5 * MOTION_VEL_DT_S;
+        double dt = interval(t - s->vel_t_prev_s, MOTION_VEL_DT_S);
+        s->vi_n_ft += (s->vel_n_prev + s->vel_n_fps) * 0.5 * dt;
+        s->vi_e_ft += (s->vel_e_prev + s->vel_e_fps) * 0.5 * dt;
     }
     s->vel_n_prev = s->vel_n_fps;
     s->vel_e_prev = s->vel_e_fps;
+    s->vel_t_prev_s = t;
     s->vi_have_prev = true;
 }
 
@@ -177,11 +187,16 @@ void motion_rhumb_step(double *lat_rad, double *lon_rad, double alpha_deg,
 void motion_position_update(motion_t *m, double t)
 {
     motion_state_t *s = &m->s;
-    if (t <= 0.0) {
-        return;    /* frame 0: the initial position; steps cover the interval just ended */
+    /* frame 0 (t = 0) holds the initial position; each step covers the
+     * interval just ended: 1.30048 s, or more if the host timer skipped
+     * the previous position frame */
+    double dt = t - s->pos_t_prev_s;
+    if (dt <= 0.0) {
+        return;
     }
-    double d = s->speed_kt * MOTION_FPS_PER_KT * MOTION_POS_DT_S;
+    double d = s->speed_kt * MOTION_FPS_PER_KT * interval(dt, MOTION_POS_DT_S);
     motion_rhumb_step(&s->lat_rad, &s->lon_rad, s->heading_deg, d);
+    s->pos_t_prev_s = t;
     s->pos_updates++;
 }
 
