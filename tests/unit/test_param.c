@@ -183,8 +183,6 @@ typedef struct {
     int changed[PARAM_COUNT], rejected[PARAM_COUNT];
     int n_changed, n_rejected;
     double last[PARAM_COUNT];
-    const param_set_t *db;
-    int db_seen_partial;   /* a callback saw the database only partly updated */
 } cb_log_t;
 
 static void on_change(void *ctx, param_id_t id, double v)
