@@ -7,6 +7,13 @@
 #define DEG2RAD (3.14159265358979323846 / 180.0)
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
+/* Frame times are n x 2.56 ms held in doubles, so t - t0 carries rounding
+ * of a few ulps of t (1.5e-11 s at 24 h). A turn or ramp whose end falls on
+ * a frame start must end in that frame, not one update later: an end within
+ * 1 us after the time of an update belongs to that update (frames are
+ * 2560 us apart, and ulp(t) stays below 1 us for over a century). */
+#define END_EPS_S 1e-6
+
 double motion_wrap360(double deg)
 {
     double r = fmod(deg, 360.0);
@@ -47,8 +54,9 @@ void motion_heading_update(motion_t *m, double t)
 {
     motion_state_t *s = &m->s;
     if (s->turning) {
-        double swept = s->turn_rate_dps * (t - s->turn_t0_s);
-        if (swept >= s->turn_total_deg) {
+        double elapsed = t - s->turn_t0_s;
+        double swept = s->turn_rate_dps * elapsed;
+        if (elapsed >= s->turn_total_deg / s->turn_rate_dps - END_EPS_S) {
             s->course_deg = s->turn_to_deg;   /* held exactly */
             s->course_rate_dps = 0.0;
             s->turning = false;
@@ -67,11 +75,12 @@ void motion_speed_update(motion_t *m, double t)
     if (!s->speed_changing) {
         return;
     }
-    double frac = s->spd_dur_s > 0.0 ? (t - s->spd_t0_s) / s->spd_dur_s : 1.0;
-    if (frac >= 1.0) {
+    double elapsed = t - s->spd_t0_s;
+    if (elapsed >= s->spd_dur_s - END_EPS_S) {
         s->speed_kt = s->spd_to_kt;
         s->speed_changing = false;
     } else {
+        double frac = elapsed / s->spd_dur_s;
         s->speed_kt = s->spd_from_kt + (s->spd_to_kt - s->spd_from_kt) * frac;
     }
 }
@@ -84,9 +93,16 @@ void motion_displacement_update(motion_t *m, double t)
     sine(m->p, PARAM_HEAVE_AMP, t, &s->heave_ft, &s->heave_vel_fps);
 }
 
+/* The time since the previous update: exactly the nominal interval when it
+ * is one (t - t_prev of two frame times carries rounding), else the time
+ * that passed (frames skipped by the host timer after a stall). */
+static double interval(double elapsed, double nominal)
+{
+    return fabs(elapsed - nominal) < END_EPS_S ? nominal : elapsed;
+}
+
 void motion_velocity_update(motion_t *m, double t)
 {
-    (void)t;
     motion_state_t *s = &m->s;
     const param_set_t *p = m->p;
     double a = p->v[PARAM_LAC_A], b = p->v[PARAM_LAC_B], c = p->v[PARAM_LAC_C];
@@ -111,13 +127,16 @@ void motion_velocity_update(motion_t *m, double t)
     s->vel_n_fps = ca * x2 - sa * y1;
     s->vel_e_fps = sa * x2 + ca * y1;
     s->vel_z_fps = z2;
-    /* trapezoid integrals over the 40.96 ms since the previous update */
+    /* trapezoid integrals over the 40.96 ms since the previous update, or
+     * over the time since it when the host timer skipped frames */
     if (s->vi_have_prev) {
-        s->vi_n_ft += (s->vel_n_prev + s->vel_n_fps) * 0.5 * MOTION_VEL_DT_S;
-        s->vi_e_ft += (s->vel_e_prev + s->vel_e_fps) * 0.5 * MOTION_VEL_DT_S;
+        double dt = interval(t - s->vel_t_prev_s, MOTION_VEL_DT_S);
+        s->vi_n_ft += (s->vel_n_prev + s->vel_n_fps) * 0.5 * dt;
+        s->vi_e_ft += (s->vel_e_prev + s->vel_e_fps) * 0.5 * dt;
     }
     s->vel_n_prev = s->vel_n_fps;
     s->vel_e_prev = s->vel_e_fps;
+    s->vel_t_prev_s = t;
     s->vi_have_prev = true;
 }
 
@@ -128,19 +147,31 @@ void motion_rhumb_step(double *lat_rad, double *lon_rad, double alpha_deg,
     const double pi = 3.14159265358979323846;
     double al = alpha_deg * DEG2RAD;
     double f1 = *lat_rad, l1 = *lon_rad;
-    double f2 = f1 + d_ft * cos(al) / MOTION_RE_FT;
+    /* the latitude step as intended, not as the rounded difference of two
+     * stored latitudes: near 090/270 tan(alpha) multiplies that rounding */
+    double dphi = d_ft * cos(al) / MOTION_RE_FT;
+    double f2 = f1 + dphi;
     if (f2 > limit) {
         f2 = limit;      /* a ship does not sail over the pole */
+        dphi = f2 - f1;
     } else if (f2 < -limit) {
         f2 = -limit;
+        dphi = f2 - f1;
     }
     double l2;
-    if (fabs(f2 - f1) < 1e-12) {
-        /* case 2: along the parallel */
+    if (fabs(dphi) < 1e-12) {
+        /* case 2: along the parallel, phi2 = phi1 exactly */
+        f2 = f1;
         l2 = l1 + d_ft * sin(al) / (MOTION_RE_FT * cos(f1));
     } else {
-        l2 = l1 + tan(al) * (log(tan(pi / 4.0 + f2 / 2.0)) -
-                             log(tan(pi / 4.0 + f1 / 2.0)));
+        /* case 1: tan(alpha) (ln tan(A) - ln tan(B)), A = pi/4 + phi2/2,
+         * B = pi/4 + phi1/2, written as log1p(tan A / tan B - 1) with
+         * tan A - tan B = sin(A - B) / (cos A cos B): the difference of the
+         * two logarithms cancels to a few digits when the step is short in
+         * latitude (headings near 090/270), this form does not */
+        double a = pi / 4.0 + f2 / 2.0, b = pi / 4.0 + f1 / 2.0;
+        double dpsi = log1p(sin(dphi / 2.0) / (cos(a) * sin(b)));
+        l2 = l1 + tan(al) * dpsi;
     }
     /* wrap to [-pi, pi) in radians: no round trip through degrees */
     while (l2 >= pi) {
@@ -156,11 +187,16 @@ void motion_rhumb_step(double *lat_rad, double *lon_rad, double alpha_deg,
 void motion_position_update(motion_t *m, double t)
 {
     motion_state_t *s = &m->s;
-    if (t <= 0.0) {
-        return;    /* frame 0: the initial position; steps cover the interval just ended */
+    /* frame 0 (t = 0) holds the initial position; each step covers the
+     * interval just ended: 1.30048 s, or more if the host timer skipped
+     * the previous position frame */
+    double dt = t - s->pos_t_prev_s;
+    if (dt <= 0.0) {
+        return;
     }
-    double d = s->speed_kt * MOTION_FPS_PER_KT * MOTION_POS_DT_S;
+    double d = s->speed_kt * MOTION_FPS_PER_KT * interval(dt, MOTION_POS_DT_S);
     motion_rhumb_step(&s->lat_rad, &s->lon_rad, s->heading_deg, d);
+    s->pos_t_prev_s = t;
     s->pos_updates++;
 }
 
