@@ -349,8 +349,15 @@ static void test_ins_schedule(void)
         }
         CHECK_EQ(ex->task[i].runs, want);
     }
-    /* the position moved 48 times (frames 508..), not at frame 0 */
-    CHECK_EQ(ins_state()->motion.s.pos_updates, (N - 1) / 508u);
+    /* the position moved in each of its frames but frame 0 (the initial
+     * position) */
+    for (uint32_t i = 0; i < ins_schedule_rows; i++) {
+        if (strcmp(ins_schedule[i].name, "position") == 0) {
+            uint64_t off = ins_schedule[i].offset;
+            CHECK_EQ(ins_state()->motion.s.pos_updates,
+                     due_count(N, 508, off) - (off == 0 ? 1 : 0));
+        }
+    }
 }
 
 int main(void)

@@ -16,6 +16,17 @@
 #include "simtime.h"
 #include "tcheck.h"
 
+/* the position row's offset in the schedule table */
+static uint64_t position_offset(void)
+{
+    for (uint32_t i = 0; i < ins_schedule_rows; i++) {
+        if (strcmp(ins_schedule[i].name, "position") == 0) {
+            return ins_schedule[i].offset;
+        }
+    }
+    return 0;
+}
+
 #define PI 3.14159265358979323846
 #define D2R (PI / 180.0)
 #define RE_FT 20925646.3                   /* 6 378 137 m in ft */
@@ -268,19 +279,22 @@ static void test_frames(int sea_state)
     double f = 30 * D2R, l = -60 * D2R;
     CHECK(g->motion.s.lat_rad == f);
     CHECK(g->motion.s.lon_rad == l);
-    const double d = 25.0 * FPS_PER_KT * 1.30048;
+    /* the position frames: n % 508 == offset of the schedule's row, but
+     * not frame 0; each step covers the time since the previous one */
+    const uint64_t off = position_offset();
     uint64_t moved_off_schedule = 0, steps = 0;
     double worst = 0;
     double pf = f, pl = l;
     evt_t e;
-    for (uint64_t n = 0; n <= 508u * 200u; n++) {
+    for (uint64_t n = 0; n <= 508u * 200u + off; n++) {
         ins_frame(NULL, n);
         while (evt_pop(&e)) {
         }
         const motion_state_t *s = &g->motion.s;
-        if (n % 508 == 0 && n > 0) {
+        if (n % 508 == off && n > 0) {
             /* the heading of this frame: course + yaw at t */
             double t = simtime_s(n);
+            double d = 25.0 * FPS_PER_KT * (steps == 0 ? t : 1.30048);
             double yaw = p->v[PARAM_YAW_AMP] *
                          sin(p->v[PARAM_YAW_FREQ] * t + p->v[PARAM_YAW_PHASE] * D2R);
             double a = (135.0 + yaw) * D2R;
@@ -296,8 +310,8 @@ static void test_frames(int sea_state)
         pl = s->lon_rad;
     }
     CHECK_EQ(moved_off_schedule, 0);
-    CHECK_EQ(steps, 200);
-    CHECK_EQ(g->motion.s.pos_updates, 200);
+    CHECK_EQ(steps, 200 + (off == 0 ? 0 : 1));
+    CHECK_EQ(g->motion.s.pos_updates, steps);
     if (worst > 1e-12) {
         fprintf(stderr, "sea state %d: position error %.3g rad\n", sea_state, worst);
     }
@@ -305,9 +319,9 @@ static void test_frames(int sea_state)
     CHECK_NEAR(motion_lat_deg(&g->motion), f / D2R, 1e-10);
     CHECK_NEAR(motion_lon_deg(&g->motion), l / D2R, 1e-10);
     if (sea_state == 1) {
-        /* a straight rhumb line: 200 steps = 200 d along it */
+        /* a straight rhumb line: the distance sailed from frame 0 */
         double dist = (f - 30 * D2R) * RE_FT / cos(135 * D2R);
-        CHECK_NEAR(dist, 200 * d, 1e-6);
+        CHECK_NEAR(dist, 25.0 * FPS_PER_KT * simtime_s(508u * 200u + off), 1e-6);
     }
 }
 
@@ -352,20 +366,21 @@ static void test_skipped_frames(void)
     CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
     ins_t *g = ins_state();
     evt_t e;
-    for (uint64_t n = 0; n <= 1524; n++) {
-        if (n >= 505 && n < 512) {
-            continue;   /* position frame 508 never runs */
+    const uint64_t off = position_offset();
+    for (uint64_t n = 0; n <= 1524 + off; n++) {
+        if (n >= 505 + off && n < 512 + off) {
+            continue;   /* position frame 508 + offset never runs */
         }
         ins_frame(NULL, n);
         while (evt_pop(&e)) {
         }
-        if (n == 1016) {
-            /* 1016 frames = 2.60096 s sailed due north */
-            double want = 10 * D2R + 30.0 * FPS_PER_KT * simtime_s(1016) / RE_FT;
+        if (n == 1016 + off) {
+            /* sailed due north since frame 0 */
+            double want = 10 * D2R + 30.0 * FPS_PER_KT * simtime_s(1016 + off) / RE_FT;
             CHECK_NEAR(g->motion.s.lat_rad, want, 1e-15);
         }
     }
-    double want = 10 * D2R + 30.0 * FPS_PER_KT * simtime_s(1524) / RE_FT;
+    double want = 10 * D2R + 30.0 * FPS_PER_KT * simtime_s(1524 + off) / RE_FT;
     CHECK_NEAR(g->motion.s.lat_rad, want, 1e-15);
 }
 

@@ -7,9 +7,11 @@
  *              [--every N] [--frames N] [--verbose]
  *
  * The run it checks holds its course and speed (no operator commands).
- * Assumptions of the INS schedule checked elsewhere (tests/unit/test_exec.c):
- * attitude and heading every frame; speed, displacement and velocity in the
- * frames n % 16 == 0; position in the frames n % 508 == 0 from 508 on.
+ * The schedule is the INS's own table (ins_schedule, the one thing read from
+ * the INS; its rates are checked in tests/unit/test_exec.c): attitude and
+ * heading every frame; speed, displacement and velocity in the frames
+ * n % 16 == 0; position in the frames n % 508 == offset, each step covering
+ * the time since the previous one (the first: since frame 0; none in frame 0).
  * Without --gmt, GMT at frame 0 is read from the frame-0 row. With --every
  * and --frames the rows must be exactly the frames 0, N, 2N, ... below the
  * frame count. Exit 0: every row within tolerance; 1: a row is not; 2: usage
@@ -21,6 +23,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "exec.h"
+#include "ins.h"
 
 #define PI 3.14159265358979323846
 #define D2R (PI / 180.0)
@@ -269,6 +274,17 @@ static void rhumb(double *lat, double *lon, double heading_deg, double d)
     *lon = l;
 }
 
+/* the position row's offset in the INS's schedule table */
+static uint64_t position_offset(void)
+{
+    for (uint32_t i = 0; i < ins_schedule_rows; i++) {
+        if (strcmp(ins_schedule[i].name, "position") == 0) {
+            return ins_schedule[i].offset;
+        }
+    }
+    return 0;
+}
+
 /* bring the model to frame n and give the row it must print */
 static void model_row(model_t *m, uint64_t n, row_t *r)
 {
@@ -279,12 +295,17 @@ static void model_row(model_t *m, uint64_t n, row_t *r)
     while (m->vel_frame < vf) {
         velocity(m, m->vel_frame + 16);
     }
-    uint64_t pf = n - n % 508;
-    while (m->pos_frame < pf) {
-        uint64_t k = m->pos_frame + 508;
+    const uint64_t off = position_offset();
+    const uint64_t first = off == 0 ? 508 : off;
+    for (;;) {
+        uint64_t k = m->pos_frame == 0 ? first : m->pos_frame + 508;
+        if (k > n) {
+            break;
+        }
         row_t a;
         attitude(m, k, &a);
-        rhumb(&m->lat, &m->lon, a.heading, m->p[SPEED] * KT_FPS * 1.30048);
+        double dt = (double)((k - m->pos_frame) * 2560u) / 1e6;   /* s since the last step */
+        rhumb(&m->lat, &m->lon, a.heading, m->p[SPEED] * KT_FPS * dt);
         m->pos_frame = k;
     }
     attitude(m, n, r);
