@@ -24,6 +24,7 @@ typedef struct {
     uint32_t tx_overflow;     /* words refused: the transmit queue was full */
     uint32_t tx_blocked;      /* pushes that found the peer full or absent */
     uint32_t tx_errors;       /* write errors reported by the link */
+    uint32_t tx_discarded;    /* words discarded: no peer was reading */
 } pio_counters_t;
 
 void pio_init(void);

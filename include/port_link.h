@@ -15,8 +15,10 @@
  * Returns 0 or a negative errno (unknown kind: -EINVAL). */
 int port_link_open(const char *spec);
 void port_link_close(void);
-/* Non-blocking. Returns bytes accepted (0..len; 0 = peer full or absent) or a
- * negative errno. Called with the link interrupt masked (port_crit). */
+/* Non-blocking. Returns bytes accepted (0..len; 0 = peer full: try again
+ * later), -ENOTCONN when no peer is there to read (the bytes are to be
+ * discarded, not kept for a later peer), or another negative errno.
+ * Called with the link interrupt masked (port_crit). */
 int port_link_write(const uint8_t *buf, size_t len);
 /* Drain received bytes into pio_rx_isr() now (a safety net the frame calls
  * under port_crit in case an interrupt was missed). */

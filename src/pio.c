@@ -47,6 +47,14 @@ void pio_tx_kick(void)
             len = PIO_TX_QUEUE_BYTES - off;     /* up to the wrap */
         }
         int rc = port_link_write(s_tx + off, len);
+        if (rc == -ENOTCONN) {
+            /* nobody reads: discard what is queued (whole frames), so that a
+             * peer that comes later does not get stale words */
+            uint32_t all = s_tx_head - s_tx_tail;
+            s_cnt.tx_discarded += all / PIO_FRAME_BYTES;
+            s_tx_tail = s_tx_head;
+            return;
+        }
         if (rc < 0) {
             s_cnt.tx_errors++;
             return;

@@ -14,8 +14,9 @@
  * signals a pipe's O_ASYNC writers after every read, even one that returns
  * EAGAIN, so an O_RDWR O_ASYNC fd raises SIGIO forever. ins2ec is opened
  * O_WRONLY|O_NONBLOCK, which fails while no EC reads it. Until an EC opens
- * it, and again after a write finds the reader gone (EPIPE), output is
- * discarded and counted and the background retries the open. */
+ * it, and again after a write finds the reader gone (EPIPE), the writer
+ * gets -ENOTCONN: the words are discarded and counted by the word driver,
+ * and the next write (or the background) tries the open again. */
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -73,8 +74,9 @@ static void sigio_isr(int sig)
 static int set_async(int fd)
 {
     int fl = fcntl(fd, F_GETFL);
+    /* F_SETSIG names the signal explicitly (and gives the handler si_fd) */
     if (fl < 0 || fcntl(fd, F_SETFL, fl | O_NONBLOCK | O_ASYNC) != 0 ||
-        fcntl(fd, F_SETOWN, getpid()) != 0) {
+        fcntl(fd, F_SETOWN, getpid()) != 0 || fcntl(fd, F_SETSIG, SIGIO) != 0) {
         return -errno;
     }
     return 0;
@@ -161,14 +163,22 @@ static int make_fifo(const char *path)
     return mkfifo(path, 0600) == 0 ? 0 : -errno;
 }
 
+/* Open ins2ec if an EC reads it now. Called by the background and by the
+ * writer (frame or handler: open and close are async-signal-safe and do not
+ * block with O_NONBLOCK), so the first answer to a new EC goes out at once;
+ * whoever opens second closes its descriptor. */
 static void try_open_tx(void)
 {
     if (atomic_load(&s_tx_fd) >= 0 || s_kind != LINK_FIFO) {
         return;
     }
     int fd = open(s_tx_path, O_WRONLY | O_NONBLOCK);
-    if (fd >= 0) {
-        atomic_store(&s_tx_fd, fd);
+    if (fd < 0) {
+        return;
+    }
+    int none = -1;
+    if (!atomic_compare_exchange_strong(&s_tx_fd, &none, fd)) {
+        close(fd);
     }
 }
 
@@ -271,7 +281,11 @@ int port_link_write(const uint8_t *buf, size_t len)
     }
     int fd = atomic_load(&s_tx_fd);
     if (fd < 0) {
-        return 0;            /* peer absent */
+        try_open_tx();
+        fd = atomic_load(&s_tx_fd);
+    }
+    if (fd < 0) {
+        return -ENOTCONN;    /* no EC reads ins2ec: the words are discarded */
     }
     ssize_t n = write(fd, buf, len);
     if (n >= 0) {
@@ -283,7 +297,7 @@ int port_link_write(const uint8_t *buf, size_t len)
     if (errno == EPIPE && s_kind == LINK_FIFO) {
         /* the EC closed its end: hand the fd to the background to close */
         atomic_store(&s_dead_fd, atomic_exchange(&s_tx_fd, -1));
-        return 0;
+        return -ENOTCONN;
     }
     return -errno;
 }

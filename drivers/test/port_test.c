@@ -69,6 +69,7 @@ void port_yield(void)
 static uint8_t s_out[CAP];
 static size_t s_out_n;
 static size_t s_room = (size_t)-1;
+static bool s_absent;
 static char s_spec[64] = "loop";
 
 int port_link_open(const char *spec)
@@ -79,6 +80,7 @@ int port_link_open(const char *spec)
     strncpy(s_spec, spec, sizeof s_spec - 1);
     s_out_n = 0;
     s_room = (size_t)-1;
+    s_absent = false;
     return 0;
 }
 
@@ -88,6 +90,9 @@ void port_link_close(void)
 
 int port_link_write(const uint8_t *buf, size_t len)
 {
+    if (s_absent) {
+        return -ENOTCONN;
+    }
     size_t n = len;
     if (n > s_room) {
         n = s_room;
@@ -140,4 +145,9 @@ void test_link_inject(const uint8_t *bytes, size_t n)
 void test_link_set_capacity(size_t n)
 {
     s_room = n;
+}
+
+void test_link_set_absent(bool absent)
+{
+    s_absent = absent;
 }

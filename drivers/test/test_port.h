@@ -17,6 +17,8 @@ size_t test_link_pending(void);
 void test_link_inject(const uint8_t *bytes, size_t n);
 /* Make the peer refuse output (full), or accept at most n more bytes. */
 void test_link_set_capacity(size_t n_or_max);
+/* No peer reads (a FIFO with no reader): writes answer -ENOTCONN. */
+void test_link_set_absent(bool absent);
 /* Critical-section nesting depth (0 when balanced). */
 int test_crit_depth(void);
 /* port_gmt_ms_now() answers this. */

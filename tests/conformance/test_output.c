@@ -232,6 +232,24 @@ static void full_peer_is_counted_not_waited_for(void)
     test_link_set_capacity((size_t)-1);
 }
 
+static void absent_peer_gets_no_stale_words(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE);
+    test_link_set_absent(true);     /* the EC went away (FIFO: no reader) */
+    h_frames(100);
+    CHECK(pio_counters()->tx_discarded > 0);
+    CHECK_EQ(pio_tx_pending(), 0);  /* nothing kept for a later peer */
+    CHECK_EQ(proto_link_state(), PROTO_DOWN);
+    test_link_set_absent(false);
+    h_flush();
+    h_frames(10);
+    EXPECT_NOTHING();               /* a new EC finds a quiet link */
+    ENABLE(MSG_SEL_ATTITUDE);
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);
+}
+
 int main(void)
 {
     nominal_output();
@@ -244,5 +262,6 @@ int main(void)
     priority_all_three();
     replacement_of_waiting_message();
     full_peer_is_counted_not_waited_for();
+    absent_peer_gets_no_stale_words();
     return tcheck_done();
 }
