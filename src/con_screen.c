@@ -2,6 +2,7 @@
  * con_screen.h). Background only. */
 #include "con_screen.h"
 
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -247,7 +248,9 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
                  proto_link_name(s->link), selection_name(s->data_id), (unsigned)s->data_id,
                  link_desc != NULL ? link_desc : "");
         snprintf(r[2], sizeof r[2],
-                 "SENT att %u nav %u t&s %u test %u  RECEIVED test %u select %u  NAK rx %u tx %u",
+                 "SENT att %" PRIu32 " nav %" PRIu32 " t&s %" PRIu32 " test %" PRIu32
+                 "  RECEIVED test %" PRIu32 " select %" PRIu32 "  NAK rx %" PRIu32
+                 " tx %" PRIu32,
                  p->msgs_sent[MSG_TYPE_ATTITUDE], p->msgs_sent[MSG_TYPE_NAV],
                  p->msgs_sent[MSG_TYPE_TIME_STATUS], p->msgs_sent[MSG_TYPE_TEST],
                  p->msgs_received[MSG_TYPE_TEST], p->msgs_received[MSG_TYPE_SELECT],
@@ -256,7 +259,8 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
         uint32_t link_err = s->pio.link_errors > p->link_errors ? s->pio.link_errors
                                                                 : p->link_errors;
         snprintf(r[3], sizeof r[3],
-                 "RETRANSMITTED %u  DROPPED %u  TIMEOUTS %u  LINK ERRORS %u  PROTOCOL ERRORS %u",
+                 "RETRANSMITTED %" PRIu32 "  DROPPED %" PRIu32 "  TIMEOUTS %" PRIu32
+                 "  LINK ERRORS %" PRIu32 "  PROTOCOL ERRORS %" PRIu32,
                  p->retransmissions, p->drops, p->timeouts, link_err, p->protocol_errors);
     }
     for (int i = 0; i < 4; i++) {
