@@ -229,14 +229,15 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
     if (dx == NULL) {
         snprintf(r[0], sizeof r[0], "DX %s", have_snap && s->dx == INS_DX_ON ? "ON" : "OFF");
     } else if (dx->state == DX_STATE_ON) {
-        snprintf(r[0], sizeof r[0], "DX ON     file %s   %llu records", dx->name,
-                 (unsigned long long)(dx->records + dx->buf_records));
+        /* counts as %.0f: exact below 2^53; newlib-nano has no %llu */
+        snprintf(r[0], sizeof r[0], "DX ON     file %s   %.0f records", dx->name,
+                 (double)(dx->records + dx->buf_records));
     } else if (dx->state == DX_STATE_ERROR) {
         snprintf(r[0], sizeof r[0], "DX ERROR  file %s: %s failed: %s (DX ON retries)",
                  dx->name, dx->err_op != NULL ? dx->err_op : "?", strerror(-dx->err));
     } else if (dx->name[0] != '\0') {
-        snprintf(r[0], sizeof r[0], "DX OFF    last file %s, %llu records", dx->name,
-                 (unsigned long long)dx->records);
+        snprintf(r[0], sizeof r[0], "DX OFF    last file %s, %.0f records", dx->name,
+                 (double)dx->records);
     } else {
         snprintf(r[0], sizeof r[0], "DX OFF");
     }

@@ -128,8 +128,10 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
     simtime_fmt_gmt(gmt_ms, gmt, sizeof gmt);
     /* simulation time of the frame, to the millisecond */
     uint64_t t_ms = (simtime_us(frame) + 500u) / 1000u;
-    int n = snprintf(out, cap, "%s,%llu.%03u,%s,", gmt,
-                     (unsigned long long)(t_ms / 1000u), (unsigned)(t_ms % 1000u),
+    /* whole seconds as %.0f: exact below 2^53, and newlib-nano (the
+     * board's printf) has no %llu */
+    int n = snprintf(out, cap, "%s,%.0f.%03u,%s,", gmt,
+                     (double)(t_ms / 1000u), (unsigned)(t_ms % 1000u),
                      dx_kind_name(kind));
     if (n < 0 || (size_t)n >= cap) {
         return -ENOSPC;

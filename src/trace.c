@@ -72,8 +72,8 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
     }
     char gmt[16];
     simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
-    int n = snprintf(buf, len, "%llu,%.12g,%s", (unsigned long long)s->frame,
-                     s->t_s, gmt);
+    /* the frame as %.0f: exact below 2^53; newlib-nano has no %llu */
+    int n = snprintf(buf, len, "%.0f,%.12g,%s", (double)s->frame, s->t_s, gmt);
     for (size_t i = 0; i < sizeof v / sizeof v[0] && n >= 0 && (size_t)n < len; i++) {
         n += snprintf(buf + n, len - (size_t)n, ",%.12g", v[i]);
     }
