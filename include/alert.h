@@ -56,7 +56,9 @@ typedef struct {
 } alert_t;
 
 #define ALERT_LIST_MIN 50u
+#ifndef ALERT_LIST_CAP       /* a platform may set it (board: RAM), >= ALERT_LIST_MIN */
 #define ALERT_LIST_CAP 64u
+#endif
 
 typedef struct {
     alert_t item[ALERT_LIST_CAP];   /* pending alerts, unordered */

@@ -59,7 +59,9 @@ bool cmd_quit_requested(void);
  * Loaded once before the frames start (background), executed by the frame
  * context at the first frame starting at or after the time (a few lines per
  * frame: a burst runs in consecutive frames, always the same ones). */
+#ifndef CMD_SCRIPT_MAX_LINES       /* a platform may set it (board: RAM) */
 #define CMD_SCRIPT_MAX_LINES 256u
+#endif
 #define CMD_SCRIPT_PER_FRAME 4u
 
 #define CMD_E_SCRIPT_SYNTAX (-5001)  /* not "@<seconds> <command>" */
