@@ -10,7 +10,12 @@
  *   - the screen model (con_screen.h) or plain lines (headless);
  * and feeds typed lines to the frame context (ins_submit_line). The status
  * area is refreshed once per second from a snapshot taken at the end of one
- * frame (never torn). Nothing here runs in a frame. */
+ * frame (never torn). Nothing here runs in a frame.
+ *
+ * Stopped (con_set_stopped; operator.md 6: initial BIT failed and no
+ * override): the frames do not run, but the console and the alerts stay
+ * available. The status area says why, ESC works, QUIT ends the program
+ * (con_quit_requested) and every other line is refused with a notice. */
 #ifndef CON_H
 #define CON_H
 
@@ -52,7 +57,10 @@ typedef struct {
     uint64_t bell_until_ns, next_bell_ns;
     uint64_t bells;              /* bells rung */
     char reply[CON_COLS + 1];    /* the input area's answer line */
-    bool quit;                   /* QUIT was executed */
+    bool quit;                   /* QUIT was executed (or typed while stopped) */
+    bool stopped;                /* the frames do not run (con_set_stopped) */
+    char stop_why[CON_COLS + 1]; /* e.g. "Initial BIT failed (BIT_WORD 0x8001)" */
+    char stop_hint[CON_COLS + 1];/* e.g. how to start anyway; may be "" */
     bool eof;                    /* the input ended */
     bool alerts_dirty, input_dirty, status_dirty;
     uint32_t lines_submitted, lines_refused;
@@ -83,10 +91,21 @@ void con_raise(con_t *c, alert_id_t id, const char *detail, uint64_t now_ns);
 /* A line for the operator: lines mode prints it, screen mode shows it in
  * the input area's answer line. */
 void con_notice(con_t *c, const char *text);
-/* Simulate a line typed and ENTERed (headless and tests). */
+/* Simulate a line typed and ENTERed (headless and tests). Returns 0, or
+ * -ENOSPC (command queue full) or -EPERM (stopped, not QUIT): refused. */
 int con_submit(con_t *c, const char *line);
 
+/* The simulation is stopped for good (frames never started): why (one
+ * line, e.g. "Initial BIT failed (BIT_WORD 0x8001)") and a hint (how to
+ * run anyway; NULL for none) fill the status area (screen) or one notice
+ * (lines). The state is read directly (no frame publishes snapshots). */
+void con_set_stopped(con_t *c, const char *why, const char *hint);
+bool con_stopped(const con_t *c);
+
+/* QUIT was executed by the frame, or typed while stopped. */
 bool con_quit_requested(const con_t *c);
+/* The input ended (CON_KEY_EOF: headless stdin closed). */
+bool con_input_ended(const con_t *c);
 const alert_list_t *con_alerts(const con_t *c);
 const dx_writer_t *con_dx(const con_t *c);
 const con_screen_t *con_screen(const con_t *c);

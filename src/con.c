@@ -25,7 +25,7 @@ static void emit(con_t *c, const char *line)
 
 static void emit_at(con_t *c, uint32_t gmt, const char *text)
 {
-    char g[16], line[CON_COLS * 2];
+    char g[16], line[256];   /* the time, a blank, up to 239 characters */
     simtime_fmt_gmt(gmt, g, sizeof g);
     snprintf(line, sizeof line, "%s %s", g, text);
     emit(c, line);
@@ -155,8 +155,9 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
             return;
         }
         if (was_on) {
-            snprintf(text, sizeof text, "DX OFF %s (%llu records)", c->dx.name,
-                     (unsigned long long)c->dx.records);
+            /* %.0f: exact below 2^53; newlib-nano has no %llu */
+            snprintf(text, sizeof text, "DX OFF %s (%.0f records)", c->dx.name,
+                     (double)c->dx.records);
         } else {
             snprintf(text, sizeof text, "DX OFF");
         }
@@ -257,6 +258,23 @@ uint32_t con_drain(con_t *c, uint64_t now_ns)
 
 /* ---- input ---- */
 
+/* Stopped: no frame executes commands, so the console answers itself:
+ * QUIT (in the language's lexical form: case and blanks do not matter)
+ * ends the program, anything else is refused, saying why. */
+static int submit_stopped(con_t *c, const char *line)
+{
+    char norm[CMD_LINE_MAX + 1];
+    if (txt_normalize(line, strlen(line), norm, sizeof norm) >= 0 &&
+        strcmp(norm, "QUIT") == 0) {
+        c->quit = true;
+        c->lines_submitted++;
+        return 0;
+    }
+    c->lines_refused++;
+    con_notice(c, "refused: the simulation is stopped, only QUIT is accepted");
+    return -EPERM;
+}
+
 int con_submit(con_t *c, const char *line)
 {
     if (line[0] == '\0') {
@@ -266,6 +284,9 @@ int con_submit(con_t *c, const char *line)
         char text[CMD_LINE_MAX + 8];
         snprintf(text, sizeof text, "> %s", line);
         emit_now(c, text);
+    }
+    if (c->stopped) {
+        return submit_stopped(c, line);
     }
     int rc = ins_submit_line(line);
     if (rc != 0) {
@@ -338,6 +359,31 @@ void con_poll_input(con_t *c, uint64_t now_ns)
 
 /* ---- the screen ---- */
 
+/* The status area while stopped: what happened, what still works. */
+static void stopped_page(const con_t *c, char rows[CON_STATUS_ROWS][CON_COLS + 1])
+{
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    char g[16];
+    simtime_fmt_gmt(gmt, g, sizeof g);
+    char r[CON_STATUS_ROWS][CON_COLS * 2];
+    memset(r, 0, sizeof r);
+    snprintf(r[0], sizeof r[0], "GMT %s   SIMULATION STOPPED", g);
+    snprintf(r[2], sizeof r[2], "%s", c->stop_why);
+    snprintf(r[4], sizeof r[4], "The frames do not run: no motion, nothing is sent on the link.");
+    snprintf(r[5], sizeof r[5], "The failed tests are in the alert display: ESC shows the next.");
+    snprintf(r[6], sizeof r[6], "Commands are refused; QUIT ends the program.");
+    snprintf(r[7], sizeof r[7], "%s", c->stop_hint);
+    if (c->have_snap) {
+        snprintf(r[9], sizeof r[9], "STATUS 0x%04X  BIT_WORD 0x%04X", (unsigned)c->snap.status,
+                 (unsigned)c->snap.bit_word);
+    }
+    for (int i = 0; i < CON_STATUS_ROWS; i++) {
+        txt_copy(rows[i], CON_COLS + 1, r[i]);
+    }
+}
+
 static void render(con_t *c)
 {
     con_screen_t *s = &c->scr;
@@ -351,7 +397,12 @@ static void render(con_t *c)
         return;
     }
     char rows[CON_STATUS_ROWS][CON_COLS + 1];
-    if (c->have_snap) {
+    if (c->stopped) {
+        stopped_page(c, rows);
+        for (int r = 0; r < CON_STATUS_ROWS; r++) {
+            con_screen_put(s, CON_STATUS_ROW + r, rows[r]);
+        }
+    } else if (c->have_snap) {
         if (c->show_all) {
             con_fmt_show_all(rows, &c->snap);
         } else {
@@ -384,36 +435,47 @@ static void render(con_t *c)
         con_screen_put(s, CON_DX_ROW + r, dr[r]);
     }
     char help[CON_COLS + 40];
-    snprintf(help, sizeof help,
+    if (c->stopped) {
+        snprintf(help, sizeof help, "ESC next alert | QUIT ends the program   (simulation stopped)");
+    } else {
+        snprintf(help, sizeof help,
              "ESC next alert | SHOW ALL, RESUME | QUIT    lost: events %u lines %u trace %u",
              c->have_snap ? (unsigned)c->snap.evt_dropped : 0u,
              c->have_snap ? (unsigned)c->snap.cmd_dropped : 0u,
              c->have_snap ? (unsigned)c->snap.trace_dropped : 0u);
+    }
     con_screen_put(s, CON_HELP_ROW, help);
     s->cur_row = CON_INPUT_ROW;
     s->cur_col = col;
 }
 
-void con_snapshot(con_t *c, const ins_snapshot_t *s)
+/* c->snap holds a new snapshot. */
+static void snapshot_arrived(con_t *c)
 {
-    c->snap = *s;
     c->have_snap = true;
     c->status_dirty = true;
     if (!screen_mode(c) && c->cfg.status_lines) {
         char line[256];
-        con_fmt_status_line(line, sizeof line, s, &c->dx);
+        con_fmt_status_line(line, sizeof line, &c->snap, &c->dx);
         emit(c, line);
     }
 }
 
+void con_snapshot(con_t *c, const ins_snapshot_t *s)
+{
+    c->snap = *s;
+    snapshot_arrived(c);
+}
+
 void con_step(con_t *c, uint64_t now_ns)
 {
-    ins_snapshot_t snap;
-    if (c->snap_wanted && ins_snapshot_ready(&snap)) {
+    /* straight into c->snap: a second copy would cost its size in stack
+     * (the board's stack is 4 KiB) */
+    if (c->snap_wanted && ins_snapshot_ready(&c->snap)) {
         c->snap_wanted = false;
-        con_snapshot(c, &snap);
+        snapshot_arrived(c);
     }
-    if (now_ns >= c->next_snap_ns && !c->snap_wanted) {
+    if (now_ns >= c->next_snap_ns && !c->snap_wanted && !c->stopped) {
         ins_snapshot_request();
         c->snap_wanted = true;
         c->next_snap_ns = now_ns + CON_STATUS_PERIOD_NS;
@@ -497,9 +559,38 @@ void con_close(con_t *c)
     }
 }
 
+void con_set_stopped(con_t *c, const char *why, const char *hint)
+{
+    c->stopped = true;
+    txt_copy(c->stop_why, sizeof c->stop_why, why != NULL ? why : "stopped");
+    txt_copy(c->stop_hint, sizeof c->stop_hint, hint != NULL ? hint : "");
+    /* no frame runs to publish one: the state as initialization left it */
+    ins_snapshot_take(&c->snap);
+    c->have_snap = true;
+    c->snap_wanted = false;
+    c->status_dirty = true;
+    if (!screen_mode(c)) {
+        char text[CON_COLS * 3];
+        snprintf(text, sizeof text,
+                 "SIMULATION STOPPED: %s. Commands are refused; QUIT ends the program.%s%s",
+                 c->stop_why, c->stop_hint[0] != '\0' ? " " : "", c->stop_hint);
+        emit_now(c, text);
+    }
+}
+
+bool con_stopped(const con_t *c)
+{
+    return c->stopped;
+}
+
 bool con_quit_requested(const con_t *c)
 {
     return c->quit;
+}
+
+bool con_input_ended(const con_t *c)
+{
+    return c->eof;
 }
 
 const alert_list_t *con_alerts(const con_t *c)

@@ -290,6 +290,67 @@ static void print_stats(void)
             ins_trace_dropped());
 }
 
+/* Initial BIT failed and no --ignore-bit (operator.md 6): the simulation
+ * does not start (no frame, no link), but the console opens as it would
+ * for a run - the screen on a terminal, else lines - with the failed
+ * tests' alerts (ESC shows the next), says why in the status area, and
+ * refuses every command but QUIT. QUIT, the end of the input, SIGINT or
+ * SIGTERM end the program with exit status 4. Headless with stdin not a
+ * terminal (a pipe, a file, /dev/null) nobody is there to answer: the
+ * alerts are printed and the program ends at once. */
+static int bit_stopped(const opts_t *o, uint16_t bit_word, const sigset_t *term)
+{
+    static con_t c;    /* static: the console is large, the stack need not be */
+    con_cfg_t ccfg = {
+        .port = NULL,
+        .dx_sink = NULL,
+        .dataset_name = o->params,
+        .link_desc = "not opened (simulation stopped)",
+        .status_lines = false,
+    };
+    bool tty_in = isatty(STDIN_FILENO) != 0;
+    int rc = -ENOTTY;
+    if (!o->headless && port_con_screen() != NULL && tty_in && isatty(STDOUT_FILENO)) {
+        ccfg.port = port_con_screen();
+        rc = con_init(&c, &ccfg);
+        if (rc != 0) {
+            fprintf(stderr, "ins: no usable terminal for the screen (%s): headless console\n",
+                    strerror(-rc));
+        }
+    }
+    if (rc != 0) {
+        ccfg.port = port_con_lines();
+        rc = con_init(&c, &ccfg);
+    }
+    if (rc == 0) {
+        con_drain(&c, port_clock_ns());
+        char why[64];
+        snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
+        con_set_stopped(&c, why, "Start the program with --ignore-bit to run anyway.");
+        bool interactive = c.port->screen || tty_in;
+        struct timespec tick = {0, 5000000};
+        while (interactive && !con_quit_requested(&c) && !con_input_ended(&c)) {
+            uint64_t now = port_clock_ns();
+            con_poll_input(&c, now);
+            con_step(&c, now);
+            fflush(stdout);
+            int sig = sigtimedwait(term, NULL, &tick);
+            if (sig == SIGINT || sig == SIGTERM) {
+                break;
+            }
+            if (sig == SIGWINCH) {
+                con_key(&c, CON_KEY_RESIZE, port_clock_ns());
+            }
+        }
+        con_close(&c);
+        fflush(stdout);
+    } else {
+        fprintf(stderr, "ins: console: %s\n", strerror(-rc));
+    }
+    fprintf(stderr, "ins: initial BIT failed; --ignore-bit starts anyway\n");
+    return EXIT_BIT;
+}
+
 int main(int argc, char **argv)
 {
     /* Before any thread exists: this thread never takes the frame and link
@@ -355,17 +416,8 @@ int main(int argc, char **argv)
         return EXIT_PARAMS;
     }
     if (rc == INS_E_BIT) {
-        /* the failed tests' alerts, as the headless console shows them */
-        con_t c;
-        con_cfg_t ccfg = {.port = port_con_lines(), .dataset_name = o.params,
-                          .link_desc = "none"};
-        if (con_init(&c, &ccfg) == 0) {
-            con_drain(&c, port_clock_ns());
-            con_close(&c);
-        }
-        fprintf(stderr, "ins: initial BIT failed; --ignore-bit starts anyway\n");
         free(ptext);
-        return EXIT_BIT;
+        return bit_stopped(&o, bit_word, &term);
     }
     if (rc != 0) {
         fprintf(stderr, "ins: initialization failed (%d)\n", rc);

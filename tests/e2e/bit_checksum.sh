@@ -14,8 +14,10 @@ check() {   # check DESCRIPTION COMMAND...
     local what=$1; shift
     if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
 }
+# stdin from /dev/null: after a BIT failure the program waits at the
+# console for QUIT when stdin is a terminal (ctest passes its own on)
 run() {     # run BIN ARGS... -> $tmp/out, $tmp/err, $rc
-    "$@" --virtual-time --duration 0.5 --quiet --gmt 12:00:00 >"$tmp/out" 2>"$tmp/err"
+    "$@" --virtual-time --duration 0.5 --quiet --gmt 12:00:00 </dev/null >"$tmp/out" 2>"$tmp/err"
     rc=$?
 }
 
