@@ -21,15 +21,26 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_C_COMPILER MATCHES "arm
                       "cmake --preset board (cmake/arm-none-eabi.cmake)")
 endif()
 
-# Queue sizes for 32 KiB of RAM (the defaults in src/ are the host's).
-# Events: a second of alerts at start-up fits; trace: the background empties
-# it every frame it gets; transmit: 256 words, several messages.
+# Queue sizes for 32 KiB of RAM (the defaults in src/ are the host's;
+# queue lengths are powers of two, ring.h). Events: the start-up alerts fit
+# many times over, and the background drains them between any two frames;
+# trace: the background empties it every frame it gets (16 rows: 41 ms at
+# a row every frame); transmit: 256 words, several messages.
 set(INS_BOARD_DEFS
-    INS_EVT_QUEUE_LEN=64u
-    INS_TRACE_QUEUE_LEN=32u
+    INS_EVT_QUEUE_LEN=32u
+    INS_TRACE_QUEUE_LEN=16u
     INS_CMD_QUEUE_LEN=8u
     PIO_TX_QUEUE_BYTES=1024u
     BIT_TEST_AREA_BYTES=8192u
+    # the console (src/con.c) in 32 KiB: no scripts (no --script on the
+    # board; 2 is the least the table's code compiles warning-free with), a
+    # 512-byte DX buffer (written out every background pass), no line
+    # history (line mode has no Up / Down keys), the alert list at the 50
+    # entries the console uses
+    CMD_SCRIPT_MAX_LINES=2u
+    DX_BUF_LEN=512u
+    CON_HISTORY=1u
+    ALERT_LIST_CAP=50u
     # soft double precision on a 25 MHz M3: task budgets ten times the host's
     INS_BUDGET_SCALE=10)
 
