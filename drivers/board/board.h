@@ -15,6 +15,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "dx.h"
+
 #define BOARD_CPU_HZ 25000000u
 #define BOARD_FRAME_CYCLES (BOARD_CPU_HZ / 1000000u * 2560u)   /* 64000 */
 
@@ -94,8 +96,21 @@ int board_cmdline(char *buf, size_t len);
 /* Read a host file whole (SYS_OPEN/SYS_FLEN/SYS_READ). Returns bytes read
  * or a negative errno. */
 long board_host_read_file(const char *path, char *buf, size_t len);
+/* Host files for writing (SYS_OPEN "wb", SYS_WRITE, SYS_CLOSE): a handle
+ * (>= 0) or a negative errno (the host's, SYS_ERRNO); write writes all of
+ * buf or fails with -EIO (QEMU keeps no errno for a failed write). */
+int board_host_create(const char *path);
+int board_host_write(int fd, const void *buf, size_t len);
+int board_host_close(int fd);
 
-/* ---- the console on UART0 ---- */
+/* ---- DX files on the host (dx_board.c) ---- */
+const dx_sink_t *board_dx_sink(void);
+/* dir: where DX ON creates its files ("" or NULL: QEMU's working
+ * directory); at most 95 characters. Returns 0 or -ENAMETOOLONG. */
+int board_dx_set_dir(const char *dir);
+const char *board_dx_dir(void);
+
+/* ---- the console on UART0 (port_console.h: port_con_lines) ---- */
 void board_console_init(void);
 /* Polled output, "\n" sent as "\r\n"; from the background (or a fault). */
 void board_con_write(const char *s, size_t n);
@@ -103,9 +118,7 @@ void board_con_puts(const char *s);
 __attribute__((format(printf, 1, 2))) void board_con_printf(const char *fmt, ...);
 /* Raw, without stdio, for fault handlers. */
 void board_con_hex32(uint32_t v);
-/* Background: take typed characters, echo them, hand finished lines to
- * the frame (ins_submit_line). Returns true if it did anything. */
-bool board_console_poll(void);
+/* Typed characters wait to be read (port_con_lines()->getkey). */
 bool board_console_rx_pending(void);
 uint32_t board_console_rx_dropped(void);
 

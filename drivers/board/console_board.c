@@ -1,23 +1,29 @@
-/* console_board.c - the operator console on UART0, line mode: typed
- * characters come in by the RX interrupt into a bounded queue; the
- * background echoes them, edits the line (backspace), and hands each
- * finished line to the frame with ins_submit_line(). Output is polled from
- * the background (the frame and the link handler never print). */
+/* console_board.c - the operator's terminal on UART0.
+ *
+ * port_console.h, line mode (port_con_lines): the same console as the
+ * host's headless one (src/con.c) - typed lines in, alerts, replies,
+ * notices and status lines out. Typed characters come in by the RX
+ * interrupt into a bounded queue; getkey() takes them in the background
+ * and echoes them (the UART is a raw line: nothing else would show what is
+ * typed); CR, LF or CR LF end a line, BS/DEL erase, ESC (0x1b) shows the
+ * next alert. A UART has no end of input.
+ *
+ * Output is polled from the background (the frame and the link handler
+ * never print); "\n" goes out as CR LF. board_con_* serve what runs
+ * before or outside the console (start-up, BIT details, statistics, the
+ * fault handler). */
 #include <stdio.h>
 #include <string.h>
 
 #include "board.h"
-#include "ins.h"
+#include "port_console.h"
 #include "ring.h"
 
 #define RX_QUEUE 256u
-#define LINE_MAX 127u
 
 static uint8_t s_rx_store[RX_QUEUE];
 static ring_t s_rx;
-static char s_line[LINE_MAX + 1];
-static size_t s_line_n;
-static bool s_line_overflow;
+static bool s_last_cr;
 
 void board_console_init(void)
 {
@@ -91,44 +97,73 @@ void board_con_hex32(uint32_t v)
     board_con_write(s, sizeof s);
 }
 
-static void line_done(void)
+/* ---- port_console.h ---- */
+
+static int uc_open(void)
 {
-    board_con_write("\n", 1);
-    s_line[s_line_n] = '\0';
-    if (s_line_overflow) {
-        board_con_printf("console: line longer than %u characters ignored\n", LINE_MAX);
-    } else if (s_line_n > 0 && ins_submit_line(s_line) != 0) {
-        board_con_puts("console: command queue full, line refused\n");
-    }
-    s_line_n = 0;
-    s_line_overflow = false;
+    s_last_cr = false;
+    return 0;
 }
 
-bool board_console_poll(void)
+static void uc_close(void)
 {
-    bool did = false;
+}
+
+static int uc_getkey(void)
+{
     uint8_t c;
     while (ring_pop(&s_rx, &c)) {
-        did = true;
-        if (c == '\r' || c == '\n') {
-            /* CR LF from a terminal is one end of line */
-            if (c == '\n' && s_line_n == 0 && !s_line_overflow) {
-                continue;
-            }
-            line_done();
-        } else if (c == 0x08 || c == 0x7f) {
-            if (s_line_n > 0) {
-                s_line_n--;
-                board_con_write("\b \b", 3);
-            }
-        } else if (c >= 0x20 && c < 0x7f) {
-            if (s_line_n < LINE_MAX) {
-                s_line[s_line_n++] = (char)c;
-                board_con_write((const char *)&c, 1);
-            } else {
-                s_line_overflow = true;
-            }
+        bool was_cr = s_last_cr;
+        s_last_cr = c == '\r';
+        if (c == '\n' && was_cr) {
+            continue;          /* CR LF from a terminal is one end of line */
         }
+        if (c == '\r' || c == '\n') {
+            board_con_write("\n", 1);
+            return CON_KEY_ENTER;
+        }
+        if (c == 0x1b) {
+            return CON_KEY_ESC;
+        }
+        if (c == 0x08 || c == 0x7f) {
+            board_con_write("\b \b", 3);
+            return CON_KEY_BACKSPACE;
+        }
+        if (c == '\t' || (c >= 0x20 && c <= 0x7e)) {
+            board_con_write((const char *)&c, 1);
+            return c;
+        }
+        /* other control bytes and 8-bit bytes: not part of the language */
     }
-    return did;
+    return CON_KEY_NONE;
+}
+
+static int uc_write_line(const char *line)
+{
+    board_con_write(line, strlen(line));
+    board_con_write("\n", 1);
+    return 0;
+}
+
+static const port_con_t k_uart0 = {
+    .name = "uart0",
+    .screen = false,
+    .open = uc_open,
+    .close = uc_close,
+    .getkey = uc_getkey,
+    .write_line = uc_write_line,
+    .size = NULL,
+    .draw = NULL,
+    .bell = NULL,
+};
+
+const port_con_t *port_con_lines(void)
+{
+    return &k_uart0;
+}
+
+/* no full-screen terminal on the board */
+const port_con_t *port_con_screen(void)
+{
+    return NULL;
 }

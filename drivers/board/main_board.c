@@ -1,32 +1,43 @@
 /* main_board.c - the ins firmware on the mps2-an385: options from the
  * semihosting command line, initial BIT, start-up, the background loop
- * (events, trace rows, console lines, status line) and the executive's
- * statistics at the end. Frames run in the SysTick handler
- * (timer_board.c); this loop is the background and sleeps (WFI) when it
- * has nothing to do.
+ * and the executive's statistics at the end. Frames run in the SysTick
+ * handler (timer_board.c); this loop is the background and sleeps (WFI)
+ * when it has nothing to do.
+ *
+ * The operator console is the host's (src/con.c) on UART0 in line mode
+ * (console_board.c): alerts, replies, notices, the status line once a
+ * second and DX are produced by the same code as the host's headless
+ * console. DX files go to the host by semihosting (dx_board.c).
  *
  * Options (QEMU: -append "..."): the host program's, where they make sense:
  *   --sea-state N  --params FILE (a host file, by semihosting)
  *   --gmt HH:MM:SS (default 00:00:00: the board has no clock)
  *   --duration SECONDS (default: until QUIT)  --ignore-bit  --quiet
+ *   --dx-dir DIR (host directory of DX files; default QEMU's working one)
  *   --trace-every FRAMES: trace rows on the console, "TRACE " + the row
  *   --trace-exact: those rows in trace.h's exact format
  *   --fault-test: tests only - read unmapped memory after start-up, to
  *   exercise the HardFault report and exit (startup_board.c)
+ * An initial BIT failure without --ignore-bit stops the simulation before
+ * it starts; the console stays (alerts, ESC) until QUIT (operator.md 6).
  * Exit status (semihosting): 0 ok, 1 error, 2 usage, 3 bad parameter
  * file, 4 initial BIT failed, 5 fault (startup_board.c). */
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "alert.h"
 #include "bit.h"
 #include "board.h"
+#include "cmd.h"
+#include "con.h"
 #include "evt.h"
 #include "exec.h"
 #include "ins.h"
 #include "pio.h"
 #include "port_clock.h"
+#include "port_console.h"
 #include "port_link.h"
 #include "port_timer.h"
 #include "simtime.h"
@@ -50,14 +61,14 @@ typedef struct {
 } opts_t;
 
 static char s_cmdline[CMDLINE_MAX];
-static char s_params[MAX_PARAM_FILE + 1];
+static con_t s_con;
 
 static void usage(void)
 {
     board_con_puts(
         "usage (QEMU -append): [--sea-state N] [--params FILE] [--gmt HH:MM:SS]\n"
         "  [--duration SECONDS] [--trace-every FRAMES] [--trace-exact]\n"
-        "  [--ignore-bit] [--quiet] [--fault-test]\n");
+        "  [--ignore-bit] [--quiet] [--dx-dir DIR] [--fault-test]\n");
 }
 
 /* Split the command line in place; the first word is the image's name
@@ -139,6 +150,11 @@ static int parse_opts(opts_t *o)
                 board_con_puts("ins: --duration must be a positive number of seconds\n");
                 return -1;
             }
+        } else if (strcmp(a, "--dx-dir") == 0) {
+            if (board_dx_set_dir(v) != 0) {
+                board_con_puts("ins: --dx-dir: at most 95 characters\n");
+                return -1;
+            }
         } else if (strcmp(a, "--trace-every") == 0) {
             long n = strtol(v, &end, 10);
             if (*end != '\0' || n < 1 || n > 100000000) {
@@ -156,86 +172,69 @@ static int parse_opts(opts_t *o)
 
 /* ---- background ---- */
 
-static void print_event(const evt_t *e)
+/* The frame function: the INS's frame; a QUIT executed in it stops the
+ * timer after this very frame (as on the host). */
+static void board_frame(void *ctx, uint64_t frame)
 {
-    char gmt[16];
-    simtime_fmt_gmt(e->gmt_ms, gmt, sizeof gmt);
-    if (e->kind == EVT_ALERT) {
-        board_con_printf("%s ALERT %s", gmt, alert_text((alert_id_t)e->code));
-        if (e->name[0] != '\0') {
-            board_con_printf(": %s", e->name);
-        }
-        if (e->has_value) {
-            board_con_printf(" = %.10g", e->value);
-        }
-        if (e->text[0] != '\0') {
-            board_con_printf(" (%s)", e->text);
-        }
-        board_con_puts("\n");
-    } else if (e->kind == EVT_REPLY) {
-        board_con_printf("%s %s = %.10g %s\n", gmt, e->name, e->value, e->text);
-    } else if (e->kind == EVT_CONSOLE && e->code == EVT_CON_QUIT) {
+    ins_frame(ctx, frame);
+    if (cmd_quit_requested()) {
         port_timer_stop();
     }
-    /* EVT_DX, EVT_DX_CTRL: the board has no files for data extraction */
 }
 
-typedef struct {
-    int quiet;
-    int trace_exact;
-    uint64_t next_status_ns;
-} bg_t;
-
-static bool drain(const bg_t *bg)
+/* Trace rows to the console ("TRACE " + the row). Returns how many. */
+static uint32_t trace_out(int exact)
 {
-    bool did = false;
-    evt_t e;
-    while (evt_pop(&e)) {
-        print_event(&e);
-        did = true;
-    }
     trace_sample_t s;
     char line[600];
+    uint32_t n = 0;
     while (ins_trace_pop(&s)) {
-        int n = trace_format(&s, bg->trace_exact, line, sizeof line);
-        if (n > 0) {
+        int k = trace_format(&s, exact, line, sizeof line);
+        if (k > 0) {
             board_con_write("TRACE ", 6);
-            board_con_write(line, (size_t)n);
+            board_con_write(line, (size_t)k);
         }
-        did = true;
+        n++;
     }
+    return n;
+}
+
+/* One pass of the background; false when there was nothing to do (the
+ * caller may sleep until the next interrupt: a frame or a typed key). */
+static bool bg_step(int trace_exact)
+{
+    uint64_t now = port_clock_ns();
+    bool did = con_drain(&s_con, now) > 0;
+    did |= trace_out(trace_exact) > 0;
+    did |= board_console_rx_pending();
+    con_poll_input(&s_con, now);
+    con_step(&s_con, now);
     return did;
 }
 
-static void status_line(const ins_snapshot_t *s)
+/* Initial BIT failed and no --ignore-bit (operator.md 6): no frame runs,
+ * the link stays closed; the console shows the failed tests' alerts (ESC
+ * shows the next), refuses every command but QUIT, and QUIT ends the
+ * program with exit status 4. A UART has no end of input: the console
+ * waits for the operator. */
+static int bit_stopped(uint16_t bit_word)
 {
-    char gmt[16];
-    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
-    const motion_state_t *m = &s->motion;
-    board_con_printf("%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
-                     "lat %.5f lon %.5f link %s\n",
-                     gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
-                     m->pitch_deg, m->lat_rad * 57.29577951308232,
-                     m->lon_rad * 57.29577951308232, proto_link_name(s->link));
-}
-
-static bool bg_step(bg_t *bg)
-{
-    bool did = drain(bg);
-    did |= board_console_poll();
-    if (!bg->quiet) {
-        ins_snapshot_t snap;
-        if (ins_snapshot_ready(&snap)) {
-            status_line(&snap);
-            did = true;
-        }
+    con_drain(&s_con, port_clock_ns());
+    char why[64];
+    snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
+    con_set_stopped(&s_con, why, "Start the program with --ignore-bit to run anyway.");
+    while (!con_quit_requested(&s_con)) {
+        bool had = board_console_rx_pending();
         uint64_t now = port_clock_ns();
-        if (now >= bg->next_status_ns) {
-            ins_snapshot_request();
-            bg->next_status_ns = now + 1000000000u;
+        con_poll_input(&s_con, now);
+        con_step(&s_con, now);
+        if (!had) {
+            board_wait_for_interrupt();
         }
     }
-    return did;
+    con_close(&s_con);
+    board_con_puts("ins: initial BIT failed; --ignore-bit starts anyway\n");
+    return EXIT_BIT;
 }
 
 static void print_bit_report(const bit_report_t *r)
@@ -312,9 +311,59 @@ static void print_stats(void)
                      "%lu\n",
                      (unsigned long)evt_dropped(), (unsigned long)ins_trace_dropped(),
                      (unsigned long)board_console_rx_dropped());
+    const alert_list_t *al = con_alerts(&s_con);
+    board_con_printf("console: %s; lines submitted %lu, refused %lu; alerts raised %lu, "
+                     "dropped (list full) %lu, pending %lu\n",
+                     s_con.port->name, (unsigned long)s_con.lines_submitted,
+                     (unsigned long)s_con.lines_refused, (unsigned long)al->raised,
+                     (unsigned long)al->dropped, (unsigned long)alert_list_pending(al));
+    const dx_writer_t *dxw = con_dx(&s_con);
+    if (dxw->name[0] != '\0') {
+        board_con_printf("dx: %s/%s, state %s, %lu records written, %lu lost%s%s\n",
+                         board_dx_dir(), dxw->name, dx_state_name(dxw->state),
+                         (unsigned long)dxw->records, (unsigned long)dxw->lost,
+                         dxw->state == DX_STATE_ERROR ? ", error: " : "",
+                         dxw->state == DX_STATE_ERROR ? strerror(-dxw->err) : "");
+    }
     board_con_printf("board: stack used %lu of %lu bytes, heap used %lu of %lu bytes\n",
                      (unsigned long)board_stack_used(), (unsigned long)board_stack_size(),
                      (unsigned long)board_heap_used(), (unsigned long)board_heap_size());
+}
+
+/* The final state's status line. noinline: its buffer must not add to
+ * main's frame, which is on the stack for the whole run. */
+__attribute__((noinline)) static void print_end_line(void)
+{
+    ins_snapshot_t *fin = &s_con.snap;    /* no second copy on the stack */
+    ins_snapshot_take(fin);
+    char line[256];
+    con_fmt_status_line(line, sizeof line, fin, con_dx(&s_con));
+    board_con_printf("%s (end)\n", line);
+}
+
+/* The parameter file, read into the heap: it is needed only while
+ * ins_init parses it, and the heap (newlib's printf) has room that the
+ * rest of the run does not use. Returns 0 or the exit status. */
+static int load_params(const char *path, ins_config_t *cfg, char **text)
+{
+    *text = malloc(MAX_PARAM_FILE + 1);
+    if (*text == NULL) {
+        board_con_printf("ins: %s: no memory to read it\n", path);
+        return EXIT_PARAMS;
+    }
+    long n = board_host_read_file(path, *text, MAX_PARAM_FILE);
+    if (n < 0) {
+        board_con_printf("ins: %s: %s\n", path,
+                         n == -EFBIG ? "larger than 2048 bytes" : "cannot read");
+        free(*text);
+        *text = NULL;
+        return EXIT_PARAMS;
+    }
+    (*text)[n] = '\0';
+    cfg->params_text = *text;
+    cfg->params_len = (size_t)n;
+    cfg->params_name = path;
+    return 0;
 }
 
 int main(void)
@@ -345,32 +394,39 @@ int main(void)
     cfg.block_when_full = false;    /* the frame is an interrupt: it never waits */
     cfg.trace_every = o.trace_every;
     cfg.gmt0_ms = o.gmt0_ms;
+    char *ptext = NULL;
     if (o.params != NULL) {
-        long n = board_host_read_file(o.params, s_params, MAX_PARAM_FILE);
-        if (n < 0) {
-            board_con_printf("ins: %s: %s\n", o.params,
-                             n == -EFBIG ? "larger than 2048 bytes" : "cannot read");
-            return EXIT_PARAMS;
+        int st = load_params(o.params, &cfg, &ptext);
+        if (st != 0) {
+            return st;
         }
-        s_params[n] = '\0';
-        cfg.params_text = s_params;
-        cfg.params_len = (size_t)n;
-        cfg.params_name = o.params;
     }
 
-    bg_t bg = {.quiet = o.quiet, .trace_exact = o.trace_exact};
+    /* the console first: ins_init posts the start-up alerts */
+    con_cfg_t ccfg = {
+        .port = port_con_lines(),
+        .dx_sink = board_dx_sink(),
+        .dataset_name = o.params,
+        .link_desc = "uart1",
+        .status_lines = !o.quiet,
+    };
+    int rc = con_init(&s_con, &ccfg);
+    if (rc != 0) {
+        board_con_printf("ins: console: error %d\n", rc);
+        return 1;
+    }
     param_file_error_t perr;
-    int rc = ins_init(&cfg, bit_word, &perr);
-    (void)drain(&bg);
+    rc = ins_init(&cfg, bit_word, &perr);
+    free(ptext);                    /* parsed: ins_init is its only reader */
+    if (rc == INS_E_BIT) {
+        return bit_stopped(bit_word);
+    }
+    (void)con_drain(&s_con, port_clock_ns());
     if (rc == INS_E_PARAM) {
         board_con_printf("ins: %s: %s\n", perr.name, param_strerror(perr.code));
         board_con_puts("ins: Invalid Set Parameter Change Request: the simulation does not "
                        "start\n");
         return EXIT_PARAMS;
-    }
-    if (rc == INS_E_BIT) {
-        board_con_puts("ins: initial BIT failed; --ignore-bit starts anyway\n");
-        return EXIT_BIT;
     }
     if (rc != 0) {
         board_con_printf("ins: initialization failed (%d)\n", rc);
@@ -392,7 +448,7 @@ int main(void)
         .mode = PORT_TIMER_REAL,
         .max_frames = simtime_frames(o.duration_s),
         .max_catchup = 1,
-        .fn = ins_frame,
+        .fn = board_frame,
         .ctx = NULL,
     };
     if (o.fault_test) {
@@ -409,13 +465,23 @@ int main(void)
         return 1;
     }
     while (!port_timer_done()) {
-        if (!bg_step(&bg)) {
+        if (!bg_step(o.trace_exact)) {
             board_wait_for_interrupt();
+        }
+        if (con_quit_requested(&s_con)) {
+            port_timer_stop();      /* the frame stopped already; be safe */
         }
     }
     (void)port_timer_join();
-    (void)drain(&bg);
     double run_s = (double)(port_clock_ns() - t0) / 1e9;
+    /* everything the frames posted, then the final state */
+    while (con_drain(&s_con, port_clock_ns()) > 0) {
+    }
+    (void)trace_out(o.trace_exact);
+    if (!o.quiet) {
+        print_end_line();
+    }
+    con_close(&s_con);
     board_con_printf("ins: %.3f s simulated in %.3f s of board time\n",
                      simtime_s(ins_exec()->frames), run_s);
     print_stats();

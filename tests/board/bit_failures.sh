@@ -9,7 +9,10 @@
 #   address     ins_bit_address.elf / ins_bitfault_address     } builds with
 #   arithmetic  ins_bit_arithmetic.elf / ins_bitfault_arithmetic } a fault
 #               (bit/inject/bit_inject.c)
-# and the healthy image passes on both.
+# and the healthy image passes on both. A failing board does not start but
+# keeps its console (operator.md 6): it says why, refuses a command, shows
+# the next alert on ESC and ends with exit status 4 at QUIT, typed on UART0;
+# the host, its stdin not a terminal, prints the alerts and exits 4 at once.
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
 tmp=$(mktemp -d)
@@ -22,11 +25,17 @@ cp "$INS_HOST_DIR/ins" "$tmp/ins_bitfault_checksum"
     "$ELFCRC" --flip bit_banner "$tmp/ins_bitfault_checksum" >/dev/null
 check "one byte of each checksum copy inverted" test $? -eq 0
 
-# both NAME BOARD_ELF HOST_BIN WANT_RC EXTRA_ARGS: alerts and exit status equal
+# both NAME BOARD_ELF HOST_BIN WANT_RC EXTRA_ARGS [INPUT]: alerts and exit
+# status equal; INPUT is typed on the board's UART0
 both() {
-    local name=$1 elf=$2 bin=$3 want=$4 extra=$5
-    qemu_run "$elf" "$tmp/$name.board" null "--duration 0.5 --gmt 12:00:00 --quiet $extra"
-    "$bin" --virtual-time --duration 0.5 --gmt 12:00:00 --quiet $extra \
+    local name=$1 elf=$2 bin=$3 want=$4 extra=$5 input=${6:-}
+    local args="--duration 0.5 --gmt 12:00:00 --quiet $extra"
+    if [ -n "$input" ]; then
+        qemu_run_input "$input" "$elf" "$tmp/$name.board" null "$args"
+    else
+        qemu_run "$elf" "$tmp/$name.board" null "$args"
+    fi
+    "$bin" --virtual-time --duration 0.5 --gmt 12:00:00 --quiet $extra </dev/null \
         >"$tmp/$name.host" 2>"$tmp/$name.host.err"
     local host_rc=$?
     grep " ALERT " "$tmp/$name.board" >"$tmp/$name.board.alerts"
@@ -56,11 +65,19 @@ for pair in "checksum:Initial Bit Memory Checksum Failure" \
         elf="$tmp/ins_bit_checksum.elf"
         bin="$tmp/ins_bitfault_checksum"
     fi
-    both "$t" "$elf" "$bin" 4 ""
+    both "$t" "$elf" "$bin" 4 "" 'DX ON x.csv\r\033QUIT\r'
     check "$t: the board raised exactly '$alert'" \
         test "$(cat "$tmp/$t.board.alerts")" = "12:00:00.000 ALERT $alert"
     check "$t: the board did not start" \
         grep -q "initial BIT failed; --ignore-bit starts anyway" "$tmp/$t.board"
+    check "$t: the board's console says it is stopped, and why" \
+        grep -q "^12:00:00.000 SIMULATION STOPPED: Initial BIT failed (BIT_WORD 0x80" \
+        "$tmp/$t.board"
+    check "$t: a command is refused" grep -qx \
+        "12:00:00.000 refused: the simulation is stopped, only QUIT is accepted" "$tmp/$t.board"
+    check "$t: ESC removes the alert" \
+        grep -qx "12:00:00.000 ESC: $alert removed, 0 pending" "$tmp/$t.board"
+    check "$t: no frame ran" bash -c "! grep -q '^executive:' '$tmp/$t.board'"
     grep "^bit: " "$tmp/$t.board"
     both "$t-ignored" "$elf" "$bin" 0 "--ignore-bit"
     check "$t: with --ignore-bit the board starts after the alert" \

@@ -40,6 +40,20 @@ qemu_run() {
     tr -d '\r' <"$out.raw" >"$out"
 }
 
+# qemu_run_input INPUT ELF CONSOLE_FILE UART1_SPEC ARGS -> $qemu_rc: as
+# qemu_run, with INPUT (printf format: \r ends a line, \033 is ESC) typed
+# on UART0. QEMU takes the bytes as the UART can receive them, so they
+# wait until the firmware reads them.
+qemu_run_input() {
+    local input=$1 elf=$2 out=$3 uart1=$4 args=$5
+    printf "$input" | timeout "${BOARD_TIMEOUT:-300}" "$QEMU" -M mps2-an385 -nodefaults \
+        -nic none -display none -icount "$BOARD_ICOUNT" \
+        -semihosting-config enable=on,target=native \
+        -serial stdio -serial "$uart1" -kernel "$elf" -append "$args" 2>"$out.qemu" >"$out.raw"
+    qemu_rc=${PIPESTATUS[1]}
+    tr -d '\r' <"$out.raw" >"$out"
+}
+
 # qemu_start_pty ELF CONSOLE_FILE ARGS: QEMU in the background, in real time
 # (-icount shift=6,align=on: the virtual clock kept with the host's), UART1
 # on a new pty. Sets $qemu_pid and $qemu_pty; returns 1 if no pty appeared.
