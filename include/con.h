@@ -79,7 +79,8 @@ uint32_t con_drain(con_t *c, uint64_t now_ns);
 void con_key(con_t *c, int key, uint64_t now_ns);
 /* Read every key the back end has, then con_step. */
 void con_poll_input(con_t *c, uint64_t now_ns);
-/* Periodic work: snapshot requests (1 Hz) and display, the bell, DX buffer
+/* Periodic work: snapshot requests (1 Hz, when the screen or the status
+ * lines show them) and display, the bell, DX buffer
  * written out and lost events accounted for, the screen drawn. */
 void con_step(con_t *c, uint64_t now_ns);
 /* A snapshot arrived (con_step polls ins_snapshot_ready itself; tests and

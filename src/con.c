@@ -23,21 +23,22 @@ static void emit(con_t *c, const char *line)
     }
 }
 
-static void emit_at(con_t *c, uint32_t gmt, const char *text)
+/* "hh:mm:ss.mmm <prefix><text>": one buffer (the board's stack is 4 KiB) */
+static void emit_at(con_t *c, uint32_t gmt, const char *prefix, const char *text)
 {
     char g[16], line[256];   /* the time, a blank, up to 239 characters */
     simtime_fmt_gmt(gmt, g, sizeof g);
-    snprintf(line, sizeof line, "%s %s", g, text);
+    snprintf(line, sizeof line, "%s %s%s", g, prefix, text);
     emit(c, line);
 }
 
 /* A line stamped with the GMT of the frame now (background messages). */
-static void emit_now(con_t *c, const char *text)
+static void emit_now(con_t *c, const char *prefix, const char *text)
 {
     uint64_t frame;
     uint32_t gmt;
     simtime_now(&frame, &gmt);
-    emit_at(c, gmt, text);
+    emit_at(c, gmt, prefix, text);
 }
 
 /* A notice about an event: stamped with the event's time, so that a
@@ -48,7 +49,7 @@ static void notice_at(con_t *c, uint32_t gmt, const char *text)
         txt_copy(c->reply, sizeof c->reply, text);
         c->input_dirty = true;
     } else {
-        emit_at(c, gmt, text);
+        emit_at(c, gmt, "", text);
     }
 }
 
@@ -116,7 +117,7 @@ static void next_alert(con_t *c)
         char text[128];
         snprintf(text, sizeof text, "ESC: %s removed, %u pending", alert_text(removed.id),
                  (unsigned)alert_list_pending(&c->alerts));
-        emit_now(c, text);
+        emit_now(c, "", text);
     }
     if (rc != 0) {
         dx_failed(c, rc, 0);
@@ -261,11 +262,25 @@ uint32_t con_drain(con_t *c, uint64_t now_ns)
 /* Stopped: no frame executes commands, so the console answers itself:
  * QUIT (in the language's lexical form: case and blanks do not matter)
  * ends the program, anything else is refused, saying why. */
+static bool is_quit(const char *line)
+{
+    const char *want = "QUIT";
+    for (const char *p = line; *p != '\0'; p++) {
+        if (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') {
+            continue;    /* txt_normalize's blanks, without a copy */
+        }
+        char u = (*p >= 'a' && *p <= 'z') ? (char)(*p - 'a' + 'A') : *p;
+        if (*want == '\0' || u != *want) {
+            return false;
+        }
+        want++;
+    }
+    return *want == '\0';
+}
+
 static int submit_stopped(con_t *c, const char *line)
 {
-    char norm[CMD_LINE_MAX + 1];
-    if (txt_normalize(line, strlen(line), norm, sizeof norm) >= 0 &&
-        strcmp(norm, "QUIT") == 0) {
+    if (is_quit(line)) {
         c->quit = true;
         c->lines_submitted++;
         return 0;
@@ -281,9 +296,7 @@ int con_submit(con_t *c, const char *line)
         return 0;
     }
     if (!screen_mode(c)) {
-        char text[CMD_LINE_MAX + 8];
-        snprintf(text, sizeof text, "> %s", line);
-        emit_now(c, text);
+        emit_now(c, "> ", line);
     }
     if (c->stopped) {
         return submit_stopped(c, line);
@@ -475,7 +488,10 @@ void con_step(con_t *c, uint64_t now_ns)
         c->snap_wanted = false;
         snapshot_arrived(c);
     }
-    if (now_ns >= c->next_snap_ns && !c->snap_wanted && !c->stopped) {
+    /* a snapshot costs the frame that serves it (the board: ~0.1 ms of
+     * 2.56): ask only when something shows it */
+    bool shown = screen_mode(c) || c->cfg.status_lines;
+    if (shown && now_ns >= c->next_snap_ns && !c->snap_wanted && !c->stopped) {
         ins_snapshot_request();
         c->snap_wanted = true;
         c->next_snap_ns = now_ns + CON_STATUS_PERIOD_NS;
@@ -574,7 +590,7 @@ void con_set_stopped(con_t *c, const char *why, const char *hint)
         snprintf(text, sizeof text,
                  "SIMULATION STOPPED: %s. Commands are refused; QUIT ends the program.%s%s",
                  c->stop_why, c->stop_hint[0] != '\0' ? " " : "", c->stop_hint);
-        emit_now(c, text);
+        emit_now(c, "", text);
     }
 }
 
