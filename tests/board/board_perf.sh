@@ -5,7 +5,9 @@
 #  2. the executive's frame times over 60 s of a ship under way
 #     (tests/board/motion.params), at -icount shift=6 (15.6 MIPS, the rate
 #     the tests use) and shift=5 (31 MIPS, an optimistic bound), side by side
-#  3. with tools/ecsim attached in real time (both messages enabled), when
+#  3. the same at shift=6 with the console's status line on (no --quiet:
+#     the frame serves a state snapshot once a second)
+#  4. with tools/ecsim attached in real time (both messages enabled), when
 #     ecsim is part of the build
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
@@ -40,6 +42,9 @@ echo "== frame timing, 60 s (23438 frames), link idle: shift=6 (15.6 MIPS) | shi
 paste -d '|' <(sed -n '/^executive:/,/^timer:/p' "$tmp/run6") \
              <(sed -n '/^executive:/,/^timer:/p' "$tmp/run5" | sed 's/^/  /')
 grep "^board:" "$tmp/run6"
+BOARD_ICOUNT="shift=6,sleep=off" qemu_run "$INS_ELF" "$tmp/runs" null "${args/--quiet /}"
+echo "with the status line (a snapshot each second), shift=6:"
+grep -E "^executive:|^  publish|^timer:|^board:" "$tmp/runs"
 grep "^bit: ran" "$tmp/run6" | sed 's/^bit: ran/initial BIT at shift=6: ran/'
 grep "^bit: ran" "$tmp/run5" | sed 's/^bit: ran/initial BIT at shift=5: ran/'
 "$INS_HOST_DIR/ins" --virtual-time $args >/dev/null 2>"$tmp/host"
