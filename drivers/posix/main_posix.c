@@ -328,6 +328,11 @@ static int bit_stopped(const opts_t *o, uint16_t bit_word, const sigset_t *term)
         snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
         con_set_stopped(&c, why, "Start the program with --ignore-bit to run anyway.");
         bool interactive = c.port->screen || tty_in;
+        if (interactive && !c.port->screen && !isatty(STDOUT_FILENO)) {
+            /* the lines go to a file or pipe: say on the terminal why it waits */
+            fprintf(stderr, "ins: initial BIT failed: the simulation is stopped; "
+                    "QUIT, ^D or ^C ends the program\n");
+        }
         struct timespec tick = {0, 5000000};
         while (interactive && !con_quit_requested(&c) && !con_input_ended(&c)) {
             uint64_t now = port_clock_ns();
