@@ -13,6 +13,9 @@
 #define INS_EVT_QUEUE_LEN 256u
 #endif
 
+_Static_assert((INS_EVT_QUEUE_LEN & (INS_EVT_QUEUE_LEN - 1u)) == 0 && INS_EVT_QUEUE_LEN > 0,
+               "INS_EVT_QUEUE_LEN must be a power of two (ring.h)");
+
 static evt_t s_store[INS_EVT_QUEUE_LEN];
 static ring_t s_ring;
 static bool s_block;

@@ -26,6 +26,10 @@
 #define INS_CMD_QUEUE_LEN 16u
 #endif
 #define INS_LINE_LEN 128u
+_Static_assert((INS_TRACE_QUEUE_LEN & (INS_TRACE_QUEUE_LEN - 1u)) == 0 && INS_TRACE_QUEUE_LEN > 0,
+               "INS_TRACE_QUEUE_LEN must be a power of two (ring.h)");
+_Static_assert((INS_CMD_QUEUE_LEN & (INS_CMD_QUEUE_LEN - 1u)) == 0 && INS_CMD_QUEUE_LEN > 0,
+               "INS_CMD_QUEUE_LEN must be a power of two (ring.h)");
 
 static ins_t g;
 
@@ -341,7 +345,7 @@ void ins_snapshot_take(ins_snapshot_t *out)
     fill_snapshot(out);
 }
 
-void ins_task_publish(uint64_t frame)
+void ins_task_trace(uint64_t frame)
 {
     if (g.cfg.trace_every != 0 && frame % g.cfg.trace_every == 0) {
         const motion_state_t *m = &g.motion.s;
@@ -361,6 +365,13 @@ void ins_task_publish(uint64_t frame)
             port_yield();   /* virtual time: wait for the writer, lose nothing */
         }
     }
+}
+
+/* The snapshot the background asked for, taken at the end of a frame (the
+ * last row) that runs none of the heavy rows (see ins_sched.c). */
+void ins_task_snapshot(uint64_t frame)
+{
+    (void)frame;
     if (atomic_load_explicit(&s_snap_req, memory_order_acquire) != 0) {
         fill_snapshot(&s_snap);
         atomic_store_explicit(&s_snap_req, 0, memory_order_relaxed);

@@ -30,7 +30,11 @@ const exec_row_t ins_schedule[] = {
     /* offset 200: even (never a position frame) and 8 mod 16 (never a
      * 16-frame row) */
     {"rtbit",        ins_task_rtbit,       384, 200, BUDGET(500)},
-    {"publish",      ins_task_publish,       1,   0, BUDGET(100)},
+    {"trace",        ins_task_trace,         1,   0, BUDGET(100)},
+    /* the console's snapshot (1 Hz, on request) costs 0.14 ms on the board:
+     * offset 4 is even (never a position frame), not 0 mod 16 (never the
+     * 16-frame rows) and not 8 mod 16 (never runtime BIT) */
+    {"snapshot",     ins_task_snapshot,     16,   4, BUDGET(100)},
 };
 const uint32_t ins_schedule_rows = sizeof ins_schedule / sizeof ins_schedule[0];
 

@@ -13,6 +13,7 @@ void ins_task_velocity(uint64_t frame);
 void ins_task_position(uint64_t frame);
 void ins_task_msg_output(uint64_t frame);
 void ins_task_rtbit(uint64_t frame);
-void ins_task_publish(uint64_t frame);
+void ins_task_trace(uint64_t frame);
+void ins_task_snapshot(uint64_t frame);
 
 #endif

@@ -44,7 +44,7 @@ paste -d '|' <(sed -n '/^executive:/,/^timer:/p' "$tmp/run6") \
 grep "^board:" "$tmp/run6"
 BOARD_ICOUNT="shift=6,sleep=off" qemu_run "$INS_ELF" "$tmp/runs" null "${args/--quiet /}"
 echo "with the status line (a snapshot each second), shift=6:"
-grep -E "^executive:|^  publish|^timer:|^board:" "$tmp/runs"
+grep -E "^executive:|^  snapshot|^timer:|^board:" "$tmp/runs"
 grep "^bit: ran" "$tmp/run6" | sed 's/^bit: ran/initial BIT at shift=6: ran/'
 grep "^bit: ran" "$tmp/run5" | sed 's/^bit: ran/initial BIT at shift=5: ran/'
 "$INS_HOST_DIR/ins" --virtual-time $args >/dev/null 2>"$tmp/host"
@@ -55,10 +55,16 @@ ECSIM="$INS_HOST_DIR/tools/ecsim"
 echo
 if [ -x "$ECSIM" ]; then
     echo "== frame timing with tools/ecsim attached, both messages, 20 s real time (shift=6,align=on)"
-    if qemu_start_pty "$INS_ELF" "$tmp/ec" "--duration 25 --gmt 12:00:00 --quiet --params $here/motion.params"; then
+    # the frame times are cycles only with -icount (without it QEMU runs
+    # the guest as fast as the host goes): shift=6, kept with the host clock
+    if BOARD_RT_QEMU_OPTS="-icount shift=6,align=on" \
+       qemu_start_pty "$INS_ELF" "$tmp/ec" "--duration 25 --gmt 12:00:00 --quiet --params $here/motion.params"; then
+        exec 3<>"$qemu_pty"     # QEMU drops output until it has seen the pty opened
+        sleep 1.5
         "$ECSIM" --link "pty:$qemu_pty" --select both --duration 20 --quiet \
             --summary "$tmp/summary" >/dev/null 2>&1
         echo "ecsim exit $?: $(tr '\n' ' ' <"$tmp/summary")"
+        exec 3<&-
         qemu_wait 40 "$tmp/ec"
         sed -n '/^executive:/,/^board:/p' "$tmp/ec"
     fi

@@ -39,7 +39,7 @@ check "ESC shows the next alert" \
 check "DX ON acknowledged" grep -Eq "^12:00:00\.[0-9]{3} DX ON run1\.csv$" "$tmp/turn"
 grep " t=" "$tmp/turn"
 check "the status lines are the host's (link, dx, status)" \
-    grep -Eq " t=1\.00 .* link DOWN dx ON status 0x[0-9A-F]{4}$" "$tmp/turn"
+    grep -Eq " t=1\.0[0-9] .* link DOWN dx ON status 0x[0-9A-F]{4}$" "$tmp/turn"
 check "the ship turned from 45 to 50 degrees" \
     bash -c "grep ' t=' '$tmp/turn' | head -1 | grep -q ' crs 45.0[0-9] ' &&
              grep ' t=' '$tmp/turn' | tail -1 | grep -q ' crs 50.00 '"
@@ -69,7 +69,7 @@ if [ -w /dev/full ]; then
     check "DX on a full disk: DX Disk File Write Error (exit $qemu_rc)" grep -Eq \
         "^12:00:00\.[0-9]{3} ALERT DX Disk File Write Error: full\.csv: I/O error$" \
         "$tmp/full"
-    check "DX on a full disk: the status says ERROR" grep -q " t=1\.00 .* dx ERROR " "$tmp/full"
+    check "DX on a full disk: the status says ERROR" grep -Eq " t=1\.0[0-9] .* dx ERROR " "$tmp/full"
 else
     echo "(no writable /dev/full: the write error is not checked)"
 fi

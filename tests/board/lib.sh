@@ -54,13 +54,20 @@ qemu_run_input() {
     tr -d '\r' <"$out.raw" >"$out"
 }
 
-# qemu_start_pty ELF CONSOLE_FILE ARGS: QEMU in the background, in real time
-# (-icount shift=6,align=on: the virtual clock kept with the host's), UART1
-# on a new pty. Sets $qemu_pid and $qemu_pty; returns 1 if no pty appeared.
+# qemu_start_pty ELF CONSOLE_FILE ARGS: QEMU in the background, in real time,
+# UART1 on a new pty. Sets $qemu_pid and $qemu_pty; returns 1 if no pty
+# appeared. Real time means no -icount: the guest's clocks (SysTick) follow
+# the host's clock, so the EC sees the board's periods as they are; with
+# -icount the virtual clock drifts from the host's whenever QEMU runs ahead
+# or falls behind (align=on only waits when it is ahead), and the periods the
+# EC measures are QEMU's pacing, not the firmware's. BOARD_RT_QEMU_OPTS can
+# add options (e.g. -icount shift=6,align=on to compare); the array
+# BOARD_RT_PREFIX goes before the command (e.g. chrt -f 20).
 qemu_start_pty() {
     local elf=$1 out=$2 args=$3
-    "$QEMU" -M mps2-an385 -nodefaults -nic none -display none \
-        -icount shift=6,align=on -semihosting-config enable=on,target=native \
+    # shellcheck disable=SC2086
+    ${BOARD_RT_PREFIX[@]+"${BOARD_RT_PREFIX[@]}"} "$QEMU" -M mps2-an385 -nodefaults \
+        -nic none -display none ${BOARD_RT_QEMU_OPTS:-} -semihosting-config enable=on,target=native \
         -serial "file:$out.raw" -serial pty \
         -kernel "$elf" -append "$args" >"$out.qemu" 2>&1 &
     qemu_pid=$!

@@ -231,7 +231,7 @@ static void test_input_row(void)
 static void test_console_screen(void)
 {
     kit_boot(&kit_screen_port, 12u * 3600000u);
-    kit_run(2);
+    kit_run(6);                         /* the snapshot row serves in frame 4 */
     /* the four areas */
     has(kit_drawn.row[0], "GMT 12:00:00");
     has(kit_drawn.row[CON_INPUT_LABEL_ROW], "-- INPUT");
