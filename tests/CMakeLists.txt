@@ -28,6 +28,7 @@ file(GLOB e2e_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
 foreach(script ${e2e_scripts})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME e2e.${name} COMMAND bash ${script})
-  set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600
+  # real time on a shared machine: one at a time, never beside another test
+  set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "INS_BIN=$<TARGET_FILE:ins>;INS_BUILD_DIR=${CMAKE_BINARY_DIR};INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()

@@ -9,8 +9,8 @@
 #
 # Real time on a shared host: a run that failed while the host demonstrably
 # held the board up (the board's timer counted slips: a SysTick handled more
-# than a frame late) is run once more and says so. A failure without that
-# sign, or a second failure, fails. QEMU and ecsim run at normal priority:
+# than a frame late) is run again and says so, up to three attempts. A
+# failure without that sign, or a third failure, fails. QEMU and ecsim run at normal priority:
 # SCHED_FIFO (BOARD_RT=1) made it worse here, the pty's bytes go through an
 # ordinary kernel worker that a real-time QEMU starves.
 # Skips (exit 77) while tools/ecsim is not part of the build.
@@ -72,13 +72,15 @@ run_once() {
     sed -n '/^executive:/,/^board:/p' "$tmp/console"
 }
 
-run_once
-if [ "$board_fails" -ne 0 ]; then
+for attempt in 1 2 3; do
+    run_once
+    [ "$board_fails" -eq 0 ] && break
     slips=$(sed -n 's/^timer: .* slips \([0-9]*\),.*/\1/p' "$tmp/console" | head -1)
-    if [ "${slips:-0}" -gt 0 ]; then
+    if [ "$attempt" -lt 3 ] && [ "${slips:-0}" -gt 0 ]; then
         echo "RETRY: $board_fails check(s) failed while the host held the board up" \
-             "($slips timer slips); running once more"
-        run_once
+             "($slips timer slips); running again"
+        continue
     fi
-fi
+    break
+done
 finish

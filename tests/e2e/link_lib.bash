@@ -191,11 +191,12 @@ deadline_misses() {
 # attempt FUNCTION: run the case; if it failed while the host held the INS's
 # frames up for more than 5 ms (two minor frames), or with deadline misses in
 # transit (above) - the real-time premise of the 10 ms deadlines did not
-# hold - say so and run it once more, in a fresh directory. A failure without
-# such a sign, or a second failure, fails.
+# hold - say so and run it again, in a fresh directory, up to three attempts
+# in all (this VM stalls whole processes for ~20 ms now and then, SCHED_FIFO
+# or not). A failure without such a sign, or a third failure, fails.
 attempt() {
     local _attempt_n stall misses
-    for _attempt_n in 1 2; do
+    for _attempt_n in 1 2 3; do
         WORK="$BASE/attempt$_attempt_n"
         mkdir -p "$WORK"
         FAILS=0
@@ -208,7 +209,7 @@ attempt() {
         misses=$(deadline_misses)
         echo "(attempt $_attempt_n: longest hold-up of the INS's frames ${stall:-?} us," \
              "deadline misses in transit seen by ecsim: $misses)"
-        if [ "$_attempt_n" -eq 1 ] && { [ "$misses" -gt 0 ] ||
+        if [ "$_attempt_n" -lt 3 ] && { [ "$misses" -gt 0 ] ||
                 awk -v s="${stall:-0}" 'BEGIN { exit !(s > 5000) }'; }; then
             echo "RETRY: $FAILS check(s) failed on a host that missed real-time deadlines;" \
                  "running the case once more"
@@ -225,7 +226,7 @@ finish() {
         exit 1
     fi
     if [ "$TOTAL_FAILS" -ne 0 ]; then
-        echo "all checks passed (on the second attempt; see RETRY above)"
+        echo "all checks passed (after a retry; see RETRY above)"
     else
         echo "all checks passed"
     fi
