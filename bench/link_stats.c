@@ -1,5 +1,5 @@
 /* link_stats.c - figures of the link benchmark from a tools/insmon log
- * (bench/link_bench.sh runs it; see docs/performance-link.md).
+ * (bench/link_bench.sh runs it; see docs/performance.md).
  *
  *   link_stats [--kv] LOG
  *

@@ -13,7 +13,7 @@
 #                       and the host ins, ins_bitfault_* and tools (ecsim)
 #                       the board tests run against the image
 #   board_perf          not a test: runs the image under QEMU and prints the
-#                       footprint and frame timing (docs/performance-board.md)
+#                       footprint and frame timing (docs/performance.md)
 # Tests (label board, tests/board/): ctest --preset board.
 
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_C_COMPILER MATCHES "arm-none-eabi")

@@ -1,6 +1,6 @@
 #!/bin/bash
 # Footprint and frame timing of the board image (not a test: prints figures
-# for docs/performance-board.md). cmake --build --preset board --target board_perf
+# for docs/performance.md). cmake --build --preset board --target board_perf
 #  1. flash and RAM use from the ELF's sections, against the budgets
 #  2. the executive's frame times over 60 s of a ship under way
 #     (tests/board/motion.params), at -icount shift=6 (15.6 MIPS, the rate
