@@ -145,33 +145,31 @@ static void abort_output(void)
     P.en = EN_NONE;
 }
 
-/* Link lost or reset: everything stops, the selection is forgotten. */
-static void go_down(void)
+/* Everything stops, the selection is forgotten; the link goes to `to`. */
+static void stop_link(proto_link_t to)
 {
     bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
     abort_output();
     clear_output_queue();
     P.data_id = 0;
     P.drops_in_row = 0;
-    set_link(PROTO_DOWN);
+    set_link(to);
     if (was_up) {
         evt_alert(ALERT_EC_COMMS_DOWN, NULL, NULL);
     }
 }
 
+/* Link lost or reset */
+static void go_down(void)
+{
+    stop_link(PROTO_DOWN);
+}
+
 /* ATTN4 or select 0 (4.6) */
 static void disable(void)
 {
-    bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
     P.in = IN_IDLE;
-    abort_output();
-    clear_output_queue();
-    P.data_id = 0;
-    P.drops_in_row = 0;
-    set_link(PROTO_DISABLED);
-    if (was_up) {
-        evt_alert(ALERT_EC_COMMS_DOWN, NULL, NULL);
-    }
+    stop_link(PROTO_DISABLED);
 }
 
 /* ---- output machine ---- */
@@ -376,15 +374,7 @@ static void on_eom(uint64_t frame)
 /* SOTM in any state restarts enabling from step 1 (4.4) */
 static void on_sotm(uint64_t frame)
 {
-    bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
-    abort_output();
-    clear_output_queue();
-    P.data_id = 0;
-    P.drops_in_row = 0;
-    set_link(PROTO_DOWN);
-    if (was_up) {
-        evt_alert(ALERT_EC_COMMS_DOWN, NULL, NULL);
-    }
+    go_down();
     start_input(PIO_EF_SOTM, frame);
 }
 
