@@ -224,23 +224,35 @@ static void range_text(why_t *w, const char *lead, double lo, double hi,
     }
 }
 
-static int cmd_set(const char *s, why_t *w)
+/* s is NAME=VALUE: NAME into name (cap bytes) and into the alert's name,
+ * *rhs after the '='. Returns 0, -1 (no NAME =) or -2 (NAME too long). */
+static int split_assign(const char *s, why_t *w, char *name, size_t cap, const char **rhs)
 {
     const char *eq = strchr(s, '=');
     if (eq == NULL || eq == s) {
         why_name(w, s, strlen(s));
-        why_text(w, "expected SET NAME = VALUE");
-        return ALERT_INVALID_SET;
+        return -1;
     }
-    char name[32];
     size_t nl = (size_t)(eq - s);
     why_name(w, s, nl);
-    if (nl >= sizeof name) {
-        why_text(w, "unknown parameter");
-        return ALERT_INVALID_SET;
+    if (nl >= cap) {
+        return -2;
     }
     memcpy(name, s, nl);
     name[nl] = '\0';
+    *rhs = eq + 1;
+    return 0;
+}
+
+static int cmd_set(const char *s, why_t *w)
+{
+    char name[32];
+    const char *rhs;
+    int sr = split_assign(s, w, name, sizeof name, &rhs);
+    if (sr != 0) {
+        why_text(w, sr == -1 ? "expected SET NAME = VALUE" : "unknown parameter");
+        return ALERT_INVALID_SET;
+    }
     int id = param_lookup(name);
     if (id < 0) {
         why_text(w, "unknown parameter");
@@ -252,7 +264,7 @@ static int cmd_set(const char *s, why_t *w)
         return ALERT_INVALID_SET;
     }
     double v;
-    if (whole_number(eq + 1, &v) != 0) {
+    if (whole_number(rhs, &v) != 0) {
         why_text(w, "value not a number");
         return ALERT_INVALID_SET;
     }
@@ -286,22 +298,13 @@ static uint32_t field_bits(const msg_field_id_t *ids, int n)
 
 static int cmd_fault(const char *s, why_t *w)
 {
-    const char *eq = strchr(s, '=');
-    if (eq == NULL || eq == s) {
-        why_name(w, s, strlen(s));
-        why_text(w, "expected FAULT FIELD = VALUE|OFF");
-        return ALERT_INVALID_FAULT;
-    }
     char name[32];
-    size_t nl = (size_t)(eq - s);
-    why_name(w, s, nl);
-    if (nl >= sizeof name) {
-        why_text(w, "unknown message field");
+    const char *rhs;
+    int sr = split_assign(s, w, name, sizeof name, &rhs);
+    if (sr != 0) {
+        why_text(w, sr == -1 ? "expected FAULT FIELD = VALUE|OFF" : "unknown message field");
         return ALERT_INVALID_FAULT;
     }
-    memcpy(name, s, nl);
-    name[nl] = '\0';
-    const char *rhs = eq + 1;
     bool off = strcmp(rhs, "OFF") == 0;
     if (strcmp(name, "ALL") == 0) {
         if (!off) {
