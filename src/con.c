@@ -135,6 +135,23 @@ static void dx_failed(con_t *c, int rc, uint64_t now_ns)
     con_raise(c, open ? ALERT_UNABLE_TO_OPEN_DX : ALERT_DX_WRITE_ERROR, detail, now_ns);
 }
 
+/* The events dropped so far into the DX record, then the buffer written
+ * out (dx_flush) or the recording ended (stop: dx_stop); a failure raises
+ * its alert. */
+static void dx_write_out(con_t *c, bool stop, uint64_t now_ns)
+{
+    uint64_t frame;
+    uint32_t gmt;
+    simtime_now(&frame, &gmt);
+    int rc = dx_note_lost(&c->dx, evt_dropped(), gmt, frame);
+    if (rc == 0) {
+        rc = stop ? dx_stop(&c->dx) : dx_flush(&c->dx);
+    }
+    if (rc != 0) {
+        dx_failed(c, rc, now_ns);
+    }
+}
+
 static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
 {
     char text[96];
@@ -496,16 +513,7 @@ void con_step(con_t *c, uint64_t now_ns)
         c->snap_wanted = true;
         c->next_snap_ns = now_ns + CON_STATUS_PERIOD_NS;
     }
-    uint64_t frame;
-    uint32_t gmt;
-    simtime_now(&frame, &gmt);
-    int rc = dx_note_lost(&c->dx, evt_dropped(), gmt, frame);
-    if (rc == 0) {
-        rc = dx_flush(&c->dx);
-    }
-    if (rc != 0) {
-        dx_failed(c, rc, now_ns);
-    }
+    dx_write_out(c, false, now_ns);
     if (!screen_mode(c)) {
         return;
     }
@@ -554,16 +562,7 @@ int con_init(con_t *c, const con_cfg_t *cfg)
 
 void con_close(con_t *c)
 {
-    uint64_t frame;
-    uint32_t gmt;
-    simtime_now(&frame, &gmt);
-    int rc = dx_note_lost(&c->dx, evt_dropped(), gmt, frame);
-    if (rc == 0) {
-        rc = dx_stop(&c->dx);
-    }
-    if (rc != 0) {
-        dx_failed(c, rc, 0);
-    }
+    dx_write_out(c, true, 0);
     if (screen_mode(c)) {
         render(c);
         if (c->port->draw != NULL) {
