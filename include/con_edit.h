@@ -48,6 +48,14 @@ typedef struct {
 #define CON_EDIT_REFUSED 2            /* key refused (line full): ring the bell */
 #define CON_EDIT_OTHER 3              /* not an editing key (ESC, REDRAW, ...) */
 
+/* Line mode (a byte stream: the headless console's stdin, the board's
+ * UART): the key of byte c, or CON_KEY_NONE for a byte that is none. CR,
+ * LF or CR LF end a line (*last_cr, false at the start, remembers a CR so
+ * that the LF after it counts once); BS and DEL erase; ESC shows the next
+ * alert; a tab and printable ASCII are themselves; other control bytes and
+ * 8-bit bytes are not part of the language. */
+int con_edit_byte_key(bool *last_cr, uint8_t c);
+
 void con_edit_init(con_edit_t *e);
 /* Feed one key. On CON_EDIT_SUBMIT the line is copied to out (cap bytes),
  * entered into the history and cleared; *overflowed tells whether

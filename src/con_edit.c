@@ -5,6 +5,28 @@
 
 #include "txt.h"
 
+int con_edit_byte_key(bool *last_cr, uint8_t c)
+{
+    bool was_cr = *last_cr;
+    *last_cr = c == '\r';
+    if (c == '\n' && was_cr) {
+        return CON_KEY_NONE;   /* CR LF from a terminal is one end of line */
+    }
+    if (c == '\n' || c == '\r') {
+        return CON_KEY_ENTER;
+    }
+    if (c == 0x1b) {
+        return CON_KEY_ESC;
+    }
+    if (c == 0x7f || c == 0x08) {
+        return CON_KEY_BACKSPACE;
+    }
+    if (c == '\t' || (c >= 0x20 && c <= 0x7e)) {
+        return c;
+    }
+    return CON_KEY_NONE;
+}
+
 void con_edit_init(con_edit_t *e)
 {
     memset(e, 0, sizeof *e);

@@ -113,27 +113,15 @@ static int uc_getkey(void)
 {
     uint8_t c;
     while (ring_pop(&s_rx, &c)) {
-        bool was_cr = s_last_cr;
-        s_last_cr = c == '\r';
-        if (c == '\n' && was_cr) {
-            continue;          /* CR LF from a terminal is one end of line */
+        int key = con_edit_byte_key(&s_last_cr, c);
+        switch (key) {
+        case CON_KEY_NONE: continue;
+        case CON_KEY_ENTER: board_con_write("\n", 1); break;
+        case CON_KEY_BACKSPACE: board_con_write("\b \b", 3); break;
+        case CON_KEY_ESC: break;
+        default: board_con_write((const char *)&c, 1); break;   /* a tab or printable */
         }
-        if (c == '\r' || c == '\n') {
-            board_con_write("\n", 1);
-            return CON_KEY_ENTER;
-        }
-        if (c == 0x1b) {
-            return CON_KEY_ESC;
-        }
-        if (c == 0x08 || c == 0x7f) {
-            board_con_write("\b \b", 3);
-            return CON_KEY_BACKSPACE;
-        }
-        if (c == '\t' || (c >= 0x20 && c <= 0x7e)) {
-            board_con_write((const char *)&c, 1);
-            return c;
-        }
-        /* other control bytes and 8-bit bytes: not part of the language */
+        return key;
     }
     return CON_KEY_NONE;
 }

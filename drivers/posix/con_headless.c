@@ -17,13 +17,13 @@
 static unsigned char s_buf[512];
 static size_t s_n, s_pos;
 static int s_eof;
-static int s_last_cr;
+static bool s_last_cr;
 
 static int hl_open(void)
 {
     s_n = s_pos = 0;
     s_eof = 0;
-    s_last_cr = 0;
+    s_last_cr = false;
     return 0;
 }
 
@@ -64,25 +64,10 @@ static int hl_getkey(void)
                 return r;
             }
         }
-        unsigned char c = s_buf[s_pos++];
-        int was_cr = s_last_cr;
-        s_last_cr = c == '\r';
-        if (c == '\n' && was_cr) {
-            continue;
+        int key = con_edit_byte_key(&s_last_cr, s_buf[s_pos++]);
+        if (key != CON_KEY_NONE) {
+            return key;
         }
-        if (c == '\n' || c == '\r') {
-            return CON_KEY_ENTER;
-        }
-        if (c == 0x1b) {
-            return CON_KEY_ESC;
-        }
-        if (c == 0x7f || c == 0x08) {
-            return CON_KEY_BACKSPACE;
-        }
-        if (c == '\t' || (c >= 0x20 && c <= 0x7e)) {
-            return c;
-        }
-        /* other control bytes and 8-bit bytes: not part of the language */
     }
 }
 

@@ -1,6 +1,7 @@
 /* test_con_edit - the console's line editor: insertion at the cursor,
  * Backspace, Delete, cursor keys, Ctrl-U, history, the 127-character limit
- * (refused keys, the over-long line flagged), tabs as blanks. */
+ * (refused keys, the over-long line flagged), tabs as blanks; the keys of
+ * line-mode bytes. */
 #include <string.h>
 
 #include "con_edit.h"
@@ -103,5 +104,17 @@ int main(void)
         n++;
     }
     CHECK_EQ(n, CON_HISTORY);
+    /* line mode bytes (headless stdin, the board's UART): CR, LF and CR LF
+     * end a line once, BS and DEL erase, ESC, tab and printable pass */
+    bool cr = false;
+    static const uint8_t bytes[] = {'a', '\r', '\n', '\n', '\r', '\r', 0x08, 0x7f,
+                                    0x1b, '\t', '~', 0x01, 0x80, 0xff};
+    static const int keys[] = {'a', CON_KEY_ENTER, CON_KEY_NONE, CON_KEY_ENTER,
+                               CON_KEY_ENTER, CON_KEY_ENTER, CON_KEY_BACKSPACE,
+                               CON_KEY_BACKSPACE, CON_KEY_ESC, '\t', '~', CON_KEY_NONE,
+                               CON_KEY_NONE, CON_KEY_NONE};
+    for (size_t i = 0; i < sizeof bytes; i++) {
+        CHECK_EQ(con_edit_byte_key(&cr, bytes[i]), keys[i]);
+    }
     return tcheck_done();
 }
