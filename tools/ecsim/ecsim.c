@@ -312,7 +312,7 @@ int main(int argc, char **argv)
     }
     int status = rc != 0 ? 1 : ecsim_ec_exit_status(&ec);
     ecsim_link_close(&link);
-    free(link.q);
+    tl_bq_free(&link.q);
     ecsim_ec_free(&ec);
     return status;
 }

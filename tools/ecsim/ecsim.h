@@ -15,6 +15,7 @@
 
 #include "msg.h"
 #include "pio_frame.h"
+#include "toollib.h"
 
 /* ---- scripted faults (ecsim_fault.c) ---- */
 
@@ -74,8 +75,7 @@ typedef struct {
     char path[512];         /* pty path or FIFO directory */
     char desc[1024];
     int rx_fd, tx_fd;       /* the same fd for a pty; -1 when closed */
-    uint8_t *q;             /* output queue */
-    size_t q_off, q_len, q_cap;
+    tl_bq_t q;              /* output queue */
     uint64_t bytes_tx, bytes_rx;
     uint64_t tx_dropped;    /* garbage/flood bytes refused: queue over its cap */
 } ecsim_link_t;

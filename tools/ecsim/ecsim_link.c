@@ -136,7 +136,7 @@ int ecsim_link_try_open(ecsim_link_t *l, char *err, size_t errlen)
     if (ecsim_link_is_open(l)) {
         return 0;
     }
-    l->q_off = l->q_len = 0;    /* nothing of a lost session is sent */
+    tl_bq_clear(&l->q);         /* nothing of a lost session is sent */
     return l->kind == ECL_PTY ? open_tty(l, err, errlen) : open_fifos(l, err, errlen);
 }
 
@@ -149,59 +149,28 @@ void ecsim_link_close(ecsim_link_t *l)
         close(l->rx_fd);
     }
     l->rx_fd = l->tx_fd = -1;
-    l->q_off = l->q_len = 0;
+    tl_bq_clear(&l->q);
 }
 
 int ecsim_link_queue(ecsim_link_t *l, const uint8_t *b, size_t n)
 {
-    if (l->q_off > 0 && l->q_off + l->q_len + n > l->q_cap) {
-        memmove(l->q, l->q + l->q_off, l->q_len);
-        l->q_off = 0;
-    }
-    if (l->q_len + n > l->q_cap) {
-        size_t cap = l->q_cap ? l->q_cap : 4096;
-        while (cap < l->q_len + n) {
-            cap *= 2;
-        }
-        uint8_t *q = realloc(l->q, cap);
-        if (q == NULL) {
-            return -ENOMEM;
-        }
-        l->q = q;
-        l->q_cap = cap;
-    }
-    memcpy(l->q + l->q_off + l->q_len, b, n);
-    l->q_len += n;
-    return 0;
+    return tl_bq_put(&l->q, b, n);
 }
 
 size_t ecsim_link_pending(const ecsim_link_t *l)
 {
-    return l->q_len;
+    return l->q.len;
 }
 
 int ecsim_link_flush(ecsim_link_t *l)
 {
-    while (l->q_len > 0 && l->tx_fd >= 0) {
-        ssize_t n = write(l->tx_fd, l->q + l->q_off, l->q_len);
-        if (n > 0) {
-            l->q_off += (size_t)n;
-            l->q_len -= (size_t)n;
-            l->bytes_tx += (uint64_t)n;
-            continue;
-        }
-        if (n < 0 && errno == EINTR) {
-            continue;
-        }
-        if (n < 0 && errno == EAGAIN) {
-            return 0;
-        }
-        return n < 0 ? -errno : -EIO;
+    if (l->tx_fd < 0) {
+        return 0;
     }
-    if (l->q_len == 0) {
-        l->q_off = 0;
-    }
-    return 0;
+    size_t before = l->q.len;
+    int rc = tl_bq_flush(&l->q, l->tx_fd);
+    l->bytes_tx += before - l->q.len;
+    return rc;
 }
 
 int ecsim_link_read(ecsim_link_t *l, uint8_t *buf, size_t max)

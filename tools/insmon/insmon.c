@@ -36,6 +36,7 @@
 
 #include "msg.h"
 #include "pio_frame.h"
+#include "toollib.h"
 
 #define EXIT_USAGE 2
 #define EC_QUEUE_CAP (1u << 20)     /* bytes waiting for an absent EC */
@@ -53,58 +54,6 @@ static uint64_t now_ns(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
-/* ---- byte queue toward one side ---- */
-
-typedef struct {
-    uint8_t *b;
-    size_t off, len, cap;
-} bq_t;
-
-static int bq_put(bq_t *q, const uint8_t *p, size_t n)
-{
-    if (q->off > 0 && q->off + q->len + n > q->cap) {
-        memmove(q->b, q->b + q->off, q->len);
-        q->off = 0;
-    }
-    if (q->len + n > q->cap) {
-        size_t cap = q->cap ? q->cap : 8192;
-        while (cap < q->len + n) {
-            cap *= 2;
-        }
-        uint8_t *nb = realloc(q->b, cap);
-        if (nb == NULL) {
-            return -ENOMEM;
-        }
-        q->b = nb;
-        q->cap = cap;
-    }
-    memcpy(q->b + q->off + q->len, p, n);
-    q->len += n;
-    return 0;
-}
-
-/* Write what the fd takes. Returns 0 or a negative errno (peer gone). */
-static int bq_flush(bq_t *q, int fd)
-{
-    while (q->len > 0) {
-        ssize_t n = write(fd, q->b + q->off, q->len);
-        if (n > 0) {
-            q->off += (size_t)n;
-            q->len -= (size_t)n;
-            continue;
-        }
-        if (n < 0 && errno == EINTR) {
-            continue;
-        }
-        if (n < 0 && errno == EAGAIN) {
-            return 0;
-        }
-        return n < 0 ? -errno : -EIO;
-    }
-    q->off = 0;
-    return 0;
 }
 
 /* ---- one direction's decoder and message tracker ---- */
@@ -467,7 +416,7 @@ int main(int argc, char **argv)
     dir_t ie = {.name = "I>E"}, ei = {.name = "E>I"};
     pio_dec_init(&ie.dec);
     pio_dec_init(&ei.dec);
-    bq_t to_ec = {0}, to_ins = {0};
+    tl_bq_t to_ec = {0}, to_ins = {0};
     uint64_t end_ns = duration_s > 0 ? t0 + (uint64_t)(duration_s * 1e9) : 0;
     uint64_t last_flush = now_ns();
     uint64_t bytes_ie = 0, bytes_ei = 0, ins_reopens = 0, ec_dropped = 0;
@@ -519,12 +468,12 @@ int main(int argc, char **argv)
                         log_bytes(log, &ie, buf, (size_t)n, t);
                         continue;
                     }
-                    if (bq_put(&to_ec, buf, (size_t)n) != 0) {
+                    if (tl_bq_put(&to_ec, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
                         return 1;
                     }
                     /* relay first, log after: the log never delays a word */
-                    bq_flush(&to_ec, ec.master);
+                    tl_bq_flush(&to_ec, ec.master);
                     log_bytes(log, &ie, buf, (size_t)n, t);
                     continue;
                 }
@@ -541,11 +490,11 @@ int main(int argc, char **argv)
                 if (n > 0) {
                     uint64_t t = now_ns();
                     bytes_ei += (uint64_t)n;
-                    if (bq_put(&to_ins, buf, (size_t)n) != 0) {
+                    if (tl_bq_put(&to_ins, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
                         return 1;
                     }
-                    if (ins_fd >= 0 && bq_flush(&to_ins, ins_fd) != 0) {
+                    if (ins_fd >= 0 && tl_bq_flush(&to_ins, ins_fd) != 0) {
                         ins_gone = true;
                     }
                     log_bytes(log, &ei, buf, (size_t)n, t);
@@ -554,18 +503,18 @@ int main(int argc, char **argv)
                 break;  /* EAGAIN; the master never hangs up: we hold the slave */
             }
         }
-        if (!ins_gone && to_ins.len && bq_flush(&to_ins, ins_fd) != 0) {
+        if (!ins_gone && to_ins.len && tl_bq_flush(&to_ins, ins_fd) != 0) {
             ins_gone = true;
         }
         if (to_ec.len) {
-            bq_flush(&to_ec, ec.master);
+            tl_bq_flush(&to_ec, ec.master);
         }
         if (ins_gone) {
             fprintf(stderr, "insmon: the INS side closed; waiting for it to come back\n");
             fprintf(log, "# %llu INS side closed\n", (unsigned long long)(now_ns() / 1000u));
             close(ins_fd);
             ins_fd = -1;
-            to_ins.len = to_ins.off = 0;
+            tl_bq_clear(&to_ins);
         }
         if (now_ns() - last_flush > 100000000u) {
             fflush(log);
@@ -591,7 +540,7 @@ int main(int argc, char **argv)
     unlink(ec.link);
     close(ec.slave);
     close(ec.master);
-    free(to_ec.b);
-    free(to_ins.b);
+    tl_bq_free(&to_ec);
+    tl_bq_free(&to_ins);
     return exit_code;
 }

@@ -1,0 +1,29 @@
+/* toollib.h - what the host tools (tools/) and the benchmarks (bench/)
+ * share: a growable byte queue toward a non-blocking fd.
+ *
+ * Host code only: it allocates and uses stdio. Nothing of it belongs in the
+ * firmware (src/, bit/, drivers/), which never links it. */
+#ifndef TOOLLIB_H
+#define TOOLLIB_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* ---- byte queue (tl_queue.c) ---- */
+
+typedef struct {
+    uint8_t *b;
+    size_t off, len, cap;   /* the bytes waiting are b[off .. off + len) */
+} tl_bq_t;                  /* zero-initialized: empty */
+
+/* Queue n bytes: always accepted, the queue grows. 0 or -ENOMEM. */
+int tl_bq_put(tl_bq_t *q, const uint8_t *p, size_t n);
+/* Write what the (non-blocking) fd takes. Returns 0 (all written, or the
+ * fd is full) or a negative errno when the peer is gone. */
+int tl_bq_flush(tl_bq_t *q, int fd);
+/* Forget what waits (nothing of a lost session is sent). */
+void tl_bq_clear(tl_bq_t *q);
+void tl_bq_free(tl_bq_t *q);
+
+#endif
