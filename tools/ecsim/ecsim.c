@@ -3,7 +3,6 @@
 #include <errno.h>
 #include <getopt.h>
 #include <poll.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,14 +13,6 @@
 
 #define EXIT_USAGE 2
 #define RECONNECT_NS 50000000ull       /* try to (re)open the link every 50 ms */
-
-static volatile sig_atomic_t s_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    s_stop = 1;
-}
 
 static void usage(FILE *f)
 {
@@ -172,14 +163,7 @@ int main(int argc, char **argv)
     }
     ec.link = &link;
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN);
+    tl_catch_stop_signals();
 
     ec.t_start_ns = ecsim_now_ns();
     ecsim_ec_init(&ec);
@@ -189,7 +173,7 @@ int main(int argc, char **argv)
     uint64_t next_open_ns = 0;
     int rc = 0;
 
-    while (!s_stop) {
+    while (!tl_stopped()) {
         uint64_t now = ecsim_now_ns();
         if (end_ns != 0 && now >= end_ns) {
             break;

@@ -54,21 +54,12 @@ static int open_tty(ecsim_link_t *l, char *err, size_t errlen)
         snprintf(err, errlen, "%s: not a terminal (pty:PATH wants a pty or tty)", l->path);
         return -ENOTTY;
     }
-    struct termios tio;
-    if (tcgetattr(fd, &tio) != 0) {
-        int e = errno;
+    const char *failed;
+    int rc = tl_tty_raw(fd, &failed);
+    if (rc != 0) {
         close(fd);
-        snprintf(err, errlen, "%s: tcgetattr: %s", l->path, strerror(e));
-        return -e;
-    }
-    cfmakeraw(&tio);
-    tio.c_cc[VMIN] = 1;
-    tio.c_cc[VTIME] = 0;
-    if (tcsetattr(fd, TCSANOW, &tio) != 0) {
-        int e = errno;
-        close(fd);
-        snprintf(err, errlen, "%s: tcsetattr: %s", l->path, strerror(e));
-        return -e;
+        snprintf(err, errlen, "%s: %s: %s", l->path, failed, strerror(-rc));
+        return rc;
     }
     /* what the INS sent while nobody listened is not for us */
     tcflush(fd, TCIOFLUSH);

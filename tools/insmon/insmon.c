@@ -25,7 +25,6 @@
 #include <fcntl.h>
 #include <getopt.h>
 #include <poll.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,14 +39,6 @@
 
 #define EXIT_USAGE 2
 #define EC_QUEUE_CAP (1u << 20)     /* bytes waiting for an absent EC */
-
-static volatile sig_atomic_t s_stop;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    s_stop = 1;
-}
 
 static uint64_t now_ns(void)
 {
@@ -228,18 +219,6 @@ static void log_bytes(FILE *log, dir_t *d, const uint8_t *b, size_t n, uint64_t 
 
 /* ---- ports ---- */
 
-static int raw_tty(int fd)
-{
-    struct termios tio;
-    if (tcgetattr(fd, &tio) != 0) {
-        return -errno;
-    }
-    cfmakeraw(&tio);
-    tio.c_cc[VMIN] = 1;
-    tio.c_cc[VTIME] = 0;
-    return tcsetattr(fd, TCSANOW, &tio) == 0 ? 0 : -errno;
-}
-
 /* The INS side: the INS's pty slave. -EAGAIN: not there yet. */
 static int open_ins(const char *path)
 {
@@ -247,7 +226,7 @@ static int open_ins(const char *path)
     if (fd < 0) {
         return errno == ENOENT || errno == EIO || errno == ENXIO ? -EAGAIN : -errno;
     }
-    if (!isatty(fd) || raw_tty(fd) != 0) {
+    if (!isatty(fd) || tl_tty_raw(fd, NULL) != 0) {
         close(fd);
         return -ENOTTY;
     }
@@ -279,7 +258,7 @@ static int open_ec_pty(ec_pty_t *p, const char *path)
         close(m);
         return e;
     }
-    if (raw_tty(s) != 0) {
+    if (tl_tty_raw(s, NULL) != 0) {
         close(s);
         close(m);
         return -ENOTTY;
@@ -362,14 +341,7 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
     }
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN);
+    tl_catch_stop_signals();
 
     FILE *log = stdout;
     if (log_path != NULL) {
@@ -384,7 +356,7 @@ int main(int argc, char **argv)
 
     uint64_t t0 = now_ns();
     int ins_fd = -1;
-    while (!s_stop) {
+    while (!tl_stopped()) {
         ins_fd = open_ins(ins_path);
         if (ins_fd >= 0 || ins_fd != -EAGAIN) {
             break;
@@ -422,7 +394,7 @@ int main(int argc, char **argv)
     uint64_t bytes_ie = 0, bytes_ei = 0, ins_reopens = 0, ec_dropped = 0;
     int exit_code = 0;
 
-    while (!s_stop) {
+    while (!tl_stopped()) {
         uint64_t now = now_ns();
         if (end_ns != 0 && now >= end_ns) {
             break;

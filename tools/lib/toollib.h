@@ -1,5 +1,6 @@
 /* toollib.h - what the host tools (tools/) and the benchmarks (bench/)
- * share: a growable byte queue toward a non-blocking fd.
+ * share: a growable byte queue toward a non-blocking fd, raw mode of a
+ * tty, the stop signals.
  *
  * Host code only: it allocates and uses stdio. Nothing of it belongs in the
  * firmware (src/, bit/, drivers/), which never links it. */
@@ -25,5 +26,16 @@ int tl_bq_flush(tl_bq_t *q, int fd);
 /* Forget what waits (nothing of a lost session is sent). */
 void tl_bq_clear(tl_bq_t *q);
 void tl_bq_free(tl_bq_t *q);
+
+/* ---- terminals and signals (tl_sys.c) ---- */
+
+/* Raw mode (cfmakeraw; reads return at 1 byte, no timer). Returns 0 or a
+ * negative errno; *failed (unless failed is NULL) names the call that
+ * failed ("tcgetattr", "tcsetattr"). errno is left as that call set it. */
+int tl_tty_raw(int fd, const char **failed);
+/* SIGINT, SIGTERM and SIGHUP set the stop flag that tl_stopped() reads;
+ * SIGPIPE is ignored (a gone peer shows as EPIPE). */
+void tl_catch_stop_signals(void);
+bool tl_stopped(void);
 
 #endif
