@@ -611,32 +611,6 @@ static const char *validate(const ecsim_t *ec, msg_buf_t *m)
     return NULL;
 }
 
-static const char *type_tag(uint8_t type)
-{
-    switch (type) {
-    case MSG_TYPE_ATTITUDE: return "ATT";
-    case MSG_TYPE_NAV: return "NAV";
-    case MSG_TYPE_TIME_STATUS: return "TS";
-    case MSG_TYPE_TEST: return "TEST";
-    default: return "?";
-    }
-}
-
-static int fmt_value(char *out, size_t len, msg_enc_t enc, double v)
-{
-    switch (enc) {
-    case MSG_ENC_TIME32: {
-        uint32_t ms = (uint32_t)v;
-        return snprintf(out, len, "%02u:%02u:%02u.%03u", ms / 3600000u, ms / 60000u % 60u,
-                        ms / 1000u % 60u, ms % 1000u);
-    }
-    case MSG_ENC_RAW16: return snprintf(out, len, "0x%04X", (unsigned)v);
-    case MSG_ENC_BAM32S: return snprintf(out, len, "%.7f", v);
-    case MSG_ENC_DIST32: return snprintf(out, len, "%.3f", v);
-    default: return snprintf(out, len, "%.4f", v);
-    }
-}
-
 /* Field range checks of interface.md 6 and the reserved bits of 3.6. */
 static void check_fields(ecsim_t *ec, const msg_buf_t *m, uint64_t now, char *line, size_t len)
 {
@@ -655,7 +629,7 @@ static void check_fields(ecsim_t *ec, const msg_buf_t *m, uint64_t now, char *li
             off += (size_t)snprintf(line + off, len - off, " %s=", f->name);
         }
         if (off < len) {
-            off += (size_t)fmt_value(line + off, len - off, f->enc, v);
+            off += (size_t)tl_fmt_field(line + off, len - off, f->enc, v);
         }
         bool bad = false;
         if (f->bit_checked) {
@@ -671,9 +645,9 @@ static void check_fields(ecsim_t *ec, const msg_buf_t *m, uint64_t now, char *li
         if (bad) {
             ec->range_errors++;
             char vb[32];
-            fmt_value(vb, sizeof vb, f->enc, v);
+            tl_fmt_field(vb, sizeof vb, f->enc, v);
             warn(ec, now, "#%u %s field %s = %s outside its valid range", ec->in.no,
-                 type_tag(type), f->name, vb);
+                 tl_msg_tag(type), f->name, vb);
         }
     }
 }
@@ -697,7 +671,7 @@ static void on_message(ecsim_t *ec, const msg_buf_t *m, bool retrans, uint64_t n
     uint8_t type = (uint8_t)(m->w[0] >> 8);
     ec->last_msg_rx_ns = now;
     char line[512];
-    snprintf(line, sizeof line, "#%u %s%s", ec->in.no, type_tag(type), retrans ? " (again)" : "");
+    snprintf(line, sizeof line, "#%u %s%s", ec->in.no, tl_msg_tag(type), retrans ? " (again)" : "");
     check_fields(ec, m, now, line, sizeof line);
     note(ec, ec->in.t_som_ns, "%s", line);
     switch (type) {
@@ -775,7 +749,7 @@ static void on_eom(ecsim_t *ec, uint64_t now)
         fault = "attn1: answered ATTN1";
     }
     if (fault != NULL) {
-        note(ec, now, "#%u %s fault %s", ec->in.no, type_tag(type), fault);
+        note(ec, now, "#%u %s fault %s", ec->in.no, tl_msg_tag(type), fault);
         periods_break(ec);
         return;
     }

@@ -59,35 +59,6 @@ typedef struct {
     uint64_t words, bad_bytes;
 } dir_t;
 
-static const char *type_tag(uint8_t type)
-{
-    switch (type) {
-    case MSG_TYPE_ATTITUDE: return "ATT";
-    case MSG_TYPE_NAV: return "NAV";
-    case MSG_TYPE_TIME_STATUS: return "TS";
-    case MSG_TYPE_TEST: return "TEST";
-    case MSG_TYPE_SELECT: return "SELECT";
-    case MSG_TYPE_NAVSAT: return "NAVSAT";
-    default: return "type?";
-    }
-}
-
-static void fmt_value(char *out, size_t len, msg_enc_t enc, double v)
-{
-    switch (enc) {
-    case MSG_ENC_TIME32: {
-        uint32_t ms = (uint32_t)v;
-        snprintf(out, len, "%02u:%02u:%02u.%03u", ms / 3600000u, ms / 60000u % 60u,
-                 ms / 1000u % 60u, ms % 1000u);
-        break;
-    }
-    case MSG_ENC_RAW16: snprintf(out, len, "0x%04X", (unsigned)v); break;
-    case MSG_ENC_BAM32S: snprintf(out, len, "%.7f", v); break;
-    case MSG_ENC_DIST32: snprintf(out, len, "%.3f", v); break;
-    default: snprintf(out, len, "%.4f", v); break;
-    }
-}
-
 /* The decode column of a data word: word i (1-based) of the open transfer. */
 static void decode_data(dir_t *d, uint16_t w, char *out, size_t len)
 {
@@ -103,7 +74,7 @@ static void decode_data(dir_t *d, uint16_t w, char *out, size_t len)
     if (i == 1) {
         d->type = (uint8_t)(w >> 8);
         unsigned n = msg_type_words(d->type);
-        snprintf(out, len, "w1 header %s n=%u%s", type_tag(d->type), w & 0xFFu,
+        snprintf(out, len, "w1 header %s n=%u%s", tl_msg_tag(d->type), w & 0xFFu,
                  n != 0 && (w & 0xFFu) == n ? "" : " (bad)");
         return;
     }
@@ -145,7 +116,7 @@ static void decode_data(dir_t *d, uint16_t w, char *out, size_t len)
             double v;
             char vb[40] = "?";
             if (msg_get_field(&full, (msg_field_id_t)f, &v) == 0) {
-                fmt_value(vb, sizeof vb, fd->enc, v);
+                tl_fmt_field(vb, sizeof vb, fd->enc, v);
             }
             snprintf(out, len, "w%u %s=%s", i, fd->name, vb);
             return;
@@ -165,7 +136,7 @@ static void decode_ef(dir_t *d, uint16_t w, char *out, size_t len)
         snprintf(out, len, "%s", name);
     } else if (w == PIO_EF_EOM) {
         if (d->open) {
-            snprintf(out, len, "EOM (%s, %u words)", type_tag(d->type), d->idx);
+            snprintf(out, len, "EOM (%s, %u words)", tl_msg_tag(d->type), d->idx);
         } else {
             snprintf(out, len, "EOM (no transfer open)");
         }

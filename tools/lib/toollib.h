@@ -1,6 +1,6 @@
 /* toollib.h - what the host tools (tools/) and the benchmarks (bench/)
  * share: a growable byte queue toward a non-blocking fd, raw mode of a
- * tty, the stop signals.
+ * tty, the stop signals, and message type tags and field values as text.
  *
  * Host code only: it allocates and uses stdio. Nothing of it belongs in the
  * firmware (src/, bit/, drivers/), which never links it. */
@@ -10,6 +10,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+
+#include "msg.h"
 
 /* ---- byte queue (tl_queue.c) ---- */
 
@@ -37,5 +39,14 @@ int tl_tty_raw(int fd, const char **failed);
  * SIGPIPE is ignored (a gone peer shows as EPIPE). */
 void tl_catch_stop_signals(void);
 bool tl_stopped(void);
+
+/* ---- text (tl_text.c) ---- */
+
+/* A message type as the tools print it: ATT, NAV, TS, TEST, SELECT,
+ * NAVSAT, else "type?". */
+const char *tl_msg_tag(uint8_t type);
+/* A field value as the tools print it: TIME32 hh:mm:ss.mmm, RAW16 0xNNNN,
+ * BAM32s 7 decimals, DIST32 3, the others 4. Returns what snprintf does. */
+int tl_fmt_field(char *out, size_t len, msg_enc_t enc, double v);
 
 #endif
