@@ -19,6 +19,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "toollib.h"
+
 #define PERIOD_NS 2560000ll
 
 static int64_t now_ns(void)
@@ -28,37 +30,12 @@ static int64_t now_ns(void)
     return (int64_t)ts.tv_sec * 1000000000ll + ts.tv_nsec;
 }
 
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double pct(double *v, size_t n, double p)
-{
-    if (n == 0) {
-        return NAN;
-    }
-    qsort(v, n, sizeof *v, cmp);
-    size_t i = (size_t)ceil(p / 100.0 * (double)n);
-    return v[i == 0 ? 0 : i - 1];
-}
-
 int main(int argc, char **argv)
 {
     double secs = 60;
     bool rt = false, kv = false;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
-            secs = atof(argv[++i]);
-        } else if (strcmp(argv[i], "--rt") == 0) {
-            rt = true;
-        } else if (strcmp(argv[i], "--kv") == 0) {
-            kv = true;
-        } else {
-            fprintf(stderr, "usage: link_hostjitter [--seconds N] [--rt] [--kv]\n");
-            return 2;
-        }
+    if (tl_bench_opts(argc, argv, "link_hostjitter", &secs, &rt, &kv) != 0) {
+        return 2;
     }
     if (!(secs > 0)) {
         fprintf(stderr, "link_hostjitter: --seconds must be positive\n");
@@ -99,9 +76,9 @@ int main(int argc, char **argv)
     for (size_t i = 0; i + 384 < n; i += 384) {
         dev384[n384++] = fabs((double)(wake[i + 384] - wake[i]) / 1e6 - 983.04);
     }
-    double l50 = pct(lat, n, 50), l99 = pct(lat, n, 99), lmax = pct(lat, n, 100);
-    double a50 = pct(dev24, n24, 50), a99 = pct(dev24, n24, 99), amax = pct(dev24, n24, 100);
-    double v50 = pct(dev384, n384, 50), v99 = pct(dev384, n384, 99), vmax = pct(dev384, n384, 100);
+    double l50 = tl_pct(lat, n, 50), l99 = tl_pct(lat, n, 99), lmax = tl_pct(lat, n, 100);
+    double a50 = tl_pct(dev24, n24, 50), a99 = tl_pct(dev24, n24, 99), amax = tl_pct(dev24, n24, 100);
+    double v50 = tl_pct(dev384, n384, 50), v99 = tl_pct(dev384, n384, 99), vmax = tl_pct(dev384, n384, 100);
     if (kv) {
         printf("wakeups=%zu\nslips=%zu\nlat_p50_us=%.0f\nlat_p99_us=%.0f\nlat_max_us=%.0f\n",
                n, slips, l50, l99, lmax);

@@ -23,27 +23,13 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "toollib.h"
+
 static int64_t now_ns(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (int64_t)ts.tv_sec * 1000000000ll + ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double pct(double *v, size_t n, double p)
-{
-    if (n == 0) {
-        return NAN;
-    }
-    qsort(v, n, sizeof *v, cmp);
-    size_t i = (size_t)ceil(p / 100.0 * (double)n);
-    return v[i == 0 ? 0 : i - 1];
 }
 
 static void set_rt(bool rt)
@@ -79,17 +65,8 @@ int main(int argc, char **argv)
 {
     double secs = 60;
     bool rt = false, kv = false;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
-            secs = atof(argv[++i]);
-        } else if (strcmp(argv[i], "--rt") == 0) {
-            rt = true;
-        } else if (strcmp(argv[i], "--kv") == 0) {
-            kv = true;
-        } else {
-            fprintf(stderr, "usage: link_ptyecho [--seconds N] [--rt] [--kv]\n");
-            return 2;
-        }
+    if (tl_bench_opts(argc, argv, "link_ptyecho", &secs, &rt, &kv) != 0) {
+        return 2;
     }
     int m = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0 || ptsname(m) == NULL) {
@@ -145,7 +122,7 @@ int main(int argc, char **argv)
     }
     kill(echo, SIGTERM);
     waitpid(echo, NULL, 0);
-    double p50 = pct(rtt, k, 50), p99 = pct(rtt, k, 99), mx = pct(rtt, k, 100);
+    double p50 = tl_pct(rtt, k, 50), p99 = tl_pct(rtt, k, 99), mx = tl_pct(rtt, k, 100);
     if (kv) {
         printf("rtt_n=%zu\nrtt_p50_us=%.0f\nrtt_p99_us=%.0f\nrtt_max_us=%.0f\n", k, p50, p99, mx);
     } else {

@@ -22,6 +22,7 @@
 
 #include "msg.h"
 #include "pio_frame.h"
+#include "toollib.h"
 
 typedef struct {
     double *v;
@@ -41,21 +42,10 @@ static void push(series_t *s, double x)
     s->v[s->n++] = x;
 }
 
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 /* nearest rank; the series is sorted in place */
 static double pct(series_t *s, double p)
 {
-    if (s->n == 0) {
-        return NAN;
-    }
-    qsort(s->v, s->n, sizeof *s->v, cmp);
-    size_t i = (size_t)ceil(p / 100.0 * (double)s->n);
-    return s->v[i == 0 ? 0 : i - 1];
+    return tl_pct(s->v, s->n, p);
 }
 
 typedef struct {

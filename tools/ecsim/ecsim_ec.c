@@ -224,12 +224,6 @@ static void period_add(ecsim_period_t *p, uint64_t t_ns)
     p->have_last = true;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 static double period_p99(const ecsim_period_t *p)
 {
     if (p->ndev == 0) {
@@ -240,9 +234,7 @@ static double period_p99(const ecsim_period_t *p)
         return NAN;
     }
     memcpy(d, p->dev_ms, p->ndev * sizeof *d);
-    qsort(d, p->ndev, sizeof *d, cmp_double);
-    size_t i = (size_t)ceil(0.99 * (double)p->ndev) - 1;
-    double v = d[i < p->ndev ? i : p->ndev - 1];
+    double v = tl_pct(d, p->ndev, 99.0);
     free(d);
     return v;
 }

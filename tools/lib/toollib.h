@@ -1,6 +1,7 @@
 /* toollib.h - what the host tools (tools/) and the benchmarks (bench/)
  * share: a growable byte queue toward a non-blocking fd, raw mode of a
- * tty, the stop signals, and message type tags and field values as text.
+ * tty, the stop signals, nearest-rank percentiles, the benchmarks'
+ * options, and message type tags and field values as text.
  *
  * Host code only: it allocates and uses stdio. Nothing of it belongs in the
  * firmware (src/, bit/, drivers/), which never links it. */
@@ -40,8 +41,15 @@ int tl_tty_raw(int fd, const char **failed);
 void tl_catch_stop_signals(void);
 bool tl_stopped(void);
 
-/* ---- text (tl_text.c) ---- */
+/* ---- figures and text (tl_text.c) ---- */
 
+/* The p-th percentile (0 < p <= 100) of v[0..n) by nearest rank; sorts v
+ * in place. NAN when n is 0. */
+double tl_pct(double *v, size_t n, double p);
+/* The benchmarks' options: --seconds N (*secs keeps its default when not
+ * given), --rt, --kv. Returns 0, or 2 (the exit status) after printing
+ * "usage: PROG [--seconds N] [--rt] [--kv]" on stderr. */
+int tl_bench_opts(int argc, char **argv, const char *prog, double *secs, bool *rt, bool *kv);
 /* A message type as the tools print it: ATT, NAV, TS, TEST, SELECT,
  * NAVSAT, else "type?". */
 const char *tl_msg_tag(uint8_t type);
