@@ -12,13 +12,7 @@
 #include "cmd.h"
 #include "evt.h"
 #include "ins.h"
-
-static uint64_t now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
+#include "port_clock.h"
 
 static int cmp_u64(const void *a, const void *b)
 {
@@ -97,9 +91,9 @@ int main(int argc, char **argv)
                 }
                 drain();
             }
-            uint64_t a = now_ns();
+            uint64_t a = port_clock_ns();
             cmd_execute(i < n ? k[i].line : "ENTER", 100);
-            uint64_t b = now_ns();
+            uint64_t b = port_clock_ns();
             t[r] = b - a;
             drain();
             if (i < n && k[i].undo != NULL) {

@@ -19,16 +19,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "port_clock.h"
 #include "toollib.h"
 
 #define PERIOD_NS 2560000ll
-
-static int64_t now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000000ll + ts.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {
@@ -56,14 +50,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "link_hostjitter: out of memory\n");
         return 1;
     }
-    int64_t base = now_ns() + PERIOD_NS;
+    int64_t base = (int64_t)port_clock_ns() + PERIOD_NS;
     size_t slips = 0;
     for (size_t i = 0; i < n; i++) {
         int64_t due = base + (int64_t)i * PERIOD_NS;
         struct timespec ts = {(time_t)(due / 1000000000ll), (long)(due % 1000000000ll)};
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
         }
-        wake[i] = now_ns();
+        wake[i] = (int64_t)port_clock_ns();
         lat[i] = (double)(wake[i] - due) / 1000.0;
         if (wake[i] - due > PERIOD_NS) {
             slips++;

@@ -23,14 +23,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "port_clock.h"
 #include "toollib.h"
-
-static int64_t now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000000ll + ts.tv_nsec;
-}
 
 static void set_rt(bool rt)
 {
@@ -107,18 +101,18 @@ int main(int argc, char **argv)
     }
     size_t k = 0;
     static const uint8_t frame[4] = {0xE5, 0x00, 0x03, 0x19};   /* RTR */
-    int64_t next = now_ns() + 10000000ll;
+    int64_t next = (int64_t)port_clock_ns() + 10000000ll;
     for (size_t i = 0; i < n; i++) {
         struct timespec ts = {(time_t)(next / 1000000000ll), (long)(next % 1000000000ll)};
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
         }
         next += 10000000ll;
-        int64_t t0 = now_ns();
+        int64_t t0 = (int64_t)port_clock_ns();
         uint8_t b[4];
         if (write(m, frame, sizeof frame) != (ssize_t)sizeof frame || read_n(m, b, sizeof b) != 0) {
             break;
         }
-        rtt[k++] = (double)(now_ns() - t0) / 1000.0;
+        rtt[k++] = (double)((int64_t)port_clock_ns() - t0) / 1000.0;
     }
     kill(echo, SIGTERM);
     waitpid(echo, NULL, 0);

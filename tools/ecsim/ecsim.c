@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "ecsim.h"
+#include "port_clock.h"
 
 #define EXIT_USAGE 2
 #define RECONNECT_NS 50000000ull       /* try to (re)open the link every 50 ms */
@@ -165,7 +166,7 @@ int main(int argc, char **argv)
 
     tl_catch_stop_signals();
 
-    ec.t_start_ns = ecsim_now_ns();
+    ec.t_start_ns = port_clock_ns();
     ecsim_ec_init(&ec);
     uint64_t end_ns = o.duration_s > 0 ? ec.t_start_ns + (uint64_t)(o.duration_s * 1e9) : 0;
     uint64_t connect_deadline = ec.t_start_ns + (uint64_t)(o.connect_timeout_s * 1e9);
@@ -174,7 +175,7 @@ int main(int argc, char **argv)
     int rc = 0;
 
     while (!tl_stopped()) {
-        uint64_t now = ecsim_now_ns();
+        uint64_t now = port_clock_ns();
         if (end_ns != 0 && now >= end_ns) {
             break;
         }
@@ -184,7 +185,7 @@ int main(int argc, char **argv)
                 int r = ecsim_link_try_open(&link, err, sizeof err);
                 if (r == 0) {
                     ever_connected = true;
-                    ecsim_ec_connected(&ec, ecsim_now_ns());
+                    ecsim_ec_connected(&ec, port_clock_ns());
                     continue;
                 }
                 if (r != -EAGAIN) {
@@ -246,7 +247,7 @@ int main(int argc, char **argv)
             for (;;) {
                 int n = ecsim_link_read(&link, buf, sizeof buf);
                 if (n > 0) {
-                    ecsim_ec_rx(&ec, buf, (size_t)n, ecsim_now_ns());
+                    ecsim_ec_rx(&ec, buf, (size_t)n, port_clock_ns());
                     continue;
                 }
                 if (n < 0) {
@@ -260,16 +261,16 @@ int main(int argc, char **argv)
         }
         if (gone) {
             ecsim_link_close(&link);
-            ecsim_ec_disconnected(&ec, ecsim_now_ns());
+            ecsim_ec_disconnected(&ec, port_clock_ns());
         }
     }
 
-    uint64_t now = ecsim_now_ns();
+    uint64_t now = port_clock_ns();
     if (ecsim_link_is_open(&link)) {
         ecsim_ec_shutdown(&ec, now);
         /* let the last words go out, briefly */
         uint64_t until = now + 200000000u;
-        while (ecsim_link_pending(&link) > 0 && ecsim_now_ns() < until) {
+        while (ecsim_link_pending(&link) > 0 && port_clock_ns() < until) {
             if (ecsim_link_flush(&link) != 0) {
                 break;
             }

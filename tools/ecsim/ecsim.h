@@ -206,7 +206,4 @@ void ecsim_ec_summary(const ecsim_t *ec, FILE *f, uint64_t now);
 int ecsim_ec_exit_status(const ecsim_t *ec);
 void ecsim_ec_free(ecsim_t *ec);
 
-/* ---- time ---- */
-uint64_t ecsim_now_ns(void);
-
 #endif

@@ -18,13 +18,6 @@
 
 #include "ecsim.h"
 
-uint64_t ecsim_now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
 void ecsim_link_init(ecsim_link_t *l, ecsim_link_kind_t kind, const char *path)
 {
     memset(l, 0, sizeof *l);

@@ -35,17 +35,11 @@
 
 #include "msg.h"
 #include "pio_frame.h"
+#include "port_clock.h"
 #include "toollib.h"
 
 #define EXIT_USAGE 2
 #define EC_QUEUE_CAP (1u << 20)     /* bytes waiting for an absent EC */
-
-static uint64_t now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
 
 /* ---- one direction's decoder and message tracker ---- */
 
@@ -325,14 +319,14 @@ int main(int argc, char **argv)
     static char logbuf[1 << 16];
     setvbuf(log, logbuf, _IOFBF, sizeof logbuf);
 
-    uint64_t t0 = now_ns();
+    uint64_t t0 = port_clock_ns();
     int ins_fd = -1;
     while (!tl_stopped()) {
         ins_fd = open_ins(ins_path);
         if (ins_fd >= 0 || ins_fd != -EAGAIN) {
             break;
         }
-        if (now_ns() - t0 > (uint64_t)(connect_s * 1e9)) {
+        if (port_clock_ns() - t0 > (uint64_t)(connect_s * 1e9)) {
             break;
         }
         struct timespec ts = {0, 20000000};
@@ -361,12 +355,12 @@ int main(int argc, char **argv)
     pio_dec_init(&ei.dec);
     tl_bq_t to_ec = {0}, to_ins = {0};
     uint64_t end_ns = duration_s > 0 ? t0 + (uint64_t)(duration_s * 1e9) : 0;
-    uint64_t last_flush = now_ns();
+    uint64_t last_flush = port_clock_ns();
     uint64_t bytes_ie = 0, bytes_ei = 0, ins_reopens = 0, ec_dropped = 0;
     int exit_code = 0;
 
     while (!tl_stopped()) {
-        uint64_t now = now_ns();
+        uint64_t now = port_clock_ns();
         if (end_ns != 0 && now >= end_ns) {
             break;
         }
@@ -402,7 +396,7 @@ int main(int argc, char **argv)
             for (;;) {
                 ssize_t n = read(ins_fd, buf, sizeof buf);
                 if (n > 0) {
-                    uint64_t t = now_ns();
+                    uint64_t t = port_clock_ns();
                     bytes_ie += (uint64_t)n;
                     if (to_ec.len > EC_QUEUE_CAP) {
                         /* no EC reads its side: what the INS sends is lost
@@ -431,7 +425,7 @@ int main(int argc, char **argv)
             for (;;) {
                 ssize_t n = read(ec.master, buf, sizeof buf);
                 if (n > 0) {
-                    uint64_t t = now_ns();
+                    uint64_t t = port_clock_ns();
                     bytes_ei += (uint64_t)n;
                     if (tl_bq_put(&to_ins, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
@@ -454,14 +448,14 @@ int main(int argc, char **argv)
         }
         if (ins_gone) {
             fprintf(stderr, "insmon: the INS side closed; waiting for it to come back\n");
-            fprintf(log, "# %llu INS side closed\n", (unsigned long long)(now_ns() / 1000u));
+            fprintf(log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
             close(ins_fd);
             ins_fd = -1;
             tl_bq_clear(&to_ins);
         }
-        if (now_ns() - last_flush > 100000000u) {
+        if (port_clock_ns() - last_flush > 100000000u) {
             fflush(log);
-            last_flush = now_ns();
+            last_flush = port_clock_ns();
         }
     }
     fprintf(log, "# end: I>E %llu bytes %llu words %llu discarded; E>I %llu bytes %llu words "
