@@ -8,7 +8,6 @@
  *   link_ptyecho [--seconds N] [--rt] [--kv]
  */
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <poll.h>
 #include <sched.h>
@@ -19,11 +18,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
-#include <termios.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "port_clock.h"
+#include "pty_posix.h"
 #include "toollib.h"
 
 static void set_rt(bool rt)
@@ -62,19 +61,13 @@ int main(int argc, char **argv)
     if (tl_bench_opts(argc, argv, "link_ptyecho", &secs, &rt, &kv) != 0) {
         return 2;
     }
-    int m = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0 || ptsname(m) == NULL) {
-        perror("link_ptyecho: pty");
+    pty_posix_t pty;
+    int rc = pty_posix_open(&pty, NULL);
+    if (rc != 0) {
+        fprintf(stderr, "link_ptyecho: pty: %s\n", strerror(-rc));
         return 1;
     }
-    int s = open(ptsname(m), O_RDWR | O_NOCTTY | O_NONBLOCK);
-    struct termios tio;
-    if (s < 0 || tcgetattr(s, &tio) != 0) {
-        perror("link_ptyecho: slave");
-        return 1;
-    }
-    cfmakeraw(&tio);
-    tcsetattr(s, TCSANOW, &tio);
+    int m = pty.master, s = pty.slave;
     pid_t echo = fork();
     if (echo < 0) {
         perror("link_ptyecho: fork");

@@ -25,12 +25,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include "pio.h"
 #include "port_link.h"
 #include "posix_irq.h"
+#include "pty_posix.h"
 
 typedef enum { LINK_NONE = 0, LINK_PTY, LINK_FIFO } link_kind_t;
 
@@ -95,61 +95,24 @@ static int install_isr(void)
 
 static int open_pty(const char *path)
 {
-    int m = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (m < 0) {
-        return -errno;
-    }
-    if (grantpt(m) != 0 || unlockpt(m) != 0) {
-        int e = -errno;
-        close(m);
-        return e;
-    }
-    const char *slave = ptsname(m);
-    if (slave == NULL) {
-        close(m);
-        return -ENOTTY;
-    }
-    char sname[128];
-    snprintf(sname, sizeof sname, "%s", slave);
-    int s = open(sname, O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (s < 0) {
-        int e = -errno;
-        close(m);
-        return e;
-    }
-    struct termios tio;
-    if (tcgetattr(s, &tio) == 0) {
-        cfmakeraw(&tio);
-        tcsetattr(s, TCSANOW, &tio);
-    }
-    if (path != NULL && path[0] != '\0') {
-        struct stat st;
-        if (lstat(path, &st) == 0) {
-            if (!S_ISLNK(st.st_mode)) {
-                close(s);
-                close(m);
-                return -EEXIST;   /* never replace a real file */
-            }
-            unlink(path);
-        }
-        if (symlink(sname, path) != 0) {
-            int e = -errno;
-            close(s);
-            close(m);
-            return e;
-        }
-        snprintf(s_link_path, sizeof s_link_path, "%s", path);
-    }
-    int rc = set_async(m);
+    pty_posix_t p;
+    int rc = pty_posix_open(&p, path);
     if (rc != 0) {
-        close(s);
-        close(m);
         return rc;
     }
-    s_slave_fd = s;
-    s_rx_fd = m;
-    atomic_store(&s_tx_fd, m);
-    snprintf(s_desc, sizeof s_desc, "pty %s%s%s", sname,
+    if (path != NULL && path[0] != '\0') {
+        snprintf(s_link_path, sizeof s_link_path, "%s", path);
+    }
+    rc = set_async(p.master);
+    if (rc != 0) {
+        close(p.slave);
+        close(p.master);
+        return rc;
+    }
+    s_slave_fd = p.slave;
+    s_rx_fd = p.master;
+    atomic_store(&s_tx_fd, p.master);
+    snprintf(s_desc, sizeof s_desc, "pty %s%s%s", p.slave_name,
              s_link_path[0] ? " <- " : "", s_link_path);
     return 0;
 }

@@ -28,7 +28,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -36,6 +35,7 @@
 #include "msg.h"
 #include "pio_frame.h"
 #include "port_clock.h"
+#include "pty_posix.h"
 #include "toollib.h"
 
 #define EXIT_USAGE 2
@@ -199,56 +199,6 @@ static int open_ins(const char *path)
     return fd;
 }
 
-typedef struct {
-    int master, slave;
-    char slave_name[128];
-    char link[512];
-} ec_pty_t;
-
-static int open_ec_pty(ec_pty_t *p, const char *path)
-{
-    int m = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (m < 0) {
-        return -errno;
-    }
-    if (grantpt(m) != 0 || unlockpt(m) != 0 || ptsname(m) == NULL) {
-        int e = -errno;
-        close(m);
-        return e;
-    }
-    snprintf(p->slave_name, sizeof p->slave_name, "%s", ptsname(m));
-    int s = open(p->slave_name, O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (s < 0) {
-        int e = -errno;
-        close(m);
-        return e;
-    }
-    if (tl_tty_raw(s, NULL) != 0) {
-        close(s);
-        close(m);
-        return -ENOTTY;
-    }
-    struct stat st;
-    if (lstat(path, &st) == 0) {
-        if (!S_ISLNK(st.st_mode)) {
-            close(s);
-            close(m);
-            return -EEXIST;     /* never replace a real file */
-        }
-        unlink(path);
-    }
-    if (symlink(p->slave_name, path) != 0) {
-        int e = -errno;
-        close(s);
-        close(m);
-        return e;
-    }
-    snprintf(p->link, sizeof p->link, "%s", path);
-    p->master = m;
-    p->slave = s;
-    return 0;
-}
-
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -337,8 +287,9 @@ int main(int argc, char **argv)
                 ins_fd == -EAGAIN ? "did not appear" : strerror(-ins_fd));
         return 1;
     }
-    ec_pty_t ec;
-    int rc = open_ec_pty(&ec, ec_path);
+    pty_posix_t ec;
+    /* "" would mean no link at all: there is no such path */
+    int rc = ec_path[0] != '\0' ? pty_posix_open(&ec, ec_path) : -ENOENT;
     if (rc != 0) {
         fprintf(stderr, "insmon: --ec %s: %s\n", ec_path, strerror(-rc));
         close(ins_fd);
@@ -474,7 +425,7 @@ int main(int argc, char **argv)
     if (ins_fd >= 0) {
         close(ins_fd);
     }
-    unlink(ec.link);
+    unlink(ec_path);
     close(ec.slave);
     close(ec.master);
     tl_bq_free(&to_ec);
