@@ -11,6 +11,7 @@
 #include "evt.h"
 #include "ins.h"
 #include "motion.h"
+#include "motion_testkit.h"
 #include "msg.h"
 #include "param.h"
 #include "simtime.h"
@@ -65,12 +66,6 @@ typedef struct {
     double vn, ve, vz;
 } ref_t;
 
-static double wrap360(double d)
-{
-    double r = d - 360.0 * floor(d / 360.0);
-    return r >= 360.0 ? r - 360.0 : r;
-}
-
 /* A sin(w t + phi deg) and its derivative */
 static void sinus(double a, double w, double ph_deg, double t, double *x, double *dx)
 {
@@ -119,18 +114,6 @@ static void random_params(param_set_t *p)
         const param_info_t *pi = param_info((param_id_t)i);
         p->v[i] = tcheck_uniform(pi->min, pi->max);
     }
-}
-
-/* angle difference in degrees, wrapped to [-180, 180) */
-static double adiff(double a, double b)
-{
-    double d = fmod(a - b, 360.0);
-    if (d >= 180.0) {
-        d -= 360.0;
-    } else if (d < -180.0) {
-        d += 360.0;
-    }
-    return d;
 }
 
 static void update_all(motion_t *m, double t)
@@ -436,23 +419,13 @@ static void test_integrals_direct(void)
  * restarts at the next velocity update. */
 static void test_integrals_frames(void)
 {
-    const char *text = "SEA_STATE = 1\nSPEED = 20\nSHIP_COURSE = 120\n";
-    ins_config_t cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.sea_state = 3;
-    cfg.params_text = text;
-    cfg.params_len = strlen(text);
-    cfg.gmt0_ms = 3600000u;
-    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
-    ins_t *g = ins_state();
+    ins_t *g = mkit_start("SEA_STATE = 1\nSPEED = 20\nSHIP_COURSE = 120\n", 3, 3600000u);
     double vn = 20.0 * FPS_PER_KT * cos(120.0 * D2R), ve = 20.0 * FPS_PER_KT * sin(120.0 * D2R);
     evt_t e;
     uint64_t bad_const = 0, bad_vi = 0;
     double prev_vi = -1.0;
     for (uint64_t n = 0; n < 1000; n++) {
-        ins_frame(NULL, n);
-        while (evt_pop(&e)) {
-        }
+        mkit_frame(n);
         const motion_state_t *s = &g->motion.s;
         if (n % 16 == 0) {
             if (fabs(s->vi_n_ft - vn * simtime_s(n)) > 1e-9 ||
@@ -496,23 +469,13 @@ static void test_integrals_frames(void)
  * that ran, so a constant velocity still integrates to V t. */
 static void test_integrals_skipped_frames(void)
 {
-    const char *text = "SEA_STATE = 1\nSPEED = 20\nSHIP_COURSE = 30\n";
-    ins_config_t cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.sea_state = 3;
-    cfg.params_text = text;
-    cfg.params_len = strlen(text);
-    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
-    ins_t *g = ins_state();
+    ins_t *g = mkit_start("SEA_STATE = 1\nSPEED = 20\nSHIP_COURSE = 30\n", 3, 0);
     double vn = 20.0 * FPS_PER_KT * cos(30.0 * D2R), ve = 20.0 * FPS_PER_KT * sin(30.0 * D2R);
-    evt_t e;
     for (uint64_t n = 0; n <= 1024; n++) {
         if (n >= 500 && n < 530) {
             continue;   /* skipped: velocity frames 512 and 528 never run */
         }
-        ins_frame(NULL, n);
-        while (evt_pop(&e)) {
-        }
+        mkit_frame(n);
     }
     CHECK_NEAR(g->motion.s.vi_n_ft, vn * simtime_s(1024), 1e-9);
     CHECK_NEAR(g->motion.s.vi_e_ft, ve * simtime_s(1024), 1e-9);

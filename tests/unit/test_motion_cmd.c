@@ -13,20 +13,10 @@
 #include "evt.h"
 #include "ins.h"
 #include "motion.h"
+#include "motion_testkit.h"
 #include "msg.h"
 #include "simtime.h"
 #include "tcheck.h"
-
-static ins_t *start(const char *text)
-{
-    ins_config_t cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.sea_state = 1;
-    cfg.params_text = text;
-    cfg.params_len = strlen(text);
-    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
-    return ins_state();
-}
 
 /* alerts raised since the last call */
 static int s_alerts[ALERT_COUNT];
@@ -49,23 +39,6 @@ static void frames(uint64_t from, uint64_t to)
     }
 }
 
-static double wrap360(double d)
-{
-    double r = d - 360.0 * floor(d / 360.0);
-    return r >= 360.0 ? r - 360.0 : r;
-}
-
-static double adiff(double a, double b)
-{
-    double d = fmod(a - b, 360.0);
-    if (d >= 180.0) {
-        d -= 360.0;
-    } else if (d < -180.0) {
-        d += 360.0;
-    }
-    return d;
-}
-
 /* A turn commanded in frame k0 from course `from`; dir -1 port, +1 stbd.
  * It must follow from + dir r (t - t0) every frame, and hold `to` exactly
  * from frame end_frame on (the first frame with r (t - t0) >= the turn). */
@@ -74,7 +47,7 @@ static void run_turn(const char *cmd, double from, int dir, double rate, double 
 {
     char text[96];
     snprintf(text, sizeof text, "SEA_STATE = 1\nSHIP_COURSE = %.10g\n", from);
-    ins_t *g = start(text);
+    ins_t *g = mkit_start(text, 1, 0);
     frames(0, k0);
     CHECK(g->motion.s.course_deg == from);
     CHECK_EQ(ins_submit_line(cmd), 0);
@@ -150,11 +123,7 @@ static void test_turns(void)
 static void test_turn_other(void)
 {
     /* with sea motion: heading = course + yaw, rate = turn rate + yaw rate */
-    ins_config_t cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.sea_state = 7;
-    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
-    ins_t *g = ins_state();
+    ins_t *g = mkit_start(NULL, 7, 0);
     frames(0, 100);
     CHECK_EQ(ins_submit_line("TURN TO PORT AT 1.5 UNTIL COURSE 300"), 0);
     frames(100, 2000);
@@ -241,7 +210,7 @@ static void run_speed(const char *cmd, double v0, double v, double minutes, uint
 {
     char text[96];
     snprintf(text, sizeof text, "SEA_STATE = 1\nSPEED = %.10g\nSHIP_COURSE = 90\n", v0);
-    ins_t *g = start(text);
+    ins_t *g = mkit_start(text, 1, 0);
     frames(0, k0);
     CHECK(g->motion.s.speed_kt == v0);
     CHECK_EQ(ins_submit_line(cmd), 0);
@@ -318,7 +287,7 @@ static void test_speed(void)
 
 static void test_speed_rejects(void)
 {
-    ins_t *g = start("SEA_STATE = 1\nSPEED = 10\n");
+    ins_t *g = mkit_start("SEA_STATE = 1\nSPEED = 10\n", 1, 0);
     frames(0, 10);
     motion_state_t before = g->motion.s;
     struct {

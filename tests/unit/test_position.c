@@ -12,6 +12,7 @@
 #include "evt.h"
 #include "ins.h"
 #include "motion.h"
+#include "motion_testkit.h"
 #include "msg.h"
 #include "simtime.h"
 #include "tcheck.h"
@@ -268,13 +269,7 @@ static void test_frames(int sea_state)
     snprintf(text, sizeof text,
              "SEA_STATE = %d\nSPEED = 25\nSHIP_COURSE = 135\nLATITUDE = 30\nLONGITUDE = -60\n",
              sea_state);
-    ins_config_t cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.sea_state = 3;
-    cfg.params_text = text;
-    cfg.params_len = strlen(text);
-    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
-    ins_t *g = ins_state();
+    ins_t *g = mkit_start(text, 3, 0);
     const param_set_t *p = &g->db;
     double f = 30 * D2R, l = -60 * D2R;
     CHECK(g->motion.s.lat_rad == f);
@@ -285,11 +280,8 @@ static void test_frames(int sea_state)
     uint64_t moved_off_schedule = 0, steps = 0;
     double worst = 0;
     double pf = f, pl = l;
-    evt_t e;
     for (uint64_t n = 0; n <= 508u * 200u + off; n++) {
-        ins_frame(NULL, n);
-        while (evt_pop(&e)) {
-        }
+        mkit_frame(n);
         const motion_state_t *s = &g->motion.s;
         if (n % 508 == off && n > 0) {
             /* the heading of this frame: course + yaw at t */
@@ -357,23 +349,13 @@ static void test_update_rules(void)
  * step; the next step covers the time since the last one. */
 static void test_skipped_frames(void)
 {
-    const char *text = "SEA_STATE = 1\nSPEED = 30\nSHIP_COURSE = 0\nLATITUDE = 10\n";
-    ins_config_t cfg;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.sea_state = 3;
-    cfg.params_text = text;
-    cfg.params_len = strlen(text);
-    CHECK_EQ(ins_init(&cfg, MSG_BW_IBIT_RUN, NULL), 0);
-    ins_t *g = ins_state();
-    evt_t e;
+    ins_t *g = mkit_start("SEA_STATE = 1\nSPEED = 30\nSHIP_COURSE = 0\nLATITUDE = 10\n", 3, 0);
     const uint64_t off = position_offset();
     for (uint64_t n = 0; n <= 1524 + off; n++) {
         if (n >= 505 + off && n < 512 + off) {
             continue;   /* position frame 508 + offset never runs */
         }
-        ins_frame(NULL, n);
-        while (evt_pop(&e)) {
-        }
+        mkit_frame(n);
         if (n == 1016 + off) {
             /* sailed due north since frame 0 */
             double want = 10 * D2R + 30.0 * FPS_PER_KT * simtime_s(1016 + off) / RE_FT;
