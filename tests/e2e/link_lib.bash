@@ -248,3 +248,28 @@ wait_alert() {
 alert_count() {
     grep -c "ALERT $2" "$WORK/$1.out"
 }
+
+# clean_link_case pty|fifo: the case of link_pty.sh and link_fifo.sh - the
+# INS and ecsim over that link: enabling, 10 s of both periodic messages,
+# periods checked, zero errors on both sides.
+clean_link_case() {
+    local spec path
+    case $1 in
+    pty) spec="pty:$WORK/ins.pty"; path="$WORK/ins.pty" ;;
+    fifo) spec="fifo:$WORK/fifo"; path="$WORK/fifo/ins2ec" ;;
+    *) fail "clean_link_case: no link kind '$1'"; return ;;
+    esac
+    start_ins ins "$spec" --duration 60
+    wait_path "$path" || return
+    run_ecsim ec "$spec" --select both --duration 10.5
+    stop_ins ins
+
+    [ "$EC_RC" -eq 0 ] && pass "ecsim exit status 0" || fail "ecsim exit status $EC_RC"
+    check_ec_clean "$WORK/ec.sum"
+    num_check "time to enable (s)" "$(key "$WORK/ec.sum" enable_time_s)" "<" 0.5
+    num_check "selection in force (s)" "$(key "$WORK/ec.sum" select_time_s)" ">" 10
+    check_periods "$WORK/ec.sum"
+    check_ins_clean ins
+    grep -q "ALERT EC Communications Enabled" "$WORK/ins.out" && pass "INS alert: EC Communications Enabled" \
+        || fail "no 'EC Communications Enabled' alert from the INS"
+}
