@@ -187,19 +187,15 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
 
 static void reply(con_t *c, const evt_t *e)
 {
-    char text[CON_COLS * 2];
     if (e->code == CMD_REPLY_ECHO) {
         char line[CMD_LINE_MAX + 8];
         snprintf(line, sizeof line, "%s%s%s", e->name, e->text, e->has_value ? "..." : "");
         if (screen_mode(c)) {
+            char text[CON_COLS * 2];
             snprintf(text, sizeof text, "script> %s", line);
-            txt_copy(c->reply, sizeof c->reply, text);
-            c->input_dirty = true;
+            notice_at(c, e->gmt_ms, text);
         } else {
-            char g[16];
-            simtime_fmt_gmt(e->gmt_ms, g, sizeof g);
-            snprintf(text, sizeof text, "%s > %s", g, line);
-            emit(c, text);
+            emit_at(c, e->gmt_ms, "> ", line);
         }
         return;
     }
@@ -208,15 +204,7 @@ static void reply(con_t *c, const evt_t *e)
     }
     char r[CON_COLS + 40];
     con_fmt_reply(r, sizeof r, e);
-    if (screen_mode(c)) {
-        txt_copy(c->reply, sizeof c->reply, r);
-        c->input_dirty = true;
-    } else {
-        char g[16];
-        simtime_fmt_gmt(e->gmt_ms, g, sizeof g);
-        snprintf(text, sizeof text, "%s %s", g, r);
-        emit(c, text);
-    }
+    notice_at(c, e->gmt_ms, r);
 }
 
 void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
