@@ -164,6 +164,7 @@ typedef struct {
     uint32_t xfer_no;
     msg_buf_t last[8];      /* last valid message of each type (retransmissions) */
     bool have_last[8];
+    bool acked_last[8]; /* last[type] was answered ACK */
 
     enum { O_IDLE = 0, O_WAIT_RTR, O_WAIT_ACK } out;
     ecsim_xfer_t cur;

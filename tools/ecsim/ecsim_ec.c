@@ -729,7 +729,14 @@ static void on_eom(ecsim_t *ec, uint64_t now)
     if (retrans) {
         ec->retransmissions_seen++;
         periods_break(ec);
+        if (ec->acked_last[type]) {
+            /* we answered the first one ACK in time as we saw it: our ACK
+             * reached the INS after its T_RESP (a deadline missed in transit) */
+            warn(ec, now, "#%u %s retransmitted although we ACKed it: our ACK reached the INS late",
+                 ec->in.no, tl_msg_tag(type));
+        }
     }
+    ec->acked_last[type] = false;
     const char *fault = NULL;
     if (index_fault(ec, ECF_NOACK, ec->in.no) != NULL) {
         fault = "noack: EOM not answered";
@@ -746,6 +753,7 @@ static void on_eom(ecsim_t *ec, uint64_t now)
         return;
     }
     send_ef(ec, PIO_EF_ACK);
+    ec->acked_last[type] = true;
     on_message(ec, &m, retrans, now);
 }
 
