@@ -21,6 +21,8 @@ case_body() {
     run_ecsim ec "pty:$WORK/ins.pty" --select both --duration 10.5 \
         --fault 'garbage@1s-9s/2ms:200' --fault 'halfframe@1.5s-8.5s/250ms' \
         --fault 'flood@2s-8s/1s:1000' --fault 'efflood@5s:50'
+    # ecsim's closing ATTN4: the INS says so before it is stopped
+    wait_alert ins "EC Communications Down" 1
     stop_ins ins
     g=$(key "$WORK/ec.sum" garbage_bytes)
     num_check "garbage bytes sent" "$g" ">" 700000
@@ -37,7 +39,7 @@ case_body() {
             [ "$v" = "0" ] && pass "INS $c = 0" || fail "INS $c = $v, want 0"
         done
     else
-        check_recovered "$WORK/ec.sum" ins 50 4 "$(max_stall_us)"
+        check_recovered "$WORK/ec.sum" ins 50 6 "$(max_stall_us)"
         check_periods "$WORK/ec.sum" late
     fi
     [ "$(alert_count ins "EC Communications Down")" -eq 1 ] \

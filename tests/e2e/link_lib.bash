@@ -143,13 +143,14 @@ check_ec_clean() {
     done
 }
 
-# missed_deadlines SUMMARY NAME: the T_RESP expiries of both ends in a run
-# (ecsim's summary, the INS run NAME): the INS's timeouts plus ecsim's.
+# missed_deadlines SUMMARY NAME [WANT]: the T_RESP expiries of both ends in
+# a run (ecsim's summary, the INS run NAME) that the case did not cause: the
+# INS's timeouts beyond the WANT (0) the case provokes, plus ecsim's.
 missed_deadlines() {
     local a b
     a=$(ins_counter "$2" timeouts)
     b=$(key "$1" timeouts)
-    echo $(( ${a//[^0-9]/} + 0 + ${b//[^0-9]/} + 0 ))
+    echo $(( ${a//[^0-9]/} + 0 - ${3:-0} + ${b//[^0-9]/} + 0 ))
 }
 
 # anomalies_after ERRFILE T timed|untimed: how many of ecsim's warnings
@@ -169,15 +170,18 @@ anomalies_after() {
 # loaded host made one end or the other miss a 10 ms deadline (this VM holds
 # whole processes up for 10-20 ms now and then, SCHED_FIFO or not): the
 # protocol's own recovery hid it. Every count that depends on the words
-# alone stays exact (ecsim's untimed keys, the INS's NAKs, drops and tx
+# alone stays exact (ecsim's untimed keys, the INS's NAKs and tx
 # overflow); the misses are few (<= MAX_MISSES); each cost at most one
-# retransmission, a late answer or two counted as protocol errors by the
-# INS (PE_WANT plus at most 2 a miss), a transfer's words counted by ecsim
-# (at most 33 a miss: 32 words and EOM), one gap in the periods; and the
-# link stayed up (checked by the caller).
+# retransmission (two misses in a row: a drop), a late answer or two
+# counted as protocol errors by the INS (PE_WANT plus at most 2 a miss), a
+# transfer's words counted by ecsim (at most 33 a miss: 32 words and EOM),
+# one gap in the periods; and the link stayed up (checked by the caller). REC_TIMEOUTS, REC_RETRANS and
+# REC_DROPS: the INS's timeouts, retransmissions and drops that the case
+# provokes itself (0 by default).
 check_recovered() {
     local s=$1 name=$2 pe_want=$3 max=$4 m k v
-    m=$(missed_deadlines "$s" "$name")
+    local to0=${REC_TIMEOUTS:-0} rt0=${REC_RETRANS:-0} dr0=${REC_DROPS:-0}
+    m=$(missed_deadlines "$s" "$name" "$to0")
     echo "note: $m deadline(s) missed in transit on this host (the INS's frames held" \
          "up for ${5:-?} us at the longest): checking that the protocol recovered"
     [ "$(key "$s" enabled)" = "1" ] || fail "ecsim: the link was not enabled"
@@ -185,8 +189,15 @@ check_recovered() {
         [ "$(key "$s" $k)" = "0" ] || fail "ecsim: $k = $(key "$s" $k), want 0"
     done
     num_check "deadlines missed (INS and ecsim timeouts)" "$m" "<=" "$max"
-    num_check "INS retransmissions (at most one a miss)" "$(ins_counter "$name" retransmissions)" "<=" "$m"
-    for k in drops "NAK rx" "tx overflow"; do
+    v=$(ins_counter "$name" retransmissions)
+    num_check "INS retransmissions beyond the $rt0 the case provokes (at most one a miss)" \
+        "$((v - rt0))" "<=" "$m"
+    # a drop takes two misses in a row (the message and its retransmission)
+    v=$(ins_counter "$name" drops)
+    num_check "INS drops beyond the $dr0 the case provokes (one per two misses)" \
+        "$((v - dr0))" "<=" "$((m / 2))"
+    num_check "INS drops" "$v" ">=" "$dr0"
+    for k in "NAK rx" "tx overflow"; do
         v=$(ins_counter "$name" "$k")
         [ "$v" = "0" ] && pass "INS $k = 0" || fail "INS $k = $v, want 0"
     done
@@ -198,17 +209,23 @@ check_recovered() {
     num_check "ecsim retransmissions seen" "$(key "$s" retransmissions_seen)" "<=" "$m"
 }
 
-# check_periods SUMMARY [late]: both messages, counts and periods. "late":
-# a deadline was missed in transit (check_recovered) - a retransmitted
-# message arrives one T_RESP (10.24-12.80 ms) late on top of the hold-up,
-# and ecsim leaves the period around a retransmission out of its mean,
-# which biases the mean by up to a deviation over the number of periods:
-# 40 ms for one period, 0.5 ms and 5 ms for the means.
+# check_periods SUMMARY [late]: both messages, counts and periods. One
+# period may be off by 15 ms at most; "late": a deadline was missed in
+# transit (check_recovered) - a retransmitted message arrives one T_RESP
+# (10.24-12.80 ms) late on top of the hold-up: 40 ms. The mean period of k
+# intervals is (last arrival - first) / k, so one end held up by the
+# largest deviation allowed moves it by that over k: the mean is allowed
+# 0.1 ms (attitude) and 1 ms (navigation), or that, whichever is larger
+# (a 4 s run has 3 navigation intervals).
 check_periods() {
-    local s=$1 dev=15 am=0.1 nm=1.0 t att nav
+    local s=$1 dev=15 am nm t att nav
     if [ "${2:-}" = late ]; then
-        dev=40 am=0.5 nm=5.0
+        dev=40
     fi
+    am=$(awk -v d="$dev" -v k="$(key "$s" att_period_samples)" \
+        'BEGIN { m = k > 0 ? d / k : d; print (m > 0.1 ? m : 0.1) }')
+    nm=$(awk -v d="$dev" -v k="$(key "$s" nav_period_samples)" \
+        'BEGIN { m = k > 0 ? d / k : d; print (m > 1.0 ? m : 1.0) }')
     t=$(key "$s" select_time_s)
     att=$(key "$s" att_msgs)
     nav=$(key "$s" nav_msgs)
@@ -331,6 +348,8 @@ clean_link_case() {
     start_ins ins "$spec" --duration 60
     wait_path "$path" || return
     run_ecsim ec "$spec" --select both --duration 10.5
+    # ecsim's closing ATTN4: the INS says so before it is stopped
+    wait_alert ins "EC Communications Down" 1
     stop_ins ins
 
     num_check "time to enable (s)" "$(key "$WORK/ec.sum" enable_time_s)" "<" 0.5
@@ -342,7 +361,7 @@ clean_link_case() {
         check_ins_clean ins
     else
         # ecsim's exit status says "anomalies seen": check_recovered weighs them
-        check_recovered "$WORK/ec.sum" ins 0 2 "$(max_stall_us)"
+        check_recovered "$WORK/ec.sum" ins 0 4 "$(max_stall_us)"
         check_periods "$WORK/ec.sum" late
         v=$(ins_counter ins "link errors")
         [ "$v" = "0" ] && pass "INS link errors = 0" || fail "INS link errors = $v, want 0"

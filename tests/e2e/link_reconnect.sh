@@ -2,7 +2,9 @@
 # e2e: the peer disappears and comes back. ecsim is killed (SIGKILL, no
 # ATTN4) while the link is enabled: the INS's transfers time out, two
 # messages are dropped and the link goes DOWN; a new ecsim enables it again
-# without restarting the INS, and runs clean. Over a pty and a FIFO pair.
+# without restarting the INS, and runs clean (or, where the host made an
+# end miss a deadline, with every error recovered: check_recovered in
+# link_lib.bash). Over a pty and a FIFO pair.
 . "$(dirname "$0")/link_lib.bash"
 
 reconnect_case() {
@@ -24,10 +26,17 @@ reconnect_case() {
     sleep 0.5
     run_ecsim "b_$kind" "$spec" --select both --duration 4
     stop_ins "ins_$kind"
-    [ "$EC_RC" -eq 0 ] && pass "$kind: second ecsim exit status 0" \
-        || fail "$kind: second ecsim exit status $EC_RC"
-    check_ec_clean "$WORK/b_$kind.sum"
-    check_periods "$WORK/b_$kind.sum"
+    # the vanished EC cost 4 timeouts: two messages, each sent twice
+    if [ "$(missed_deadlines "$WORK/b_$kind.sum" "ins_$kind" 4)" -eq 0 ]; then
+        [ "$EC_RC" -eq 0 ] && pass "$kind: second ecsim exit status 0" \
+            || fail "$kind: second ecsim exit status $EC_RC"
+        check_ec_clean "$WORK/b_$kind.sum"
+        check_periods "$WORK/b_$kind.sum"
+    else
+        REC_TIMEOUTS=4 REC_RETRANS=2 REC_DROPS=2 \
+            check_recovered "$WORK/b_$kind.sum" "ins_$kind" 0 3 "$(max_stall_us)"
+        check_periods "$WORK/b_$kind.sum" late
+    fi
     [ "$(alert_count "ins_$kind" "EC Communications Enabled")" -eq 2 ] \
         && pass "$kind: enabled again without restarting the INS" \
         || fail "$kind: 'EC Communications Enabled' raised $(alert_count "ins_$kind" "EC Communications Enabled") times, want 2"
