@@ -10,7 +10,8 @@
  * build/host/tools/ecsim, build/host/tools/insmon); INS_BIN overrides the INS.
  * The INS keeps the terminal (its console, when it has one); ecsim and
  * insmon run in their own process groups with their output in log files, so
- * Ctrl-C stops the INS and ins-demo then stops them. */
+ * Ctrl-C stops the INS and ins-demo then stops them; so do SIGTERM and
+ * SIGHUP to ins-demo (a closed terminal leaves no ecsim running). */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -97,11 +98,31 @@ static pid_t spawn(char *const argv[], const char *out, bool own_group)
         }
         signal(SIGINT, SIG_DFL);
         signal(SIGTERM, SIG_DFL);
+        signal(SIGHUP, SIG_DFL);
         execv(argv[0], argv);
         fprintf(stderr, "ins-demo: %s: %s\n", argv[0], strerror(errno));
         _exit(127);
     }
     return p;
+}
+
+/* SIGHUP (the terminal closed) or SIGTERM: stop the INS, then the others as
+ * at its normal end, so that no ecsim or insmon is left running. */
+static volatile sig_atomic_t s_stop_sig;
+
+static void on_stop_signal(int sig)
+{
+    s_stop_sig = sig;
+}
+
+static void catch_stop_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGHUP, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
 }
 
 static bool wait_path(const char *path, pid_t alive, double seconds)
@@ -297,6 +318,7 @@ int main(int argc, char **argv)
     iargv[ia] = NULL;
     signal(SIGINT, SIG_IGN);    /* Ctrl-C is for the INS; we clean up after */
     signal(SIGQUIT, SIG_IGN);
+    catch_stop_signals();
     pid_t ins_pid = spawn(iargv, NULL, false);
     if (ins_pid < 0 || !wait_path(ins_path, ins_pid, 10)) {
         fprintf(stderr, "ins-demo: the INS did not start (link %s)\n", link_spec);
@@ -324,10 +346,15 @@ int main(int argc, char **argv)
     snprintf(pr.state, sizeof pr.state, "DOWN");
     int status = 0;
     time_t next = time(NULL) + 5;
+    bool ins_told = false;
     for (;;) {
         pid_t w = waitpid(ins_pid, &status, WNOHANG);
         if (w == ins_pid) {
             break;
+        }
+        if (s_stop_sig != 0 && !ins_told) {
+            kill(ins_pid, SIGTERM);     /* it prints its statistics and ends */
+            ins_told = true;
         }
         if (progress && time(NULL) >= next) {
             scan_log(&pr, ec_log);
