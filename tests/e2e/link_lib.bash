@@ -30,6 +30,10 @@ if [ -z "${INS_E2E_NO_RT:-}" ] && chrt -f 20 true 2>/dev/null; then
     INS_RT=(--rt-priority 30)
 fi
 
+# ecsim's warnings that say a 10 ms deadline was missed in transit (below).
+DEADLINE_MISS_RE=(-e "while transfer #[0-9]* was open" -e "T_RESP expired"
+                  -e "ATTN1 from the INS" -e "our ACK reached the INS late")
+
 cleanup() {
     for p in "${PIDS[@]}"; do
         kill "$p" 2>/dev/null
@@ -162,8 +166,7 @@ anomalies_after() {
     grep -q "further warnings suppressed" "$1" && { echo 999; return; }
     [ "$3" = untimed ] && v=-vc
     awk -v t="$2" '$1 == "ecsim:" && $2 + 0 > t' "$1" \
-        | grep "$v" -e "while transfer #[0-9]* was open" -e "T_RESP expired" \
-            -e "ATTN1 from the INS" -e "our ACK reached the INS late" -e "with no transfer open"
+        | grep "$v" "${DEADLINE_MISS_RE[@]}" -e "with no transfer open"
 }
 
 # check_recovered SUMMARY NAME PE_WANT MAX_MISSES: for a run in which a
@@ -269,8 +272,7 @@ max_stall_us() {
 # On a loaded host a pty can hold words up that long: the kernel hands them
 # over from a worker thread of ordinary priority.
 deadline_misses() {
-    cat "$WORK"/*.err 2>/dev/null | grep -c -e "while transfer #[0-9]* was open" \
-        -e "T_RESP expired" -e "ATTN1 from the INS" -e "our ACK reached the INS late"
+    cat "$WORK"/*.err 2>/dev/null | grep -c "${DEADLINE_MISS_RE[@]}"
 }
 
 # attempt FUNCTION: run the case; if it failed while the host held the INS's

@@ -25,6 +25,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "toollib.h"
+
 #define MAX_ARGS 64
 #define DIR_MAX 2048        /* directories; file paths in them get PATH_MAX */
 
@@ -99,30 +101,12 @@ static pid_t spawn(char *const argv[], const char *out, bool own_group)
         signal(SIGINT, SIG_DFL);
         signal(SIGTERM, SIG_DFL);
         signal(SIGHUP, SIG_DFL);
+        signal(SIGPIPE, SIG_DFL);
         execv(argv[0], argv);
         fprintf(stderr, "ins-demo: %s: %s\n", argv[0], strerror(errno));
         _exit(127);
     }
     return p;
-}
-
-/* SIGHUP (the terminal closed) or SIGTERM: stop the INS, then the others as
- * at its normal end, so that no ecsim or insmon is left running. */
-static volatile sig_atomic_t s_stop_sig;
-
-static void on_stop_signal(int sig)
-{
-    s_stop_sig = sig;
-}
-
-static void catch_stop_signals(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGHUP, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
 }
 
 static bool wait_path(const char *path, pid_t alive, double seconds)
@@ -316,9 +300,11 @@ int main(int argc, char **argv)
         iargv[ia++] = argv[i];
     }
     iargv[ia] = NULL;
+    /* SIGTERM or SIGHUP (the terminal closed): stop the INS, then the others
+     * as at its normal end, so that no ecsim or insmon is left running */
+    tl_catch_stop_signals();
     signal(SIGINT, SIG_IGN);    /* Ctrl-C is for the INS; we clean up after */
     signal(SIGQUIT, SIG_IGN);
-    catch_stop_signals();
     pid_t ins_pid = spawn(iargv, NULL, false);
     if (ins_pid < 0 || !wait_path(ins_path, ins_pid, 10)) {
         fprintf(stderr, "ins-demo: the INS did not start (link %s)\n", link_spec);
@@ -352,7 +338,7 @@ int main(int argc, char **argv)
         if (w == ins_pid) {
             break;
         }
-        if (s_stop_sig != 0 && !ins_told) {
+        if (tl_stopped() && !ins_told) {
             kill(ins_pid, SIGTERM);     /* it prints its statistics and ends */
             ins_told = true;
         }
