@@ -17,6 +17,10 @@ int txt_normalize(const char *src, size_t n, char *dst, size_t cap);
 int txt_parse_number(const char *s, size_t n, double *out);
 /* True if s begins with the given (upper case) prefix. */
 bool txt_starts(const char *s, const char *prefix);
+/* The line of text[0..len) that starts at *pos (its '\n' not included):
+ * sets *line and *n and moves *pos past the '\n'. False once *pos >= len.
+ * A script and the parameter file walk their lines with it. */
+bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line, size_t *n);
 /* Bounded copy, always NUL terminated (cap > 0). Returns the length. */
 size_t txt_copy(char *dst, size_t cap, const char *src);
 

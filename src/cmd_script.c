@@ -90,16 +90,13 @@ int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
     memset(err, 0, sizeof *err);
     s_n = 0;
     s_next = 0;
-    size_t pos = 0;
+    size_t pos = 0, n;
+    const char *line;
     int lineno = 0;
-    while (pos < len) {
-        size_t end = pos;
-        while (end < len && text[end] != '\n') {
-            end++;
-        }
+    while (txt_next_line(text, len, &pos, &line, &n)) {
         lineno++;
         script_line_t l;
-        int rc = parse_line(text + pos, end - pos, &l);
+        int rc = parse_line(line, n, &l);
         if (rc == 0 && s_n >= CMD_SCRIPT_MAX_LINES) {
             rc = CMD_E_SCRIPT_FULL;
         }
@@ -119,7 +116,6 @@ int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
             s_lines[k] = l;
             s_n++;
         }
-        pos = end + 1;
     }
     return 0;
 }

@@ -240,17 +240,14 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
 static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
                      param_file_error_t *err)
 {
-    size_t pos = 0;
+    size_t pos = 0, n;
+    const char *line;
     int lineno = 0;
-    while (pos < len) {
-        size_t end = pos;
-        while (end < len && text[end] != '\n') {
-            end++;
-        }
+    while (txt_next_line(text, len, &pos, &line, &n)) {
         lineno++;
         int id = -1;
         double v = 0.0;
-        int rc = parse_line(text + pos, end - pos, &id, &v, err);
+        int rc = parse_line(line, n, &id, &v, err);
         if (rc < 0) {
             err->line = lineno;
             err->code = rc;
@@ -263,7 +260,6 @@ static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
                 out->v[id] = v;
             }
         }
-        pos = end + 1;
     }
     return 0;
 }

@@ -115,3 +115,18 @@ size_t txt_copy(char *dst, size_t cap, const char *src)
     dst[k] = '\0';
     return k;
 }
+
+bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line, size_t *n)
+{
+    if (*pos >= len) {
+        return false;
+    }
+    size_t end = *pos;
+    while (end < len && text[end] != '\n') {
+        end++;
+    }
+    *line = text + *pos;
+    *n = end - *pos;
+    *pos = end + 1;
+    return true;
+}

@@ -187,10 +187,40 @@ static void test_starts_copy(void)
     CHECK_EQ(txt_copy(b, 0, "abc"), 0);
 }
 
+/* Every line in order, the last one with or without its '\n', empty
+ * lines kept, nothing after a final '\n'. */
+static void test_next_line(void)
+{
+    static const char text[] = "SET A = 1\n\n  b\r\nlast";
+    const char *want[] = {"SET A = 1", "", "  b\r", "last"};
+    size_t pos = 0, n;
+    const char *line;
+    int k = 0;
+    while (txt_next_line(text, sizeof text - 1, &pos, &line, &n)) {
+        CHECK(k < 4);
+        if (k < 4) {
+            CHECK_EQ((long)n, (long)strlen(want[k]));
+            CHECK(memcmp(line, want[k], n) == 0);
+        }
+        k++;
+    }
+    CHECK_EQ(k, 4);
+    pos = 0;
+    k = 0;
+    while (txt_next_line("a\n", 2, &pos, &line, &n)) {
+        CHECK_EQ((long)n, 1L);
+        k++;
+    }
+    CHECK_EQ(k, 1);
+    pos = 0;
+    CHECK(!txt_next_line("", 0, &pos, &line, &n));
+}
+
 int main(void)
 {
     test_normalize();
     test_numbers();
     test_starts_copy();
+    test_next_line();
     return tcheck_done();
 }
