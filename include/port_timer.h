@@ -50,7 +50,8 @@ void port_timer_stop(void);
 bool port_timer_done(void);
 /* Wait (background) until done; returns 0 or a negative errno. */
 int port_timer_join(void);
-/* Copy the statistics; safe to call while running (values may be slightly stale). */
+/* Copy the statistics. The frame context owns them: call after
+ * port_timer_join() (or from the frame context), not while frames run. */
 void port_timer_get_stats(port_timer_stats_t *out);
 /* Release latency histogram, 1 us bins, the last bin collecting the rest:
  * copies up to nbins bins and returns how many the port keeps, or -ENOTSUP. */

@@ -23,7 +23,8 @@ char *simtime_fmt_gmt(uint32_t ms_of_day, char *buf, size_t len);
 int simtime_parse_gmt(const char *s, uint32_t *ms_of_day);
 
 /* The frame now running (or last run) and its GMT: set by the frame context
- * at the start of each frame (under port_crit), read by any context. */
+ * at the start of each frame, read by any context without the mask (a
+ * sequence lock: the background may retry, never blocks a frame). */
 void simtime_set_now(uint64_t frame, uint32_t gmt_ms);
 void simtime_now(uint64_t *frame, uint32_t *gmt_ms);
 

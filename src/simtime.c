@@ -2,27 +2,48 @@
 #include "simtime.h"
 
 #include <errno.h>
+#include <stdatomic.h>
 
 #include "exec.h"
 #include "port_crit.h"
 
-static uint64_t s_now_frame;
-static uint32_t s_now_gmt;
+/* The frame now running, published by the frame context and read by every
+ * context without the mask: a sequence lock. The writer (frame, masked, so
+ * the link handler never sees it half done) makes the sequence odd, stores,
+ * makes it even; a reader retries while it is odd or moved. Only a reader
+ * the writer can preempt (the background) ever retries. Every field is an
+ * atomic of 32 bits, lock-free on the Cortex-M3 as on the host. */
+static atomic_uint s_seq;
+static atomic_uint s_frame_lo, s_frame_hi, s_gmt;
 
 void simtime_set_now(uint64_t frame, uint32_t gmt_ms)
 {
     port_crit_t c = port_crit_enter();
-    s_now_frame = frame;
-    s_now_gmt = gmt_ms;
+    unsigned seq = atomic_load_explicit(&s_seq, memory_order_relaxed);
+    atomic_store_explicit(&s_seq, seq + 1u, memory_order_relaxed);
+    atomic_thread_fence(memory_order_release);
+    atomic_store_explicit(&s_frame_lo, (unsigned)(frame & 0xFFFFFFFFu), memory_order_relaxed);
+    atomic_store_explicit(&s_frame_hi, (unsigned)(frame >> 32), memory_order_relaxed);
+    atomic_store_explicit(&s_gmt, gmt_ms, memory_order_relaxed);
+    atomic_store_explicit(&s_seq, seq + 2u, memory_order_release);
     port_crit_exit(c);
 }
 
 void simtime_now(uint64_t *frame, uint32_t *gmt_ms)
 {
-    port_crit_t c = port_crit_enter();
-    *frame = s_now_frame;
-    *gmt_ms = s_now_gmt;
-    port_crit_exit(c);
+    for (;;) {
+        unsigned s1 = atomic_load_explicit(&s_seq, memory_order_acquire);
+        unsigned lo = atomic_load_explicit(&s_frame_lo, memory_order_relaxed);
+        unsigned hi = atomic_load_explicit(&s_frame_hi, memory_order_relaxed);
+        unsigned gmt = atomic_load_explicit(&s_gmt, memory_order_relaxed);
+        atomic_thread_fence(memory_order_acquire);
+        unsigned s2 = atomic_load_explicit(&s_seq, memory_order_relaxed);
+        if ((s1 & 1u) == 0 && s1 == s2) {
+            *frame = ((uint64_t)hi << 32) | lo;
+            *gmt_ms = gmt;
+            return;
+        }
+    }
 }
 
 double simtime_s(uint64_t frame)

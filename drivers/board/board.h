@@ -82,6 +82,8 @@ void board_uart0_rx_isr(void);       /* console_board.c */
 void board_uart1_rx_isr(void);       /* link_board.c: the link handler */
 void board_uart1_tx_isr(void);       /* link_board.c */
 
+/* timer_board.c: true from port_timer_start until the last frame ran */
+bool board_frames_running(void);
 void board_irq_enable(unsigned irq, uint8_t prio);
 void board_irq_disable(unsigned irq);
 /* Idle until an interrupt, race free: call with nothing to do. */

@@ -99,6 +99,11 @@ int port_timer_start(const port_timer_cfg_t *cfg)
     return 0;
 }
 
+bool board_frames_running(void)
+{
+    return s_running;
+}
+
 void port_timer_stop(void)
 {
     s_stop = true;

@@ -6,6 +6,8 @@
 #ifndef POSIX_IRQ_H
 #define POSIX_IRQ_H
 
+#include <stdbool.h>
+
 enum { POSIX_IRQ_LINK = 0, POSIX_IRQ_COUNT };
 
 typedef void (*posix_irq_body_t)(void);
@@ -17,5 +19,14 @@ void posix_irq_raise(int line);
  * threads must block them. */
 void posix_irq_sigset(void *sigset_out);
 int posix_timer_signal(void);
+/* The timer says when frames start (true, before the frame thread exists)
+ * and end (false, by the frame thread after its last frame); the frame
+ * thread marks itself. While frames run only it may enter port_crit
+ * (checked in debug builds). */
+void posix_crit_frames_running(bool running);
+void posix_crit_set_frame_thread(void);
+/* True where port_crit may be entered now (the frame thread, or any thread
+ * while no frame thread runs). */
+bool posix_crit_allowed(void);
 
 #endif

@@ -136,6 +136,7 @@ static void run_real(void)
 static void *frame_thread(void *arg)
 {
     (void)arg;
+    posix_crit_set_frame_thread();
     sigset_t set;
     posix_irq_sigset(&set);
     pthread_sigmask(SIG_UNBLOCK, &set, NULL);
@@ -150,6 +151,7 @@ static void *frame_thread(void *arg)
     } else {
         run_real();
     }
+    posix_crit_frames_running(false);
     atomic_store(&s_done, true);
     return NULL;
 }
@@ -181,8 +183,10 @@ int port_timer_start(const port_timer_cfg_t *cfg)
     if (sigaction(posix_timer_signal(), &sa, NULL) != 0) {
         return -errno;
     }
+    posix_crit_frames_running(true);
     int rc = pthread_create(&s_thread, NULL, frame_thread, NULL);
     if (rc != 0) {
+        posix_crit_frames_running(false);
         return -rc;
     }
     s_started = true;
