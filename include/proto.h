@@ -5,7 +5,11 @@
  * Contexts: proto_on_word() runs in the link handler (SIGIO / UART IRQ);
  * proto_frame() in the frame. Both are called with the link interrupt masked
  * (the handler by nature, the frame under port_crit), so the machine is never
- * re-entered. Nothing here blocks, allocates or formats text. */
+ * re-entered. The accessors and proto_request_time_status() take the mask
+ * themselves; proto_counters() must be read masked (or after the frames
+ * stopped). The build hook is only ever called from proto_frame(): the link
+ * handler never reads the application's data. Nothing here blocks,
+ * allocates or formats text. */
 #ifndef PROTO_H
 #define PROTO_H
 
@@ -50,7 +54,8 @@ typedef struct {
 
 /* What the protocol needs from the rest of the INS. */
 typedef struct {
-    /* Build the message of this type with the data of the current frame.
+    /* Build the message of this type (attitude, navigation, time and
+     * status) with the data of the current frame; frame context, masked.
      * Returns 0 or a negative errno. */
     int (*build)(void *ctx, uint8_t type, msg_buf_t *out);
     /* Send one word (the word driver, pio.h). Returns 0 or negative. */
@@ -64,7 +69,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame);
 /* Frame processing: T_RESP expiries, messages falling due, starting the
  * next output transfer. */
 void proto_frame(uint64_t frame);
-/* RESET GYRO: one more time and status message when enabled. */
+/* RESET GYRO: one more time and status message when enabled (frame). */
 void proto_request_time_status(void);
 
 proto_link_t proto_link_state(void);

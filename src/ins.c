@@ -128,9 +128,6 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
         v[MSG_F_BIT_WORD] = g.bit_word;
         v[MSG_F_DATA_ID] = proto_data_id();
         break;
-    case MSG_TYPE_TEST:
-        msg_build_test(out);
-        return 0;
     default:
         return -EINVAL;
     }

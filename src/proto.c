@@ -12,11 +12,14 @@
 
 #include "alert.h"
 #include "evt.h"
+#include "port_crit.h"
 
 typedef enum { IN_IDLE = 0, IN_RECEIVING } in_state_t;
 typedef enum { OUT_IDLE = 0, OUT_WAIT_RTR, OUT_WAIT_ACK } out_state_t;
-/* enabling (4.4): step 2 = INS test message out, step 3 = time and status */
-typedef enum { EN_NONE = 0, EN_TEST = 2, EN_TIME_STATUS = 3 } en_step_t;
+/* enabling (4.4): step 2 = INS test message out; step 3 = time and status,
+ * due (the EC ACKed step 2 in the handler; the next frame builds and sends
+ * it, because only the frame reads the application's data) or open */
+typedef enum { EN_NONE = 0, EN_TEST = 2, EN_TS_DUE = 4, EN_TIME_STATUS = 3 } en_step_t;
 
 /* pending output slots in priority order (4.2) */
 enum { SLOT_ATT = 0, SLOT_NAV, SLOT_TS, SLOT_COUNT };
@@ -72,14 +75,22 @@ void proto_init(const proto_hooks_t *hooks)
     P.link = PROTO_DOWN;
 }
 
+/* The accessors mask the handler themselves (nestable), so that the frame
+ * may call them anywhere; the handler calls them masked by nature. */
 proto_link_t proto_link_state(void)
 {
-    return P.link;
+    port_crit_t c = port_crit_enter();
+    proto_link_t s = P.link;
+    port_crit_exit(c);
+    return s;
 }
 
 uint16_t proto_data_id(void)
 {
-    return P.data_id;
+    port_crit_t c = port_crit_enter();
+    uint16_t id = P.data_id;
+    port_crit_exit(c);
+    return id;
 }
 
 const proto_counters_t *proto_counters(void)
@@ -203,16 +214,26 @@ static void start_next(uint64_t frame, bool on_boundary)
     }
 }
 
-static void start_enabling_step(en_step_t step, uint64_t frame, bool on_boundary)
+/* Step 2, from the handler: the test message is a constant. */
+static void start_enabling_test(uint64_t frame)
 {
     msg_buf_t m;
-    uint8_t type = step == EN_TEST ? MSG_TYPE_TEST : MSG_TYPE_TIME_STATUS;
-    if (P.h.build(P.h.ctx, type, &m) != 0) {
+    msg_build_test(&m);
+    P.en = EN_TEST;
+    start_message(&m, true, frame, false);
+}
+
+/* Step 3, from the frame: the time and status message carries the frame's
+ * data (GMT, TGR, STATUS, BIT_WORD), which the link handler never reads. */
+static void start_enabling_ts(uint64_t frame)
+{
+    msg_buf_t m;
+    if (P.h.build(P.h.ctx, MSG_TYPE_TIME_STATUS, &m) != 0) {
         go_down();
         return;
     }
-    P.en = step;
-    start_message(&m, step == EN_TEST, frame, on_boundary);
+    P.en = EN_TIME_STATUS;
+    start_message(&m, false, frame, true);
 }
 
 static void output_done(uint64_t frame, bool on_boundary)
@@ -223,7 +244,7 @@ static void output_done(uint64_t frame, bool on_boundary)
     P.out = OUT_IDLE;
     P.drops_in_row = 0;
     if (P.en == EN_TEST) {
-        start_enabling_step(EN_TIME_STATUS, frame, on_boundary);
+        P.en = EN_TS_DUE;      /* the next frame sends it */
         return;
     }
     if (P.en == EN_TIME_STATUS) {
@@ -360,7 +381,7 @@ static void on_eom(uint64_t frame)
         P.c.msgs_received[MSG_TYPE_TEST]++;
         set_link(PROTO_UP);
         evt_alert(ALERT_EC_COMMS_UP, NULL, NULL);
-        start_enabling_step(EN_TEST, frame, false);
+        start_enabling_test(frame);
         return;
     }
     if (P.link != PROTO_ENABLED) {
@@ -380,7 +401,8 @@ static void on_sotm(uint64_t frame)
 
 static void on_attn1(void)
 {
-    bool any = P.in == IN_RECEIVING || P.out != OUT_IDLE;
+    /* step 3 due counts as open: the enabling sequence is in progress */
+    bool any = P.in == IN_RECEIVING || P.out != OUT_IDLE || P.en == EN_TS_DUE;
     if (!any) {
         P.c.protocol_errors++;
         return;
@@ -506,6 +528,9 @@ void proto_frame(uint64_t frame)
         evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK", NULL);
         output_failed(frame, true);
     }
+    if (P.en == EN_TS_DUE && P.out == OUT_IDLE) {
+        start_enabling_ts(frame);
+    }
     if (P.link == PROTO_ENABLED) {
         if (P.sel_pending) {
             P.data_id = P.sel_new;
@@ -529,7 +554,9 @@ void proto_frame(uint64_t frame)
 
 void proto_request_time_status(void)
 {
+    port_crit_t c = port_crit_enter();
     if (P.link == PROTO_ENABLED) {
         P.ts_request = true;
     }
+    port_crit_exit(c);
 }

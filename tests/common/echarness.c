@@ -277,7 +277,9 @@ void h_enable(uint16_t sel, const char *file, int line)
     msg_buf_t m;
     fails += h_read_message(&m, file, line) != (int)MSG_N_TEST;
     h_send_ef(PIO_EF_ACK);
-    /* step 3: time and status */
+    /* step 3: time and status, sent by the next frame (the frame builds it) */
+    fails += !h_expect_nothing(file, line);
+    h_frames(1);
     fails += !h_expect_ef(PIO_EF_SOM, file, line);
     h_send_ef(PIO_EF_RTR);
     fails += h_read_message(&m, file, line) != (int)MSG_N_TIME_STATUS;

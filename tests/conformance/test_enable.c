@@ -35,7 +35,9 @@ static void enabling_from_down(void)
     }
     CHECK_EQ(proto_link_state(), PROTO_UP);
     h_send_ef(PIO_EF_ACK);
-    /* step 3: time and status */
+    /* step 3: time and status, built and sent by the next frame */
+    EXPECT_NOTHING();
+    h_frames(1);
     EXPECT_EF(PIO_EF_SOM);
     h_send_ef(PIO_EF_RTR);
     CHECK_EQ(READ_MESSAGE(&m), MSG_N_TIME_STATUS);
@@ -146,6 +148,7 @@ static void time_status_failure_during_enabling(void)
     msg_buf_t m;
     READ_MESSAGE(&m);
     h_send_ef(PIO_EF_ACK);
+    h_frames(1);
     EXPECT_EF(PIO_EF_SOM);      /* time and status: retransmitted once */
     h_send_ef(PIO_EF_RTR);
     READ_MESSAGE(&m);
