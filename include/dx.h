@@ -44,9 +44,14 @@ void dx_report_failure(uint32_t session);
 uint32_t dx_failed_session(void);
 
 /* ---- the file (background) ---- */
-/* What the platform provides. Every function returns 0 or a negative errno.
- * open creates (or truncates) NAME in the DX directory; write writes all of
- * buf or fails; close flushes and closes. */
+/* A sink's open found something that is not a regular file under the name
+ * (a FIFO, a device, a directory): refused, never opened for writing. */
+#define DX_E_NOT_REGULAR (-6001)
+
+/* What the platform provides. Every function returns 0 or a negative errno
+ * (or DX_E_NOT_REGULAR). open creates (or truncates) NAME in the DX
+ * directory, never blocks, and refuses anything but a regular file; write
+ * writes all of buf or fails; close flushes and closes. */
 typedef struct {
     int (*open)(void *ctx, const char *name);
     int (*write)(void *ctx, const char *buf, size_t len);
@@ -108,6 +113,8 @@ int dx_flush(dx_writer_t *w);
 const char *dx_header(void);              /* "gmt,sim_time_s,event,name,value\n" */
 const char *dx_kind_name(dx_kind_t kind); /* "DATASET", ... */
 const char *dx_state_name(dx_state_t s);  /* "OFF", "ON", "ERROR" */
+/* Text of a sink's error: strerror, or "not a regular file". */
+const char *dx_strerror(int rc);
 /* One CSV line with newline; fields quoted when they need it. Returns the
  * length or -ENOSPC. */
 int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,

@@ -130,7 +130,7 @@ static void dx_failed(con_t *c, int rc, uint64_t now_ns)
 {
     const dx_writer_t *w = &c->dx;
     char detail[ALERT_DETAIL_LEN];
-    snprintf(detail, sizeof detail, "%s: %s", w->name, strerror(-rc));
+    snprintf(detail, sizeof detail, "%s: %s", w->name, dx_strerror(rc));
     bool open = w->err_op != NULL && strcmp(w->err_op, "open") == 0;
     con_raise(c, open ? ALERT_UNABLE_TO_OPEN_DX : ALERT_DX_WRITE_ERROR, detail, now_ns);
 }

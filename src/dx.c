@@ -84,6 +84,11 @@ const char *dx_state_name(dx_state_t s)
     }
 }
 
+const char *dx_strerror(int rc)
+{
+    return rc == DX_E_NOT_REGULAR ? "not a regular file" : strerror(-rc);
+}
+
 /* Append one CSV field, quoted (RFC 4180) when it holds a comma, a quote,
  * a line break or outer blanks. Returns false if it does not fit. */
 static bool put_field(char *out, size_t cap, size_t *k, const char *s)

@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "dx_posix.h"
@@ -54,10 +55,37 @@ static int px_open(void *ctx, const char *name)
     }
     if (s_fd >= 0) {
         close(s_fd);
+        s_fd = -1;
     }
-    /* the name was checked (dx_name_check): never a path */
-    s_fd = openat(s_dirfd, name, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    return s_fd < 0 ? -errno : 0;
+    /* The name was checked (dx_name_check): never a path. O_NONBLOCK: a
+     * FIFO with no reader fails at once (ENXIO) instead of waiting for one
+     * (the background would hang); O_NOCTTY: a terminal never becomes ours.
+     * Only a regular file is kept: a FIFO with a reader, a device, or a
+     * symbolic link to one is refused. O_TRUNC is applied afterwards, to
+     * regular files only. */
+    int fd = openat(s_dirfd, name, O_WRONLY | O_CREAT | O_NONBLOCK | O_NOCTTY | O_CLOEXEC,
+                    0644);
+    if (fd < 0) {
+        return -errno;
+    }
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        int e = -errno;
+        close(fd);
+        return e;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        close(fd);
+        return DX_E_NOT_REGULAR;
+    }
+    int fl = fcntl(fd, F_GETFL);
+    if (ftruncate(fd, 0) != 0 || fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) != 0) {
+        int e = -errno;
+        close(fd);
+        return e;
+    }
+    s_fd = fd;
+    return 0;
 }
 
 static int px_write(void *ctx, const char *buf, size_t len)
