@@ -27,6 +27,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "link_posix.h"
 #include "pio.h"
 #include "port_link.h"
 #include "posix_irq.h"
@@ -277,6 +278,13 @@ void port_link_poll(void)
         close(dead);
     }
     try_open_tx();
+}
+
+void posix_link_unlink_path(void)
+{
+    if (s_link_path[0] != '\0') {
+        (void)unlink(s_link_path);
+    }
 }
 
 const char *port_link_describe(void)

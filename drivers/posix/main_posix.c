@@ -33,6 +33,7 @@
 #include "port_timer.h"
 #include "posix_irq.h"
 #include "simtime.h"
+#include "stop_posix.h"
 
 #define EXIT_USAGE 2
 #define EXIT_PARAMS 3
@@ -295,10 +296,11 @@ static void print_stats(void)
  * for a run - the screen on a terminal, else lines - with the failed
  * tests' alerts (ESC shows the next), says why in the status area, and
  * refuses every command but QUIT. QUIT, the end of the input, SIGINT or
- * SIGTERM end the program with exit status 4. Headless with stdin not a
+ * SIGTERM end the program with exit status 4 (stop_posix.h: within a
+ * second, even if the terminal does not take output). Headless with stdin not a
  * terminal (a pipe, a file, /dev/null) nobody is there to answer: the
  * alerts are printed and the program ends at once. */
-static int bit_stopped(const opts_t *o, uint16_t bit_word, const sigset_t *term)
+static int bit_stopped(const opts_t *o, uint16_t bit_word, const sigset_t *winch)
 {
     static con_t c;    /* static: the console is large, the stack need not be */
     con_cfg_t ccfg = {
@@ -334,15 +336,13 @@ static int bit_stopped(const opts_t *o, uint16_t bit_word, const sigset_t *term)
                     "QUIT, ^D or ^C ends the program\n");
         }
         struct timespec tick = {0, 5000000};
-        while (interactive && !con_quit_requested(&c) && !con_input_ended(&c)) {
+        while (interactive && !con_quit_requested(&c) && !con_input_ended(&c) &&
+               !posix_stop_requested()) {
             uint64_t now = port_clock_ns();
             con_poll_input(&c, now);
             con_step(&c, now);
             fflush(stdout);
-            int sig = sigtimedwait(term, NULL, &tick);
-            if (sig == SIGINT || sig == SIGTERM) {
-                break;
-            }
+            int sig = sigtimedwait(winch, NULL, &tick);
             if (sig == SIGWINCH) {
                 con_key(&c, CON_KEY_RESIZE, port_clock_ns());
             }
@@ -353,22 +353,28 @@ static int bit_stopped(const opts_t *o, uint16_t bit_word, const sigset_t *term)
         fprintf(stderr, "ins: console: %s\n", strerror(-rc));
     }
     fprintf(stderr, "ins: initial BIT failed; --ignore-bit starts anyway\n");
+    fflush(stderr);
+    posix_stop_finished();
     return EXIT_BIT;
 }
 
 int main(int argc, char **argv)
 {
-    /* Before any thread exists: this thread never takes the frame and link
-     * signals, and SIGINT/SIGTERM (and SIGWINCH for the curses screen) are
-     * taken synchronously below, so no handler ever runs in the frame thread. */
-    sigset_t irq, term;
+    /* Before any thread exists: no thread but the frame thread takes the
+     * frame and link signals; SIGINT/SIGTERM go to the stop thread
+     * (stop_posix.h) and SIGWINCH (the curses screen) is taken
+     * synchronously below, so no handler ever runs in the frame thread
+     * but the frame's own. */
+    sigset_t irq, term, winch;
     posix_irq_sigset(&irq);
     pthread_sigmask(SIG_BLOCK, &irq, NULL);
     sigemptyset(&term);
     sigaddset(&term, SIGINT);
     sigaddset(&term, SIGTERM);
-    sigaddset(&term, SIGWINCH);
     pthread_sigmask(SIG_BLOCK, &term, NULL);
+    sigemptyset(&winch);
+    sigaddset(&winch, SIGWINCH);
+    pthread_sigmask(SIG_BLOCK, &winch, NULL);
     signal(SIGPIPE, SIG_IGN);
     setvbuf(stdout, NULL, _IOLBF, 0);
 
@@ -403,6 +409,14 @@ int main(int argc, char **argv)
     }
 
     uint16_t bit_word = bit_run(NULL);   /* initial BIT (bit.h), before anything runs */
+    /* only now: the RAM march of BIT holds patterns in .data and .bss, so
+     * no other thread may run before it is done (a signal that came
+     * meanwhile is pending and taken now) */
+    int src = posix_stop_start();
+    if (src != 0) {
+        fprintf(stderr, "ins: stop thread: %s\n", strerror(-src));
+        return 1;
+    }
     param_file_error_t perr;
     int rc = ins_init(&cfg, bit_word, &perr);
     if (rc == INS_E_PARAM) {
@@ -422,7 +436,7 @@ int main(int argc, char **argv)
     }
     if (rc == INS_E_BIT) {
         free(ptext);
-        return bit_stopped(&o, bit_word, &term);
+        return bit_stopped(&o, bit_word, &winch);
     }
     if (rc != 0) {
         fprintf(stderr, "ins: initialization failed (%d)\n", rc);
@@ -533,13 +547,11 @@ int main(int argc, char **argv)
     struct timespec tick = {0, 5000000};   /* background period: 5 ms */
     while (!port_timer_done()) {
         bg_step(&bg);
-        if (con_quit_requested(&bg.con)) {
+        if (con_quit_requested(&bg.con) || posix_stop_requested()) {
             port_timer_stop();
         }
-        int sig = sigtimedwait(&term, NULL, &tick);
-        if (sig == SIGINT || sig == SIGTERM) {
-            port_timer_stop();
-        } else if (sig == SIGWINCH) {
+        int sig = sigtimedwait(&winch, NULL, &tick);
+        if (sig == SIGWINCH) {
             con_key(&bg.con, CON_KEY_RESIZE, port_clock_ns());
         }
     }
@@ -587,7 +599,7 @@ int main(int argc, char **argv)
                 dx_posix_dir(), dxw->name, dx_state_name(dxw->state),
                 (unsigned long long)dxw->records, (unsigned long long)dxw->lost,
                 dxw->state == DX_STATE_ERROR ? ", error: " : "",
-                dxw->state == DX_STATE_ERROR ? strerror(-dxw->err) : "");
+                dxw->state == DX_STATE_ERROR ? dx_strerror(dxw->err) : "");
     }
     if (o.script != NULL && cmd_script_done() < cmd_script_lines()) {
         fprintf(stderr, "ins: script: %u of %u lines not run (after the end of the run)\n",
@@ -596,5 +608,8 @@ int main(int argc, char **argv)
     port_link_close();
     dx_posix_close_dir();
     free(ptext);
+    fflush(stdout);
+    fflush(stderr);
+    posix_stop_finished();
     return exit_code;
 }
