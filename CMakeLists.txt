@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(INS_TESTS "Build the ctest suite" ON)
 option(INS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INS_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(INS_TSAN "Build with ThreadSanitizer" OFF)
 set(INS_TARGET "host" CACHE STRING "host or board")
 
 add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
@@ -18,6 +19,13 @@ if(INS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(INS_TSAN)
+  if(INS_SANITIZE)
+    message(FATAL_ERROR "INS_TSAN and INS_SANITIZE cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 include(cmake/ins_sources.cmake)
