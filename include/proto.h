@@ -26,7 +26,7 @@ typedef enum {
     PROTO_DISABLED,
 } proto_link_t;
 
-#define PROTO_T_RESP_FRAMES 4u      /* 10.24 ms */
+#define PROTO_T_RESP_FRAMES 4u      /* 10.24 ms: expiry at the start of frame n + 5 */
 #define PROTO_MAX_IN_WORDS 32u
 #define PROTO_ATT_PERIOD 24u        /* frames, 61.44 ms */
 #define PROTO_NAV_PERIOD 384u       /* frames, 983.04 ms */
@@ -66,8 +66,11 @@ typedef struct {
 void proto_init(const proto_hooks_t *hooks);
 /* A word arrived (handler context). frame: the frame current now. */
 void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame);
-/* Frame processing: T_RESP expiries, messages falling due, starting the
- * next output transfer. */
+/* Frame, first task (masked): T_RESP expiries (ATTN1 for an input
+ * transfer, retransmission or drop for an output one). */
+void proto_timers(uint64_t frame);
+/* Frame, message output (masked): enabling step 3, the selection taking
+ * effect, messages falling due, starting the next output transfer. */
 void proto_frame(uint64_t frame);
 /* RESET GYRO: one more time and status message when enabled (frame). */
 void proto_request_time_status(void);

@@ -296,6 +296,16 @@ void ins_task_position(uint64_t frame)
     motion_position_update(&g.motion, simtime_s(frame));
 }
 
+/* First in the frame: input already arrived is taken before any deadline
+ * is judged, and the expiry comes at a fixed, early point of the frame. */
+void ins_task_link_timers(uint64_t frame)
+{
+    port_crit_t c = port_crit_enter();
+    port_link_service();
+    proto_timers(frame);
+    port_crit_exit(c);
+}
+
 void ins_task_msg_output(uint64_t frame)
 {
     port_crit_t c = port_crit_enter();

@@ -17,6 +17,8 @@
 
 const exec_row_t ins_schedule[] = {
     /* name           function            period offset budget_us */
+    /* first: T_RESP expiries at a fixed point just after the boundary */
+    {"link_timers",  ins_task_link_timers,   1,   0, BUDGET(100)},
     {"commands",     ins_task_commands,      1,   0, BUDGET(200)},
     {"attitude",     ins_task_attitude,      1,   0, BUDGET(100)},
     {"heading",      ins_task_heading,       1,   0, BUDGET(50)},
@@ -38,8 +40,10 @@ const exec_row_t ins_schedule[] = {
 };
 const uint32_t ins_schedule_rows = sizeof ins_schedule / sizeof ins_schedule[0];
 
-/* motion.md 2: these rows, at these periods, in this order */
+/* motion.md 2: these rows, at these periods, in this order (and the
+ * protocol's timers before them, interface.md 4) */
 const exec_rate_t ins_required_rates[] = {
+    {"link_timers", 1},
     {"attitude", 1},
     {"heading", 1},
     {"speed", 16},

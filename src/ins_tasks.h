@@ -4,6 +4,7 @@
 
 #include <stdint.h>
 
+void ins_task_link_timers(uint64_t frame);
 void ins_task_commands(uint64_t frame);
 void ins_task_attitude(uint64_t frame);
 void ins_task_heading(uint64_t frame);

@@ -3,9 +3,13 @@
  * Two independent machines share the link: input (EC -> INS transfers: SOM
  * select data, SOTM test message) and output (INS -> EC: periodic messages,
  * time and status, the INS test message during enabling). T_RESP is counted
- * in frames: a timer started by the frame task in frame n expires in frame
- * n + 4 (it started on the boundary), one started by the handler during frame
- * n expires in frame n + 5: the first boundary at least 10.24 ms later. */
+ * in frames: a timer started at any moment of frame n expires at the start
+ * of frame n + 5, when the first task of the frame (proto_timers) runs. The
+ * word that started it left after the boundary of frame n (the INS's own
+ * SOM leaves from the message-output task, up to ~2.3 ms into a heavy
+ * frame on the board), so the EC always gets more than 4 x 2.56 = 10.24 ms
+ * from the moment the word actually left, and at most 12.80 ms plus the
+ * small offset of the first task. */
 #include "proto.h"
 
 #include <string.h>
@@ -121,10 +125,10 @@ static void send_ef(uint16_t ef)
     }
 }
 
-/* deadline of a T_RESP started now: see the file comment */
-static uint64_t deadline(uint64_t frame, bool on_boundary)
+/* deadline of a T_RESP started now, in frame `frame`: see the file comment */
+static uint64_t deadline(uint64_t frame)
 {
-    return frame + PROTO_T_RESP_FRAMES + (on_boundary ? 0u : 1u);
+    return frame + PROTO_T_RESP_FRAMES + 1u;
 }
 
 /* ---- link state ---- */
@@ -185,22 +189,22 @@ static void disable(void)
 
 /* ---- output machine ---- */
 
-static void start_transfer(uint64_t frame, bool on_boundary)
+static void start_transfer(uint64_t frame)
 {
     send_ef(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM);
     P.out = OUT_WAIT_RTR;
-    P.out_deadline = deadline(frame, on_boundary);
+    P.out_deadline = deadline(frame);
 }
 
-static void start_message(const msg_buf_t *m, bool test, uint64_t frame, bool on_boundary)
+static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
 {
     P.out_msg = *m;
     P.out_test = test;
     P.out_attempt = 0;
-    start_transfer(frame, on_boundary);
+    start_transfer(frame);
 }
 
-static void start_next(uint64_t frame, bool on_boundary)
+static void start_next(uint64_t frame)
 {
     if (P.out != OUT_IDLE || P.link != PROTO_ENABLED) {
         return;
@@ -208,7 +212,7 @@ static void start_next(uint64_t frame, bool on_boundary)
     for (int i = 0; i < SLOT_COUNT; i++) {
         if (P.pend[i]) {
             P.pend[i] = false;
-            start_message(&P.pend_msg[i], false, frame, on_boundary);
+            start_message(&P.pend_msg[i], false, frame);
             return;
         }
     }
@@ -220,7 +224,7 @@ static void start_enabling_test(uint64_t frame)
     msg_buf_t m;
     msg_build_test(&m);
     P.en = EN_TEST;
-    start_message(&m, true, frame, false);
+    start_message(&m, true, frame);
 }
 
 /* Step 3, from the frame: the time and status message carries the frame's
@@ -233,10 +237,10 @@ static void start_enabling_ts(uint64_t frame)
         return;
     }
     P.en = EN_TIME_STATUS;
-    start_message(&m, false, frame, true);
+    start_message(&m, false, frame);
 }
 
-static void output_done(uint64_t frame, bool on_boundary)
+static void output_done(uint64_t frame)
 {
     uint8_t type = (uint8_t)(P.out_msg.w[0] >> 8);
     P.c.acks_received++;
@@ -252,11 +256,11 @@ static void output_done(uint64_t frame, bool on_boundary)
         set_link(PROTO_ENABLED);
         evt_alert(ALERT_EC_COMMS_ENABLED, NULL, NULL);
     }
-    start_next(frame, on_boundary);
+    start_next(frame);
 }
 
 /* A failed attempt: T_RESP expiry or NAK (the alert is raised by the caller). */
-static void output_failed(uint64_t frame, bool on_boundary)
+static void output_failed(uint64_t frame)
 {
     if (P.en == EN_TEST) {
         /* 4.4 step 2: not retransmitted; the EC restarts from step 1 */
@@ -267,7 +271,7 @@ static void output_failed(uint64_t frame, bool on_boundary)
     if (P.out_attempt == 0) {
         P.out_attempt = 1;
         P.c.retransmissions++;
-        start_transfer(frame, on_boundary);
+        start_transfer(frame);
         return;
     }
     P.out = OUT_IDLE;
@@ -281,7 +285,7 @@ static void output_failed(uint64_t frame, bool on_boundary)
         go_down();          /* two messages dropped in a row: link lost */
         return;
     }
-    start_next(frame, on_boundary);
+    start_next(frame);
 }
 
 static void on_rtr(uint64_t frame)
@@ -295,7 +299,7 @@ static void on_rtr(uint64_t frame)
     }
     send_ef(PIO_EF_EOM);
     P.out = OUT_WAIT_ACK;
-    P.out_deadline = deadline(frame, false);
+    P.out_deadline = deadline(frame);
 }
 
 /* ---- input machine ---- */
@@ -309,7 +313,7 @@ static void start_input(uint16_t ef, uint64_t frame)
     P.in_ef = ef;
     P.in_n = 0;
     send_ef(PIO_EF_RTR);
-    P.in_deadline = deadline(frame, false);
+    P.in_deadline = deadline(frame);
 }
 
 /* 4.3: returns 0 or the alert of the first failed check */
@@ -432,7 +436,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
                 P.c.excess_words++;
             }
             P.in_n++;
-            P.in_deadline = deadline(frame, false);
+            P.in_deadline = deadline(frame);
         } else {
             P.c.stray_data++;
         }
@@ -465,7 +469,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         break;
     case PIO_EF_ACK:
         if (P.out == OUT_WAIT_ACK) {
-            output_done(frame, false);
+            output_done(frame);
         } else {
             P.c.protocol_errors++;
         }
@@ -474,7 +478,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         if (P.out != OUT_IDLE) {
             P.c.naks_received++;
             evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
-            output_failed(frame, false);
+            output_failed(frame);
         } else {
             P.c.protocol_errors++;
         }
@@ -515,7 +519,7 @@ static void make_due(int slot, uint64_t frame)
     P.pend[slot] = true;
 }
 
-void proto_frame(uint64_t frame)
+void proto_timers(uint64_t frame)
 {
     if (P.in == IN_RECEIVING && frame >= P.in_deadline) {
         P.in = IN_IDLE;
@@ -526,8 +530,12 @@ void proto_frame(uint64_t frame)
     if (P.out != OUT_IDLE && frame >= P.out_deadline) {
         P.c.timeouts++;
         evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK", NULL);
-        output_failed(frame, true);
+        output_failed(frame);
     }
+}
+
+void proto_frame(uint64_t frame)
+{
     if (P.en == EN_TS_DUE && P.out == OUT_IDLE) {
         start_enabling_ts(frame);
     }
@@ -548,7 +556,7 @@ void proto_frame(uint64_t frame)
             P.ts_request = false;
             make_due(SLOT_TS, frame);
         }
-        start_next(frame, true);
+        start_next(frame);
     }
 }
 

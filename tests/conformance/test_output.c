@@ -38,11 +38,13 @@ static void nominal_output(void)
     CHECK_EQ(h_alert_total(), 0);
 }
 
-/* A T_RESP started by the frame task in frame n expires in frame n + 4. */
+/* A T_RESP started in frame n expires at the start of frame n + 5, also
+ * for the INS's own SOM sent by the frame's message-output task: the EC
+ * gets more than 10.24 ms from the moment the SOM left. */
 static void rtr_timeout_retransmits_once(void)
 {
     attitude_due();
-    h_frames(3);
+    h_frames(4);
     EXPECT_NOTHING();
     h_frames(1);
     EXPECT_EF(PIO_EF_SOM);      /* the retransmission, from SOM */
@@ -121,17 +123,17 @@ static void two_drops_link_down(void)
 {
     attitude_due();
     /* the EC is silent: SOM, timeout, SOM, timeout: dropped; twice */
-    h_frames(4);
+    h_frames(5);
     EXPECT_EF(PIO_EF_SOM);
-    h_frames(4);
+    h_frames(5);
     EXPECT_NOTHING();
     CHECK_EQ(proto_counters()->drops, 1);
     CHECK_EQ(proto_link_state(), PROTO_ENABLED);
-    h_frames(16);               /* next attitude due 24 frames after the first */
+    h_frames(14);               /* next attitude due 24 frames after the first */
     EXPECT_EF(PIO_EF_SOM);
-    h_frames(4);
+    h_frames(5);
     EXPECT_EF(PIO_EF_SOM);
-    h_frames(4);
+    h_frames(5);
     CHECK_EQ(proto_counters()->drops, 2);
     CHECK_EQ(proto_link_state(), PROTO_DOWN);
     CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 1);
