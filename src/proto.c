@@ -160,8 +160,11 @@ static void abort_output(void)
     P.en = EN_NONE;
 }
 
-/* Everything stops, the selection is forgotten; the link goes to `to`. */
-static void stop_link(proto_link_t to)
+/* Everything stops, the selection is forgotten; the link goes to `to`.
+ * "EC Communications Down" names the cause; it is raised when the link was
+ * UP or ENABLED, and always when it becomes DISABLED (from DOWN too: the
+ * operator must know that the INS now ignores the EC's SOMs). */
+static void stop_link(proto_link_t to, const char *cause)
 {
     bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
     abort_output();
@@ -169,22 +172,22 @@ static void stop_link(proto_link_t to)
     P.data_id = 0;
     P.drops_in_row = 0;
     set_link(to);
-    if (was_up) {
-        evt_alert(ALERT_EC_COMMS_DOWN, NULL, NULL);
+    if (was_up || to == PROTO_DISABLED) {
+        evt_alert(ALERT_EC_COMMS_DOWN, cause, NULL);
     }
 }
 
 /* Link lost or reset */
-static void go_down(void)
+static void go_down(const char *cause)
 {
-    stop_link(PROTO_DOWN);
+    stop_link(PROTO_DOWN, cause);
 }
 
 /* ATTN4 or select 0 (4.6) */
-static void disable(void)
+static void disable(const char *cause)
 {
     P.in = IN_IDLE;
-    stop_link(PROTO_DISABLED);
+    stop_link(PROTO_DISABLED, cause);
 }
 
 /* ---- output machine ---- */
@@ -233,7 +236,7 @@ static void start_enabling_ts(uint64_t frame)
 {
     msg_buf_t m;
     if (P.h.build(P.h.ctx, MSG_TYPE_TIME_STATUS, &m) != 0) {
-        go_down();
+        go_down("time and status not built");
         return;
     }
     P.en = EN_TIME_STATUS;
@@ -265,7 +268,7 @@ static void output_failed(uint64_t frame)
     if (P.en == EN_TEST) {
         /* 4.4 step 2: not retransmitted; the EC restarts from step 1 */
         P.out = OUT_IDLE;
-        go_down();
+        go_down("INS test message failed");
         return;
     }
     if (P.out_attempt == 0) {
@@ -278,11 +281,11 @@ static void output_failed(uint64_t frame)
     P.c.drops++;
     evt_alert(ALERT_RETRANSMISSION_FAILED, NULL, NULL);
     if (P.en == EN_TIME_STATUS) {
-        go_down();          /* enabling failed at step 3 */
+        go_down("time and status failed");   /* enabling failed at step 3 */
         return;
     }
     if (++P.drops_in_row >= 2) {
-        go_down();          /* two messages dropped in a row: link lost */
+        go_down("two messages dropped");     /* in a row: link lost */
         return;
     }
     start_next(frame);
@@ -348,12 +351,12 @@ static void accept_select(uint16_t id)
     uint16_t current = P.sel_pending ? P.sel_new : P.data_id;
     send_ef(PIO_EF_ACK);
     P.c.msgs_received[MSG_TYPE_SELECT]++;
+    if (id == 0) {
+        disable("select data 0x0000");  /* 3.5: always, even with none in force */
+        return;
+    }
     if (id == current) {
         return;                     /* same selection: ignored */
-    }
-    if (id == 0) {
-        disable();
-        return;
     }
     P.sel_new = id;
     P.sel_pending = true;
@@ -399,7 +402,7 @@ static void on_eom(uint64_t frame)
 /* SOTM in any state restarts enabling from step 1 (4.4) */
 static void on_sotm(uint64_t frame)
 {
-    go_down();
+    go_down("SOTM restarts enabling");
     start_input(PIO_EF_SOTM, frame);
 }
 
@@ -419,7 +422,7 @@ static void on_attn1(void)
     }
     evt_alert(ALERT_ATTN1_RECEIVED, NULL, NULL);
     if (enabling) {
-        go_down();
+        go_down("ATTN1 during enabling");
     }
 }
 
@@ -490,11 +493,11 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
     case PIO_EF_ATTN2:
         P.c.attn2_received++;
         P.in = IN_IDLE;
-        go_down();
+        go_down("ATTN2");
         break;
     case PIO_EF_ATTN4:
         P.c.attn4_received++;
-        disable();
+        disable("ATTN4");
         break;
     default:
         P.c.unknown_ef++;

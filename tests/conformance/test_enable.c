@@ -208,6 +208,94 @@ static void attn4_then_silence(void)
     CHECK_STR(h_comms_history(), "DISABLED DOWN UP ENABLED");
 }
 
+/* ATTN4 while DOWN: the INS will ignore SOMs from now on; the operator is
+ * told, with the cause. */
+static void attn4_while_down_alerts(void)
+{
+    h_init();
+    CHECK_EQ(proto_link_state(), PROTO_DOWN);
+    h_send_ef(PIO_EF_ATTN4);
+    CHECK_EQ(proto_link_state(), PROTO_DISABLED);
+    CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 1);
+    CHECK_STR(h_alert_name(ALERT_EC_COMMS_DOWN), "ATTN4");
+    h_send_ef(PIO_EF_ATTN4);    /* DISABLED ignores it: no second alert */
+    h_send_ef(PIO_EF_SOM);
+    EXPECT_NOTHING();
+    CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 1);
+    CHECK_EQ(proto_counters()->ignored, 2);
+}
+
+/* A SOM while UP (enabling in progress) is refused at once with NAK, like
+ * one while DOWN, and the enabling goes on. */
+static void som_while_up_is_naked(void)
+{
+    h_init();
+    h_send_ef(PIO_EF_SOTM);
+    EXPECT_EF(PIO_EF_RTR);
+    send_test_message();
+    h_send_ef(PIO_EF_EOM);
+    EXPECT_EF(PIO_EF_ACK);
+    EXPECT_EF(PIO_EF_SOTM);
+    CHECK_EQ(proto_link_state(), PROTO_UP);
+    h_send_ef(PIO_EF_SOM);
+    EXPECT_EF(PIO_EF_NAK);      /* no RTR */
+    CHECK_EQ(proto_link_state(), PROTO_UP);
+    h_send_ef(PIO_EF_RTR);      /* the enabling continues */
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_TEST);
+    h_send_ef(PIO_EF_ACK);
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);
+    h_send_ef(PIO_EF_RTR);
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_TIME_STATUS);
+    h_send_ef(PIO_EF_ACK);
+    CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+}
+
+/* ATTN1 from the EC during enabling (interface.md 2: it aborts the open
+ * transfer): during step 2 (awaiting RTR, awaiting ACK), between step 2's
+ * ACK and step 3's SOM, and during step 3. Each time: "ATTN1 Received from
+ * EC", no retransmission, the link DOWN with "EC Communications Down"
+ * naming the cause, and the EC can start over. */
+static void attn1_during_enabling(void)
+{
+    for (int at = 0; at < 4; at++) {
+        h_init();
+        h_send_ef(PIO_EF_SOTM);
+        EXPECT_EF(PIO_EF_RTR);
+        send_test_message();
+        h_send_ef(PIO_EF_EOM);
+        EXPECT_EF(PIO_EF_ACK);
+        EXPECT_EF(PIO_EF_SOTM);
+        msg_buf_t m;
+        if (at >= 1) {
+            h_send_ef(PIO_EF_RTR);
+            CHECK_EQ(READ_MESSAGE(&m), MSG_N_TEST);
+        }
+        if (at >= 2) {
+            h_send_ef(PIO_EF_ACK);
+        }
+        if (at >= 3) {
+            h_frames(1);
+            EXPECT_EF(PIO_EF_SOM);
+        }
+        h_alerts_clear();
+        h_send_ef(PIO_EF_ATTN1);
+        CHECK_EQ(h_alert_count(ALERT_ATTN1_RECEIVED), 1);
+        CHECK_EQ(proto_link_state(), PROTO_DOWN);
+        CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 1);
+        CHECK_STR(h_alert_name(ALERT_EC_COMMS_DOWN), "ATTN1 during enabling");
+        h_frames(20);
+        EXPECT_NOTHING();       /* nothing retransmitted, step 3 not sent */
+        CHECK_EQ(proto_counters()->retransmissions, 0);
+        h_send_ef(PIO_EF_RTR);  /* for the abandoned transfer: a protocol error */
+        h_send_ef(PIO_EF_ACK);
+        EXPECT_NOTHING();
+        ENABLE(MSG_SEL_ATTITUDE);
+        CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+    }
+}
+
 static void attn2_from_disabled(void)
 {
     h_init();
@@ -231,5 +319,8 @@ int main(void)
     attn2_in_any_state();
     attn4_then_silence();
     attn2_from_disabled();
+    attn4_while_down_alerts();
+    som_while_up_is_naked();
+    attn1_during_enabling();
     return tcheck_done();
 }

@@ -119,6 +119,42 @@ static void two_failures_drop(void)
     CHECK_EQ(proto_counters()->msgs_sent[MSG_TYPE_ATTITUDE], 1);
 }
 
+/* ATTN1 from the EC during an INS output transfer (awaiting RTR, awaiting
+ * ACK): the transfer is abandoned without retransmission (aborted, not a
+ * drop), "ATTN1 Received from EC", the link stays ENABLED and the next
+ * attitude message goes out at its period. */
+static void attn1_aborts_output(void)
+{
+    for (int wait_ack = 0; wait_ack < 2; wait_ack++) {
+        attitude_due();
+        uint64_t due = h_now();
+        if (wait_ack) {
+            h_send_ef(PIO_EF_RTR);
+            msg_buf_t m;
+            CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+        }
+        h_alerts_clear();
+        h_send_ef(PIO_EF_ATTN1);
+        CHECK_EQ(h_alert_count(ALERT_ATTN1_RECEIVED), 1);
+        CHECK_EQ(proto_counters()->aborted, 1);
+        CHECK_EQ(proto_counters()->retransmissions, 0);
+        CHECK_EQ(proto_counters()->drops, 0);
+        CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+        CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 0);
+        h_send_ef(PIO_EF_ACK);  /* too late: a protocol error, no effect */
+        h_frames(due + 23 - h_now());
+        EXPECT_NOTHING();       /* no retransmission, ever */
+        h_frames(1);
+        EXPECT_EF(PIO_EF_SOM);  /* the next period */
+        CHECK_EQ(h_now(), due + 24);
+        h_send_ef(PIO_EF_RTR);
+        msg_buf_t m;
+        CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+        h_send_ef(PIO_EF_ACK);
+        CHECK_EQ(proto_counters()->msgs_sent[MSG_TYPE_ATTITUDE], 1);
+    }
+}
+
 static void two_drops_link_down(void)
 {
     attitude_due();
@@ -260,6 +296,7 @@ int main(void)
     nak_retransmits();
     two_failures_drop();
     two_drops_link_down();
+    attn1_aborts_output();
     priority_attitude_then_navigation();
     priority_all_three();
     replacement_of_waiting_message();

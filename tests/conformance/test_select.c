@@ -130,6 +130,32 @@ static void select_zero_disables(void)
     EXPECT_NOTHING();
 }
 
+/* interface.md 3.5: 0x0000 disables exactly as ATTN4 does, unconditionally:
+ * also right after enabling, when no selection is in force (its id is 0),
+ * and while a new selection waits for its frame. */
+static void select_zero_with_none_in_force(void)
+{
+    h_init();
+    ENABLE(0);
+    CHECK_EQ(proto_data_id(), 0);
+    h_alerts_clear();
+    CHECK_EQ(h_select(0), PIO_EF_ACK);
+    CHECK_EQ(proto_link_state(), PROTO_DISABLED);
+    CHECK_EQ(h_alert_count(ALERT_EC_COMMS_DOWN), 1);
+    CHECK_STR(h_alert_name(ALERT_EC_COMMS_DOWN), "select data 0x0000");
+    h_send_ef(PIO_EF_SOM);      /* DISABLED: ignored, not even NAK */
+    h_frames(100);
+    EXPECT_NOTHING();
+
+    h_init();
+    ENABLE(0);
+    CHECK_EQ(h_select(MSG_SEL_ATTITUDE), PIO_EF_ACK);   /* takes effect next frame */
+    CHECK_EQ(h_select(0), PIO_EF_ACK);
+    CHECK_EQ(proto_link_state(), PROTO_DISABLED);
+    h_frames(50);
+    EXPECT_NOTHING();
+}
+
 static void data_sampled_in_due_frame(void)
 {
     h_init();
@@ -212,6 +238,7 @@ int main(void)
     select_same_is_ignored();
     select_change_rephases();
     select_zero_disables();
+    select_zero_with_none_in_force();
     data_sampled_in_due_frame();
     time_status_after_reset_gyro();
     return tcheck_done();

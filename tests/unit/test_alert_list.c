@@ -34,6 +34,73 @@ static void test_priority_table(void)
     }
 }
 
+/* The whole of Table 2 (operator.md 3) with interface.md 5's four after
+ * "Invalid Test Pattern Received", by text, in decreasing priority: the
+ * enum order is the priority, so pin every position, and check that the
+ * list really displays them in this order whatever the arrival order. */
+static const char *const k_table2[] = {
+    "Runtime Bit Failure",
+    "Initial Bit Register Test Failure",
+    "Initial Bit Address Read/Write Failure",
+    "Initial Bit Arithmetic Test Failure",
+    "Initial Bit Memory Checksum Failure",
+    "Initial Bit Test Successful",
+    "Fault Changes Completed",
+    "Invalid Message Type in Message",
+    "Invalid Number of Words in Message",
+    "Invalid Test Pattern Received",
+    "EC Response Timeout",
+    "ATTN1 Received from EC",
+    "NAK Received from EC",
+    "Message Retransmission Failed",
+    "EC Communications Up",
+    "EC Communications Down",
+    "EC Communications Enabled",
+    "Select Message Received from EC",
+    "Invalid Course Change",
+    "Invalid Speed Change",
+    "Invalid Turn Command",
+    "Invalid DX File Specified",
+    "Unable To Open DX File",
+    "DX Disk File Write Error",
+    "Parameter Initialization Complete",
+    "Parameter Changes Completed",
+    "Invalid Set Parameter Change Request",
+    "Invalid Show Parameter Request",
+    "Invalid Fault Request",
+    "Invalid Data Extract Request",
+    "Invalid Enter Command",
+    "Invalid Entry",
+};
+
+static void test_table2_full_order(void)
+{
+    CHECK_EQ(sizeof k_table2 / sizeof k_table2[0], (size_t)ALERT_COUNT);
+    for (int i = 0; i < ALERT_COUNT; i++) {
+        CHECK_STR(alert_text((alert_id_t)i), k_table2[i]);
+    }
+    /* arrival in reverse priority order, the first one displayed at once;
+     * the pending ones come out by priority */
+    alert_list_t l;
+    alert_list_init(&l, 50);
+    alert_t first = mk(ALERT_INVALID_ENTRY, 0);
+    CHECK_EQ(alert_list_add(&l, &first, NULL), ALERT_ADDED);
+    for (int i = ALERT_COUNT - 1; i >= 0; i--) {
+        alert_t a = mk((alert_id_t)i, (uint32_t)(100 - i));
+        CHECK_EQ(alert_list_add(&l, &a, NULL), ALERT_ADDED);
+    }
+    CHECK_EQ(alert_list_pending(&l), (uint32_t)ALERT_COUNT);
+    for (int i = 0; i < ALERT_COUNT; i++) {
+        alert_t removed;
+        CHECK_EQ(alert_list_next(&l, &removed), 1);
+        const alert_t *d = alert_list_displayed(&l);
+        CHECK(d != NULL);
+        if (d != NULL) {
+            CHECK_STR(alert_text(d->id), k_table2[i]);
+        }
+    }
+}
+
 static void test_order(void)
 {
     alert_list_t l;
@@ -209,6 +276,7 @@ static void test_console_replacement(void)
 int main(void)
 {
     test_priority_table();
+    test_table2_full_order();
     test_order();
     test_limit_and_replacement();
     test_console();
