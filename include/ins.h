@@ -69,9 +69,9 @@ typedef struct {
     uint32_t gmt0_ms;
     uint32_t tgr_ms;
     uint64_t frame;             /* current frame */
-    uint16_t bit_word;          /* BIT_WORD of interface.md 3.6 */
+    uint16_t bit_word;          /* BIT_WORD of interface.md 3.6 (initial BIT;
+                                 * bit 4 comes from rtbit_latched()) */
     bool ibit_passed;
-    bool rtbit_latched;
     msg_faults_t faults;
     ins_dx_state_t dx;
     msg_buf_t out_att, out_nav; /* the output buffers runtime BIT checks */
@@ -93,8 +93,11 @@ extern const uint32_t ins_schedule_rows;
 extern const exec_rate_t ins_required_rates[];
 extern const uint32_t ins_required_rate_count;
 
-/* Current STATUS word (interface.md 3.6). */
+/* Current STATUS word and BIT_WORD (interface.md 3.6). */
 uint16_t ins_status_word(void);
+uint16_t ins_bit_word(void);
+/* One runtime BIT pass over the buffers being sent (frame context). */
+int ins_rtbit_pass(void);
 
 /* ---- background side ---- */
 /* Queue an operator command line for the frame context. Returns 0 or

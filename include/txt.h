@@ -7,6 +7,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 
 /* Copy src[0..n) into dst (capacity cap, NUL terminated), dropping blanks,
  * tabs, CR and LF and folding letters to upper case.
@@ -23,5 +24,8 @@ bool txt_starts(const char *s, const char *prefix);
 bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line, size_t *n);
 /* Bounded copy, always NUL terminated (cap > 0). Returns the length. */
 size_t txt_copy(char *dst, size_t cap, const char *src);
+/* v in decimal, NUL terminated (cap > 0; truncated to what fits, most
+ * significant digits first). Returns the length written. */
+size_t txt_fmt_uint(char *dst, size_t cap, uint64_t v);
 
 #endif

@@ -54,6 +54,11 @@ ins_t *ins_state(void)
     return &g;
 }
 
+uint16_t ins_bit_word(void)
+{
+    return (uint16_t)(g.bit_word | (rtbit_latched() ? MSG_BW_RTBIT : 0u));
+}
+
 const exec_t *ins_exec(void)
 {
     return &g.exec;
@@ -70,7 +75,7 @@ uint16_t ins_status_word(void)
     if (g.ibit_passed) {
         st |= MSG_ST_IBIT_PASSED;
     }
-    if (g.rtbit_latched) {
+    if (rtbit_latched()) {
         st |= MSG_ST_RTBIT_FAIL;
     }
     if (g.motion.s.turning) {
@@ -125,7 +130,7 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
         v[MSG_F_GMT] = gmt;
         v[MSG_F_TGR] = g.tgr_ms;
         v[MSG_F_TS_STATUS] = status;
-        v[MSG_F_BIT_WORD] = g.bit_word;
+        v[MSG_F_BIT_WORD] = ins_bit_word();
         v[MSG_F_DATA_ID] = proto_data_id();
         break;
     default:
@@ -314,11 +319,25 @@ void ins_task_msg_output(uint64_t frame)
     port_crit_exit(c);
 }
 
+/* Runtime BIT checks what is being sent: a buffer of a type the EC no
+ * longer selects is forgotten (a reselection waits for a fresh one). */
+int ins_rtbit_pass(void)
+{
+    uint16_t sel = proto_data_id();
+    if ((sel & MSG_SEL_ATTITUDE) == 0) {
+        g.out_att_valid = false;
+    }
+    if ((sel & MSG_SEL_NAV) == 0) {
+        g.out_nav_valid = false;
+    }
+    return rtbit_pass(g.out_att_valid ? &g.out_att : NULL, g.out_nav_valid ? &g.out_nav : NULL);
+}
+
 void ins_task_rtbit(uint64_t frame)
 {
     (void)frame;
     if (proto_link_state() == PROTO_ENABLED) {
-        rtbit_run();
+        (void)ins_rtbit_pass();
     }
 }
 
@@ -337,7 +356,7 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->pio = *pio_counters();
     port_crit_exit(c);
     s->status = ins_status_word();
-    s->bit_word = g.bit_word;
+    s->bit_word = ins_bit_word();
     s->fault_active = g.faults.active;
     s->dx = g.dx;
     s->evt_dropped = evt_dropped();

@@ -5,16 +5,18 @@
 
 #include "alert.h"
 #include "evt.h"
-#include "ins.h"
+#include "port_clock.h"
 #include "txt.h"
 
 static uint64_t s_failing;     /* items failing at the last pass */
 static uint32_t s_runs;
+static bool s_latched;         /* STATUS bit 2, BIT_WORD bit 4 */
 
 void rtbit_init(void)
 {
     s_failing = 0;
     s_runs = 0;
+    s_latched = false;
 }
 
 static bool in_range(const msg_field_t *f, double v)
@@ -66,17 +68,17 @@ static const char *item_name(int i)
     return msg_field((msg_field_id_t)i)->name;
 }
 
-int rtbit_run(void)
+int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
 {
-    ins_t *g = ins_state();
+    uint64_t t0 = port_cycles();
     evt_dx(DX_EV_RTBIT_ENTRY, NULL, NULL);
     uint64_t failing = 0;
     int bad = 0;
-    if (g->out_att_valid) {
-        bad += rtbit_check(&g->out_att, MSG_TYPE_ATTITUDE, &failing);
+    if (att != NULL) {
+        bad += rtbit_check(att, MSG_TYPE_ATTITUDE, &failing);
     }
-    if (g->out_nav_valid) {
-        bad += rtbit_check(&g->out_nav, MSG_TYPE_NAV, &failing);
+    if (nav != NULL) {
+        bad += rtbit_check(nav, MSG_TYPE_NAV, &failing);
     }
     uint64_t fresh = failing & ~s_failing;
     char list[EVT_TEXT_LEN];
@@ -96,11 +98,18 @@ int rtbit_run(void)
     }
     s_failing = failing;
     if (failing != 0) {
-        g->rtbit_latched = true;
-        g->bit_word |= MSG_BW_RTBIT;
+        s_latched = true;
     }
     s_runs++;
-    evt_dx(DX_EV_RTBIT_EXIT, NULL, failing != 0 ? list : "PASS");
+    /* the pass's duration (the ENTRY and EXIT records share the frame's
+     * time), in microseconds with one decimal, in the name column */
+    char dur[EVT_NAME_LEN];
+    uint64_t tenths = (uint64_t)((double)(port_cycles() - t0) * 10.0 / port_cycles_per_us() + 0.5);
+    k = txt_fmt_uint(dur, sizeof dur - 5, tenths / 10u);
+    dur[k++] = '.';
+    dur[k++] = (char)('0' + (int)(tenths % 10u));
+    txt_copy(dur + k, sizeof dur - k, "us");
+    evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0 ? list : "PASS");
     return bad;
 }
 
@@ -114,9 +123,12 @@ uint32_t rtbit_runs(void)
     return s_runs;
 }
 
+bool rtbit_latched(void)
+{
+    return s_latched;
+}
+
 void rtbit_clear_latch(void)
 {
-    ins_t *g = ins_state();
-    g->rtbit_latched = false;
-    g->bit_word &= (uint16_t)~MSG_BW_RTBIT;
+    s_latched = false;
 }

@@ -130,3 +130,19 @@ bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line,
     *pos = end + 1;
     return true;
 }
+
+size_t txt_fmt_uint(char *dst, size_t cap, uint64_t v)
+{
+    char rev[20];
+    size_t n = 0;
+    do {
+        rev[n++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u && n < sizeof rev);
+    size_t k = 0;
+    while (n > 0 && k + 1 < cap) {
+        dst[k++] = rev[--n];
+    }
+    dst[k] = '\0';
+    return k;
+}

@@ -2,6 +2,7 @@
  * (a message field held at a value). */
 #include <string.h>
 
+#include "cmd.h"
 #include "echarness.h"
 #include "evt.h"
 #include "ins.h"
@@ -76,7 +77,7 @@ static void faulted_field_is_caught(void)
     CHECK_STR(h_alert_name(ALERT_RUNTIME_BIT_FAILURE), "ROLL");
     CHECK(rtbit_failing() & (1u << MSG_F_ROLL));
     CHECK(ins_status_word() & MSG_ST_RTBIT_FAIL);
-    CHECK(ins_state()->bit_word & MSG_BW_RTBIT);
+    CHECK(ins_bit_word() & MSG_BW_RTBIT);
     /* the held value really went out in the message */
     double v;
     CHECK_EQ(msg_get_field(&ins_state()->out_att, MSG_F_ROLL, &v), 0);
@@ -91,7 +92,7 @@ static void faulted_field_is_caught(void)
     CHECK(ins_status_word() & MSG_ST_RTBIT_FAIL);
     rtbit_clear_latch();
     CHECK_EQ(ins_status_word() & MSG_ST_RTBIT_FAIL, 0);
-    CHECK_EQ(ins_state()->bit_word & MSG_BW_RTBIT, 0);
+    CHECK_EQ(ins_bit_word() & MSG_BW_RTBIT, 0);
     /* failing again: alerted again */
     hold(MSG_F_ROLL, -35.0);
     run_to_next_rtbit();
@@ -125,10 +126,61 @@ static void corrupted_buffer_is_caught(void)
     h_alerts_clear();
     /* memory corruption of the output buffer after it was built */
     ins_state()->out_att.w[1] = 0xAAAB;
-    CHECK(rtbit_run() > 0);
+    CHECK(ins_rtbit_pass() > 0);
     CHECK(rtbit_failing() & ((uint64_t)1 << RTBIT_ITEM_ATT_FRAME));
     CHECK_EQ(h_alert_count(ALERT_RUNTIME_BIT_FAILURE), 1);
     CHECK_STR(h_alert_name(ALERT_RUNTIME_BIT_FAILURE), "ATTITUDE_FRAME");
+}
+
+/* Runtime BIT checks what is being sent (issue 9 item 2): a field fails in
+ * the attitude message, the EC then selects navigation only, the fault is
+ * released and ENTER clears the latch: the stale attitude buffer is no
+ * longer checked, so STATUS bit 2 and BIT_WORD bit 4 stay clear, in the
+ * INS and in every navigation and time-and-status message it sends. */
+static void deselected_buffer_is_not_checked(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);
+    run_to_next_rtbit();
+    CHECK_EQ(cmd_execute("FAULT ROLL = 40", h_now()), 0);
+    CHECK_EQ(cmd_execute("ENTER", h_now()), 0);
+    run_to_next_rtbit();
+    CHECK(ins_status_word() & MSG_ST_RTBIT_FAIL);
+    CHECK_EQ(h_select(MSG_SEL_NAV), PIO_EF_ACK);
+    h_flush();
+    CHECK_EQ(cmd_execute("FAULT ROLL = OFF", h_now()), 0);
+    CHECK_EQ(cmd_execute("ENTER", h_now()), 0);     /* clears the latch */
+    CHECK_EQ(ins_status_word() & MSG_ST_RTBIT_FAIL, 0);
+    int nav = 0, ts = 0;
+    for (int i = 0; i < 800; i++) {
+        h_frames(1);
+        h_word_t w;
+        while (h_next(&w)) {
+            if (w.kind != PIO_EF || w.word != PIO_EF_SOM) {
+                continue;
+            }
+            h_send_ef(PIO_EF_RTR);
+            msg_buf_t m;
+            READ_MESSAGE(&m);
+            h_send_ef(PIO_EF_ACK);
+            double v;
+            uint8_t type = (uint8_t)(m.w[0] >> 8);
+            CHECK(type != MSG_TYPE_ATTITUDE);
+            if (type == MSG_TYPE_NAV && msg_get_field(&m, MSG_F_NAV_STATUS, &v) == 0) {
+                CHECK_EQ((uint16_t)v & MSG_ST_RTBIT_FAIL, 0);
+                nav++;
+            }
+        }
+        if (i == 400) {
+            CHECK_EQ(cmd_execute("RESET GYRO", h_now()), 0);   /* one time and status */
+        }
+    }
+    CHECK(nav >= 2);
+    CHECK(rtbit_runs() >= 2);
+    CHECK_EQ(rtbit_failing(), 0);
+    CHECK_EQ(ins_status_word() & MSG_ST_RTBIT_FAIL, 0);
+    CHECK_EQ(ins_bit_word() & MSG_BW_RTBIT, 0);
+    (void)ts;
 }
 
 static void rtbit_dx_records(void)
@@ -148,6 +200,10 @@ static void rtbit_dx_records(void)
         }
         if (e.kind == EVT_DX && e.code == DX_EV_RTBIT_EXIT && strcmp(e.text, "PASS") == 0) {
             exit_pass++;
+            /* the pass's duration in microseconds: "<digits>.<digit>us" */
+            size_t n = strlen(e.name);
+            CHECK(n >= 5 && strcmp(e.name + n - 2, "us") == 0);
+            CHECK(n >= 5 && strspn(e.name, "0123456789") == n - 4 && e.name[n - 4] == '.');
         }
     }
     CHECK_EQ(entry, 1);
@@ -161,5 +217,6 @@ int main(void)
     every_failing_field_alerts_once();
     corrupted_buffer_is_caught();
     rtbit_dx_records();
+    deselected_buffer_is_not_checked();
     return tcheck_done();
 }

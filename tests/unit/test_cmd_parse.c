@@ -12,6 +12,7 @@
 #include "cmd.h"
 #include "evt.h"
 #include "ins.h"
+#include "rtbit.h"
 #include "tcheck.h"
 
 typedef struct {
@@ -163,6 +164,7 @@ static const case_t k_cases[] = {
 };
 
 static ins_t s_before;
+static bool s_latched_before;
 static param_stage_t s_pstage_before;
 static cmd_fault_stage_t s_fstage_before;
 static bool s_seen[ALERT_COUNT];
@@ -188,6 +190,7 @@ static void boot(void)
 static void save(void)
 {
     s_before = *ins_state();
+    s_latched_before = rtbit_latched();
     s_pstage_before = *cmd_param_stage();
     s_fstage_before = *cmd_fault_stage();
 }
@@ -199,7 +202,7 @@ static bool unchanged(void)
            memcmp(&g->motion.s, &s_before.motion.s, sizeof g->motion.s) == 0 &&
            memcmp(&g->faults, &s_before.faults, sizeof g->faults) == 0 &&
            g->dx == s_before.dx && g->tgr_ms == s_before.tgr_ms &&
-           g->rtbit_latched == s_before.rtbit_latched &&
+           rtbit_latched() == s_latched_before &&
            memcmp(cmd_param_stage(), &s_pstage_before, sizeof s_pstage_before) == 0 &&
            memcmp(cmd_fault_stage(), &s_fstage_before, sizeof s_fstage_before) == 0;
 }

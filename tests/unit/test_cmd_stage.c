@@ -11,6 +11,7 @@
 #include "cmd.h"
 #include "evt.h"
 #include "ins.h"
+#include "rtbit.h"
 #include "msg.h"
 #include "tcheck.h"
 
@@ -231,15 +232,18 @@ static void test_faults(void)
     cmd_staged(&p, &f);
     CHECK_EQ(p, 0);
     CHECK_EQ(f, 2);                               /* TIME_TAG counts once */
-    g->rtbit_latched = true;
-    g->bit_word |= MSG_BW_RTBIT;
+    msg_buf_t broken;
+    memset(&broken, 0, sizeof broken);          /* a corrupted output buffer */
+    CHECK(rtbit_pass(&broken, NULL) > 0);
+    CHECK(rtbit_latched());
+    CHECK(ins_bit_word() & MSG_BW_RTBIT);
     collect();
     uint64_t enter_frame = submit_and_run("ENTER");
     collect();
     CHECK_EQ(count_alert(ALERT_FAULT_CHANGES_COMPLETED), 1);
     CHECK_EQ(count_alert(ALERT_PARAM_CHANGES_COMPLETED), 0);
-    CHECK(!g->rtbit_latched);                      /* interface.md 6 */
-    CHECK_EQ(g->bit_word & MSG_BW_RTBIT, 0);
+    CHECK(!rtbit_latched());                       /* interface.md 6 */
+    CHECK_EQ(ins_bit_word() & MSG_BW_RTBIT, 0);
     CHECK(g->faults.active & (1u << MSG_F_ROLL));
     CHECK(g->faults.active & (1u << MSG_F_ATT_TIME_TAG));
     CHECK(g->faults.active & (1u << MSG_F_NAV_TIME_TAG));   /* both messages */

@@ -174,6 +174,17 @@ static void one_run(void)
     con_close(&kit_con);
 }
 
+/* "RTBIT_EXIT,12.3us," -> "RTBIT_EXIT,us," in place */
+static void strip_durations(char *f)
+{
+    const char *key = "RTBIT_EXIT,";
+    for (char *p = strstr(f, key); p != NULL; p = strstr(p, key)) {
+        p += strlen(key);
+        size_t n = strspn(p, "0123456789.");
+        memmove(p, p + n, strlen(p + n) + 1);
+    }
+}
+
 int main(void)
 {
     one_run();
@@ -230,8 +241,10 @@ int main(void)
     int entries = kit_dx_count("RTBIT_ENTRY", NULL);
     CHECK(entries >= 3);
     CHECK_EQ(entries, kit_dx_count("RTBIT_EXIT", NULL));
-    CHECK(strstr(kit_file, "RTBIT_EXIT,,PASS\n") != NULL);
-    CHECK(strstr(kit_file, "RTBIT_EXIT,,ROLL_RATE") != NULL);
+    /* RTBIT_EXIT carries the pass's measured duration in its name column */
+    CHECK(strstr(kit_file, "us,PASS\n") != NULL);
+    CHECK(strstr(kit_file, "us,ROLL_RATE") != NULL);
+    CHECK_EQ(kit_dx_count("RTBIT_EXIT", NULL), entries);
     CHECK(strstr(kit_file, "ALERT,Runtime Bit Failure,ROLL_RATE") != NULL);
     uint64_t rt_offset = 0;
     for (uint32_t i = 0; i < ins_schedule_rows; i++) {
@@ -255,9 +268,13 @@ int main(void)
     CHECK(ordered);
     CHECK_EQ(kit_con.dx.lost, 0);
     CHECK_EQ(evt_dropped(), 0);
-    /* the same run again: the same file, byte for byte */
-    memcpy(s_first, kit_file, kit_file_len + 1);
+    /* the same run again: the same file, byte for byte, but for the
+     * measured durations of the runtime BIT passes (CPU time, not
+     * simulation time) */
+    strip_durations(kit_file);
+    memcpy(s_first, kit_file, strlen(kit_file) + 1);
     one_run();
+    strip_durations(kit_file);
     CHECK_STR(kit_file, s_first);
     return tcheck_done();
 }
