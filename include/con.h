@@ -50,6 +50,7 @@ typedef struct {
     dx_writer_t dx;
     con_screen_t scr;
     bool show_all;
+    bool show_link;             /* SHOW LINK page (RESUME ends it) */
     bool have_snap;
     ins_snapshot_t snap;
     bool snap_wanted;            /* a snapshot was requested and not yet used */

@@ -57,6 +57,10 @@ void con_screen_size(con_screen_t *s, int rows, int cols);
 void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s);
 /* SHOW ALL: every parameter and its value, in the status area. */
 void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s);
+/* SHOW LINK: every link counter (linkstat.h), in the status area. */
+void con_fmt_show_link(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s);
+/* The DX / interface area's label row, naming the link's channel. */
+void con_fmt_dx_label(char *out, size_t cap, const char *link_desc);
 /* The value SHOW reports for parameter i: live course, position, speed. */
 double con_param_value(const ins_snapshot_t *s, param_id_t id);
 /* Alert display area: two rows (time, text and pending count; detail). */
@@ -77,6 +81,10 @@ void con_fmt_alert_detail(char *out, size_t cap, const evt_t *e);
 void con_fmt_alert_line(char *out, size_t cap, const alert_t *a);
 /* A reply (SHOW, staged, SHOW ALL item): "NAME = value TEXT" or "NAME TEXT". */
 void con_fmt_reply(char *out, size_t cap, const evt_t *e);
+/* Every link counter as one line, "link counters: NAME n, NAME n, ..."
+ * (the exit summary). */
+void con_fmt_link_counters(char *out, size_t cap, const proto_counters_t *p,
+                           const pio_counters_t *io);
 /* The once-per-second status as one line (headless). */
 void con_fmt_status_line(char *out, size_t cap, const ins_snapshot_t *s,
                          const dx_writer_t *dx);

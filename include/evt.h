@@ -37,6 +37,7 @@ typedef enum {
     EVT_CON_SHOW_ALL = 0,
     EVT_CON_RESUME,
     EVT_CON_QUIT,
+    EVT_CON_SHOW_LINK,
 } evt_console_t;
 
 typedef enum {

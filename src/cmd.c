@@ -13,6 +13,9 @@
 #include "alert.h"
 #include "dx.h"
 #include "evt.h"
+#include "linkstat.h"
+#include "pio.h"
+#include "port_crit.h"
 #include "ins.h"
 #include "motion.h"
 #include "msg.h"
@@ -504,8 +507,31 @@ static double current_value(param_id_t id)
     }
 }
 
+/* SHOW LINK: every link counter (linkstat.h), as replies (the line
+ * consoles print them) and as the console's link page. */
+static void show_link(void)
+{
+    proto_counters_t p;
+    pio_counters_t io;
+    port_crit_t c = port_crit_enter();
+    p = *proto_counters();
+    io = *pio_counters();
+    port_crit_exit(c);
+    linkstat_t st[LINKSTAT_COUNT];
+    linkstat_list(&p, &io, st);
+    evt_simple(EVT_CONSOLE, EVT_CON_SHOW_LINK, NULL);
+    post_reply(CMD_REPLY_ALL, "LINK", proto_link_name(proto_link_state()), false, 0.0);
+    for (int i = 0; i < LINKSTAT_COUNT; i++) {
+        post_reply(CMD_REPLY_ALL, st[i].name, NULL, true, (double)st[i].value);
+    }
+}
+
 static int cmd_show(const char *s, why_t *w)
 {
+    if (strcmp(s, "LINK") == 0) {
+        show_link();
+        return 0;
+    }
     if (strcmp(s, "ALL") == 0) {
         evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
         for (int i = 0; i < PARAM_COUNT; i++) {
@@ -516,7 +542,7 @@ static int cmd_show(const char *s, why_t *w)
     }
     why_name(w, s, strlen(s));
     if (s[0] == '\0') {
-        why_text(w, "expected SHOW NAME or SHOW ALL");
+        why_text(w, "expected SHOW NAME, SHOW ALL or SHOW LINK");
         return ALERT_INVALID_SHOW;
     }
     int id = param_lookup(s);

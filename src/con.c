@@ -231,12 +231,14 @@ void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
         reply(c, e);
         break;
     case EVT_CONSOLE:
-        if (e->code == EVT_CON_SHOW_ALL) {
-            c->show_all = true;
+        if (e->code == EVT_CON_SHOW_ALL || e->code == EVT_CON_SHOW_LINK) {
+            c->show_all = e->code == EVT_CON_SHOW_ALL;
+            c->show_link = e->code == EVT_CON_SHOW_LINK;
             c->next_snap_ns = 0;     /* the page at once, not in up to a second */
             c->status_dirty = true;
         } else if (e->code == EVT_CON_RESUME) {
             c->show_all = false;
+            c->show_link = false;
             c->next_snap_ns = 0;
             c->status_dirty = true;
         } else if (e->code == EVT_CON_QUIT) {
@@ -423,6 +425,8 @@ static void render(con_t *c)
     } else if (c->have_snap) {
         if (c->show_all) {
             con_fmt_show_all(rows, &c->snap);
+        } else if (c->show_link) {
+            con_fmt_show_link(rows, &c->snap);
         } else {
             con_fmt_status(rows, &c->snap);
         }
@@ -445,8 +449,9 @@ static void render(con_t *c)
     con_fmt_alert(ar, &c->alerts);
     con_screen_put(s, CON_ALERT_ROW, ar[0]);
     con_screen_put(s, CON_ALERT_DETAIL_ROW, ar[1]);
-    con_screen_put(s, CON_DX_LABEL_ROW,
-                   "-- DX / INTERFACE --------------------------------------------------------------");
+    char label[CON_COLS + 1];
+    con_fmt_dx_label(label, sizeof label, c->cfg.link_desc);
+    con_screen_put(s, CON_DX_LABEL_ROW, label);
     char dr[4][CON_COLS + 1];
     con_fmt_dx_link(dr, &c->snap, c->have_snap, &c->dx, c->cfg.link_desc);
     for (int r = 0; r < 4; r++) {
@@ -457,7 +462,7 @@ static void render(con_t *c)
         snprintf(help, sizeof help, "ESC next alert | QUIT ends the program   (simulation stopped)");
     } else {
         snprintf(help, sizeof help,
-             "ESC next alert | SHOW ALL, RESUME | QUIT    lost: events %u lines %u trace %u",
+             "ESC next alert | SHOW ALL, SHOW LINK, RESUME | QUIT   lost: ev %u ln %u tr %u",
              c->have_snap ? (unsigned)c->snap.evt_dropped : 0u,
              c->have_snap ? (unsigned)c->snap.cmd_dropped : 0u,
              c->have_snap ? (unsigned)c->snap.trace_dropped : 0u);

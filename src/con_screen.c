@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "linkstat.h"
 #include "motion.h"
 #include "msg.h"
 #include "proto.h"
@@ -162,29 +163,66 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
     }
 }
 
+/* cell k of a page of three columns of 26 characters, rows 1..10/11 */
+static void put_cell(char r[][CON_COLS + 1], int row, int col, const char *cell)
+{
+    size_t len = strlen(r[row]);
+    while ((int)len < col) {
+        r[row][len++] = ' ';
+    }
+    r[row][len] = '\0';
+    (void)txt_copy(r[row] + len, CON_COLS + 1 - len, cell);
+}
+
 void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s)
 {
     char r[CON_STATUS_ROWS][CON_COLS + 1];
     memset(r, 0, sizeof r);
     snprintf(r[0], sizeof r[0], "ALL PARAMETERS (periodic display suspended: RESUME restores it)");
-    /* 28 parameters in three columns of 26 characters, rows 1..10 */
+    /* 28 parameters in three columns of 26 characters, rows 1..10: the
+     * longest name has 11 characters, the longest unit ("RAD/S") 5, and a
+     * blank stays between the columns */
     for (int i = 0; i < PARAM_COUNT; i++) {
         const param_info_t *pi = param_info((param_id_t)i);
-        int row = 1 + i % 10, col = (i / 10) * 26;
-        char cell[32];
-        snprintf(cell, sizeof cell, "%-12s%9.4g %-4s", pi->name,
+        char cell[40];
+        snprintf(cell, sizeof cell, "%-11s%8.4g %-5s", pi->name,
                  con_param_value(s, (param_id_t)i), pi->unit);
-        size_t len = strlen(r[row]);
-        while ((int)len < col) {
-            r[row][len++] = ' ';
-        }
-        r[row][len] = '\0';
-        size_t k = txt_copy(r[row] + len, sizeof r[row] - len, cell);
-        (void)k;
+        put_cell(r, 1 + i % 10, (i / 10) * 26, cell);
     }
     for (int i = 0; i < CON_STATUS_ROWS; i++) {
         fill_row(rows[i], r[i]);
     }
+}
+
+void con_fmt_show_link(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s)
+{
+    char r[CON_STATUS_ROWS][CON_COLS + 1];
+    memset(r, 0, sizeof r);
+    snprintf(r[0], sizeof r[0], "LINK %s, OUTPUT 0x%04X (display suspended: RESUME restores it)",
+             proto_link_name(s->link), (unsigned)s->data_id);
+    linkstat_t st[LINKSTAT_COUNT];
+    linkstat_list(&s->proto, &s->pio, st);
+    /* 32 counters in three columns of 26 characters, rows 1..11 */
+    for (int i = 0; i < LINKSTAT_COUNT; i++) {
+        char cell[40];
+        snprintf(cell, sizeof cell, "%-16s%9" PRIu32, st[i].name, st[i].value);
+        put_cell(r, 1 + i % 11, (i / 11) * 26, cell);
+    }
+    for (int i = 0; i < CON_STATUS_ROWS; i++) {
+        fill_row(rows[i], r[i]);
+    }
+}
+
+void con_fmt_dx_label(char *out, size_t cap, const char *link_desc)
+{
+    char t[CON_COLS * 2];
+    snprintf(t, sizeof t, "-- DX / INTERFACE: %s ", link_desc != NULL ? link_desc : "?");
+    size_t n = strlen(t);
+    while (n < CON_COLS && n + 1 < sizeof t) {
+        t[n++] = '-';
+    }
+    t[n < CON_COLS ? n : CON_COLS] = '\0';
+    (void)txt_copy(out, cap, t);
 }
 
 /* ---- alert display area ---- */
@@ -241,13 +279,16 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
     } else {
         snprintf(r[0], sizeof r[0], "DX OFF");
     }
+    (void)link_desc;     /* named on the label row (con_fmt_dx_label) */
     if (!have_snap) {
-        snprintf(r[1], sizeof r[1], "LINK ?   %s", link_desc != NULL ? link_desc : "");
+        snprintf(r[1], sizeof r[1], "LINK ?");
     } else {
         const proto_counters_t *p = &s->proto;
-        snprintf(r[1], sizeof r[1], "LINK %-8s  OUTPUT %s (0x%04X)   %s",
+        snprintf(r[1], sizeof r[1],
+                 "LINK %-8s  OUTPUT %s (0x%04X)   ATTN RX 1:%" PRIu32 " 2:%" PRIu32
+                 " 4:%" PRIu32 "  TX 1:%" PRIu32,
                  proto_link_name(s->link), selection_name(s->data_id), (unsigned)s->data_id,
-                 link_desc != NULL ? link_desc : "");
+                 p->attn1_received, p->attn2_received, p->attn4_received, p->attn1_sent);
         snprintf(r[2], sizeof r[2],
                  "SENT att %" PRIu32 " nav %" PRIu32 " t&s %" PRIu32 " test %" PRIu32
                  "  RECEIVED test %" PRIu32 " select %" PRIu32 "  NAK rx %" PRIu32
@@ -256,13 +297,16 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
                  p->msgs_sent[MSG_TYPE_TIME_STATUS], p->msgs_sent[MSG_TYPE_TEST],
                  p->msgs_received[MSG_TYPE_TEST], p->msgs_received[MSG_TYPE_SELECT],
                  p->naks_received, p->naks_sent);
-        /* the word driver counts the bytes resynchronisation discarded */
+        /* every anomaly, compactly (SHOW LINK names them in full); the word
+         * driver counts the bytes resynchronisation discarded */
         uint32_t link_err = s->pio.link_errors > p->link_errors ? s->pio.link_errors
                                                                 : p->link_errors;
         snprintf(r[3], sizeof r[3],
-                 "RETRANSMITTED %" PRIu32 "  DROPPED %" PRIu32 "  TIMEOUTS %" PRIu32
-                 "  LINK ERRORS %" PRIu32 "  PROTOCOL ERRORS %" PRIu32,
-                 p->retransmissions, p->drops, p->timeouts, link_err, p->protocol_errors);
+                 "RETX %" PRIu32 " DROP %" PRIu32 " TMO %" PRIu32 " ABRT %" PRIu32
+                 " REPL %" PRIu32 "  ERR link %" PRIu32 " proto %" PRIu32 " stray %" PRIu32
+                 " >32 %" PRIu32 " ign %" PRIu32,
+                 p->retransmissions, p->drops, p->timeouts, p->aborted, p->replaced,
+                 link_err, p->protocol_errors, p->stray_data, p->excess_words, p->ignored);
     }
     for (int i = 0; i < 4; i++) {
         fill_row(rows[i], r[i]);
@@ -338,4 +382,16 @@ void con_fmt_status_line(char *out, size_t cap, const ins_snapshot_t *s,
              gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
              m->pitch_deg, m->lat_rad * RAD2DEG, m->lon_rad * RAD2DEG,
              proto_link_name(s->link), dxs, (unsigned)s->status);
+}
+
+void con_fmt_link_counters(char *out, size_t cap, const proto_counters_t *p,
+                           const pio_counters_t *io)
+{
+    linkstat_t st[LINKSTAT_COUNT];
+    linkstat_list(p, io, st);
+    size_t k = (size_t)snprintf(out, cap, "link counters:");
+    for (int i = 0; i < LINKSTAT_COUNT && k < cap; i++) {
+        k += (size_t)snprintf(out + k, cap - k, "%s %s %" PRIu32, i > 0 ? "," : "", st[i].name,
+                              st[i].value);
+    }
 }

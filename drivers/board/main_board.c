@@ -32,6 +32,7 @@
 #include "board.h"
 #include "cmd.h"
 #include "con.h"
+#include "linkstat.h"
 #include "evt.h"
 #include "exec.h"
 #include "ins.h"
@@ -307,6 +308,13 @@ static void print_stats(void)
                      (unsigned long)pc->naks_received, (unsigned long)pc->naks_sent,
                      (unsigned long)pc->timeouts, (unsigned long)pc->retransmissions,
                      (unsigned long)pc->drops, (unsigned long)io->tx_overflow);
+    linkstat_t st[LINKSTAT_COUNT];    /* piece by piece: no line buffer in RAM */
+    linkstat_list(pc, io, st);
+    board_con_printf("link counters:");
+    for (int i = 0; i < LINKSTAT_COUNT; i++) {
+        board_con_printf("%s %s %lu", i > 0 ? "," : "", st[i].name, (unsigned long)st[i].value);
+    }
+    board_con_printf("\n");
     board_con_printf("queues: events dropped %lu, trace dropped %lu, console input dropped "
                      "%lu\n",
                      (unsigned long)evt_dropped(), (unsigned long)ins_trace_dropped(),

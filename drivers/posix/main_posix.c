@@ -22,6 +22,7 @@
 #include "bit.h"
 #include "cmd.h"
 #include "con.h"
+#include "con_screen.h"
 #include "dx_posix.h"
 #include "evt.h"
 #include "exec.h"
@@ -287,6 +288,9 @@ static void print_stats(void)
             io->rx_words, io->tx_words, io->link_errors, pc->protocol_errors,
             pc->naks_received, pc->naks_sent, pc->timeouts, pc->retransmissions,
             pc->drops, io->tx_overflow);
+    char counters[1024];
+    con_fmt_link_counters(counters, sizeof counters, pc, io);
+    fprintf(stderr, "%s\n", counters);
     fprintf(stderr, "queues: events dropped %u, trace dropped %u\n", evt_dropped(),
             ins_trace_dropped());
 }

@@ -3,6 +3,7 @@
  * SHOW ALL / RESUME; the once-per-second refresh; a smaller terminal; and
  * the console driven by keys: a SET / ENTER round trip. */
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -10,6 +11,7 @@
 #include "con_edit.h"
 #include "con_screen.h"
 #include "con_testkit.h"
+#include "linkstat.h"
 #include "msg.h"
 #include "simtime.h"
 
@@ -174,6 +176,51 @@ static void test_show_all(void)
     CHECK_NEAR(con_param_value(&s, PARAM_ROLL_AMP), 13.4, 0.0);
     has(r[1 + PARAM_ROLL_AMP % 10], "ROLL_AMP");
     has(r[1 + PARAM_ROLL_AMP % 10], "13.4 DEG");
+    /* three columns of 26: a unit of five characters ("RAD/S") ends before
+     * the next column starts (issue 9 item 8) */
+    for (int i = 0; i < PARAM_COUNT; i++) {
+        const param_info_t *pi = param_info((param_id_t)i);
+        const char *row = r[1 + i % 10];
+        int col = (i / 10) * 26;
+        CHECK(strncmp(row + col, pi->name, strlen(pi->name)) == 0);
+        const char *u = strstr(row + col, pi->unit);
+        if (pi->unit[0] != '\0') {
+            CHECK(u != NULL && u + strlen(pi->unit) <= row + col + 26);
+        }
+        if (col > 0) {
+            CHECK_EQ(row[col - 1], ' ');
+        }
+    }
+}
+
+static void test_show_link(void)
+{
+    ins_snapshot_t s;
+    snap_fill(&s);
+    s.proto.stray_data = 21;
+    s.proto.excess_words = 22;
+    s.proto.ignored = 23;
+    s.proto.aborted = 24;
+    s.proto.replaced = 25;
+    s.proto.attn4_received = 26;
+    char r[CON_STATUS_ROWS][CON_COLS + 1];
+    con_fmt_show_link(r, &s);
+    has(r[0], "LINK ENABLED, OUTPUT 0x0003");
+    const char *want[] = {"STRAY DATA", "WORDS BEYOND 32", "IGNORED DISABLED", "ABORTED",
+                          "REPLACED", "ATTN4 RX"};
+    const unsigned val[] = {21, 22, 23, 24, 25, 26};
+    for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+        bool found = false;
+        for (int i = 1; i < CON_STATUS_ROWS && !found; i++) {
+            const char *p = strstr(r[i], want[k]);
+            found = p != NULL && strtoul(p + LINKSTAT_NAME_MAX, NULL, 10) == val[k];
+        }
+        if (!found) {
+            tcheck_fail(__FILE__, __LINE__, "%s %u not on the SHOW LINK page", want[k], val[k]);
+        } else {
+            tcheck_pass();
+        }
+    }
 }
 
 static void test_dx_link_area(void)
@@ -187,13 +234,29 @@ static void test_dx_link_area(void)
     has(r[0], "DX OFF");
     has(r[1], "LINK ENABLED");
     has(r[1], "OUTPUT ATT+NAV (0x0003)");
-    has(r[1], "pty /dev/pts/3");
+    has(r[1], "ATTN RX 1:0 2:0 4:0  TX 1:0");
     has(r[2], "SENT att 1001 nav 62 t&s 3 test 1");
     has(r[2], "RECEIVED test 1 select 2");
-    has(r[3], "RETRANSMITTED 7");
-    has(r[3], "DROPPED 1");
-    has(r[3], "LINK ERRORS 9");
-    has(r[3], "PROTOCOL ERRORS 4");
+    has(r[3], "RETX 7 DROP 1 TMO 5 ABRT 0 REPL 0");
+    has(r[3], "ERR link 9 proto 4 stray 0 >32 0 ign 0");
+    /* every anomaly of interface.md 1.1 is on this line (issue 9 item 4) */
+    s.proto.aborted = 11;
+    s.proto.replaced = 12;
+    s.proto.stray_data = 13;
+    s.proto.excess_words = 14;
+    s.proto.ignored = 15;
+    s.proto.attn1_received = 16;
+    s.proto.attn2_received = 17;
+    s.proto.attn4_received = 18;
+    con_fmt_dx_link(r, &s, true, &w, "pty /dev/pts/3");
+    has(r[1], "ATTN RX 1:16 2:17 4:18");
+    has(r[3], "ABRT 11 REPL 12");
+    has(r[3], "stray 13 >32 14 ign 15");
+    /* the channel is named on the area's label row */
+    char label[CON_COLS + 1];
+    con_fmt_dx_label(label, sizeof label, "pty /dev/pts/3 <- /tmp/ins.pty");
+    has(label, "-- DX / INTERFACE: pty /dev/pts/3 <- /tmp/ins.pty --");
+    CHECK_EQ(strlen(label), (size_t)CON_COLS);
     w.state = DX_STATE_ON;
     strcpy(w.name, "run1.csv");
     w.records = 40;
@@ -237,7 +300,7 @@ static void test_console_screen(void)
     has(kit_drawn.row[CON_INPUT_LABEL_ROW], "-- INPUT");
     has(kit_drawn.row[CON_ALERT_LABEL_ROW], "-- ALERT");
     has(kit_drawn.row[CON_ALERT_ROW], "Parameter Initialization Complete");
-    has(kit_drawn.row[CON_DX_LABEL_ROW], "-- DX / INTERFACE");
+    has(kit_drawn.row[CON_DX_LABEL_ROW], "-- DX / INTERFACE: ");
     has(kit_drawn.row[CON_DX_ROW], "DX OFF");
     has(kit_drawn.row[CON_LINK_ROW], "LINK DOWN");
     CHECK_EQ(kit_drawn.cur_row, CON_INPUT_ROW);
@@ -281,6 +344,16 @@ static void test_console_screen(void)
     has(kit_drawn.row[1 + PARAM_ROLL_AMP % 10], "ROLL_AMP");
     kit_run(800);                       /* stays while time passes */
     has(kit_drawn.row[0], "ALL PARAMETERS");
+    kit_type("RESUME");
+    kit_key(CON_KEY_ENTER);
+    kit_run(3);
+    has(kit_drawn.row[0], "GMT ");
+    /* SHOW LINK likewise */
+    kit_type("SHOW LINK");
+    kit_key(CON_KEY_ENTER);
+    kit_run(3);
+    has(kit_drawn.row[0], "LINK DOWN, OUTPUT 0x0000");
+    has(kit_drawn.row[1 + 18 % 11], "ATTN1 RX");
     kit_type("RESUME");
     kit_key(CON_KEY_ENTER);
     kit_run(3);
@@ -339,6 +412,7 @@ int main(void)
     test_status_area();
     test_latlon();
     test_show_all();
+    test_show_link();
     test_dx_link_area();
     test_input_row();
     test_console_screen();
