@@ -40,6 +40,10 @@ typedef struct {
     const char *dataset_name;    /* parameter file name as given, NULL = defaults */
     const char *link_desc;       /* port_link_describe() */
     bool status_lines;           /* lines mode: the status once per second */
+    /* Input from a pipe or a file, not a person: a line the command queue
+     * cannot take now waits (and the input with it) instead of being
+     * refused, so that a piped script loses nothing. */
+    bool input_waits;
 } con_cfg_t;
 
 typedef struct {
@@ -51,6 +55,8 @@ typedef struct {
     con_screen_t scr;
     bool show_all;
     bool show_link;             /* SHOW LINK page (RESUME ends it) */
+    bool have_held;              /* input_waits: a line waiting for room */
+    char held[CON_EDIT_MAX + 1];
     bool have_snap;
     ins_snapshot_t snap;
     bool snap_wanted;            /* a snapshot was requested and not yet used */

@@ -103,6 +103,7 @@ typedef struct {
     int code;             /* PARAM_E_* */
     char name[32];        /* the parameter (or the text) at fault */
     double value;         /* the value, for PARAM_E_RANGE */
+    bool beyond;          /* PARAM_E_RANGE: a number no double holds (value unset) */
 } param_file_error_t;
 
 /* Parse a whole parameter file held in memory. SEA_STATE is applied first,

@@ -13,8 +13,11 @@
  * tabs, CR and LF and folding letters to upper case.
  * Returns the length written, or -ENOSPC if it does not fit. */
 int txt_normalize(const char *src, size_t n, char *dst, size_t cap);
-/* Parse a whole decimal number: [+|-] digits [. digits] | [+|-] . digits.
- * No exponent, no hex, no inf/nan. Returns 0 or -EINVAL. */
+/* Parse a whole decimal number: [+|-] digits [. digits] | [+|-] . digits,
+ * optionally followed by an exponent e|E [+|-] digits (a number the
+ * operator writes as 1e3 is a number). No hex, no inf/nan. Returns 0,
+ * -EINVAL (not a number) or -ERANGE (a number no double holds: beyond
+ * 1.8e308, or a non-zero value below 2.2e-308). */
 int txt_parse_number(const char *s, size_t n, double *out);
 /* True if s begins with the given (upper case) prefix. */
 bool txt_starts(const char *s, const char *prefix);

@@ -8,6 +8,7 @@
  * reason (evt name / value / text) and changes nothing. */
 #include "cmd.h"
 
+#include <errno.h>
 #include <string.h>
 
 #include "alert.h"
@@ -192,12 +193,14 @@ static int take_number(const char **s, double *v)
     return 0;
 }
 
-/* The whole rest s is one number. */
+/* The whole rest s is one number. Returns 0, -EINVAL or -ERANGE (a
+ * number beyond what a double holds). */
 static int whole_number(const char *s, double *v)
 {
     size_t n = strlen(s);
-    return n > 0 && txt_parse_number(s, n, v) == 0 ? 0 : -1;
+    return n > 0 ? txt_parse_number(s, n, v) : -EINVAL;
 }
+
 
 static int take(const char **s, const char *word)
 {
@@ -225,6 +228,19 @@ static void range_text(why_t *w, const char *lead, double lo, double hi,
         sb_ch(&b, ' ');
         sb_str(&b, unit);
     }
+}
+
+/* "<literal> out of range [lo, hi] unit": a number no double holds is out
+ * of every range, and says so (not "not a number"). */
+static void beyond_text(why_t *w, const char *literal, double lo, double hi, bool hi_open,
+                        const char *unit)
+{
+    char lead[EVT_TEXT_LEN];
+    sb_t b;
+    sb_init(&b, lead, sizeof lead);
+    sb_str(&b, literal);
+    sb_str(&b, " out of range");
+    range_text(w, lead, lo, hi, hi_open, unit);
 }
 
 /* s is NAME=VALUE: NAME into name (cap bytes) and into the alert's name,
@@ -267,7 +283,12 @@ static int cmd_set(const char *s, why_t *w)
         return ALERT_INVALID_SET;
     }
     double v;
-    if (whole_number(rhs, &v) != 0) {
+    int nr = whole_number(rhs, &v);
+    if (nr == -ERANGE) {
+        beyond_text(w, rhs, pi->min, pi->max, false, pi->unit);
+        return ALERT_INVALID_SET;
+    }
+    if (nr != 0) {
         why_text(w, "value not a number");
         return ALERT_INVALID_SET;
     }
@@ -334,7 +355,15 @@ static int cmd_fault(const char *s, why_t *w)
         return 0;
     }
     double v;
-    if (whole_number(rhs, &v) != 0) {
+    int nr = whole_number(rhs, &v);
+    if (nr == -ERANGE) {
+        double lo, hi;
+        bool open;
+        msg_enc_range(msg_field(ids[0])->enc, &lo, &hi, &open);
+        beyond_text(w, rhs, lo, hi, open, NULL);
+        return ALERT_INVALID_FAULT;
+    }
+    if (nr != 0) {
         why_text(w, "value not a number or OFF");
         return ALERT_INVALID_FAULT;
     }

@@ -309,6 +309,11 @@ int con_submit(con_t *c, const char *line)
         return submit_stopped(c, line);
     }
     int rc = ins_submit_line(line);
+    if (rc == -ENOSPC && c->cfg.input_waits) {
+        txt_copy(c->held, sizeof c->held, line);   /* retried by con_poll_input */
+        c->have_held = true;
+        return 0;
+    }
     if (rc != 0) {
         c->lines_refused++;
         con_notice(c, "command queue full: line refused, type it again");
@@ -353,7 +358,7 @@ void con_key(con_t *c, int key, uint64_t now_ns)
             }
             (void)con_submit(c, line);
         }
-    } else if (r == CON_EDIT_REFUSED && screen_mode(c) && c->port->bell != NULL) {
+    } else if (r == CON_EDIT_REFUSED && c->port->bell != NULL) {
         c->port->bell();
     }
     c->input_dirty = true;
@@ -361,11 +366,19 @@ void con_key(con_t *c, int key, uint64_t now_ns)
 
 void con_poll_input(con_t *c, uint64_t now_ns)
 {
+    if (c->have_held) {
+        if (ins_submit_line(c->held) != 0) {
+            return;              /* still no room: read nothing more yet */
+        }
+        c->have_held = false;
+        c->lines_submitted++;
+    }
     if (c->port == NULL || c->port->getkey == NULL || c->eof) {
         return;
     }
-    /* bounded: a pasted burst is taken over a few steps */
-    for (int i = 0; i < 512; i++) {
+    /* bounded: a pasted burst is taken over a few steps; a held line
+     * stops the reading until the frame has made room */
+    for (int i = 0; i < 512 && !c->have_held; i++) {
         int k = c->port->getkey();
         if (k == CON_KEY_NONE) {
             break;
@@ -507,15 +520,16 @@ void con_step(con_t *c, uint64_t now_ns)
         c->next_snap_ns = now_ns + CON_STATUS_PERIOD_NS;
     }
     dx_write_out(c, false, now_ns);
-    if (!screen_mode(c)) {
-        return;
-    }
+    /* every console rings: the screen's beep, a line console's BEL */
     if (now_ns < c->bell_until_ns && now_ns >= c->next_bell_ns) {
-        if (c->port->bell != NULL) {
+        if (c->port != NULL && c->port->bell != NULL) {
             c->port->bell();
         }
         c->bells++;
         c->next_bell_ns = now_ns + CON_BELL_PERIOD_NS;
+    }
+    if (!screen_mode(c)) {
+        return;
     }
     render(c);
     if (c->scr.dirty != 0 || c->input_dirty) {

@@ -220,7 +220,9 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
         }
     }
     if (rc != 0) {
-        if (perr->code == PARAM_E_RANGE || perr->code == PARAM_E_SEA) {
+        if (perr->beyond) {
+            evt_alert(ALERT_INVALID_SET, perr->name, "out of range (beyond a double)");
+        } else if (perr->code == PARAM_E_RANGE || perr->code == PARAM_E_SEA) {
             evt_alert_value(ALERT_INVALID_SET, perr->name, perr->value);
         } else {
             evt_alert(ALERT_INVALID_SET, perr->name, param_strerror(perr->code));

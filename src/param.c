@@ -225,7 +225,14 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
         return PARAM_E_NAME;
     }
     const char *num = eq + 1;
-    if (txt_parse_number(num, strlen(num), value) != 0) {
+    int nr = txt_parse_number(num, strlen(num), value);
+    if (nr == -ERANGE) {
+        /* a number, but beyond what a double holds: out of every range */
+        err->value = 0.0;
+        err->beyond = true;
+        return pid == PARAM_SEA_STATE ? PARAM_E_SEA : PARAM_E_RANGE;
+    }
+    if (nr != 0) {
         return PARAM_E_NUMBER;
     }
     err->value = *value;

@@ -2,6 +2,7 @@
 #include "txt.h"
 
 #include <errno.h>
+#include <float.h>
 #include <stdint.h>
 
 int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
@@ -26,6 +27,30 @@ int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
     }
     dst[k] = '\0';
     return (int)k;
+}
+
+/* 10^(2^k), k = 0..8: exact up to 1e16, correctly rounded beyond */
+static const double k_p10_bin[] = {1e1, 1e2, 1e4, 1e8, 1e16, 1e32, 1e64, 1e128, 1e256};
+
+static const double k_p10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8,
+                               1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                               1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+/* v * 10^scale: one exact power (one rounding: correctly rounded for an
+ * exact v) up to 10^22, else by binary powers, one rounding a factor. */
+static double scale10(double v, int scale)
+{
+    if (scale >= -22 && scale <= 22) {
+        return scale < 0 ? v / k_p10[-scale] : v * k_p10[scale];
+    }
+    bool down = scale < 0;
+    unsigned e = (unsigned)(down ? -scale : scale);
+    for (unsigned k = 0; e != 0u && k < sizeof k_p10_bin / sizeof k_p10_bin[0]; k++, e >>= 1) {
+        if (e & 1u) {
+            v = down ? v / k_p10_bin[k] : v * k_p10_bin[k];
+        }
+    }
+    return v;
 }
 
 int txt_parse_number(const char *s, size_t n, double *out)
@@ -53,6 +78,9 @@ int txt_parse_number(const char *s, size_t n, double *out)
             dot = true;
             continue;
         }
+        if (c == 'e' || c == 'E') {
+            break;
+        }
         if (c < '0' || c > '9') {
             return -EINVAL;
         }
@@ -72,19 +100,37 @@ int txt_parse_number(const char *s, size_t n, double *out)
     if (digits == 0) {
         return -EINVAL;
     }
-    double v = (double)mant;
-    static const double p10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8,
-                                 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    while (scale < 0) {
-        int k = -scale > 22 ? 22 : -scale;
-        v /= p10[k];
-        scale += k;
+    if (i < n) {
+        /* an exponent: e or E, an optional sign, at least one digit */
+        i++;
+        bool eneg = false;
+        if (i < n && (s[i] == '+' || s[i] == '-')) {
+            eneg = s[i] == '-';
+            i++;
+        }
+        if (i == n) {
+            return -EINVAL;
+        }
+        long ex = 0;
+        for (; i < n; i++) {
+            if (s[i] < '0' || s[i] > '9') {
+                return -EINVAL;
+            }
+            if (ex < 100000) {
+                ex = ex * 10 + (s[i] - '0');
+            }
+        }
+        long total = (long)scale + (eneg ? -ex : ex);
+        if (mant != 0 && (total > 400 || total < -400)) {
+            return -ERANGE;      /* certainly beyond a double, either way */
+        }
+        scale = (int)total;
     }
-    while (scale > 0) {
-        int k = scale > 22 ? 22 : scale;
-        v *= p10[k];
-        scale -= k;
+    double v = scale10((double)mant, scale);
+    /* a number, but one no double holds: too large, or a non-zero value
+     * that underflows (below the smallest normal double) */
+    if (mant != 0 && (v > DBL_MAX || v < DBL_MIN)) {
+        return -ERANGE;
     }
     *out = neg ? -v : v;
     return 0;

@@ -133,6 +133,12 @@ static int uc_write_line(const char *line)
     return 0;
 }
 
+/* UART0 is a terminal: BEL rings it (an alert: 2 s, about four a second) */
+static void uc_bell(void)
+{
+    board_con_write("\a", 1);
+}
+
 static const port_con_t k_uart0 = {
     .name = "uart0",
     .screen = false,
@@ -142,7 +148,7 @@ static const port_con_t k_uart0 = {
     .write_line = uc_write_line,
     .size = NULL,
     .draw = NULL,
-    .bell = NULL,
+    .bell = uc_bell,
 };
 
 const port_con_t *port_con_lines(void)

@@ -6,7 +6,10 @@
  * O_NONBLOCK, which would change the file description the shell shares.
  * Keys: '\n' or '\r' ends a line ("\r\n" counts once), BS/DEL erase, ESC
  * (0x1b) shows the next alert, a tab is a blank; other control bytes are
- * ignored. End of input stops the reading, not the program. */
+ * ignored. End of input stops the reading, not the program.
+ * The bell (an alert rings for 2 s, about four times a second; a refused
+ * key once) is BEL (0x07) on stdout when stdout is a terminal; a file or a
+ * pipe gets none, so that logs stay plain lines. */
 #include <errno.h>
 #include <poll.h>
 #include <stdio.h>
@@ -18,13 +21,23 @@ static unsigned char s_buf[512];
 static size_t s_n, s_pos;
 static int s_eof;
 static bool s_last_cr;
+static bool s_tty_out;
 
 static int hl_open(void)
 {
     s_n = s_pos = 0;
     s_eof = 0;
     s_last_cr = false;
+    s_tty_out = isatty(STDOUT_FILENO) != 0;
     return 0;
+}
+
+static void hl_bell(void)
+{
+    if (s_tty_out) {
+        (void)fputc('\a', stdout);
+        (void)fflush(stdout);
+    }
 }
 
 static void hl_close(void)
@@ -88,7 +101,7 @@ static const port_con_t k_headless = {
     .write_line = hl_write_line,
     .size = NULL,
     .draw = NULL,
-    .bell = NULL,
+    .bell = hl_bell,
 };
 
 const port_con_t *port_con_lines(void)

@@ -432,7 +432,12 @@ int main(int argc, char **argv)
         }
         if (perr.code == PARAM_E_RANGE) {
             const param_info_t *pi = param_info((param_id_t)param_lookup(perr.name));
-            fprintf(stderr, " (%.10g not in [%g, %g])", perr.value, pi->min, pi->max);
+            if (perr.beyond) {
+                fprintf(stderr, " (a number beyond what a double holds, not in [%g, %g])",
+                        pi->min, pi->max);
+            } else {
+                fprintf(stderr, " (%.10g not in [%g, %g])", perr.value, pi->min, pi->max);
+            }
         }
         fprintf(stderr, "\nins: Invalid Set Parameter Change Request: the simulation does not start\n");
         free(ptext);
@@ -504,6 +509,7 @@ int main(int argc, char **argv)
         .dataset_name = o.params,
         .link_desc = port_link_describe(),
         .status_lines = !o.virtual_time && !o.quiet,
+        .input_waits = isatty(STDIN_FILENO) == 0,   /* a pipe or a file: lose no line */
     };
     rc = -ENOTTY;
     if (!o.headless && port_con_screen() != NULL && isatty(STDIN_FILENO) &&

@@ -46,6 +46,9 @@ check "the ship turned from 45 to 50 degrees" \
 check "the last status line (end)" grep -Eq " t=5\.00 .*\(end\)$" "$tmp/turn"
 check "the console's summary" \
     grep -q "^console: uart0; lines submitted 7, refused 0; alerts raised 5," "$tmp/turn"
+# the line console rings: BEL for 2 s at about four a second after an alert
+bells=$(tr -cd '\a' <"$tmp/turn.raw" | wc -c)
+check "the bell rang after the alerts ($bells BEL)" test "$bells" -ge 8
 csv="$tmp/dx/run1.csv"
 check "the DX file is on the host, named in lower case" test -s "$csv"
 check "DX: header" bash -c "head -1 '$csv' | grep -qx 'gmt,sim_time_s,event,name,value'"

@@ -29,7 +29,7 @@ if ! command -v "$QEMU" >/dev/null 2>&1; then
 fi
 
 # qemu_run ELF CONSOLE_FILE UART1_SPEC ARGS -> $qemu_rc; the console (UART0)
-# without carriage returns in CONSOLE_FILE.
+# without carriage returns and bells (BEL, counted in CONSOLE_FILE.raw)
 qemu_run() {
     local elf=$1 out=$2 uart1=$3 args=$4
     timeout "${BOARD_TIMEOUT:-300}" "$QEMU" -M mps2-an385 -nodefaults -nic none -display none \
@@ -37,7 +37,7 @@ qemu_run() {
         -serial "file:$out.raw" -serial "$uart1" \
         -kernel "$elf" -append "$args" 2>"$out.qemu"
     qemu_rc=$?
-    tr -d '\r' <"$out.raw" >"$out"
+    tr -d '\r\a' <"$out.raw" >"$out"
 }
 
 # qemu_run_input INPUT ELF CONSOLE_FILE UART1_SPEC ARGS -> $qemu_rc: as
@@ -51,7 +51,7 @@ qemu_run_input() {
         -semihosting-config enable=on,target=native \
         -serial stdio -serial "$uart1" -kernel "$elf" -append "$args" 2>"$out.qemu" >"$out.raw"
     qemu_rc=${PIPESTATUS[1]}
-    tr -d '\r' <"$out.raw" >"$out"
+    tr -d '\r\a' <"$out.raw" >"$out"
 }
 
 # qemu_start_pty ELF CONSOLE_FILE ARGS: QEMU in the background, in real time,
@@ -95,5 +95,5 @@ qemu_wait() {
     fi
     wait "$qemu_pid"
     qemu_rc=$?
-    tr -d '\r' <"$out.raw" >"$out"
+    tr -d '\r\a' <"$out.raw" >"$out"
 }

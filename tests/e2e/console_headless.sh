@@ -90,4 +90,49 @@ set -e
 [[ $rc3 == 2 ]] || fail "a missing DX directory gave exit $rc3, want 2"
 need 'dx-dir .*No such file or directory' "$tmp/bad3.err"
 "$INS_BIN" --help | grep -q -- '--headless' || fail "--help lacks --headless"
+
+# 5. a piped script loses nothing: 3000 lines faster than 4 a frame; the
+# console waits for room in the command queue instead of refusing
+for i in $(seq 3000); do echo "SHOW ROLL_AMP"; done >"$tmp/many.txt"
+"$INS_BIN" --headless --quiet --duration 6 <"$tmp/many.txt" >"$tmp/many.out" 2>"$tmp/many.err" ||
+    fail "piped run: exit $?"
+n=$(grep -c ' ROLL_AMP = [0-9.]* DEG$' "$tmp/many.out" || true)
+(( n == 3000 )) || fail "3000 piped lines gave $n answers"
+need '^console: headless; lines submitted 3000, refused 0;' "$tmp/many.err"
+! grep -q 'command queue full' "$tmp/many.out" || fail "a piped line was refused"
+
+# 6. the bell on a line console that is a terminal: BEL (0x07) for 2 s at
+# about four a second after an alert; none when stdout is a file (above)
+! grep -q $'\a' "$tmp/out" || fail "BEL written to a file"
+command -v python3 >/dev/null || fail "python3 is needed for the terminal case"
+python3 - "$INS_BIN" <<'PY' || fail "bell on a terminal"
+import os, pty, select, subprocess, sys, time
+ins = sys.argv[1]
+master, slave = pty.openpty()
+p = subprocess.Popen([ins, "--headless", "--quiet", "--duration", "4"],
+                     stdin=subprocess.PIPE, stdout=slave, stderr=subprocess.DEVNULL)
+os.close(slave)
+time.sleep(0.5)
+p.stdin.write(b"bogus\n")                      # Invalid Entry: an alert
+p.stdin.flush()
+out = b""
+end = time.monotonic() + 6
+while time.monotonic() < end:
+    r, _, _ = select.select([master], [], [], 0.2)
+    if r:
+        try:
+            out += os.read(master, 4096)
+        except OSError:
+            break
+    elif p.poll() is not None:
+        break
+p.wait()
+# the start-up alerts ring too; count the bells after "Invalid Entry"
+tail = out[out.find(b"Invalid Entry"):]
+bells = tail.count(b"\a")
+if not (5 <= bells <= 10):
+    print("FAIL: %d BEL after the alert (want about 8 in 2 s)" % bells)
+    sys.exit(1)
+print("ok: %d BEL in 2 s after the alert" % bells)
+PY
 echo "console_headless: ok"

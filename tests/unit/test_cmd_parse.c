@@ -42,7 +42,10 @@ static const case_t k_cases[] = {
     {"SET = 10", ALERT_INVALID_SET},
     {"SET", ALERT_INVALID_SET},
     {"SET ROLL_AMP = abc", ALERT_INVALID_SET},
-    {"SET ROLL_AMP = 1e1", ALERT_INVALID_SET},
+    {"SET ROLL_AMP = 1e1", OK},                   /* 10: an exponent is a number */
+    {"SET ROLL_AMP = 1e308", ALERT_INVALID_SET},  /* a number, out of range */
+    {"SET ROLL_AMP = 1e-400", ALERT_INVALID_SET}, /* a number no double holds */
+    {"SET ROLL_AMP = 1e", ALERT_INVALID_SET},
     {"SET ROLL_AMP = 1.2.3", ALERT_INVALID_SET},
     {"SET ROLL_AMP = ", ALERT_INVALID_SET},
     {"SET ROLL_AMP = 5 DEG", ALERT_INVALID_SET},

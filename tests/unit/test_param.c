@@ -374,7 +374,12 @@ static void test_file_errors(void)
     /* bad numbers */
     expect_error("LIST = 0\nROLL_AMP = 5x\n", PARAM_E_NUMBER, 2, "ROLL_AMP");
     expect_error("ROLL_AMP =\n", PARAM_E_NUMBER, 1, "ROLL_AMP");
-    expect_error("ROLL_AMP = 1e1\n", PARAM_E_NUMBER, 1, "ROLL_AMP");
+    expect_error("ROLL_AMP = 1e\n", PARAM_E_NUMBER, 1, "ROLL_AMP");
+    /* numbers, out of range (not "not a number"), however large or small */
+    expect_error("ROLL_AMP = 1e308\n", PARAM_E_RANGE, 1, "ROLL_AMP");
+    expect_error("ROLL_AMP = 1e400\n", PARAM_E_RANGE, 1, "ROLL_AMP");
+    expect_error("ROLL_AMP = 1e-400\n", PARAM_E_RANGE, 1, "ROLL_AMP");
+    expect_error("SEA_STATE = 1e999\n", PARAM_E_SEA, 1, "SEA_STATE");
     expect_error("ROLL_AMP = 0x10\n", PARAM_E_NUMBER, 1, "ROLL_AMP");
     expect_error("ROLL_AMP = 1.2.3\n", PARAM_E_NUMBER, 1, "ROLL_AMP");
     expect_error("ROLL_AMP == 5\n", PARAM_E_NUMBER, 1, "ROLL_AMP");

@@ -99,8 +99,29 @@ static void test_numbers(void)
     check_bad("-");
     check_bad(".");
     check_bad("+.");
-    check_bad("1e3");
-    check_bad("1E3");
+    /* an exponent: the operator's 1e3 is a number (issue 9 item 8) */
+    check_num("1e3", 1000.0);
+    check_num("1E3", 1000.0);
+    check_num("2.5e1", 25.0);
+    check_num("-2.5E-1", -0.25);
+    check_num("1e+2", 100.0);
+    check_num(".5e1", 5.0);
+    check_num("0e999999", 0.0);              /* zero is zero at any scale */
+    check_num("1e308", 1e308);
+    check_num("1e-307", 1e-307);
+    check_bad("1e");
+    check_bad("1e+");
+    check_bad("e5");
+    check_bad("1e5.5");
+    check_bad("1e5e5");
+    check_bad("1e 5");
+    /* numbers no double holds: -ERANGE, the value untouched */
+    const char *beyond[] = {"1e309", "-1e400", "1e-400", "1e-320", "123e99999999999", "1e-99999"};
+    for (size_t k = 0; k < sizeof beyond / sizeof beyond[0]; k++) {
+        double bv = -12345.0;
+        CHECK_EQ(txt_parse_number(beyond[k], strlen(beyond[k]), &bv), -ERANGE);
+        CHECK(bv == -12345.0);
+    }
     check_bad("0x10");
     check_bad("1.2.3");
     check_bad("--5");
