@@ -28,6 +28,8 @@ typedef struct {
     uint32_t trace_every;       /* frames between trace samples, 0 = off */
     bool ignore_bit;            /* start even if initial BIT failed */
     bool block_when_full;       /* virtual time: the frame waits for the background */
+    bool real_time;             /* frames follow the clock: the protocol measures
+                                 * how long the EC had when T_RESP expires */
 } ins_config_t;
 
 #define INS_E_PARAM (-4001)     /* parameter file error (see perr) */

@@ -50,6 +50,12 @@ typedef struct {
     uint32_t msgs_sent[8];      /* completed (ACKed) output transfers by type */
     uint32_t msgs_received[8];  /* accepted input messages by type */
     uint32_t words_sent, words_received;
+    /* T_RESP expiries of the INS's own SOM (no RTR), measured in real time
+     * from the moment the SOM was written to the link to the moment the
+     * INS gave up (real-time runs; 0 when nothing was measured) */
+    uint32_t tresp_rtr_n;
+    uint32_t tresp_rtr_min_us, tresp_rtr_max_us;
+    uint64_t tresp_rtr_sum_us;
 } proto_counters_t;
 
 /* What the protocol needs from the rest of the INS. */
@@ -60,6 +66,9 @@ typedef struct {
     int (*build)(void *ctx, uint8_t type, msg_buf_t *out);
     /* Send one word (the word driver, pio.h). Returns 0 or negative. */
     int (*send)(void *ctx, pio_kind_t kind, uint16_t word);
+    /* Real time in microseconds (any context), or NULL: then nothing is
+     * measured (virtual time, tests: results stay deterministic). */
+    uint64_t (*now_us)(void *ctx);
     void *ctx;
 } proto_hooks_t;
 

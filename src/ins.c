@@ -151,6 +151,12 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
     return 0;
 }
 
+static uint64_t clock_us(void *ctx)
+{
+    (void)ctx;
+    return port_clock_ns() / 1000u;
+}
+
 static int send_word(void *ctx, pio_kind_t kind, uint16_t word)
 {
     (void)ctx;
@@ -241,7 +247,8 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     }
 
     pio_init();
-    proto_hooks_t hooks = {.build = build_message, .send = send_word, .ctx = NULL};
+    proto_hooks_t hooks = {.build = build_message, .send = send_word,
+                           .now_us = cfg->real_time ? clock_us : NULL, .ctx = NULL};
     proto_init(&hooks);
     rtbit_init();
     cmd_init();

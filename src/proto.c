@@ -17,6 +17,7 @@
 #include "alert.h"
 #include "evt.h"
 #include "port_crit.h"
+#include "txt.h"
 
 typedef enum { IN_IDLE = 0, IN_RECEIVING } in_state_t;
 typedef enum { OUT_IDLE = 0, OUT_WAIT_RTR, OUT_WAIT_ACK } out_state_t;
@@ -50,6 +51,7 @@ typedef struct {
     bool out_test;             /* sent after SOTM */
     int out_attempt;           /* 0 first, 1 retransmission */
     uint64_t out_deadline;
+    uint64_t out_t0_us;        /* when the SOM/SOTM or the EOM went to the link */
     en_step_t en;
 
     bool pend[SLOT_COUNT];
@@ -192,11 +194,41 @@ static void disable(const char *cause)
 
 /* ---- output machine ---- */
 
+static uint64_t now_us(void)
+{
+    return P.h.now_us != NULL ? P.h.now_us(P.h.ctx) : 0u;
+}
+
 static void start_transfer(uint64_t frame)
 {
     send_ef(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM);
+    P.out_t0_us = now_us();
     P.out = OUT_WAIT_RTR;
     P.out_deadline = deadline(frame);
+}
+
+/* How long the EC had, in us, for the alert's detail and the counters;
+ * "" when nothing is measured. */
+static void measure_expiry(char *text, size_t cap)
+{
+    text[0] = '\0';
+    if (P.h.now_us == NULL) {
+        return;
+    }
+    uint64_t dt = now_us() - P.out_t0_us;
+    uint32_t us = dt > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)dt;
+    if (P.out == OUT_WAIT_RTR) {
+        if (P.c.tresp_rtr_n == 0 || us < P.c.tresp_rtr_min_us) {
+            P.c.tresp_rtr_min_us = us;
+        }
+        if (us > P.c.tresp_rtr_max_us) {
+            P.c.tresp_rtr_max_us = us;
+        }
+        P.c.tresp_rtr_n++;
+        P.c.tresp_rtr_sum_us += us;
+    }
+    size_t k = txt_fmt_uint(text, cap - 3, us);
+    txt_copy(text + k, cap - k, " us");
 }
 
 static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
@@ -301,6 +333,7 @@ static void on_rtr(uint64_t frame)
         send(PIO_DATA, P.out_msg.w[i]);
     }
     send_ef(PIO_EF_EOM);
+    P.out_t0_us = now_us();
     P.out = OUT_WAIT_ACK;
     P.out_deadline = deadline(frame);
 }
@@ -532,7 +565,10 @@ void proto_timers(uint64_t frame)
     }
     if (P.out != OUT_IDLE && frame >= P.out_deadline) {
         P.c.timeouts++;
-        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK", NULL);
+        char took[16];
+        measure_expiry(took, sizeof took);
+        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
+                  took[0] != '\0' ? took : NULL);
         output_failed(frame);
     }
 }

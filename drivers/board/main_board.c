@@ -315,6 +315,13 @@ static void print_stats(void)
         board_con_printf("%s %s %lu", i > 0 ? "," : "", st[i].name, (unsigned long)st[i].value);
     }
     board_con_printf("\n");
+    if (pc->tresp_rtr_n > 0) {
+        board_con_printf("link T_RESP (SOM written to the INS giving up, no RTR): %lu expiries, "
+                         "min %lu us, mean %.0f us, max %lu us\n",
+                         (unsigned long)pc->tresp_rtr_n, (unsigned long)pc->tresp_rtr_min_us,
+                         (double)pc->tresp_rtr_sum_us / (double)pc->tresp_rtr_n,
+                         (unsigned long)pc->tresp_rtr_max_us);
+    }
     board_con_printf("queues: events dropped %lu, trace dropped %lu, console input dropped "
                      "%lu\n",
                      (unsigned long)evt_dropped(), (unsigned long)ins_trace_dropped(),
@@ -400,6 +407,7 @@ int main(void)
     cfg.sea_state = o.sea_state;
     cfg.ignore_bit = o.ignore_bit != 0;
     cfg.block_when_full = false;    /* the frame is an interrupt: it never waits */
+    cfg.real_time = true;
     cfg.trace_every = o.trace_every;
     cfg.gmt0_ms = o.gmt0_ms;
     char *ptext = NULL;

@@ -291,6 +291,11 @@ static void print_stats(void)
     char counters[1024];
     con_fmt_link_counters(counters, sizeof counters, pc, io);
     fprintf(stderr, "%s\n", counters);
+    if (pc->tresp_rtr_n > 0) {
+        fprintf(stderr, "link T_RESP (SOM written to the INS giving up, no RTR): %u expiries, "
+                "min %u us, mean %.0f us, max %u us\n", pc->tresp_rtr_n, pc->tresp_rtr_min_us,
+                (double)pc->tresp_rtr_sum_us / (double)pc->tresp_rtr_n, pc->tresp_rtr_max_us);
+    }
     fprintf(stderr, "queues: events dropped %u, trace dropped %u\n", evt_dropped(),
             ins_trace_dropped());
 }
@@ -393,6 +398,7 @@ int main(int argc, char **argv)
     cfg.sea_state = o.sea_state;
     cfg.ignore_bit = o.ignore_bit != 0;
     cfg.block_when_full = o.virtual_time != 0;
+    cfg.real_time = o.virtual_time == 0;
     cfg.trace_every = o.trace != NULL ? (uint32_t)o.trace_every : 0;
     char *ptext = NULL;
     if (o.params != NULL) {

@@ -6,6 +6,7 @@ set(_board_tests
     boot_motion      # (a) boots, passes BIT, motion equals the host's
     link_pty         # UART1 through a pty: SOM in, NAK out
     ec_link          # (b) tools/ecsim enables and receives (skips without it)
+    tresp            # T_RESP from the SOM leaving, 210 transfers
     bit_failures     # (c) each BIT failure on the board as on the host
     hardfault        # the HardFault handler reports and exits 5
     console)         # UART0 line console: commands, alerts, QUIT

@@ -46,6 +46,7 @@ typedef struct {
     char text[80];          /* the SPEC as written */
     bool by_index;          /* WHEN is @N */
     uint32_t index;         /* N, 1-based */
+    uint32_t stride;        /* @N/S: transfers N, N+S, N+2S ... (1: N, N+1 ...) */
     uint32_t count;         /* K transfers / BYTES / WORDS / attempts */
     bool by_time;           /* WHEN is @T or @T1-T2/P */
     double t0_s;            /* seconds after the link was first enabled */

@@ -252,7 +252,8 @@ static ecsim_fault_t *index_fault(ecsim_t *ec, ecsim_fault_kind_t kind, uint32_t
 {
     for (int i = 0; i < ec->nfaults; i++) {
         ecsim_fault_t *f = &ec->fault[i];
-        if (f->kind == kind && f->by_index && no >= f->index && no - f->index < f->count) {
+        if (f->kind == kind && f->by_index && no >= f->index &&
+            (no - f->index) % f->stride == 0 && (no - f->index) / f->stride < f->count) {
             f->fired++;
             ec->faults_injected++;
             return f;

@@ -1,7 +1,8 @@
 /* ecsim_fault.c - the --fault SPEC syntax of tools/ecsim (docs/ecsim.md).
  *
  *   SPEC := NAME [ '@' WHEN ] [ ':' ARG ]
- *   WHEN := N                  the N-th transfer from the INS (1-based)
+ *   WHEN := N [ '/' S ]        the N-th transfer from the INS (1-based); with
+ *                              S, every S-th from N on (ARG K: K of them)
  *         | T                  seconds after the link was first enabled
  *         | T '-' T '/' T      from, to, every (repeated)
  *   T    := number 's' | number 'ms'
@@ -136,7 +137,7 @@ int ecsim_fault_parse(const char *spec, ecsim_fault_t *f, char *err, size_t errl
         uint32_t n;
         double t;
         /* an index is digits not followed by a time unit */
-        if (parse_uint(p, &e, &n) == 0 && (*e == '\0' || *e == ':')) {
+        if (parse_uint(p, &e, &n) == 0 && (*e == '\0' || *e == ':' || *e == '/')) {
             if (!index_kind(f->kind) || n == 0) {
                 snprintf(err, errlen, "'%s': %s takes @TIME (e.g. @2s), not a transfer number",
                          spec, k_names[kind]);
@@ -144,6 +145,13 @@ int ecsim_fault_parse(const char *spec, ecsim_fault_t *f, char *err, size_t errl
             }
             f->by_index = true;
             f->index = n;
+            f->stride = 1;
+            if (*e == '/' && (parse_uint(e + 1, &e, &f->stride) != 0 || f->stride == 0 ||
+                              (*e != '\0' && *e != ':'))) {
+                snprintf(err, errlen, "'%s': a stride is @N/S with S a positive whole number",
+                         spec);
+                return -1;
+            }
             p = e;
         } else if (parse_time(p, &e, &t) == 0) {
             if (!time_kind(f->kind)) {
