@@ -96,6 +96,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         lines++;
 
         ins_t before = *ins_state();
+        msg_faults_t faults_before = *cmd_faults();
+        cmd_dx_state_t dx_before = cmd_dx_state();
         param_stage_t ps = *cmd_param_stage();
         cmd_fault_stage_t fs = *cmd_fault_stage();
         evt_t e;
@@ -119,8 +121,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             check(alerts == 1 && first == rc);
             check(memcmp(&g->db, &before.db, sizeof g->db) == 0);
             check(memcmp(&g->motion.s, &before.motion.s, sizeof g->motion.s) == 0);
-            check(memcmp(&g->faults, &before.faults, sizeof g->faults) == 0);
-            check(g->dx == before.dx && g->tgr_ms == before.tgr_ms);
+            check(memcmp(cmd_faults(), &faults_before, sizeof faults_before) == 0);
+            check(cmd_dx_state() == dx_before && g->tgr_ms == before.tgr_ms);
             check(memcmp(cmd_param_stage(), &ps, sizeof ps) == 0);
             check(memcmp(cmd_fault_stage(), &fs, sizeof fs) == 0);
         } else {

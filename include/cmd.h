@@ -16,6 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "motion.h"
 #include "msg.h"
 #include "param.h"
 
@@ -26,13 +27,43 @@
 #define CMD_REPLY_ALL 1u           /* one parameter of SHOW ALL */
 #define CMD_REPLY_ECHO 2u          /* a script line being executed: text */
 
-/* Reset staging, the DX session and the script table (ins_init calls it). */
-void cmd_init(void);
+/* The frame-side DX state (STATUS bit 6): it follows what the DX writer
+ * achieved (dx.h). Owned here. */
+typedef enum { CMD_DX_OFF = 0, CMD_DX_ON, CMD_DX_ERROR } cmd_dx_state_t;
+
+/* What the commands change in the application, which owns that data (the
+ * motion, the parameter database, TGR): the application (ins.c) gives
+ * these at cmd_init. Frame context. */
+typedef struct {
+    /* motion.md 4; t = the frame's time. 0 or MOTION_E_* */
+    int (*turn)(motion_turn_dir_t dir, double rate_dps, double course_deg, uint64_t frame);
+    int (*speed_change)(motion_speed_dir_t dir, double kt, double minutes, uint64_t frame);
+    /* ENTER: apply the stage to the database in force (param_commit);
+     * returns the number of parameters changed */
+    int (*commit)(param_stage_t *stage, param_cb_t on_change, param_cb_t on_reject, void *ctx);
+    /* the commanded course takes effect now (a turn ends) */
+    void (*set_course)(double course_deg);
+    /* RESET GYRO at this frame: TGR, the velocity integrals, one more time
+     * and status message */
+    void (*reset_gyro)(uint64_t frame);
+    /* the value SHOW reports: live course, position, speed, sea state */
+    double (*value)(param_id_t id);
+} cmd_app_t;
+
+/* Reset staging, the faults, the DX state and session and the script table
+ * (ins_init calls it). app must stay valid. */
+void cmd_init(const cmd_app_t *app);
+/* The fault holds in force (applied by ENTER; msg_build uses them). */
+const msg_faults_t *cmd_faults(void);
+/* Tests only: the holds in force, writable (production code goes through
+ * FAULT and ENTER). */
+msg_faults_t *cmd_faults_for_test(void);
+cmd_dx_state_t cmd_dx_state(void);
 /* Execute one command line at this frame. Returns 0 if accepted, or the
  * alert_id_t it raised (> 0) when rejected. */
 int cmd_execute(const char *line, uint64_t frame);
 /* Start of the commands task: follow the DX writer's reports (a failed
- * session puts the frame-side state to INS_DX_ERROR) and run the script
+ * session puts the frame-side state to CMD_DX_ERROR) and run the script
  * lines due at this frame. */
 void cmd_frame(uint64_t frame);
 

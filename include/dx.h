@@ -9,7 +9,7 @@
  * achieved: every DX ON starts a numbered session (cmd.c); when the open or
  * a write of a session fails the writer reports that session number
  * (dx_report_failure, an atomic) and the frame context, which polls it
- * (cmd_frame), goes to INS_DX_ERROR.
+ * (cmd_frame), goes to CMD_DX_ERROR.
  *
  * The writer never blocks a frame: it runs in the background only; its
  * output buffer is bounded (DX_BUF_LEN) and written out at least once per

@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "cmd.h"
 #include "exec.h"
 #include "motion.h"
 #include "msg.h"
@@ -36,7 +37,6 @@ typedef struct {
 #define INS_E_BIT   (-4002)     /* initial BIT failed and not ignored */
 #define INS_E_SCHED (-4003)     /* the schedule table failed its check */
 
-typedef enum { INS_DX_OFF = 0, INS_DX_ON, INS_DX_ERROR } ins_dx_state_t;
 
 /* A consistent copy of the state for the background, taken by the frame
  * context at the end of one frame (never torn between two frames). */
@@ -51,7 +51,7 @@ typedef struct {
     proto_counters_t proto;
     uint16_t status, bit_word;
     uint32_t fault_active;      /* msg_faults_t.active */
-    ins_dx_state_t dx;
+    cmd_dx_state_t dx;
     uint32_t evt_dropped;
     uint32_t trace_dropped;
     uint32_t cmd_dropped;
@@ -74,8 +74,6 @@ typedef struct {
     uint16_t bit_word;          /* BIT_WORD of interface.md 3.6 (initial BIT;
                                  * bit 4 comes from rtbit_latched()) */
     bool ibit_passed;
-    msg_faults_t faults;
-    ins_dx_state_t dx;
     msg_buf_t out_att, out_nav; /* the output buffers runtime BIT checks */
     bool out_att_valid, out_nav_valid;
 } ins_t;

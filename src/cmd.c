@@ -17,7 +17,6 @@
 #include "linkstat.h"
 #include "pio.h"
 #include "port_crit.h"
-#include "ins.h"
 #include "motion.h"
 #include "msg.h"
 #include "param.h"
@@ -30,6 +29,9 @@ static param_stage_t s_pstage;
 static cmd_fault_stage_t s_fstage;
 static uint32_t s_dx_session;      /* never reset: a stale report cannot match */
 static bool s_quit;
+static const cmd_app_t *s_app;   /* the application's data the commands change */
+static msg_faults_t s_faults;    /* the holds in force (ENTER applies the stage) */
+static cmd_dx_state_t s_dx;      /* STATUS bit 6 follows it */
 
 /* the reason of a rejection, posted with the alert */
 typedef struct {
@@ -410,7 +412,7 @@ static void on_param_change(void *ctx, param_id_t id, double value)
     (void)ctx;
     if (id == PARAM_SHIP_COURSE) {
         /* the course is live: the ship takes it now, a turn ends */
-        motion_set_course(&ins_state()->motion, value);
+        s_app->set_course(value);
     }
     (void)evt_dx_value(DX_EV_PARAM, param_info(id)->name, value);
 }
@@ -451,8 +453,7 @@ static void count_text(char *out, size_t cap, int n, const char *what)
 
 static void apply_faults(void)
 {
-    ins_t *g = ins_state();
-    msg_faults_t f = g->faults;
+    msg_faults_t f = s_faults;
     if (s_fstage.all_off) {
         f.active = 0;
         (void)evt_dx(DX_EV_FAULT, "ALL", "OFF");
@@ -477,7 +478,7 @@ static void apply_faults(void)
             names++;
         }
     }
-    g->faults = f;     /* msg_build applies it from the next message */
+    s_faults = f;      /* msg_build applies it from the next message */
     char text[EVT_TEXT_LEN];
     count_text(text, sizeof text, names, names == 1 ? "change" : "changes");
     evt_alert(ALERT_FAULT_CHANGES_COMPLETED, NULL, text);
@@ -492,8 +493,7 @@ static int cmd_enter(why_t *w)
         return ALERT_INVALID_ENTER;
     }
     if (params) {
-        int n = param_commit(&ins_state()->db, &s_pstage, on_param_change,
-                             on_param_reject, NULL);
+        int n = s_app->commit(&s_pstage, on_param_change, on_param_reject, NULL);
         if (n > 0) {
             char text[EVT_TEXT_LEN];
             count_text(text, sizeof text, n, n == 1 ? "parameter" : "parameters");
@@ -522,18 +522,11 @@ static void cmd_cancel(void)
 
 /* ---- SHOW ---- */
 
-/* The value SHOW reports: live values for the ship's course and position. */
+/* The value SHOW reports: live values for the ship's course and position
+ * (the application knows them). */
 static double current_value(param_id_t id)
 {
-    ins_t *g = ins_state();
-    switch (id) {
-    case PARAM_SHIP_COURSE: return g->motion.s.course_deg;
-    case PARAM_LATITUDE: return motion_lat_deg(&g->motion);
-    case PARAM_LONGITUDE: return motion_lon_deg(&g->motion);
-    case PARAM_SPEED: return g->motion.s.speed_kt;
-    case PARAM_SEA_STATE: return (double)g->sea_state;
-    default: return g->db.v[id];
-    }
+    return s_app->value(id);
 }
 
 /* SHOW LINK: every link counter (linkstat.h), as replies (the line
@@ -597,7 +590,6 @@ static int cmd_show(const char *s, why_t *w)
 
 static int cmd_turn(const char *s, uint64_t frame, why_t *w)
 {
-    ins_t *g = ins_state();
     motion_turn_dir_t dir;
     double rate, course;
     if (take(&s, "TO") != 0) {
@@ -633,7 +625,7 @@ static int cmd_turn(const char *s, uint64_t frame, why_t *w)
         why_text(w, "course not a number");
         return ALERT_INVALID_COURSE_CHANGE;
     }
-    int rc = motion_turn(&g->motion, dir, rate, course, simtime_s(frame));
+    int rc = s_app->turn(dir, rate, course, frame);
     if (rc == MOTION_E_RATE) {
         txt_copy(w->name, sizeof w->name, "RATE");
         why_value(w, rate);
@@ -650,7 +642,6 @@ static int cmd_turn(const char *s, uint64_t frame, why_t *w)
 
 static int cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why_t *w)
 {
-    ins_t *g = ins_state();
     double kt, minutes;
     if (take(&s, "SPEEDTO") != 0) {
         why_text(w, "expected SPEED TO <kt> IN <min>");
@@ -668,7 +659,7 @@ static int cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why_
         why_text(w, "minutes not a number");
         return ALERT_INVALID_SPEED_CHANGE;
     }
-    int rc = motion_speed_change(&g->motion, dir, kt, minutes, simtime_s(frame));
+    int rc = s_app->speed_change(dir, kt, minutes, frame);
     if (rc == 0) {
         return 0;
     }
@@ -691,10 +682,7 @@ static int cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why_
 
 static void reset_gyro(uint64_t frame)
 {
-    ins_t *g = ins_state();
-    g->tgr_ms = simtime_gmt_ms(g->gmt0_ms, frame);
-    motion_reset_gyro(&g->motion);
-    proto_request_time_status();
+    s_app->reset_gyro(frame);
 }
 
 /* ---- DX ON / DX OFF ---- */
@@ -713,14 +701,13 @@ static void post_dx_ctrl(evt_dx_ctrl_t what, const char *name)
 
 static int cmd_dx(const char *s, why_t *w)
 {
-    ins_t *g = ins_state();
     if (strcmp(s, "OFF") == 0) {
-        if (g->dx == INS_DX_OFF) {
+        if (s_dx == CMD_DX_OFF) {
             why_text(w, "already off");
             return ALERT_INVALID_DX_REQUEST;
         }
         /* from ERROR too: the operator acknowledges, the state is OFF */
-        g->dx = INS_DX_OFF;
+        s_dx = CMD_DX_OFF;
         post_dx_ctrl(EVT_DX_OFF, NULL);
         return 0;
     }
@@ -728,7 +715,7 @@ static int cmd_dx(const char *s, why_t *w)
         why_text(w, "expected DX ON <file> or DX OFF");
         return ALERT_INVALID_DX_REQUEST;
     }
-    if (g->dx == INS_DX_ON) {
+    if (s_dx == CMD_DX_ON) {
         why_text(w, "already on");
         return ALERT_INVALID_DX_REQUEST;
     }
@@ -739,7 +726,7 @@ static int cmd_dx(const char *s, why_t *w)
         return ALERT_INVALID_DX_FILE;
     }
     s_dx_session++;
-    g->dx = INS_DX_ON;
+    s_dx = CMD_DX_ON;
     post_dx_ctrl(EVT_DX_ON, name);
     return 0;
 }
@@ -795,8 +782,11 @@ int cmd_execute(const char *line, uint64_t frame)
     return alert;
 }
 
-void cmd_init(void)
+void cmd_init(const cmd_app_t *app)
 {
+    s_app = app;
+    memset(&s_faults, 0, sizeof s_faults);
+    s_dx = CMD_DX_OFF;
     s_quit = false;
     param_stage_clear(&s_pstage);
     fault_stage_clear();
@@ -805,11 +795,25 @@ void cmd_init(void)
 
 void cmd_frame(uint64_t frame)
 {
-    ins_t *g = ins_state();
-    if (g->dx == INS_DX_ON && s_dx_session != 0 && dx_failed_session() == s_dx_session) {
-        g->dx = INS_DX_ERROR;
+    if (s_dx == CMD_DX_ON && s_dx_session != 0 && dx_failed_session() == s_dx_session) {
+        s_dx = CMD_DX_ERROR;
     }
     cmd_script_run(frame);
+}
+
+const msg_faults_t *cmd_faults(void)
+{
+    return &s_faults;
+}
+
+msg_faults_t *cmd_faults_for_test(void)
+{
+    return &s_faults;
+}
+
+cmd_dx_state_t cmd_dx_state(void)
+{
+    return s_dx;
 }
 
 param_stage_t *cmd_param_stage(void)

@@ -265,7 +265,7 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
     char r[4][160];
     memset(r, 0, sizeof r);
     if (dx == NULL) {
-        snprintf(r[0], sizeof r[0], "DX %s", have_snap && s->dx == INS_DX_ON ? "ON" : "OFF");
+        snprintf(r[0], sizeof r[0], "DX %s", have_snap && s->dx == CMD_DX_ON ? "ON" : "OFF");
     } else if (dx->state == DX_STATE_ON) {
         /* counts as %.0f: exact below 2^53; newlib-nano has no %llu */
         snprintf(r[0], sizeof r[0], "DX ON     file %s   %.0f records", dx->name,
@@ -375,7 +375,7 @@ void con_fmt_status_line(char *out, size_t cap, const ins_snapshot_t *s,
     simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     const motion_state_t *m = &s->motion;
     const char *dxs = dx != NULL ? dx_state_name(dx->state)
-                                 : (s->dx == INS_DX_ON ? "ON" : "OFF");
+                                 : (s->dx == CMD_DX_ON ? "ON" : "OFF");
     snprintf(out, cap,
              "%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
              "lat %.5f lon %.5f link %s dx %s status 0x%04X",

@@ -84,10 +84,10 @@ uint16_t ins_status_word(void)
     if (g.motion.s.speed_changing) {
         st |= MSG_ST_SPEED_CHANGE;
     }
-    if (g.faults.active != 0) {
+    if (cmd_faults()->active != 0) {
         st |= MSG_ST_FAULT_ACTIVE;
     }
-    if (g.dx == INS_DX_ON) {
+    if (cmd_dx_state() == CMD_DX_ON) {
         st |= MSG_ST_DX_ON;
     }
     st |= (uint16_t)(((unsigned)g.sea_state << MSG_ST_SEA_SHIFT) & MSG_ST_SEA_MASK);
@@ -136,7 +136,7 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
     default:
         return -EINVAL;
     }
-    int rc = msg_build(out, type, v, &g.faults);
+    int rc = msg_build(out, type, v, cmd_faults());
     if (rc != 0) {
         return rc;
     }
@@ -162,6 +162,57 @@ static int send_word(void *ctx, pio_kind_t kind, uint16_t word)
     (void)ctx;
     return pio_tx_word(kind, word);
 }
+
+/* ---- what the commands change (cmd.h): the application owns it ---- */
+
+static int app_turn(motion_turn_dir_t dir, double rate_dps, double course_deg, uint64_t frame)
+{
+    return motion_turn(&g.motion, dir, rate_dps, course_deg, simtime_s(frame));
+}
+
+static int app_speed_change(motion_speed_dir_t dir, double kt, double minutes, uint64_t frame)
+{
+    return motion_speed_change(&g.motion, dir, kt, minutes, simtime_s(frame));
+}
+
+static int app_commit(param_stage_t *stage, param_cb_t on_change, param_cb_t on_reject,
+                      void *ctx)
+{
+    return param_commit(&g.db, stage, on_change, on_reject, ctx);
+}
+
+static void app_set_course(double course_deg)
+{
+    motion_set_course(&g.motion, course_deg);
+}
+
+static void app_reset_gyro(uint64_t frame)
+{
+    g.tgr_ms = simtime_gmt_ms(g.gmt0_ms, frame);
+    motion_reset_gyro(&g.motion);
+    proto_request_time_status();
+}
+
+static double app_value(param_id_t id)
+{
+    switch (id) {
+    case PARAM_SHIP_COURSE: return g.motion.s.course_deg;
+    case PARAM_LATITUDE: return motion_lat_deg(&g.motion);
+    case PARAM_LONGITUDE: return motion_lon_deg(&g.motion);
+    case PARAM_SPEED: return g.motion.s.speed_kt;
+    case PARAM_SEA_STATE: return (double)g.sea_state;
+    default: return g.db.v[id];
+    }
+}
+
+static const cmd_app_t k_cmd_app = {
+    .turn = app_turn,
+    .speed_change = app_speed_change,
+    .commit = app_commit,
+    .set_course = app_set_course,
+    .reset_gyro = app_reset_gyro,
+    .value = app_value,
+};
 
 /* ---- init ---- */
 
@@ -251,7 +302,7 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
                            .now_us = cfg->real_time ? clock_us : NULL, .ctx = NULL};
     proto_init(&hooks);
     rtbit_init();
-    cmd_init();
+    cmd_init(&k_cmd_app);
 
     evt_alert(ALERT_PARAM_INIT_COMPLETE, cfg->params_name, NULL);
     evt_dx_value(DX_EV_DATASET, cfg->params_name != NULL ? cfg->params_name : "defaults",
@@ -366,8 +417,8 @@ static void fill_snapshot(ins_snapshot_t *s)
     port_crit_exit(c);
     s->status = ins_status_word();
     s->bit_word = ins_bit_word();
-    s->fault_active = g.faults.active;
-    s->dx = g.dx;
+    s->fault_active = cmd_faults()->active;
+    s->dx = cmd_dx_state();
     s->evt_dropped = evt_dropped();
     s->trace_dropped = ring_dropped(&s_trace);
     s->cmd_dropped = ring_dropped(&s_cmd);

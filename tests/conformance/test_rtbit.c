@@ -37,13 +37,13 @@ static void run_to_next_rtbit(void)
 
 static void hold(msg_field_id_t f, double v)
 {
-    ins_state()->faults.value[f] = v;
-    ins_state()->faults.active |= 1u << f;
+    cmd_faults_for_test()->value[f] = v;
+    cmd_faults_for_test()->active |= 1u << f;
 }
 
 static void release(msg_field_id_t f)
 {
-    ins_state()->faults.active &= ~(1u << f);
+    cmd_faults_for_test()->active &= ~(1u << f);
 }
 
 static void runs_only_when_enabled(void)

@@ -168,6 +168,8 @@ static const case_t k_cases[] = {
 
 static ins_t s_before;
 static bool s_latched_before;
+static msg_faults_t s_faults_before;
+static cmd_dx_state_t s_dx_before;
 static param_stage_t s_pstage_before;
 static cmd_fault_stage_t s_fstage_before;
 static bool s_seen[ALERT_COUNT];
@@ -194,6 +196,8 @@ static void save(void)
 {
     s_before = *ins_state();
     s_latched_before = rtbit_latched();
+    s_faults_before = *cmd_faults();
+    s_dx_before = cmd_dx_state();
     s_pstage_before = *cmd_param_stage();
     s_fstage_before = *cmd_fault_stage();
 }
@@ -203,8 +207,8 @@ static bool unchanged(void)
     const ins_t *g = ins_state();
     return memcmp(&g->db, &s_before.db, sizeof g->db) == 0 &&
            memcmp(&g->motion.s, &s_before.motion.s, sizeof g->motion.s) == 0 &&
-           memcmp(&g->faults, &s_before.faults, sizeof g->faults) == 0 &&
-           g->dx == s_before.dx && g->tgr_ms == s_before.tgr_ms &&
+           memcmp(cmd_faults(), &s_faults_before, sizeof s_faults_before) == 0 &&
+           cmd_dx_state() == s_dx_before && g->tgr_ms == s_before.tgr_ms &&
            rtbit_latched() == s_latched_before &&
            memcmp(cmd_param_stage(), &s_pstage_before, sizeof s_pstage_before) == 0 &&
            memcmp(cmd_fault_stage(), &s_fstage_before, sizeof s_fstage_before) == 0;

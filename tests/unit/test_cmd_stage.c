@@ -146,7 +146,7 @@ static void test_cancel(void)
     CHECK_EQ(exec("CANCEL"), 0);
     CHECK_EQ(exec("ENTER"), ALERT_INVALID_ENTER);
     CHECK_NEAR(g->db.v[PARAM_YAW_AMP], before, 0.0);
-    CHECK_EQ(g->faults.active, 0);
+    CHECK_EQ(cmd_faults()->active, 0);
 }
 
 /* The database update checks every value again: a value that became
@@ -223,10 +223,9 @@ static double field_in(uint8_t type, msg_field_id_t id)
 static void test_faults(void)
 {
     boot();
-    ins_t *g = ins_state();
     CHECK_EQ(exec("FAULT ROLL = 25.5"), 0);
     CHECK_EQ(exec("FAULT TIME_TAG = 1234"), 0);
-    CHECK_EQ(g->faults.active, 0);                 /* not until ENTER */
+    CHECK_EQ(cmd_faults()->active, 0);                 /* not until ENTER */
     CHECK_EQ(ins_status_word() & MSG_ST_FAULT_ACTIVE, 0);
     uint16_t p, f;
     cmd_staged(&p, &f);
@@ -244,9 +243,9 @@ static void test_faults(void)
     CHECK_EQ(count_alert(ALERT_PARAM_CHANGES_COMPLETED), 0);
     CHECK(!rtbit_latched());                       /* interface.md 6 */
     CHECK_EQ(ins_bit_word() & MSG_BW_RTBIT, 0);
-    CHECK(g->faults.active & (1u << MSG_F_ROLL));
-    CHECK(g->faults.active & (1u << MSG_F_ATT_TIME_TAG));
-    CHECK(g->faults.active & (1u << MSG_F_NAV_TIME_TAG));   /* both messages */
+    CHECK(cmd_faults()->active & (1u << MSG_F_ROLL));
+    CHECK(cmd_faults()->active & (1u << MSG_F_ATT_TIME_TAG));
+    CHECK(cmd_faults()->active & (1u << MSG_F_NAV_TIME_TAG));   /* both messages */
     CHECK(ins_status_word() & MSG_ST_FAULT_ACTIVE);
     const evt_t *r = find_dx(DX_EV_FAULT, "ROLL");
     CHECK(r != NULL);
@@ -266,13 +265,13 @@ static void test_faults(void)
     memset(v, 0, sizeof v);
     v[MSG_F_ROLL] = 3.0;
     msg_buf_t m;
-    CHECK_EQ(msg_build(&m, MSG_TYPE_ATTITUDE, v, &g->faults), 0);
+    CHECK_EQ(msg_build(&m, MSG_TYPE_ATTITUDE, v, cmd_faults()), 0);
     double got;
     CHECK_EQ(msg_get_field(&m, MSG_F_ROLL, &got), 0);
     CHECK_NEAR(got, 25.5, 360.0 / 65536.0);
     CHECK_EQ(msg_get_field(&m, MSG_F_ATT_TIME_TAG, &got), 0);
     CHECK_NEAR(got, 1234.0, 0.0);
-    CHECK_EQ(msg_build(&m, MSG_TYPE_NAV, v, &g->faults), 0);
+    CHECK_EQ(msg_build(&m, MSG_TYPE_NAV, v, cmd_faults()), 0);
     CHECK_EQ(msg_get_field(&m, MSG_F_NAV_TIME_TAG, &got), 0);
     CHECK_NEAR(got, 1234.0, 0.0);
     (void)field_in;
@@ -280,27 +279,27 @@ static void test_faults(void)
     CHECK_EQ(exec("FAULT ROLL = OFF"), 0);
     CHECK_EQ(exec("ENTER"), 0);
     collect();
-    CHECK_EQ(g->faults.active & (1u << MSG_F_ROLL), 0);
-    CHECK(g->faults.active & (1u << MSG_F_ATT_TIME_TAG));
+    CHECK_EQ(cmd_faults()->active & (1u << MSG_F_ROLL), 0);
+    CHECK(cmd_faults()->active & (1u << MSG_F_ATT_TIME_TAG));
     r = find_dx(DX_EV_FAULT, "ROLL");
     CHECK(r != NULL && !r->has_value && strcmp(r->text, "OFF") == 0);
     CHECK_EQ(exec("FAULT STATUS = 0"), 0);
     CHECK_EQ(exec("ENTER"), 0);
-    CHECK(g->faults.active & (1u << MSG_F_NAV_STATUS));
-    CHECK(g->faults.active & (1u << MSG_F_TS_STATUS));
+    CHECK(cmd_faults()->active & (1u << MSG_F_NAV_STATUS));
+    CHECK(cmd_faults()->active & (1u << MSG_F_TS_STATUS));
     CHECK_EQ(exec("FAULT ALL = OFF"), 0);
     CHECK_EQ(exec("FAULT PITCH = 1"), 0);         /* after ALL = OFF: kept */
     collect();
     CHECK_EQ(exec("ENTER"), 0);
     collect();
-    CHECK_EQ(g->faults.active, 1u << MSG_F_PITCH);
+    CHECK_EQ(cmd_faults()->active, 1u << MSG_F_PITCH);
     CHECK(find_dx(DX_EV_FAULT, "ALL") != NULL);
     CHECK(find_dx(DX_EV_FAULT, "PITCH") != NULL);
     /* a set then OFF of the same field before ENTER: OFF wins */
     CHECK_EQ(exec("FAULT HEADING = 10"), 0);
     CHECK_EQ(exec("FAULT HEADING = OFF"), 0);
     CHECK_EQ(exec("ENTER"), 0);
-    CHECK_EQ(g->faults.active & (1u << MSG_F_HEADING), 0);
+    CHECK_EQ(cmd_faults()->active & (1u << MSG_F_HEADING), 0);
     /* SET and FAULT in one ENTER: both alerts */
     CHECK_EQ(exec("SET LIST = 1"), 0);
     CHECK_EQ(exec("FAULT SPEED = 12"), 0);
@@ -320,7 +319,7 @@ static void test_fault_reject_keeps_stage(void)
     CHECK_EQ(exec("FAULT ROLL = 500"), ALERT_INVALID_FAULT);
     CHECK(memcmp(&before, cmd_fault_stage(), sizeof before) == 0);
     CHECK_EQ(exec("ENTER"), 0);
-    CHECK_NEAR(ins_state()->faults.value[MSG_F_ROLL], 5.0, 0.0);
+    CHECK_NEAR(cmd_faults()->value[MSG_F_ROLL], 5.0, 0.0);
 }
 
 static void fmt_value(char *buf, size_t cap, double v)
@@ -372,11 +371,10 @@ static void test_fault_ranges(void)
             }
             /* an accepted value goes into the field and comes back out */
             CHECK_EQ(exec("ENTER"), 0);
-            const ins_t *g = ins_state();
             double v[MSG_F_COUNT];
             memset(v, 0, sizeof v);
             msg_buf_t m;
-            CHECK_EQ(msg_build(&m, f->type, v, &g->faults), 0);
+            CHECK_EQ(msg_build(&m, f->type, v, cmd_faults()), 0);
             double got;
             CHECK_EQ(msg_get_field(&m, (msg_field_id_t)i, &got), 0);
             CHECK_NEAR(got, probe[k].v, step / 2.0 + 1e-12);

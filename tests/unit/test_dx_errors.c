@@ -71,18 +71,18 @@ static void test_open_error(void)
     CHECK_EQ(ins_submit_line("DX ON denied.csv"), 0);
     kit_run(3);
     CHECK_EQ(con_dx(&kit_con)->state, DX_STATE_ERROR);
-    CHECK_EQ(ins_state()->dx, INS_DX_ERROR);             /* the frame followed */
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ERROR);             /* the frame followed */
     CHECK_EQ(ins_status_word() & MSG_ST_DX_ON, 0);
     CHECK(kit_find_line("ALERT Unable To Open DX File", "denied.csv") >= 0);
     CHECK(kit_find_line("Permission denied", NULL) >= 0);
     /* DX OFF from ERROR is accepted (the state becomes OFF), DX ON retries */
     CHECK_EQ(ins_submit_line("DX OFF"), 0);
     kit_run(2);
-    CHECK_EQ(ins_state()->dx, INS_DX_OFF);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_OFF);
     CHECK(kit_find_line("Invalid Data Extract Request", NULL) < 0);
     CHECK_EQ(ins_submit_line("DX ON again.csv"), 0);
     kit_run(2);
-    CHECK_EQ(ins_state()->dx, INS_DX_ON);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ON);
     CHECK_EQ(con_dx(&kit_con)->state, DX_STATE_ON);
     CHECK(ins_status_word() & MSG_ST_DX_ON);
     /* DX ON straight from ERROR works too */
@@ -91,10 +91,10 @@ static void test_open_error(void)
     kit_open_err = -ENOENT;
     CHECK_EQ(ins_submit_line("DX ON gone.csv"), 0);
     kit_run(2);
-    CHECK_EQ(ins_state()->dx, INS_DX_ERROR);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ERROR);
     CHECK_EQ(ins_submit_line("DX ON back.csv"), 0);
     kit_run(2);
-    CHECK_EQ(ins_state()->dx, INS_DX_ON);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ON);
     CHECK_STR(kit_file_name, "back.csv");
     con_close(&kit_con);
 }
@@ -113,7 +113,7 @@ static void test_write_error(void)
     double t0 = ins_state()->motion.s.roll_deg;
     kit_run(3);
     CHECK_EQ(con_dx(&kit_con)->state, DX_STATE_ERROR);
-    CHECK_EQ(ins_state()->dx, INS_DX_ERROR);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ERROR);
     CHECK_EQ(ins_status_word() & MSG_ST_DX_ON, 0);
     CHECK(kit_find_line("ALERT DX Disk File Write Error", "No space left on device") >= 0);
     CHECK(con_dx(&kit_con)->lost >= 2);   /* PARAM and the alert: counted, not silent */
@@ -127,7 +127,7 @@ static void test_write_error(void)
     kit_write_room = -1;
     CHECK_EQ(ins_submit_line("DX ON ok.csv"), 0);
     kit_run(2);
-    CHECK_EQ(ins_state()->dx, INS_DX_ON);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ON);
     CHECK(strncmp(kit_file, "gmt,", 4) == 0);
     con_close(&kit_con);
 }
@@ -181,7 +181,7 @@ static void test_dev_full(void)
     CHECK_EQ(con_dx(&kit_con)->state, DX_STATE_ERROR);
     CHECK_STR(con_dx(&kit_con)->err_op, "write");
     CHECK_EQ(con_dx(&kit_con)->err, -ENOSPC);
-    CHECK_EQ(ins_state()->dx, INS_DX_ERROR);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ERROR);
     CHECK(kit_find_line("ALERT DX Disk File Write Error", "disk.csv") >= 0);
     kit_run(1000);
     CHECK_EQ(ins_exec()->frames, 1002);
@@ -226,7 +226,7 @@ static void test_stale_report(void)
     CHECK_EQ(con_dx(&kit_con)->state, DX_STATE_ON);
     CHECK_STR(kit_file_name, "b.csv");
     kit_run(5);
-    CHECK_EQ(ins_state()->dx, INS_DX_ON);
+    CHECK_EQ(cmd_dx_state(), CMD_DX_ON);
     CHECK(dx_failed_session() != 0 && dx_failed_session() != cmd_dx_session());
     con_close(&kit_con);
 }
