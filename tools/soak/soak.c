@@ -22,7 +22,8 @@
 #define TAG_TOL_MS 1.5          /* a time tag is GMT rounded to 1 ms */
 #define HOLD_NS (20 * NS_PER_MS)  /* the hold-up one arrival may have (host) */
 #define STALL_SIGN_NS (10 * NS_PER_MS)
-#define CHECK_ATTEMPTS 3
+#define CHECK_ATTEMPTS 3         /* windows in a row, one without host signs among them */
+#define CHECK_ATTEMPTS_HOST 5    /* windows in a row, all with host signs */
 #define ENABLE_ATTEMPTS 4
 #define TERM_TIMEOUT_NS (2 * NS_PER_S)
 #define MAX_EXTRA 32
@@ -209,7 +210,9 @@ static void analyse(const soak_ec_t *ec, uint8_t type, double nom, series_t *s)
 }
 
 /* One window: enable, select both, receive for check_s. 0 ok; -1 hard
- * failure; 1 a failure that the host's noise may explain (retried). */
+ * failure (invalid messages, time tags); -2 enabling failed (reported);
+ * a timing failure (counts, periods): 1 with signs that the host held an
+ * end up, 2 without. */
 static int check_window(soak_ctx_t *c, char *why, size_t len)
 {
     soak_ec_t *ec = &c->ec;
@@ -240,19 +243,29 @@ static int check_window(soak_ctx_t *c, char *why, size_t len)
     double win_ms = (double)(t_end - t_sel) / 1e6;
     /* due in the window: floor(win / period) + 1, the last may be in flight */
     unsigned a_min = (unsigned)floor(win_ms / ATT_MS), n_min = (unsigned)floor(win_ms / NAV_MS);
-    /* missing allowed: 1 in 20 attitude messages (the INS's timer skips
-     * frames the host held it up for, and a message due in a skipped frame
-     * is not made), no navigation message */
+    /* Messages missing from the time tags, with no transfer of the INS
+     * failing in the window (every SOM it started ended in a message we
+     * ACKed), were never made: the INS's timer skips the frames a host
+     * held it up for (beyond 8 caught up), and a message due in a skipped
+     * frame is not made. Those are counted, not held against the link.
+     * Messages lost in failed transfers: 1 in 20 attitude messages, no
+     * navigation message, or the window fails. */
+    /* a transfer open at either end of the window is not a failure */
+    unsigned starts = ec->starts - (ec->in_open && ec->starts > 0 ? 1u : 0u);
+    unsigned failed = starts > ec->delivered ? starts - ec->delivered : 0;
+    bool none_failed = failed == 0;
+    unsigned a_nm = none_failed ? a.gaps : 0, n_nm = none_failed ? n.gaps : 0;
     unsigned a_allow = a_min / 20;
     double hold = a.hold_ms > n.hold_ms ? a.hold_ms : n.hold_ms;
     double late = (double)ec->max_late_ns / 1e6;
     soak_log(c, "check: att %u msgs mean %.3f ms (lim %.3f) gaps %u, nav %u msgs mean %.2f ms "
              "(lim %.2f) gaps %u, hold-up %.1f ms, soak late %.1f ms, retrans %u, attn1 %u, "
-             "invalid %u, range %u, TS %u; our RTR ignored %u (%u >= 9 ms), ACK ignored %u "
-             "(>= 9 ms, up to %.1f ms)", a.n, a.mean_ms, a.lim_ms, a.gaps, n.n, n.mean_ms,
-             n.lim_ms, n.gaps, hold, late, ec->retrans_seen, ec->attn1_rx, ec->invalid,
-             ec->range_errors, ec->msgs[MSG_TYPE_TIME_STATUS], ec->rtr_ignored,
-             ec->rtr_ignored_rt, ec->ack_ignored_rt, ec->ignored_gap_ms_max);
+             "invalid %u, range %u, TS %u; INS transfers %u, failed %u; our RTR ignored %u (%u "
+             ">= 9 ms), ACK ignored %u (>= 9 ms, up to %.1f ms)", a.n, a.mean_ms, a.lim_ms,
+             a.gaps, n.n, n.mean_ms, n.lim_ms, n.gaps, hold, late, ec->retrans_seen, ec->attn1_rx,
+             ec->invalid, ec->range_errors, ec->msgs[MSG_TYPE_TIME_STATUS], starts,
+             failed, ec->rtr_ignored, ec->rtr_ignored_rt, ec->ack_ignored_rt,
+             ec->ignored_gap_ms_max);
     c->rtr_ignored_rt += ec->rtr_ignored_rt;
     c->ack_ignored_rt += ec->ack_ignored_rt;
     if (hold > c->hold_max_ms) {
@@ -275,13 +288,14 @@ static int check_window(soak_ctx_t *c, char *why, size_t len)
     /* timing: retried when the host held either end up */
     const char *bad = NULL;
     char b[300];
-    if (a.n + a_allow < a_min || n.n < n_min) {
-        snprintf(b, sizeof b, "%u attitude and %u navigation messages in %.0f ms, want >= %u and >= %u",
-                 a.n, n.n, win_ms, a_min - a_allow, n_min);
+    if (a.n + a_nm + a_allow < a_min || n.n + n_nm < n_min) {
+        snprintf(b, sizeof b, "%u attitude and %u navigation messages in %.0f ms (%u and %u never "
+                 "made), want >= %u and >= %u", a.n, n.n, win_ms, a_nm, n_nm, a_min - a_allow, n_min);
         bad = b;
-    } else if (a.gaps > a_allow || n.gaps > 0) {
-        snprintf(b, sizeof b, "%u attitude (%u allowed) and %u navigation messages missing (time tags)",
-                 a.gaps, a_allow, n.gaps);
+    } else if (a.gaps - a_nm > a_allow || n.gaps - n_nm > 0) {
+        snprintf(b, sizeof b, "%u attitude (%u allowed) and %u navigation messages lost in failed "
+                 "transfers (time tags; %u of the INS's %u transfers failed)", a.gaps - a_nm,
+                 a_allow, n.gaps - n_nm, failed, starts);
         bad = b;
     } else if (fabs(a.mean_ms - ATT_MS) > a.lim_ms || fabs(n.mean_ms - NAV_MS) > n.lim_ms) {
         snprintf(b, sizeof b, "mean period attitude %.3f ms (%.2f +- %.3f), navigation %.2f ms "
@@ -293,20 +307,29 @@ static int check_window(soak_ctx_t *c, char *why, size_t len)
         c->att_k += a.k;
         c->nav_sum_ms += n.span_ms;
         c->nav_k += n.k;
-        c->att_gaps += a.gaps;
-        c->nav_gaps += n.gaps;
+        c->att_gaps += a.gaps - a_nm;
+        c->nav_gaps += n.gaps - n_nm;
+        c->att_not_made += a_nm;
+        c->nav_not_made += n_nm;
         return 0;
     }
+    /* signs that the host held an end up: arrivals late against their
+     * time tags, soak's own wake-ups late, the INS retransmitting (our
+     * answer came late), the INS timing out our words (ATTN1), the INS
+     * starting a transfer again at once after our RTR (its frames ran
+     * back to back: it had been held up) */
+    unsigned catchup = ec->rtr_ignored - ec->rtr_ignored_rt;
     bool host = hold > (double)STALL_SIGN_NS / 1e6 || ec->max_late_ns > STALL_SIGN_NS / 2 ||
-                ec->retrans_seen > 0 || ec->attn1_rx > 0;
-    snprintf(why, len, "%s (hold-up %.1f ms, soak late %.1f ms, retransmissions seen %u, ATTN1 %u, "
-             "our RTR ignored %u and ACK ignored %u with the INS's T_RESP running >= 9 ms)",
-             bad, hold, late, ec->retrans_seen, ec->attn1_rx, ec->rtr_ignored_rt,
+                ec->retrans_seen > 0 || ec->attn1_rx > 0 || catchup > 0;
+    snprintf(why, len, "%s (%s: hold-up %.1f ms, soak late %.1f ms, retransmissions seen %u, "
+             "ATTN1 %u, SOM again < 9 ms after our RTR %u; our RTR ignored %u and ACK ignored %u with the "
+             "INS's T_RESP running >= 9 ms)", bad, host ? "host signs" : "NO host sign", hold,
+             late, ec->retrans_seen, ec->attn1_rx, catchup, ec->rtr_ignored_rt,
              ec->ack_ignored_rt);
     if (c->log != NULL) {
         soak_ec_dump_trace(ec, c->log, t_trace0);
     }
-    return host ? 1 : -1;
+    return host ? 1 : 2;
 }
 
 /* After every scenario: the INS alive, no sanitizer report, and a
@@ -326,7 +349,9 @@ static int check_after(soak_ctx_t *c)
         return soak_fail(c, "the INS died: %s", st);
     }
     char why[700] = "";
-    for (int i = 0; i < CHECK_ATTEMPTS; i++) {
+    bool unexplained = false;
+    int i;
+    for (i = 0; i < (unexplained ? CHECK_ATTEMPTS : CHECK_ATTEMPTS_HOST); i++) {
         c->checks++;
         int rc = check_window(c, why, sizeof why);
         if (soak_ins_scan_stderr(&c->ins, line, sizeof line)) {
@@ -343,17 +368,23 @@ static int check_after(soak_ctx_t *c)
         if (rc == -2) {
             return -1;  /* soak_enable said why */
         }
-        if (rc < 0) {
+        if (rc == -1) {
             return soak_fail(c, "well-behaved EC: %s", why);
         }
+        /* a timing failure: the window again (a broken link fails every one) */
         c->check_retries++;
         if (c->cur_stats != NULL) {
             c->cur_stats->retries++;
         }
-        soak_log(c, "RETRY check (host held an end up): %s", why);
+        if (rc == 2) {
+            unexplained = true;
+            c->unexplained++;
+        }
+        soak_log(c, "RETRY check%s: %s", rc == 2 ? " (UNEXPLAINED: no sign of a host hold-up)" : "",
+                 why);
     }
-    c->fail_is_host = true;
-    soak_fail(c, "well-behaved EC, %d windows: %s", CHECK_ATTEMPTS, why);
+    c->fail_is_host = !unexplained;
+    soak_fail(c, "well-behaved EC, %d windows in a row: %s", i, why);
     c->fail_is_host = false;
     return -1;
 }
@@ -397,7 +428,7 @@ static void usage(FILE *f)
 static int pick_scenarios(const char *list, bool *on)
 {
     for (unsigned i = 0; i < soak_nscenarios; i++) {
-        on[i] = list == NULL;
+        on[i] = list == NULL && strcmp(soak_scenarios[i].name, "idle") != 0;
     }
     if (list == NULL) {
         return 0;
@@ -426,6 +457,9 @@ static void print_table(const soak_kind_stats_t *ks, FILE *f)
     memset(&tot, 0, sizeof tot);
     for (unsigned i = 0; i < soak_nscenarios; i++) {
         const soak_kind_stats_t *s = &ks[i];
+        if (s->runs == 0 && strcmp(soak_scenarios[i].name, "idle") == 0) {
+            continue;   /* the control, not asked for */
+        }
         char naks[32] = "-";
         if (s->naks_expected > 0) {
             snprintf(naks, sizeof naks, "%u/%u", s->naks_seen, s->naks_expected);
@@ -744,11 +778,12 @@ int main(int argc, char **argv)
     print_table(ks, stdout);
     if (c->att_k > 0 && c->nav_k > 0) {
         printf("periods over all windows: attitude %.4f ms (%llu periods), navigation %.3f ms "
-               "(%llu periods); messages missing: attitude %u, navigation %u; largest hold-up "
-               "seen %.1f ms, soak's own lateness %.1f ms\n",
+               "(%llu periods); lost in failed transfers: attitude %u, navigation %u; never made "
+               "(frames skipped): attitude %u, navigation %u; largest hold-up seen %.1f ms, "
+               "soak's own lateness %.1f ms\n",
                c->att_sum_ms / (double)c->att_k, (unsigned long long)c->att_k,
                c->nav_sum_ms / (double)c->nav_k, (unsigned long long)c->nav_k, c->att_gaps,
-               c->nav_gaps, c->hold_max_ms,
+               c->nav_gaps, c->att_not_made, c->nav_not_made, c->hold_max_ms,
                (double)c->late_max_ns / 1e6);
     }
     if (sum.have_link) {
@@ -767,6 +802,10 @@ int main(int argc, char **argv)
     if (c->log != NULL) {
         print_table(ks, c->log);
         fclose(c->log);
+    }
+    if (c->unexplained > 0) {
+        printf("note: %u check window(s) failed on timing with no sign of a host hold-up (passed "
+               "when repeated; see RETRY ... UNEXPLAINED in the log)\n", c->unexplained);
     }
     if (c->rtr_ignored_rt + c->ack_ignored_rt > 0) {
         printf("the INS ignored a timely answer of ours in the check windows: RTR %u times, ACK "

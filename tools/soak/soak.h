@@ -61,7 +61,7 @@ bool soak_model_would_frame(const soak_model_t *m, uint8_t b);
 
 /* ---- the EC end of the link (soak_ec.c) ---- */
 
-#define SOAK_TRACE 400
+#define SOAK_TRACE 2500
 
 typedef enum {
     XF_NONE = 0,     /* no transfer of ours open */
@@ -125,6 +125,7 @@ typedef struct {
     uint32_t range_errors;  /* fields outside interface.md 6 */
     uint32_t retrans_seen;  /* a message identical to the last one ACKed */
     uint32_t attn1_rx, naks_rx, unexpected, stray;
+    uint32_t starts, delivered;  /* the INS's SOM/SOTM answered; of them, messages ACKed */
     uint64_t max_late_ns;   /* our own poll wake-ups, beyond what was asked */
     char last_invalid[160];
 
@@ -266,6 +267,7 @@ struct soak_ctx {
     char failure[600];      /* the first failure */
     bool fail_is_host;      /* soak_fail: timing, with signs of host hold-ups */
     unsigned nfail, nfail_hard;
+    unsigned unexplained;   /* timing failures of windows without host signs */
     bool keep_going;
     uint32_t rtr_ignored_rt, ack_ignored_rt;   /* all check windows */
     /* per-run totals */
@@ -274,6 +276,7 @@ struct soak_ctx {
     double att_sum_ms, nav_sum_ms;  /* all check windows: sum of intervals */
     uint64_t att_k, nav_k;          /* and of periods spanned */
     uint32_t att_gaps, nav_gaps;
+    uint32_t att_not_made, nav_not_made;   /* gaps with no failed transfer: frames skipped */
     double hold_max_ms;     /* largest arrival hold-up seen in a window */
     uint64_t late_max_ns;
 };

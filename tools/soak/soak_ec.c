@@ -162,13 +162,15 @@ static void queue(soak_ec_t *ec, const uint8_t *b, size_t n)
     }
 }
 
-static void trace(soak_ec_t *ec, bool tx, pio_kind_t kind, uint16_t w)
+/* t_ns: the read that returned the word (words read together share it), or
+ * when a word of ours was queued */
+static void trace(soak_ec_t *ec, bool tx, pio_kind_t kind, uint16_t w, uint64_t t_ns)
 {
     if (!ec->trace_on) {
         return;
     }
     unsigned i = ec->ntrace++ % SOAK_TRACE;
-    ec->trace[i].t_ns = soak_now_ns();
+    ec->trace[i].t_ns = t_ns;
     ec->trace[i].tx = tx;
     ec->trace[i].kind = (uint8_t)kind;
     ec->trace[i].w = w;
@@ -188,7 +190,7 @@ void soak_ec_dump_trace(const soak_ec_t *ec, FILE *f, uint64_t t0_ns)
 
 void soak_ec_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w)
 {
-    trace(ec, true, kind, w);
+    trace(ec, true, kind, w, ec->trace_on ? soak_now_ns() : 0);
     uint8_t f[PIO_FRAME_BYTES];
     pio_frame_encode(f, kind, w);
     queue(ec, f, sizeof f);
@@ -199,7 +201,7 @@ void soak_ec_msg_words(soak_ec_t *ec, const msg_buf_t *m)
 {
     for (unsigned i = 0; i < m->n; i++) {
         uint8_t f[PIO_FRAME_BYTES];
-        trace(ec, true, PIO_DATA, m->w[i]);
+        trace(ec, true, PIO_DATA, m->w[i], ec->trace_on ? soak_now_ns() : 0);
         pio_frame_encode(f, PIO_DATA, m->w[i]);
         queue(ec, f, sizeof f);
     }
@@ -375,7 +377,7 @@ static void on_message(soak_ec_t *ec, const msg_buf_t *m)
 
 static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
 {
-    trace(ec, false, kind, w);
+    trace(ec, false, kind, w, now);
     if (kind == PIO_DATA) {
         ec->words_since_som++;
         if (ec->in_open) {
@@ -395,8 +397,10 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
     case PIO_EF_SOTM:
         ec->in_open = false;
         if (ec->prev_rtr && ec->words_since_som == 0 && now - ec->prev_som_ns < 100 * NS_PER_MS) {
-            /* the INS started again as if our RTR had not come */
-            double gap = (double)(now - ec->prev_rtr_ns) / 1e6;
+            /* the INS started again as if our RTR had not come: at once
+             * (frames run back to back after the host held the INS up) or
+             * after its T_RESP ran in real time with our RTR in its hands */
+            double gap = now > ec->prev_rtr_ns ? (double)(now - ec->prev_rtr_ns) / 1e6 : 0.0;
             ec->rtr_ignored++;
             if (gap >= 9.0) {
                 ec->rtr_ignored_rt++;
@@ -413,8 +417,9 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
         }
         send_ef(ec, PIO_EF_RTR);
         ec->prev_rtr = ec->outq.len == 0;   /* it left at once */
-        ec->prev_rtr_ns = soak_now_ns();
+        ec->prev_rtr_ns = now;
         ec->in_open = true;
+        ec->starts++;
         ec->in_ef = w;
         ec->in_n = 0;
         ec->in_t_ns = now;
@@ -437,9 +442,10 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
             return;
         }
         send_ef(ec, PIO_EF_ACK);
+        ec->delivered++;
         on_message(ec, &m);
         if (ec->outq.len == 0) {
-            ec->last_ack_ns[(m.w[0] >> 8) & 7u] = soak_now_ns();
+            ec->last_ack_ns[(m.w[0] >> 8) & 7u] = now;
         }
         return;
     }
@@ -600,6 +606,7 @@ void soak_ec_clear_records(soak_ec_t *ec)
     ec->prev_rtr = false;
     memset(ec->last_ack_ns, 0, sizeof ec->last_ack_ns);
     ec->rtr_ignored = ec->rtr_ignored_rt = ec->ack_ignored_rt = 0;
+    ec->starts = ec->delivered = 0;
     ec->ignored_gap_ms_max = 0;
 }
 

@@ -1061,6 +1061,17 @@ static int sc_mixed(soak_ctx_t *c)
     return 0;
 }
 
+/* the control: nothing but the well-behaved EC (not in the default set) */
+static int sc_idle(soak_ctx_t *c)
+{
+    if (open_ec(c) != 0) {
+        return 0;
+    }
+    c->ec.answer = true;
+    pump(c, soak_scen_ns(c, 0.5, 3.0));
+    return 0;
+}
+
 const soak_scen_t soak_scenarios[] = {
     {"random_bytes", "random bytes, paced or flat out, some biased to line codes", sc_random_bytes},
     {"valid_frames", "random valid frames: known and unknown EFs, data words", sc_valid_frames},
@@ -1078,5 +1089,7 @@ const soak_scen_t soak_scenarios[] = {
     {"kill_child", "kill -9 of a child EC process (its bytes reported first)", sc_kill_child},
     {"console", "RESET GYRO, FAULT, ENTER, DX on the console while the link works", sc_console},
     {"mixed", "short random steps of all of the above", sc_mixed},
+    {"idle", "(control, only by name) the well-behaved EC alone: what the host costs",
+     sc_idle},
 };
 const unsigned soak_nscenarios = sizeof soak_scenarios / sizeof soak_scenarios[0];
