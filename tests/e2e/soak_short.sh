@@ -41,10 +41,12 @@ for n in 1 2 3; do
     if [ "$rc" -ne 0 ]; then
         echo "--- the INS's stderr (last lines):"
         tail -n 30 "$BASE/run$n/ins.err" | sed 's/^/  ins: /'
-        echo "--- the soak log (last lines):"
-        tail -n 15 "$BASE/soak$n.log" | sed 's/^/  /'
+        echo "--- the soak log's failures and retries (last ones):"
+        grep -E "FAIL|RETRY" "$BASE/soak$n.log" | tail -n 10 | cut -c1-400 | sed 's/^/  /'
     fi
-    [ "$rc" -eq 3 ] && [ "$n" -lt 3 ] || break
+    if [ "$rc" -ne 3 ] || [ "$n" -ge 3 ]; then
+        break
+    fi
     echo "RETRY: only the periods failed, on a host that held an end up; once more"
 done
 if [ "$rc" -eq 0 ]; then
