@@ -268,9 +268,6 @@ static int check_window(soak_ctx_t *c, char *why, size_t len)
              ec->ignored_gap_ms_max);
     c->rtr_ignored_rt += ec->rtr_ignored_rt;
     c->ack_ignored_rt += ec->ack_ignored_rt;
-    if (hold > c->hold_max_ms) {
-        c->hold_max_ms = hold;
-    }
     if (ec->max_late_ns > c->late_max_ns) {
         c->late_max_ns = ec->max_late_ns;
     }
@@ -284,6 +281,9 @@ static int check_window(soak_ctx_t *c, char *why, size_t len)
         snprintf(why, len, "%s %s", a.bad_tag[0] ? "attitude" : "navigation",
                  a.bad_tag[0] ? a.bad_tag : n.bad_tag);
         return -1;
+    }
+    if (hold > c->hold_max_ms) {
+        c->hold_max_ms = hold;      /* of windows with sound time tags */
     }
     /* timing: retried when the host held either end up */
     const char *bad = NULL;
