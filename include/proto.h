@@ -27,6 +27,7 @@ typedef enum {
 } proto_link_t;
 
 #define PROTO_T_RESP_FRAMES 4u      /* 10.24 ms: expiry at the start of frame n + 5 */
+#define PROTO_T_RESP_US 10240u      /* and, in real time, never sooner than this */
 #define PROTO_MAX_IN_WORDS 32u
 #define PROTO_ATT_PERIOD 24u        /* frames, 61.44 ms */
 #define PROTO_NAV_PERIOD 384u       /* frames, 983.04 ms */

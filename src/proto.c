@@ -9,7 +9,10 @@
  * SOM leaves from the message-output task, up to ~2.3 ms into a heavy
  * frame on the board), so the EC always gets more than 4 x 2.56 = 10.24 ms
  * from the moment the word actually left, and at most 12.80 ms plus the
- * small offset of the first task. */
+ * small offset of the first task. In real time (a clock hook) a timer also
+ * never expires before PROTO_T_RESP_US of real time since its word left:
+ * frames the timer catches up back to back after a host stall would
+ * otherwise end a T_RESP in microseconds. */
 #include "proto.h"
 
 #include <string.h>
@@ -45,6 +48,7 @@ typedef struct {
     uint16_t in_w[PROTO_MAX_IN_WORDS];
     uint32_t in_n;             /* words received, beyond 32 included */
     uint64_t in_deadline;
+    uint64_t in_t0_us;         /* when the RTR went or the last word came */
 
     out_state_t out;
     msg_buf_t out_msg;         /* the transfer open, kept for retransmission */
@@ -207,6 +211,13 @@ static void start_transfer(uint64_t frame)
     P.out_deadline = deadline(frame);
 }
 
+/* In real time, PROTO_T_RESP_US have passed since t0 (always true without a
+ * clock: virtual time and tests count frames only). */
+static bool real_time_up(uint64_t t0_us)
+{
+    return P.h.now_us == NULL || now_us() - t0_us >= PROTO_T_RESP_US;
+}
+
 /* How long the EC had, in us, for the alert's detail and the counters;
  * "" when nothing is measured. */
 static void measure_expiry(char *text, size_t cap)
@@ -350,6 +361,7 @@ static void start_input(uint16_t ef, uint64_t frame)
     P.in_n = 0;
     send_ef(PIO_EF_RTR);
     P.in_deadline = deadline(frame);
+    P.in_t0_us = now_us();
 }
 
 /* 4.3: returns 0 or the alert of the first failed check */
@@ -473,6 +485,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
             }
             P.in_n++;
             P.in_deadline = deadline(frame);
+            P.in_t0_us = now_us();
         } else {
             P.c.stray_data++;
         }
@@ -557,13 +570,13 @@ static void make_due(int slot, uint64_t frame)
 
 void proto_timers(uint64_t frame)
 {
-    if (P.in == IN_RECEIVING && frame >= P.in_deadline) {
+    if (P.in == IN_RECEIVING && frame >= P.in_deadline && real_time_up(P.in_t0_us)) {
         P.in = IN_IDLE;
         P.c.timeouts++;
         send_ef(PIO_EF_ATTN1);
         evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "no EOM", NULL);
     }
-    if (P.out != OUT_IDLE && frame >= P.out_deadline) {
+    if (P.out != OUT_IDLE && frame >= P.out_deadline && real_time_up(P.out_t0_us)) {
         P.c.timeouts++;
         char took[16];
         measure_expiry(took, sizeof took);

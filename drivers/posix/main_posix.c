@@ -281,10 +281,10 @@ static void print_stats(void)
             (double)ts.lat_max_ns / 1000.0);
     const proto_counters_t *pc = proto_counters();
     const pio_counters_t *io = pio_counters();
-    fprintf(stderr, "link: %s, state %s; words rx %u tx %u, link errors %u, "
+    fprintf(stderr, "link: %s, state %s; bytes rx %u, words rx %u tx %u, link errors %u, "
             "protocol errors %u, NAK rx %u tx %u, timeouts %u, retransmissions %u, "
             "drops %u, tx overflow %u\n",
-            port_link_describe(), proto_link_name(proto_link_state()),
+            port_link_describe(), proto_link_name(proto_link_state()), io->rx_bytes,
             io->rx_words, io->tx_words, io->link_errors, pc->protocol_errors,
             pc->naks_received, pc->naks_sent, pc->timeouts, pc->retransmissions,
             pc->drops, io->tx_overflow);
