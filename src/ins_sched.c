@@ -31,6 +31,9 @@ const exec_row_t ins_schedule[] = {
      * 16-frame row) */
     {"rtbit",        ins_task_rtbit,       384, 200, BUDGET(500)},
     {"trace",        ins_task_trace,         1,   0, BUDGET(100)},
+    /* the NMEA samples (nmea_feed.c): a test every frame, a copy of the
+     * state in the first frame of every 100 ms of GMT */
+    {"nmea",         ins_task_nmea,          1,   0, BUDGET(50)},
     /* the console's snapshot (1 Hz, on request) costs 0.14 ms on the board:
      * offset 4 is even (never a position frame), not 0 mod 16 (never the
      * 16-frame rows) and not 8 mod 16 (never runtime BIT) */

@@ -15,5 +15,7 @@ void ins_task_msg_output(uint64_t frame);
 void ins_task_rtbit(uint64_t frame);
 void ins_task_trace(uint64_t frame);
 void ins_task_snapshot(uint64_t frame);
+/* nmea_feed.c: the NMEA samples (10 Hz, when ins --nmea is on) */
+void ins_task_nmea(uint64_t frame);
 
 #endif

@@ -1,0 +1,33 @@
+/* nmea_feed.h - the NMEA output's samples (ins --nmea): the frame context
+ * samples the INS state ten times a second - in the first frame of every
+ * 100 ms of GMT, flagged as the second's sample in the first frame of every
+ * second - and pushes it, with that frame's GMT and date, through a bounded
+ * SPSC queue (ring.h) to the background, which formats the sentences
+ * (nmea.h) and writes them. A full queue counts a drop (real time) or, with
+ * the INS's block_when_full (virtual time), waits for the background. Off
+ * (the task returns at once) until nmea_feed_init gives it storage; the
+ * board never does. The schedule's row "nmea" runs ins_task_nmea. */
+#ifndef NMEA_FEED_H
+#define NMEA_FEED_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "nmea.h"
+
+/* Background, before the frames start: storage of cap samples (a power of
+ * two); day0: the UTC date of frame 0, days since 1970-01-01. Returns 0 or
+ * -EINVAL. */
+int nmea_feed_init(nmea_sample_t *storage, uint32_t cap, int32_t day0);
+/* Background: the oldest sample. */
+bool nmea_feed_pop(nmea_sample_t *out);
+uint32_t nmea_feed_dropped(void);
+uint32_t nmea_feed_pushed(void);
+
+/* Pure: the sample's rate flags for frame n (0 = none), given GMT at frame
+ * 0; and the date and GMT of frame n. Exposed for the tests. */
+uint8_t nmea_feed_due(uint32_t gmt0_ms, uint64_t frame);
+void nmea_feed_time(uint32_t gmt0_ms, int32_t day0, uint64_t frame, int32_t *day,
+                    uint32_t *gmt_ms);
+
+#endif

@@ -1,0 +1,384 @@
+/* nmea.c - NMEA 0183 sentences (see nmea.h). Background code, no stdio:
+ * every number is rounded to an integer count of its resolution and written
+ * digit by digit, so that the host and the board print the same bytes. */
+#include "nmea.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdbool.h>
+#include <string.h>
+
+#define FT_TO_M 0.3048
+#define KT_TO_KMH 1.852
+
+/* ---- a bounded writer ---- */
+
+typedef struct {
+    char *p, *end;      /* end: one past the last usable byte (NUL excluded) */
+    int overflow;
+} out_t;
+
+static void put_c(out_t *o, char c)
+{
+    if (o->p < o->end) {
+        *o->p++ = c;
+    } else {
+        o->overflow = 1;
+    }
+}
+
+static void put_s(out_t *o, const char *s)
+{
+    while (*s != '\0') {
+        put_c(o, *s++);
+    }
+}
+
+/* v in decimal, at least `digits` digits (zero padded) */
+static void put_u(out_t *o, uint64_t v, int digits)
+{
+    char d[20];
+    int n = 0;
+    do {
+        d[n++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0 && n < 20);
+    while (n < digits && n < 20) {
+        d[n++] = '0';
+    }
+    while (n > 0) {
+        put_c(o, d[--n]);
+    }
+}
+
+static const uint64_t k_pow10[] = {1, 10, 100, 1000, 10000, 100000, 1000000};
+
+/* |v| as a count of 10^-decimals, rounded half away from zero; the caller
+ * has checked that v is finite and not absurdly large */
+static uint64_t counts(double v, int decimals)
+{
+    return (uint64_t)llround(fabs(v) * (double)k_pow10[decimals]);
+}
+
+/* Fixed-point v: "" if not finite (a null field). */
+static void put_fixed(out_t *o, double v, int decimals, int int_digits)
+{
+    if (!isfinite(v) || fabs(v) > 1e12) {
+        return;
+    }
+    uint64_t u = counts(v, decimals);
+    if (v < 0 && u != 0) {
+        put_c(o, '-');
+    }
+    put_u(o, u / k_pow10[decimals], int_digits);
+    if (decimals > 0) {
+        put_c(o, '.');
+        put_u(o, u % k_pow10[decimals], decimals);
+    }
+}
+
+/* An angle in [0, 360) to 0.01 deg: wrapped after rounding. */
+static void put_angle(out_t *o, double deg)
+{
+    if (!isfinite(deg)) {
+        return;
+    }
+    double r = fmod(deg, 360.0);
+    if (r < 0) {
+        r += 360.0;
+    }
+    uint64_t u = (uint64_t)llround(r * 100.0);
+    if (u >= 36000u) {
+        u -= 36000u;
+    }
+    put_u(o, u / 100u, 1);
+    put_c(o, '.');
+    put_u(o, u % 100u, 2);
+}
+
+/* degrees to (d)ddmm.mmmmmm,H with the carry of rounding into degrees */
+static void put_latlon(out_t *o, double deg, int deg_digits, char pos, char neg)
+{
+    if (!isfinite(deg) || fabs(deg) > 360.0) {
+        put_c(o, ',');      /* both fields null */
+        return;
+    }
+    uint64_t u = (uint64_t)llround(fabs(deg) * 60e6);   /* 1e-6 minute */
+    put_u(o, u / 60000000u, deg_digits);
+    uint64_t rem = u % 60000000u;
+    put_u(o, rem / 1000000u, 2);
+    put_c(o, '.');
+    put_u(o, rem % 1000000u, 6);
+    put_c(o, ',');
+    put_c(o, deg < 0 && u != 0 ? neg : pos);
+}
+
+static void put_time(out_t *o, uint32_t ms)
+{
+    ms %= 86400000u;
+    put_u(o, ms / 3600000u, 2);
+    put_u(o, ms / 60000u % 60u, 2);
+    put_u(o, ms / 1000u % 60u, 2);
+    put_c(o, '.');
+    put_u(o, ms % 1000u, 3);
+}
+
+/* ---- public helpers ---- */
+
+uint8_t nmea_checksum(const char *body, size_t n)
+{
+    uint8_t x = 0;
+    for (size_t i = 0; i < n; i++) {
+        x ^= (uint8_t)body[i];
+    }
+    return x;
+}
+
+void nmea_civil_date(int32_t day, int *year, int *month, int *mday)
+{
+    /* days to civil (H. Hinnant's algorithm), era of 400 years */
+    int64_t z = (int64_t)day + 719468;
+    int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+    int64_t doe = z - era * 146097;
+    int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    int64_t y = yoe + era * 400;
+    int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    int64_t mp = (5 * doy + 2) / 153;
+    int64_t d = doy - (153 * mp + 2) / 5 + 1;
+    int64_t m = mp < 10 ? mp + 3 : mp - 9;
+    *year = (int)(y + (m <= 2 ? 1 : 0));
+    *month = (int)m;
+    *mday = (int)d;
+}
+
+static int finish_field(out_t *o, char *buf)
+{
+    if (o->overflow) {
+        buf[0] = '\0';
+        return -ENOSPC;
+    }
+    *o->p = '\0';
+    return (int)(o->p - buf);
+}
+
+static int field_out(char *buf, size_t len, out_t *o)
+{
+    if (buf == NULL || len == 0) {
+        return -ENOSPC;
+    }
+    o->p = buf;
+    o->end = buf + len - 1;
+    o->overflow = 0;
+    return 0;
+}
+
+int nmea_fmt_lat(char *buf, size_t len, double deg)
+{
+    out_t o;
+    if (field_out(buf, len, &o) != 0) {
+        return -ENOSPC;
+    }
+    put_latlon(&o, deg, 2, 'N', 'S');
+    return finish_field(&o, buf);
+}
+
+int nmea_fmt_lon(char *buf, size_t len, double deg)
+{
+    out_t o;
+    if (field_out(buf, len, &o) != 0) {
+        return -ENOSPC;
+    }
+    put_latlon(&o, deg, 3, 'E', 'W');
+    return finish_field(&o, buf);
+}
+
+int nmea_fmt_fixed(char *buf, size_t len, double v, int decimals)
+{
+    out_t o;
+    if (decimals < 0 || decimals > 6 || field_out(buf, len, &o) != 0) {
+        return -ENOSPC;
+    }
+    put_fixed(&o, v, decimals, 1);
+    return finish_field(&o, buf);
+}
+
+int nmea_fmt_angle(char *buf, size_t len, double deg)
+{
+    out_t o;
+    if (field_out(buf, len, &o) != 0) {
+        return -ENOSPC;
+    }
+    put_angle(&o, deg);
+    return finish_field(&o, buf);
+}
+
+/* ---- sentences ---- */
+
+const char *nmea_name(nmea_id_t id)
+{
+    static const char *const k_names[NMEA_COUNT] = {
+        [NMEA_PASHR] = "PASHR", [NMEA_GGA] = "GGA", [NMEA_RMC] = "RMC",
+        [NMEA_VTG] = "VTG",     [NMEA_ZDA] = "ZDA", [NMEA_VHW] = "VHW",
+        [NMEA_HDT] = "HDT",     [NMEA_ROT] = "ROT", [NMEA_PTNTHTM] = "PTNTHTM",
+    };
+    return (unsigned)id < NMEA_COUNT ? k_names[id] : "?";
+}
+
+int nmea_plan(const nmea_sample_t *s, nmea_id_t out[NMEA_COUNT])
+{
+    int n = 0;
+    bool att = (s->rate & NMEA_RATE_10HZ) != 0, nav = (s->rate & NMEA_RATE_1HZ) != 0;
+    if (att) {
+        out[n++] = NMEA_PASHR;
+    }
+    if (nav) {
+        out[n++] = NMEA_GGA;
+        out[n++] = NMEA_RMC;
+        out[n++] = NMEA_VTG;
+        out[n++] = NMEA_ZDA;
+        out[n++] = NMEA_VHW;
+    }
+    if (att) {
+        out[n++] = NMEA_HDT;
+        out[n++] = NMEA_ROT;
+        out[n++] = NMEA_PTNTHTM;
+    }
+    return n;
+}
+
+static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+{
+    int y, mo, d;
+    switch (id) {
+    case NMEA_PASHR:
+        /* the OxTS / Applanix form: time, true heading, T, roll, pitch,
+         * heave (m), the three accuracies (null: not estimated), aiding 0
+         * (none: pure inertial), IMU status 0 (satisfactory) */
+        put_s(o, "PASHR,");
+        put_time(o, s->gmt_ms);
+        put_c(o, ',');
+        put_angle(o, s->heading_deg);
+        put_s(o, ",T,");
+        put_fixed(o, s->roll_deg, 2, 1);
+        put_c(o, ',');
+        put_fixed(o, s->pitch_deg, 2, 1);
+        put_c(o, ',');
+        put_fixed(o, s->heave_ft * FT_TO_M, 2, 1);
+        put_s(o, ",,,,0,0");
+        break;
+    case NMEA_GGA:
+        /* quality 6: estimated (dead reckoning); no satellites, no HDOP,
+         * no altitude (an INS at sea has none to offer) */
+        put_s(o, "INGGA,");
+        put_time(o, s->gmt_ms);
+        put_c(o, ',');
+        put_latlon(o, s->lat_deg, 2, 'N', 'S');
+        put_c(o, ',');
+        put_latlon(o, s->lon_deg, 3, 'E', 'W');
+        put_s(o, ",6,00,,,M,,M,,");
+        break;
+    case NMEA_RMC:
+        nmea_civil_date(s->day, &y, &mo, &d);
+        put_s(o, "INRMC,");
+        put_time(o, s->gmt_ms);
+        put_s(o, ",A,");
+        put_latlon(o, s->lat_deg, 2, 'N', 'S');
+        put_c(o, ',');
+        put_latlon(o, s->lon_deg, 3, 'E', 'W');
+        put_c(o, ',');
+        put_fixed(o, s->speed_kt, 2, 1);
+        put_c(o, ',');
+        put_angle(o, s->course_deg);
+        put_c(o, ',');
+        put_u(o, (uint64_t)d, 2);
+        put_u(o, (uint64_t)mo, 2);
+        put_u(o, (uint64_t)(y % 100), 2);
+        put_s(o, ",,,E");      /* no magnetic variation; mode E: estimated */
+        break;
+    case NMEA_VTG:
+        put_s(o, "INVTG,");
+        put_angle(o, s->course_deg);
+        put_s(o, ",T,,M,");
+        put_fixed(o, s->speed_kt, 2, 1);
+        put_s(o, ",N,");
+        put_fixed(o, s->speed_kt * KT_TO_KMH, 2, 1);
+        put_s(o, ",K,E");
+        break;
+    case NMEA_ZDA:
+        nmea_civil_date(s->day, &y, &mo, &d);
+        put_s(o, "INZDA,");
+        put_time(o, s->gmt_ms);
+        put_c(o, ',');
+        put_u(o, (uint64_t)d, 2);
+        put_c(o, ',');
+        put_u(o, (uint64_t)mo, 2);
+        put_c(o, ',');
+        put_u(o, (uint64_t)(y < 0 ? 0 : y), 4);
+        put_s(o, ",00,00");    /* GMT: no local zone */
+        break;
+    case NMEA_VHW:
+        put_s(o, "INVHW,");
+        put_angle(o, s->heading_deg);
+        put_s(o, ",T,,M,");
+        put_fixed(o, s->speed_kt, 2, 1);
+        put_s(o, ",N,");
+        put_fixed(o, s->speed_kt * KT_TO_KMH, 2, 1);
+        put_s(o, ",K");
+        break;
+    case NMEA_HDT:
+        put_s(o, "INHDT,");
+        put_angle(o, s->heading_deg);
+        put_s(o, ",T");
+        break;
+    case NMEA_ROT:
+        put_s(o, "INROT,");
+        put_fixed(o, s->heading_rate_dps * 60.0, 2, 1);
+        put_s(o, ",A");
+        break;
+    case NMEA_PTNTHTM:
+        /* True North Technologies' HTM: true heading, status N (normal),
+         * pitch, N, roll, N; dip and field strength null */
+        put_s(o, "PTNTHTM,");
+        put_angle(o, s->heading_deg);
+        put_s(o, ",N,");
+        put_fixed(o, s->pitch_deg, 2, 1);
+        put_s(o, ",N,");
+        put_fixed(o, s->roll_deg, 2, 1);
+        put_s(o, ",N,,");
+        break;
+    default:
+        break;
+    }
+}
+
+int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
+{
+    if ((unsigned)id >= NMEA_COUNT || s == NULL) {
+        if (buf != NULL && len > 0) {
+            buf[0] = '\0';
+        }
+        return -EINVAL;
+    }
+    char tmp[128];
+    out_t o = {tmp, tmp + sizeof tmp - 1, 0};
+    put_c(&o, '$');
+    put_body(&o, id, s);
+    size_t body = (size_t)(o.p - tmp) - 1u;
+    uint8_t x = nmea_checksum(tmp + 1, body);
+    static const char k_hex[] = "0123456789ABCDEF";
+    put_c(&o, '*');
+    put_c(&o, k_hex[x >> 4]);
+    put_c(&o, k_hex[x & 0xFu]);
+    put_c(&o, '\r');
+    put_c(&o, '\n');
+    size_t n = (size_t)(o.p - tmp);
+    if (o.overflow || n > NMEA_MAX_CHARS || buf == NULL || n + 1u > len) {
+        if (buf != NULL && len > 0) {
+            buf[0] = '\0';
+        }
+        return -ENOSPC;
+    }
+    memcpy(buf, tmp, n);
+    buf[n] = '\0';
+    return (int)n;
+}
