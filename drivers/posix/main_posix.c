@@ -26,6 +26,7 @@
 #include "evt.h"
 #include "exec.h"
 #include "ins.h"
+#include "out_posix.h"
 #include "pio.h"
 #include "port_clock.h"
 #include "port_console.h"
@@ -71,6 +72,8 @@ static void usage(FILE *f)
         "  --trace-every FRAMES  frames between trace rows (default 384)\n"
         "  --trace-exact         trace values as IEEE-754 bits, 16 hex digits\n"
         "  --link SPEC           pty:PATH | fifo:DIR | none (default none)\n"
+        "  --nmea SPEC           NMEA 0183 out: pty:PATH | udp:HOST:PORT (up to 4)\n"
+        "  --pcap FILE           pcapng capture of every link word (Wireshark)\n"
         "  --rt-priority N       run the frame thread SCHED_FIFO at priority N\n"
         "  --ignore-bit          start even if initial BIT failed\n"
         "  --quiet               no status line\n"
@@ -96,6 +99,8 @@ static int parse_opts(int argc, char **argv, opts_t *o)
         {"trace-every", required_argument, NULL, 'e'},
         {"trace-exact", no_argument, NULL, 'x'},
         {"link", required_argument, NULL, 'l'},
+        {"nmea", required_argument, NULL, 'N'},
+        {"pcap", required_argument, NULL, 'P'},
         {"rt-priority", required_argument, NULL, 'r'},
         {"ignore-bit", no_argument, NULL, 'i'},
         {"quiet", no_argument, NULL, 'q'},
@@ -141,6 +146,14 @@ static int parse_opts(int argc, char **argv, opts_t *o)
             break;
         case 'x': o->trace_exact = 1; break;
         case 'l': o->link = optarg; break;
+        case 'N':
+            if (out_posix_add_nmea(optarg) != 0) {
+                fprintf(stderr, "ins: --nmea wants pty:PATH or udp:HOST:PORT, at most %d\n",
+                        OUT_POSIX_MAX_NMEA);
+                return -1;
+            }
+            break;
+        case 'P': out_posix_set_pcap(optarg); break;
         case 'r':
             o->rt_priority = (int)strtol(optarg, &end, 10);
             if (*end != '\0' || o->rt_priority < 1 || o->rt_priority > 99) {
@@ -237,6 +250,10 @@ static void drain(bg_t *bg)
                      strerror(bg->trace_error));
             bg_warn(bg, msg);
         }
+    }
+    char omsg[ALERT_DETAIL_LEN];
+    if (out_posix_drain(omsg, sizeof omsg) != 0) {
+        con_raise(&bg->con, ALERT_DX_WRITE_ERROR, omsg, port_clock_ns());
     }
 }
 
@@ -463,6 +480,14 @@ int main(int argc, char **argv)
         return rc == -EINVAL ? EXIT_USAGE : 1;
     }
     printf("ins: link %s\n", port_link_describe());
+    char oerr[400];
+    if (out_posix_open(oerr, sizeof oerr) != 0) {
+        fprintf(stderr, "ins: %s\n", oerr);
+        port_link_close();
+        dx_posix_close_dir();
+        free(ptext);
+        return 1;
+    }
 
     bg_t bg;
     memset(&bg, 0, sizeof bg);
@@ -571,10 +596,15 @@ int main(int argc, char **argv)
             exit_code = 1;
         }
     }
+    if (out_posix_close() != 0) {
+        fprintf(stderr, "ins: pcap file incomplete\n");
+        exit_code = 1;
+    }
     const exec_t *ex = ins_exec();
     fprintf(stderr, "ins: %.3f s simulated in %.3f s wall (x%.0f)\n",
             simtime_s(ex->frames), wall_s, wall_s > 0 ? simtime_s(ex->frames) / wall_s : 0.0);
     print_stats();
+    out_posix_print_stats(stderr);
     const dx_writer_t *dxw = con_dx(&bg.con);
     const alert_list_t *al = con_alerts(&bg.con);
     fprintf(stderr, "console: %s; lines submitted %u, refused %u; alerts raised %llu, "
