@@ -1,7 +1,7 @@
 /* nmea_feed.h - the NMEA output's samples (ins --nmea): the frame context
- * samples the INS state ten times a second - in the first frame of every
- * 100 ms of GMT, flagged as the second's sample in the first frame of every
- * second - and pushes it, with that frame's GMT and date, through a bounded
+ * samples the INS state ten times a second - in the first frame that runs
+ * in every 100 ms of GMT, flagged as the second's sample in the first of
+ * every second - and pushes it, with that frame's GMT and date, through a bounded
  * SPSC queue (ring.h) to the background, which formats the sentences
  * (nmea.h) and writes them. A full queue counts a drop (real time) or, with
  * the INS's block_when_full (virtual time), waits for the background. Off
@@ -25,8 +25,11 @@ uint32_t nmea_feed_dropped(void);
 uint32_t nmea_feed_pushed(void);
 
 /* Pure: the sample's rate flags for frame n (0 = none), given GMT at frame
- * 0; and the date and GMT of frame n. Exposed for the tests. */
-uint8_t nmea_feed_due(uint32_t gmt0_ms, uint64_t frame);
+ * 0 and the frame that ran before it (prev; none for the first frame: both
+ * flags). Frames can jump (the host timer skips frames after a stall): a
+ * frame samples when it is the first that ran in its 100 ms (its second).
+ * And the date and GMT of frame n. Exposed for the tests. */
+uint8_t nmea_feed_due(uint32_t gmt0_ms, const uint64_t *prev, uint64_t frame);
 void nmea_feed_time(uint32_t gmt0_ms, int32_t day0, uint64_t frame, int32_t *day,
                     uint32_t *gmt_ms);
 

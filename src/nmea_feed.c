@@ -15,6 +15,8 @@ static ring_t s_ring;
 static atomic_bool s_on;
 static int32_t s_day0;
 static uint32_t s_pushed;       /* frame only */
+static uint64_t s_prev_frame;   /* the frame that ran before (frame only) */
+static bool s_have_prev;
 
 int nmea_feed_init(nmea_sample_t *storage, uint32_t cap, int32_t day0)
 {
@@ -24,6 +26,7 @@ int nmea_feed_init(nmea_sample_t *storage, uint32_t cap, int32_t day0)
     }
     s_day0 = day0;
     s_pushed = 0;
+    s_have_prev = false;
     atomic_store_explicit(&s_on, true, memory_order_release);
     return 0;
 }
@@ -50,13 +53,13 @@ static uint64_t total_ms(uint32_t gmt0_ms, uint64_t frame)
     return (uint64_t)gmt0_ms + (simtime_us(frame) + 500u) / 1000u;
 }
 
-uint8_t nmea_feed_due(uint32_t gmt0_ms, uint64_t frame)
+uint8_t nmea_feed_due(uint32_t gmt0_ms, const uint64_t *prev_frame, uint64_t frame)
 {
     uint64_t now = total_ms(gmt0_ms, frame);
-    if (frame == 0) {
+    if (prev_frame == NULL || *prev_frame >= frame) {
         return NMEA_RATE_10HZ | NMEA_RATE_1HZ;
     }
-    uint64_t prev = total_ms(gmt0_ms, frame - 1);
+    uint64_t prev = total_ms(gmt0_ms, *prev_frame);
     uint8_t r = 0;
     if (now / 100u != prev / 100u) {
         r |= NMEA_RATE_10HZ;
@@ -81,7 +84,9 @@ void ins_task_nmea(uint64_t frame)
         return;
     }
     const ins_t *g = ins_state();
-    uint8_t rate = nmea_feed_due(g->gmt0_ms, frame);
+    uint8_t rate = nmea_feed_due(g->gmt0_ms, s_have_prev ? &s_prev_frame : NULL, frame);
+    s_prev_frame = frame;
+    s_have_prev = true;
     if (rate == 0) {
         return;
     }

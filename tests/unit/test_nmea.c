@@ -5,7 +5,8 @@
  * hemisphere and rounding cases (equator, 180/-180, carries into the
  * degrees), null fields for values that are not finite, lengths at the
  * extremes, buffer limits, the calendar, and the 10 Hz / 1 Hz sample
- * frames and their dates across midnight. */
+ * frames (also when the host timer skipped frames) and their dates across
+ * midnight. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -319,7 +320,8 @@ static void test_sampling(void)
     unsigned n10 = 0, n1 = 0, bad = 0;
     uint64_t frames = 3906;     /* 9.99936 s */
     for (uint64_t f = 0; f <= frames; f++) {
-        uint8_t r = nmea_feed_due(gmt0, f);
+        uint64_t prev = f - 1;
+        uint8_t r = nmea_feed_due(gmt0, f > 0 ? &prev : NULL, f);
         int32_t day;
         uint32_t gmt;
         nmea_feed_time(gmt0, 100, f, &day, &gmt);
@@ -344,11 +346,25 @@ static void test_sampling(void)
     CHECK_EQ(n10, 100);
     CHECK_EQ(n1, 10);
     CHECK_EQ(bad, 0);
-    CHECK_EQ(nmea_feed_due(gmt0, 0), NMEA_RATE_10HZ | NMEA_RATE_1HZ);
+    uint64_t p;
+    CHECK_EQ(nmea_feed_due(gmt0, NULL, 0), NMEA_RATE_10HZ | NMEA_RATE_1HZ);
+    CHECK_EQ(nmea_feed_due(gmt0, NULL, 1234), NMEA_RATE_10HZ | NMEA_RATE_1HZ);
     /* frame 39 starts at 99.84 ms (100 ms: 12:00:00.100), frame 40 at 102.4 ms */
-    CHECK_EQ(nmea_feed_due(gmt0, 39), NMEA_RATE_10HZ);
-    CHECK_EQ(nmea_feed_due(gmt0, 40), 0);
-    CHECK_EQ(nmea_feed_due(gmt0, 391), NMEA_RATE_10HZ | NMEA_RATE_1HZ);    /* 1000.96 ms */
+    p = 38;
+    CHECK_EQ(nmea_feed_due(gmt0, &p, 39), NMEA_RATE_10HZ);
+    p = 39;
+    CHECK_EQ(nmea_feed_due(gmt0, &p, 40), 0);
+    p = 390;
+    CHECK_EQ(nmea_feed_due(gmt0, &p, 391), NMEA_RATE_10HZ | NMEA_RATE_1HZ);    /* 1000.96 ms */
+    /* the host timer skipped frames 38 to 41 (a stall): frame 42 is the
+     * first of its 100 ms that ran, and samples */
+    p = 37;
+    CHECK_EQ(nmea_feed_due(gmt0, &p, 42), NMEA_RATE_10HZ);
+    p = 42;
+    CHECK_EQ(nmea_feed_due(gmt0, &p, 43), 0);
+    /* a skip over a whole second and more: one sample, flagged */
+    p = 100;
+    CHECK_EQ(nmea_feed_due(gmt0, &p, 900), NMEA_RATE_10HZ | NMEA_RATE_1HZ);
 
     /* across midnight: the date moves on with the GMT */
     const uint32_t late = 86400000u - 50u;      /* 23:59:59.950 */
@@ -360,8 +376,10 @@ static void test_sampling(void)
     nmea_feed_time(late, 19889, 20, &day, &gmt);    /* 51.2 ms later */
     CHECK_EQ(day, 19890);
     CHECK_EQ(gmt, 1);
-    CHECK_EQ(nmea_feed_due(late, 20), NMEA_RATE_10HZ | NMEA_RATE_1HZ);
-    CHECK_EQ(nmea_feed_due(late, 19), 0);
+    p = 19;
+    CHECK_EQ(nmea_feed_due(late, &p, 20), NMEA_RATE_10HZ | NMEA_RATE_1HZ);
+    p = 18;
+    CHECK_EQ(nmea_feed_due(late, &p, 19), 0);
 }
 
 int main(void)

@@ -20,7 +20,11 @@
  * it carries (msg.h), decoded on its last word. Bytes the resynchronisation
  * discards are logged as "<t_us> <dir> BAD <n>". Lines starting '#' are
  * comments. Timestamps are taken when the read that completed the word
- * returned. */
+ * returned.
+ *
+ * --pcap FILE writes the same words as pcapng (pcapng.h): one packet per
+ * word frame, inbound = E>I, the bytes the resynchronisation discards as
+ * packets of their own; tools/wireshark/inslink.lua dissects it. */
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
@@ -33,6 +37,7 @@
 #include <unistd.h>
 
 #include "msg.h"
+#include "pcap_posix.h"
 #include "pio_frame.h"
 #include "port_clock.h"
 #include "pty_posix.h"
@@ -45,7 +50,10 @@
 
 typedef struct {
     const char *name;        /* "I>E" or "E>I" */
+    uint32_t pcap_dir;       /* PCAPNG_DIR_OUTBOUND (from the INS) or _INBOUND */
     pio_dec_t dec;
+    uint8_t junk[8];         /* discarded bytes not yet in the capture */
+    unsigned njunk;
     bool open;               /* between SOM/SOTM and EOM */
     unsigned idx;            /* words of the open transfer so far */
     uint8_t type;
@@ -145,6 +153,44 @@ static void decode_ef(dir_t *d, uint16_t w, char *out, size_t len)
     }
 }
 
+/* the capture (NULL: none) and its first write error, reported once */
+static pcap_posix_t *s_pcap;
+static int s_pcap_err;
+
+static void cap(const dir_t *d, uint64_t t_ns, const uint8_t *b, unsigned n)
+{
+    if (s_pcap != NULL) {
+        int rc = pcap_posix_packet(s_pcap, t_ns, d->pcap_dir, b, n);
+        if (rc != 0 && s_pcap_err == 0) {
+            s_pcap_err = rc;
+            fprintf(stderr, "insmon: --pcap %s: %s (the capture stops, the relay goes on)\n",
+                    s_pcap->path, strerror(-rc));
+        }
+    }
+}
+
+static void cap_junk_flush(dir_t *d, uint64_t t_ns)
+{
+    if (d->njunk > 0) {
+        cap(d, t_ns, d->junk, d->njunk);
+        d->njunk = 0;
+    }
+}
+
+/* The decoder discards from the front of what it holds: the k bytes it
+ * dropped on one push are the first k of its buffer before the push and
+ * the byte pushed. */
+static void cap_discarded(dir_t *d, const uint8_t *held, unsigned nheld, uint8_t byte,
+                          unsigned k, uint64_t t_ns)
+{
+    for (unsigned i = 0; i < k; i++) {
+        d->junk[d->njunk++] = i < nheld ? held[i] : byte;
+        if (d->njunk == sizeof d->junk) {
+            cap_junk_flush(d, t_ns);
+        }
+    }
+}
+
 /* Bytes passed in one direction at time t: log every completed word. */
 static void log_bytes(FILE *log, dir_t *d, const uint8_t *b, size_t n, uint64_t t_ns)
 {
@@ -154,9 +200,18 @@ static void log_bytes(FILE *log, dir_t *d, const uint8_t *b, size_t n, uint64_t 
         pio_kind_t kind;
         uint16_t w;
         uint32_t disc = d->dec.discarded;
-        if (!pio_dec_push(&d->dec, b[i], &kind, &w)) {
+        uint8_t held[PIO_FRAME_BYTES];
+        unsigned nheld = d->dec.n;
+        memcpy(held, d->dec.buf, nheld);
+        bool done = pio_dec_push(&d->dec, b[i], &kind, &w);
+        cap_discarded(d, held, nheld, b[i], d->dec.discarded - disc, t_ns);
+        if (!done) {
             continue;
         }
+        cap_junk_flush(d, t_ns);
+        uint8_t fr[PIO_FRAME_BYTES];
+        pio_frame_encode(fr, kind, w);
+        cap(d, t_ns, fr, PIO_FRAME_BYTES);
         if (d->dec.discarded != disc && log != NULL) {
             /* garbage right before this word: keep the order in the log */
             fprintf(log, "%llu %s BAD %u\n", (unsigned long long)us, d->name,
@@ -179,6 +234,7 @@ static void log_bytes(FILE *log, dir_t *d, const uint8_t *b, size_t n, uint64_t 
         fprintf(log, "%llu %s BAD %u\n", (unsigned long long)us, d->name,
                 d->dec.discarded - before);
     }
+    cap_junk_flush(d, t_ns);
     d->bad_bytes = d->dec.discarded;
 }
 
@@ -206,6 +262,8 @@ static void usage(FILE *f)
         "  --ins PATH              the INS's pty (the symlink of ins --link pty:PATH)\n"
         "  --ec PATH               create a pty for the EC; PATH becomes a symlink to it\n"
         "  --log FILE              the word log (default: standard output)\n"
+        "  --pcap FILE             also a pcapng capture of every word (Wireshark:\n"
+        "                          tools/wireshark/inslink.lua)\n"
         "  --duration SECONDS      stop after this long (default: until SIGINT)\n"
         "  --connect-timeout SECONDS  wait this long for the INS's pty (default 10)\n"
         "  --help                  this text\n"
@@ -219,12 +277,13 @@ int main(int argc, char **argv)
         {"ins", required_argument, NULL, 'i'},
         {"ec", required_argument, NULL, 'e'},
         {"log", required_argument, NULL, 'l'},
+        {"pcap", required_argument, NULL, 'p'},
         {"duration", required_argument, NULL, 'd'},
         {"connect-timeout", required_argument, NULL, 'c'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
-    const char *ins_path = NULL, *ec_path = NULL, *log_path = NULL;
+    const char *ins_path = NULL, *ec_path = NULL, *log_path = NULL, *pcap_path = NULL;
     double duration_s = 0, connect_s = 10;
     int c;
     char *end;
@@ -233,6 +292,7 @@ int main(int argc, char **argv)
         case 'i': ins_path = optarg; break;
         case 'e': ec_path = optarg; break;
         case 'l': log_path = optarg; break;
+        case 'p': pcap_path = optarg; break;
         case 'd':
             duration_s = strtod(optarg, &end);
             if (*end != '\0' || !(duration_s > 0)) {
@@ -268,6 +328,20 @@ int main(int argc, char **argv)
     }
     static char logbuf[1 << 16];
     setvbuf(log, logbuf, _IOFBF, sizeof logbuf);
+    static pcap_posix_t pcap;
+    if (pcap_path != NULL) {
+        int prc = pcap_posix_open(&pcap, pcap_path, "insmon (INS simulator's monitor)");
+        if (prc != 0 && pcap.fd < 0) {
+            fprintf(stderr, "insmon: --pcap %s: %s\n", pcap_path, strerror(-prc));
+            return 1;
+        }
+        s_pcap = &pcap;
+        if (prc != 0) {
+            s_pcap_err = prc;
+            fprintf(stderr, "insmon: --pcap %s: %s (no capture, the relay goes on)\n",
+                    pcap_path, strerror(-prc));
+        }
+    }
 
     uint64_t t0 = port_clock_ns();
     int ins_fd = -1;
@@ -301,7 +375,8 @@ int main(int argc, char **argv)
     fprintf(log, "# t_us(CLOCK_MONOTONIC) dir(I>E: INS to EC, E>I: EC to INS) line value decode\n");
     fflush(log);
 
-    dir_t ie = {.name = "I>E"}, ei = {.name = "E>I"};
+    dir_t ie = {.name = "I>E", .pcap_dir = PCAPNG_DIR_OUTBOUND};
+    dir_t ei = {.name = "E>I", .pcap_dir = PCAPNG_DIR_INBOUND};
     pio_dec_init(&ie.dec);
     pio_dec_init(&ei.dec);
     tl_bq_t to_ec = {0}, to_ins = {0};
@@ -422,6 +497,14 @@ int main(int argc, char **argv)
             (unsigned long long)ie.words, (unsigned long long)ie.bad_bytes,
             (unsigned long long)ei.words, (unsigned long long)ei.bad_bytes,
             (unsigned long long)ins_reopens, (unsigned long long)ec_dropped);
+    if (s_pcap != NULL) {
+        fprintf(stderr, "insmon: pcap %s: %llu packets, %llu lost\n", s_pcap->path,
+                (unsigned long long)s_pcap->w.packets, (unsigned long long)s_pcap->w.lost);
+        if (pcap_posix_close(s_pcap) != 0) {
+            fprintf(stderr, "insmon: pcap file incomplete\n");
+            exit_code = 1;
+        }
+    }
     if (ins_fd >= 0) {
         close(ins_fd);
     }

@@ -1,0 +1,187 @@
+#!/usr/bin/env bash
+# e2e: NMEA 0183 out, judged by gpsd. The real ins, in real time, with
+# --nmea pty:PATH and --nmea udp:127.0.0.1:PORT at once, traced every
+# frame; gpsd (gpsd -N -n -S PORT PTY, a loopback port) reads the pty and
+# gpspipe -w -r records gpsd's reports with the sentences that made them.
+# Every TPV (lat, lon, speed, track) and ATT (heading, roll, pitch) must
+# agree with the trace row of the same GMT within the sentences'
+# resolution. The ship, from a parameter file and a script: 40 kt on
+# course 010 from 0.0015 S 179.9998 E, so that it crosses the equator
+# (S -> N) and the antimeridian (E -> W); at 8 s a turn to port through
+# north to 340 (back across 180, W -> E; the track wraps through 0/360);
+# GMT from 23:59:45 across midnight (the date in RMC and ZDA, and so in
+# gpsd's time, moves on by a day). The UDP copy, caught by socat: one
+# datagram per sentence, each a whole sentence with a good checksum.
+set -u
+: "${INS_BIN:?INS_BIN is not set (run through ctest)}"
+: "${INS_SOURCE_DIR:?INS_SOURCE_DIR is not set (run through ctest)}"
+LIB="$INS_SOURCE_DIR/tests/e2e/nmea_lib.awk"
+
+for prog in gpsd gpspipe socat; do
+    if ! command -v "$prog" >/dev/null; then
+        echo "FAIL: $prog is not installed (tools/prereq.sh installs gpsd, gpsd-clients, socat)"
+        exit 1
+    fi
+done
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/ins-nmea.XXXXXX")
+PIDS=()
+FAILS=0
+cleanup() {
+    for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null; done
+    sleep 0.2
+    for p in "${PIDS[@]}"; do kill -9 "$p" 2>/dev/null; done
+    if [ "$FAILS" -eq 0 ] && [ -z "${KEEP_WORK:-}" ]; then
+        rm -rf "$WORK"
+    else
+        echo "(files kept in $WORK)"
+    fi
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+fail() { echo "FAIL: $*"; FAILS=$((FAILS + 1)); }
+pass() { echo "ok: $*"; }
+num_check() {
+    if awk -v v="$2" -v l="$4" "BEGIN { exit !(v $3 l) }"; then
+        pass "$1 = $2 ($3 $4)"
+    else
+        fail "$1 = $2, want $3 $4"
+    fi
+}
+val() { sed -n "s/^$2 //p" "$1" | tail -1; }
+
+# a free loopback port (nothing answers a TCP connect; the UDP one is
+# checked by binding it)
+free_port() {
+    local p i
+    for i in $(seq 1 50); do
+        p=$((20000 + RANDOM % 30000))
+        if ! (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
+            echo "$p"
+            return 0
+        fi
+    done
+    return 1
+}
+
+cd "$WORK" || exit 1
+cat >ship.par <<'PAR'
+SEA_STATE = 4
+LATITUDE = -0.0015
+LONGITUDE = 179.9998
+SHIP_COURSE = 10
+SPEED = 40
+PAR
+cat >turn.txt <<'SCR'
+@8 TURN TO PORT AT 2 UNTIL COURSE 340
+SCR
+
+# the UDP listener first (a datagram before it listens would be refused)
+UPORT=
+for i in 1 2 3 4 5; do
+    UPORT=$(free_port) || break
+    socat -u -v "UDP4-RECV:$UPORT,bind=127.0.0.1" "OPEN:$WORK/udp.txt,creat,trunc" 2>"$WORK/udp.log" &
+    SOCAT_PID=$!
+    sleep 0.3
+    kill -0 "$SOCAT_PID" 2>/dev/null && break
+    UPORT=
+done
+[ -n "$UPORT" ] || { fail "socat could not listen on a loopback UDP port"; exit 1; }
+PIDS+=("$SOCAT_PID")
+
+"$INS_BIN" --quiet --headless --duration 30 --gmt 23:59:45 --params ship.par --script turn.txt \
+    --trace t.csv --trace-every 1 --nmea "pty:$WORK/nmea.pty" --nmea "udp:127.0.0.1:$UPORT" \
+    </dev/null >ins.out 2>ins.err &
+INS_PID=$!
+PIDS+=("$INS_PID")
+for i in $(seq 1 100); do
+    [ -e "$WORK/nmea.pty" ] && break
+    sleep 0.05
+done
+[ -e "$WORK/nmea.pty" ] || { fail "the INS made no $WORK/nmea.pty"; cat ins.err; exit 1; }
+
+GPORT=
+for i in 1 2 3 4 5; do
+    GPORT=$(free_port) || break
+    gpsd -N -n -S "$GPORT" "$WORK/nmea.pty" >gpsd.out 2>&1 &
+    GPSD_PID=$!
+    for k in $(seq 1 40); do
+        (exec 3<>"/dev/tcp/127.0.0.1/$GPORT") 2>/dev/null && break
+        sleep 0.05
+    done
+    kill -0 "$GPSD_PID" 2>/dev/null && break
+    GPORT=
+done
+[ -n "$GPORT" ] || { fail "gpsd did not start"; cat gpsd.out; exit 1; }
+PIDS+=("$GPSD_PID")
+gpspipe -w -r "127.0.0.1:$GPORT" >pipe.txt 2>pipe.err &
+PIPE_PID=$!
+PIDS+=("$PIPE_PID")
+
+wait "$INS_PID"
+rc=$?
+sleep 0.5
+kill "$PIPE_PID" "$GPSD_PID" "$SOCAT_PID" 2>/dev/null
+wait "$PIPE_PID" "$GPSD_PID" "$SOCAT_PID" 2>/dev/null
+[ "$rc" -eq 0 ] && pass "ins exit status 0" || { fail "ins exit status $rc"; tail -20 ins.err; }
+grep '^nmea:' ins.err
+grep -q '^nmea: [0-9]* samples, 0 dropped' ins.err && pass "no sample dropped" \
+    || fail "samples dropped or no nmea statistics"
+
+# ---- gpsd's verdict ----
+awk -f "$LIB" -v mode=gpsd t.csv pipe.txt >gpsd.res
+grep '^FAIL' gpsd.res | head -20
+grep -v '^FAIL' gpsd.res | tr '\n' ' '
+echo
+num_check "checks that failed" "$(val gpsd.res fails)" "==" 0
+# a sample in the first frame that ran in each 100 ms of GMT (a loaded
+# host skips frames; the trace has a row for every frame that ran), the
+# second's in the first of each second
+samples=$(sed -n 's/^nmea: \([0-9]*\) samples.*/\1/p' ins.err)
+read -r want10 want1 <<<"$(awk -F, -v g0=86385000 'NR > 1 {
+        ms = g0 + int($2 * 1000 + 0.5); a[int(ms / 100)] = 1; b[int(ms / 1000)] = 1 }
+    END { for (k in a) n++; for (k in b) m++; print n, m }' t.csv)"
+num_check "samples (the 100 ms of GMT in which a frame ran)" "$samples" "==" "$want10"
+sim=$(awk -v n="$samples" 'BEGIN { print n / 10 }')
+# gpsd needs a few seconds to lock on to the reporting cycle
+num_check "TPV reports with a time" "$(val gpsd.res tpv)" ">=" "$(awk -v s="$sim" 'BEGIN { print int(s - 8) }')"
+# ATT with roll and pitch (after PTNTHTM), with the heading (after HDT), ROT
+for k in att_ptnthtm att_hdt rot; do
+    num_check "$k reports checked" \
+        "$(val gpsd.res $k)" ">=" "$(awk -v s="$sim" 'BEGIN { print int((s - 5) * 10) }')"
+done
+num_check "TPV south of the equator" "$(val gpsd.res lat_s)" ">=" 1
+num_check "TPV north of the equator" "$(val gpsd.res lat_n)" ">=" 1
+num_check "TPV west of 180 (lon < 0)" "$(val gpsd.res lon_w)" ">=" 1
+num_check "TPV east of 180 (lon > 0)" "$(val gpsd.res lon_e)" ">=" 1
+num_check "TPV track in (350, 360) (the turn, past north)" "$(val gpsd.res track_hi)" ">=" 1
+num_check "TPV track in [0, 10) (the turn, before north)" "$(val gpsd.res track_lo)" ">=" 1
+num_check "TPV track in (330, 350) (the end of the turn)" "$(val gpsd.res track_mid)" ">=" 1
+num_check "dates in gpsd's times (across midnight)" "$(val gpsd.res dates)" "==" 2
+num_check "the date after midnight is later" "$(val gpsd.res dates_ordered)" "==" 1
+# the trace agrees that the ship did cross both lines
+awk -F, 'NR > 1 { if ($21 < 0) s = 1; else n = 1; if ($22 < 0) w = 1; else e = 1 }
+         END { exit !(s && n && w && e) }' t.csv && pass "the trace crosses the equator and 180" \
+    || fail "the trace does not cross the equator and 180"
+
+# ---- the UDP copy ----
+awk -f "$LIB" -v mode=udp udp.log udp.txt >udp.res
+grep '^FAIL' udp.res | head -10
+grep -v '^FAIL' udp.res | tr '\n' ' '
+echo
+num_check "UDP checks that failed" "$(val udp.res fails)" "==" 0
+written=$(sed -n 's/.*udp 127.0.0.1:[0-9]*: \([0-9]*\) written.*/\1/p' ins.err)
+num_check "UDP datagrams received" "$(val udp.res datagrams)" "==" "${written:-missing}"
+# every sample's sentences: four at 10 Hz, five more on the second
+for ty in PASHR INHDT INROT PTNTHTM; do
+    num_check "UDP $ty sentences (one a sample)" "$(val udp.res "type_$ty")" "==" "$samples"
+done
+for ty in INGGA INRMC INVTG INZDA INVHW; do
+    num_check "UDP $ty sentences (one a second)" "$(val udp.res "type_$ty")" "==" "$want1"
+done
+
+if [ "$FAILS" -ne 0 ]; then
+    echo "$FAILS check(s) failed"
+    exit 1
+fi
+echo "all checks passed"
