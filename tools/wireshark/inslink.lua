@@ -64,6 +64,7 @@ f.transfer = ProtoField.uint32("inslink.transfer", "Transfer")
 f.sender = ProtoField.string("inslink.transfer.sender", "Transfer sender")
 f.step = ProtoField.string("inslink.transfer.step", "Transfer step")
 f.result = ProtoField.string("inslink.transfer.result", "Transfer result")
+f.xmsg = ProtoField.string("inslink.transfer.msg", "Message the transfer carried")
 f.resp_time = ProtoField.double("inslink.resp_time", "Response time (ms)")
 f.resp_to = ProtoField.framenum("inslink.resp_to", "In answer to frame")
 f.xfer_time = ProtoField.double("inslink.transfer.time", "Transfer time, SOM to ACK/NAK (ms)")
@@ -309,6 +310,9 @@ local function learn(num, t_s, d, is_ef, w)
                 x.state = "done"
                 x.result = name
                 r.xfer, r.step, r.result = x, name, name
+                if #x.words > 0 then
+                    r.xmsg = type_tags[math.floor(x.words[1] / 256)] or "?"
+                end
                 r.resp = (t_s - since) * 1000
                 r.total = (t_s - x.t0) * 1000
             else
@@ -515,6 +519,10 @@ function p.dissector(tvb, pinfo, tree)
     end
     if r.result ~= nil then
         root:add(f.result, r.result):set_generated()
+        if r.xmsg ~= nil then
+            root:add(f.xmsg, r.xmsg):set_generated()
+            text = text .. " " .. r.xmsg
+        end
         if r.total ~= nil then
             root:add(f.xfer_time, r.total):set_generated()
         end
