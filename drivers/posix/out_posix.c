@@ -36,7 +36,7 @@ typedef enum { OUT_PTY = 0, OUT_UDP } out_kind_t;
 typedef struct {
     out_kind_t kind;
     char spec[256];             /* the PATH, or HOST:PORT */
-    char desc[320];
+    char desc[400];             /* "pty /dev/pts/N <- PATH" */
     int fd;                     /* pty master, or the socket */
     int slave;                  /* pty: the slave, held open */
     char pending[PENDING_MAX];  /* pty: the rest of a sentence taken in part */
