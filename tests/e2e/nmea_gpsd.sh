@@ -11,7 +11,9 @@
 # north to 340 (back across 180, W -> E; the track wraps through 0/360);
 # GMT from 23:59:45 across midnight (the date in RMC and ZDA, and so in
 # gpsd's time, moves on by a day). The UDP copy, caught by socat: one
-# datagram per sentence, each a whole sentence with a good checksum.
+# datagram per sentence, each a whole sentence with a good checksum. Then
+# outputs nobody reads (virtual time: nothing held up, drops counted) and
+# bad --nmea / --pcap arguments.
 set -u
 : "${INS_BIN:?INS_BIN is not set (run through ctest)}"
 : "${INS_SOURCE_DIR:?INS_SOURCE_DIR is not set (run through ctest)}"
@@ -179,6 +181,47 @@ done
 for ty in INGGA INRMC INVTG INZDA INVHW; do
     num_check "UDP $ty sentences (one a second)" "$(val udp.res "type_$ty")" "==" "$want1"
 done
+
+# ---- nobody reads: 10 simulated minutes in virtual time, a pty nobody
+# opens and a UDP port nobody listens on: every frame runs, nothing is
+# lost from the queue, the outputs drop or are refused, counted ----
+"$INS_BIN" --virtual-time --duration 600 --gmt 12:00:00 --quiet --nmea "pty:$WORK/lonely.pty" \
+    --nmea "udp:127.0.0.1:$(free_port)" </dev/null >lonely.out 2>lonely.err
+rc=$?
+[ "$rc" -eq 0 ] && pass "no reader: exit status 0" || fail "no reader: exit status $rc"
+grep -q '^executive: 234375 frames' lonely.err && pass "no reader: all 234375 frames ran" \
+    || fail "no reader: $(grep '^executive' lonely.err)"
+grep '^nmea:' lonely.err
+grep -q '^nmea: 6000 samples, 0 dropped' lonely.err && pass "no reader: 6000 samples, none dropped" \
+    || fail "no reader: samples"
+n=$(sed -n 's/.*lonely.pty: [0-9]* written, \([0-9]*\) dropped.*/\1/p' lonely.err)
+num_check "no reader: sentences the full pty dropped" "${n:-0}" ">" 20000
+n=$(sed -n 's/.* \([0-9]*\) refused (nobody listening).*/\1/p' lonely.err)
+num_check "no reader: datagrams refused" "${n:-0}" ">" 10000
+[ ! -e "$WORK/lonely.pty" ] && pass "no reader: the pty link removed at exit" || fail "lonely.pty left behind"
+
+# ---- bad specifications: a clear error, nothing runs ----
+expect_exit() {     # want-status pattern args...
+    local want=$1 pat=$2
+    shift 2
+    "$INS_BIN" --virtual-time --duration 1 --quiet "$@" </dev/null >bad.out 2>bad.err
+    local rc=$?
+    if [ "$rc" -eq "$want" ] && grep -q -- "$pat" bad.err && ! grep -q '^executive' bad.err; then
+        pass "ins $*: exit $rc, '$(grep -m1 -- "$pat" bad.err)'"
+    else
+        fail "ins $*: exit $rc (want $want), stderr: $(head -2 bad.err)"
+    fi
+}
+expect_exit 2 "wants pty:PATH or udp:HOST:PORT" --nmea serial:/dev/ttyS0
+expect_exit 2 "wants pty:PATH or udp:HOST:PORT" --nmea udp:127.0.0.1
+expect_exit 2 "wants pty:PATH or udp:HOST:PORT" --nmea udp:127.0.0.1:70000
+expect_exit 2 "wants pty:PATH or udp:HOST:PORT" --nmea pty:
+expect_exit 2 "at most 4" --nmea udp:127.0.0.1:1 --nmea udp:127.0.0.1:2 --nmea udp:127.0.0.1:3 \
+    --nmea udp:127.0.0.1:4 --nmea udp:127.0.0.1:5
+expect_exit 1 "unknown host" --nmea udp:no-such-host.invalid:10110
+: >"$WORK/regular"
+expect_exit 1 "File exists" --nmea "pty:$WORK/regular"
+expect_exit 1 "pcap /nonexistent/x.pcapng: No such file" --pcap /nonexistent/x.pcapng
 
 if [ "$FAILS" -ne 0 ]; then
     echo "$FAILS check(s) failed"
