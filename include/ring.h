@@ -28,6 +28,9 @@ bool ring_push(ring_t *r, const void *elem);
 /* Returns true and copies the oldest element out, false when empty. */
 bool ring_pop(ring_t *r, void *elem);
 uint32_t ring_count(const ring_t *r);
+/* Producer: room for one more (a producer that waits for room checks
+ * this instead of retrying ring_push, which counts every refusal). */
+bool ring_has_room(const ring_t *r);
 uint32_t ring_dropped(const ring_t *r);
 
 #endif

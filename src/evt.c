@@ -36,9 +36,11 @@ bool evt_post(evt_t *e)
     simtime_now(&e->frame, &e->gmt_ms);
     for (;;) {
         port_crit_t c = port_crit_enter();
-        bool ok = ring_push(&s_ring, e);
+        /* virtual time waits for room: a full queue is then not a drop */
+        bool wait = s_block && !ring_has_room(&s_ring);
+        bool ok = !wait && ring_push(&s_ring, e);
         port_crit_exit(c);
-        if (ok || !s_block) {
+        if (!wait) {
             return ok;
         }
         port_yield();   /* virtual time: the background drains */

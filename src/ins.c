@@ -447,9 +447,10 @@ void ins_task_trace(uint64_t frame)
             .vi_n_ft = m->vi_n_ft, .vi_e_ft = m->vi_e_ft,
             .lat_deg = motion_lat_deg(&g.motion), .lon_deg = motion_lon_deg(&g.motion),
         };
-        while (!ring_push(&s_trace, &t) && g.cfg.block_when_full) {
+        while (g.cfg.block_when_full && !ring_has_room(&s_trace)) {
             port_yield();   /* virtual time: wait for the writer, lose nothing */
         }
+        (void)ring_push(&s_trace, &t);   /* real time: a full queue counts a drop */
     }
 }
 

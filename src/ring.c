@@ -49,6 +49,13 @@ uint32_t ring_count(const ring_t *r)
            atomic_load_explicit(&r->tail, memory_order_acquire);
 }
 
+bool ring_has_room(const ring_t *r)
+{
+    uint32_t head = atomic_load_explicit(&r->head, memory_order_relaxed);
+    uint32_t tail = atomic_load_explicit(&r->tail, memory_order_acquire);
+    return head - tail < r->cap;
+}
+
 uint32_t ring_dropped(const ring_t *r)
 {
     return atomic_load_explicit(&r->dropped, memory_order_relaxed);

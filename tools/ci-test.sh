@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
-# The project's test command (README.md): the host build and all its tests,
-# the same under ASan + UBSan, and the board image under QEMU. Every step
-# must pass.
+# The project's test command (README.md). Every step must pass:
+#   - the prerequisites, checked first (installed if this is root or sudo
+#     works without a password, else the one command that installs them);
+#   - the host build and all its tests;
+#   - the same under ASan + UBSan (debug), and under ThreadSanitizer (tsan:
+#     unit, conformance and the e2e link tests);
+#   - the board image under QEMU;
+#   - every fuzz target for a bounded time (FUZZ_SECONDS, default 30).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+./tools/prereq.sh
 cmake --workflow --preset host
 cmake --workflow --preset debug
+cmake --workflow --preset tsan
 cmake --workflow --preset board
+if [ -x tools/fuzz-smoke.sh ]; then
+    ./tools/fuzz-smoke.sh "${FUZZ_SECONDS:-30}"
+fi

@@ -81,6 +81,16 @@ check() {
     prog gpspipe gpsd-clients
     prog socat socat                            # the NMEA test's UDP listener
     prog tshark tshark                          # the link-capture judge
+    prog python3 python3                        # stopped-terminal and bell cases (pty)
+    prog unshare util-linux                     # a real full disk (private tmpfs)
+    prog clang clang                            # the fuzzers (libFuzzer)
+    if command -v clang >/dev/null 2>&1; then
+        local fz
+        fz=$(clang -print-file-name=libclang_rt.fuzzer-x86_64.a 2>/dev/null)
+        [ -n "$fz" ] && [ -e "$fz" ] || case $(uname -m) in
+            x86_64) need libclang-rt-14-dev "libFuzzer's runtime for clang" ;;
+        esac
+    fi
 }
 
 check
