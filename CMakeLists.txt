@@ -12,6 +12,12 @@ option(INS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(INS_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(INS_TSAN "Build with ThreadSanitizer" OFF)
 set(INS_TARGET "host" CACHE STRING "host or board")
+# ---- which instruments are built (cmake/ins_groups.cmake); the INS, its BIT
+# variants and elfcrc (the post-link step) always are
+option(INS_BUILD_TOOLS "Build tools/ecsim, insmon, ins-demo, soak" ON)
+option(INS_BUILD_ORACLES "Build tools/tracecheck" ON)
+option(INS_BUILD_BENCH "Build bench/" ON)
+include(cmake/ins_groups.cmake)
 
 add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
                     -Wmissing-prototypes -Wno-unused-parameter)
@@ -39,9 +45,16 @@ endif()
 # POSIX feature set for the drivers and tools (src/ stays plain C11).
 set(INS_POSIX_DEFS _POSIX_C_SOURCE=200809L _DEFAULT_SOURCE _GNU_SOURCE)
 
-add_library(ins_core STATIC ${INS_CORE_SOURCES})
+# ---- libraries (docs/architecture.md, "Layers") ----------------------------
+# ins_iface: the interface code (frames, messages, the capture format;
+# cmake/ins_sources.cmake), linked by ins_core and by the tools.
+add_library(ins_iface STATIC ${INS_IFACE_SOURCES})
+target_include_directories(ins_iface PUBLIC include)
+target_link_libraries(ins_iface PUBLIC m)
+
+add_library(ins_core STATIC ${INS_APP_SOURCES})
 target_include_directories(ins_core PUBLIC include)
-target_link_libraries(ins_core PUBLIC m)
+target_link_libraries(ins_core PUBLIC ins_iface m)
 
 # ins_core calls the port headers and the port calls back into ins_core
 # (pio_rx_isr): link each program with the pair as one rescanned group.
@@ -50,17 +63,30 @@ function(ins_link_port target port)
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/include)
 endfunction()
 
-file(GLOB INS_POSIX_SOURCES CONFIGURE_DEPENDS drivers/posix/*.c)
-list(FILTER INS_POSIX_SOURCES EXCLUDE REGEX ".*/(main_posix|cycles_[a-z0-9_]+)\\.c$")
+# ins_posix_base: the host port's pieces without threads, signals or curses,
+# which the tools share with the INS: the clocks (port_clock.h), a pty
+# pair, the pcapng capture file.
+set(INS_POSIX_BASE_SOURCES drivers/posix/clock_posix.c drivers/posix/pty_posix.c
+                           drivers/posix/pcap_posix.c)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  list(APPEND INS_POSIX_SOURCES drivers/posix/cycles_x86_64.c)
+  list(APPEND INS_POSIX_BASE_SOURCES drivers/posix/cycles_x86_64.c)
 else()
-  list(APPEND INS_POSIX_SOURCES drivers/posix/cycles_generic.c)
+  list(APPEND INS_POSIX_BASE_SOURCES drivers/posix/cycles_generic.c)
 endif()
+add_library(ins_posix_base STATIC ${INS_POSIX_BASE_SOURCES})
+target_compile_definitions(ins_posix_base PRIVATE ${INS_POSIX_DEFS})
+target_include_directories(ins_posix_base PUBLIC include drivers/posix)
+target_link_libraries(ins_posix_base PUBLIC ins_iface)
+
+# ins_posix: the rest of the host port (timer and frame thread, mask, link,
+# console, DX files, outputs).
+file(GLOB INS_POSIX_SOURCES CONFIGURE_DEPENDS drivers/posix/*.c)
+list(FILTER INS_POSIX_SOURCES EXCLUDE REGEX
+     ".*/(main_posix|cycles_[a-z0-9_]+|clock_posix|pty_posix|pcap_posix)\\.c$")
 add_library(ins_posix STATIC ${INS_POSIX_SOURCES})
 target_compile_definitions(ins_posix PRIVATE ${INS_POSIX_DEFS})
 target_include_directories(ins_posix PUBLIC include drivers/posix)
-target_link_libraries(ins_posix PUBLIC pthread rt)
+target_link_libraries(ins_posix PUBLIC ins_posix_base pthread rt)
 find_package(Curses)
 if(CURSES_FOUND)
   target_include_directories(ins_posix PRIVATE ${CURSES_INCLUDE_DIRS})
@@ -76,7 +102,9 @@ ins_link_port(ins ins_posix)
 include(cmake/ins_postlink.cmake OPTIONAL)
 
 add_subdirectory(tools)
-add_subdirectory(bench)
+if(INS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 if(INS_FUZZ)
   add_subdirectory(fuzz)
 endif()

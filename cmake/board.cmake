@@ -11,7 +11,8 @@
 #   ins_host            this source tree built for the host
 #                       (build/board/host): elfcrc for the post-link step,
 #                       and the host ins, ins_bitfault_* and tools (ecsim)
-#                       the board tests run against the image
+#                       the board tests run against the image; the
+#                       INS_BUILD_* options pass through to it
 #   board_perf          not a test: runs the image under QEMU and prints the
 #                       footprint and frame timing (docs/performance.md)
 # Tests (label board, tests/board/): ctest --preset board.
@@ -57,6 +58,9 @@ ExternalProject_Add(ins_host
   BINARY_DIR ${INS_HOST_DIR}
   CMAKE_ARGS -DINS_TARGET=host -DINS_TESTS=OFF -DINS_BOARD_HOST_HELPERS=ON
              -DCMAKE_BUILD_TYPE=Release
+             # the board build's choice of instruments (cmake/ins_groups.cmake)
+             -DINS_BUILD_TOOLS=${INS_BUILD_TOOLS} -DINS_BUILD_ORACLES=${INS_BUILD_ORACLES}
+             -DINS_BUILD_BENCH=${INS_BUILD_BENCH}
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON
   BUILD_BYPRODUCTS ${INS_ELFCRC})

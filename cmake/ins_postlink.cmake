@@ -5,9 +5,18 @@
 # the linked file and writes it into the image's bit_crc_record (bit.h).
 # ins is a PIE: its text is position independent, so the CRC of the mapped
 # text equals the file's.
+#
+# elfcrc is the step itself, not an instrument: built whenever the host INS
+# is, whatever the INS_BUILD_* options say (cmake/ins_groups.cmake), into
+# tools/ of the build tree beside the tools. It links the BIT's own CRC
+# (bit/bit_crc.c) and nothing else of the INS.
+add_executable(elfcrc tools/elfcrc/elfcrc.c bit/bit_crc.c)
+target_compile_definitions(elfcrc PRIVATE ${INS_POSIX_DEFS})
+target_include_directories(elfcrc PRIVATE include)
+set_target_properties(elfcrc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 
 function(ins_stamp_crc target)
-  add_dependencies(${target} elfcrc)   # tools/elfcrc, defined later: fine
+  add_dependencies(${target} elfcrc)
   add_custom_command(TARGET ${target} POST_BUILD
     COMMAND elfcrc -q $<TARGET_FILE:${target}>
     COMMENT "elfcrc: BIT reference checksum of ${target}"

@@ -31,4 +31,6 @@ foreach(script ${e2e_scripts})
   # real time on a shared machine: one at a time, never beside another test
   set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "INS_BIN=$<TARGET_FILE:ins>;INS_BUILD_DIR=${CMAKE_BINARY_DIR};INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  # a script that runs a tool of a group not built is disabled (cmake/ins_groups.cmake)
+  ins_test_needs_tools(e2e.${name} ${script})
 endforeach()

@@ -1,27 +1,59 @@
-# Host tools. tools/lib is the library the tools and the benchmarks share
-# (toollib.h: host code, never in the firmware); every other tools/<name>/
-# with C sources is one program <name>, linked with it and with the shared
-# message, frame and protocol code of ins_core (only the objects a tool
-# references are linked).
+# Host tools: the instruments of the INS (docs/architecture.md, "Tools and
+# oracles"). Each tools/<name>/ is one program <name>, built when the
+# option of its group is on (cmake/ins_groups.cmake), and linked with what
+# it uses and no more: the interface code (ins_iface: frames, messages,
+# the capture format), the host port's base (ins_posix_base: clocks, a pty
+# pair, the pcapng file) and tools/lib. tools/elfcrc is the post-link step,
+# built by cmake/ins_postlink.cmake.
+#
+# tools/lib is the library the tools and the benchmarks share (toollib.h:
+# host code, never in the firmware); built only when one of them is.
 file(GLOB toollib_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.c)
-add_library(toollib STATIC ${toollib_srcs})
+add_library(toollib STATIC EXCLUDE_FROM_ALL ${toollib_srcs})
 target_compile_definitions(toollib PRIVATE ${INS_POSIX_DEFS})
 target_include_directories(toollib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib
                            ${CMAKE_SOURCE_DIR}/include)
 
+# Every tools/<name>/ with C sources belongs to a group (or is elfcrc).
 file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(REMOVE_ITEM tool_dirs ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 foreach(dir ${tool_dirs})
-  if(IS_DIRECTORY ${dir})
-    file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.c)
-    if(srcs)
-      get_filename_component(name ${dir} NAME)
-      add_executable(${name} ${srcs})
-      target_compile_definitions(${name} PRIVATE ${INS_POSIX_DEFS})
-      target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/include)
-      target_link_libraries(${name} PRIVATE toollib)
-      # the group: a tool that reads the schedule table pulls the frame code
-      ins_link_port(${name} ins_posix)
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.c)
+  get_filename_component(name ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND srcs AND NOT name STREQUAL "lib")
+    ins_tool_option(${name} opt)
+    if(NOT opt)
+      message(FATAL_ERROR "tools/${name}: put it in a group in cmake/ins_groups.cmake")
     endif()
   endif()
 endforeach()
+
+# ins_tool(NAME LIBS...): tools/NAME/*.c as the program NAME, linked with
+# LIBS, if its group is built.
+function(ins_tool name)
+  ins_tool_option(${name} opt)
+  if(NOT opt OR opt STREQUAL "always")
+    message(FATAL_ERROR "ins_tool(${name}): not a tool of a group (cmake/ins_groups.cmake)")
+  endif()
+  if(NOT ${opt})
+    return()
+  endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.c)
+  add_executable(${name} ${srcs})
+  target_compile_definitions(${name} PRIVATE ${INS_POSIX_DEFS})
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+
+# INS_BUILD_TOOLS
+ins_tool(ecsim toollib ins_iface ins_posix_base)    # + the monotonic clock
+ins_tool(insmon toollib ins_iface ins_posix_base)   # + a pty pair, the pcapng file
+ins_tool(soak toollib ins_iface)
+ins_tool(ins-demo toollib)                          # runs ins, ecsim, insmon
+
+# INS_BUILD_ORACLES
+# tracecheck reads the INS's own schedule table (src/ins_sched.c), whose
+# rows name the application's tasks: it links the whole core, and with it
+# the host port (never run: it only reads the table).
+ins_tool(tracecheck)
+if(TARGET tracecheck)
+  ins_link_port(tracecheck ins_posix)
+endif()

@@ -16,4 +16,6 @@ foreach(_t ${_board_tests})
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.sh)
   set_tests_properties(board.${_t} PROPERTIES LABELS board TIMEOUT 600
                        SKIP_RETURN_CODE 77)
+  # one that runs a host tool (ecsim) of a group not built is disabled
+  ins_test_needs_tools(board.${_t} ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.sh)
 endforeach()

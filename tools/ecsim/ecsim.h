@@ -2,9 +2,9 @@
  * private declarations shared by the files of tools/ecsim.
  *
  * ecsim is a host tool, not firmware: it may allocate and use stdio. It
- * reuses the pure code of ins_core for everything the interface defines:
- * pio_frame.h (frames, resynchronisation, EF names) and msg.h (types, word
- * counts, field table, decode). See docs/ecsim.md. */
+ * reuses the interface library (ins_iface) for everything the interface
+ * defines: pio_frame.h (frames, resynchronisation, EF names) and msg.h
+ * (types, word counts, field table, decode). See docs/ecsim.md. */
 #ifndef ECSIM_H
 #define ECSIM_H
 

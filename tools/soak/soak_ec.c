@@ -5,7 +5,7 @@
  * transfer of ours at a time (SOM/SOTM, words after RTR, EOM, ACK/NAK), and
  * the well-behaved enabling of interface.md 4.4.
  *
- * The decoder of the INS's bytes is pio_frame.c (ins_core, as in ecsim):
+ * The decoder of the INS's bytes is pio_frame.c (ins_iface, as in ecsim):
  * the INS's transmit side is not what the exact counters check. */
 #include <errno.h>
 #include <fcntl.h>
