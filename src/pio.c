@@ -52,10 +52,12 @@ void pio_tx_kick(void)
         }
         int rc = port_link_write(s_tx + off, len);
         if (rc == -ENOTCONN) {
-            /* nobody reads: discard what is queued (whole frames), so that a
-             * peer that comes later does not get stale words */
+            /* nobody reads: discard what is queued, so that a peer that
+             * comes later does not get stale words. Frames sit at multiples
+             * of 4 in the queue: a front one the peer took only part of is
+             * a word not delivered either, so it is counted (rounded up). */
             uint32_t all = s_tx_head - s_tx_tail;
-            s_cnt.tx_discarded += all / PIO_FRAME_BYTES;
+            s_cnt.tx_discarded += (all + PIO_FRAME_BYTES - 1u) / PIO_FRAME_BYTES;
             s_tx_tail = s_tx_head;
             return;
         }
