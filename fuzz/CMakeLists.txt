@@ -15,10 +15,14 @@ target_compile_definitions(ins_fuzzcore PRIVATE ${INS_POSIX_DEFS})
 target_compile_options(ins_fuzzcore PRIVATE ${INS_FUZZ_FLAGS})
 target_link_libraries(ins_fuzzcore PUBLIC m)
 
-foreach(name fuzz_cmd fuzz_param)
+foreach(name fuzz_cmd fuzz_param fuzz_proto)
   add_executable(${name} ${name}.c)
   target_compile_definitions(${name} PRIVATE ${INS_POSIX_DEFS})
   target_compile_options(${name} PRIVATE ${INS_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${name} PRIVATE ins_fuzzcore m)
 endforeach()
+# fuzz_proto observes the decoder -> protocol and protocol -> word driver
+# hand-overs (the real functions are called, nothing is replaced).
+target_link_options(fuzz_proto PRIVATE -Wl,--wrap=proto_on_word -Wl,--wrap=pio_tx_word)
+target_include_directories(fuzz_proto PRIVATE ${CMAKE_SOURCE_DIR}/drivers/test)
