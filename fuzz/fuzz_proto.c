@@ -179,6 +179,8 @@ typedef struct {
     uint32_t ts_budget;         /* time and status messages the INS may start */
     uint64_t reset_frame;       /* the last RESET GYRO executed while ENABLED */
     bool have_reset;
+    uint64_t reset_prev;        /* the one before it */
+    bool have_prev;
     int drops_in_row;
 
     bool in_open;
@@ -703,6 +705,16 @@ static void m_start_transfer(bool sotm)
         M.first_som_frame = s_now;
         M.reset_at_som = M.have_reset;
         M.reset_frame_at_som = M.reset_frame;
+#ifndef FUZZ_PROTO_NEWEST_IN_FRAME
+        /* A SOM the frame starts in frame f may precede (proto_frame: the
+         * expiry's next message before make_due) the message a RESET GYRO
+         * of frame f asked for: that one is sent after it. See
+         * /work/notes/fuzzproto-findings.md, finding 2. */
+        if (s_in_frame && M.have_reset && M.reset_frame == s_now) {
+            M.reset_at_som = M.have_prev;
+            M.reset_frame_at_som = M.reset_prev;
+        }
+#endif
     }
     CHECKM(proto_counters()->retransmissions == M.c.retransmissions,
            "retransmissions counted differently from the SOMs sent");
@@ -912,6 +924,13 @@ static void take_written(void)
         if (n > first_end) {
             s_frames_whole += (uint32_t)(n - first_end - 1u) / 4u + 1u;
         }
+        if (s_trace > 0) {
+            fprintf(stderr, "%6llu   peer receives %zu bytes:", (unsigned long long)s_now, n);
+            for (size_t i = 0; i < n && i < 24; i++) {
+                fprintf(stderr, " %02X", buf[i]);
+            }
+            fprintf(stderr, "%s\n", n > 24 ? " ..." : "");
+        }
         memmove(s_txm, s_txm + n, s_txm_n - n);
         s_txm_n -= (uint32_t)n;
         s_written += (uint32_t)n;
@@ -983,8 +1002,14 @@ static void run_frame(void)
     /* the command task runs first, four lines a frame */
     int lines = s_reset_lines < 4 ? s_reset_lines : 4;
     s_reset_lines -= lines;
+    if (s_trace > 0 && lines > 0) {
+        fprintf(stderr, "%6llu RESET GYRO x%d [%s]\n", (unsigned long long)f, lines,
+                link_name(M.link));
+    }
     if (M.link == PROTO_ENABLED && lines > 0) {
         M.ts_budget += (uint32_t)lines;
+        M.reset_prev = M.reset_frame;
+        M.have_prev = M.have_reset;
         M.reset_frame = f;
         M.have_reset = true;
     }

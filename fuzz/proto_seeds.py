@@ -2,6 +2,7 @@
 """Hand-made seeds for fuzz_proto (the op codes of fuzz/fuzz_proto.c).
 
     python3 fuzz/proto_seeds.py fuzz/corpus/proto
+    python3 fuzz/proto_seeds.py --findings fuzz/corpus/proto-findings
 
 writes one file per scenario (seed_*), each a script of operations.
 """
@@ -195,13 +196,30 @@ SEEDS = {
 }
 
 
+# Reproducers of the findings in fuzz/NOTES.md (checked by fuzz_proto built
+# with -DFUZZ_PROTO_TX_LIVENESS): python3 fuzz/proto_seeds.py --findings DIR
+FINDINGS = {
+    # the peer is full while the INS sends its SOM, then takes bytes again:
+    # the SOM stays queued until the INS queues its next word (the
+    # retransmission, a T_RESP later), and after the link went DOWN the old
+    # session's words wait for the next EC's first answer
+    'tx-stall-after-full-peer': enable(1) + link_full() + wait_som() + link_normal() + frames(8)
+    + link_full() + many(20) + link_normal() + many(4) + ef(SOTM),
+}
+
+
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else 'fuzz/corpus/proto'
+    args = sys.argv[1:]
+    table = SEEDS
+    if args and args[0] == '--findings':
+        table = FINDINGS
+        args = args[1:]
+    out = args[0] if args else 'fuzz/corpus/proto'
     os.makedirs(out, exist_ok=True)
-    for name, ops in SEEDS.items():
+    for name, ops in table.items():
         with open(os.path.join(out, name), 'wb') as f:
             f.write(bytes(b & 0xFF for b in ops))
-    print(f'{len(SEEDS)} seeds in {out}')
+    print(f'{len(table)} inputs in {out}')
 
 
 if __name__ == '__main__':
