@@ -550,8 +550,10 @@ static void m_adopt(pio_kind_t kind, uint16_t w, proto_link_t before)
     }
     if (kind == PIO_EF && w == PIO_EF_ATTN1 && before == PROTO_UP && M.link == PROTO_UP &&
         now == PROTO_DOWN) {
-        /* ATTN1 between two enabling steps: restart allowed */
+        /* ATTN1 between two enabling steps: restart allowed (and an
+         * implementation may count the pending step as aborted) */
         M.perr_maybe--;
+        M.aborted_maybe++;
         M.in_open = false;
         m_stop(PROTO_DOWN, false);
         drain_events();
@@ -585,8 +587,11 @@ static void check_decoder(void)
     CHECK(proto_counters()->words_received == p->rx_words);
 }
 
+static void sync_tx(void);
+
 static void check_tx(void)
 {
+    sync_tx();
     const pio_counters_t *p = pio_counters();
     CHECK(p->tx_words == M.calls - M.refused);
     CHECK(p->tx_overflow == M.refused);
@@ -937,14 +942,29 @@ static void take_written(void)
     }
 }
 
+/* The queue may also be pushed outside pio_tx_word (pio_tx_kick from a
+ * port's port_link_service or TX interrupt): follow what reached the peer,
+ * and a discard while nobody reads. */
+static void sync_tx(void)
+{
+    take_written();
+    uint32_t pend = pio_tx_pending();
+    if (pend != s_txm_n) {
+        CHECKM(s_absent && pend == 0, "the transmit queue lost words while a peer reads");
+        s_discarded_bytes += s_txm_n;
+        s_frames_discarded += (s_txm_n + 3u) / 4u;
+        s_txm_n = 0;
+    }
+}
+
 int __wrap_pio_tx_word(pio_kind_t kind, uint16_t word)
 {
     CHECKM(test_crit_depth() > 0, "transmit without the link interrupt masked");
+    sync_tx();
     trace_word(s_in_frame ? "<- INS(frame)" : "<- INS", kind, word);
     m_ins_word(kind, word);
     M.calls++;
     uint32_t pend0 = pio_tx_pending();
-    CHECK(pend0 == s_txm_n);
     int rc = __real_pio_tx_word(kind, word);
     CHECKM(rc == 0 || rc == -28, "pio_tx_word: an error other than -ENOSPC");
     if (rc == 0) {
@@ -956,14 +976,11 @@ int __wrap_pio_tx_word(pio_kind_t kind, uint16_t word)
         CHECKM(!s_absent && pend0 + 4u > PIO_TX_QUEUE_BYTES,
                "a word refused while the queue had room");
     }
-    take_written();
     if (s_absent) {
         /* no reader: the queue is discarded, nothing kept for a later peer */
         CHECKM(pio_tx_pending() == 0, "words kept while no peer reads");
-        s_discarded_bytes += s_txm_n;
-        s_frames_discarded += (s_txm_n + 3u) / 4u;
-        s_txm_n = 0;
     }
+    sync_tx();
     CHECK(pio_tx_pending() == s_txm_n);
     return rc;
 }
@@ -1014,6 +1031,7 @@ static void run_frame(void)
         M.have_reset = true;
     }
     ins_frame(NULL, f);
+    sync_tx();
     m_frame_sync();
     s_in_frame = false;
     /* T_RESP never runs longer than 12.80 ms: expired by n + 5 */

@@ -186,6 +186,10 @@ SEEDS = {
     'seed_torn_frame': enable(1) + link_room(2) + wait_som() + link_absent_toggle() + frames(8)
     + link_absent_toggle() + link_normal() + enable(1) + link_room(5) + wait_som()
     + link_absent_toggle() + auto(4) + link_normal() + enable(1) + auto(8),
+    # a select input transfer open while both messages are NAKed twice (two
+    # drops: DOWN): its EOM then gets NAK (the link is no longer ENABLED)
+    'seed_select_after_down': enable(3) + select(1, som=True, eom=False) + wait_som()
+    + ef(NAK) + ef(NAK) + ef(NAK) + ef(NAK) + ef(EOM) + frames(8),
     # RESET GYRO: one more time and status message
     'seed_reset_gyro': enable(1) + auto(4) + reset_gyro() + auto(8) + reset_gyro() + reset_gyro()
     + frames(1) + auto(8),
