@@ -26,3 +26,5 @@ endforeach()
 # hand-overs (the real functions are called, nothing is replaced).
 target_link_options(fuzz_proto PRIVATE -Wl,--wrap=proto_on_word -Wl,--wrap=pio_tx_word)
 target_include_directories(fuzz_proto PRIVATE ${CMAKE_SOURCE_DIR}/drivers/test)
+# the two findings of fuzz_proto are fixed (fuzz/NOTES.md): their checks on
+target_compile_definitions(fuzz_proto PRIVATE FUZZ_PROTO_TX_LIVENESS FUZZ_PROTO_NEWEST_IN_FRAME)

@@ -308,8 +308,11 @@ static void m_stop(proto_link_t to, bool out_counts)
     M.sel = 0;
     M.ts_budget = 0;
     M.drops_in_row = 0;
+    bool was_disabled = M.link == PROTO_DISABLED;
     m_set_link(to);
-    if (was_up) {
+    /* docs/protocol.md "Link states": raised when it was UP or ENABLED, and
+     * on every change to DISABLED (ATTN4 or select 0 from DOWN too) */
+    if (was_up || (to == PROTO_DISABLED && !was_disabled)) {
         M.alerts[ALERT_EC_COMMS_DOWN]++;
     }
 }
@@ -463,12 +466,13 @@ static void m_ec_word(pio_kind_t kind, uint16_t w)
             s_expect_ans = PIO_EF_ACK;
             M.c.acks_sent++;
             M.c.msgs_received[5]++;
-            if (id == M.sel) {
-                /* identical: no change. (id 0 with none in force is
-                 * tolerated either way, see m_adopt) */
-            } else if (id == 0) {
+            if (id == 0) {
+                /* interface.md 3.5: disables unconditionally, also with
+                 * no selection in force */
                 M.in_open = false;
                 m_stop(PROTO_DISABLED, true);
+            } else if (id == M.sel) {
+                /* identical: no change */
             } else {
                 M.sel = id;
                 M.alerts[ALERT_SELECT_RECEIVED]++;
@@ -560,12 +564,6 @@ static void m_adopt(pio_kind_t kind, uint16_t w, proto_link_t before)
         if (s_alerts[ALERT_ATTN1_RECEIVED] == M.alerts[ALERT_ATTN1_RECEIVED] + 1) {
             M.alerts[ALERT_ATTN1_RECEIVED]++;
         }
-        return;
-    }
-    if (kind == PIO_EF && w == PIO_EF_EOM && before == PROTO_ENABLED && M.link == PROTO_ENABLED &&
-        now == PROTO_DISABLED && M.sel == 0 && M.in_w[2] == 0) {
-        /* select 0 with no selection in force: "identical" or "disable" */
-        m_stop(PROTO_DISABLED, true);
         return;
     }
 }

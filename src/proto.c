@@ -305,8 +305,13 @@ static void output_done(uint64_t frame)
     start_next(frame);
 }
 
-/* A failed attempt: T_RESP expiry or NAK (the alert is raised by the caller). */
-static void output_failed(uint64_t frame)
+/* A failed attempt: T_RESP expiry (in_timers: the frame's first task) or
+ * NAK (the handler); the alert is raised by the caller. After a drop the
+ * next waiting message starts at once from the handler, but from the
+ * timers only at this frame's message task, after the messages due in
+ * this frame were built (a RESET GYRO's time and status message must not
+ * be overtaken by an older one: found by fuzz_proto). */
+static void output_failed(uint64_t frame, bool in_timers)
 {
     if (P.en == EN_TEST) {
         /* 4.4 step 2: not retransmitted; the EC restarts from step 1 */
@@ -331,7 +336,9 @@ static void output_failed(uint64_t frame)
         go_down("two messages dropped");     /* in a row: link lost */
         return;
     }
-    start_next(frame);
+    if (!in_timers) {
+        start_next(frame);
+    }
 }
 
 static void on_rtr(uint64_t frame)
@@ -527,7 +534,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         if (P.out != OUT_IDLE) {
             P.c.naks_received++;
             evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
-            output_failed(frame);
+            output_failed(frame, false);
         } else {
             P.c.protocol_errors++;
         }
@@ -582,7 +589,7 @@ void proto_timers(uint64_t frame)
         measure_expiry(took, sizeof took);
         evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
                   took[0] != '\0' ? took : NULL);
-        output_failed(frame);
+        output_failed(frame, true);
     }
 }
 

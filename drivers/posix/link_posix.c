@@ -266,9 +266,13 @@ int port_link_write(const uint8_t *buf, size_t len)
     return -errno;
 }
 
+/* The frame's safety net: what arrived, and what the peer now takes of
+ * the transmit queue (a peer that was full gets its words without waiting
+ * for the INS's next word: found by fuzz_proto). */
 void port_link_service(void)
 {
     rx_body();
+    pio_tx_kick();
 }
 
 void port_link_poll(void)

@@ -110,6 +110,7 @@ int port_link_write(const uint8_t *buf, size_t len)
 
 void port_link_service(void)
 {
+    pio_tx_kick();      /* as the host and board ports: queued words go out */
 }
 
 void port_link_poll(void)
