@@ -1,0 +1,212 @@
+/* opts_posix.c - the host's options (see opts_posix.h). */
+#include "opts_posix.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "out_posix.h"
+#include "param.h"
+#include "port_clock.h"
+#include "run.h"
+#include "simtime.h"
+
+
+void opts_posix_usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ins [options]\n"
+        "  --sea-state N         sea state 1-7 of the defaults (default 3)\n"
+        "  --params FILE         parameter file (operator.md 4)\n"
+        "  --gmt HH:MM:SS        GMT at frame 0 (default: the host clock)\n"
+        "  --virtual-time        release frames back to back, as fast as possible\n"
+        "  --duration SECONDS    stop after this much simulation time\n"
+        "  --trace FILE          CSV trace of the motion (see --trace-every)\n"
+        "  --trace-every FRAMES  frames between trace rows (default 384)\n"
+        "  --trace-exact         trace values as IEEE-754 bits, 16 hex digits\n"
+        "  --link SPEC           pty:PATH | fifo:DIR | none (default none)\n"
+        "  --nmea SPEC           NMEA 0183 out: pty:PATH | udp:HOST:PORT (up to 4)\n"
+        "  --pcap FILE           pcapng capture of every link word (Wireshark)\n"
+        "  --rt-priority N       run the frame thread SCHED_FIFO at priority N\n"
+        "  --ignore-bit          start even if initial BIT failed\n"
+        "  --quiet               no status line\n"
+        "  --headless            no curses screen: commands from stdin, alerts and\n"
+        "                        status as lines on stdout (the default when stdin\n"
+        "                        or stdout is not a terminal)\n"
+        "  --script FILE         timed commands, one '@<sim seconds> <command>' a line\n"
+        "  --dx-dir DIR          directory of DX files (default: the working directory)\n"
+        "  --help                this text\n"
+        "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
+        "1 other errors\n");
+}
+
+/* "N" in [lo, hi] for option name. Returns 0 or -1 (said on stderr). */
+static int int_opt(const char *name, const char *arg, long lo, long hi, long *out)
+{
+    char *end;
+    long v = strtol(arg, &end, 10);
+    if (*end != '\0' || arg[0] == '\0' || v < lo || v > hi) {
+        fprintf(stderr, "ins: --%s must be %ld to %ld\n", name, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+/* One option (getopt's code c and its argument). Returns 0 or -1. */
+static int apply_opt(opts_t *o, int c, const char *arg)
+{
+    long v = 0;
+    char *end;
+    switch (c) {
+    case 's':
+        if (int_opt("sea-state", arg, 1, 7, &v) != 0) {
+            return -1;
+        }
+        o->sea_state = (int)v;
+        return 0;
+    case 'p': o->params = arg; return 0;
+    case 'g': o->gmt = arg; return 0;
+    case 'v': o->virtual_time = 1; return 0;
+    case 'd':
+        o->duration_s = strtod(arg, &end);
+        if (*end != '\0' || !(o->duration_s > 0.0) || o->duration_s > 1e9) {
+            fprintf(stderr, "ins: --duration must be a positive number of seconds\n");
+            return -1;
+        }
+        return 0;
+    case 't': o->trace = arg; return 0;
+    case 'e': return int_opt("trace-every", arg, 1, 100000000, &o->trace_every);
+    case 'x': o->trace_exact = 1; return 0;
+    case 'l': o->link = arg; return 0;
+    case 'N':
+        if (out_posix_add_nmea(arg) != 0) {
+            fprintf(stderr, "ins: --nmea wants pty:PATH or udp:HOST:PORT, at most %d\n",
+                    OUT_POSIX_MAX_NMEA);
+            return -1;
+        }
+        return 0;
+    case 'P': out_posix_set_pcap(arg); return 0;
+    case 'r':
+        if (int_opt("rt-priority", arg, 1, 99, &v) != 0) {
+            return -1;
+        }
+        o->rt_priority = (int)v;
+        return 0;
+    case 'i': o->ignore_bit = 1; return 0;
+    case 'q': o->quiet = 1; return 0;
+    case 'H': o->headless = 1; return 0;
+    case 'S': o->script = arg; return 0;
+    case 'D': o->dx_dir = arg; return 0;
+    case 'h': opts_posix_usage(stdout); exit(0);
+    default: return -1;
+    }
+}
+
+int opts_posix_parse(int argc, char **argv, opts_t *o)
+{
+    static const struct option lo[] = {
+        {"sea-state", required_argument, NULL, 's'},
+        {"params", required_argument, NULL, 'p'},
+        {"gmt", required_argument, NULL, 'g'},
+        {"virtual-time", no_argument, NULL, 'v'},
+        {"duration", required_argument, NULL, 'd'},
+        {"trace", required_argument, NULL, 't'},
+        {"trace-every", required_argument, NULL, 'e'},
+        {"trace-exact", no_argument, NULL, 'x'},
+        {"link", required_argument, NULL, 'l'},
+        {"nmea", required_argument, NULL, 'N'},
+        {"pcap", required_argument, NULL, 'P'},
+        {"rt-priority", required_argument, NULL, 'r'},
+        {"ignore-bit", no_argument, NULL, 'i'},
+        {"quiet", no_argument, NULL, 'q'},
+        {"headless", no_argument, NULL, 'H'},
+        {"script", required_argument, NULL, 'S'},
+        {"dx-dir", required_argument, NULL, 'D'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    memset(o, 0, sizeof *o);
+    o->sea_state = PARAM_SEA_STATE_DEFAULT;
+    o->trace_every = 384;
+    o->link = "none";
+    o->dx_dir = ".";
+    int c;
+    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+        if (apply_opt(o, c, optarg) != 0) {
+            return -1;
+        }
+    }
+    if (optind != argc) {
+        fprintf(stderr, "ins: unexpected argument '%s'\n", argv[optind]);
+        return -1;
+    }
+    if (o->virtual_time && o->duration_s == 0.0) {
+        fprintf(stderr, "ins: --virtual-time needs --duration\n");
+        return -1;
+    }
+    return 0;
+}
+
+char *opts_posix_read_file(const char *path, size_t *len, size_t max)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        fprintf(stderr, "ins: %s: %s\n", path, strerror(errno));
+        return NULL;
+    }
+    char *buf = malloc(max + 1);
+    size_t n = buf != NULL ? fread(buf, 1, max + 1, f) : 0;
+    int err = ferror(f);
+    fclose(f);
+    if (buf == NULL || err) {
+        fprintf(stderr, "ins: %s: read error\n", path);
+        free(buf);
+        return NULL;
+    }
+    if (n > max) {
+        fprintf(stderr, "ins: %s: larger than %zu bytes\n", path, max);
+        free(buf);
+        return NULL;
+    }
+    buf[n] = '\0';
+    *len = n;
+    return buf;
+}
+
+/* The options into the run's configuration. Returns 0 or an exit status;
+ * *ptext is the parameter file's text (the caller frees it). */
+int opts_posix_configure(const opts_t *o, run_opts_t *r, char **ptext)
+{
+    memset(r, 0, sizeof *r);
+    ins_config_t *cfg = &r->cfg;
+    cfg->sea_state = o->sea_state;
+    cfg->ignore_bit = o->ignore_bit != 0;
+    cfg->block_when_full = o->virtual_time != 0;
+    cfg->real_time = o->virtual_time == 0;
+    cfg->trace_every = o->trace != NULL ? (uint32_t)o->trace_every : 0;
+    if (o->params != NULL) {
+        *ptext = opts_posix_read_file(o->params, &cfg->params_len, MAX_PARAM_FILE);
+        if (*ptext == NULL) {
+            return RUN_EXIT_PARAMS;
+        }
+        cfg->params_text = *ptext;
+        cfg->params_name = o->params;
+    }
+    if (o->gmt != NULL) {
+        if (simtime_parse_gmt(o->gmt, &cfg->gmt0_ms) != 0) {
+            fprintf(stderr, "ins: --gmt wants HH:MM:SS\n");
+            return RUN_EXIT_USAGE;
+        }
+    } else if (port_gmt_ms_now(&cfg->gmt0_ms) != 0) {
+        cfg->gmt0_ms = 0;
+    }
+    r->mode = o->virtual_time ? PORT_TIMER_VIRTUAL : PORT_TIMER_REAL;
+    r->duration_s = o->duration_s;
+    r->max_catchup = 8;
+    r->rt_priority = o->rt_priority;
+    r->quiet = o->quiet != 0;
+    r->trace_exact = o->trace_exact != 0;
+    return 0;
+}
