@@ -87,17 +87,17 @@ int main(int argc, char **argv)
         for (int r = 0; r < runs; r++) {
             if (i == n) {
                 for (size_t s = 0; s < sizeof k_stage_all / sizeof k_stage_all[0]; s++) {
-                    cmd_execute(k_stage_all[s], 100);
+                    cmd_execute(k_stage_all[s], 100, NULL);
                 }
                 drain();
             }
             uint64_t a = port_clock_ns();
-            cmd_execute(i < n ? k[i].line : "ENTER", 100);
+            cmd_execute(i < n ? k[i].line : "ENTER", 100, NULL);
             uint64_t b = port_clock_ns();
             t[r] = b - a;
             drain();
             if (i < n && k[i].undo != NULL) {
-                cmd_execute(k[i].undo, 100);
+                cmd_execute(k[i].undo, 100, NULL);
                 drain();
             }
         }

@@ -104,7 +104,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         while (evt_pop(&e)) {
             con_event(&s_con, &e, 0);
         }
-        int rc = cmd_execute(line, frame);
+        alert_id_t rejected = ALERT_COUNT;
+        int rc = cmd_execute(line, frame, &rejected);
         int alerts = 0, first = -1;
         while (evt_pop(&e)) {
             if (e.kind == EVT_ALERT) {
@@ -117,8 +118,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         const ins_t *g = ins_state();
         if (rc != 0) {
-            check(rc > 0 && rc < ALERT_COUNT);
-            check(alerts == 1 && first == rc);
+            check(rc == CMD_E_REJECTED && rejected < ALERT_COUNT);
+            check(alerts == 1 && first == (int)rejected);
             check(memcmp(&g->db, &before.db, sizeof g->db) == 0);
             check(memcmp(&g->motion.s, &before.motion.s, sizeof g->motion.s) == 0);
             check(memcmp(cmd_faults(), &faults_before, sizeof faults_before) == 0);

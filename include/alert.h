@@ -9,6 +9,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "ins_config.h"      /* ALERT_LIST_CAP, ALERT_LIST_MIN */
+
 typedef enum {
     ALERT_RUNTIME_BIT_FAILURE = 0,     /* highest priority */
     ALERT_IBIT_REGISTER,
@@ -54,11 +56,6 @@ typedef struct {
     uint32_t seq;           /* order of arrival (FIFO among equals) */
     char detail[ALERT_DETAIL_LEN];  /* e.g. the parameter or field, may be "" */
 } alert_t;
-
-#define ALERT_LIST_MIN 50u
-#ifndef ALERT_LIST_CAP       /* a platform may set it (board: RAM), >= ALERT_LIST_MIN */
-#define ALERT_LIST_CAP 64u
-#endif
 
 typedef struct {
     alert_t item[ALERT_LIST_CAP];   /* pending alerts, unordered */

@@ -72,9 +72,7 @@ typedef enum {
 
 /* Bytes of the dedicated test area (a static array of the BIT; the board's
  * linker script places it outside .bss, in its own RAM region). */
-#ifndef BIT_TEST_AREA_BYTES
-#define BIT_TEST_AREA_BYTES 4096u
-#endif
+#include "ins_config.h"      /* BIT_TEST_AREA_BYTES */
 
 /* Word-aligned bounds of a region as the march sees them. */
 void bit_region_bounds(bit_region_t r, uintptr_t *begin, uintptr_t *end);

@@ -16,11 +16,12 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "alert.h"
+#include "ins_config.h"      /* CMD_LINE_MAX, CMD_SCRIPT_* */
 #include "motion.h"
 #include "msg.h"
 #include "param.h"
 
-#define CMD_LINE_MAX 127u          /* characters of one command line */
 
 /* EVT_REPLY codes (evt_t.code) */
 #define CMD_REPLY_SHOW 0u          /* SHOW <NAME>: name, value, text = unit */
@@ -59,9 +60,11 @@ const msg_faults_t *cmd_faults(void);
  * FAULT and ENTER). */
 msg_faults_t *cmd_faults_for_test(void);
 cmd_dx_state_t cmd_dx_state(void);
-/* Execute one command line at this frame. Returns 0 if accepted, or the
- * alert_id_t it raised (> 0) when rejected. */
-int cmd_execute(const char *line, uint64_t frame);
+/* Execute one command line at this frame. Returns 0 if accepted, or
+ * CMD_E_REJECTED when rejected: the alert it raised (with its reason) is
+ * then in *rejected (may be NULL). An alert is never a return value. */
+#define CMD_E_REJECTED (-5010)
+int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected);
 /* Start of the commands task: follow the DX writer's reports (a failed
  * session puts the frame-side state to CMD_DX_ERROR) and run the script
  * lines due at this frame. */
@@ -90,10 +93,6 @@ bool cmd_quit_requested(void);
  * Loaded once before the frames start (background), executed by the frame
  * context at the first frame starting at or after the time (a few lines per
  * frame: a burst runs in consecutive frames, always the same ones). */
-#ifndef CMD_SCRIPT_MAX_LINES       /* a platform may set it (board: RAM) */
-#define CMD_SCRIPT_MAX_LINES 256u
-#endif
-#define CMD_SCRIPT_PER_FRAME 4u
 
 #define CMD_E_SCRIPT_SYNTAX (-5001)  /* not "@<seconds> <command>" */
 #define CMD_E_SCRIPT_TIME   (-5002)  /* time not a number >= 0 */

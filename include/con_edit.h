@@ -31,9 +31,6 @@ enum {
 };
 
 #define CON_EDIT_MAX CMD_LINE_MAX     /* characters of a line */
-#ifndef CON_HISTORY            /* a platform may set it (board: RAM) */
-#define CON_HISTORY 16u        /* lines kept for Up / Down (>= 1) */
-#endif
 
 typedef struct {
     char line[CON_EDIT_MAX + 1];

@@ -23,13 +23,9 @@
 #include <stdint.h>
 
 #include "evt.h"
+#include "ins_config.h"      /* DX_BUF_LEN, DX_LINE_MAX */
 
 #define DX_NAME_MAX 32u        /* characters of a DX file name */
-#ifndef DX_BUF_LEN             /* a platform may set it (board: RAM) */
-#define DX_BUF_LEN 8192u       /* output buffer, bytes (>= DX_LINE_MAX) */
-#endif
-#define DX_LINE_MAX 320u       /* one formatted record, bytes */
-_Static_assert(DX_BUF_LEN >= DX_LINE_MAX, "a DX record must fit the buffer");
 
 /* ---- any context ---- */
 /* operator.md 2: 1-32 characters of letters, digits, '_', '-', '.', not

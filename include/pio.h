@@ -12,9 +12,7 @@
 
 #include "pio_frame.h"
 
-#ifndef PIO_TX_QUEUE_BYTES
-#define PIO_TX_QUEUE_BYTES 2048u    /* power of two; 512 words */
-#endif
+#include "ins_config.h"      /* PIO_TX_QUEUE_BYTES */
 
 typedef struct {
     uint32_t rx_bytes;

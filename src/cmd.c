@@ -34,12 +34,22 @@ static msg_faults_t s_faults;    /* the holds in force (ENTER applies the stage)
 static cmd_dx_state_t s_dx;      /* STATUS bit 6 follows it */
 
 /* the reason of a rejection, posted with the alert */
+/* Why a command was rejected: its alert (errors and alerts are different
+ * things: a handler returns false and says which alert here) and the
+ * alert's detail. */
 typedef struct {
+    alert_id_t alert;
     char name[EVT_NAME_LEN];
     char text[EVT_TEXT_LEN];
     bool has_value;
     double value;
 } why_t;
+
+static bool reject(why_t *w, alert_id_t alert)
+{
+    w->alert = alert;
+    return false;
+}
 
 /* ---- bounded text building without stdio ---- */
 
@@ -265,42 +275,42 @@ static int split_assign(const char *s, why_t *w, char *name, size_t cap, const c
     return 0;
 }
 
-static int cmd_set(const char *s, why_t *w)
+static bool cmd_set(const char *s, why_t *w)
 {
     char name[32];
     const char *rhs;
     int sr = split_assign(s, w, name, sizeof name, &rhs);
     if (sr != 0) {
         why_text(w, sr == -1 ? "expected SET NAME = VALUE" : "unknown parameter");
-        return ALERT_INVALID_SET;
+        return reject(w, ALERT_INVALID_SET);
     }
     int id = param_lookup(name);
     if (id < 0) {
         why_text(w, "unknown parameter");
-        return ALERT_INVALID_SET;
+        return reject(w, ALERT_INVALID_SET);
     }
     const param_info_t *pi = param_info((param_id_t)id);
     if (!(pi->flags & PARAM_F_SET)) {
         why_text(w, "not settable: parameter file only");
-        return ALERT_INVALID_SET;
+        return reject(w, ALERT_INVALID_SET);
     }
     double v;
     int nr = whole_number(rhs, &v);
     if (nr == -ERANGE) {
         beyond_text(w, rhs, pi->min, pi->max, false, pi->unit);
-        return ALERT_INVALID_SET;
+        return reject(w, ALERT_INVALID_SET);
     }
     if (nr != 0) {
         why_text(w, "value not a number");
-        return ALERT_INVALID_SET;
+        return reject(w, ALERT_INVALID_SET);
     }
     if (param_stage(&s_pstage, (param_id_t)id, v) != 0) {
         why_value(w, v);
         range_text(w, "out of range", pi->min, pi->max, false, pi->unit);
-        return ALERT_INVALID_SET;
+        return reject(w, ALERT_INVALID_SET);
     }
     post_reply(CMD_REPLY_SHOW, pi->name, "staged (ENTER applies)", true, v);
-    return 0;
+    return true;
 }
 
 /* ---- FAULT ---- */
@@ -322,39 +332,39 @@ static uint32_t field_bits(const msg_field_id_t *ids, int n)
     return m;
 }
 
-static int cmd_fault(const char *s, why_t *w)
+static bool cmd_fault(const char *s, why_t *w)
 {
     char name[32];
     const char *rhs;
     int sr = split_assign(s, w, name, sizeof name, &rhs);
     if (sr != 0) {
         why_text(w, sr == -1 ? "expected FAULT FIELD = VALUE|OFF" : "unknown message field");
-        return ALERT_INVALID_FAULT;
+        return reject(w, ALERT_INVALID_FAULT);
     }
     bool off = strcmp(rhs, "OFF") == 0;
     if (strcmp(name, "ALL") == 0) {
         if (!off) {
             why_text(w, "FAULT ALL takes only OFF");
-            return ALERT_INVALID_FAULT;
+            return reject(w, ALERT_INVALID_FAULT);
         }
         s_fstage.all_off = 1;
         s_fstage.set_mask = 0;
         s_fstage.off_mask = 0;
         post_reply(CMD_REPLY_SHOW, "ALL", "OFF staged (ENTER applies)", false, 0.0);
-        return 0;
+        return true;
     }
     msg_field_id_t ids[4];
     int k = msg_field_lookup(name, ids, 4);
     if (k <= 0 || k > 4) {
         why_text(w, "unknown message field");
-        return ALERT_INVALID_FAULT;
+        return reject(w, ALERT_INVALID_FAULT);
     }
     uint32_t bits = field_bits(ids, k);
     if (off) {
         s_fstage.off_mask |= bits;
         s_fstage.set_mask &= ~bits;
         post_reply(CMD_REPLY_SHOW, name, "OFF staged (ENTER applies)", false, 0.0);
-        return 0;
+        return true;
     }
     double v;
     int nr = whole_number(rhs, &v);
@@ -363,11 +373,11 @@ static int cmd_fault(const char *s, why_t *w)
         bool open;
         msg_enc_range(msg_field(ids[0])->enc, &lo, &hi, &open);
         beyond_text(w, rhs, lo, hi, open, NULL);
-        return ALERT_INVALID_FAULT;
+        return reject(w, ALERT_INVALID_FAULT);
     }
     if (nr != 0) {
         why_text(w, "value not a number or OFF");
-        return ALERT_INVALID_FAULT;
+        return reject(w, ALERT_INVALID_FAULT);
     }
     for (int i = 0; i < k; i++) {
         msg_enc_t enc = msg_field(ids[i])->enc;
@@ -383,7 +393,7 @@ static int cmd_fault(const char *s, why_t *w)
             sb_str(&b, k_enc_name[enc]);
             sb_str(&b, whole ? " holds whole" : " holds");
             range_text(w, lead, lo, hi, open, NULL);
-            return ALERT_INVALID_FAULT;
+            return reject(w, ALERT_INVALID_FAULT);
         }
     }
     for (int i = 0; i < k; i++) {
@@ -392,7 +402,7 @@ static int cmd_fault(const char *s, why_t *w)
     s_fstage.set_mask |= bits;
     s_fstage.off_mask &= ~bits;
     post_reply(CMD_REPLY_SHOW, name, "fault staged (ENTER applies)", true, v);
-    return 0;
+    return true;
 }
 
 static bool fault_stage_empty(void)
@@ -484,13 +494,13 @@ static void apply_faults(void)
     evt_alert(ALERT_FAULT_CHANGES_COMPLETED, NULL, text);
 }
 
-static int cmd_enter(why_t *w)
+static bool cmd_enter(why_t *w)
 {
     bool params = !param_stage_empty(&s_pstage);
     bool faults = !fault_stage_empty();
     if (!params && !faults) {
         why_text(w, "nothing staged");
-        return ALERT_INVALID_ENTER;
+        return reject(w, ALERT_INVALID_ENTER);
     }
     if (params) {
         int n = s_app->commit(&s_pstage, on_param_change, on_param_reject, NULL);
@@ -506,7 +516,7 @@ static int cmd_enter(why_t *w)
     }
     /* interface.md 6: the runtime BIT latch holds until the next ENTER */
     rtbit_clear_latch();
-    return 0;
+    return true;
 }
 
 static void cmd_cancel(void)
@@ -548,11 +558,11 @@ static void show_link(void)
     }
 }
 
-static int cmd_show(const char *s, why_t *w)
+static bool cmd_show(const char *s, why_t *w)
 {
     if (strcmp(s, "LINK") == 0) {
         show_link();
-        return 0;
+        return true;
     }
     if (strcmp(s, "ALL") == 0) {
         evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
@@ -560,17 +570,17 @@ static int cmd_show(const char *s, why_t *w)
             const param_info_t *pi = param_info((param_id_t)i);
             post_reply(CMD_REPLY_ALL, pi->name, pi->unit, true, current_value((param_id_t)i));
         }
-        return 0;
+        return true;
     }
     why_name(w, s, strlen(s));
     if (s[0] == '\0') {
         why_text(w, "expected SHOW NAME, SHOW ALL or SHOW LINK");
-        return ALERT_INVALID_SHOW;
+        return reject(w, ALERT_INVALID_SHOW);
     }
     int id = param_lookup(s);
     if (id < 0) {
         why_text(w, "unknown parameter");
-        return ALERT_INVALID_SHOW;
+        return reject(w, ALERT_INVALID_SHOW);
     }
     const param_info_t *pi = param_info((param_id_t)id);
     char text[EVT_TEXT_LEN];
@@ -583,18 +593,18 @@ static int cmd_show(const char *s, why_t *w)
         sb_ch(&b, ')');
     }
     post_reply(CMD_REPLY_SHOW, pi->name, text, true, current_value((param_id_t)id));
-    return 0;
+    return true;
 }
 
 /* ---- TURN, INCREASE / DECREASE SPEED, RESET GYRO ---- */
 
-static int cmd_turn(const char *s, uint64_t frame, why_t *w)
+static bool cmd_turn(const char *s, uint64_t frame, why_t *w)
 {
     motion_turn_dir_t dir;
     double rate, course;
     if (take(&s, "TO") != 0) {
         why_text(w, "expected TURN TO PORT|STARBOARD");
-        return ALERT_INVALID_TURN_COMMAND;
+        return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
     if (take(&s, "PORT") == 0) {
         dir = MOTION_PORT;
@@ -602,66 +612,66 @@ static int cmd_turn(const char *s, uint64_t frame, why_t *w)
         dir = MOTION_STARBOARD;
     } else {
         why_text(w, "expected PORT or STARBOARD");
-        return ALERT_INVALID_TURN_COMMAND;
+        return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
     if (take(&s, "AT") != 0) {
         why_text(w, "expected AT <rate>");
-        return ALERT_INVALID_TURN_COMMAND;
+        return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
     if (take_number(&s, &rate) != 0) {
         why_text(w, "rate not a number");
-        return ALERT_INVALID_TURN_COMMAND;
+        return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
     if (take(&s, "UNTILCOURSE") != 0) {
         why_text(w, "expected UNTIL COURSE <course>");
-        return ALERT_INVALID_TURN_COMMAND;
+        return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
     if (*s == '\0') {
         why_text(w, "course missing");
-        return ALERT_INVALID_TURN_COMMAND;
+        return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
     txt_copy(w->name, sizeof w->name, "COURSE");
     if (whole_number(s, &course) != 0) {
         why_text(w, "course not a number");
-        return ALERT_INVALID_COURSE_CHANGE;
+        return reject(w, ALERT_INVALID_COURSE_CHANGE);
     }
     int rc = s_app->turn(dir, rate, course, frame);
     if (rc == MOTION_E_RATE) {
         txt_copy(w->name, sizeof w->name, "RATE");
         why_value(w, rate);
         why_text(w, "not in (0, 2] deg/s");
-        return ALERT_INVALID_TURN_COMMAND;
+        return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
     if (rc != 0) {
         why_value(w, course);
         why_text(w, "not in [0, 360] deg");
-        return ALERT_INVALID_COURSE_CHANGE;
+        return reject(w, ALERT_INVALID_COURSE_CHANGE);
     }
-    return 0;
+    return true;
 }
 
-static int cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why_t *w)
+static bool cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why_t *w)
 {
     double kt, minutes;
     if (take(&s, "SPEEDTO") != 0) {
         why_text(w, "expected SPEED TO <kt> IN <min>");
-        return ALERT_INVALID_SPEED_CHANGE;
+        return reject(w, ALERT_INVALID_SPEED_CHANGE);
     }
     if (take_number(&s, &kt) != 0) {
         why_text(w, "speed not a number");
-        return ALERT_INVALID_SPEED_CHANGE;
+        return reject(w, ALERT_INVALID_SPEED_CHANGE);
     }
     if (take(&s, "IN") != 0) {
         why_text(w, "expected IN <minutes>");
-        return ALERT_INVALID_SPEED_CHANGE;
+        return reject(w, ALERT_INVALID_SPEED_CHANGE);
     }
     if (whole_number(s, &minutes) != 0) {
         why_text(w, "minutes not a number");
-        return ALERT_INVALID_SPEED_CHANGE;
+        return reject(w, ALERT_INVALID_SPEED_CHANGE);
     }
     int rc = s_app->speed_change(dir, kt, minutes, frame);
     if (rc == 0) {
-        return 0;
+        return true;
     }
     if (rc == MOTION_E_TIME) {
         txt_copy(w->name, sizeof w->name, "MINUTES");
@@ -677,7 +687,7 @@ static int cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why_
         why_text(w, dir == MOTION_INCREASE ? "INCREASE: below the current speed"
                                            : "DECREASE: above the current speed");
     }
-    return ALERT_INVALID_SPEED_CHANGE;
+    return reject(w, ALERT_INVALID_SPEED_CHANGE);
 }
 
 static void reset_gyro(uint64_t frame)
@@ -699,55 +709,55 @@ static void post_dx_ctrl(evt_dx_ctrl_t what, const char *name)
     (void)evt_post(&e);
 }
 
-static int cmd_dx(const char *s, why_t *w)
+static bool cmd_dx(const char *s, why_t *w)
 {
     if (strcmp(s, "OFF") == 0) {
         if (s_dx == CMD_DX_OFF) {
             why_text(w, "already off");
-            return ALERT_INVALID_DX_REQUEST;
+            return reject(w, ALERT_INVALID_DX_REQUEST);
         }
         /* from ERROR too: the operator acknowledges, the state is OFF */
         s_dx = CMD_DX_OFF;
         post_dx_ctrl(EVT_DX_OFF, NULL);
-        return 0;
+        return true;
     }
     if (take(&s, "ON") != 0) {
         why_text(w, "expected DX ON <file> or DX OFF");
-        return ALERT_INVALID_DX_REQUEST;
+        return reject(w, ALERT_INVALID_DX_REQUEST);
     }
     if (s_dx == CMD_DX_ON) {
         why_text(w, "already on");
-        return ALERT_INVALID_DX_REQUEST;
+        return reject(w, ALERT_INVALID_DX_REQUEST);
     }
     char name[DX_NAME_MAX + 1];
     if (dx_name_check(s, name, sizeof name) != 0) {
         why_name(w, s, strlen(s));
         why_text(w, "1-32 of A-Z 0-9 _ - . (no path)");
-        return ALERT_INVALID_DX_FILE;
+        return reject(w, ALERT_INVALID_DX_FILE);
     }
     s_dx_session++;
     s_dx = CMD_DX_ON;
     post_dx_ctrl(EVT_DX_ON, name);
-    return 0;
+    return true;
 }
 
 /* ---- dispatch ---- */
 
-int cmd_execute(const char *line, uint64_t frame)
+int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
 {
     char buf[CMD_LINE_MAX + 2];
     why_t w;
     memset(&w, 0, sizeof w);
     int n = txt_normalize(line, strlen(line), buf, sizeof buf);
-    int alert = 0;
+    bool ok = true;
     const char *s = buf;
     if (n < 0) {
         why_text(&w, "line too long");
-        alert = ALERT_INVALID_ENTRY;
+        ok = reject(&w, ALERT_INVALID_ENTRY);
     } else if (n == 0) {
         return 0;      /* an empty line is no command */
     } else if (strcmp(buf, "ENTER") == 0) {
-        alert = cmd_enter(&w);
+        ok = cmd_enter(&w);
     } else if (strcmp(buf, "CANCEL") == 0) {
         cmd_cancel();
     } else if (strcmp(buf, "RESUME") == 0) {
@@ -758,28 +768,32 @@ int cmd_execute(const char *line, uint64_t frame)
     } else if (strcmp(buf, "RESETGYRO") == 0) {
         reset_gyro(frame);
     } else if (take(&s, "SET") == 0) {
-        alert = cmd_set(s, &w);
+        ok = cmd_set(s, &w);
     } else if (take(&s, "FAULT") == 0) {
-        alert = cmd_fault(s, &w);
+        ok = cmd_fault(s, &w);
     } else if (take(&s, "SHOW") == 0) {
-        alert = cmd_show(s, &w);
+        ok = cmd_show(s, &w);
     } else if (take(&s, "TURN") == 0) {
-        alert = cmd_turn(s, frame, &w);
+        ok = cmd_turn(s, frame, &w);
     } else if (take(&s, "INCREASE") == 0) {
-        alert = cmd_speed(s, MOTION_INCREASE, frame, &w);
+        ok = cmd_speed(s, MOTION_INCREASE, frame, &w);
     } else if (take(&s, "DECREASE") == 0) {
-        alert = cmd_speed(s, MOTION_DECREASE, frame, &w);
+        ok = cmd_speed(s, MOTION_DECREASE, frame, &w);
     } else if (take(&s, "DX") == 0) {
-        alert = cmd_dx(s, &w);
+        ok = cmd_dx(s, &w);
     } else {
         /* the line as typed is the best description of what is wrong */
         txt_copy(w.text, sizeof w.text, line);
-        alert = ALERT_INVALID_ENTRY;
+        ok = reject(&w, ALERT_INVALID_ENTRY);
     }
-    if (alert != 0) {
-        post_alert((alert_id_t)alert, &w);
+    if (ok) {
+        return 0;
     }
-    return alert;
+    post_alert(w.alert, &w);
+    if (rejected != NULL) {
+        *rejected = w.alert;
+    }
+    return CMD_E_REJECTED;
 }
 
 void cmd_init(const cmd_app_t *app)

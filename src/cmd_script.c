@@ -153,7 +153,7 @@ void cmd_script_run(uint64_t frame)
     for (uint32_t k = 0; k < CMD_SCRIPT_PER_FRAME && s_next < s_n &&
                          s_lines[s_next].frame <= frame; k++) {
         post_echo(s_lines[s_next].text);
-        (void)cmd_execute(s_lines[s_next].text, frame);
+        (void)cmd_execute(s_lines[s_next].text, frame, NULL);
         s_next++;
     }
 }

@@ -3,18 +3,13 @@
 
 #include <string.h>
 
+#include "ins_config.h"
+
 #include "port_clock.h"
 #include "port_crit.h"
 #include "ring.h"
 #include "simtime.h"
 #include "txt.h"
-
-#ifndef INS_EVT_QUEUE_LEN
-#define INS_EVT_QUEUE_LEN 256u
-#endif
-
-_Static_assert((INS_EVT_QUEUE_LEN & (INS_EVT_QUEUE_LEN - 1u)) == 0 && INS_EVT_QUEUE_LEN > 0,
-               "INS_EVT_QUEUE_LEN must be a power of two (ring.h)");
 
 static evt_t s_store[INS_EVT_QUEUE_LEN];
 static ring_t s_ring;

@@ -9,6 +9,7 @@
 #include "alert.h"
 #include "cmd.h"
 #include "evt.h"
+#include "ins_config.h"
 #include "ins_tasks.h"
 #include "pio.h"
 #include "port_clock.h"
@@ -18,18 +19,6 @@
 #include "rtbit.h"
 #include "simtime.h"
 #include "txt.h"
-
-#ifndef INS_TRACE_QUEUE_LEN
-#define INS_TRACE_QUEUE_LEN 4096u
-#endif
-#ifndef INS_CMD_QUEUE_LEN
-#define INS_CMD_QUEUE_LEN 16u
-#endif
-#define INS_LINE_LEN 128u
-_Static_assert((INS_TRACE_QUEUE_LEN & (INS_TRACE_QUEUE_LEN - 1u)) == 0 && INS_TRACE_QUEUE_LEN > 0,
-               "INS_TRACE_QUEUE_LEN must be a power of two (ring.h)");
-_Static_assert((INS_CMD_QUEUE_LEN & (INS_CMD_QUEUE_LEN - 1u)) == 0 && INS_CMD_QUEUE_LEN > 0,
-               "INS_CMD_QUEUE_LEN must be a power of two (ring.h)");
 
 static ins_t g;
 
@@ -326,8 +315,8 @@ void ins_task_commands(uint64_t frame)
     char line[INS_LINE_LEN];
     cmd_frame(frame);   /* DX session reports, script lines due now */
     /* a few lines per frame at most, so that a burst cannot overrun it */
-    for (int i = 0; i < 4 && ins_take_line(line, sizeof line); i++) {
-        cmd_execute(line, frame);
+    for (uint32_t i = 0; i < CMD_TYPED_PER_FRAME && ins_take_line(line, sizeof line); i++) {
+        (void)cmd_execute(line, frame, NULL);   /* a rejection raised its alert */
     }
 }
 

@@ -3,15 +3,13 @@
  * velocity, position, then message output; exec_init() checks it. */
 #include "ins.h"
 
+#include "ins_config.h"
 #include "ins_tasks.h"
 
 /* Budgets are the host's, with a margin over the measured maxima
  * (docs/performance.md); a slower CPU scales them (the board: its soft
  * double precision is about ten times the host's budget), never beyond the
  * minor frame. */
-#ifndef INS_BUDGET_SCALE
-#define INS_BUDGET_SCALE 1
-#endif
 #define BUDGET(us) ((us) * INS_BUDGET_SCALE > EXEC_FRAME_US ? EXEC_FRAME_US \
                                                             : (us) * INS_BUDGET_SCALE)
 

@@ -12,10 +12,6 @@
 #include "proto.h"
 #include "simtime.h"
 
-_Static_assert((PIO_TX_QUEUE_BYTES & (PIO_TX_QUEUE_BYTES - 1u)) == 0 &&
-                   PIO_TX_QUEUE_BYTES >= PIO_FRAME_BYTES,
-               "PIO_TX_QUEUE_BYTES must be a power of two");
-
 static pio_dec_t s_dec;
 static uint8_t s_tx[PIO_TX_QUEUE_BYTES];
 static uint32_t s_tx_head, s_tx_tail;   /* free-running byte indices */

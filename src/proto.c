@@ -371,8 +371,9 @@ static void start_input(uint16_t ef, uint64_t frame)
     P.in_t0_us = now_us();
 }
 
-/* 4.3: returns 0 or the alert of the first failed check */
-static int validate(void)
+/* 4.3: true if the message passes; else false with the alert of the first
+ * failed check in *bad */
+static bool validate(alert_id_t *bad)
 {
     const uint16_t *w = P.in_w;
     uint32_t n = P.in_n;
@@ -380,22 +381,26 @@ static int validate(void)
     unsigned N = msg_type_words(want);
     if (n < 1 || (w[0] >> 8) != want ||
         (want == MSG_TYPE_SELECT && n >= 3 && (w[2] & ~MSG_SEL_VALID_MASK) != 0)) {
-        return ALERT_INVALID_MSG_TYPE;
+        *bad = ALERT_INVALID_MSG_TYPE;
+        return false;
     }
     if ((w[0] & 0xFFu) != N || n != N) {
-        return ALERT_INVALID_WORD_COUNT;
+        *bad = ALERT_INVALID_WORD_COUNT;
+        return false;
     }
     if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1] != MSG_TEST_WORD_LAST) {
-        return ALERT_INVALID_TEST_PATTERN;
+        *bad = ALERT_INVALID_TEST_PATTERN;
+        return false;
     }
     if (want == MSG_TYPE_TEST) {
         for (unsigned i = 0; i < N; i++) {
             if (w[i] != msg_test_word(i)) {
-                return ALERT_INVALID_TEST_PATTERN;
+                *bad = ALERT_INVALID_TEST_PATTERN;
+                return false;
             }
         }
     }
-    return 0;
+    return true;
 }
 
 static void accept_select(uint16_t id)
@@ -429,10 +434,10 @@ static void on_eom(uint64_t frame)
         return;
     }
     P.in = IN_IDLE;
-    int bad = validate();
-    if (bad != 0) {
+    alert_id_t bad = ALERT_INVALID_MSG_TYPE;
+    if (!validate(&bad)) {
         send_ef(PIO_EF_NAK);
-        evt_alert((alert_id_t)bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
+        evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
         return;
     }
     if (P.in_ef == PIO_EF_SOTM) {

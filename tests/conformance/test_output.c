@@ -211,7 +211,7 @@ static void priority_all_three(void)
     ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);
     /* RESET GYRO asks for a time and status message in the same frame as
      * the first attitude and navigation messages */
-    cmd_execute("RESET GYRO", h_now());
+    cmd_execute("RESET GYRO", h_now(), NULL);
     h_frames(1);
     static const uint16_t order[] = {0x010E, 0x020F, 0x030A};
     for (int i = 0; i < 3; i++) {
@@ -233,10 +233,10 @@ static void replacement_of_waiting_message(void)
     EXPECT_EF(PIO_EF_SOM);      /* attitude in progress, the EC slow */
     /* two RESET GYROs in two frames while the attitude transfer is open:
      * the second time and status message replaces the waiting first */
-    cmd_execute("RESET GYRO", h_now());
+    cmd_execute("RESET GYRO", h_now(), NULL);
     h_frames(1);
     uint32_t tgr1 = ins_state()->tgr_ms;
-    cmd_execute("RESET GYRO", h_now());
+    cmd_execute("RESET GYRO", h_now(), NULL);
     h_frames(1);
     uint32_t tgr2 = ins_state()->tgr_ms;
     CHECK(tgr2 > tgr1);

@@ -142,14 +142,14 @@ static void deselected_buffer_is_not_checked(void)
     h_init();
     ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);
     run_to_next_rtbit();
-    CHECK_EQ(cmd_execute("FAULT ROLL = 40", h_now()), 0);
-    CHECK_EQ(cmd_execute("ENTER", h_now()), 0);
+    CHECK_EQ(cmd_execute("FAULT ROLL = 40", h_now(), NULL), 0);
+    CHECK_EQ(cmd_execute("ENTER", h_now(), NULL), 0);
     run_to_next_rtbit();
     CHECK(ins_status_word() & MSG_ST_RTBIT_FAIL);
     CHECK_EQ(h_select(MSG_SEL_NAV), PIO_EF_ACK);
     h_flush();
-    CHECK_EQ(cmd_execute("FAULT ROLL = OFF", h_now()), 0);
-    CHECK_EQ(cmd_execute("ENTER", h_now()), 0);     /* clears the latch */
+    CHECK_EQ(cmd_execute("FAULT ROLL = OFF", h_now(), NULL), 0);
+    CHECK_EQ(cmd_execute("ENTER", h_now(), NULL), 0);     /* clears the latch */
     CHECK_EQ(ins_status_word() & MSG_ST_RTBIT_FAIL, 0);
     int nav = 0, ts = 0;
     for (int i = 0; i < 800; i++) {
@@ -172,7 +172,7 @@ static void deselected_buffer_is_not_checked(void)
             }
         }
         if (i == 400) {
-            CHECK_EQ(cmd_execute("RESET GYRO", h_now()), 0);   /* one time and status */
+            CHECK_EQ(cmd_execute("RESET GYRO", h_now(), NULL), 0);   /* one time and status */
         }
     }
     CHECK(nav >= 2);

@@ -209,7 +209,7 @@ static void time_status_after_reset_gyro(void)
     s_n = 0;
     serve(50);
     CHECK_EQ(count_type(MSG_TYPE_TIME_STATUS), 0);
-    CHECK_EQ(cmd_execute("RESET GYRO", h_now()), 0);
+    CHECK_EQ(cmd_execute("RESET GYRO", h_now(), NULL), 0);
     uint32_t tgr = ins_state()->tgr_ms;
     serve(50);
     CHECK_EQ(count_type(MSG_TYPE_TIME_STATUS), 1);   /* once more, exactly */
@@ -226,7 +226,7 @@ static void time_status_after_reset_gyro(void)
     }
     /* RESET GYRO while not enabled: no message */
     h_send_ef(PIO_EF_ATTN4);
-    cmd_execute("RESET GYRO", h_now());
+    cmd_execute("RESET GYRO", h_now(), NULL);
     s_n = 0;
     serve(20);
     CHECK_EQ(s_n, 0);

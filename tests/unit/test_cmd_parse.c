@@ -17,10 +17,21 @@
 
 typedef struct {
     const char *line;
-    int alert;          /* 0 = accepted */
+    int alert;          /* OK = accepted, else the alert_id_t */
 } case_t;
 
-#define OK 0
+#define OK (-1)     /* accepted: no alert */
+
+/* cmd_execute's outcome as the tables write it: OK, or the alert */
+static int outcome(const char *line, uint64_t frame)
+{
+    alert_id_t a = ALERT_COUNT;
+    int rc = cmd_execute(line, frame, &a);
+    if (rc == 0) {
+        return OK;
+    }
+    return rc == CMD_E_REJECTED && a < ALERT_COUNT ? (int)a : -1000 + rc;
+}
 static const case_t k_cases[] = {
     /* SET */
     {"SET ROLL_AMP = 10", OK},
@@ -248,11 +259,11 @@ static void run_case(const case_t *c, int k)
     variant(c->line, k, line, sizeof line);
     boot();
     save();
-    int rc = cmd_execute(line, 20);
+    int rc = outcome(line, 20);
     if (rc != c->alert) {
         tcheck_fail(__FILE__, __LINE__, "\"%s\" (variant %d): got %d (%s), want %d (%s)", line, k,
-                    rc, rc > 0 ? alert_text((alert_id_t)rc) : "accepted", c->alert,
-                    c->alert > 0 ? alert_text((alert_id_t)c->alert) : "accepted");
+                    rc, rc >= 0 ? alert_text((alert_id_t)rc) : "accepted", c->alert,
+                    c->alert >= 0 ? alert_text((alert_id_t)c->alert) : "accepted");
         return;
     }
     tcheck_pass();
@@ -291,7 +302,7 @@ static void test_long_line(void)
     }
     boot();
     save();
-    CHECK_EQ(cmd_execute(line, 20), ALERT_INVALID_ENTRY);
+    CHECK_EQ(outcome(line, 20), ALERT_INVALID_ENTRY);
     CHECK(unchanged());
     /* but blanks do not count: 120 characters plus 150 blanks is fine */
     char spaced[400];
@@ -305,18 +316,18 @@ static void test_long_line(void)
     }
     spaced[n] = '\0';
     boot();
-    CHECK_EQ(cmd_execute(spaced, 20), 0);
+    CHECK_EQ(outcome(spaced, 20), OK);
 }
 
 /* The operator.md 2 examples, literally. */
 static void test_examples(void)
 {
     boot();
-    CHECK_EQ(cmd_execute("setroll_amp=5", 20), 0);
+    CHECK_EQ(outcome("setroll_amp=5", 20), OK);
     CHECK(cmd_param_stage()->mask & ((uint64_t)1 << PARAM_ROLL_AMP));
     CHECK_NEAR(cmd_param_stage()->v[PARAM_ROLL_AMP], 5.0, 0.0);
     boot();
-    CHECK_EQ(cmd_execute("TURNTOPORTAT1UNTILCOURSE270", 20), 0);
+    CHECK_EQ(outcome("TURNTOPORTAT1UNTILCOURSE270", 20), OK);
     CHECK(ins_state()->motion.s.turning);
     CHECK_EQ(ins_state()->motion.s.turn_dir, MOTION_PORT);
     CHECK_NEAR(ins_state()->motion.s.turn_to_deg, 270.0, 0.0);

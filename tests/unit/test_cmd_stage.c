@@ -71,9 +71,11 @@ static void boot(void)
 }
 
 /* as the commands task does: in the frame last run (events carry its time) */
+/* 0 if accepted, else the alert it raised (never 0 for a command) */
 static int exec(const char *line)
 {
-    return cmd_execute(line, s_frame - 1);
+    alert_id_t a = ALERT_COUNT;
+    return cmd_execute(line, s_frame - 1, &a) == 0 ? 0 : (int)a;
 }
 
 /* the real path: queued by the background, executed by the next frame;
