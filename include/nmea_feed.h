@@ -5,8 +5,9 @@
  * SPSC queue (ring.h) to the background, which formats the sentences
  * (nmea.h) and writes them. A full queue counts a drop (real time) or, with
  * the INS's block_when_full (virtual time), waits for the background. Off
- * (the task returns at once) until nmea_feed_init gives it storage; the
- * board never does. The schedule's row "nmea" runs ins_task_nmea. */
+ * until nmea_feed_init gives it storage; the board never does. The
+ * schedule's row "nmea" (ins.c, which owns the state) asks
+ * nmea_feed_take_due every frame and pushes a sample when one is due. */
 #ifndef NMEA_FEED_H
 #define NMEA_FEED_H
 
@@ -22,6 +23,12 @@ int nmea_feed_init(nmea_sample_t *storage, uint32_t cap, int32_t day0);
 /* Background: the oldest sample. */
 bool nmea_feed_pop(nmea_sample_t *out);
 uint32_t nmea_feed_dropped(void);
+/* Frame: the rate flags of a sample due in this frame (0: none, or the
+ * output is off). */
+uint8_t nmea_feed_take_due(uint32_t gmt0_ms, uint64_t frame);
+/* Frame: queue the sample (its frame, rate and state filled in; the date
+ * and GMT are set here). block: virtual time, wait for room. */
+void nmea_feed_push(nmea_sample_t *s, uint32_t gmt0_ms, bool block);
 uint32_t nmea_feed_pushed(void);
 
 /* Pure: the sample's rate flags for frame n (0 = none), given GMT at frame

@@ -11,6 +11,7 @@
 #include "evt.h"
 #include "ins_config.h"
 #include "ins_tasks.h"
+#include "nmea_feed.h"
 #include "pio.h"
 #include "port_clock.h"
 #include "port_crit.h"
@@ -441,6 +442,31 @@ void ins_task_trace(uint64_t frame)
         }
         (void)ring_push(&s_trace, &t);   /* real time: a full queue counts a drop */
     }
+}
+
+/* NMEA (nmea_feed.h): the state ten times a second, in the first frame of
+ * every 100 ms of GMT. */
+void ins_task_nmea(uint64_t frame)
+{
+    uint8_t rate = nmea_feed_take_due(g.gmt0_ms, frame);
+    if (rate == 0) {
+        return;
+    }
+    const motion_state_t *m = &g.motion.s;
+    nmea_sample_t s;
+    memset(&s, 0, sizeof s);
+    s.frame = frame;
+    s.rate = rate;
+    s.lat_deg = motion_lat_deg(&g.motion);
+    s.lon_deg = motion_lon_deg(&g.motion);
+    s.speed_kt = m->speed_kt;
+    s.course_deg = m->course_deg;
+    s.heading_deg = m->heading_deg;
+    s.heading_rate_dps = m->heading_rate_dps;
+    s.roll_deg = m->roll_deg;
+    s.pitch_deg = m->pitch_deg;
+    s.heave_ft = m->heave_ft;
+    nmea_feed_push(&s, g.gmt0_ms, g.cfg.block_when_full);
 }
 
 /* The snapshot the background asked for, taken at the end of a frame (the

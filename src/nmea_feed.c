@@ -1,12 +1,11 @@
-/* nmea_feed.c - the NMEA samples (see nmea_feed.h). The task is frame
- * context: no stdio, no waiting except the virtual-time back-pressure. */
+/* nmea_feed.c - the NMEA samples (see nmea_feed.h). The producer side is
+ * frame context: no stdio, no waiting except the virtual-time
+ * back-pressure. */
 #include "nmea_feed.h"
 
 #include <stdatomic.h>
 #include <string.h>
 
-#include "ins.h"
-#include "ins_tasks.h"
 #include "port_clock.h"
 #include "ring.h"
 #include "simtime.h"
@@ -78,39 +77,26 @@ void nmea_feed_time(uint32_t gmt0_ms, int32_t day0, uint64_t frame, int32_t *day
     *gmt_ms = (uint32_t)(ms % SIMTIME_DAY_MS);
 }
 
-void ins_task_nmea(uint64_t frame)
+uint8_t nmea_feed_take_due(uint32_t gmt0_ms, uint64_t frame)
 {
     if (!atomic_load_explicit(&s_on, memory_order_relaxed)) {
-        return;
+        return 0;
     }
-    const ins_t *g = ins_state();
-    uint8_t rate = nmea_feed_due(g->gmt0_ms, s_have_prev ? &s_prev_frame : NULL, frame);
+    uint8_t rate = nmea_feed_due(gmt0_ms, s_have_prev ? &s_prev_frame : NULL, frame);
     s_prev_frame = frame;
     s_have_prev = true;
-    if (rate == 0) {
-        return;
-    }
-    const motion_state_t *m = &g->motion.s;
-    nmea_sample_t s;
-    memset(&s, 0, sizeof s);
-    s.frame = frame;
-    nmea_feed_time(g->gmt0_ms, s_day0, frame, &s.day, &s.gmt_ms);
-    s.rate = rate;
-    s.lat_deg = motion_lat_deg(&g->motion);
-    s.lon_deg = motion_lon_deg(&g->motion);
-    s.speed_kt = m->speed_kt;
-    s.course_deg = m->course_deg;
-    s.heading_deg = m->heading_deg;
-    s.heading_rate_dps = m->heading_rate_dps;
-    s.roll_deg = m->roll_deg;
-    s.pitch_deg = m->pitch_deg;
-    s.heave_ft = m->heave_ft;
+    return rate;
+}
+
+void nmea_feed_push(nmea_sample_t *s, uint32_t gmt0_ms, bool block)
+{
+    nmea_feed_time(gmt0_ms, s_day0, s->frame, &s->day, &s->gmt_ms);
     /* virtual time: wait for the writer, lose nothing (and count nothing:
      * a refused push would count as a drop) */
-    while (g->cfg.block_when_full && ring_count(&s_ring) >= s_ring.cap) {
+    while (block && !ring_has_room(&s_ring)) {
         port_yield();
     }
-    if (ring_push(&s_ring, &s)) {   /* else counted by the ring */
+    if (ring_push(&s_ring, s)) {   /* else counted by the ring */
         s_pushed++;
     }
 }
