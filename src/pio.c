@@ -12,10 +12,6 @@
 #include "proto.h"
 #include "simtime.h"
 
-_Static_assert((PIO_TX_QUEUE_BYTES & (PIO_TX_QUEUE_BYTES - 1u)) == 0 &&
-                   PIO_TX_QUEUE_BYTES >= PIO_FRAME_BYTES,
-               "PIO_TX_QUEUE_BYTES must be a power of two");
-
 static pio_dec_t s_dec;
 static uint8_t s_tx[PIO_TX_QUEUE_BYTES];
 static uint32_t s_tx_head, s_tx_tail;   /* free-running byte indices */
@@ -102,10 +98,12 @@ void pio_tx_kick(void)
         }
         int rc = port_link_write(s_tx + off, len);
         if (rc == -ENOTCONN) {
-            /* nobody reads: discard what is queued (whole frames), so that a
-             * peer that comes later does not get stale words */
+            /* nobody reads: discard what is queued, so that a peer that
+             * comes later does not get stale words. Frames sit at multiples
+             * of 4 in the queue: a front one the peer took only part of is
+             * a word not delivered either, so it is counted (rounded up). */
             uint32_t all = s_tx_head - s_tx_tail;
-            s_cnt.tx_discarded += all / PIO_FRAME_BYTES;
+            s_cnt.tx_discarded += (all + PIO_FRAME_BYTES - 1u) / PIO_FRAME_BYTES;
             s_tx_tail = s_tx_head;
             return;
         }

@@ -305,8 +305,13 @@ static void output_done(uint64_t frame)
     start_next(frame);
 }
 
-/* A failed attempt: T_RESP expiry or NAK (the alert is raised by the caller). */
-static void output_failed(uint64_t frame)
+/* A failed attempt: T_RESP expiry (in_timers: the frame's first task) or
+ * NAK (the handler); the alert is raised by the caller. After a drop the
+ * next waiting message starts at once from the handler, but from the
+ * timers only at this frame's message task, after the messages due in
+ * this frame were built (a RESET GYRO's time and status message must not
+ * be overtaken by an older one: found by fuzz_proto). */
+static void output_failed(uint64_t frame, bool in_timers)
 {
     if (P.en == EN_TEST) {
         /* 4.4 step 2: not retransmitted; the EC restarts from step 1 */
@@ -331,7 +336,9 @@ static void output_failed(uint64_t frame)
         go_down("two messages dropped");     /* in a row: link lost */
         return;
     }
-    start_next(frame);
+    if (!in_timers) {
+        start_next(frame);
+    }
 }
 
 static void on_rtr(uint64_t frame)
@@ -364,8 +371,9 @@ static void start_input(uint16_t ef, uint64_t frame)
     P.in_t0_us = now_us();
 }
 
-/* 4.3: returns 0 or the alert of the first failed check */
-static int validate(void)
+/* 4.3: true if the message passes; else false with the alert of the first
+ * failed check in *bad */
+static bool validate(alert_id_t *bad)
 {
     const uint16_t *w = P.in_w;
     uint32_t n = P.in_n;
@@ -373,22 +381,26 @@ static int validate(void)
     unsigned N = msg_type_words(want);
     if (n < 1 || (w[0] >> 8) != want ||
         (want == MSG_TYPE_SELECT && n >= 3 && (w[2] & ~MSG_SEL_VALID_MASK) != 0)) {
-        return ALERT_INVALID_MSG_TYPE;
+        *bad = ALERT_INVALID_MSG_TYPE;
+        return false;
     }
     if ((w[0] & 0xFFu) != N || n != N) {
-        return ALERT_INVALID_WORD_COUNT;
+        *bad = ALERT_INVALID_WORD_COUNT;
+        return false;
     }
     if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1] != MSG_TEST_WORD_LAST) {
-        return ALERT_INVALID_TEST_PATTERN;
+        *bad = ALERT_INVALID_TEST_PATTERN;
+        return false;
     }
     if (want == MSG_TYPE_TEST) {
         for (unsigned i = 0; i < N; i++) {
             if (w[i] != msg_test_word(i)) {
-                return ALERT_INVALID_TEST_PATTERN;
+                *bad = ALERT_INVALID_TEST_PATTERN;
+                return false;
             }
         }
     }
-    return 0;
+    return true;
 }
 
 static void accept_select(uint16_t id)
@@ -422,10 +434,10 @@ static void on_eom(uint64_t frame)
         return;
     }
     P.in = IN_IDLE;
-    int bad = validate();
-    if (bad != 0) {
+    alert_id_t bad = ALERT_INVALID_MSG_TYPE;
+    if (!validate(&bad)) {
         send_ef(PIO_EF_NAK);
-        evt_alert((alert_id_t)bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
+        evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
         return;
     }
     if (P.in_ef == PIO_EF_SOTM) {
@@ -527,7 +539,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         if (P.out != OUT_IDLE) {
             P.c.naks_received++;
             evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
-            output_failed(frame);
+            output_failed(frame, false);
         } else {
             P.c.protocol_errors++;
         }
@@ -582,7 +594,7 @@ void proto_timers(uint64_t frame)
         measure_expiry(took, sizeof took);
         evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
                   took[0] != '\0' ? took : NULL);
-        output_failed(frame);
+        output_failed(frame, true);
     }
 }
 
