@@ -1,5 +1,5 @@
 /* ecsim.c - the external-computer simulator: options, the event loop, the
- * summary. See docs/ecsim.md; the EC's machines are in ecsim_ec.c. */
+ * summary. See docs/ecsim.md; the EC's machines are in ecsim_ec*.c. */
 #include <errno.h>
 #include <getopt.h>
 #include <poll.h>
