@@ -11,6 +11,7 @@ option(INS_TESTS "Build the ctest suite" ON)
 option(INS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INS_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(INS_TSAN "Build with ThreadSanitizer" OFF)
+option(INS_COVERAGE "Instrument src/ and bit/ for gcov (coverage preset)" OFF)
 set(INS_TARGET "host" CACHE STRING "host or board")
 
 add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
@@ -30,6 +31,20 @@ endif()
 
 include(cmake/ins_sources.cmake)
 
+# ---- coverage (preset coverage, tools/coverage-report.sh) -------------------
+# Only the firmware (ins_core: src/, bit/) is instrumented; every program
+# links libgcov. -O0 keeps one branch per source condition.
+if(INS_COVERAGE)
+  add_compile_options(-O0)
+  add_link_options(--coverage -Wl,-T,${CMAKE_SOURCE_DIR}/cmake/coverage_march.ld)
+endif()
+function(ins_coverage_instrument target)
+  if(INS_COVERAGE)
+    target_compile_options(${target} PRIVATE --coverage)
+  endif()
+endfunction()
+# ---- end coverage -----------------------------------------------------------
+
 if(INS_TARGET STREQUAL "board")
   include(cmake/board.cmake)
   return()
@@ -42,6 +57,7 @@ set(INS_POSIX_DEFS _POSIX_C_SOURCE=200809L _DEFAULT_SOURCE _GNU_SOURCE)
 add_library(ins_core STATIC ${INS_CORE_SOURCES})
 target_include_directories(ins_core PUBLIC include)
 target_link_libraries(ins_core PUBLIC m)
+ins_coverage_instrument(ins_core)
 
 # ins_core calls the port headers and the port calls back into ins_core
 # (pio_rx_isr): link each program with the pair as one rescanned group.

@@ -32,3 +32,5 @@ foreach(script ${e2e_scripts})
   set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "INS_BIN=$<TARGET_FILE:ins>;INS_BUILD_DIR=${CMAKE_BINARY_DIR};INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+
+include(coverage.cmake)   # the coverage preset: zero the counters first
