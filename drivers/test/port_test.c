@@ -60,8 +60,18 @@ void test_clock_set_gmt(uint32_t ms)
     s_gmt = ms;
 }
 
+static void (*s_yield_hook)(void);
+
 void port_yield(void)
 {
+    if (s_yield_hook != NULL) {
+        s_yield_hook();
+    }
+}
+
+void test_set_yield_hook(void (*fn)(void))
+{
+    s_yield_hook = fn;
 }
 
 /* ---- link: loopback ---- */
@@ -70,6 +80,7 @@ static uint8_t s_out[CAP];
 static size_t s_out_n;
 static size_t s_room = (size_t)-1;
 static bool s_absent;
+static int s_write_err;
 static char s_spec[64] = "loop";
 
 int port_link_open(const char *spec)
@@ -81,6 +92,7 @@ int port_link_open(const char *spec)
     s_out_n = 0;
     s_room = (size_t)-1;
     s_absent = false;
+    s_write_err = 0;
     return 0;
 }
 
@@ -92,6 +104,9 @@ int port_link_write(const uint8_t *buf, size_t len)
 {
     if (s_absent) {
         return -ENOTCONN;
+    }
+    if (s_write_err != 0) {
+        return s_write_err;
     }
     size_t n = len;
     if (n > s_room) {
@@ -150,4 +165,9 @@ void test_link_set_capacity(size_t n)
 void test_link_set_absent(bool absent)
 {
     s_absent = absent;
+}
+
+void test_link_set_write_error(int err)
+{
+    s_write_err = err;
 }

@@ -19,6 +19,11 @@ void test_link_inject(const uint8_t *bytes, size_t n);
 void test_link_set_capacity(size_t n_or_max);
 /* No peer reads (a FIFO with no reader): writes answer -ENOTCONN. */
 void test_link_set_absent(bool absent);
+/* Every write fails with this negative errno (0: writes work again). */
+void test_link_set_write_error(int err);
+/* port_yield() calls fn (NULL: nothing), so that a producer waiting for
+ * room in virtual time can be given a background that drains. */
+void test_set_yield_hook(void (*fn)(void));
 /* Critical-section nesting depth (0 when balanced). */
 int test_crit_depth(void);
 /* port_gmt_ms_now() answers this. */

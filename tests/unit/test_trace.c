@@ -1,0 +1,146 @@
+/* test_trace.c - the trace rows (trace.h): the header's columns, a row
+ * with 12 significant digits, the exact form (every double as the 16 hex
+ * digits of its IEEE-754 bits, formatted without stdio) read back to the
+ * same bits, and a buffer too short refused with -ENOSPC in both forms,
+ * never overrun. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "simtime.h"
+#include "tcheck.h"
+#include "trace.h"
+
+#define NVAL 19
+
+static trace_sample_t sample(void)
+{
+    trace_sample_t s = {
+        .frame = 390625, .t_s = 1000.0, .gmt_ms = 12u * 3600000u + 16u * 60000u + 40000u + 5u,
+        .roll_deg = 1.5, .pitch_deg = -2.25, .yaw_deg = 0.1, .heading_deg = 359.999999999,
+        .course_deg = 90, .roll_rate_dps = 1e-9, .pitch_rate_dps = -1e20,
+        .heading_rate_dps = 0, .speed_kt = 12.345678901234, .surge_ft = -0.0,
+        .sway_ft = 3, .heave_ft = 4, .vel_n_fps = 5, .vel_e_fps = 6, .vel_z_fps = 7,
+        .vi_n_ft = 8, .vi_e_ft = 9, .lat_deg = 45.123456789012, .lon_deg = -122.5,
+    };
+    return s;
+}
+
+static void test_header(void)
+{
+    const char *h = trace_header();
+    size_t n = strlen(h);
+    CHECK(n > 0 && h[n - 1] == '\n');
+    int commas = 0;
+    for (size_t i = 0; i < n; i++) {
+        commas += h[i] == ',';
+    }
+    CHECK_EQ(commas, 3 + NVAL - 1);     /* frame, t, gmt and 19 values */
+    CHECK(strncmp(h, "frame,t,gmt,roll,", 17) == 0);
+    CHECK(strstr(h, ",latitude,longitude\n") != NULL);
+}
+
+static void test_decimal(void)
+{
+    trace_sample_t s = sample();
+    char buf[640];
+    int n = trace_format(&s, 0, buf, sizeof buf);
+    const char *want = "390625,1000,12:16:40.005,1.5,-2.25,0.1,359.999999999,90,1e-09,-1e+20,"
+                       "0,12.3456789012,-0,3,4,5,6,7,8,9,45.123456789,-122.5\n";
+    CHECK_STR(buf, want);
+    CHECK_EQ(n, (int)strlen(want));
+    /* the smallest buffer that holds it: the row with its newline, and the NUL */
+    char small[640];
+    memset(small, 'x', sizeof small);
+    CHECK_EQ(trace_format(&s, 0, small, (size_t)n), -ENOSPC);
+    CHECK_EQ(small[n], 'x');                          /* nothing beyond len */
+    CHECK_EQ(trace_format(&s, 0, small, (size_t)n + 1), n);
+    CHECK_STR(small, want);
+    /* far too short: cut in the first columns, in the middle of the values */
+    memset(small, 'x', sizeof small);
+    CHECK_EQ(trace_format(&s, 0, small, 8), -ENOSPC);
+    CHECK_EQ(small[8], 'x');
+    CHECK_EQ(trace_format(&s, 0, small, 40), -ENOSPC);
+    CHECK_EQ(small[40], 'x');
+}
+
+static uint64_t bits(double v)
+{
+    uint64_t b;
+    memcpy(&b, &v, sizeof b);
+    return b;
+}
+
+/* read 16 hex digits after a comma at *p */
+static int hex_field(const char **p, uint64_t *out)
+{
+    if (**p != ',') {
+        return 0;
+    }
+    (*p)++;
+    uint64_t v = 0;
+    for (int i = 0; i < 16; i++) {
+        char c = (*p)[i];
+        int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+        if (d < 0) {
+            return 0;
+        }
+        v = v << 4 | (uint64_t)d;
+    }
+    *p += 16;
+    *out = v;
+    return 1;
+}
+
+static void test_exact(void)
+{
+    trace_sample_t s = sample();
+    char buf[640];
+    int n = trace_format(&s, 1, buf, sizeof buf);
+    CHECK_EQ(n, (int)strlen(buf));
+    CHECK(n > 0 && buf[n - 1] == '\n');
+    const char *p = buf;
+    CHECK(strncmp(p, "390625,", 7) == 0);
+    p += 6;
+    uint64_t t;
+    CHECK(hex_field(&p, &t) && t == bits(1000.0));
+    CHECK(strncmp(p, ",12:16:40.005", 13) == 0);
+    p += 13;
+    const double want[NVAL] = {s.roll_deg, s.pitch_deg, s.yaw_deg, s.heading_deg,
+                               s.course_deg, s.roll_rate_dps, s.pitch_rate_dps,
+                               s.heading_rate_dps, s.speed_kt, s.surge_ft, s.sway_ft,
+                               s.heave_ft, s.vel_n_fps, s.vel_e_fps, s.vel_z_fps,
+                               s.vi_n_ft, s.vi_e_ft, s.lat_deg, s.lon_deg};
+    int same = 1;
+    for (int i = 0; i < NVAL; i++) {
+        uint64_t b = 0;
+        same &= hex_field(&p, &b) && b == bits(want[i]);
+    }
+    CHECK(same);
+    CHECK_STR(p, "\n");
+    /* -0.0 keeps its sign bit, which %.12g also shows but a parse loses */
+    CHECK(strstr(buf, ",8000000000000000,") != NULL);
+
+    /* frame 0 and the largest frame: 1 and 20 digits */
+    s.frame = 0;
+    CHECK(trace_format(&s, 1, buf, sizeof buf) > 0 && strncmp(buf, "0,", 2) == 0);
+    s.frame = UINT64_MAX;
+    n = trace_format(&s, 1, buf, sizeof buf);
+    CHECK(n > 0 && strncmp(buf, "18446744073709551615,", 21) == 0);
+    /* the exact form needs room for its longest row before it starts */
+    const size_t need = 20u + 17u + 13u + 17u * NVAL + 2u;
+    CHECK((size_t)n + 1 <= need);
+    memset(buf, 'x', sizeof buf);
+    CHECK_EQ(trace_format(&s, 1, buf, need - 1), -ENOSPC);
+    CHECK_EQ(buf[0], 'x');
+    CHECK_EQ(trace_format(&s, 1, buf, need), n);
+}
+
+int main(void)
+{
+    test_header();
+    test_decimal();
+    test_exact();
+    return tcheck_done();
+}
