@@ -224,10 +224,13 @@ static void test_tx_queue(void)
     CHECK_EQ(pio_tx_word(PIO_DATA, 0xFFFF), -ENOSPC);
     CHECK_EQ(c->tx_overflow - over0, 1u);
     CHECK_EQ(pio_tx_pending(), PIO_TX_QUEUE_BYTES);
+    /* and with the peer reading again, a word finds the queue full, the
+     * push it makes first frees room: taken */
     test_link_set_capacity((size_t)-1);
-    pio_tx_kick();
+    CHECK_EQ(pio_tx_word(PIO_DATA, (uint16_t)(100u + words)), 0);
+    CHECK_EQ(c->tx_overflow - over0, 1u);
     CHECK_EQ(pio_tx_pending(), 0u);
-    CHECK(link_has_words(100, words));
+    CHECK(link_has_words(100, words + 1u));
 
     /* a write error: counted, the bytes stay for the next push */
     uint32_t err0 = c->tx_errors;
