@@ -68,12 +68,20 @@ if [ -n "$html" ]; then
     echo "coverage-report: HTML report in $html/index.html"
 fi
 
+# every .c of COV_DIRS, and whether the coverage build compiled it (a .gcno:
+# a file without executable code, a table, has no lines in gcovr's report)
 expected=()
+find "$build" -name '*.gcno' >"$tmp/gcno"
 for d in $COV_DIRS; do
     for f in "$d"/*.c; do
         skip=0
         for x in $COV_EXCLUDE_FILES; do [ "$f" = "$x" ] && skip=1; done
-        [ $skip -eq 0 ] && expected+=("$f")
+        [ $skip -eq 1 ] && continue
+        if grep -q "/$f\.gcno\$" "$tmp/gcno"; then
+            expected+=("$f")
+        else
+            expected+=("!$f")
+        fi
     done
 done
 
@@ -83,7 +91,8 @@ import json, sys
 
 path, show_missing = sys.argv[1], sys.argv[2] == "1"
 min_lines, min_br, min_br_file = (float(x) for x in sys.argv[3:6])
-expected = sys.argv[6:]
+compiled = {e for e in sys.argv[6:] if not e.startswith("!")}
+expected = [e.lstrip("!") for e in sys.argv[6:]]
 files = {f["file"]: f for f in json.load(open(path))["files"]}
 
 def ranges(nums):
@@ -107,8 +116,10 @@ rows, failures = [], []
 tl = tlc = tb = tbc = 0
 for name in sorted(set(expected) | set(files)):
     f = files.get(name)
+    if f is None and name in compiled:
+        f = {"lines": []}            # compiled, no executable code (a table)
     if f is None:
-        failures.append("%s: no coverage data (not compiled into ins_core?)" % name)
+        failures.append("%s: not compiled in the coverage build: no coverage data" % name)
         continue
     lines = [l for l in f["lines"] if not l["gcovr/noncode"] and not l["gcovr/excluded"]]
     lc = sum(1 for l in lines if l["count"] > 0)

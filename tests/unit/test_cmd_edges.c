@@ -88,5 +88,18 @@ int main(void)
     /* 0.4: one fraction digit after trimming */
     CHECK_EQ(run("SET ROLL_FREQ = 1", &a), ALERT_INVALID_SET);
     CHECK(strstr(a.text, "out of range [0, 0.4]") != NULL);
+
+    /* a staged value with two fraction digits: SHOW says it, zeros trimmed */
+    expect("SET ROLL_AMP = 12.250", -1, NULL, NULL);
+    (void)cmd_execute("SHOW ROLL_AMP", s_frame++);
+    evt_t r;
+    int shown = 0;
+    while (evt_pop(&r)) {
+        if (r.kind == EVT_REPLY && strcmp(r.name, "ROLL_AMP") == 0) {
+            shown++;
+            CHECK_STR(r.text, "DEG (staged 12.25)");
+        }
+    }
+    CHECK_EQ(shown, 1);
     return tcheck_done();
 }

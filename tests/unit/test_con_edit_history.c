@@ -97,6 +97,11 @@ int main(void)
     CHECK_EQ(ups, CON_HISTORY);
     snprintf(l, sizeof l, "L%u", 5u);                  /* the oldest kept */
     CHECK_STR(con_edit_line(&e), l);
+    /* ENTER without asking about an overflow */
+    CHECK_EQ(con_edit_key(&e, CON_KEY_ENTER, out, sizeof out, NULL), CON_EDIT_SUBMIT);
+    CHECK_STR(out, l);
+    CHECK_STR(con_edit_line(&e), "");
+    CHECK_EQ(key(CON_KEY_UP), CON_EDIT_NONE);
     /* a key the editor does not know */
     CHECK_EQ(key(CON_KEY_ESC), CON_EDIT_OTHER);
     CHECK_STR(con_edit_line(&e), l);
