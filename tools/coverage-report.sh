@@ -43,8 +43,16 @@ for p in gcovr python3; do
         exit 2
     fi
 done
-if [ -z "$(find "$build" -name '*.gcda' -print -quit 2>/dev/null)" ]; then
+if [ -z "$(find "$build" -name '*.gcda' -print -quit 2>/dev/null)" ] ||
+    [ ! -e "$build/coverage.stamp" ]; then
     echo "coverage-report: no counters in $build: run 'cmake --workflow --preset coverage' first" >&2
+    exit 2
+fi
+# counters of a test run older than the build (a failed build or test step
+# after a change) would be reported against the new code
+if [ -n "$(find "$build" -name '*.gcno' -newer "$build/coverage.stamp" -print -quit)" ]; then
+    echo "coverage-report: $build was rebuilt after its last test run: run" \
+         "'cmake --workflow --preset coverage' again" >&2
     exit 2
 fi
 

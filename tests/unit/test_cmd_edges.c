@@ -25,7 +25,8 @@ static int run(const char *line, evt_t *alert)
     evt_t e;
     while (evt_pop(&e)) {
     }
-    (void)cmd_execute(line, s_frame++);
+    alert_id_t rejected = ALERT_COUNT;
+    int rc = cmd_execute(line, s_frame++, &rejected);
     int id = -1;
     while (evt_pop(&e)) {
         if (e.kind == EVT_ALERT && id < 0) {
@@ -34,6 +35,12 @@ static int run(const char *line, evt_t *alert)
                 *alert = e;
             }
         }
+    }
+    /* the rejection is returned as well as raised */
+    if (id >= 0) {
+        CHECK(rc == CMD_E_REJECTED && (int)rejected == id);
+    } else {
+        CHECK_EQ(rc, 0);
     }
     return id;
 }
@@ -91,7 +98,7 @@ int main(void)
 
     /* a staged value with two fraction digits: SHOW says it, zeros trimmed */
     expect("SET ROLL_AMP = 12.250", -1, NULL, NULL);
-    (void)cmd_execute("SHOW ROLL_AMP", s_frame++);
+    CHECK_EQ(cmd_execute("SHOW ROLL_AMP", s_frame++, NULL), 0);
     evt_t r;
     int shown = 0;
     while (evt_pop(&r)) {
