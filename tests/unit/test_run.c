@@ -99,6 +99,7 @@ static int s_opens, s_closes, s_open_rc, s_close_rc, s_steps, s_waits, s_stats, 
 static int s_exact_rows;
 static int s_stop_at_wait;          /* the wait hook asks to stop at this call (0: never) */
 static long s_wait_ns;              /* and sleeps this long (real time) */
+static int s_long_wait_at;          /* ... but 30 ms at this call (0: never) */
 static const char *s_script;
 
 static void pf_print(void *ctx, const char *text)
@@ -170,7 +171,7 @@ static bool pf_wait(void *ctx, con_t *con, bool busy)
     (void)busy;
     s_waits++;
     if (s_wait_ns > 0) {
-        struct timespec ts = {0, s_wait_ns};
+        struct timespec ts = {0, s_waits == s_long_wait_at ? 30000000L : s_wait_ns};
         nanosleep(&ts, NULL);
     }
     return s_stop_at_wait != 0 && s_waits >= s_stop_at_wait;
@@ -197,6 +198,7 @@ static void fresh(void)
     s_quit_at_step = 0;
     s_disk_full_at_step = 0;
     s_wait_ns = 0;
+    s_long_wait_at = 0;
     s_start_rc = s_join_rc = 0;
     s_first = 0;
     s_script = NULL;
@@ -508,7 +510,8 @@ static void test_real_time_tresp(void)
     s_o.mode = PORT_TIMER_REAL;
     s_o.cfg.real_time = true;
     s_o.duration_s = 0.2;               /* 78 frames */
-    s_wait_ns = 1000000;                /* 1 ms of real time per pass */
+    s_wait_ns = 1000000;                /* 1 ms of real time per pass, */
+    s_long_wait_at = 2;                 /* the first expiry waited for longer */
     CHECK_EQ(run_start(&s_pf, &s_o, MSG_BW_IBIT_RUN), -1);
     CHECK_EQ(port_link_open("loop"), 0);
     ENABLE(MSG_SEL_ATTITUDE);           /* the harness runs the first frames itself */
@@ -527,6 +530,7 @@ static void test_real_time_tresp(void)
         CHECK_EQ(k, 4);
         CHECK(n >= 1);
         CHECK(mn >= 10240u && mean >= (double)mn && (double)mx >= mean);
+        CHECK(mx >= 30000u);            /* the long one */
     }
     /* the status lines of real time (not quiet) */
     CHECK(kit_find_line(" link ENABLED dx OFF status 0x", NULL) >= 0);
