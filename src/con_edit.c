@@ -53,34 +53,68 @@ static void remember(con_edit_t *e)
     txt_copy(e->hist[e->nhist++], sizeof e->hist[0], e->line);
 }
 
+/* A printable character at the cursor. */
+static int insert_key(con_edit_t *e, int key)
+{
+    if (e->len >= CON_EDIT_MAX) {
+        e->overflow = true;
+        return CON_EDIT_REFUSED;
+    }
+    memmove(e->line + e->cur + 1, e->line + e->cur, e->len - e->cur + 1);
+    e->line[e->cur++] = (char)key;
+    e->len++;
+    e->hpos = e->nhist;
+    return CON_EDIT_NONE;
+}
+
+/* Up / Down: the history. */
+static int history_key(con_edit_t *e, int key)
+{
+    if (key == CON_KEY_UP) {
+        if (e->hpos == 0 || e->nhist == 0) {
+            return CON_EDIT_REFUSED;
+        }
+        if (e->hpos > e->nhist) {
+            e->hpos = e->nhist;
+        }
+        e->hpos--;
+        set_line(e, e->hist[e->hpos]);
+        return CON_EDIT_NONE;
+    }
+    if (e->hpos >= e->nhist) {
+        return CON_EDIT_REFUSED;
+    }
+    e->hpos++;
+    set_line(e, e->hpos < e->nhist ? e->hist[e->hpos] : "");
+    return CON_EDIT_NONE;
+}
+
+/* Enter: the line out, into the history, a fresh line. */
+static int submit_key(con_edit_t *e, char *out, size_t cap, bool *overflowed)
+{
+    txt_copy(out, cap, e->line);
+    if (overflowed != NULL) {
+        *overflowed = e->overflow;
+    }
+    remember(e);
+    e->len = e->cur = 0;
+    e->line[0] = '\0';
+    e->overflow = false;
+    e->hpos = e->nhist;
+    return CON_EDIT_SUBMIT;
+}
+
 int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed)
 {
     if (key == '\t') {
         key = ' ';   /* blanks and tabs are the same to the language */
     }
     if (key >= 0x20 && key <= 0x7e) {
-        if (e->len >= CON_EDIT_MAX) {
-            e->overflow = true;
-            return CON_EDIT_REFUSED;
-        }
-        memmove(e->line + e->cur + 1, e->line + e->cur, e->len - e->cur + 1);
-        e->line[e->cur++] = (char)key;
-        e->len++;
-        e->hpos = e->nhist;
-        return CON_EDIT_NONE;
+        return insert_key(e, key);
     }
     switch (key) {
     case CON_KEY_ENTER:
-        txt_copy(out, cap, e->line);
-        if (overflowed != NULL) {
-            *overflowed = e->overflow;
-        }
-        remember(e);
-        e->len = e->cur = 0;
-        e->line[0] = '\0';
-        e->overflow = false;
-        e->hpos = e->nhist;
-        return CON_EDIT_SUBMIT;
+        return submit_key(e, out, cap, overflowed);
     case CON_KEY_BACKSPACE:
         if (e->cur == 0) {
             return CON_EDIT_REFUSED;
@@ -118,22 +152,8 @@ int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed
         e->overflow = false;
         return CON_EDIT_NONE;
     case CON_KEY_UP:
-        if (e->hpos == 0 || e->nhist == 0) {
-            return CON_EDIT_REFUSED;
-        }
-        if (e->hpos > e->nhist) {
-            e->hpos = e->nhist;
-        }
-        e->hpos--;
-        set_line(e, e->hist[e->hpos]);
-        return CON_EDIT_NONE;
     case CON_KEY_DOWN:
-        if (e->hpos >= e->nhist) {
-            return CON_EDIT_REFUSED;
-        }
-        e->hpos++;
-        set_line(e, e->hpos < e->nhist ? e->hist[e->hpos] : "");
-        return CON_EDIT_NONE;
+        return history_key(e, key);
     default:
         return CON_EDIT_OTHER;
     }

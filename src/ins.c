@@ -216,22 +216,11 @@ static const struct {
     {MSG_BW_CHECKSUM, ALERT_IBIT_CHECKSUM},
 };
 
-int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr)
+/* Initial BIT's result, reported before parameter initialization. Without
+ * MSG_BW_IBIT_RUN the caller did not run it: no BIT alert, and STATUS does
+ * not claim a pass. Returns true if a test failed. */
+static bool report_bit(uint16_t bit_word)
 {
-    memset(&g, 0, sizeof g);
-    g.cfg = *cfg;
-    evt_init(cfg->block_when_full);
-    (void)ring_init(&s_trace, s_trace_store, sizeof s_trace_store[0], INS_TRACE_QUEUE_LEN);
-    (void)ring_init(&s_cmd, s_cmd_store, sizeof s_cmd_store[0], INS_CMD_QUEUE_LEN);
-    atomic_store(&s_snap_req, 0);
-    atomic_store(&s_snap_seq, 0);
-    s_snap_seen = 0;
-    g.gmt0_ms = cfg->gmt0_ms % SIMTIME_DAY_MS;
-    simtime_set_now(0, g.gmt0_ms);
-
-    /* initial BIT: its result, reported before parameter initialization.
-     * Without MSG_BW_IBIT_RUN the caller did not run it: no BIT alert, and
-     * STATUS does not claim a pass. */
     g.bit_word = bit_word;
     bool bit_ran = (bit_word & MSG_BW_IBIT_RUN) != 0;
     bool bit_failed = false;
@@ -245,15 +234,13 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
         evt_alert(ALERT_IBIT_OK, NULL, NULL);
     }
     g.ibit_passed = bit_ran && !bit_failed;
-    if (bit_failed && !cfg->ignore_bit) {
-        return INS_E_BIT;
-    }
+    return bit_failed;
+}
 
-    /* parameter initialization (spec 3.2) */
-    param_file_error_t local;
-    if (perr == NULL) {
-        perr = &local;
-    }
+/* Parameter initialization (spec 3.2): the file, or the defaults of the
+ * sea state. Returns 0 or the PARAM_E_* code, its alert raised. */
+static int init_params(const ins_config_t *cfg, param_file_error_t *perr)
+{
     memset(perr, 0, sizeof *perr);
     int rc;
     if (cfg->params_text != NULL) {
@@ -266,34 +253,52 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
             perr->value = cfg->sea_state;
         }
     }
-    if (rc != 0) {
-        if (perr->beyond) {
-            evt_alert(ALERT_INVALID_SET, perr->name, "out of range (beyond a double)");
-        } else if (perr->code == PARAM_E_RANGE || perr->code == PARAM_E_SEA) {
-            evt_alert_value(ALERT_INVALID_SET, perr->name, perr->value);
-        } else {
-            evt_alert(ALERT_INVALID_SET, perr->name, param_strerror(perr->code));
-        }
+    if (rc == 0) {
+        return 0;
+    }
+    if (perr->beyond) {
+        evt_alert(ALERT_INVALID_SET, perr->name, "out of range (beyond a double)");
+    } else if (perr->code == PARAM_E_RANGE || perr->code == PARAM_E_SEA) {
+        evt_alert_value(ALERT_INVALID_SET, perr->name, perr->value);
+    } else {
+        evt_alert(ALERT_INVALID_SET, perr->name, param_strerror(perr->code));
+    }
+    return rc;
+}
+
+int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr)
+{
+    memset(&g, 0, sizeof g);
+    g.cfg = *cfg;
+    evt_init(cfg->block_when_full);
+    (void)ring_init(&s_trace, s_trace_store, sizeof s_trace_store[0], INS_TRACE_QUEUE_LEN);
+    (void)ring_init(&s_cmd, s_cmd_store, sizeof s_cmd_store[0], INS_CMD_QUEUE_LEN);
+    atomic_store(&s_snap_req, 0);
+    atomic_store(&s_snap_seq, 0);
+    s_snap_seen = 0;
+    g.gmt0_ms = cfg->gmt0_ms % SIMTIME_DAY_MS;
+    simtime_set_now(0, g.gmt0_ms);
+    if (report_bit(bit_word) && !cfg->ignore_bit) {
+        return INS_E_BIT;
+    }
+    param_file_error_t local;
+    if (init_params(cfg, perr != NULL ? perr : &local) != 0) {
         return INS_E_PARAM;
     }
     g.sea_state = (int)g.db.v[PARAM_SEA_STATE];
     motion_init(&g.motion, &g.db);
     /* spec 3.1: the time of gyro reset is the clock time at initialization */
     g.tgr_ms = g.gmt0_ms;
-
-    rc = exec_init(&g.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
-                   ins_required_rate_count, port_cycles_per_us());
-    if (rc != 0) {
+    if (exec_init(&g.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
+                  ins_required_rate_count, port_cycles_per_us()) != 0) {
         return INS_E_SCHED;
     }
-
     pio_init();
     proto_hooks_t hooks = {.build = build_message, .send = send_word,
                            .now_us = cfg->real_time ? clock_us : NULL, .ctx = NULL};
     proto_init(&hooks);
     rtbit_init();
     cmd_init(&k_cmd_app);
-
     evt_alert(ALERT_PARAM_INIT_COMPLETE, cfg->params_name, NULL);
     evt_dx_value(DX_EV_DATASET, cfg->params_name != NULL ? cfg->params_name : "defaults",
                  (double)g.sea_state);

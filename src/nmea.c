@@ -246,26 +246,11 @@ int nmea_plan(const nmea_sample_t *s, nmea_id_t out[NMEA_COUNT])
     return n;
 }
 
-static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+/* GGA, RMC: the position sentences. */
+static void put_position(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 {
     int y, mo, d;
     switch (id) {
-    case NMEA_PASHR:
-        /* the OxTS / Applanix form: time, true heading, T, roll, pitch,
-         * heave (m), the three accuracies (null: not estimated), aiding 0
-         * (none: pure inertial), IMU status 0 (satisfactory) */
-        put_s(o, "PASHR,");
-        put_time(o, s->gmt_ms);
-        put_c(o, ',');
-        put_angle(o, s->heading_deg);
-        put_s(o, ",T,");
-        put_fixed(o, s->roll_deg, 2, 1);
-        put_c(o, ',');
-        put_fixed(o, s->pitch_deg, 2, 1);
-        put_c(o, ',');
-        put_fixed(o, s->heave_ft * FT_TO_M, 2, 1);
-        put_s(o, ",,,,0,0");
-        break;
     case NMEA_GGA:
         /* quality 6: estimated (dead reckoning); no satellites, no HDOP,
          * no altitude (an INS at sea has none to offer) */
@@ -295,6 +280,16 @@ static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
         put_u(o, (uint64_t)(y % 100), 2);
         put_s(o, ",,,E");      /* no magnetic variation; mode E: estimated */
         break;
+    default:
+        break;
+    }
+}
+
+/* VTG, ZDA, VHW: course and speed, the date, speed through the water. */
+static void put_course_time(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+{
+    int y, mo, d;
+    switch (id) {
     case NMEA_VTG:
         put_s(o, "INVTG,");
         put_angle(o, s->course_deg);
@@ -325,6 +320,31 @@ static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
         put_fixed(o, s->speed_kt * KT_TO_KMH, 2, 1);
         put_s(o, ",K");
         break;
+    default:
+        break;
+    }
+}
+
+/* PASHR, HDT, ROT, PTNTHTM: heading, rate of turn, attitude. */
+static void put_attitude(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+{
+    switch (id) {
+    case NMEA_PASHR:
+        /* the OxTS / Applanix form: time, true heading, T, roll, pitch,
+         * heave (m), the three accuracies (null: not estimated), aiding 0
+         * (none: pure inertial), IMU status 0 (satisfactory) */
+        put_s(o, "PASHR,");
+        put_time(o, s->gmt_ms);
+        put_c(o, ',');
+        put_angle(o, s->heading_deg);
+        put_s(o, ",T,");
+        put_fixed(o, s->roll_deg, 2, 1);
+        put_c(o, ',');
+        put_fixed(o, s->pitch_deg, 2, 1);
+        put_c(o, ',');
+        put_fixed(o, s->heave_ft * FT_TO_M, 2, 1);
+        put_s(o, ",,,,0,0");
+        break;
     case NMEA_HDT:
         put_s(o, "INHDT,");
         put_angle(o, s->heading_deg);
@@ -347,6 +367,24 @@ static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
         put_s(o, ",N,,");
         break;
     default:
+        break;
+    }
+}
+
+static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+{
+    switch (id) {
+    case NMEA_GGA:
+    case NMEA_RMC:
+        put_position(o, id, s);
+        break;
+    case NMEA_VTG:
+    case NMEA_ZDA:
+    case NMEA_VHW:
+        put_course_time(o, id, s);
+        break;
+    default:
+        put_attitude(o, id, s);
         break;
     }
 }

@@ -53,6 +53,36 @@ static double scale10(double v, int scale)
     return v;
 }
 
+/* The exponent of s[i..n) after 'e' or 'E': an optional sign, at least one
+ * digit; added to *scale. Returns 0, -EINVAL or -ERANGE (a non-zero value
+ * certainly beyond a double). */
+static int parse_exponent(const char *s, size_t i, size_t n, bool nonzero, int *scale)
+{
+    bool eneg = false;
+    if (i < n && (s[i] == '+' || s[i] == '-')) {
+        eneg = s[i] == '-';
+        i++;
+    }
+    if (i == n) {
+        return -EINVAL;
+    }
+    long ex = 0;
+    for (; i < n; i++) {
+        if (s[i] < '0' || s[i] > '9') {
+            return -EINVAL;
+        }
+        if (ex < 100000) {
+            ex = ex * 10 + (s[i] - '0');
+        }
+    }
+    long total = (long)*scale + (eneg ? -ex : ex);
+    if (nonzero && (total > 400 || total < -400)) {
+        return -ERANGE;      /* certainly beyond a double, either way */
+    }
+    *scale = (int)total;
+    return 0;
+}
+
 int txt_parse_number(const char *s, size_t n, double *out)
 {
     size_t i = 0;
@@ -101,30 +131,10 @@ int txt_parse_number(const char *s, size_t n, double *out)
         return -EINVAL;
     }
     if (i < n) {
-        /* an exponent: e or E, an optional sign, at least one digit */
-        i++;
-        bool eneg = false;
-        if (i < n && (s[i] == '+' || s[i] == '-')) {
-            eneg = s[i] == '-';
-            i++;
+        int rc = parse_exponent(s, i + 1, n, mant != 0, &scale);
+        if (rc != 0) {
+            return rc;
         }
-        if (i == n) {
-            return -EINVAL;
-        }
-        long ex = 0;
-        for (; i < n; i++) {
-            if (s[i] < '0' || s[i] > '9') {
-                return -EINVAL;
-            }
-            if (ex < 100000) {
-                ex = ex * 10 + (s[i] - '0');
-            }
-        }
-        long total = (long)scale + (eneg ? -ex : ex);
-        if (mant != 0 && (total > 400 || total < -400)) {
-            return -ERANGE;      /* certainly beyond a double, either way */
-        }
-        scale = (int)total;
     }
     double v = scale10((double)mant, scale);
     /* a number, but one no double holds: too large, or a non-zero value

@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""tools/code_rules.py - the structural rules of the code base (issue 10),
+checked by the README's test command so that they stay true:
+
+  1. no function over 80 lines in src/, drivers/ or bit/;
+  2. production code outside src/ins.c never calls ins_state() (tests may);
+  3. no src/ file includes the header of a module whose file includes it
+     back (no file-level circles between modules);
+  4. both mains (drivers/*/main_*.c) are under 250 lines;
+  5. nothing in src/ include/ drivers/ bit/ tools/ docs/ README.md points
+     at the specification's folder outside the repository ("shared/").
+
+Prints every violation and exits 1 if there is one, else prints a summary
+and exits 0.
+"""
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+FUNC_MAX = 80
+MAIN_MAX = 250
+
+
+def c_files(*dirs):
+    for d in dirs:
+        for dp, _, fn in os.walk(os.path.join(ROOT, d)):
+            for f in sorted(fn):
+                if f.endswith(".c"):
+                    yield os.path.join(dp, f)
+
+
+def rel(p):
+    return os.path.relpath(p, ROOT)
+
+
+def long_functions():
+    """A definition: a line at column 0 ending in ')' and a '{' line next."""
+    bad = []
+    for p in c_files("src", "drivers", "bit"):
+        lines = open(p, errors="replace").read().split("\n")
+        i = 0
+        while i < len(lines) - 1:
+            if re.match(r"^[A-Za-z_].*\)\s*$", lines[i]) and lines[i + 1].startswith("{"):
+                j = i + 2
+                while j < len(lines) and not lines[j].startswith("}"):
+                    j += 1
+                n = j - i + 1
+                if n > FUNC_MAX:
+                    m = re.search(r"([A-Za-z_0-9]+)\s*\(", lines[i])
+                    bad.append(f"{rel(p)}:{i + 1}: function {m.group(1) if m else '?'} "
+                               f"has {n} lines (at most {FUNC_MAX})")
+                i = j
+            i += 1
+    return bad
+
+
+def ins_state_calls():
+    bad = []
+    for p in c_files("src", "drivers", "bit", "tools", "bench"):
+        if rel(p) == os.path.join("src", "ins.c"):
+            continue
+        for k, line in enumerate(open(p, errors="replace"), 1):
+            if re.search(r"\bins_state\s*\(\s*\)", line):
+                bad.append(f"{rel(p)}:{k}: ins_state() outside src/ins.c (tests only)")
+    return bad
+
+
+def include_cycles():
+    mods = {}
+    for p in c_files("src"):
+        m = os.path.basename(p)[:-2]
+        inc = set(re.findall(r'#include "([a-z_0-9]+)\.h"', open(p, errors="replace").read()))
+        mods[m] = inc - {m}
+    bad = []
+    for a in sorted(mods):
+        for b in sorted(mods[a]):
+            if b in mods and a in mods[b] and a < b:
+                bad.append(f"src/{a}.c includes {b}.h and src/{b}.c includes {a}.h")
+    return bad
+
+
+def long_mains():
+    bad = []
+    for d in ("posix", "board"):
+        p = os.path.join(ROOT, "drivers", d, f"main_{d}.c")
+        if os.path.exists(p):
+            n = len(open(p, errors="replace").read().rstrip("\n").split("\n"))
+            if n >= MAIN_MAX:
+                bad.append(f"{rel(p)}: {n} lines (under {MAIN_MAX})")
+    return bad
+
+
+def shared_refs():
+    try:
+        out = subprocess.run(["git", "grep", "-n", "shared/", "--", "src", "include", "drivers",
+                              "bit", "tools", "docs", "README.md"], cwd=ROOT,
+                             capture_output=True, text=True, check=False).stdout
+    except OSError:
+        return ["git grep could not run"]
+    return [f"{line}: points outside the repository" for line in out.splitlines()
+            if not line.startswith("tools/code_rules.py")]
+
+
+def main():
+    checks = [("functions of at most 80 lines", long_functions),
+              ("ins_state() only in src/ins.c", ins_state_calls),
+              ("no include circles in src/", include_cycles),
+              ("mains under 250 lines", long_mains),
+              ("no ../shared references", shared_refs)]
+    failed = 0
+    for name, fn in checks:
+        bad = fn()
+        print(f"code rules: {name}: {'ok' if not bad else str(len(bad)) + ' violation(s)'}")
+        for b in bad:
+            print(f"  {b}")
+        failed += len(bad)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
