@@ -15,7 +15,8 @@
 # exits 1 when src/ + bit/ are below COV_MIN_LINES_TOTAL % of lines or
 # COV_MIN_BRANCHES_TOTAL % of branches, or any one file is below
 # COV_MIN_BRANCHES_FILE % of branches, or a file of src/ or bit/ has no
-# coverage data at all; 2 on a usage or tool error. Needs gcovr (Debian
+# coverage data at all; 2 on a usage or tool error, or when there are no
+# counters or they are older than the build. Needs gcovr (Debian
 # package gcovr) and python3. Branches are gcc's (-O0): each outcome of each
 # condition, short-circuit operands included.
 set -euo pipefail
@@ -31,7 +32,7 @@ while [ $# -gt 0 ]; do
     --missing) missing=1 ;;
     --build) build=${2:?--build needs a directory}; shift ;;
     --html) html=${2:?--html needs a directory}; shift ;;
-    -h | --help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "coverage-report: unknown argument '$1'" >&2; exit 2 ;;
     esac
     shift
