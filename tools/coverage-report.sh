@@ -32,7 +32,7 @@ while [ $# -gt 0 ]; do
     --missing) missing=1 ;;
     --build) build=${2:?--build needs a directory}; shift ;;
     --html) html=${2:?--html needs a directory}; shift ;;
-    -h | --help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "coverage-report: unknown argument '$1'" >&2; exit 2 ;;
     esac
     shift
