@@ -2,7 +2,9 @@
 # The project's test command (README.md). Every step must pass:
 #   - the prerequisites, checked first (installed if this is root or sudo
 #     works without a password, else the one command that installs them);
-#   - the host build and all its tests;
+#   - the host build and all its tests; the code's structural rules;
+#   - branch coverage of src/ and bit/ from the unit and conformance
+#     suites, against docs/verification.md's thresholds;
 #   - the same under ASan + UBSan (debug), and under ThreadSanitizer (tsan:
 #     unit, conformance and the e2e link tests);
 #   - the board image under QEMU;
@@ -11,6 +13,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/prereq.sh
 cmake --workflow --preset host
+python3 tools/code_rules.py
+cmake --workflow --preset coverage
+./tools/coverage-report.sh
 cmake --workflow --preset debug
 cmake --workflow --preset tsan
 cmake --workflow --preset board

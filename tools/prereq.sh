@@ -84,6 +84,7 @@ check() {
     prog python3 python3                        # stopped-terminal and bell cases (pty)
     prog unshare util-linux                     # a real full disk (private tmpfs)
     prog clang clang                            # the fuzzers (libFuzzer)
+    prog gcovr gcovr                            # the coverage report (tools/coverage-report.sh)
     if command -v clang >/dev/null 2>&1; then
         local fz
         fz=$(clang -print-file-name=libclang_rt.fuzzer-x86_64.a 2>/dev/null)
