@@ -34,3 +34,5 @@ foreach(script ${e2e_scripts})
   # a script that runs a tool of a group not built is disabled (cmake/ins_groups.cmake)
   ins_test_needs_tools(e2e.${name} ${script})
 endforeach()
+
+include(coverage.cmake)   # the coverage preset: zero the counters first
