@@ -271,32 +271,32 @@ void ins_task_commands(uint64_t frame)
 
 void ins_task_attitude(uint64_t frame)
 {
-    motion_attitude_update(&g.motion, simtime_s(frame));
+    motion_attitude_frame(&g.motion, frame);
 }
 
 void ins_task_heading(uint64_t frame)
 {
-    motion_heading_update(&g.motion, simtime_s(frame));
+    motion_heading_frame(&g.motion, frame);
 }
 
 void ins_task_speed(uint64_t frame)
 {
-    motion_speed_update(&g.motion, simtime_s(frame));
+    motion_speed_frame(&g.motion, frame);
 }
 
 void ins_task_displacement(uint64_t frame)
 {
-    motion_displacement_update(&g.motion, simtime_s(frame));
+    motion_displacement_frame(&g.motion, frame);
 }
 
 void ins_task_velocity(uint64_t frame)
 {
-    motion_velocity_update(&g.motion, simtime_s(frame));
+    motion_velocity_frame(&g.motion, frame);
 }
 
 void ins_task_position(uint64_t frame)
 {
-    motion_position_update(&g.motion, simtime_s(frame));
+    motion_position_frame(&g.motion, frame);
 }
 
 void ins_task_msg_output(uint64_t frame)

@@ -4,6 +4,15 @@
 #include "ins.h"
 
 #include "ins_tasks.h"
+#include "motion.h"
+
+/* After the frame's own work: a slice of the next 16-frame block start's
+ * and the next position frame's work (motion.h), which changes nothing the
+ * other rows or the messages of this frame read. */
+static void task_motion_ahead(uint64_t frame)
+{
+    motion_ahead_frame(&ins_state()->motion, frame);
+}
 
 /* Budgets are the host's, with a margin over the measured maxima
  * (docs/performance.md); a slower CPU scales them (the board: its soft
@@ -20,12 +29,12 @@ const exec_row_t ins_schedule[] = {
     {"commands",     ins_task_commands,      1,   0, BUDGET(200)},
     {"attitude",     ins_task_attitude,      1,   0, BUDGET(100)},
     {"heading",      ins_task_heading,       1,   0, BUDGET(50)},
-    {"speed",        ins_task_speed,        16,   0, BUDGET(50)},
-    {"displacement", ins_task_displacement, 16,   0, BUDGET(100)},
-    {"velocity",     ins_task_velocity,     16,   0, BUDGET(100)},
+    {"speed",        ins_task_speed,        MOTION_BLOCK_FRAMES, 0, BUDGET(50)},
+    {"displacement", ins_task_displacement, MOTION_BLOCK_FRAMES, 0, BUDGET(100)},
+    {"velocity",     ins_task_velocity,     MOTION_BLOCK_FRAMES, 0, BUDGET(100)},
     /* offset 1: an odd offset never meets the 16-frame rows (508 = 12 mod
-     * 16), which on the board would put the two heaviest loads in one frame */
-    {"position",     ins_task_position,    508,   1, BUDGET(150)},
+     * 16); the look-ahead prepares the step in the block before */
+    {"position",     ins_task_position,    MOTION_POS_FRAMES, MOTION_POS_OFFSET, BUDGET(150)},
     {"msg_output",   ins_task_msg_output,    1,   0, BUDGET(300)},
     /* offset 200: even (never a position frame) and 8 mod 16 (never a
      * 16-frame row) */
@@ -35,6 +44,7 @@ const exec_row_t ins_schedule[] = {
      * offset 4 is even (never a position frame), not 0 mod 16 (never the
      * 16-frame rows) and not 8 mod 16 (never runtime BIT) */
     {"snapshot",     ins_task_snapshot,     16,   4, BUDGET(100)},
+    {"motion_ahead", task_motion_ahead,      1,   0, BUDGET(100)},
 };
 const uint32_t ins_schedule_rows = sizeof ins_schedule / sizeof ins_schedule[0];
 

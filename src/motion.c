@@ -1,8 +1,30 @@
-/* motion.c - ship motion model (motion.md 3-7; see motion.h). */
+/* motion.c - ship motion model (motion.md 3-7; see motion.h).
+ *
+ * The frame path, in short (figures: docs/performance.md, board section):
+ * - roll, pitch, yaw every frame: the unit phasor (sin, cos of w t + phi)
+ *   of each is rotated by w x 2.56 ms (4 multiplications, 2 additions);
+ *   at each 16-frame block start it is replaced by the phasor of that
+ *   frame prepared ahead (the previous block start rotated by w x 40.96 ms,
+ *   or, every 8 blocks, the closed form), so that at most 15 rotations and
+ *   8 block rotations separate a value from the closed form: a relative
+ *   error of a few 1e-15, against 2.7e-4 of the smallest LSB (BAM16 of 180
+ *   deg, RATE16 of 32 deg/s) and 2e-11 in the trace check.
+ * - surge, sway, heave (16 frames): the same phasors, block to block.
+ * - velocity (16 frames) and position (508 frames): computed ahead in
+ *   slices by motion_ahead_frame() from the predicted inputs of their frame
+ *   (the phasors above, the turn and speed ramps), and used in that frame
+ *   only if the inputs there are those predicted, bit for bit; the same
+ *   functions compute them in the frame otherwise, so either way the result
+ *   is the same.
+ * - every sine, cosine and logarithm: motion_sincos_rad/_deg and
+ *   motion_log1p below (additions, multiplications, divisions only), so the
+ *   host and the board get the same bits. */
 #include "motion.h"
 
 #include <math.h>
 #include <string.h>
+
+#include "simtime.h"
 
 #define DEG2RAD (3.14159265358979323846 / 180.0)
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -13,6 +35,164 @@
  * 1 us after the time of an update belongs to that update (frames are
  * 2560 us apart, and ulp(t) stays below 1 us for over a century). */
 #define END_EPS_S 1e-6
+
+/* The block chain is re-anchored to the closed form every ANCHOR_BLOCKS
+ * blocks (one sinusoid per block); a phasor that has gone AGE_MAX roundings
+ * without (the look-ahead never ran) is evaluated in closed form. */
+#define ANCHOR_BLOCKS 8u
+#define AGE_MAX 1024u
+
+static bool same(double a, double b)
+{
+    uint64_t x, y;
+    memcpy(&x, &a, sizeof x);
+    memcpy(&y, &b, sizeof y);
+    return x == y;
+}
+
+/* ---- sine, cosine and ln(1 + x) of our own ---- */
+
+/* sin x = x + x z S(z), cos x = 1 - z/2 + z^2 C(z), z = x^2: near-minimax
+ * coefficients for |x| <= 0.1 and |x| <= 0.786 (bench/motion_poly.py, which
+ * also prints their error: at most 0.78 ulp for sin, 1.22 ulp for cos). */
+static const double k_s_small[4] = {-0x1.5555555555555p-3, 0x1.11111111102f7p-7,
+                                    -0x1.a01a0131ef182p-13, 0x1.71cd038233f52p-19};
+static const double k_c_small[3] = {0x1.555555555507cp-5, -0x1.6c16c127ec198p-10,
+                                    0x1.a0084112e3ec6p-16};
+static const double k_s_full[6] = {-0x1.5555555555555p-3, 0x1.1111111110ba8p-7,
+                                   -0x1.a01a019e812c9p-13, 0x1.71de37934ee9ap-19,
+                                   -0x1.ae6007a56aa8dp-26, 0x1.5e09e3f1cd7b0p-33};
+static const double k_c_full[6] = {0x1.5555555555555p-5, -0x1.6c16c16c16962p-10,
+                                   0x1.a01a019f4d709p-16, -0x1.27e4fa163c142p-22,
+                                   0x1.1eeb673a2e0cap-29, -0x1.907c6d159beaap-37};
+
+/* |x| <= 0.786 */
+static void poly_sincos(double x, double *s, double *c)
+{
+    double z = x * x;
+    double ps, pc;
+    if (fabs(x) <= 0.1) {
+        ps = k_s_small[0] + z * (k_s_small[1] + z * (k_s_small[2] + z * k_s_small[3]));
+        pc = k_c_small[0] + z * (k_c_small[1] + z * k_c_small[2]);
+    } else {
+        ps = k_s_full[0] +
+             z * (k_s_full[1] +
+                  z * (k_s_full[2] + z * (k_s_full[3] + z * (k_s_full[4] + z * k_s_full[5]))));
+        pc = k_c_full[0] +
+             z * (k_c_full[1] +
+                  z * (k_c_full[2] + z * (k_c_full[3] + z * (k_c_full[4] + z * k_c_full[5]))));
+    }
+    *s = x + (x * z) * ps;
+    *c = (1.0 - 0.5 * z) + (z * z) * pc;
+}
+
+/* x = q pi/2 + r: sin and cos of x from those of r */
+static void quadrant(uint32_t q, double sr, double cr, double *s, double *c)
+{
+    switch (q & 3u) {
+    case 0: *s = sr; *c = cr; break;
+    case 1: *s = cr; *c = -sr; break;
+    case 2: *s = -sr; *c = -cr; break;
+    default: *s = -cr; *c = sr; break;
+    }
+}
+
+/* Rounding to the nearest integer by adding and removing 1.5 x 2^52 (no
+ * library call; IEEE doubles without extended precision) */
+#define ROUND_MAGIC 0x1.8p52
+
+/* pi/2 in four parts, the first three of 27 bits: q x part is exact for
+ * |q| < 2^26, and x - q pi/2 loses nothing for |x| < 1.05e8 */
+#define PIO2_1 0x1.921fb54000000p+0
+#define PIO2_2 0x1.10b4610000000p-30
+#define PIO2_3 0x1.a626330000000p-58
+#define PIO2_4 0x1.45c06e0e68948p-86
+#define INV_PIO2 0x1.45f306dc9c883p-1
+#define PIO4 0x1.921fb54442d18p-1
+
+void motion_sincos_rad(double x, double *s, double *c)
+{
+    double ax = fabs(x);
+    if (ax <= PIO4) {
+        poly_sincos(x, s, c);
+        return;
+    }
+    if (!(ax < 1.05e8)) {
+        *s = sin(x);        /* beyond 8 years at 0.4 rad/s, or not finite */
+        *c = cos(x);
+        return;
+    }
+    double fq = x * INV_PIO2 + ROUND_MAGIC;
+    fq -= ROUND_MAGIC;
+    double r = (((x - fq * PIO2_1) - fq * PIO2_2) - fq * PIO2_3) - fq * PIO2_4;
+    double sr, cr;
+    poly_sincos(r, &sr, &cr);
+    quadrant((uint32_t)(int64_t)fq, sr, cr, s, c);
+}
+
+/* In degrees the reduction x - 90 q is exact: only r deg -> rad rounds */
+void motion_sincos_deg(double x, double *s, double *c)
+{
+    if (!(fabs(x) < 1e15)) {
+        *s = sin(x * DEG2RAD);
+        *c = cos(x * DEG2RAD);
+        return;
+    }
+    double fq = x * (1.0 / 90.0) + ROUND_MAGIC;
+    fq -= ROUND_MAGIC;
+    double sr, cr;
+    poly_sincos((x - fq * 90.0) * DEG2RAD, &sr, &cr);
+    quadrant((uint32_t)(int64_t)fq, sr, cr, s, c);
+}
+
+#define LN2_HI 0x1.62e42fee00000p-1     /* 32 bits: e LN2_HI is exact */
+#define LN2_LO 0x1.a39ef35793c76p-33
+#define SQRT2 1.41421356237309504880
+
+/* 2 atanh(y) = 2 (y + y^3/3 + y^5/5 + ...), |y| small; n odd terms after y */
+static double atanh2(double y, int n)
+{
+    static const double k_inv_odd[10] = {1.0 / 3.0,  1.0 / 5.0,  1.0 / 7.0,  1.0 / 9.0,
+                                         1.0 / 11.0, 1.0 / 13.0, 1.0 / 15.0, 1.0 / 17.0,
+                                         1.0 / 19.0, 1.0 / 21.0};
+    double y2 = y * y;
+    double p = k_inv_odd[n - 1];
+    for (int i = n - 2; i >= 0; i--) {
+        p = k_inv_odd[i] + y2 * p;
+    }
+    double y2y = 2.0 * y;
+    return y2y + y2y * (y2 * p);
+}
+
+double motion_log1p(double x)
+{
+    if (!(x > -1.0) || isinf(x)) {
+        return log1p(x);    /* -1, below, NaN, +inf: the library's answer */
+    }
+    if (fabs(x) < 0.0625) {
+        /* log(1 + x) = 2 atanh(x / (2 + x)), |y| < 0.033: 6 terms to 1e-19 */
+        return atanh2(x / (2.0 + x), 6);
+    }
+    /* v = 1 + x = 2^e f, f in (sqrt(1/2), sqrt(2)]: log v = e ln 2 +
+     * 2 atanh((f - 1) / (f + 1)), |y| <= 0.172: 10 terms to 1e-17; plus the
+     * rounding of 1 + x, (x - (v - 1)) / v */
+    double v = 1.0 + x;
+    double corr = (x - (v - 1.0)) / v;
+    uint64_t b;
+    memcpy(&b, &v, sizeof b);
+    int e = (int)((b >> 52) & 0x7ffu) - 1023;
+    b = (b & 0x000fffffffffffffull) | 0x3ff0000000000000ull;
+    double f;
+    memcpy(&f, &b, sizeof f);
+    if (f > SQRT2) {
+        f *= 0.5;
+        e++;
+    }
+    double lf = atanh2((f - 1.0) / (f + 1.0), 10);
+    return (double)e * LN2_HI + (lf + ((double)e * LN2_LO + corr));
+}
+
+/* ---- pure pieces shared by both paths ---- */
 
 double motion_wrap360(double deg)
 {
@@ -30,14 +210,226 @@ double motion_wrap180(double deg)
     return r;
 }
 
+/* The time since the previous update: exactly the nominal interval when it
+ * is one (t - t_prev of two frame times carries rounding), else the time
+ * that passed (frames skipped by the host timer after a stall). */
+static double interval(double elapsed, double nominal)
+{
+    return fabs(elapsed - nominal) < END_EPS_S ? nominal : elapsed;
+}
+
+/* The course and its rate at t during a turn; true when the turn has ended
+ * (the course is then the commanded one, held exactly). */
+static bool turn_at(const motion_state_t *s, double t, double *course, double *rate)
+{
+    double elapsed = t - s->turn_t0_s;
+    double swept = s->turn_rate_dps * elapsed;
+    if (elapsed >= s->turn_total_deg / s->turn_rate_dps - END_EPS_S) {
+        *course = s->turn_to_deg;
+        *rate = 0.0;
+        return true;
+    }
+    *course = motion_wrap360(s->turn_from_deg + s->turn_dir * swept);
+    *rate = s->turn_dir * s->turn_rate_dps;
+    return false;
+}
+
+/* The speed at t during a ramp; true when the ramp has ended. */
+static bool ramp_at(const motion_state_t *s, double t, double *speed)
+{
+    double elapsed = t - s->spd_t0_s;
+    if (elapsed >= s->spd_dur_s - END_EPS_S) {
+        *speed = s->spd_to_kt;
+        return true;
+    }
+    double frac = elapsed / s->spd_dur_s;
+    *speed = s->spd_from_kt + (s->spd_to_kt - s->spd_from_kt) * frac;
+    return false;
+}
+
+void motion_velocity_eval(const motion_vel_in_t *in, const motion_vel_trig_t *tr,
+                          double *vn_fps, double *ve_fps, double *vz_fps)
+{
+    double a = in->lac_a, b = in->lac_b, c = in->lac_c;
+    double wp = in->roll_rate_dps * DEG2RAD;
+    double wq = in->pitch_rate_dps * DEG2RAD;
+    double wr = in->heading_rate_dps * DEG2RAD;
+    /* body axes x fwd, y stbd, z down; omega x r for the lever arm */
+    double vx = in->speed_kt * MOTION_FPS_PER_KT + in->surge_vel_fps + (wq * c - wr * b);
+    double vy = in->sway_vel_fps + (wr * a - wp * c);
+    double vz = -in->heave_vel_fps + (wp * b - wq * a);
+    /* C = Rz(alpha) Ry(theta) Rx(phi); Rx(phi) v */
+    double y1 = tr->cf * vy - tr->sf * vz;
+    double z1 = tr->sf * vy + tr->cf * vz;
+    /* Ry(theta) */
+    double x2 = tr->ct * vx + tr->st * z1;
+    double z2 = -tr->st * vx + tr->ct * z1;
+    /* Rz(alpha) */
+    *vn_fps = tr->ca * x2 - tr->sa * y1;
+    *ve_fps = tr->sa * x2 + tr->ca * y1;
+    *vz_fps = z2;
+}
+
+static void vel_gather(const motion_t *m, motion_vel_in_t *in)
+{
+    const motion_state_t *s = &m->s;
+    const double *v = m->p->v;
+    in->roll_deg = s->roll_deg;
+    in->pitch_deg = s->pitch_deg;
+    in->heading_deg = s->heading_deg;
+    in->roll_rate_dps = s->roll_rate_dps;
+    in->pitch_rate_dps = s->pitch_rate_dps;
+    in->heading_rate_dps = s->heading_rate_dps;
+    in->speed_kt = s->speed_kt;
+    in->surge_vel_fps = s->surge_vel_fps;
+    in->sway_vel_fps = s->sway_vel_fps;
+    in->heave_vel_fps = s->heave_vel_fps;
+    in->lac_a = v[PARAM_LAC_A];
+    in->lac_b = v[PARAM_LAC_B];
+    in->lac_c = v[PARAM_LAC_C];
+}
+
+static void vel_trig(const motion_vel_in_t *in, motion_vel_trig_t *tr)
+{
+    motion_sincos_deg(in->roll_deg, &tr->sf, &tr->cf);
+    motion_sincos_deg(in->pitch_deg, &tr->st, &tr->ct);
+    motion_sincos_deg(in->heading_deg, &tr->sa, &tr->ca);
+}
+
+/* The trapezoid integrals over dt since the previous velocity update */
+static void vel_integrate(motion_state_t *s, double dt)
+{
+    if (s->vi_have_prev) {
+        s->vi_n_ft += (s->vel_n_prev + s->vel_n_fps) * 0.5 * dt;
+        s->vi_e_ft += (s->vel_e_prev + s->vel_e_fps) * 0.5 * dt;
+    }
+    s->vel_n_prev = s->vel_n_fps;
+    s->vel_e_prev = s->vel_e_fps;
+    s->vi_have_prev = true;
+}
+
+/* ---- the rhumb line, in stages ---- */
+
+enum { RH_TRIG, RH_DPHI, RH_CASE1_A, RH_CASE1_B, RH_CASE1_END, RH_CASE2_A, RH_CASE2_END,
+       RH_DONE };
+
+static void rhumb_begin(motion_rhumb_t *r, double lat_rad, double lon_rad, double alpha_deg,
+                        double d_ft)
+{
+    r->f1 = lat_rad;
+    r->l1 = lon_rad;
+    r->alpha_deg = alpha_deg;
+    r->d_ft = d_ft;
+    r->stage = RH_TRIG;
+}
+
+static void rhumb_finish(motion_rhumb_t *r, double l2)
+{
+    const double pi = 3.14159265358979323846;
+    /* wrap to [-pi, pi) in radians: no round trip through degrees */
+    while (l2 >= pi) {
+        l2 -= 2.0 * pi;
+    }
+    while (l2 < -pi) {
+        l2 += 2.0 * pi;
+    }
+    r->l2_out = l2;
+    r->stage = RH_DONE;
+}
+
+/* One stage (at most two sines and cosines or a logarithm); true when the
+ * step is done (f2_out, l2_out). */
+static bool rhumb_stage(motion_rhumb_t *r)
+{
+    const double limit = MOTION_LAT_LIMIT_DEG * DEG2RAD;
+    const double pi = 3.14159265358979323846;
+    double sx, cx;
+    switch (r->stage) {
+    case RH_TRIG:
+        motion_sincos_deg(r->alpha_deg, &r->sa, &r->ca);
+        r->stage = RH_DPHI;
+        break;
+    case RH_DPHI:
+        /* the latitude step as intended, not as the rounded difference of
+         * two stored latitudes: near 090/270 tan(alpha) multiplies that
+         * rounding */
+        r->dphi = r->d_ft * r->ca / MOTION_RE_FT;
+        r->f2 = r->f1 + r->dphi;
+        if (r->f2 > limit) {
+            r->f2 = limit;      /* a ship does not sail over the pole */
+            r->dphi = r->f2 - r->f1;
+        } else if (r->f2 < -limit) {
+            r->f2 = -limit;
+            r->dphi = r->f2 - r->f1;
+        }
+        if (fabs(r->dphi) < 1e-12) {
+            r->f2 = r->f1;      /* case 2: along the parallel, phi2 = phi1 exactly */
+            r->stage = RH_CASE2_A;
+        } else {
+            r->stage = RH_CASE1_A;
+        }
+        r->f2_out = r->f2;
+        break;
+    case RH_CASE1_A:
+        /* case 1: tan(alpha) (ln tan(A) - ln tan(B)), A = pi/4 + phi2/2,
+         * B = pi/4 + phi1/2, written as log1p(tan A / tan B - 1) with
+         * tan A - tan B = sin(A - B) / (cos A cos B): the difference of the
+         * two logarithms cancels to a few digits when the step is short in
+         * latitude (headings near 090/270), this form does not */
+        motion_sincos_rad(pi / 4.0 + r->f2 / 2.0, &sx, &cx);
+        r->u = cx;                          /* cos A, for now */
+        r->stage = RH_CASE1_B;
+        break;
+    case RH_CASE1_B: {
+        double sdp, cdp;
+        motion_sincos_rad(pi / 4.0 + r->f1 / 2.0, &sx, &cx);
+        motion_sincos_rad(r->dphi / 2.0, &sdp, &cdp);
+        r->u = sdp / (r->u * sx);
+        r->stage = RH_CASE1_END;
+        break;
+    }
+    case RH_CASE1_END:
+        rhumb_finish(r, r->l1 + r->sa / r->ca * motion_log1p(r->u));
+        break;
+    case RH_CASE2_A:
+        motion_sincos_rad(r->f1, &sx, &cx);
+        r->u = cx;                          /* cos phi1 */
+        r->stage = RH_CASE2_END;
+        break;
+    case RH_CASE2_END:
+        rhumb_finish(r, r->l1 + r->d_ft * r->sa / (MOTION_RE_FT * r->u));
+        break;
+    default:
+        break;
+    }
+    return r->stage == RH_DONE;
+}
+
+void motion_rhumb_step(double *lat_rad, double *lon_rad, double alpha_deg, double d_ft)
+{
+    motion_rhumb_t r;
+    rhumb_begin(&r, *lat_rad, *lon_rad, alpha_deg, d_ft);
+    while (!rhumb_stage(&r)) {
+    }
+    *lat_rad = r.f2_out;
+    *lon_rad = r.l2_out;
+}
+
+/* ---- the closed forms at time t ---- */
+
+static const param_id_t k_osc_param[MOTION_OSC_COUNT] = {
+    PARAM_ROLL_AMP, PARAM_PITCH_AMP, PARAM_YAW_AMP,
+    PARAM_SURGE_AMP, PARAM_SWAY_AMP, PARAM_HEAVE_AMP};
+
 /* A sin(w t + phi), and its derivative, for one degree of freedom. */
-static void sine(const param_set_t *p, param_id_t amp, double t, double *x,
-                 double *dx)
+static void sine(const param_set_t *p, param_id_t amp, double t, double *x, double *dx)
 {
     double a = p->v[amp], w = p->v[amp + 1], ph = p->v[amp + 2] * DEG2RAD;
     double arg = w * t + ph;
-    *x = a * sin(arg);
-    *dx = a * w * cos(arg);
+    double sn, cs;
+    motion_sincos_rad(arg, &sn, &cs);
+    *x = a * sn;
+    *dx = a * w * cs;
 }
 
 void motion_attitude_update(motion_t *m, double t)
@@ -50,38 +442,36 @@ void motion_attitude_update(motion_t *m, double t)
     sine(m->p, PARAM_YAW_AMP, t, &s->yaw_deg, &s->yaw_rate_dps);
 }
 
+static void heading_turn(motion_state_t *s, double t)
+{
+    double course, rate;
+    if (turn_at(s, t, &course, &rate)) {
+        s->turning = false;
+    }
+    s->course_deg = course;
+    s->course_rate_dps = rate;
+}
+
+static void heading_out(motion_state_t *s)
+{
+    s->heading_deg = motion_wrap360(s->course_deg + s->yaw_deg);
+    s->heading_rate_dps = s->course_rate_dps + s->yaw_rate_dps;
+}
+
 void motion_heading_update(motion_t *m, double t)
 {
     motion_state_t *s = &m->s;
     if (s->turning) {
-        double elapsed = t - s->turn_t0_s;
-        double swept = s->turn_rate_dps * elapsed;
-        if (elapsed >= s->turn_total_deg / s->turn_rate_dps - END_EPS_S) {
-            s->course_deg = s->turn_to_deg;   /* held exactly */
-            s->course_rate_dps = 0.0;
-            s->turning = false;
-        } else {
-            s->course_deg = motion_wrap360(s->turn_from_deg + s->turn_dir * swept);
-            s->course_rate_dps = s->turn_dir * s->turn_rate_dps;
-        }
+        heading_turn(s, t);
     }
-    s->heading_deg = motion_wrap360(s->course_deg + s->yaw_deg);
-    s->heading_rate_dps = s->course_rate_dps + s->yaw_rate_dps;
+    heading_out(s);
 }
 
 void motion_speed_update(motion_t *m, double t)
 {
     motion_state_t *s = &m->s;
-    if (!s->speed_changing) {
-        return;
-    }
-    double elapsed = t - s->spd_t0_s;
-    if (elapsed >= s->spd_dur_s - END_EPS_S) {
-        s->speed_kt = s->spd_to_kt;
+    if (s->speed_changing && ramp_at(s, t, &s->speed_kt)) {
         s->speed_changing = false;
-    } else {
-        double frac = elapsed / s->spd_dur_s;
-        s->speed_kt = s->spd_from_kt + (s->spd_to_kt - s->spd_from_kt) * frac;
     }
 }
 
@@ -93,95 +483,18 @@ void motion_displacement_update(motion_t *m, double t)
     sine(m->p, PARAM_HEAVE_AMP, t, &s->heave_ft, &s->heave_vel_fps);
 }
 
-/* The time since the previous update: exactly the nominal interval when it
- * is one (t - t_prev of two frame times carries rounding), else the time
- * that passed (frames skipped by the host timer after a stall). */
-static double interval(double elapsed, double nominal)
-{
-    return fabs(elapsed - nominal) < END_EPS_S ? nominal : elapsed;
-}
-
 void motion_velocity_update(motion_t *m, double t)
 {
     motion_state_t *s = &m->s;
-    const param_set_t *p = m->p;
-    double a = p->v[PARAM_LAC_A], b = p->v[PARAM_LAC_B], c = p->v[PARAM_LAC_C];
-    double wp = s->roll_rate_dps * DEG2RAD;
-    double wq = s->pitch_rate_dps * DEG2RAD;
-    double wr = s->heading_rate_dps * DEG2RAD;
-    /* body axes x fwd, y stbd, z down; omega x r for the lever arm */
-    double vx = s->speed_kt * MOTION_FPS_PER_KT + s->surge_vel_fps + (wq * c - wr * b);
-    double vy = s->sway_vel_fps + (wr * a - wp * c);
-    double vz = -s->heave_vel_fps + (wp * b - wq * a);
-    /* C = Rz(alpha) Ry(theta) Rx(phi) */
-    double ca = cos(s->heading_deg * DEG2RAD), sa = sin(s->heading_deg * DEG2RAD);
-    double ct = cos(s->pitch_deg * DEG2RAD), st = sin(s->pitch_deg * DEG2RAD);
-    double cf = cos(s->roll_deg * DEG2RAD), sf = sin(s->roll_deg * DEG2RAD);
-    /* Rx(phi) v */
-    double y1 = cf * vy - sf * vz;
-    double z1 = sf * vy + cf * vz;
-    /* Ry(theta) */
-    double x2 = ct * vx + st * z1;
-    double z2 = -st * vx + ct * z1;
-    /* Rz(alpha) */
-    s->vel_n_fps = ca * x2 - sa * y1;
-    s->vel_e_fps = sa * x2 + ca * y1;
-    s->vel_z_fps = z2;
+    motion_vel_in_t in;
+    motion_vel_trig_t tr;
+    vel_gather(m, &in);
+    vel_trig(&in, &tr);
+    motion_velocity_eval(&in, &tr, &s->vel_n_fps, &s->vel_e_fps, &s->vel_z_fps);
     /* trapezoid integrals over the 40.96 ms since the previous update, or
      * over the time since it when the host timer skipped frames */
-    if (s->vi_have_prev) {
-        double dt = interval(t - s->vel_t_prev_s, MOTION_VEL_DT_S);
-        s->vi_n_ft += (s->vel_n_prev + s->vel_n_fps) * 0.5 * dt;
-        s->vi_e_ft += (s->vel_e_prev + s->vel_e_fps) * 0.5 * dt;
-    }
-    s->vel_n_prev = s->vel_n_fps;
-    s->vel_e_prev = s->vel_e_fps;
+    vel_integrate(s, interval(t - s->vel_t_prev_s, MOTION_VEL_DT_S));
     s->vel_t_prev_s = t;
-    s->vi_have_prev = true;
-}
-
-void motion_rhumb_step(double *lat_rad, double *lon_rad, double alpha_deg,
-                       double d_ft)
-{
-    const double limit = MOTION_LAT_LIMIT_DEG * DEG2RAD;
-    const double pi = 3.14159265358979323846;
-    double al = alpha_deg * DEG2RAD;
-    double f1 = *lat_rad, l1 = *lon_rad;
-    /* the latitude step as intended, not as the rounded difference of two
-     * stored latitudes: near 090/270 tan(alpha) multiplies that rounding */
-    double dphi = d_ft * cos(al) / MOTION_RE_FT;
-    double f2 = f1 + dphi;
-    if (f2 > limit) {
-        f2 = limit;      /* a ship does not sail over the pole */
-        dphi = f2 - f1;
-    } else if (f2 < -limit) {
-        f2 = -limit;
-        dphi = f2 - f1;
-    }
-    double l2;
-    if (fabs(dphi) < 1e-12) {
-        /* case 2: along the parallel, phi2 = phi1 exactly */
-        f2 = f1;
-        l2 = l1 + d_ft * sin(al) / (MOTION_RE_FT * cos(f1));
-    } else {
-        /* case 1: tan(alpha) (ln tan(A) - ln tan(B)), A = pi/4 + phi2/2,
-         * B = pi/4 + phi1/2, written as log1p(tan A / tan B - 1) with
-         * tan A - tan B = sin(A - B) / (cos A cos B): the difference of the
-         * two logarithms cancels to a few digits when the step is short in
-         * latitude (headings near 090/270), this form does not */
-        double a = pi / 4.0 + f2 / 2.0, b = pi / 4.0 + f1 / 2.0;
-        double dpsi = log1p(sin(dphi / 2.0) / (cos(a) * sin(b)));
-        l2 = l1 + tan(al) * dpsi;
-    }
-    /* wrap to [-pi, pi) in radians: no round trip through degrees */
-    while (l2 >= pi) {
-        l2 -= 2.0 * pi;
-    }
-    while (l2 < -pi) {
-        l2 += 2.0 * pi;
-    }
-    *lat_rad = f2;
-    *lon_rad = l2;
 }
 
 void motion_position_update(motion_t *m, double t)
@@ -200,6 +513,429 @@ void motion_position_update(motion_t *m, double t)
     s->pos_updates++;
 }
 
+/* ---- the frame path: phasors ---- */
+
+static void rotate(double s, double c, double cr, double sr, double *s2, double *c2)
+{
+    *s2 = s * cr + c * sr;
+    *c2 = c * cr - s * sr;
+}
+
+static void rot_frames(double w, uint32_t frames, double *c, double *s)
+{
+    motion_sincos_rad(w * ((double)frames * MOTION_FRAME_S), s, c);
+}
+
+/* The closed form's phasor at frame n (the expression of sine()) */
+static void osc_closed(const motion_osc_t *o, uint64_t n, double *s, double *c)
+{
+    double ph = o->ph_deg * DEG2RAD;
+    motion_sincos_rad(o->w * simtime_s(n) + ph, s, c);
+}
+
+/* Take the parameters in force; a new frequency or phase invalidates the
+ * phasors, a new amplitude does not (it only scales them). */
+static void osc_sync(motion_osc_t *o, const double *pv)
+{
+    bool phase_same = same(o->w, pv[1]) && same(o->ph_deg, pv[2]);
+    if (phase_same && same(o->a, pv[0])) {
+        return;
+    }
+    o->a = pv[0];
+    o->w = pv[1];
+    o->ph_deg = pv[2];
+    o->aw = o->a * o->w;
+    if (!phase_same) {
+        rot_frames(o->w, 1, &o->c1, &o->s1);
+        rot_frames(o->w, MOTION_BLOCK_FRAMES, &o->cb, &o->sb);
+        o->n = o->bn = o->xn = MOTION_NO_FRAME;
+    }
+}
+
+static const double *osc_params(const motion_t *m, int i)
+{
+    return &m->p->v[k_osc_param[i]];
+}
+
+/* The yaw at a position frame n = 16 k + r prepared ahead (m->pos_n) comes
+ * from the block start rotated by r frames in one step, so that the
+ * look-ahead could predict it (and the heading, and the step) exactly. */
+static void yaw_rot(motion_t *m, uint32_t r, double *c, double *s)
+{
+    const motion_osc_t *o = &m->osc[MOTION_OSC_YAW];
+    if (!same(m->yaw_rot_w, o->w) || m->yaw_rot_r != r) {
+        rot_frames(o->w, r, &m->yaw_rot_c, &m->yaw_rot_s);
+        m->yaw_rot_w = o->w;
+        m->yaw_rot_r = r;
+    }
+    *c = m->yaw_rot_c;
+    *s = m->yaw_rot_s;
+}
+
+/* Bring an attitude phasor to frame n */
+static void att_osc_frame(motion_t *m, int i, uint64_t n)
+{
+    motion_osc_t *o = &m->osc[i];
+    osc_sync(o, osc_params(m, i));
+    if (o->n == n) {
+        return;
+    }
+    uint32_t r = (uint32_t)(n % MOTION_BLOCK_FRAMES);
+    if (r == 0 && o->xn == n) {
+        o->s = o->xs;           /* the block start prepared ahead */
+        o->c = o->xc;
+        o->age = o->xage;
+    } else if (o->n != MOTION_NO_FRAME && n == o->n + 1 && o->age < AGE_MAX) {
+        if (i == MOTION_OSC_YAW && r > 1 && n == m->pos_n && o->bn == n - r) {
+            double cr, sr;
+            yaw_rot(m, r, &cr, &sr);
+            rotate(o->bs, o->bc, cr, sr, &o->s, &o->c);
+            o->age = o->bage + 1;
+        } else {
+            rotate(o->s, o->c, o->c1, o->s1, &o->s, &o->c);
+            o->age++;
+        }
+    } else {
+        osc_closed(o, n, &o->s, &o->c);
+        o->age = 0;
+    }
+    o->n = n;
+    if (r == 0) {
+        o->bs = o->s;
+        o->bc = o->c;
+        o->bn = n;
+        o->bage = o->age;
+    }
+}
+
+/* Bring a 16-frame phasor (displacement) to block start n */
+static void blk_osc_frame(motion_t *m, int i, uint64_t n)
+{
+    motion_osc_t *o = &m->osc[i];
+    osc_sync(o, osc_params(m, i));
+    if (o->n == n) {
+        return;
+    }
+    if (o->xn == n) {
+        o->s = o->xs;
+        o->c = o->xc;
+        o->age = o->xage;
+    } else if (o->n != MOTION_NO_FRAME && n == o->n + MOTION_BLOCK_FRAMES && o->age < AGE_MAX) {
+        rotate(o->s, o->c, o->cb, o->sb, &o->s, &o->c);
+        o->age++;
+    } else {
+        osc_closed(o, n, &o->s, &o->c);
+        o->age = 0;
+    }
+    o->n = n;
+}
+
+void motion_attitude_frame(motion_t *m, uint64_t n)
+{
+    motion_state_t *s = &m->s;
+    const double *v = m->p->v;
+    const motion_osc_t *o = m->osc;
+    for (int i = MOTION_OSC_ROLL; i <= MOTION_OSC_YAW; i++) {
+        att_osc_frame(m, i, n);
+    }
+    s->roll_deg = o[MOTION_OSC_ROLL].a * o[MOTION_OSC_ROLL].s + v[PARAM_LIST];
+    s->roll_rate_dps = o[MOTION_OSC_ROLL].aw * o[MOTION_OSC_ROLL].c;
+    s->pitch_deg = o[MOTION_OSC_PITCH].a * o[MOTION_OSC_PITCH].s + v[PARAM_TRIM];
+    s->pitch_rate_dps = o[MOTION_OSC_PITCH].aw * o[MOTION_OSC_PITCH].c;
+    s->yaw_deg = o[MOTION_OSC_YAW].a * o[MOTION_OSC_YAW].s;
+    s->yaw_rate_dps = o[MOTION_OSC_YAW].aw * o[MOTION_OSC_YAW].c;
+}
+
+void motion_heading_frame(motion_t *m, uint64_t n)
+{
+    motion_state_t *s = &m->s;
+    if (s->turning) {
+        heading_turn(s, simtime_s(n));
+    }
+    heading_out(s);
+}
+
+void motion_speed_frame(motion_t *m, uint64_t n)
+{
+    if (m->s.speed_changing) {
+        motion_speed_update(m, simtime_s(n));
+    }
+}
+
+void motion_displacement_frame(motion_t *m, uint64_t n)
+{
+    motion_state_t *s = &m->s;
+    const motion_osc_t *o = m->osc;
+    for (int i = MOTION_OSC_SURGE; i <= MOTION_OSC_HEAVE; i++) {
+        blk_osc_frame(m, i, n);
+    }
+    s->surge_ft = o[MOTION_OSC_SURGE].a * o[MOTION_OSC_SURGE].s;
+    s->surge_vel_fps = o[MOTION_OSC_SURGE].aw * o[MOTION_OSC_SURGE].c;
+    s->sway_ft = o[MOTION_OSC_SWAY].a * o[MOTION_OSC_SWAY].s;
+    s->sway_vel_fps = o[MOTION_OSC_SWAY].aw * o[MOTION_OSC_SWAY].c;
+    s->heave_ft = o[MOTION_OSC_HEAVE].a * o[MOTION_OSC_HEAVE].s;
+    s->heave_vel_fps = o[MOTION_OSC_HEAVE].aw * o[MOTION_OSC_HEAVE].c;
+}
+
+#define VEL_TRIG_ROLL 1u
+#define VEL_TRIG_PITCH 2u
+#define VEL_TRIG_HEADING 4u
+#define VEL_OUT 8u
+
+void motion_velocity_frame(motion_t *m, uint64_t n)
+{
+    motion_state_t *s = &m->s;
+    motion_vel_in_t in;
+    vel_gather(m, &in);
+    if (m->vel_n == n && (m->vel_done & VEL_OUT) && memcmp(&in, &m->vel_in, sizeof in) == 0) {
+        s->vel_n_fps = m->vel_n_fps;        /* prepared ahead from these inputs */
+        s->vel_e_fps = m->vel_e_fps;
+        s->vel_z_fps = m->vel_z_fps;
+    } else {
+        /* computed now; a sine and cosine prepared for the same angle is
+         * the same function of the same bits */
+        motion_vel_trig_t tr;
+        bool ahead = m->vel_n == n;
+        if (ahead && (m->vel_done & VEL_TRIG_ROLL) && same(in.roll_deg, m->vel_in.roll_deg)) {
+            tr.sf = m->vel_tr.sf;
+            tr.cf = m->vel_tr.cf;
+        } else {
+            motion_sincos_deg(in.roll_deg, &tr.sf, &tr.cf);
+        }
+        if (ahead && (m->vel_done & VEL_TRIG_PITCH) && same(in.pitch_deg, m->vel_in.pitch_deg)) {
+            tr.st = m->vel_tr.st;
+            tr.ct = m->vel_tr.ct;
+        } else {
+            motion_sincos_deg(in.pitch_deg, &tr.st, &tr.ct);
+        }
+        if (ahead && (m->vel_done & VEL_TRIG_HEADING) &&
+            same(in.heading_deg, m->vel_in.heading_deg)) {
+            tr.sa = m->vel_tr.sa;
+            tr.ca = m->vel_tr.ca;
+        } else {
+            motion_sincos_deg(in.heading_deg, &tr.sa, &tr.ca);
+        }
+        motion_velocity_eval(&in, &tr, &s->vel_n_fps, &s->vel_e_fps, &s->vel_z_fps);
+    }
+    double dt = MOTION_VEL_DT_S;
+    if (s->vi_have_prev && n - m->vel_prev_n != MOTION_BLOCK_FRAMES) {
+        dt = interval(simtime_s(n) - simtime_s(m->vel_prev_n), MOTION_VEL_DT_S);
+    }
+    vel_integrate(s, dt);
+    m->vel_prev_n = n;
+}
+
+void motion_position_frame(motion_t *m, uint64_t n)
+{
+    motion_state_t *s = &m->s;
+    uint64_t prev = m->pos_prev_n;
+    if (n <= prev) {
+        return;             /* frame 0 holds the initial position */
+    }
+    double dt = MOTION_POS_DT_S;
+    if (n - prev != MOTION_POS_FRAMES) {
+        dt = interval(simtime_s(n) - simtime_s(prev), MOTION_POS_DT_S);
+    }
+    double d = s->speed_kt * MOTION_FPS_PER_KT * dt;
+    const motion_rhumb_t *r = &m->pos;
+    if (m->pos_n == n && r->stage == RH_DONE && same(r->f1, s->lat_rad) &&
+        same(r->l1, s->lon_rad) && same(r->alpha_deg, s->heading_deg) && same(r->d_ft, d)) {
+        s->lat_rad = r->f2_out;             /* prepared ahead from these inputs */
+        s->lon_rad = r->l2_out;
+    } else {
+        motion_rhumb_step(&s->lat_rad, &s->lon_rad, s->heading_deg, d);
+    }
+    m->pos_prev_n = n;
+    s->pos_updates++;
+}
+
+/* ---- the look-ahead ---- */
+
+/* The next block start's phasor: the block start rotated by one block, or
+ * the closed form (every ANCHOR_BLOCKS blocks, or when there is no chain) */
+static void prepare_next(motion_osc_t *o, uint64_t from_n, double from_s, double from_c,
+                         uint32_t from_age, uint64_t next_n, bool anchor)
+{
+    if (!anchor && from_n == next_n - MOTION_BLOCK_FRAMES && from_age < AGE_MAX) {
+        rotate(from_s, from_c, o->cb, o->sb, &o->xs, &o->xc);
+        o->xage = from_age + 1;
+    } else {
+        osc_closed(o, next_n, &o->xs, &o->xc);
+        o->xage = 0;
+    }
+    o->xn = next_n;
+}
+
+/* The course and heading at frame n as motion_heading_frame() will give
+ * them, from the yaw there (the turn state as it is now) */
+static void predict_heading(const motion_state_t *s, uint64_t n, double yaw, double yaw_rate,
+                            double *heading, double *heading_rate)
+{
+    double course = s->course_deg, rate = s->course_rate_dps;
+    if (s->turning) {
+        (void)turn_at(s, simtime_s(n), &course, &rate);
+    }
+    *heading = motion_wrap360(course + yaw);
+    *heading_rate = rate + yaw_rate;
+}
+
+static double predict_speed(const motion_state_t *s, uint64_t n)
+{
+    double speed = s->speed_kt;
+    if (s->speed_changing) {
+        (void)ramp_at(s, simtime_s(n), &speed);
+    }
+    return speed;
+}
+
+/* The velocity inputs of block start n, from the prepared phasors; false
+ * if one of them is not prepared. */
+static bool predict_velocity(motion_t *m, uint64_t n)
+{
+    const motion_osc_t *o = m->osc;
+    for (int i = 0; i < MOTION_OSC_COUNT; i++) {
+        if (o[i].xn != n) {
+            return false;
+        }
+    }
+    const double *v = m->p->v;
+    motion_vel_in_t *in = &m->vel_in;
+    in->roll_deg = o[MOTION_OSC_ROLL].a * o[MOTION_OSC_ROLL].xs + v[PARAM_LIST];
+    in->roll_rate_dps = o[MOTION_OSC_ROLL].aw * o[MOTION_OSC_ROLL].xc;
+    in->pitch_deg = o[MOTION_OSC_PITCH].a * o[MOTION_OSC_PITCH].xs + v[PARAM_TRIM];
+    in->pitch_rate_dps = o[MOTION_OSC_PITCH].aw * o[MOTION_OSC_PITCH].xc;
+    predict_heading(&m->s, n, o[MOTION_OSC_YAW].a * o[MOTION_OSC_YAW].xs,
+                    o[MOTION_OSC_YAW].aw * o[MOTION_OSC_YAW].xc, &in->heading_deg,
+                    &in->heading_rate_dps);
+    in->speed_kt = predict_speed(&m->s, n);
+    in->surge_vel_fps = o[MOTION_OSC_SURGE].aw * o[MOTION_OSC_SURGE].xc;
+    in->sway_vel_fps = o[MOTION_OSC_SWAY].aw * o[MOTION_OSC_SWAY].xc;
+    in->heave_vel_fps = o[MOTION_OSC_HEAVE].aw * o[MOTION_OSC_HEAVE].xc;
+    in->lac_a = v[PARAM_LAC_A];
+    in->lac_b = v[PARAM_LAC_B];
+    in->lac_c = v[PARAM_LAC_C];
+    return true;
+}
+
+/* The inputs of position frame n (in the block after this one, n = N + r):
+ * the yaw from the prepared block start N rotated by r frames. */
+static bool predict_position(motion_t *m, uint64_t n, uint64_t block_n)
+{
+    const motion_osc_t *y = &m->osc[MOTION_OSC_YAW];
+    const motion_state_t *s = &m->s;
+    if (y->xn != block_n || n <= m->pos_prev_n) {
+        return false;
+    }
+    uint32_t r = (uint32_t)(n - block_n);
+    double ys = y->xs, yc = y->xc;
+    if (r > 1) {
+        double cr, sr;
+        yaw_rot(m, r, &cr, &sr);
+        rotate(y->xs, y->xc, cr, sr, &ys, &yc);
+    } else if (r == 1) {
+        rotate(y->xs, y->xc, y->c1, y->s1, &ys, &yc);
+    }
+    double heading, heading_rate;
+    predict_heading(s, n, y->a * ys, y->aw * yc, &heading, &heading_rate);
+    /* the speed of frame n is that of its block start */
+    double dt = MOTION_POS_DT_S;
+    if (n - m->pos_prev_n != MOTION_POS_FRAMES) {
+        dt = interval(simtime_s(n) - simtime_s(m->pos_prev_n), MOTION_POS_DT_S);
+    }
+    double d = predict_speed(s, block_n) * MOTION_FPS_PER_KT * dt;
+    rhumb_begin(&m->pos, s->lat_rad, s->lon_rad, heading, d);
+    m->pos_n = n;
+    return true;
+}
+
+/* Slots of the 16-frame block (frame n = 16 k + slot) preparing block
+ * start N = 16 (k + 1) and a position frame in N's block. */
+enum { SLOT_ATT = 1, SLOT_ANCHOR, SLOT_DISP, SLOT_VEL_IN, SLOT_TRIG_ROLL, SLOT_TRIG_PITCH,
+       SLOT_TRIG_HEADING, SLOT_VEL, SLOT_POS_IN, SLOT_POS_LAST = 15 };
+
+void motion_ahead_frame(motion_t *m, uint64_t n)
+{
+    uint32_t slot = (uint32_t)(n % MOTION_BLOCK_FRAMES);
+    uint64_t N = n - slot + MOTION_BLOCK_FRAMES;
+    /* one sinusoid re-anchored per block (6 of every ANCHOR_BLOCKS) */
+    int anchor = (int)((N / MOTION_BLOCK_FRAMES) % ANCHOR_BLOCKS);
+    motion_osc_t *o = m->osc;
+    switch (slot) {
+    case 0:
+        break;
+    case SLOT_ATT:
+        for (int i = MOTION_OSC_ROLL; i <= MOTION_OSC_YAW; i++) {
+            if (i != anchor) {
+                osc_sync(&o[i], osc_params(m, i));
+                prepare_next(&o[i], o[i].bn, o[i].bs, o[i].bc, o[i].bage, N, false);
+            }
+        }
+        break;
+    case SLOT_ANCHOR:
+        if (anchor < MOTION_OSC_COUNT) {
+            osc_sync(&o[anchor], osc_params(m, anchor));
+            prepare_next(&o[anchor], 0, 0.0, 0.0, 0, N, true);
+        }
+        break;
+    case SLOT_DISP:
+        for (int i = MOTION_OSC_SURGE; i <= MOTION_OSC_HEAVE; i++) {
+            if (i != anchor) {
+                osc_sync(&o[i], osc_params(m, i));
+                prepare_next(&o[i], o[i].n, o[i].s, o[i].c, o[i].age, N, false);
+            }
+        }
+        break;
+    case SLOT_VEL_IN:
+        m->vel_done = 0;
+        m->vel_n = predict_velocity(m, N) ? N : MOTION_NO_FRAME;
+        break;
+    case SLOT_TRIG_ROLL:
+        if (m->vel_n == N) {
+            motion_sincos_deg(m->vel_in.roll_deg, &m->vel_tr.sf, &m->vel_tr.cf);
+            m->vel_done |= VEL_TRIG_ROLL;
+        }
+        break;
+    case SLOT_TRIG_PITCH:
+        if (m->vel_n == N) {
+            motion_sincos_deg(m->vel_in.pitch_deg, &m->vel_tr.st, &m->vel_tr.ct);
+            m->vel_done |= VEL_TRIG_PITCH;
+        }
+        break;
+    case SLOT_TRIG_HEADING:
+        if (m->vel_n == N) {
+            motion_sincos_deg(m->vel_in.heading_deg, &m->vel_tr.sa, &m->vel_tr.ca);
+            m->vel_done |= VEL_TRIG_HEADING;
+        }
+        break;
+    case SLOT_VEL:
+        if (m->vel_n == N && m->vel_done == (VEL_TRIG_ROLL | VEL_TRIG_PITCH | VEL_TRIG_HEADING)) {
+            motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps,
+                                 &m->vel_z_fps);
+            m->vel_done |= VEL_OUT;
+        }
+        break;
+    case SLOT_POS_IN: {
+        /* the next position frame, if it is in N's block */
+        uint64_t p = n - n % MOTION_POS_FRAMES + MOTION_POS_OFFSET;
+        if (p <= n) {
+            p += MOTION_POS_FRAMES;
+        }
+        if (p - p % MOTION_BLOCK_FRAMES == N && predict_position(m, p, N)) {
+            (void)rhumb_stage(&m->pos);
+        }
+        break;
+    }
+    default:
+        /* the rest of the position step, a stage a frame */
+        if (m->pos_n > n && m->pos_n < N + MOTION_BLOCK_FRAMES && m->pos.stage != RH_DONE) {
+            (void)rhumb_stage(&m->pos);
+        }
+        break;
+    }
+}
+
+/* ---- initialization and commands ---- */
+
 void motion_init(motion_t *m, const param_set_t *p)
 {
     memset(m, 0, sizeof *m);
@@ -215,6 +951,37 @@ void motion_init(motion_t *m, const param_set_t *p)
     motion_velocity_update(m, 0.0);
     s->vi_n_ft = s->vi_e_ft = 0.0;
     s->vi_have_prev = false;
+
+    /* the frame path at frame 0: the phasors there, the velocity of frame 0
+     * and the position step of the first position frame, as the look-ahead
+     * would have prepared them */
+    for (int i = 0; i < MOTION_OSC_COUNT; i++) {
+        motion_osc_t *o = &m->osc[i];
+        o->w = NAN;                         /* not yet seen: osc_sync takes all */
+        osc_sync(o, osc_params(m, i));
+        osc_closed(o, 0, &o->s, &o->c);
+        o->n = o->bn = 0;
+        o->bs = o->s;
+        o->bc = o->c;
+    }
+    m->yaw_rot_w = NAN;
+    m->vel_prev_n = 0;
+    m->pos_prev_n = 0;
+    vel_gather(m, &m->vel_in);
+    vel_trig(&m->vel_in, &m->vel_tr);
+    motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps, &m->vel_z_fps);
+    m->vel_n = 0;
+    m->vel_done = VEL_TRIG_ROLL | VEL_TRIG_PITCH | VEL_TRIG_HEADING | VEL_OUT;
+    m->pos_n = MOTION_NO_FRAME;
+    for (int i = 0; i < MOTION_OSC_COUNT; i++) {
+        m->osc[i].xs = m->osc[i].s;         /* block start 0 as the "next" one */
+        m->osc[i].xc = m->osc[i].c;
+        m->osc[i].xn = 0;
+    }
+    if (predict_position(m, MOTION_POS_OFFSET, 0)) {
+        while (!rhumb_stage(&m->pos)) {
+        }
+    }
 }
 
 int motion_turn(motion_t *m, motion_turn_dir_t dir, double rate_dps,
