@@ -21,24 +21,25 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_C_COMPILER MATCHES "arm
                       "cmake --preset board (cmake/arm-none-eabi.cmake)")
 endif()
 
-# Queue sizes for 32 KiB of RAM (the defaults in src/ are the host's;
-# queue lengths are powers of two, ring.h). Events: the start-up alerts fit
-# many times over, and the background drains them between any two frames;
-# trace: the background empties it every frame it gets (16 rows: 41 ms at
-# a row every frame); transmit: 256 words, several messages.
+# Queue sizes for 24 KiB of RAM (the defaults in src/ are the host's;
+# queue lengths are powers of two, ring.h). Events: an ENTER of every
+# parameter posts 25 at once; trace: the background empties it every frame
+# it gets (8 rows: 20 ms at a row every frame); transmit: 128 words, where
+# the protocol has one message in flight at a time (at most 15 words and
+# its EOM) besides its replies.
 set(INS_BOARD_DEFS
     INS_EVT_QUEUE_LEN=32u
-    INS_TRACE_QUEUE_LEN=16u
+    INS_TRACE_QUEUE_LEN=8u
     INS_CMD_QUEUE_LEN=8u
-    PIO_TX_QUEUE_BYTES=1024u
+    PIO_TX_QUEUE_BYTES=512u
     BIT_TEST_AREA_BYTES=8192u
-    # the console (src/con.c) in 32 KiB: no scripts (no --script on the
-    # board; 2 is the least the table's code compiles warning-free with), a
-    # 512-byte DX buffer (written out every background pass), no line
-    # history (line mode has no Up / Down keys), the alert list at the 50
-    # entries the console uses
+    # the console (src/con.c): no scripts (no --script on the board; 2 is
+    # the least the table's code compiles warning-free with), a DX buffer of
+    # 384 bytes (a record is at most 320; written out every background
+    # pass), no line history (line mode has no Up / Down keys), the alert
+    # list at the 50 entries the console uses
     CMD_SCRIPT_MAX_LINES=2u
-    DX_BUF_LEN=512u
+    DX_BUF_LEN=384u
     CON_HISTORY=1u
     ALERT_LIST_CAP=50u
     # soft double precision on a 25 MHz M3: task budgets ten times the host's
@@ -47,6 +48,9 @@ set(INS_BOARD_DEFS
 add_library(ins_core STATIC ${INS_CORE_SOURCES})
 target_include_directories(ins_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(ins_core PUBLIC ${INS_BOARD_DEFS})
+# each object's frame sizes (.su next to the object), read by
+# tests/board/stack_usage.py for the worst-case stack
+target_compile_options(ins_core PUBLIC -fstack-usage)
 
 # ---- the host side: elfcrc (post-link), and what the tests compare with ----
 include(ExternalProject)

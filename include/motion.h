@@ -9,7 +9,7 @@
  *   t = simtime_s(n). The per-frame sinusoids are advanced by a rotation
  *   (a complex multiply per frame), re-anchored to the closed form at every
  *   16-frame block start (the block starts chained by a rotation of 16
- *   frames, that chain re-anchored to the closed form every 8 blocks), and
+ *   frames, that chain re-anchored to the closed form every 16 blocks), and
  *   the 16- and 508-frame rows use results that motion_ahead_frame()
  *   prepared in slices during the frames before, used only when every input
  *   they were computed from is, to the bit, the input of the frame itself
@@ -132,7 +132,7 @@ typedef struct {
  * look-ahead can spread it over several frames. */
 typedef struct {
     double f1, l1, alpha_deg, d_ft;     /* inputs */
-    double sa, ca, f2, dphi, u;         /* intermediate */
+    double sa, ca, f2, dphi, sdp, u;    /* intermediate */
     double f2_out, l2_out;              /* result */
     int stage;
 } motion_rhumb_t;
@@ -205,9 +205,9 @@ double motion_wrap180(double deg);     /* [-180, 180) */
 /* Rhumb-line step of distance d_ft on heading alpha_deg (motion.md 7). */
 void motion_rhumb_step(double *lat_rad, double *lon_rad, double alpha_deg,
                        double d_ft);
-/* sin and cos of x rad (of x deg), within about one unit in the last place;
- * the same bits on every IEEE-754 machine for |x| < 1.05e8 rad (deg: below
- * 1e15), beyond that the C library's. */
+/* sin and cos of x rad (of x deg), within 3.2 units in the last place; the
+ * same bits on every IEEE-754 machine for |x| < 1.05e8 rad (deg: below
+ * 1e14), beyond that the C library's. */
 void motion_sincos_rad(double x, double *s, double *c);
 void motion_sincos_deg(double x_deg, double *s, double *c);
 /* ln(1 + x), x > -1, within a few units in the last place. */

@@ -23,8 +23,8 @@ MEMORY
 
 ENTRY(board_reset_isr)
 
-STACK_SIZE = 4K;
-HEAP_SIZE = 4K;
+STACK_SIZE = 4352;
+HEAP_SIZE = 768;
 
 SECTIONS
 {

@@ -5,8 +5,8 @@
  *   of each is rotated by w x 2.56 ms (4 multiplications, 2 additions);
  *   at each 16-frame block start it is replaced by the phasor of that
  *   frame prepared ahead (the previous block start rotated by w x 40.96 ms,
- *   or, every 8 blocks, the closed form), so that at most 15 rotations and
- *   8 block rotations separate a value from the closed form: a relative
+ *   or, every 16 blocks, the closed form), so that at most 15 rotations and
+ *   16 block rotations separate a value from the closed form: a relative
  *   error of a few 1e-15, against 2.7e-4 of the smallest LSB (BAM16 of 180
  *   deg, RATE16 of 32 deg/s) and 2e-11 in the trace check.
  * - surge, sway, heave (16 frames): the same phasors, block to block.
@@ -39,7 +39,7 @@
 /* The block chain is re-anchored to the closed form every ANCHOR_BLOCKS
  * blocks (one sinusoid per block); a phasor that has gone AGE_MAX roundings
  * without (the look-ahead never ran) is evaluated in closed form. */
-#define ANCHOR_BLOCKS 8u
+#define ANCHOR_BLOCKS 16u
 #define AGE_MAX 1024u
 
 static bool same(double a, double b)
@@ -52,13 +52,26 @@ static bool same(double a, double b)
 
 /* ---- sine, cosine and ln(1 + x) of our own ---- */
 
-/* sin x = x + x z S(z), cos x = 1 - z/2 + z^2 C(z), z = x^2: near-minimax
- * coefficients for |x| <= 0.1 and |x| <= 0.786 (bench/motion_poly.py, which
- * also prints their error: at most 0.78 ulp for sin, 1.22 ulp for cos). */
-static const double k_s_small[4] = {-0x1.5555555555555p-3, 0x1.11111111102f7p-7,
-                                    -0x1.a01a0131ef182p-13, 0x1.71cd038233f52p-19};
-static const double k_c_small[3] = {0x1.555555555507cp-5, -0x1.6c16c127ec198p-10,
-                                    0x1.a0084112e3ec6p-16};
+/* x = k pi/64 + r (in degrees k 2.8125 + r), |r| <= pi/128:
+ *   sin x = T[k] cos r + T'[k] sin r,  cos x = T'[k] cos r - T[k] sin r,
+ * T a table of sin(j pi/64) (T' its mirror, the quadrant by symmetry), and
+ *   sin r = r + r z S(z),  cos r = 1 - z/2 + z^2 C(z),  z = r^2,
+ * S and C near-minimax. Beyond 3.2e6 rad the reduction is by pi/2 and the
+ * polynomials longer ("full", |r| <= 0.786). bench/motion_poly.py derives
+ * these constants and checks the functions: at most 3.2 ulp. */
+static const double k_sin64[33] = {
+    0x0.0p+0, 0x1.91f65f10dd814p-5, 0x1.917a6bc29b42cp-4, 0x1.2c8106e8e613ap-3,
+    0x1.8f8b83c69a60bp-3, 0x1.f19f97b215f1bp-3, 0x1.294062ed59f06p-2, 0x1.58f9a75ab1fddp-2,
+    0x1.87de2a6aea963p-2, 0x1.b5d1009e15cc0p-2, 0x1.e2b5d3806f63bp-2, 0x1.073879922ffeep-1,
+    0x1.1c73b39ae68c8p-1, 0x1.30ff7fce17035p-1, 0x1.44cf325091dd6p-1, 0x1.57d69348ceca0p-1,
+    0x1.6a09e667f3bcdp-1, 0x1.7b5df226aafafp-1, 0x1.8bc806b151741p-1, 0x1.9b3e047f38741p-1,
+    0x1.a9b66290ea1a3p-1, 0x1.b728345196e3ep-1, 0x1.c38b2f180bdb1p-1, 0x1.ced7af43cc773p-1,
+    0x1.d906bcf328d46p-1, 0x1.e212104f686e5p-1, 0x1.e9f4156c62ddap-1, 0x1.f0a7efb9230d7p-1,
+    0x1.f6297cff75cb0p-1, 0x1.fa7557f08a517p-1, 0x1.fd88da3d12526p-1, 0x1.ff621e3796d7ep-1,
+    0x1.0000000000000p+0};
+static const double k_s_tab[3] = {-0x1.5555555555555p-3, 0x1.11111110c1df1p-7,
+                                  -0x1.a018ab5447ab4p-13};
+static const double k_c_tab[2] = {0x1.555555552dbc5p-5, -0x1.6c15c0b333e20p-10};
 static const double k_s_full[6] = {-0x1.5555555555555p-3, 0x1.1111111110ba8p-7,
                                    -0x1.a01a019e812c9p-13, 0x1.71de37934ee9ap-19,
                                    -0x1.ae6007a56aa8dp-26, 0x1.5e09e3f1cd7b0p-33};
@@ -66,22 +79,26 @@ static const double k_c_full[6] = {0x1.5555555555555p-5, -0x1.6c16c16c16962p-10,
                                    0x1.a01a019f4d709p-16, -0x1.27e4fa163c142p-22,
                                    0x1.1eeb673a2e0cap-29, -0x1.907c6d159beaap-37};
 
-/* |x| <= 0.786 */
-static void poly_sincos(double x, double *s, double *c)
+/* |x| <= pi/128 */
+static void poly_tab(double x, double *s, double *c)
 {
     double z = x * x;
-    double ps, pc;
-    if (fabs(x) <= 0.1) {
-        ps = k_s_small[0] + z * (k_s_small[1] + z * (k_s_small[2] + z * k_s_small[3]));
-        pc = k_c_small[0] + z * (k_c_small[1] + z * k_c_small[2]);
-    } else {
-        ps = k_s_full[0] +
-             z * (k_s_full[1] +
-                  z * (k_s_full[2] + z * (k_s_full[3] + z * (k_s_full[4] + z * k_s_full[5]))));
-        pc = k_c_full[0] +
-             z * (k_c_full[1] +
-                  z * (k_c_full[2] + z * (k_c_full[3] + z * (k_c_full[4] + z * k_c_full[5]))));
-    }
+    double ps = k_s_tab[0] + z * (k_s_tab[1] + z * k_s_tab[2]);
+    double pc = k_c_tab[0] + z * k_c_tab[1];
+    *s = x + (x * z) * ps;
+    *c = (1.0 - 0.5 * z) + (z * z) * pc;
+}
+
+/* |x| <= 0.786 */
+static void poly_full(double x, double *s, double *c)
+{
+    double z = x * x;
+    double ps = k_s_full[0] +
+                z * (k_s_full[1] +
+                     z * (k_s_full[2] + z * (k_s_full[3] + z * (k_s_full[4] + z * k_s_full[5]))));
+    double pc = k_c_full[0] +
+                z * (k_c_full[1] +
+                     z * (k_c_full[2] + z * (k_c_full[3] + z * (k_c_full[4] + z * k_c_full[5]))));
     *s = x + (x * z) * ps;
     *c = (1.0 - 0.5 * z) + (z * z) * pc;
 }
@@ -97,24 +114,39 @@ static void quadrant(uint32_t q, double sr, double cr, double *s, double *c)
     }
 }
 
+/* x = k pi/64 + r */
+static void table_sincos(uint32_t k, double r, double *s, double *c)
+{
+    double sr, cr;
+    poly_tab(r, &sr, &cr);
+    uint32_t j = k & 31u;
+    double st = k_sin64[j], ct = k_sin64[32u - j];
+    quadrant(k >> 5, st * cr + ct * sr, ct * cr - st * sr, s, c);
+}
+
 /* Rounding to the nearest integer by adding and removing 1.5 x 2^52 (no
  * library call; IEEE doubles without extended precision) */
 #define ROUND_MAGIC 0x1.8p52
 
 /* pi/2 in four parts, the first three of 27 bits: q x part is exact for
- * |q| < 2^26, and x - q pi/2 loses nothing for |x| < 1.05e8 */
+ * |q| < 2^26, and x - q pi/2 loses nothing for |x| < 1.05e8; the parts / 32
+ * for pi/64, |x| < 3.2e6 */
 #define PIO2_1 0x1.921fb54000000p+0
 #define PIO2_2 0x1.10b4610000000p-30
 #define PIO2_3 0x1.a626330000000p-58
 #define PIO2_4 0x1.45c06e0e68948p-86
 #define INV_PIO2 0x1.45f306dc9c883p-1
-#define PIO4 0x1.921fb54442d18p-1
+#define INV_PIO64 0x1.45f306dc9c883p+4
 
 void motion_sincos_rad(double x, double *s, double *c)
 {
     double ax = fabs(x);
-    if (ax <= PIO4) {
-        poly_sincos(x, s, c);
+    if (ax < 3.2e6) {
+        double fk = x * INV_PIO64 + ROUND_MAGIC;
+        fk -= ROUND_MAGIC;
+        double r = (((x - fk * (PIO2_1 / 32.0)) - fk * (PIO2_2 / 32.0)) - fk * (PIO2_3 / 32.0)) -
+                   fk * (PIO2_4 / 32.0);
+        table_sincos((uint32_t)(int64_t)fk, r, s, c);
         return;
     }
     if (!(ax < 1.05e8)) {
@@ -126,23 +158,21 @@ void motion_sincos_rad(double x, double *s, double *c)
     fq -= ROUND_MAGIC;
     double r = (((x - fq * PIO2_1) - fq * PIO2_2) - fq * PIO2_3) - fq * PIO2_4;
     double sr, cr;
-    poly_sincos(r, &sr, &cr);
+    poly_full(r, &sr, &cr);
     quadrant((uint32_t)(int64_t)fq, sr, cr, s, c);
 }
 
-/* In degrees the reduction x - 90 q is exact: only r deg -> rad rounds */
+/* In degrees the reduction x - 2.8125 k is exact (|x| < 2^47): only r deg
+ * -> rad rounds */
 void motion_sincos_deg(double x, double *s, double *c)
 {
-    if (!(fabs(x) < 1e15)) {
-        *s = sin(x * DEG2RAD);
-        *c = cos(x * DEG2RAD);
+    if (!(fabs(x) < 1e14)) {
+        motion_sincos_rad(x * DEG2RAD, s, c);
         return;
     }
-    double fq = x * (1.0 / 90.0) + ROUND_MAGIC;
-    fq -= ROUND_MAGIC;
-    double sr, cr;
-    poly_sincos((x - fq * 90.0) * DEG2RAD, &sr, &cr);
-    quadrant((uint32_t)(int64_t)fq, sr, cr, s, c);
+    double fk = x * (16.0 / 45.0) + ROUND_MAGIC;
+    fk -= ROUND_MAGIC;
+    table_sincos((uint32_t)(int64_t)fk, (x - fk * 2.8125) * DEG2RAD, s, c);
 }
 
 #define LN2_HI 0x1.62e42fee00000p-1     /* 32 bits: e LN2_HI is exact */
@@ -194,8 +224,25 @@ double motion_log1p(double x)
 
 /* ---- pure pieces shared by both paths ---- */
 
+static uint64_t bits_of(double x)
+{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
 double motion_wrap360(double deg)
 {
+    /* [0, 360) and [360, 720), the heading's cases, without fmod and by
+     * the bits (a non-negative double orders as its bits): the same result,
+     * fmod being exact and deg - 360 exact there */
+    uint64_t b = bits_of(deg);
+    if (b < 0x4076800000000000ull) {                /* +0 <= deg < 360 */
+        return deg;
+    }
+    if (b < 0x4086800000000000ull) {                /* 360 <= deg < 720 */
+        return deg - 360.0;
+    }
     double r = fmod(deg, 360.0);
     if (r < 0.0) {
         r += 360.0;
@@ -366,6 +413,7 @@ static bool rhumb_stage(motion_rhumb_t *r)
             r->f2 = r->f1;      /* case 2: along the parallel, phi2 = phi1 exactly */
             r->stage = RH_CASE2_A;
         } else {
+            motion_sincos_rad(r->dphi / 2.0, &r->sdp, &cx);
             r->stage = RH_CASE1_A;
         }
         r->f2_out = r->f2;
@@ -380,14 +428,11 @@ static bool rhumb_stage(motion_rhumb_t *r)
         r->u = cx;                          /* cos A, for now */
         r->stage = RH_CASE1_B;
         break;
-    case RH_CASE1_B: {
-        double sdp, cdp;
+    case RH_CASE1_B:
         motion_sincos_rad(pi / 4.0 + r->f1 / 2.0, &sx, &cx);
-        motion_sincos_rad(r->dphi / 2.0, &sdp, &cdp);
-        r->u = sdp / (r->u * sx);
+        r->u = r->sdp / (r->u * sx);
         r->stage = RH_CASE1_END;
         break;
-    }
     case RH_CASE1_END:
         rhumb_finish(r, r->l1 + r->sa / r->ca * motion_log1p(r->u));
         break;
@@ -849,9 +894,20 @@ static bool predict_position(motion_t *m, uint64_t n, uint64_t block_n)
 }
 
 /* Slots of the 16-frame block (frame n = 16 k + slot) preparing block
- * start N = 16 (k + 1) and a position frame in N's block. */
-enum { SLOT_ATT = 1, SLOT_ANCHOR, SLOT_DISP, SLOT_VEL_IN, SLOT_TRIG_ROLL, SLOT_TRIG_PITCH,
-       SLOT_TRIG_HEADING, SLOT_VEL, SLOT_POS_IN, SLOT_POS_LAST = 15 };
+ * start N = 16 (k + 1) and a position frame in N's block, at most one sine
+ * and cosine or a logarithm each. Free: slot 0 (the 16-frame rows), 4 (the
+ * console's snapshot) and 8 (runtime BIT), the heavy frames of the table. */
+enum {
+    SLOT_ATT = 1,           /* the attitude phasors of N by rotation */
+    SLOT_ANCHOR = 2,        /* the sinusoid anchored at N, closed form */
+    SLOT_DISP = 3,          /* the displacement phasors of N; the velocity inputs */
+    SLOT_TRIG_ROLL = 5,
+    SLOT_TRIG_PITCH = 6,
+    SLOT_TRIG_HEADING = 7,
+    SLOT_VEL = 9,           /* the velocity of N */
+    SLOT_POS_IN = 10,       /* the inputs of the position frame in N's block */
+    SLOT_POS_FIRST = 11     /* ... 15: its stages, one a frame */
+};
 
 void motion_ahead_frame(motion_t *m, uint64_t n)
 {
@@ -861,8 +917,6 @@ void motion_ahead_frame(motion_t *m, uint64_t n)
     int anchor = (int)((N / MOTION_BLOCK_FRAMES) % ANCHOR_BLOCKS);
     motion_osc_t *o = m->osc;
     switch (slot) {
-    case 0:
-        break;
     case SLOT_ATT:
         for (int i = MOTION_OSC_ROLL; i <= MOTION_OSC_YAW; i++) {
             if (i != anchor) {
@@ -884,8 +938,6 @@ void motion_ahead_frame(motion_t *m, uint64_t n)
                 prepare_next(&o[i], o[i].n, o[i].s, o[i].c, o[i].age, N, false);
             }
         }
-        break;
-    case SLOT_VEL_IN:
         m->vel_done = 0;
         m->vel_n = predict_velocity(m, N) ? N : MOTION_NO_FRAME;
         break;
@@ -920,14 +972,14 @@ void motion_ahead_frame(motion_t *m, uint64_t n)
         if (p <= n) {
             p += MOTION_POS_FRAMES;
         }
-        if (p - p % MOTION_BLOCK_FRAMES == N && predict_position(m, p, N)) {
-            (void)rhumb_stage(&m->pos);
+        if (p - p % MOTION_BLOCK_FRAMES == N) {
+            (void)predict_position(m, p, N);
         }
         break;
     }
     default:
-        /* the rest of the position step, a stage a frame */
-        if (m->pos_n > n && m->pos_n < N + MOTION_BLOCK_FRAMES && m->pos.stage != RH_DONE) {
+        if (slot >= SLOT_POS_FIRST && m->pos_n > n && m->pos_n < N + MOTION_BLOCK_FRAMES &&
+            m->pos.stage != RH_DONE) {
             (void)rhumb_stage(&m->pos);
         }
         break;

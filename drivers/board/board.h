@@ -137,5 +137,9 @@ size_t board_heap_size(void);
 /* Deepest stack use so far (the stack is painted at reset). */
 size_t board_stack_used(void);
 size_t board_stack_size(void);
+/* The deepest use so far, then the stack below the current frame painted
+ * again (interrupts masked meanwhile), so that board_stack_used() measures
+ * from here on: start-up and run apart. */
+size_t board_stack_restart(void);
 
 #endif

@@ -60,7 +60,11 @@ typedef struct {
     int fault_test;
 } opts_t;
 
-static char s_cmdline[CMDLINE_MAX];
+#define PARAMS_PATH_MAX 128u
+/* the one option string the run keeps (the console's dataset name); the
+ * command line itself is on start_bit()'s stack */
+static char s_params_path[PARAMS_PATH_MAX];
+static size_t s_stack_startup;  /* deepest stack use before the frames started */
 static con_t s_con;
 
 static void usage(void)
@@ -95,11 +99,12 @@ static int parse_opts(opts_t *o)
 {
     memset(o, 0, sizeof *o);
     o->sea_state = PARAM_SEA_STATE_DEFAULT;
-    if (board_cmdline(s_cmdline, sizeof s_cmdline) != 0) {
+    char cmdline[CMDLINE_MAX];
+    if (board_cmdline(cmdline, sizeof cmdline) != 0) {
         return 0;    /* no command line: the defaults */
     }
     char *argv[32];
-    int argc = split(s_cmdline, argv, 32);
+    int argc = split(cmdline, argv, 32);
     int i = argc > 0 && strncmp(argv[0], "--", 2) != 0 ? 1 : 0;
     for (; i < argc; i++) {
         const char *a = argv[i];
@@ -138,7 +143,12 @@ static int parse_opts(opts_t *o)
             }
             o->sea_state = (int)n;
         } else if (strcmp(a, "--params") == 0) {
-            o->params = v;
+            if (strlen(v) >= sizeof s_params_path) {
+                board_con_puts("ins: --params: at most 127 characters\n");
+                return -1;
+            }
+            strcpy(s_params_path, v);
+            o->params = s_params_path;
         } else if (strcmp(a, "--gmt") == 0) {
             if (simtime_parse_gmt(v, &o->gmt0_ms) != 0) {
                 board_con_puts("ins: --gmt wants HH:MM:SS\n");
@@ -212,12 +222,30 @@ static bool bg_step(int trace_exact)
     return did;
 }
 
+/* The deepest stack use (the stack is painted at reset and again when the
+ * frames start: start-up and run apart) and the heap's. */
+static void print_memory(void)
+{
+    size_t run = board_stack_used();
+    size_t all = s_stack_startup > run ? s_stack_startup : run;
+    if (s_stack_startup == 0) {
+        board_con_printf("board: stack used %lu of %lu bytes (no run), heap used %lu of %lu "
+                         "bytes\n", (unsigned long)run, (unsigned long)board_stack_size(),
+                         (unsigned long)board_heap_used(), (unsigned long)board_heap_size());
+        return;
+    }
+    board_con_printf("board: stack used %lu of %lu bytes (start-up %lu, run %lu), heap used "
+                     "%lu of %lu bytes\n", (unsigned long)all, (unsigned long)board_stack_size(),
+                     (unsigned long)s_stack_startup, (unsigned long)run,
+                     (unsigned long)board_heap_used(), (unsigned long)board_heap_size());
+}
+
 /* Initial BIT failed and no --ignore-bit (operator.md 6): no frame runs,
  * the link stays closed; the console shows the failed tests' alerts (ESC
  * shows the next), refuses every command but QUIT, and QUIT ends the
  * program with exit status 4. A UART has no end of input: the console
  * waits for the operator. */
-static int bit_stopped(uint16_t bit_word)
+__attribute__((noinline)) static int bit_stopped(uint16_t bit_word)
 {
     con_drain(&s_con, port_clock_ns());
     char why[64];
@@ -234,6 +262,7 @@ static int bit_stopped(uint16_t bit_word)
     }
     con_close(&s_con);
     board_con_puts("ins: initial BIT failed; --ignore-bit starts anyway\n");
+    print_memory();
     return EXIT_BIT;
 }
 
@@ -255,10 +284,19 @@ static void print_bit_report(const bit_report_t *r)
                          (unsigned long)r->mem_read);
     }
     if (r->bit_word & MSG_BW_ARITHMETIC) {
-        board_con_printf("bit: arithmetic test: %s gave %.17g, not 0.5\n",
-                         r->arith_which == 0 ? "sin(30 deg)"
-                         : r->arith_which == 1 ? "cos(60 deg)" : "sqrt(0.25)",
-                         r->arith_value);
+        const char *what = r->arith_which == 0 ? "sin(30 deg)"
+                           : r->arith_which == 1 ? "cos(60 deg)" : "sqrt(0.25)";
+        double v = r->arith_value;
+        if ((v > 1e-5 && v < 1e10) || (v < -1e-5 && v > -1e10)) {
+            board_con_printf("bit: arithmetic test: %s gave %.17g, not 0.5\n", what, v);
+        } else {
+            /* a broken result may be any double: newlib's conversion of
+             * huge or tiny ones takes more heap than the firmware has */
+            uint64_t b;
+            memcpy(&b, &v, sizeof b);
+            board_con_printf("bit: arithmetic test: %s gave IEEE-754 0x%08lx%08lx, not 0.5\n",
+                             what, (unsigned long)(b >> 32), (unsigned long)b);
+        }
     }
     if (r->bit_word & MSG_BW_CHECKSUM) {
         board_con_printf("bit: checksum test: %s (stored 0x%08lx, computed 0x%08lx)\n",
@@ -269,7 +307,7 @@ static void print_bit_report(const bit_report_t *r)
                      (unsigned long)r->mem_words, (unsigned long)r->crc_bytes, r->bit_word);
 }
 
-static void print_stats(void)
+__attribute__((noinline)) static void print_stats(void)
 {
     const exec_t *ex = ins_exec();
     double cpu = port_cycles_per_us();
@@ -325,9 +363,7 @@ static void print_stats(void)
                          dxw->state == DX_STATE_ERROR ? ", error: " : "",
                          dxw->state == DX_STATE_ERROR ? strerror(-dxw->err) : "");
     }
-    board_con_printf("board: stack used %lu of %lu bytes, heap used %lu of %lu bytes\n",
-                     (unsigned long)board_stack_used(), (unsigned long)board_stack_size(),
-                     (unsigned long)board_heap_used(), (unsigned long)board_heap_size());
+    print_memory();
 }
 
 /* The final state's status line. noinline: its buffer must not add to
@@ -341,83 +377,145 @@ __attribute__((noinline)) static void print_end_line(void)
     board_con_printf("%s (end)\n", line);
 }
 
-/* The parameter file, read into the heap: it is needed only while
- * ins_init parses it, and the heap (newlib's printf) has room that the
- * rest of the run does not use. Returns 0 or the exit status. */
-static int load_params(const char *path, ins_config_t *cfg, char **text)
+/* The parameter file, read onto the stack of start_ins(): it is needed only
+ * while ins_init parses it, and the stack is deepest later, in the run
+ * (tests/board/stack_usage.py), so the buffer costs no RAM of its own.
+ * Returns 0 or the exit status. */
+static int load_params(const char *path, char *text, ins_config_t *cfg)
 {
-    *text = malloc(MAX_PARAM_FILE + 1);
-    if (*text == NULL) {
-        board_con_printf("ins: %s: no memory to read it\n", path);
-        return EXIT_PARAMS;
-    }
-    long n = board_host_read_file(path, *text, MAX_PARAM_FILE);
+    long n = board_host_read_file(path, text, MAX_PARAM_FILE);
     if (n < 0) {
         board_con_printf("ins: %s: %s\n", path,
                          n == -EFBIG ? "larger than 2048 bytes" : "cannot read");
-        free(*text);
-        *text = NULL;
         return EXIT_PARAMS;
     }
-    (*text)[n] = '\0';
-    cfg->params_text = *text;
+    text[n] = '\0';
+    cfg->params_text = text;
     cfg->params_len = (size_t)n;
     cfg->params_name = path;
     return 0;
 }
 
-int main(void)
+/* Initial BIT, the console UART, the options. noinline, as start_ins():
+ * their locals leave the stack before the run. Returns 0 or an exit
+ * status. */
+__attribute__((noinline)) static int start_bit(opts_t *o, uint16_t *bit_word)
 {
     /* Initial BIT first: nothing else has run, no interrupt is enabled
      * (it writes test patterns into every global). */
     bit_report_t rep;
     board_stopwatch_start();
-    uint16_t bit_word = bit_run(&rep);
+    *bit_word = bit_run(&rep);
     uint32_t bit_cycles = board_stopwatch_cycles();
 
     board_console_init();
     board_timebase_start();
     board_con_printf("ins: board mps2-an385 (Cortex-M3, 25 MHz)\nins: %s\n", bit_banner);
-    opts_t o;
-    if (parse_opts(&o) != 0) {
+    if (parse_opts(o) != 0) {
         usage();
         return EXIT_USAGE;
     }
     print_bit_report(&rep);
     board_con_printf("bit: ran in %.1f ms (%lu cycles)\n",
                      (double)bit_cycles / (double)BOARD_CPU_HZ * 1e3, (unsigned long)bit_cycles);
+    return 0;
+}
 
+/* The parameter file (onto this function's stack), the console and
+ * ins_init. Returns ins_init's result, or the exit status of an unreadable
+ * file or a console error with *exit_st set. */
+__attribute__((noinline)) static int start_ins(const opts_t *o, uint16_t bit_word,
+                                                param_file_error_t *perr, int *exit_st)
+{
     ins_config_t cfg;
     memset(&cfg, 0, sizeof cfg);
-    cfg.sea_state = o.sea_state;
-    cfg.ignore_bit = o.ignore_bit != 0;
+    cfg.sea_state = o->sea_state;
+    cfg.ignore_bit = o->ignore_bit != 0;
     cfg.block_when_full = false;    /* the frame is an interrupt: it never waits */
-    cfg.trace_every = o.trace_every;
-    cfg.gmt0_ms = o.gmt0_ms;
-    char *ptext = NULL;
-    if (o.params != NULL) {
-        int st = load_params(o.params, &cfg, &ptext);
-        if (st != 0) {
-            return st;
+    cfg.trace_every = o->trace_every;
+    cfg.gmt0_ms = o->gmt0_ms;
+    char ptext[MAX_PARAM_FILE + 1];
+    *exit_st = 0;
+    if (o->params != NULL) {
+        *exit_st = load_params(o->params, ptext, &cfg);
+        if (*exit_st != 0) {
+            return 0;
         }
     }
-
     /* the console first: ins_init posts the start-up alerts */
     con_cfg_t ccfg = {
         .port = port_con_lines(),
         .dx_sink = board_dx_sink(),
-        .dataset_name = o.params,
+        .dataset_name = o->params,
         .link_desc = "uart1",
-        .status_lines = !o.quiet,
+        .status_lines = !o->quiet,
     };
     int rc = con_init(&s_con, &ccfg);
     if (rc != 0) {
         board_con_printf("ins: console: error %d\n", rc);
+        *exit_st = 1;
+        return 0;
+    }
+    return ins_init(&cfg, bit_word, perr);   /* the text's only reader */
+}
+
+/* The frames and the background loop, then the statistics. noinline: the
+ * deepest background chains start here, not below main's start-up state. */
+__attribute__((noinline)) static int run(const opts_t *o)
+{
+    port_timer_cfg_t tc = {
+        .period_us = EXEC_FRAME_US,
+        .mode = PORT_TIMER_REAL,
+        .max_frames = simtime_frames(o->duration_s),
+        .max_catchup = 1,
+        .fn = board_frame,
+        .ctx = NULL,
+    };
+    s_stack_startup = board_stack_restart();   /* measure the run apart */
+    uint64_t t0 = port_clock_ns();
+    int rc = port_timer_start(&tc);
+    if (rc != 0) {
+        board_con_printf("ins: frame timer: error %d\n", rc);
         return 1;
     }
+    while (!port_timer_done()) {
+        if (!bg_step(o->trace_exact)) {
+            board_wait_for_interrupt();
+        }
+        if (con_quit_requested(&s_con)) {
+            port_timer_stop();      /* the frame stopped already; be safe */
+        }
+    }
+    (void)port_timer_join();
+    double run_s = (double)(port_clock_ns() - t0) / 1e9;
+    /* everything the frames posted, then the final state */
+    while (con_drain(&s_con, port_clock_ns()) > 0) {
+    }
+    (void)trace_out(o->trace_exact);
+    if (!o->quiet) {
+        print_end_line();
+    }
+    con_close(&s_con);
+    board_con_printf("ins: %.3f s simulated in %.3f s of board time\n",
+                     simtime_s(ins_exec()->frames), run_s);
+    print_stats();
+    port_link_close();
+    return 0;
+}
+
+int main(void)
+{
+    opts_t o;
+    uint16_t bit_word;
+    int st = start_bit(&o, &bit_word);
+    if (st != 0) {
+        return st;
+    }
     param_file_error_t perr;
-    rc = ins_init(&cfg, bit_word, &perr);
-    free(ptext);                    /* parsed: ins_init is its only reader */
+    int rc = start_ins(&o, bit_word, &perr, &st);
+    if (st != 0) {
+        return st;
+    }
     if (rc == INS_E_BIT) {
         return bit_stopped(bit_word);
     }
@@ -442,15 +540,6 @@ int main(void)
         board_con_write("TRACE ", 6);
         board_con_puts(trace_header());
     }
-
-    port_timer_cfg_t tc = {
-        .period_us = EXEC_FRAME_US,
-        .mode = PORT_TIMER_REAL,
-        .max_frames = simtime_frames(o.duration_s),
-        .max_catchup = 1,
-        .fn = board_frame,
-        .ctx = NULL,
-    };
     if (o.fault_test) {
         /* a read where the AN385 has no memory: a precise BusFault,
          * escalated to HardFault (the configurable faults stay disabled) */
@@ -458,33 +547,5 @@ int main(void)
         board_con_printf("ins: read 0x%08lx\n",
                          (unsigned long)*(volatile uint32_t *)(uintptr_t)0x30000000u);
     }
-    uint64_t t0 = port_clock_ns();
-    rc = port_timer_start(&tc);
-    if (rc != 0) {
-        board_con_printf("ins: frame timer: error %d\n", rc);
-        return 1;
-    }
-    while (!port_timer_done()) {
-        if (!bg_step(o.trace_exact)) {
-            board_wait_for_interrupt();
-        }
-        if (con_quit_requested(&s_con)) {
-            port_timer_stop();      /* the frame stopped already; be safe */
-        }
-    }
-    (void)port_timer_join();
-    double run_s = (double)(port_clock_ns() - t0) / 1e9;
-    /* everything the frames posted, then the final state */
-    while (con_drain(&s_con, port_clock_ns()) > 0) {
-    }
-    (void)trace_out(o.trace_exact);
-    if (!o.quiet) {
-        print_end_line();
-    }
-    con_close(&s_con);
-    board_con_printf("ins: %.3f s simulated in %.3f s of board time\n",
-                     simtime_s(ins_exec()->frames), run_s);
-    print_stats();
-    port_link_close();
-    return 0;
+    return run(&o);
 }

@@ -58,6 +58,17 @@ __attribute__((section(".vectors"), used)) const board_vector_table_t board_vect
     },
 };
 
+/* Paint the stack below the current frame (64 bytes below the stack
+ * pointer, for this function's own frame). */
+static void paint_stack(void)
+{
+    uintptr_t sp;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    for (volatile uint32_t *p = __stack_limit; (uintptr_t)p < sp - 64u; p++) {
+        *p = STACK_PAINT;
+    }
+}
+
 void board_reset_isr(void)
 {
     /* the C environment: initialized data from its load image, zeroed bss */
@@ -69,11 +80,7 @@ void board_reset_isr(void)
         *p = 0;
     }
     /* paint the stack below the current frame, to measure its use */
-    uintptr_t sp;
-    __asm__ volatile("mov %0, sp" : "=r"(sp));
-    for (volatile uint32_t *p = __stack_limit; (uintptr_t)p < sp - 64u; p++) {
-        *p = STACK_PAINT;
-    }
+    paint_stack();
     /* trap integer division by zero instead of returning 0 (hardware;
      * QEMU 7.2 does not model the trap) */
     SCB_CCR |= 1u << 4;
@@ -96,6 +103,19 @@ size_t board_stack_used(void)
         p++;
     }
     return (size_t)((uintptr_t)__stack_top - (uintptr_t)p);
+}
+
+size_t board_stack_restart(void)
+{
+    size_t used = board_stack_used();
+    uint32_t primask;
+    __asm__ volatile("mrs %0, primask" : "=r"(primask));
+    __asm__ volatile("cpsid i" ::: "memory");
+    paint_stack();
+    if ((primask & 1u) == 0) {
+        __asm__ volatile("cpsie i" ::: "memory");
+    }
+    return used;
 }
 
 /* ---- faults: report on UART0 (polled, no stdio) and exit ---- */
