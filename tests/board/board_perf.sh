@@ -1,7 +1,10 @@
 #!/bin/bash
 # Footprint and frame timing of the board image (not a test: prints figures
 # for docs/performance.md). cmake --build --preset board --target board_perf
-#  1. flash and RAM use from the ELF's sections, against the budgets
+#  1. flash and RAM use from the ELF's sections, against the budgets (flash
+#     128 KiB; RAM 24 KiB of issue 11, the linker's region is issue 5's
+#     32 KiB), the worst-case stack from the code (stack_usage.py, with
+#     -fstack-usage) and the stack and heap measured in the runs below
 #  2. the executive's frame times over 60 s of a ship under way
 #     (tests/board/motion.params), at -icount shift=6 (15.6 MIPS, the rate
 #     the tests use) and shift=5 (31 MIPS, an optimistic bound), side by side
@@ -28,10 +31,13 @@ echo "== footprint of $INS_ELF"
         flash = code + data; ram = data + bss + heap + stack
         printf "flash: %6d bytes (code+rodata %d, .data image %d) of 131072 (%.1f%%)\n",
                flash, code, data, 100 * flash / 131072
-        printf "RAM:   %6d bytes (.data %d, .bss %d, heap %d, stack %d) of 32768 (%.1f%%)\n",
-               ram, data, bss, heap, stack, 100 * ram / 32768
+        printf "RAM:   %6d bytes (.data %d, .bss %d, heap %d, stack %d) of 24576 (%.1f%%)\n",
+               ram, data, bss, heap, stack, 100 * ram / 24576
         printf "BIT test area: %d bytes (besides the RAM budget)\n", bit
     }'
+echo "stack, from the code (tests/board/stack_usage.py):"
+python3 "$here/stack_usage.py" --su-dir "$INS_BOARD_DIR/CMakeFiles/ins_core.dir" \
+    --su-dir "$INS_BOARD_DIR/CMakeFiles/ins.dir" "$INS_ELF" 2>&1 | sed 's/^/  /'
 
 args="--duration 60 --gmt 12:00:00 --quiet --params $here/motion.params"
 for shift in 6 5; do
