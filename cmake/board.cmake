@@ -70,16 +70,25 @@ file(GLOB INS_BOARD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/drivers/board/
 set(INS_BOARD_LD ${CMAKE_SOURCE_DIR}/linker/mps2_an385.ld)
 find_program(INS_ARM_SIZE NAMES arm-none-eabi-size REQUIRED)
 
-function(ins_board_image name)
-  add_executable(${name} ${INS_BOARD_SOURCES} ${ARGN})
+# An image of the board: drivers/board/ and ins_core with the linker script.
+# Double division by drivers/board/ddiv_board.c (a third of libgcc's
+# instructions, the same bits): the linker sends every call of
+# __aeabi_ddiv, the firmware's and the libraries', there.
+function(ins_board_link name)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${INS_BOARD_LD})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/drivers/board)
   target_link_options(${name} PRIVATE
     -T${INS_BOARD_LD}
     -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map
     -Wl,--print-memory-usage
+    -Wl,--wrap=__aeabi_ddiv
     -u _printf_float)            # the console prints doubles (newlib-nano)
   target_link_libraries(${name} PRIVATE ins_core m)
+endfunction()
+
+function(ins_board_image name)
+  add_executable(${name} ${INS_BOARD_SOURCES} ${ARGN})
+  ins_board_link(${name})
   add_dependencies(${name} ins_host)
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${INS_ELFCRC} $<TARGET_FILE:${name}>
@@ -88,6 +97,13 @@ function(ins_board_image name)
 endfunction()
 
 ins_board_image(ins)
+
+# Test-only: the division of ddiv_board.c against libgcc's, on the board
+# (tests/board/ddiv.sh); its own main instead of main_board.c's.
+set(INS_BOARD_TEST_SOURCES ${INS_BOARD_SOURCES})
+list(FILTER INS_BOARD_TEST_SOURCES EXCLUDE REGEX ".*/main_board\\.c$")
+add_executable(ins_ddiv_test ${INS_BOARD_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tests/board/ddiv_test.c)
+ins_board_link(ins_ddiv_test)
 
 set(_n 1)
 foreach(_fault register address arithmetic)
@@ -108,6 +124,7 @@ endif()
 set(INS_BOARD_ENV
     QEMU=${INS_QEMU}
     INS_ELF=$<TARGET_FILE:ins>
+    INS_DDIV_TEST_ELF=$<TARGET_FILE:ins_ddiv_test>
     INS_BOARD_DIR=${CMAKE_BINARY_DIR}
     INS_HOST_DIR=${INS_HOST_DIR}
     INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}

@@ -151,8 +151,9 @@ typedef struct {
     motion_vel_in_t vel_in;
     motion_vel_trig_t vel_tr;
     double vel_n_fps, vel_e_fps, vel_z_fps;
+    double vi_n_from, vi_e_from, vi_n_next, vi_e_next;  /* its integration step */
     uint64_t vel_n;
-    uint32_t vel_done;            /* bits: trig of roll, pitch, heading; result */
+    uint32_t vel_done;            /* bits: trig of roll, pitch, heading; result; step */
     /* position step of frame pos_n prepared ahead */
     motion_rhumb_t pos;
     uint64_t pos_n;

@@ -726,6 +726,7 @@ void motion_displacement_frame(motion_t *m, uint64_t n)
 #define VEL_TRIG_PITCH 2u
 #define VEL_TRIG_HEADING 4u
 #define VEL_OUT 8u
+#define VEL_STEP 16u
 
 void motion_velocity_frame(motion_t *m, uint64_t n)
 {
@@ -762,11 +763,23 @@ void motion_velocity_frame(motion_t *m, uint64_t n)
         }
         motion_velocity_eval(&in, &tr, &s->vel_n_fps, &s->vel_e_fps, &s->vel_z_fps);
     }
-    double dt = MOTION_VEL_DT_S;
-    if (s->vi_have_prev && n - m->vel_prev_n != MOTION_BLOCK_FRAMES) {
-        dt = interval(simtime_s(n) - simtime_s(m->vel_prev_n), MOTION_VEL_DT_S);
+    bool nominal = n - m->vel_prev_n == MOTION_BLOCK_FRAMES;
+    if (m->vel_n == n && (m->vel_done & VEL_STEP) && s->vi_have_prev && nominal &&
+        same(s->vel_n_fps, m->vel_n_fps) && same(s->vel_e_fps, m->vel_e_fps) &&
+        same(s->vi_n_ft, m->vi_n_from) && same(s->vi_e_ft, m->vi_e_from)) {
+        /* the trapezoid step prepared ahead from these values (vel_integrate's
+         * expressions), RESET GYRO not since */
+        s->vi_n_ft = m->vi_n_next;
+        s->vi_e_ft = m->vi_e_next;
+        s->vel_n_prev = s->vel_n_fps;
+        s->vel_e_prev = s->vel_e_fps;
+    } else {
+        double dt = MOTION_VEL_DT_S;
+        if (s->vi_have_prev && !nominal) {
+            dt = interval(simtime_s(n) - simtime_s(m->vel_prev_n), MOTION_VEL_DT_S);
+        }
+        vel_integrate(s, dt);
     }
-    vel_integrate(s, dt);
     m->vel_prev_n = n;
 }
 
@@ -964,6 +977,14 @@ void motion_ahead_frame(motion_t *m, uint64_t n)
             motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps,
                                  &m->vel_z_fps);
             m->vel_done |= VEL_OUT;
+            const motion_state_t *s = &m->s;
+            if (s->vi_have_prev && m->vel_prev_n == N - MOTION_BLOCK_FRAMES) {
+                m->vi_n_from = s->vi_n_ft;
+                m->vi_e_from = s->vi_e_ft;
+                m->vi_n_next = s->vi_n_ft + (s->vel_n_prev + m->vel_n_fps) * 0.5 * MOTION_VEL_DT_S;
+                m->vi_e_next = s->vi_e_ft + (s->vel_e_prev + m->vel_e_fps) * 0.5 * MOTION_VEL_DT_S;
+                m->vel_done |= VEL_STEP;
+            }
         }
         break;
     case SLOT_POS_IN: {

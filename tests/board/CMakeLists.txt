@@ -8,7 +8,8 @@ set(_board_tests
     ec_link          # (b) tools/ecsim enables and receives (skips without it)
     bit_failures     # (c) each BIT failure on the board as on the host
     hardfault        # the HardFault handler reports and exits 5
-    console)         # UART0 line console: commands, alerts, QUIT
+    console          # UART0 line console: commands, alerts, QUIT
+    ddiv)            # the board's double division gives libgcc's bits
 foreach(_t ${_board_tests})
   add_test(NAME board.${_t}
            COMMAND ${CMAKE_COMMAND} -E env ${INS_BOARD_ENV}
