@@ -8,7 +8,8 @@ Every function's frame: GCC's -fstack-usage figure (the .su files under
 else, for the libraries (newlib, libgcc), the sum of the stack pointer
 decrements in its code (push, stmdb sp!, sub sp, str [sp, #-n]!): never
 less than the truth. The call graph from the code (bl, and b to another
-function: a tail call, counted as a call), the indirect calls (blx) by the
+function: a tail call, whose callee's frame replaces the caller's in GCC's
+code and adds to it in the libraries'), the indirect calls (blx) by the
 rules below (an indirect call without a rule is an error). Then the deepest
 chain from each context's entry:
 
@@ -232,15 +233,21 @@ def main(argv):
                 errors.append("recursion: " + " > ".join(onstack[onstack.index(n):] + [n]))
             return (0, [])
         onstack.append(n)
-        best = (0, [])
+        # a tail call (b) of GCC's code leaves after the epilogue: the
+        # callee's frame replaces the caller's; in the libraries' assembler
+        # it is counted as a call
+        tail_free = source.get(n) != "code"
+        best = (frame_of.get(n, 0), [n])
         for t in sorted(edges.get(n, ())):
             if t not in funcs:
                 continue
             d = deepest(t)
-            if d[0] > best[0]:
-                best = d
+            own = 0 if (tail_free and t in funcs[n]["tail"] and t not in funcs[n]["calls"]) \
+                else frame_of.get(n, 0)
+            if own + d[0] > best[0]:
+                best = (own + d[0], [n] + d[1])
         onstack.pop()
-        r = (frame_of.get(n, 0) + best[0], [n] + best[1])
+        r = best
         if not any(x in NO_REENTRY or any(x == a for a, _ in EXCLUDE_UNDER) for x in onstack):
             memo[n] = r        # a cut back-edge makes the result depend on the chain
         return r
