@@ -96,13 +96,13 @@ typedef struct {
 
 #define MOTION_NO_FRAME UINT64_MAX
 
-/* One sinusoid A sin(w t + phi): its parameters as last seen, and the unit
- * phasor (sin, cos of w t + phi) at three frames: now, at the start of the
- * current 16-frame block, and at the next block start (prepared ahead).
- * age counts the roundings since the phasor was the closed form. */
+/* One sinusoid A sin(w t + phi): its parameters as last seen, and its
+ * phasor A (sin, cos) of w t + phi (the value, and the rate / w) at three
+ * frames: now, at the start of the current 16-frame block, and at the next
+ * block start (prepared ahead). age counts the roundings since the phasor
+ * was the closed form. */
 typedef struct {
     double a, w, ph_deg;          /* parameters in force */
-    double aw;                    /* a * w */
     double c1, s1;                /* rotation by one frame, w 2.56 ms */
     double cb, sb;                /* rotation by one block, w 40.96 ms */
     double s, c;                  /* at frame n */

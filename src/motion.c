@@ -1,14 +1,16 @@
 /* motion.c - ship motion model (motion.md 3-7; see motion.h).
  *
  * The frame path, in short (figures: docs/performance.md, board section):
- * - roll, pitch, yaw every frame: the unit phasor (sin, cos of w t + phi)
+ * - roll, pitch, yaw every frame: the phasor A (sin, cos) of w t + phi
  *   of each is rotated by w x 2.56 ms (4 multiplications, 2 additions);
  *   at each 16-frame block start it is replaced by the phasor of that
  *   frame prepared ahead (the previous block start rotated by w x 40.96 ms,
  *   or, every 16 blocks, the closed form), so that at most 15 rotations and
  *   16 block rotations separate a value from the closed form: a relative
- *   error of a few 1e-15, against 2.7e-4 of the smallest LSB (BAM16 of 180
- *   deg, RATE16 of 32 deg/s) and 2e-11 in the trace check.
+ *   error of a few 1e-15 (tests/unit/test_motion_frames.c), where a
+ *   message's LSB is 3e-5 of its field's range and the trace check allows
+ *   2e-11. The phasor carries the amplitude: the value is its sine part,
+ *   the rate w times its cosine part.
  * - surge, sway, heave (16 frames): the same phasors, block to block.
  * - velocity (16 frames) and position (508 frames): computed ahead in
  *   slices by motion_ahead_frame() from the predicted inputs of their frame
@@ -571,29 +573,37 @@ static void rot_frames(double w, uint32_t frames, double *c, double *s)
     motion_sincos_rad(w * ((double)frames * MOTION_FRAME_S), s, c);
 }
 
-/* The closed form's phasor at frame n (the expression of sine()) */
+/* The closed form's phasor at frame n: A (sin, cos) of the argument of
+ * sine() */
 static void osc_closed(const motion_osc_t *o, uint64_t n, double *s, double *c)
 {
     double ph = o->ph_deg * DEG2RAD;
-    motion_sincos_rad(o->w * simtime_s(n) + ph, s, c);
+    double sn, cs;
+    motion_sincos_rad(o->w * simtime_s(n) + ph, &sn, &cs);
+    *s = o->a * sn;
+    *c = o->a * cs;
 }
 
-/* Take the parameters in force; a new frequency or phase invalidates the
- * phasors, a new amplitude does not (it only scales them). */
-static void osc_sync(motion_osc_t *o, const double *pv)
+/* Take the parameters in force: a new one invalidates the phasors (the
+ * closed form is evaluated where they were needed), a new frequency the
+ * rotations too. */
+static void osc_sync_change(motion_osc_t *o, const double *pv)
 {
-    bool phase_same = same(o->w, pv[1]) && same(o->ph_deg, pv[2]);
-    if (phase_same && same(o->a, pv[0])) {
-        return;
-    }
+    bool w_same = same(o->w, pv[1]);
     o->a = pv[0];
     o->w = pv[1];
     o->ph_deg = pv[2];
-    o->aw = o->a * o->w;
-    if (!phase_same) {
+    if (!w_same) {
         rot_frames(o->w, 1, &o->c1, &o->s1);
         rot_frames(o->w, MOTION_BLOCK_FRAMES, &o->cb, &o->sb);
-        o->n = o->bn = o->xn = MOTION_NO_FRAME;
+    }
+    o->n = o->bn = o->xn = MOTION_NO_FRAME;
+}
+
+static inline void osc_sync(motion_osc_t *o, const double *pv)
+{
+    if (!same(o->a, pv[0]) || !same(o->w, pv[1]) || !same(o->ph_deg, pv[2])) {
+        osc_sync_change(o, pv);
     }
 }
 
@@ -683,12 +693,12 @@ void motion_attitude_frame(motion_t *m, uint64_t n)
     for (int i = MOTION_OSC_ROLL; i <= MOTION_OSC_YAW; i++) {
         att_osc_frame(m, i, n);
     }
-    s->roll_deg = o[MOTION_OSC_ROLL].a * o[MOTION_OSC_ROLL].s + v[PARAM_LIST];
-    s->roll_rate_dps = o[MOTION_OSC_ROLL].aw * o[MOTION_OSC_ROLL].c;
-    s->pitch_deg = o[MOTION_OSC_PITCH].a * o[MOTION_OSC_PITCH].s + v[PARAM_TRIM];
-    s->pitch_rate_dps = o[MOTION_OSC_PITCH].aw * o[MOTION_OSC_PITCH].c;
-    s->yaw_deg = o[MOTION_OSC_YAW].a * o[MOTION_OSC_YAW].s;
-    s->yaw_rate_dps = o[MOTION_OSC_YAW].aw * o[MOTION_OSC_YAW].c;
+    s->roll_deg = o[MOTION_OSC_ROLL].s + v[PARAM_LIST];
+    s->roll_rate_dps = o[MOTION_OSC_ROLL].w * o[MOTION_OSC_ROLL].c;
+    s->pitch_deg = o[MOTION_OSC_PITCH].s + v[PARAM_TRIM];
+    s->pitch_rate_dps = o[MOTION_OSC_PITCH].w * o[MOTION_OSC_PITCH].c;
+    s->yaw_deg = o[MOTION_OSC_YAW].s;
+    s->yaw_rate_dps = o[MOTION_OSC_YAW].w * o[MOTION_OSC_YAW].c;
 }
 
 void motion_heading_frame(motion_t *m, uint64_t n)
@@ -714,12 +724,12 @@ void motion_displacement_frame(motion_t *m, uint64_t n)
     for (int i = MOTION_OSC_SURGE; i <= MOTION_OSC_HEAVE; i++) {
         blk_osc_frame(m, i, n);
     }
-    s->surge_ft = o[MOTION_OSC_SURGE].a * o[MOTION_OSC_SURGE].s;
-    s->surge_vel_fps = o[MOTION_OSC_SURGE].aw * o[MOTION_OSC_SURGE].c;
-    s->sway_ft = o[MOTION_OSC_SWAY].a * o[MOTION_OSC_SWAY].s;
-    s->sway_vel_fps = o[MOTION_OSC_SWAY].aw * o[MOTION_OSC_SWAY].c;
-    s->heave_ft = o[MOTION_OSC_HEAVE].a * o[MOTION_OSC_HEAVE].s;
-    s->heave_vel_fps = o[MOTION_OSC_HEAVE].aw * o[MOTION_OSC_HEAVE].c;
+    s->surge_ft = o[MOTION_OSC_SURGE].s;
+    s->surge_vel_fps = o[MOTION_OSC_SURGE].w * o[MOTION_OSC_SURGE].c;
+    s->sway_ft = o[MOTION_OSC_SWAY].s;
+    s->sway_vel_fps = o[MOTION_OSC_SWAY].w * o[MOTION_OSC_SWAY].c;
+    s->heave_ft = o[MOTION_OSC_HEAVE].s;
+    s->heave_vel_fps = o[MOTION_OSC_HEAVE].w * o[MOTION_OSC_HEAVE].c;
 }
 
 #define VEL_TRIG_ROLL 1u
@@ -858,17 +868,17 @@ static bool predict_velocity(motion_t *m, uint64_t n)
     }
     const double *v = m->p->v;
     motion_vel_in_t *in = &m->vel_in;
-    in->roll_deg = o[MOTION_OSC_ROLL].a * o[MOTION_OSC_ROLL].xs + v[PARAM_LIST];
-    in->roll_rate_dps = o[MOTION_OSC_ROLL].aw * o[MOTION_OSC_ROLL].xc;
-    in->pitch_deg = o[MOTION_OSC_PITCH].a * o[MOTION_OSC_PITCH].xs + v[PARAM_TRIM];
-    in->pitch_rate_dps = o[MOTION_OSC_PITCH].aw * o[MOTION_OSC_PITCH].xc;
-    predict_heading(&m->s, n, o[MOTION_OSC_YAW].a * o[MOTION_OSC_YAW].xs,
-                    o[MOTION_OSC_YAW].aw * o[MOTION_OSC_YAW].xc, &in->heading_deg,
+    in->roll_deg = o[MOTION_OSC_ROLL].xs + v[PARAM_LIST];
+    in->roll_rate_dps = o[MOTION_OSC_ROLL].w * o[MOTION_OSC_ROLL].xc;
+    in->pitch_deg = o[MOTION_OSC_PITCH].xs + v[PARAM_TRIM];
+    in->pitch_rate_dps = o[MOTION_OSC_PITCH].w * o[MOTION_OSC_PITCH].xc;
+    predict_heading(&m->s, n, o[MOTION_OSC_YAW].xs,
+                    o[MOTION_OSC_YAW].w * o[MOTION_OSC_YAW].xc, &in->heading_deg,
                     &in->heading_rate_dps);
     in->speed_kt = predict_speed(&m->s, n);
-    in->surge_vel_fps = o[MOTION_OSC_SURGE].aw * o[MOTION_OSC_SURGE].xc;
-    in->sway_vel_fps = o[MOTION_OSC_SWAY].aw * o[MOTION_OSC_SWAY].xc;
-    in->heave_vel_fps = o[MOTION_OSC_HEAVE].aw * o[MOTION_OSC_HEAVE].xc;
+    in->surge_vel_fps = o[MOTION_OSC_SURGE].w * o[MOTION_OSC_SURGE].xc;
+    in->sway_vel_fps = o[MOTION_OSC_SWAY].w * o[MOTION_OSC_SWAY].xc;
+    in->heave_vel_fps = o[MOTION_OSC_HEAVE].w * o[MOTION_OSC_HEAVE].xc;
     in->lac_a = v[PARAM_LAC_A];
     in->lac_b = v[PARAM_LAC_B];
     in->lac_c = v[PARAM_LAC_C];
@@ -894,7 +904,7 @@ static bool predict_position(motion_t *m, uint64_t n, uint64_t block_n)
         rotate(y->xs, y->xc, y->c1, y->s1, &ys, &yc);
     }
     double heading, heading_rate;
-    predict_heading(s, n, y->a * ys, y->aw * yc, &heading, &heading_rate);
+    predict_heading(s, n, ys, y->w * yc, &heading, &heading_rate);
     /* the speed of frame n is that of its block start */
     double dt = MOTION_POS_DT_S;
     if (n - m->pos_prev_n != MOTION_POS_FRAMES) {
@@ -1018,39 +1028,37 @@ void motion_init(motion_t *m, const param_set_t *p)
     s->speed_kt = p->v[PARAM_SPEED];
     s->lat_rad = p->v[PARAM_LATITUDE] * DEG2RAD;
     s->lon_rad = motion_wrap180(p->v[PARAM_LONGITUDE]) * DEG2RAD;
-    motion_attitude_update(m, 0.0);
-    motion_heading_update(m, 0.0);
-    motion_displacement_update(m, 0.0);
-    motion_velocity_update(m, 0.0);
-    s->vi_n_ft = s->vi_e_ft = 0.0;
-    s->vi_have_prev = false;
 
-    /* the frame path at frame 0: the phasors there, the velocity of frame 0
-     * and the position step of the first position frame, as the look-ahead
-     * would have prepared them */
+    /* every quantity at frame 0 (t = 0) from the closed forms, as the frame
+     * path has them: its phasors there, the velocity of frame 0 and the
+     * position step of the first position frame as the look-ahead would
+     * have prepared them (frame 0 and 1 then take them as they are) */
     for (int i = 0; i < MOTION_OSC_COUNT; i++) {
         motion_osc_t *o = &m->osc[i];
         o->w = NAN;                         /* not yet seen: osc_sync takes all */
         osc_sync(o, osc_params(m, i));
         osc_closed(o, 0, &o->s, &o->c);
         o->n = o->bn = 0;
-        o->bs = o->s;
-        o->bc = o->c;
+        o->bs = o->xs = o->s;               /* block start 0, as the "next" one */
+        o->bc = o->xc = o->c;
+        o->xn = 0;
     }
     m->yaw_rot_w = NAN;
-    m->vel_prev_n = 0;
-    m->pos_prev_n = 0;
+    motion_attitude_frame(m, 0);
+    motion_heading_frame(m, 0);
+    motion_displacement_frame(m, 0);
     vel_gather(m, &m->vel_in);
     vel_trig(&m->vel_in, &m->vel_tr);
     motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps, &m->vel_z_fps);
+    s->vel_n_fps = s->vel_n_prev = m->vel_n_fps;
+    s->vel_e_fps = s->vel_e_prev = m->vel_e_fps;
+    s->vel_z_fps = m->vel_z_fps;
+    s->vi_have_prev = false;            /* the integrals start at frame 0 */
     m->vel_n = 0;
     m->vel_done = VEL_TRIG_ROLL | VEL_TRIG_PITCH | VEL_TRIG_HEADING | VEL_OUT;
+    m->vel_prev_n = 0;
+    m->pos_prev_n = 0;
     m->pos_n = MOTION_NO_FRAME;
-    for (int i = 0; i < MOTION_OSC_COUNT; i++) {
-        m->osc[i].xs = m->osc[i].s;         /* block start 0 as the "next" one */
-        m->osc[i].xc = m->osc[i].c;
-        m->osc[i].xn = 0;
-    }
     if (predict_position(m, MOTION_POS_OFFSET, 0)) {
         while (!rhumb_stage(&m->pos)) {
         }
