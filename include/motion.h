@@ -157,6 +157,9 @@ typedef struct {
     /* position step of frame pos_n prepared ahead */
     motion_rhumb_t pos;
     uint64_t pos_n;
+    /* the look-ahead's place: the next item of block start ahead_n */
+    uint64_t ahead_n;
+    int ahead_item;
 } motion_t;
 
 /* Initial state from the database: course, speed, position (motion.md 8),
@@ -182,9 +185,10 @@ void motion_displacement_frame(motion_t *m, uint64_t frame);
 void motion_velocity_frame(motion_t *m, uint64_t frame);
 void motion_position_frame(motion_t *m, uint64_t frame);
 /* Every frame, after the motion rows: one slice of the work of the next
- * 16-frame block start and of the next position frame. Changes none of the
- * quantities above. */
-void motion_ahead_frame(motion_t *m, uint64_t frame);
+ * 16-frame block start and of the next position frame, none when busy
+ * (the frame is long already: the slice waits for the next frame). Changes
+ * none of the quantities above. */
+void motion_ahead_frame(motion_t *m, uint64_t frame, bool busy);
 
 /* Operator commands, applied at time t_s. Return 0 or a MOTION_E_* code,
  * changing nothing on error. */

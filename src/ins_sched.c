@@ -3,15 +3,50 @@
  * velocity, position, then message output; exec_init() checks it. */
 #include "ins.h"
 
+#include <string.h>
+
 #include "ins_tasks.h"
 #include "motion.h"
+#include "port_clock.h"
 
 /* After the frame's own work: a slice of the next 16-frame block start's
  * and the next position frame's work (motion.h), which changes nothing the
- * other rows or the messages of this frame read. */
+ * other rows or the messages of this frame read. None in a frame made long
+ * by the rows whose time varies - a message built, runtime BIT, a
+ * snapshot, a command - more than AHEAD_BUSY_US together (they take 38 us
+ * of the board's frame when idle, a message 150-450): the slice waits for
+ * a lighter frame. Their time by the executive's own clock: what they
+ * added to their totals in this frame. */
+#define AHEAD_BUSY_US 100u
+
+static const char *const k_varying_rows[] = {"commands", "msg_output", "rtbit", "snapshot"};
+#define VARYING_ROWS (sizeof k_varying_rows / sizeof k_varying_rows[0])
+
 static void task_motion_ahead(uint64_t frame)
 {
-    motion_ahead_frame(&ins_state()->motion, frame);
+    static const uint64_t *s_total[VARYING_ROWS];
+    static uint32_t s_n;
+    static uint64_t s_prev, s_busy_cyc;
+    static motion_t *s_motion;
+    if (s_motion == NULL) {
+        const exec_t *ex = ins_exec();
+        s_motion = &ins_state()->motion;
+        s_busy_cyc = (uint64_t)((double)AHEAD_BUSY_US * port_cycles_per_us());
+        for (uint32_t k = 0; k < VARYING_ROWS; k++) {
+            for (uint32_t i = 0; i < ex->nrows; i++) {
+                if (strcmp(ex->rows[i].name, k_varying_rows[k]) == 0) {
+                    s_total[s_n++] = &ex->task[i].total_cyc;
+                }
+            }
+        }
+    }
+    uint64_t sum = 0;
+    for (uint32_t k = 0; k < s_n; k++) {
+        sum += *s_total[k];
+    }
+    bool busy = sum - s_prev > s_busy_cyc;
+    s_prev = sum;
+    motion_ahead_frame(s_motion, frame, busy);
 }
 
 /* Budgets are the host's, with a margin over the measured maxima

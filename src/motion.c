@@ -916,45 +916,46 @@ static bool predict_position(motion_t *m, uint64_t n, uint64_t block_n)
     return true;
 }
 
-/* Slots of the 16-frame block (frame n = 16 k + slot) preparing block
- * start N = 16 (k + 1) and a position frame in N's block, at most one sine
- * and cosine or a logarithm each. Free: slot 0 (the 16-frame rows), 4 (the
- * console's snapshot) and 8 (runtime BIT), the heavy frames of the table. */
+/* The work of the next block start N and of a position frame in N's
+ * block, in the order it must be done, an item a frame (each at most one
+ * sine and cosine, or a logarithm). The frames of the block but its first
+ * (the 16-frame rows) take them in turn, unless busy: 13 items at most
+ * (a position block) in 15 frames, 7 in the others. */
 enum {
-    SLOT_ATT = 1,           /* the attitude phasors of N by rotation */
-    SLOT_ANCHOR = 2,        /* the sinusoid anchored at N, closed form */
-    SLOT_DISP = 3,          /* the displacement phasors of N; the velocity inputs */
-    SLOT_TRIG_ROLL = 5,
-    SLOT_TRIG_PITCH = 6,
-    SLOT_TRIG_HEADING = 7,
-    SLOT_VEL = 9,           /* the velocity of N */
-    SLOT_POS_IN = 10,       /* the inputs of the position frame in N's block */
-    SLOT_POS_FIRST = 11     /* ... 15: its stages, one a frame */
+    ITEM_ATT,               /* the attitude phasors of N by rotation */
+    ITEM_ANCHOR,            /* the sinusoid anchored at N, closed form */
+    ITEM_DISP,              /* the displacement phasors of N; the velocity inputs */
+    ITEM_TRIG_ROLL,
+    ITEM_TRIG_PITCH,
+    ITEM_TRIG_HEADING,
+    ITEM_VEL,               /* the velocity of N and its integration step */
+    ITEM_POS_IN,            /* the inputs of the position frame in N's block */
+    ITEM_POS_STAGE          /* ... its stages, until done */
 };
 
-void motion_ahead_frame(motion_t *m, uint64_t n)
+/* One item; false if it had nothing to do (the next is taken at once) */
+static bool ahead_item(motion_t *m, int item, uint64_t n, uint64_t N)
 {
-    uint32_t slot = (uint32_t)(n % MOTION_BLOCK_FRAMES);
-    uint64_t N = n - slot + MOTION_BLOCK_FRAMES;
     /* one sinusoid re-anchored per block (6 of every ANCHOR_BLOCKS) */
     int anchor = (int)((N / MOTION_BLOCK_FRAMES) % ANCHOR_BLOCKS);
     motion_osc_t *o = m->osc;
-    switch (slot) {
-    case SLOT_ATT:
+    switch (item) {
+    case ITEM_ATT:
         for (int i = MOTION_OSC_ROLL; i <= MOTION_OSC_YAW; i++) {
             if (i != anchor) {
                 osc_sync(&o[i], osc_params(m, i));
                 prepare_next(&o[i], o[i].bn, o[i].bs, o[i].bc, o[i].bage, N, false);
             }
         }
-        break;
-    case SLOT_ANCHOR:
-        if (anchor < MOTION_OSC_COUNT) {
-            osc_sync(&o[anchor], osc_params(m, anchor));
-            prepare_next(&o[anchor], 0, 0.0, 0.0, 0, N, true);
+        return true;
+    case ITEM_ANCHOR:
+        if (anchor >= MOTION_OSC_COUNT) {
+            return false;
         }
-        break;
-    case SLOT_DISP:
+        osc_sync(&o[anchor], osc_params(m, anchor));
+        prepare_next(&o[anchor], 0, 0.0, 0.0, 0, N, true);
+        return true;
+    case ITEM_DISP:
         for (int i = MOTION_OSC_SURGE; i <= MOTION_OSC_HEAVE; i++) {
             if (i != anchor) {
                 osc_sync(&o[i], osc_params(m, i));
@@ -963,57 +964,82 @@ void motion_ahead_frame(motion_t *m, uint64_t n)
         }
         m->vel_done = 0;
         m->vel_n = predict_velocity(m, N) ? N : MOTION_NO_FRAME;
-        break;
-    case SLOT_TRIG_ROLL:
-        if (m->vel_n == N) {
-            motion_sincos_deg(m->vel_in.roll_deg, &m->vel_tr.sf, &m->vel_tr.cf);
-            m->vel_done |= VEL_TRIG_ROLL;
+        return true;
+    case ITEM_TRIG_ROLL:
+        if (m->vel_n != N) {
+            return false;
         }
-        break;
-    case SLOT_TRIG_PITCH:
-        if (m->vel_n == N) {
-            motion_sincos_deg(m->vel_in.pitch_deg, &m->vel_tr.st, &m->vel_tr.ct);
-            m->vel_done |= VEL_TRIG_PITCH;
+        motion_sincos_deg(m->vel_in.roll_deg, &m->vel_tr.sf, &m->vel_tr.cf);
+        m->vel_done |= VEL_TRIG_ROLL;
+        return true;
+    case ITEM_TRIG_PITCH:
+        if (m->vel_n != N) {
+            return false;
         }
-        break;
-    case SLOT_TRIG_HEADING:
-        if (m->vel_n == N) {
-            motion_sincos_deg(m->vel_in.heading_deg, &m->vel_tr.sa, &m->vel_tr.ca);
-            m->vel_done |= VEL_TRIG_HEADING;
+        motion_sincos_deg(m->vel_in.pitch_deg, &m->vel_tr.st, &m->vel_tr.ct);
+        m->vel_done |= VEL_TRIG_PITCH;
+        return true;
+    case ITEM_TRIG_HEADING:
+        if (m->vel_n != N) {
+            return false;
         }
-        break;
-    case SLOT_VEL:
-        if (m->vel_n == N && m->vel_done == (VEL_TRIG_ROLL | VEL_TRIG_PITCH | VEL_TRIG_HEADING)) {
-            motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps,
-                                 &m->vel_z_fps);
-            m->vel_done |= VEL_OUT;
-            const motion_state_t *s = &m->s;
-            if (s->vi_have_prev && m->vel_prev_n == N - MOTION_BLOCK_FRAMES) {
-                m->vi_n_from = s->vi_n_ft;
-                m->vi_e_from = s->vi_e_ft;
-                m->vi_n_next = s->vi_n_ft + (s->vel_n_prev + m->vel_n_fps) * 0.5 * MOTION_VEL_DT_S;
-                m->vi_e_next = s->vi_e_ft + (s->vel_e_prev + m->vel_e_fps) * 0.5 * MOTION_VEL_DT_S;
-                m->vel_done |= VEL_STEP;
-            }
+        motion_sincos_deg(m->vel_in.heading_deg, &m->vel_tr.sa, &m->vel_tr.ca);
+        m->vel_done |= VEL_TRIG_HEADING;
+        return true;
+    case ITEM_VEL: {
+        if (m->vel_n != N || m->vel_done != (VEL_TRIG_ROLL | VEL_TRIG_PITCH | VEL_TRIG_HEADING)) {
+            return false;
         }
-        break;
-    case SLOT_POS_IN: {
+        motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps,
+                             &m->vel_z_fps);
+        m->vel_done |= VEL_OUT;
+        const motion_state_t *s = &m->s;
+        if (s->vi_have_prev && m->vel_prev_n == N - MOTION_BLOCK_FRAMES) {
+            m->vi_n_from = s->vi_n_ft;
+            m->vi_e_from = s->vi_e_ft;
+            m->vi_n_next = s->vi_n_ft + (s->vel_n_prev + m->vel_n_fps) * 0.5 * MOTION_VEL_DT_S;
+            m->vi_e_next = s->vi_e_ft + (s->vel_e_prev + m->vel_e_fps) * 0.5 * MOTION_VEL_DT_S;
+            m->vel_done |= VEL_STEP;
+        }
+        return true;
+    }
+    case ITEM_POS_IN: {
         /* the next position frame, if it is in N's block */
         uint64_t p = n - n % MOTION_POS_FRAMES + MOTION_POS_OFFSET;
         if (p <= n) {
             p += MOTION_POS_FRAMES;
         }
-        if (p - p % MOTION_BLOCK_FRAMES == N) {
-            (void)predict_position(m, p, N);
-        }
-        break;
+        return p - p % MOTION_BLOCK_FRAMES == N && predict_position(m, p, N);
     }
     default:
-        if (slot >= SLOT_POS_FIRST && m->pos_n > n && m->pos_n < N + MOTION_BLOCK_FRAMES &&
-            m->pos.stage != RH_DONE) {
+        if (m->pos_n > n && m->pos_n < N + MOTION_BLOCK_FRAMES && m->pos.stage != RH_DONE) {
             (void)rhumb_stage(&m->pos);
+            return true;
         }
-        break;
+        return false;
+    }
+}
+
+void motion_ahead_frame(motion_t *m, uint64_t n, bool busy)
+{
+    uint32_t slot = (uint32_t)(n % MOTION_BLOCK_FRAMES);
+    uint64_t N = n - slot + MOTION_BLOCK_FRAMES;
+    if (m->ahead_n != N) {
+        m->ahead_n = N;             /* a new block: its list from the start */
+        m->ahead_item = ITEM_ATT;
+    }
+    if (slot == 0 || busy) {
+        return;
+    }
+    while (m->ahead_item <= ITEM_POS_STAGE) {
+        int item = m->ahead_item;
+        bool worked = ahead_item(m, item, n, N);
+        if (item < ITEM_POS_STAGE || !worked) {
+            m->ahead_item++;        /* the stages stay the last item until done */
+        }
+        if (worked) {
+            break;
+        }
     }
 }
 

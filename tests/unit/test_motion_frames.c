@@ -142,6 +142,10 @@ static void test_pinned_bits(void)
 
 /* ---- the frame path against the closed forms ---- */
 
+/* The look-ahead is busy in this share of the frames (randomly): the
+ * work waits, and is done in the frame itself when it could not be */
+static double s_busy_share;
+
 /* The rows of the INS's schedule that touch the motion, in its order */
 static void frame_path(motion_t *m, uint64_t n)
 {
@@ -155,7 +159,7 @@ static void frame_path(motion_t *m, uint64_t n)
     if (n % MOTION_POS_FRAMES == MOTION_POS_OFFSET) {
         motion_position_frame(m, n);
     }
-    motion_ahead_frame(m, n);
+    motion_ahead_frame(m, n, s_busy_share > 0 && tcheck_uniform(0, 1) < s_busy_share);
 }
 
 /* The same rows from the closed forms */
@@ -256,12 +260,15 @@ static void check_worst(const char *what, const worst_t *w)
     CHECK(w->vel <= 1.0 && w->vi <= 1.0 && w->pos <= 1.0);
 }
 
-/* An hour of a ship holding course and speed, several parameter sets */
+/* An hour of a ship holding course and speed, several parameter sets;
+ * the last runs with the look-ahead busy in a third or two thirds of the
+ * frames */
 static void test_steady(void)
 {
     tcheck_seed(21);
     worst_t w = {0};
-    for (int run = 0; run < 4; run++) {
+    for (int run = 0; run < 6; run++) {
+        s_busy_share = run < 4 ? 0.0 : run == 4 ? 0.33 : 0.67;
         param_set_t p;
         random_params(&p);
         motion_t f, c;
@@ -308,6 +315,7 @@ static void test_commands(void)
     tcheck_seed(23);
     worst_t w = {0};
     for (int run = 0; run < 6; run++) {
+        s_busy_share = run % 2 ? 0.25 : 0.0;
         param_set_t p;
         random_params(&p);
         motion_t f, c;
@@ -356,6 +364,7 @@ static void test_commands(void)
         }
         CHECK(turns > 0 && ramps > 0 && sets > 0 && params > 0 && skips > 0);
     }
+    s_busy_share = 0.0;
     check_worst("commands", &w);
 }
 
