@@ -180,6 +180,7 @@ static void closed_path(motion_t *m, uint64_t n)
 
 typedef struct {
     double att, heading, disp, vel, vi, pos;   /* worst |frame - closed| / tolerance */
+    double att_abs;                             /* worst |frame - closed|, attitude */
 } worst_t;
 
 static void note(double *worst, double err, double tol)
@@ -211,6 +212,8 @@ static void compare(const motion_t *f, const motion_t *c, const param_set_t *p, 
     double arg_ulp = (0.4 * t + 7.0) * 2.3e-16;
     double amax = 30.0;
     double tol_att = 1e-12 + amax * 4.0 * arg_ulp;
+    w->att_abs = fmax(w->att_abs, fmax(fabs(a->roll_deg - b->roll_deg),
+                                       fabs(a->roll_rate_dps - b->roll_rate_dps)));
     note(&w->att, fabs(a->roll_deg - b->roll_deg), tol_att);
     note(&w->att, fabs(a->pitch_deg - b->pitch_deg), tol_att);
     note(&w->att, fabs(a->yaw_deg - b->yaw_deg), tol_att);
@@ -254,8 +257,8 @@ static void random_params(param_set_t *p)
 static void check_worst(const char *what, const worst_t *w)
 {
     printf("%s: worst of tolerance: attitude %.3f heading %.3f displacement %.3f velocity "
-           "%.3f integrals %.3f position %.3f\n", what, w->att, w->heading, w->disp, w->vel,
-           w->vi, w->pos);
+           "%.3f integrals %.3f position %.3f; roll and roll rate within %.2g\n", what, w->att,
+           w->heading, w->disp, w->vel, w->vi, w->pos, w->att_abs);
     CHECK(w->att <= 1.0 && w->heading <= 1.0 && w->disp <= 1.0);
     CHECK(w->vel <= 1.0 && w->vi <= 1.0 && w->pos <= 1.0);
 }
