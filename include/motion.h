@@ -20,7 +20,9 @@
  *
  * Every sine, cosine and logarithm is this module's own (motion_sincos_*,
  * motion_log1p), built from IEEE-754 additions, multiplications and
- * divisions only, so the host and the board compute the same bits. */
+ * divisions only, so the host and the board compute the same bits (ISO C,
+ * -std=c11: GCC contracts nothing into fused multiply-adds;
+ * tests/unit/test_motion_frames.c pins some results to the bit). */
 #ifndef MOTION_H
 #define MOTION_H
 
