@@ -56,7 +56,7 @@ for which in before after; do
     grep -q "^executive: $frames frames" "$tmp/vg.$which" || { echo "callgrind run: not $frames frames" >&2; exit 1; }
     ir=$(awk '/^summary:/ { print $2 }' "$tmp/cg.$which")
     awk -v a="$ir" -v f="$frames" -v w="$which" 'BEGIN { printf "  %-6s inside ins_frame %7.0f\n", w, a / f }'
-    callgrind_annotate --inclusive=yes "$tmp/cg.$which" 2>/dev/null |
+    callgrind_annotate --inclusive=yes --threshold=100 "$tmp/cg.$which" 2>/dev/null |
         awk -v f="$frames" '$2 ~ /^\(/ && $0 ~ /:(exec_frame|ins_task_[a-z_]+|task_motion_ahead|motion_[a-z_]+) / {
             n = $1; gsub(",", "", n); split($0, a, ":"); split(a[2], b, " ");
             printf "           %-28s %8.1f\n", b[1], n / f }'
