@@ -266,6 +266,8 @@ static int init_params(const ins_config_t *cfg, param_file_error_t *perr)
     return rc;
 }
 
+static void ahead_init(void);
+
 int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr)
 {
     memset(&g, 0, sizeof g);
@@ -293,6 +295,7 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
                   ins_required_rate_count, port_cycles_per_us()) != 0) {
         return INS_E_SCHED;
     }
+    ahead_init();
     pio_init();
     proto_hooks_t hooks = {.build = build_message, .send = send_word,
                            .now_us = cfg->real_time ? clock_us : NULL, .ctx = NULL};
@@ -328,32 +331,32 @@ void ins_task_commands(uint64_t frame)
 
 void ins_task_attitude(uint64_t frame)
 {
-    motion_attitude_update(&g.motion, simtime_s(frame));
+    motion_attitude_frame(&g.motion, frame);
 }
 
 void ins_task_heading(uint64_t frame)
 {
-    motion_heading_update(&g.motion, simtime_s(frame));
+    motion_heading_frame(&g.motion, frame);
 }
 
 void ins_task_speed(uint64_t frame)
 {
-    motion_speed_update(&g.motion, simtime_s(frame));
+    motion_speed_frame(&g.motion, frame);
 }
 
 void ins_task_displacement(uint64_t frame)
 {
-    motion_displacement_update(&g.motion, simtime_s(frame));
+    motion_displacement_frame(&g.motion, frame);
 }
 
 void ins_task_velocity(uint64_t frame)
 {
-    motion_velocity_update(&g.motion, simtime_s(frame));
+    motion_velocity_frame(&g.motion, frame);
 }
 
 void ins_task_position(uint64_t frame)
 {
-    motion_position_update(&g.motion, simtime_s(frame));
+    motion_position_frame(&g.motion, frame);
 }
 
 /* First in the frame: input already arrived is taken before any deadline
@@ -472,6 +475,50 @@ void ins_task_nmea(uint64_t frame)
     s.pitch_deg = m->pitch_deg;
     s.heave_ft = m->heave_ft;
     nmea_feed_push(&s, g.gmt0_ms, g.cfg.block_when_full);
+}
+
+/* After the frame's own work: a slice of the next 16-frame block start's
+ * and the next position frame's work (motion.h), which changes nothing the
+ * other rows or the messages of this frame read. None in a frame made long
+ * by the rows whose time varies - a message built, runtime BIT, a
+ * snapshot, a command - more than AHEAD_BUSY_US together (they take 38 us
+ * of the board's frame when idle, a message 150-450): the slice waits for
+ * a lighter frame. Their time by the executive's own clock: what they
+ * added to their totals in this frame. */
+#define AHEAD_BUSY_US 100u
+
+static const char *const k_varying_rows[] = {"commands", "msg_output", "rtbit", "snapshot"};
+#define VARYING_ROWS (sizeof k_varying_rows / sizeof k_varying_rows[0])
+
+static struct {
+    const uint64_t *total[VARYING_ROWS];   /* the varying rows' time totals */
+    uint32_t n;
+    uint64_t prev, busy_cyc;
+} s_ahead;
+
+/* At ins_init, once the executive has its rows. */
+static void ahead_init(void)
+{
+    memset(&s_ahead, 0, sizeof s_ahead);
+    s_ahead.busy_cyc = (uint64_t)((double)AHEAD_BUSY_US * port_cycles_per_us());
+    for (uint32_t k = 0; k < VARYING_ROWS; k++) {
+        for (uint32_t i = 0; i < g.exec.nrows; i++) {
+            if (strcmp(g.exec.rows[i].name, k_varying_rows[k]) == 0) {
+                s_ahead.total[s_ahead.n++] = &g.exec.task[i].total_cyc;
+            }
+        }
+    }
+}
+
+void ins_task_motion_ahead(uint64_t frame)
+{
+    uint64_t sum = 0;
+    for (uint32_t k = 0; k < s_ahead.n; k++) {
+        sum += *s_ahead.total[k];
+    }
+    bool busy = sum - s_ahead.prev > s_ahead.busy_cyc;
+    s_ahead.prev = sum;
+    motion_ahead_frame(&g.motion, frame, busy);
 }
 
 /* The snapshot the background asked for, taken at the end of a frame (the
