@@ -63,6 +63,11 @@ typedef struct {
     uint64_t next_snap_ns;
     uint64_t bell_until_ns, next_bell_ns;
     uint64_t bells;              /* bells rung */
+    /* a DX failure's alert, raised by the loop of raise_dx_failures (no
+     * recursion: adding that alert writes a DX record, which may fail) */
+    bool dx_alert_pending;
+    alert_t dx_alert;
+    uint64_t dx_alert_ns;
     char reply[CON_COLS + 1];    /* the input area's answer line */
     bool quit;                   /* QUIT was executed (or typed while stopped) */
     bool stopped;                /* the frames do not run (con_set_stopped) */

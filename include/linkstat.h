@@ -21,5 +21,7 @@ typedef struct {
 /* Fill out[0 .. LINKSTAT_COUNT) from the two counter sets. */
 void linkstat_list(const proto_counters_t *p, const pio_counters_t *io,
                    linkstat_t out[LINKSTAT_COUNT]);
+/* Counter i (0 .. LINKSTAT_COUNT-1) alone: no array (a frame's stack). */
+linkstat_t linkstat_get(const proto_counters_t *p, const pio_counters_t *io, int i);
 
 #endif

@@ -82,10 +82,14 @@ typedef struct {
 int run_ins(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_word);
 
 /* ---- the phases, for a platform that calls them one by one ---- */
-/* Phase 1: ins_init; on a failure the messages (and the BIT-stopped
- * console) and the exit status are the run's. Returns -1 to go on, else
- * the exit status. */
+#define RUN_GO_ON (-1)      /* run_start: initialized, run_frames next */
+#define RUN_STOPPED (-2)    /* run_start: initial BIT failed, run_bit_stopped next */
+/* Phase 1: ins_init; on a failure its messages. Returns RUN_GO_ON,
+ * RUN_STOPPED, or the exit status (a bad parameter file, an error). */
 int run_start(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_word);
+/* Initial BIT failed and no --ignore-bit (operator.md 6): the console with
+ * the failed tests' alerts, only QUIT accepted. Returns RUN_EXIT_BIT. */
+int run_bit_stopped(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_word);
 /* Phases 2-5 after a successful run_start. Returns the exit status. */
 int run_frames(const run_platform_t *pf, const run_opts_t *o);
 

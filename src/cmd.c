@@ -540,21 +540,19 @@ static double current_value(param_id_t id)
 }
 
 /* SHOW LINK: every link counter (linkstat.h), as replies (the line
- * consoles print them) and as the console's link page. */
-static void show_link(void)
+ * consoles print them) and as the console's link page. Each counter is
+ * read masked, one at a time: no copy of the counter sets on the frame's
+ * stack (the board's is small); the page itself comes from the snapshot.
+ * noinline: its frame adds to cmd_execute's only while it runs. */
+__attribute__((noinline)) static void show_link(void)
 {
-    proto_counters_t p;
-    pio_counters_t io;
-    port_crit_t c = port_crit_enter();
-    p = *proto_counters();
-    io = *pio_counters();
-    port_crit_exit(c);
-    linkstat_t st[LINKSTAT_COUNT];
-    linkstat_list(&p, &io, st);
     evt_simple(EVT_CONSOLE, EVT_CON_SHOW_LINK, NULL);
     post_reply(CMD_REPLY_ALL, "LINK", proto_link_name(proto_link_state()), false, 0.0);
     for (int i = 0; i < LINKSTAT_COUNT; i++) {
-        post_reply(CMD_REPLY_ALL, st[i].name, NULL, true, (double)st[i].value);
+        port_crit_t c = port_crit_enter();
+        linkstat_t st = linkstat_get(proto_counters(), pio_counters(), i);
+        port_crit_exit(c);
+        post_reply(CMD_REPLY_ALL, st.name, NULL, true, (double)st.value);
     }
 }
 

@@ -64,6 +64,7 @@ void con_notice(con_t *c, const char *text)
 /* ---- alerts ---- */
 
 static void dx_failed(con_t *c, int rc, uint64_t now_ns);
+static void raise_dx_failures(con_t *c);
 
 static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
 {
@@ -100,6 +101,7 @@ void con_raise(con_t *c, alert_id_t id, const char *detail, uint64_t now_ns)
     simtime_now(&a.frame, &a.gmt_ms);
     txt_copy(a.detail, sizeof a.detail, detail);
     add_alert(c, &a, now_ns);
+    raise_dx_failures(c);
 }
 
 static void next_alert(con_t *c)
@@ -121,18 +123,38 @@ static void next_alert(con_t *c)
     }
     if (rc != 0) {
         dx_failed(c, rc, 0);
+        raise_dx_failures(c);
     }
 }
 
 /* ---- DX ---- */
 
+/* A DX failure: its alert is noted here and raised by raise_dx_failures,
+ * not from inside the alert code that noticed it (adding an alert writes
+ * a DX record, which could fail again: no recursion, MISRA 17.2). */
 static void dx_failed(con_t *c, int rc, uint64_t now_ns)
 {
     const dx_writer_t *w = &c->dx;
-    char detail[ALERT_DETAIL_LEN];
-    snprintf(detail, sizeof detail, "%s: %s", w->name, dx_strerror(rc));
+    alert_t *a = &c->dx_alert;
+    memset(a, 0, sizeof *a);
     bool open = w->err_op != NULL && strcmp(w->err_op, "open") == 0;
-    con_raise(c, open ? ALERT_UNABLE_TO_OPEN_DX : ALERT_DX_WRITE_ERROR, detail, now_ns);
+    a->id = open ? ALERT_UNABLE_TO_OPEN_DX : ALERT_DX_WRITE_ERROR;
+    simtime_now(&a->frame, &a->gmt_ms);
+    snprintf(a->detail, sizeof a->detail, "%s: %s", w->name, dx_strerror(rc));
+    c->dx_alert_ns = now_ns;
+    c->dx_alert_pending = true;
+}
+
+/* The DX failures noted, as alerts: a loop, since raising one may note
+ * another (its DX record failing; the writer is stopped then, so at most
+ * once more). */
+static void raise_dx_failures(con_t *c)
+{
+    while (c->dx_alert_pending) {
+        alert_t a = c->dx_alert;
+        c->dx_alert_pending = false;
+        add_alert(c, &a, c->dx_alert_ns);
+    }
 }
 
 /* The events dropped so far into the DX record, then the buffer written
@@ -251,6 +273,7 @@ void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
     default:
         break;
     }
+    raise_dx_failures(c);
 }
 
 uint32_t con_drain(con_t *c, uint64_t now_ns)
@@ -520,6 +543,7 @@ void con_step(con_t *c, uint64_t now_ns)
         c->next_snap_ns = now_ns + CON_STATUS_PERIOD_NS;
     }
     dx_write_out(c, false, now_ns);
+    raise_dx_failures(c);
     /* every console rings: the screen's beep, a line console's BEL */
     if (now_ns < c->bell_until_ns && now_ns >= c->next_bell_ns) {
         if (c->port != NULL && c->port->bell != NULL) {
@@ -570,6 +594,7 @@ int con_init(con_t *c, const con_cfg_t *cfg)
 void con_close(con_t *c)
 {
     dx_write_out(c, true, 0);
+    raise_dx_failures(c);
     if (screen_mode(c)) {
         render(c);
         if (c->port->draw != NULL) {

@@ -95,7 +95,7 @@ static int open_console(const run_platform_t *pf, const run_opts_t *o, bool stop
  * shows the next), says why, refuses every command but QUIT. QUIT, the end
  * of the input or a stop request end the program with exit status 4; with
  * nobody there to answer (stopped_waits false) it ends at once. */
-static int bit_stopped(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_word)
+int run_bit_stopped(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_word)
 {
     if (open_console(pf, o, true) == 0) {
         (void)con_drain(&s_con, port_clock_ns());
@@ -127,10 +127,10 @@ int run_start(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_word)
     param_file_error_t perr;
     int rc = ins_init(&o->cfg, bit_word, &perr);
     if (rc == 0) {
-        return -1;
+        return RUN_GO_ON;
     }
     if (rc == INS_E_BIT) {
-        return bit_stopped(pf, o, bit_word);
+        return RUN_STOPPED;
     }
     if (rc == INS_E_PARAM) {
         param_error(pf, o, &perr);
@@ -211,6 +211,17 @@ static int run_loop(const run_platform_t *pf, const run_opts_t *o, double *wall_
     return rc;
 }
 
+/* The console's last status line. noinline: its buffer must not add to
+ * the stack below the drain's deep chains (the board's stack is small). */
+__attribute__((noinline)) static void end_line(void)
+{
+    char line[256];
+    con_fmt_status_line(line, sizeof line - 6, &s_con.snap, con_dx(&s_con));
+    size_t n = strlen(line);
+    memcpy(line + n, " (end)", 7);
+    (void)s_con.port->write_line(line);
+}
+
 /* Everything the frames posted, then the final state. */
 static void run_end(const run_platform_t *pf, const run_opts_t *o)
 {
@@ -220,11 +231,7 @@ static void run_end(const run_platform_t *pf, const run_opts_t *o)
     ins_snapshot_take(&s_con.snap);     /* no second copy on the stack */
     con_snapshot(&s_con, &s_con.snap);
     if (!s_con.port->screen && !o->quiet && s_con.port->write_line != NULL) {
-        char line[256];
-        con_fmt_status_line(line, sizeof line - 6, &s_con.snap, con_dx(&s_con));
-        size_t n = strlen(line);
-        memcpy(line + n, " (end)", 7);
-        (void)s_con.port->write_line(line);     /* the console's last status line */
+        end_line();
     }
     con_close(&s_con);
 }
@@ -350,5 +357,8 @@ int run_frames(const run_platform_t *pf, const run_opts_t *o)
 int run_ins(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_word)
 {
     int st = run_start(pf, o, bit_word);
-    return st >= 0 ? st : run_frames(pf, o);
+    if (st == RUN_STOPPED) {
+        return run_bit_stopped(pf, o, bit_word);
+    }
+    return st == RUN_GO_ON ? run_frames(pf, o) : st;
 }

@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "bit.h"
 #include "dx.h"
 
 #define BOARD_CPU_HZ 25000000u
@@ -82,6 +83,9 @@ void board_uart0_rx_isr(void);       /* console_board.c */
 void board_uart1_rx_isr(void);       /* link_board.c: the link handler */
 void board_uart1_tx_isr(void);       /* link_board.c */
 
+/* report_board.c: initial BIT's report (bit.h), a line per failed test
+ * with what it saw, and the totals. */
+void board_print_bit_report(const bit_report_t *r);
 /* timer_board.c: true from port_timer_start until the last frame ran */
 bool board_frames_running(void);
 void board_irq_enable(unsigned irq, uint8_t prio);

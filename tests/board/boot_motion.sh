@@ -21,7 +21,7 @@ check "BIT_WORD 0x8000 (run, nothing failed)" grep -q "BIT_WORD 0x8000$" "$tmp/c
 check "the parameter file was read by semihosting" \
     grep -q "ALERT Parameter Initialization Complete" "$tmp/console"
 check "23438 frames run" grep -q "^executive: 23438 frames" "$tmp/console"
-check "no trace row lost" grep -q "trace dropped 0," "$tmp/console"
+check "no trace row lost" grep -Eq "trace dropped 0(,|$)" "$tmp/console"
 
 "$INS_HOST_DIR/ins" --virtual-time ${args/--trace-every/--trace $tmp/host.csv --trace-every} \
     >"$tmp/host.out" 2>&1

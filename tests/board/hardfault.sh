@@ -15,5 +15,5 @@ check "precise BusFault at 0x30000000 (CFSR 0x8200, BFAR), forced (HFSR bit 30)"
     grep -q 'CFSR 0x00008200 HFSR 0x40000000 MMFAR 0x00000000 BFAR 0x30000000' "$tmp/console"
 pc=$(sed -n 's/^\*\*\* pc \(0x[0-9a-f]*\) .*/\1/p' "$tmp/console")
 func=$(arm-none-eabi-addr2line -f -e "$INS_ELF" "$pc" 2>/dev/null | head -1)
-check "the stacked pc ($pc) is in main ($func)" test "$func" = main
+check "the stacked pc ($pc) is in the start-up's fault read (b_open: $func)" test "$func" = b_open
 finish

@@ -34,13 +34,35 @@ from collections import defaultdict
 # stdio's FILE operations, exit's stream walk, raise's handler (none is
 # installed: SIG_DFL, _exit).
 RULES = [
-    (r"^exec_frame$", r"^(ins_task_\w+|task_motion_ahead)$"),
-    (r"^board_systick_isr$", r"^board_frame$"),
-    (r"^(proto_\w+|make_due.*|start_enabling_step.*|start_next.*|send_ef.*|output_failed.*|"
-     r"on_rtr.*|output_done.*|start_transfer.*|start_input.*)$", r"^(build_message|send_word)$"),
-    (r"^(con_\w+|emit.*|add_alert.*|notice.*)$", r"^(uc_\w+|bd_\w+)$"),
+    (r"^exec_frame$", r"^ins_task_\w+$"),
+    (r"^board_systick_isr$", r"^run_frame$"),
+    (r"^(proto_\w+|make_due.*|start_enabling_\w+|start_next.*|send_ef.*|send\b.*|"
+     r"output_failed.*|on_rtr.*|output_done.*|start_transfer.*|start_message.*|start_input.*|"
+     r"measure_expiry.*|real_time_up.*|now_us.*|on_eom.*|on_sotm.*|accept_select.*)$",
+     r"^(build_message|send_word|clock_us)$"),
+    # the run (src/run.c) and the board's platform hooks (main_board.c):
+    # each call site its own hook
+    (r"^(run_printf.*|param_error.*|stats_\w+|open_console.*|run_start.*)$", r"^b_print$"),
+    (r"^(trace_rows.*)$", r"^b_trace$"),
+    (r"^(bg_pass.*)$", r"^b_step$"),
+    (r"^(run_loop.*)$", r"^(b_wait|b_step|b_trace)$"),
+    (r"^(run_frames.*)$", r"^(b_open|b_close|b_stats|b_print|b_wait|b_step|b_trace)$"),
+    (r"^(run_bit_stopped.*)$", r"^(b_print|b_wait|b_stats)$"),
+    (r"^(run_end.*)$", r"^b_trace$"),
+    (r"^(end_line.*)$", r"^uc_write_line$"),
+    # the commands and what they change in the application (cmd_app_t,
+    # ins.c): each handler its own operation
+    (r"^(cmd_turn.*)$", r"^app_turn$"),
+    (r"^(cmd_speed.*)$", r"^app_speed_change$"),
+    (r"^(cmd_enter.*)$", r"^app_commit$"),
+    (r"^(on_param_change.*)$", r"^app_set_course$"),
+    (r"^(reset_gyro.*)$", r"^app_reset_gyro$"),
+    (r"^(current_value.*|cmd_show.*)$", r"^app_value$"),
+    (r"^(cmd_execute.*)$", r"^app_(turn|speed_change|commit|reset_gyro|value)$"),
+    (r"^(con_\w+|emit.*|add_alert.*|notice.*|raise_dx_failures.*|next_alert.*|"
+     r"dx_write_out.*|reply.*)$", r"^(uc_\w+|bd_\w+)$"),
     (r"^(dx_\w+)$", r"^bd_\w+$"),
-    (r"^param_commit$", r"^on_param_change$"),
+    (r"^(param_commit|app_commit)$", r"^on_param_(change|reject)$"),
     (r"^(_printf_common|_printf_i|_printf_float)$", r"^(__ssputs_r|__sfputs_r)$"),
     (r"^(__sfvwrite_r|__sflush_r)$", r"^(__sread|__swrite|__sseek|__sclose)$"),
     (r"^(_fwalk|_fwalk_reent)$", r"^(_fflush_r|__sflush_r|_fclose_r|lflush)$"),
@@ -57,12 +79,11 @@ EXCLUDE = {
     "cmd_script_run": "the board loads no script (no --script; cmd_init loads an empty one), "
                       "so the frame's script runner executes nothing",
 }
-# Calls back into a function already on the chain that do not happen: a
-# failed DX write raises an alert (con.c dx_failed -> add_alert), whose DX
-# record no longer writes (the writer is in its error state) and so cannot
-# fail again; newlib's stdio initialization (__sinit -> __sfp -> __sinit)
-# runs once, guarded by its flag.
-NO_REENTRY = {"dx_failed", "__sinit.part.0"}
+# Calls back into a function already on the chain that do not happen:
+# newlib's stdio initialization (__sinit -> __sfp -> __sinit) runs once,
+# guarded by its flag. (con.c raises a DX failure's alert from a loop,
+# raise_dx_failures, not by recursion.)
+NO_REENTRY = {"__sinit.part.0"}
 # Calls that cannot happen below another: after dx_failed the writer is no
 # longer recording, so dx_record returns before formatting (dx.c).
 EXCLUDE_UNDER = {("dx_failed", "dx_format"): "dx_record returns at once when the writer is "
@@ -75,14 +96,14 @@ ISRS = [
     ("link (UART1 rx/tx, 0x40)", ["board_uart1_rx_isr", "board_uart1_tx_isr"]),
 ]
 # The phases of main (drivers/board/main_board.c): which of main's callees
-# run in each, and which interrupts are enabled then. Start-up: the console
-# UART only (the frame timer and the link open after start_ins returns);
-# initial BIT failed: the stopped console, no frame, no link; the run: the
-# rest of main, every interrupt.
+# run in each, and which interrupts are enabled then. Start-up (start_bit,
+# start): the console UART only (the frame timer and the link open in the
+# run); initial BIT failed (stopped): the stopped console, no frame, no
+# link; the run (run, and main's own): every interrupt.
 PHASES = [
-    ("start-up", r"^(start_bit|start_ins)$", ["console rx (UART0, 0x80)"]),
-    ("initial BIT failed", r"^bit_stopped$", ["console rx (UART0, 0x80)"]),
-    ("run", r"^(?!start_bit$|start_ins$|bit_stopped$)", [i[0] for i in ISRS]),
+    ("start-up", r"^(start_bit|start)$", ["console rx (UART0, 0x80)"]),
+    ("initial BIT failed", r"^stopped$", ["console rx (UART0, 0x80)"]),
+    ("run", r"^(?!start_bit$|start$|stopped$)", [i[0] for i in ISRS]),
 ]
 EXC_FRAME = 36          # 8 words stacked, and up to 4 bytes of alignment
 
