@@ -933,6 +933,26 @@ enum {
     ITEM_POS_STAGE          /* ... its stages, until done */
 };
 
+/* The velocity of N from its prepared trigonometry, and its integration
+ * step when the block before was N's predecessor. */
+static bool ahead_velocity(motion_t *m, uint64_t N)
+{
+    if (m->vel_n != N || m->vel_done != (VEL_TRIG_ROLL | VEL_TRIG_PITCH | VEL_TRIG_HEADING)) {
+        return false;
+    }
+    motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps, &m->vel_z_fps);
+    m->vel_done |= VEL_OUT;
+    const motion_state_t *s = &m->s;
+    if (s->vi_have_prev && m->vel_prev_n == N - MOTION_BLOCK_FRAMES) {
+        m->vi_n_from = s->vi_n_ft;
+        m->vi_e_from = s->vi_e_ft;
+        m->vi_n_next = s->vi_n_ft + (s->vel_n_prev + m->vel_n_fps) * 0.5 * MOTION_VEL_DT_S;
+        m->vi_e_next = s->vi_e_ft + (s->vel_e_prev + m->vel_e_fps) * 0.5 * MOTION_VEL_DT_S;
+        m->vel_done |= VEL_STEP;
+    }
+    return true;
+}
+
 /* One item; false if it had nothing to do (the next is taken at once) */
 static bool ahead_item(motion_t *m, int item, uint64_t n, uint64_t N)
 {
@@ -986,23 +1006,8 @@ static bool ahead_item(motion_t *m, int item, uint64_t n, uint64_t N)
         motion_sincos_deg(m->vel_in.heading_deg, &m->vel_tr.sa, &m->vel_tr.ca);
         m->vel_done |= VEL_TRIG_HEADING;
         return true;
-    case ITEM_VEL: {
-        if (m->vel_n != N || m->vel_done != (VEL_TRIG_ROLL | VEL_TRIG_PITCH | VEL_TRIG_HEADING)) {
-            return false;
-        }
-        motion_velocity_eval(&m->vel_in, &m->vel_tr, &m->vel_n_fps, &m->vel_e_fps,
-                             &m->vel_z_fps);
-        m->vel_done |= VEL_OUT;
-        const motion_state_t *s = &m->s;
-        if (s->vi_have_prev && m->vel_prev_n == N - MOTION_BLOCK_FRAMES) {
-            m->vi_n_from = s->vi_n_ft;
-            m->vi_e_from = s->vi_e_ft;
-            m->vi_n_next = s->vi_n_ft + (s->vel_n_prev + m->vel_n_fps) * 0.5 * MOTION_VEL_DT_S;
-            m->vi_e_next = s->vi_e_ft + (s->vel_e_prev + m->vel_e_fps) * 0.5 * MOTION_VEL_DT_S;
-            m->vel_done |= VEL_STEP;
-        }
-        return true;
-    }
+    case ITEM_VEL:
+        return ahead_velocity(m, N);
     case ITEM_POS_IN: {
         /* the next position frame, if it is in N's block */
         uint64_t p = n - n % MOTION_POS_FRAMES + MOTION_POS_OFFSET;

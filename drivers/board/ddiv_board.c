@@ -24,38 +24,11 @@ double __real___aeabi_ddiv(double a, double b);
 #define MANT 0x000fffffffffffffull
 #define IMPLICIT 0x0010000000000000ull
 
-double __wrap___aeabi_ddiv(double a, double b)
+/* The long division of algorithm D: floor(ma 2^52 / mb) (53 bits) and the
+ * remainder R scaled by 2^11, as V = mb 2^11 (see the comment at the call). */
+static inline __attribute__((always_inline)) uint64_t div_digits(uint64_t ma, uint64_t mb,
+                                                                 uint64_t *rem_out)
 {
-    uint64_t ua, ub;
-    memcpy(&ua, &a, sizeof ua);
-    memcpy(&ub, &b, sizeof ub);
-    uint32_t ea = (uint32_t)(ua >> 52) & 0x7ffu, eb = (uint32_t)(ub >> 52) & 0x7ffu;
-    if (ea - 1u >= 0x7feu || eb - 1u >= 0x7feu) {
-        return __real___aeabi_ddiv(a, b);   /* zero, subnormal, infinite, NaN */
-    }
-    uint64_t ma = (ua & MANT) | IMPLICIT, mb = (ub & MANT) | IMPLICIT;
-    int32_t e = (int32_t)ea - (int32_t)eb + 1023;
-    if (ma < mb) {
-        ma <<= 1;       /* ma / mb in [1, 2): the quotient has 53 bits */
-        e--;
-    }
-    if (e <= 0 || e >= 0x7fe) {
-        return __real___aeabi_ddiv(a, b);   /* subnormal or (near) overflow */
-    }
-    uint64_t sign = (ua ^ ub) & 0x8000000000000000ull;
-    if (mb == IMPLICIT) {
-        /* a power of two: the quotient is the dividend's significand */
-        uint64_t r = sign | ((uint64_t)e << 52) | (ma & MANT);
-        double q;
-        memcpy(&q, &r, sizeof q);
-        return q;
-    }
-    /* q = floor(ma 2^52 / mb), both scaled by 2^11 so that the divisor's
-     * top 16-bit digit has its top bit set (algorithm D's normalization):
-     * V = mb 2^11, U = ma 2^63. The partial remainder R (< V, 64 bits)
-     * starts as U's top 64 bits, ma / 2 (< V), and takes U's 4 lower
-     * digits, (ma & 1) 2^15 then zeros, one per step: R 2^16 + digit,
-     * minus qhat V, qhat estimated from the top two 16-bit digits. */
     uint64_t v64 = mb << 11;
     uint32_t vh = (uint32_t)(v64 >> 32), vl = (uint32_t)v64;
     uint32_t v3 = vh >> 16, v2 = vh & 0xffffu;
@@ -92,6 +65,45 @@ double __wrap___aeabi_ddiv(double a, double b)
         q = q << 16 | qhat;
         digit = 0;
     }
+    *rem_out = rem;
+    return q;
+}
+
+double __wrap___aeabi_ddiv(double a, double b)
+{
+    uint64_t ua, ub;
+    memcpy(&ua, &a, sizeof ua);
+    memcpy(&ub, &b, sizeof ub);
+    uint32_t ea = (uint32_t)(ua >> 52) & 0x7ffu, eb = (uint32_t)(ub >> 52) & 0x7ffu;
+    if (ea - 1u >= 0x7feu || eb - 1u >= 0x7feu) {
+        return __real___aeabi_ddiv(a, b);   /* zero, subnormal, infinite, NaN */
+    }
+    uint64_t ma = (ua & MANT) | IMPLICIT, mb = (ub & MANT) | IMPLICIT;
+    int32_t e = (int32_t)ea - (int32_t)eb + 1023;
+    if (ma < mb) {
+        ma <<= 1;       /* ma / mb in [1, 2): the quotient has 53 bits */
+        e--;
+    }
+    if (e <= 0 || e >= 0x7fe) {
+        return __real___aeabi_ddiv(a, b);   /* subnormal or (near) overflow */
+    }
+    uint64_t sign = (ua ^ ub) & 0x8000000000000000ull;
+    if (mb == IMPLICIT) {
+        /* a power of two: the quotient is the dividend's significand */
+        uint64_t r = sign | ((uint64_t)e << 52) | (ma & MANT);
+        double q;
+        memcpy(&q, &r, sizeof q);
+        return q;
+    }
+    /* q = floor(ma 2^52 / mb), both scaled by 2^11 so that the divisor's
+     * top 16-bit digit has its top bit set (algorithm D's normalization):
+     * V = mb 2^11, U = ma 2^63. The partial remainder R (< V, 64 bits)
+     * starts as U's top 64 bits, ma / 2 (< V), and takes U's 4 lower
+     * digits, (ma & 1) 2^15 then zeros, one per step: R 2^16 + digit,
+     * minus qhat V, qhat estimated from the top two 16-bit digits. */
+    uint64_t v64 = mb << 11;
+    uint64_t rem;
+    uint64_t q = div_digits(ma, mb, &rem);
     /* the remainder R (scaled by 2^11, as V): round to nearest, ties (which
      * division cannot produce, kept for the rule's sake) to even */
     uint64_t half = v64 - rem;
