@@ -2,8 +2,8 @@
  * (port_link.h): a pty, a FIFO pair, or nothing.
  *
  * Receive is interrupt driven: the descriptors are O_ASYNC, SIGIO is the
- * link interrupt, its body (posix_irq.h) reads everything available and
- * hands it to pio_rx_isr(). Transmit is non-blocking; a full peer returns 0.
+ * link interrupt, its body (posix_irq.h) reads what is available (up to a
+ * budget) and hands it to pio_rx_isr(). Transmit is non-blocking; a full peer returns 0.
  *
  * pty: the INS keeps the slave open itself, so a peer that closes and
  * reopens the slave finds the link as it left it (and the master never
@@ -45,16 +45,25 @@ static char s_link_path[512];         /* pty symlink we made */
 static char s_tx_path[512];
 static char s_desc[1200];
 
+/* At most this much per call: an EC that writes as fast as the INS reads
+ * would otherwise keep the handler (or the frame's service call) in this
+ * loop forever and starve the frames, as a TSan build under a burst did.
+ * What is left stays in the kernel's buffer (backpressure on the EC) and is
+ * read by the next SIGIO or by the next frame's port_link_service. */
+#define LINK_RX_BUDGET_BYTES 4096u
+
 static void rx_body(void)
 {
     uint8_t buf[512];
+    size_t taken = 0;
     if (s_rx_fd < 0) {
         return;
     }
-    for (;;) {
+    while (taken < LINK_RX_BUDGET_BYTES) {
         ssize_t n = read(s_rx_fd, buf, sizeof buf);
         if (n > 0) {
             pio_rx_isr(buf, (size_t)n);
+            taken += (size_t)n;
             continue;
         }
         if (n < 0 && errno == EINTR) {
