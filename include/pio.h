@@ -32,6 +32,10 @@ void pio_init(void);
 void pio_rx_isr(const uint8_t *bytes, size_t n);
 /* Queue one word and push what the link takes. Returns 0 or -ENOSPC. */
 int pio_tx_word(pio_kind_t kind, uint16_t word);
+/* The same with a wrong check byte (pio_frame_spoil_check): the peer loses
+ * this word alone. For the acceptance test. Returns 0, -EINVAL (the word's
+ * bytes do not allow it; nothing queued) or -ENOSPC. */
+int pio_tx_word_bad_check(pio_kind_t kind, uint16_t word);
 /* Push queued bytes to the link (also done by pio_tx_word). */
 void pio_tx_kick(void);
 uint32_t pio_tx_pending(void);

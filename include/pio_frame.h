@@ -35,6 +35,12 @@ typedef struct {
 
 /* out[0..3] = line code, bits 15..8, bits 7..0, check. */
 void pio_frame_encode(uint8_t out[PIO_FRAME_BYTES], pio_kind_t kind, uint16_t word);
+/* Give an encoded frame a wrong check byte such that a receiver whose
+ * decoder is empty discards exactly these four bytes and is empty again
+ * (the next frame decodes normally): the word alone is lost. Returns 0, or
+ * -1 (frame unchanged) when byte 1 or 2 is a line code, which would let the
+ * receiver join this frame's bytes to the next one. */
+int pio_frame_spoil_check(uint8_t f[PIO_FRAME_BYTES]);
 /* Check byte for the first three bytes. */
 uint8_t pio_frame_check(uint8_t b0, uint8_t b1, uint8_t b2);
 void pio_dec_init(pio_dec_t *d);

@@ -57,6 +57,9 @@ typedef struct {
     uint32_t tresp_rtr_n;
     uint32_t tresp_rtr_min_us, tresp_rtr_max_us;
     uint64_t tresp_rtr_sum_us;
+    /* words the acceptance test kept from the protocol (proto_test_t: a
+     * dropped link, a withheld answer); 0 unless an acceptance run armed it */
+    uint32_t test_withheld;
 } proto_counters_t;
 
 /* What the protocol needs from the rest of the INS. */
@@ -67,6 +70,11 @@ typedef struct {
     int (*build)(void *ctx, uint8_t type, msg_buf_t *out);
     /* Send one word (the word driver, pio.h). Returns 0 or negative. */
     int (*send)(void *ctx, pio_kind_t kind, uint16_t word);
+    /* Send one word in a frame with a bad check byte (the acceptance test,
+     * PROTO_TF_BAD_CHECK), or NULL. Returns 0, -EINVAL when the word's bytes
+     * would let the peer's resynchronisation take more than this frame
+     * (pio_frame_spoil_check), or another negative errno. */
+    int (*send_bad_check)(void *ctx, pio_kind_t kind, uint16_t word);
     /* Real time in microseconds (any context), or NULL: then nothing is
      * measured (virtual time, tests: results stay deterministic). */
     uint64_t (*now_us)(void *ctx);
@@ -89,5 +97,88 @@ proto_link_t proto_link_state(void);
 uint16_t proto_data_id(void);
 const proto_counters_t *proto_counters(void);
 const char *proto_link_name(proto_link_t s);
+
+/* ---- the acceptance test's interface (src/ectest.c, docs/ec-acceptance.md)
+ * Off by default: until the frame arms something, nothing here changes
+ * what the protocol does, and the cost is a test of a flag or two per word.
+ * The frame arms with proto_test_set() (which masks the handler itself); the
+ * handler only reads what the frame set so. Every arm is one-shot: the one
+ * transfer it names consumes it, and it clears itself (proto_test_get()
+ * shows what is still armed). */
+
+/* A fault carried by the first attempt of the next attitude transfer (its
+ * retransmission is the message as built), or by the next INS test message
+ * of enabling step 2 (PROTO_TF_BAD_TEST). */
+typedef enum {
+    PROTO_TF_NONE = 0,
+    PROTO_TF_BAD_TYPE,    /* header type 0x07 (no such type) */
+    PROTO_TF_BAD_COUNT,   /* header word count 15 with the 14 words */
+    PROTO_TF_BAD_FIRST,   /* word 2 0xAAAB instead of 0xAAAA */
+    PROTO_TF_BAD_LAST,    /* word N 0x5554 instead of 0x5555 */
+    PROTO_TF_BAD_CHECK,   /* a frame in the middle with a bad check byte: the EC loses that word */
+    PROTO_TF_RANGE,       /* ROLL = 90 deg, outside its valid range (3.2); valid as a message */
+    PROTO_TF_BAD_TEST,    /* the INS test message with word 6 0xFF01 (3.5) */
+    PROTO_TF_COUNT
+} proto_tfault_t;
+
+typedef struct {
+    uint8_t fault;      /* proto_tfault_t, for the transfer named above */
+    uint16_t deaf;      /* PIO_EF_RTR or PIO_EF_ACK: the EC's next one, answering the
+                         * first attempt of a periodic message, is ignored (T_RESP
+                         * runs out: the retransmission of 4.2) */
+    uint16_t no_rtr;    /* PIO_EF_SOM or PIO_EF_SOTM: the EC's next one is not answered */
+    uint16_t no_ack;    /* PIO_EF_SOM or PIO_EF_SOTM: the EOM of the EC's next transfer
+                         * so opened is not answered (the transfer is forgotten, no
+                         * ATTN1 follows) */
+    uint16_t attn1;     /* PIO_EF_SOM or PIO_EF_SOTM: the EOM of the EC's next transfer
+                         * so opened is answered with ATTN1 (the transfer abandoned) */
+    bool mute;          /* the link dropped: DOWN at once, and every word ignored
+                         * (nothing sent) until a SOTM the INS takes, which ends it */
+    bool observe;       /* record events for proto_test_take() */
+} proto_test_t;
+
+/* What the protocol did, time-tagged (the acceptance test's evidence). */
+typedef enum {
+    PROTO_EV_TX = 1,    /* the INS sent EF `word`; for the SOM/SOTM and EOM of its
+                         * output transfer: type, attempt, arg = the fault carried */
+    PROTO_EV_RX,        /* EF `word` from the EC (codes of section 2 only); arg = 1:
+                         * a test arm withheld it from the protocol */
+    PROTO_EV_IN_END,    /* an input transfer ended at its EOM: arg = proto_in_end_t,
+                         * alert = the alert of a NAK, type = header type, n = words,
+                         * word = word 3 (the select data's identification) */
+    PROTO_EV_OUT_END,   /* an output attempt ended: arg = proto_out_end_t; type, attempt */
+    PROTO_EV_LINK,      /* the link state changed to `word` (proto_link_t) */
+} proto_ev_t;
+
+typedef enum { PROTO_IN_ACK = 0, PROTO_IN_NAK, PROTO_IN_WITHHELD, PROTO_IN_ATTN1 } proto_in_end_t;
+typedef enum {
+    PROTO_OUT_ACK = 0, PROTO_OUT_NAK, PROTO_OUT_NO_RTR, PROTO_OUT_NO_ACK, PROTO_OUT_ABORTED
+} proto_out_end_t;
+
+typedef struct {
+    uint64_t t_us;      /* the clock hook (real time), or frame x 2560 without one */
+    uint32_t frame;     /* low 32 bits of the frame */
+    uint16_t word;
+    uint8_t ev;         /* proto_ev_t */
+    uint8_t type;
+    uint8_t arg;
+    uint8_t attempt;
+    uint8_t alert;
+    uint8_t n;
+} proto_event_t;
+
+#ifndef PROTO_TEST_EVENTS
+#define PROTO_TEST_EVENTS 512u      /* power of two */
+#endif
+#define PROTO_FRAME_US 2560u
+
+/* Frame context (both mask the handler themselves). Setting mute while it
+ * is off drops the link at once ("EC Communications Down", detail
+ * "ectest: link dropped"); observe off -> on empties the log. */
+void proto_test_set(const proto_test_t *t);
+void proto_test_get(proto_test_t *t);
+/* Frame context: take up to max recorded events, oldest first. *lost: the
+ * events that did not fit since the last call (the log is full). */
+unsigned proto_test_take(proto_event_t *out, unsigned max, uint32_t *lost);
 
 #endif

@@ -163,6 +163,12 @@ static int send_word(void *ctx, pio_kind_t kind, uint16_t word)
     return pio_tx_word(kind, word);
 }
 
+static int send_word_bad_check(void *ctx, pio_kind_t kind, uint16_t word)
+{
+    (void)ctx;
+    return pio_tx_word_bad_check(kind, word);
+}
+
 /* ---- what the commands change (cmd.h): the application owns it ---- */
 
 static int app_turn(motion_turn_dir_t dir, double rate_dps, double course_deg, uint64_t frame)
@@ -299,6 +305,7 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
 
     pio_init();
     proto_hooks_t hooks = {.build = build_message, .send = send_word,
+                           .send_bad_check = send_word_bad_check,
                            .now_us = cfg->real_time ? clock_us : NULL, .ctx = NULL};
     proto_init(&hooks);
     rtbit_init();

@@ -3,6 +3,7 @@
  * velocity, position, then message output; exec_init() checks it. */
 #include "ins.h"
 
+#include "ectest.h"
 #include "ins_tasks.h"
 
 /* Budgets are the host's, with a margin over the measured maxima
@@ -29,6 +30,9 @@ const exec_row_t ins_schedule[] = {
      * 16), which on the board would put the two heaviest loads in one frame */
     {"position",     ins_task_position,    508,   1, BUDGET(150)},
     {"msg_output",   ins_task_msg_output,    1,   0, BUDGET(300)},
+    /* the acceptance run of the EC (ins --ec-test), right after the
+     * message output it judges; returns at once when no run is armed */
+    {"ectest",       ectest_frame,           1,   0, BUDGET(100)},
     /* offset 200: even (never a position frame) and 8 mod 16 (never a
      * 16-frame row) */
     {"rtbit",        ins_task_rtbit,       384, 200, BUDGET(500)},

@@ -121,7 +121,7 @@ void pio_tx_kick(void)
     }
 }
 
-int pio_tx_word(pio_kind_t kind, uint16_t word)
+static int tx_frame(const uint8_t f[PIO_FRAME_BYTES])
 {
     if (PIO_TX_QUEUE_BYTES - (s_tx_head - s_tx_tail) < PIO_FRAME_BYTES) {
         pio_tx_kick();
@@ -130,8 +130,6 @@ int pio_tx_word(pio_kind_t kind, uint16_t word)
             return -ENOSPC;
         }
     }
-    uint8_t f[PIO_FRAME_BYTES];
-    pio_frame_encode(f, kind, word);
     for (unsigned i = 0; i < PIO_FRAME_BYTES; i++) {
         s_tx[(s_tx_head + i) & (PIO_TX_QUEUE_BYTES - 1u)] = f[i];
     }
@@ -142,6 +140,23 @@ int pio_tx_word(pio_kind_t kind, uint16_t word)
     }
     pio_tx_kick();
     return 0;
+}
+
+int pio_tx_word(pio_kind_t kind, uint16_t word)
+{
+    uint8_t f[PIO_FRAME_BYTES];
+    pio_frame_encode(f, kind, word);
+    return tx_frame(f);
+}
+
+int pio_tx_word_bad_check(pio_kind_t kind, uint16_t word)
+{
+    uint8_t f[PIO_FRAME_BYTES];
+    pio_frame_encode(f, kind, word);
+    if (pio_frame_spoil_check(f) != 0) {
+        return -EINVAL;
+    }
+    return tx_frame(f);
 }
 
 uint32_t pio_tx_pending(void)

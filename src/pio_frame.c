@@ -16,6 +16,24 @@ void pio_frame_encode(uint8_t out[PIO_FRAME_BYTES], pio_kind_t kind, uint16_t wo
     out[3] = pio_frame_check(out[0], out[1], out[2]);
 }
 
+static bool line_ok(uint8_t b);
+
+int pio_frame_spoil_check(uint8_t f[PIO_FRAME_BYTES])
+{
+    if (line_ok(f[1]) || line_ok(f[2])) {
+        return -1;
+    }
+    uint8_t good = pio_frame_check(f[0], f[1], f[2]);
+    for (uint8_t m = 0x01; m != 0; m = (uint8_t)(m << 1)) {
+        uint8_t bad = (uint8_t)(good ^ m);
+        if (!line_ok(bad)) {
+            f[3] = bad;
+            return 0;
+        }
+    }
+    return -1;
+}
+
 void pio_dec_init(pio_dec_t *d)
 {
     memset(d, 0, sizeof *d);

@@ -15,6 +15,7 @@
  * otherwise end a T_RESP in microseconds. */
 #include "proto.h"
 
+#include <errno.h>
 #include <string.h>
 
 #include "alert.h"
@@ -63,9 +64,23 @@ typedef struct {
     uint32_t drops_in_row;
 
     proto_counters_t c;
+
+    /* the acceptance test (proto.h): what the frame armed, the fault the
+     * open output attempt carries, the frame of the latest call (the time
+     * tag of events without a clock) */
+    proto_test_t t;
+    uint8_t out_fault;
+    uint64_t now_frame;
 } proto_t;
 
 static proto_t P;
+
+/* the acceptance test's event log: written by the handler and the frame
+ * (both masked), taken by the frame under port_crit */
+_Static_assert((PROTO_TEST_EVENTS & (PROTO_TEST_EVENTS - 1u)) == 0 && PROTO_TEST_EVENTS > 0,
+               "PROTO_TEST_EVENTS must be a power of two");
+static proto_event_t s_ev[PROTO_TEST_EVENTS];
+static uint32_t s_ev_head, s_ev_tail, s_ev_lost;
 
 const char *proto_link_name(proto_link_t s)
 {
@@ -83,6 +98,7 @@ void proto_init(const proto_hooks_t *hooks)
     memset(&P, 0, sizeof P);
     P.h = *hooks;
     P.link = PROTO_DOWN;
+    s_ev_head = s_ev_tail = s_ev_lost = 0;
 }
 
 /* The accessors mask the handler themselves (nestable), so that the frame
@@ -108,6 +124,54 @@ const proto_counters_t *proto_counters(void)
     return &P.c;
 }
 
+/* ---- the acceptance test's events ---- */
+
+static uint64_t now_us(void)
+{
+    return P.h.now_us != NULL ? P.h.now_us(P.h.ctx) : 0u;
+}
+
+static void tev(uint8_t ev, uint16_t word, uint8_t type, uint8_t arg, uint8_t attempt)
+{
+    if (!P.t.observe) {
+        return;
+    }
+    if (s_ev_head - s_ev_tail >= PROTO_TEST_EVENTS) {
+        s_ev_lost++;
+        return;
+    }
+    proto_event_t *e = &s_ev[s_ev_head & (PROTO_TEST_EVENTS - 1u)];
+    e->t_us = P.h.now_us != NULL ? now_us() : P.now_frame * PROTO_FRAME_US;
+    e->frame = (uint32_t)P.now_frame;
+    e->word = word;
+    e->ev = ev;
+    e->type = type;
+    e->arg = arg;
+    e->attempt = attempt;
+    e->alert = 0;
+    e->n = 0;
+    s_ev_head++;
+}
+
+/* the last event recorded (to add the details of an IN_END), or NULL */
+static proto_event_t *tev_last(void)
+{
+    if (!P.t.observe || s_ev_head == s_ev_tail) {
+        return NULL;
+    }
+    return &s_ev[(s_ev_head - 1u) & (PROTO_TEST_EVENTS - 1u)];
+}
+
+static uint8_t out_type(void)
+{
+    return (uint8_t)(P.out_msg.w[0] >> 8);
+}
+
+static void tev_out_end(proto_out_end_t how)
+{
+    tev(PROTO_EV_OUT_END, 0, out_type(), (uint8_t)how, (uint8_t)P.out_attempt);
+}
+
 /* ---- sending ---- */
 
 static void send(pio_kind_t kind, uint16_t word)
@@ -119,9 +183,10 @@ static void send(pio_kind_t kind, uint16_t word)
     }
 }
 
-static void send_ef(uint16_t ef)
+static void send_ef_ev(uint16_t ef, uint8_t type, uint8_t arg, uint8_t attempt)
 {
     send(PIO_EF, ef);
+    tev(PROTO_EV_TX, ef, type, arg, attempt);
     if (ef == PIO_EF_NAK) {
         P.c.naks_sent++;
     } else if (ef == PIO_EF_ACK) {
@@ -129,6 +194,11 @@ static void send_ef(uint16_t ef)
     } else if (ef == PIO_EF_ATTN1) {
         P.c.attn1_sent++;
     }
+}
+
+static void send_ef(uint16_t ef)
+{
+    send_ef_ev(ef, 0, 0, 0);
 }
 
 /* deadline of a T_RESP started now, in frame `frame`: see the file comment */
@@ -145,6 +215,7 @@ static void set_link(proto_link_t s)
         return;
     }
     P.link = s;
+    tev(PROTO_EV_LINK, (uint16_t)s, 0, 0, 0);
     evt_dx(DX_EV_COMMS, NULL, proto_link_name(s));
 }
 
@@ -160,6 +231,7 @@ static void clear_output_queue(void)
 static void abort_output(void)
 {
     if (P.out != OUT_IDLE) {
+        tev_out_end(PROTO_OUT_ABORTED);
         P.c.aborted++;
         P.out = OUT_IDLE;
     }
@@ -198,14 +270,10 @@ static void disable(const char *cause)
 
 /* ---- output machine ---- */
 
-static uint64_t now_us(void)
-{
-    return P.h.now_us != NULL ? P.h.now_us(P.h.ctx) : 0u;
-}
-
 static void start_transfer(uint64_t frame)
 {
-    send_ef(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM);
+    send_ef_ev(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM, out_type(),
+               P.out_attempt == 0 ? P.out_fault : 0, (uint8_t)P.out_attempt);
     P.out_t0_us = now_us();
     P.out = OUT_WAIT_RTR;
     P.out_deadline = deadline(frame);
@@ -247,6 +315,15 @@ static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
     P.out_msg = *m;
     P.out_test = test;
     P.out_attempt = 0;
+    /* an armed fault goes with the first attempt of the transfer it names */
+    P.out_fault = PROTO_TF_NONE;
+    uint8_t type = out_type();
+    if (P.t.fault == PROTO_TF_BAD_TEST ? test
+                                       : (P.t.fault != PROTO_TF_NONE && !test &&
+                                          type == MSG_TYPE_ATTITUDE && P.en == EN_NONE)) {
+        P.out_fault = P.t.fault;
+        P.t.fault = PROTO_TF_NONE;
+    }
     start_transfer(frame);
 }
 
@@ -289,6 +366,7 @@ static void start_enabling_ts(uint64_t frame)
 static void output_done(uint64_t frame)
 {
     uint8_t type = (uint8_t)(P.out_msg.w[0] >> 8);
+    tev_out_end(PROTO_OUT_ACK);
     P.c.acks_received++;
     P.c.msgs_sent[type & 7u]++;
     P.out = OUT_IDLE;
@@ -334,16 +412,64 @@ static void output_failed(uint64_t frame)
     start_next(frame);
 }
 
+/* The i-th of n words as the acceptance test's fault f has it (proto.h). */
+static uint16_t faulted_word(uint8_t f, unsigned i, unsigned n, uint16_t w)
+{
+    switch (f) {
+    case PROTO_TF_BAD_TYPE:
+        return i == 0 ? (uint16_t)(0x0700u | (w & 0x00FFu)) : w;
+    case PROTO_TF_BAD_COUNT:
+        return i == 0 ? (uint16_t)((w & 0xFF00u) | ((w + 1u) & 0x00FFu)) : w;
+    case PROTO_TF_BAD_FIRST:
+        return i == 1 ? (uint16_t)(w ^ 0x0001u) : w;
+    case PROTO_TF_BAD_LAST:
+        return i + 1u == n ? (uint16_t)(w ^ 0x0001u) : w;
+    case PROTO_TF_RANGE:
+        return i + 1u == msg_field(MSG_F_ROLL)->word ? (uint16_t)msg_encode(MSG_ENC_BAM16S, 90.0)
+                                                      : w;
+    case PROTO_TF_BAD_TEST:
+        return i == 5 ? (uint16_t)(w ^ 0x0001u) : w;
+    default:
+        return w;
+    }
+}
+
 static void on_rtr(uint64_t frame)
 {
     if (P.out != OUT_WAIT_RTR) {
         P.c.protocol_errors++;
         return;
     }
-    for (unsigned i = 0; i < P.out_msg.n; i++) {
-        send(PIO_DATA, P.out_msg.w[i]);
+    uint8_t f = P.out_attempt == 0 ? P.out_fault : PROTO_TF_NONE;
+    unsigned n = P.out_msg.n;
+    /* a bad check byte: on the first word from the middle on whose bytes
+     * the peer's resynchronisation loses that frame alone */
+    bool spoil = f == PROTO_TF_BAD_CHECK && P.h.send_bad_check != NULL;
+    uint8_t carried = f;
+    if (f == PROTO_TF_BAD_CHECK && !spoil) {
+        carried = PROTO_TF_NONE;
     }
-    send_ef(PIO_EF_EOM);
+    for (unsigned i = 0; i < n; i++) {
+        uint16_t w = faulted_word(f, i, n, P.out_msg.w[i]);
+        if (spoil && i >= n / 2u && i + 1u < n) {
+            int rc = P.h.send_bad_check(P.h.ctx, PIO_DATA, w);
+            if (rc == 0) {
+                P.c.words_sent++;
+                spoil = false;
+                continue;
+            }
+            if (rc != -EINVAL) {
+                P.c.tx_overflow++;
+                spoil = false;
+                continue;
+            }
+        }
+        send(PIO_DATA, w);
+    }
+    if (spoil) {
+        carried = PROTO_TF_NONE;    /* no word of this message could carry it */
+    }
+    send_ef_ev(PIO_EF_EOM, out_type(), carried, (uint8_t)P.out_attempt);
     P.out_t0_us = now_us();
     P.out = OUT_WAIT_ACK;
     P.out_deadline = deadline(frame);
@@ -415,6 +541,18 @@ static void accept_select(uint16_t id)
     evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
 }
 
+/* The acceptance test's record of an input transfer's end (proto.h). */
+static void tev_in_end(proto_in_end_t how, int alert)
+{
+    tev(PROTO_EV_IN_END, P.in_n >= 3 ? P.in_w[2] : 0, P.in_n >= 1 ? (uint8_t)(P.in_w[0] >> 8) : 0,
+        (uint8_t)how, 0);
+    proto_event_t *e = tev_last();
+    if (e != NULL && e->ev == PROTO_EV_IN_END) {
+        e->alert = (uint8_t)alert;
+        e->n = (uint8_t)(P.in_n > 255u ? 255u : P.in_n);
+    }
+}
+
 static void on_eom(uint64_t frame)
 {
     if (P.in != IN_RECEIVING) {
@@ -422,12 +560,29 @@ static void on_eom(uint64_t frame)
         return;
     }
     P.in = IN_IDLE;
+    if (P.t.no_ack != 0 && P.t.no_ack == P.in_ef) {
+        /* the acceptance test: the EOM goes unanswered, the transfer forgotten */
+        P.t.no_ack = 0;
+        P.c.test_withheld++;
+        tev_in_end(PROTO_IN_WITHHELD, 0);
+        return;
+    }
+    if (P.t.attn1 != 0 && P.t.attn1 == P.in_ef) {
+        /* the acceptance test: the transfer abandoned, as on a T_RESP expiry */
+        P.t.attn1 = 0;
+        tev_in_end(PROTO_IN_ATTN1, 0);
+        send_ef(PIO_EF_ATTN1);
+        return;
+    }
     int bad = validate();
     if (bad != 0) {
+        tev_in_end(PROTO_IN_NAK, bad);
         send_ef(PIO_EF_NAK);
         evt_alert((alert_id_t)bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
         return;
     }
+    /* a select that comes too late is NAKed below: its record says so */
+    tev_in_end(P.in_ef != PIO_EF_SOTM && P.link != PROTO_ENABLED ? PROTO_IN_NAK : PROTO_IN_ACK, 0);
     if (P.in_ef == PIO_EF_SOTM) {
         send_ef(PIO_EF_ACK);
         P.c.msgs_received[MSG_TYPE_TEST]++;
@@ -462,6 +617,7 @@ static void on_attn1(void)
     P.in = IN_IDLE;
     bool enabling = P.en != EN_NONE;
     if (P.out != OUT_IDLE) {
+        tev_out_end(PROTO_OUT_ABORTED);
         P.c.aborted++;
         P.out = OUT_IDLE;
     }
@@ -471,9 +627,55 @@ static void on_attn1(void)
     }
 }
 
+/* The acceptance test keeps this word from the protocol (proto.h). */
+static bool test_withholds(pio_kind_t kind, uint16_t word)
+{
+    if (kind == PIO_DATA) {
+        return P.t.mute;
+    }
+    if ((word == PIO_EF_SOM || word == PIO_EF_SOTM) && P.t.no_rtr == word) {
+        P.t.no_rtr = 0;
+        return true;
+    }
+    if (P.t.mute) {
+        if (word != PIO_EF_SOTM) {
+            return true;
+        }
+        P.t.mute = false;       /* the EC starts over: the link is back */
+        return false;
+    }
+    /* the first attempt of a periodic message (not enabling) */
+    bool periodic = !P.out_test && P.en == EN_NONE && P.out_attempt == 0;
+    if (P.t.deaf != 0 && P.t.deaf == word && periodic &&
+        ((word == PIO_EF_RTR && P.out == OUT_WAIT_RTR) ||
+         (word == PIO_EF_ACK && P.out == OUT_WAIT_ACK))) {
+        P.t.deaf = 0;
+        return true;
+    }
+    return false;
+}
+
+static bool known_ef(uint16_t word)
+{
+    return pio_ef_name(word) != NULL;
+}
+
 void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
 {
     P.c.words_received++;
+    P.now_frame = frame;
+    if (P.t.mute || P.t.no_rtr != 0 || P.t.deaf != 0) {
+        bool withheld = test_withholds(kind, word);
+        if (kind == PIO_EF && known_ef(word)) {
+            tev(PROTO_EV_RX, word, 0, withheld ? 1u : 0u, 0);
+        }
+        if (withheld) {
+            P.c.test_withheld++;
+            return;
+        }
+    } else if (kind == PIO_EF && known_ef(word)) {
+        tev(PROTO_EV_RX, word, 0, 0, 0);
+    }
     if (kind == PIO_DATA) {
         if (P.link == PROTO_DISABLED) {
             P.c.ignored++;
@@ -525,6 +727,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         break;
     case PIO_EF_NAK:
         if (P.out != OUT_IDLE) {
+            tev_out_end(PROTO_OUT_NAK);
             P.c.naks_received++;
             evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
             output_failed(frame);
@@ -570,6 +773,7 @@ static void make_due(int slot, uint64_t frame)
 
 void proto_timers(uint64_t frame)
 {
+    P.now_frame = frame;
     if (P.in == IN_RECEIVING && frame >= P.in_deadline && real_time_up(P.in_t0_us)) {
         P.in = IN_IDLE;
         P.c.timeouts++;
@@ -582,12 +786,14 @@ void proto_timers(uint64_t frame)
         measure_expiry(took, sizeof took);
         evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
                   took[0] != '\0' ? took : NULL);
+        tev_out_end(P.out == OUT_WAIT_RTR ? PROTO_OUT_NO_RTR : PROTO_OUT_NO_ACK);
         output_failed(frame);
     }
 }
 
 void proto_frame(uint64_t frame)
 {
+    P.now_frame = frame;
     if (P.en == EN_TS_DUE && P.out == OUT_IDLE) {
         start_enabling_ts(frame);
     }
@@ -619,4 +825,47 @@ void proto_request_time_status(void)
         P.ts_request = true;
     }
     port_crit_exit(c);
+}
+
+/* ---- the acceptance test (proto.h) ---- */
+
+void proto_test_set(const proto_test_t *t)
+{
+    port_crit_t c = port_crit_enter();
+    bool drop = t->mute && !P.t.mute;
+    if (t->observe && !P.t.observe) {
+        s_ev_head = s_ev_tail = s_ev_lost = 0;
+    }
+    P.t = *t;
+    if (P.t.fault >= PROTO_TF_COUNT) {
+        P.t.fault = PROTO_TF_NONE;
+    }
+    if (drop) {
+        P.in = IN_IDLE;
+        go_down("ectest: link dropped");
+    }
+    port_crit_exit(c);
+}
+
+void proto_test_get(proto_test_t *t)
+{
+    port_crit_t c = port_crit_enter();
+    *t = P.t;
+    port_crit_exit(c);
+}
+
+unsigned proto_test_take(proto_event_t *out, unsigned max, uint32_t *lost)
+{
+    port_crit_t c = port_crit_enter();
+    unsigned k = 0;
+    while (k < max && s_ev_tail != s_ev_head) {
+        out[k++] = s_ev[s_ev_tail & (PROTO_TEST_EVENTS - 1u)];
+        s_ev_tail++;
+    }
+    if (lost != NULL) {
+        *lost = s_ev_lost;
+    }
+    s_ev_lost = 0;
+    port_crit_exit(c);
+    return k;
 }

@@ -24,6 +24,7 @@
 #include "con.h"
 #include "con_screen.h"
 #include "dx_posix.h"
+#include "ectest_posix.h"
 #include "evt.h"
 #include "exec.h"
 #include "ins.h"
@@ -84,9 +85,13 @@ static void usage(FILE *f)
         "                        or stdout is not a terminal)\n"
         "  --script FILE         timed commands, one '@<sim seconds> <command>' a line\n"
         "  --dx-dir DIR          directory of DX files (default: the working directory)\n"
+        "  --ec-test list|all|NAME,NAME  acceptance run of the EC (docs/ec-acceptance.md)\n"
+        "  --junit FILE          its JUnit XML report\n"
+        "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
+        "  --ec-period S         length of the periods case (default 60)\n"
         "  --help                this text\n"
         "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
-        "1 other errors\n");
+        "1 other errors (with --ec-test: 1 also when a case did not pass)\n");
 }
 
 static int parse_opts(int argc, char **argv, opts_t *o)
@@ -109,6 +114,10 @@ static int parse_opts(int argc, char **argv, opts_t *o)
         {"headless", no_argument, NULL, 'H'},
         {"script", required_argument, NULL, 'S'},
         {"dx-dir", required_argument, NULL, 'D'},
+        {"ec-test", required_argument, NULL, 'E'},
+        {"junit", required_argument, NULL, 'E'},
+        {"ec-wait", required_argument, NULL, 'E'},
+        {"ec-period", required_argument, NULL, 'E'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
@@ -117,9 +126,9 @@ static int parse_opts(int argc, char **argv, opts_t *o)
     o->trace_every = 384;
     o->link = "none";
     o->dx_dir = ".";
-    int c;
+    int c, li = 0;
     char *end;
-    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
         switch (c) {
         case 's':
             o->sea_state = (int)strtol(optarg, &end, 10);
@@ -168,6 +177,11 @@ static int parse_opts(int argc, char **argv, opts_t *o)
         case 'H': o->headless = 1; break;
         case 'S': o->script = optarg; break;
         case 'D': o->dx_dir = optarg; break;
+        case 'E':
+            if (ectest_posix_option(lo[li].name, optarg) != 0) {
+                return -1;
+            }
+            break;
         case 'h': usage(stdout); exit(0);
         default: return -1;
         }
@@ -180,7 +194,7 @@ static int parse_opts(int argc, char **argv, opts_t *o)
         fprintf(stderr, "ins: --virtual-time needs --duration\n");
         return -1;
     }
-    return 0;
+    return ectest_posix_check(o->link, o->virtual_time != 0);
 }
 
 static char *read_file(const char *path, size_t *len, size_t max)
@@ -267,6 +281,11 @@ static void bg_step(bg_t *bg)
     con_step(&bg->con, now);
     port_link_poll();
     fflush(stdout);
+}
+
+static void ectest_say(void *ctx, const char *line)
+{
+    bg_warn(ctx, line);
 }
 
 static void print_stats(void)
@@ -408,6 +427,10 @@ int main(int argc, char **argv)
     if (parse_opts(argc, argv, &o) != 0) {
         usage(stderr);
         return EXIT_USAGE;
+    }
+    if (ectest_posix_listing()) {
+        ectest_posix_list(stdout);
+        return 0;
     }
 
     ins_config_t cfg;
@@ -575,7 +598,10 @@ int main(int argc, char **argv)
         .ctx = NULL,
     };
     uint64_t wall0 = port_clock_ns();
-    rc = port_timer_start(&tc);
+    rc = ectest_posix_begin();
+    if (rc == 0) {
+        rc = port_timer_start(&tc);
+    }
     if (rc != 0) {
         con_close(&bg.con);
         fprintf(stderr, "ins: frame timer: %s\n", strerror(-rc));
@@ -588,7 +614,8 @@ int main(int argc, char **argv)
     struct timespec tick = {0, 5000000};   /* background period: 5 ms */
     while (!port_timer_done()) {
         bg_step(&bg);
-        if (con_quit_requested(&bg.con) || posix_stop_requested()) {
+        if (con_quit_requested(&bg.con) || posix_stop_requested() ||
+            ectest_posix_poll(ectest_say, &bg)) {
             port_timer_stop();
         }
         int sig = sigtimedwait(&winch, NULL, &tick);
@@ -646,6 +673,9 @@ int main(int argc, char **argv)
                 (unsigned long long)dxw->records, (unsigned long long)dxw->lost,
                 dxw->state == DX_STATE_ERROR ? ", error: " : "",
                 dxw->state == DX_STATE_ERROR ? dx_strerror(dxw->err) : "");
+    }
+    if (ectest_posix_finish(stdout, port_link_describe()) != 0) {
+        exit_code = 1;
     }
     if (o.script != NULL && cmd_script_done() < cmd_script_lines()) {
         fprintf(stderr, "ins: script: %u of %u lines not run (after the end of the run)\n",

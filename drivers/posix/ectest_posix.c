@@ -1,0 +1,197 @@
+/* ectest_posix.c - see ectest_posix.h. */
+#include "ectest_posix.h"
+
+#include <errno.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ectest.h"
+#include "port_clock.h"
+
+#define EC_WAIT_DEFAULT_S 30u
+#define EC_PERIOD_DEFAULT_S 60u     /* interface.md 4.5, the issue: 60 s */
+
+static struct {
+    const char *spec;
+    const char *junit;
+    uint32_t wait_s, period_s;
+    uint32_t mask;
+    bool list;
+    unsigned reported;      /* cases whose progress line was printed */
+    uint32_t prompt_seq;
+} E = {NULL, NULL, EC_WAIT_DEFAULT_S, EC_PERIOD_DEFAULT_S, 0, false, 0, 0};
+
+static int seconds(const char *opt, const char *arg, uint32_t lo, uint32_t hi, uint32_t *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long v = strtoul(arg, &end, 10);
+    if (arg[0] == '\0' || arg[0] == '-' || *end != '\0' || errno != 0 || v < lo || v > hi) {
+        fprintf(stderr, "ins: --%s wants whole seconds, %u to %u\n", opt, lo, hi);
+        return -1;
+    }
+    *out = (uint32_t)v;
+    return 0;
+}
+
+int ectest_posix_option(const char *name, const char *arg)
+{
+    if (strcmp(name, "ec-test") == 0) {
+        if (strcmp(arg, "list") == 0) {
+            E.list = true;
+            return 0;
+        }
+        char bad[64];
+        if (ectest_parse(arg, &E.mask, bad, sizeof bad) != 0) {
+            fprintf(stderr, "ins: --ec-test: no case '%s' (list, all, or names from "
+                    "--ec-test list, comma separated)\n", bad);
+            return -1;
+        }
+        E.spec = arg;
+        return 0;
+    }
+    if (strcmp(name, "junit") == 0) {
+        E.junit = arg;
+        return 0;
+    }
+    if (strcmp(name, "ec-wait") == 0) {
+        return seconds(name, arg, 1, 86400, &E.wait_s);
+    }
+    if (strcmp(name, "ec-period") == 0) {
+        return seconds(name, arg, 1, 3600, &E.period_s);
+    }
+    fprintf(stderr, "ins: unknown option --%s\n", name);
+    return -1;
+}
+
+bool ectest_posix_listing(void)
+{
+    return E.list;
+}
+
+static int file_sink(void *ctx, const char *s, size_t n)
+{
+    return fwrite(s, 1, n, (FILE *)ctx) == n ? 0 : -EIO;
+}
+
+void ectest_posix_list(FILE *f)
+{
+    (void)ectest_write_list(file_sink, f);
+}
+
+bool ectest_posix_on(void)
+{
+    return E.spec != NULL;
+}
+
+int ectest_posix_check(const char *link, bool virtual_time)
+{
+    if (!ectest_posix_on()) {
+        if (E.junit != NULL) {
+            fprintf(stderr, "ins: --junit goes with --ec-test\n");
+            return -1;
+        }
+        return 0;
+    }
+    if (virtual_time) {
+        fprintf(stderr, "ins: --ec-test runs in real time (the EC is a real program): "
+                "not with --virtual-time\n");
+        return -1;
+    }
+    if (link == NULL || strcmp(link, "none") == 0) {
+        fprintf(stderr, "ins: --ec-test needs the EC's link: --link pty:PATH or fifo:DIR\n");
+        return -1;
+    }
+    return 0;
+}
+
+static uint64_t clock_us(void *ctx)
+{
+    (void)ctx;
+    return port_clock_ns() / 1000u;
+}
+
+int ectest_posix_begin(void)
+{
+    if (!ectest_posix_on()) {
+        return 0;
+    }
+    ectest_cfg_t cfg = {
+        .cases = E.mask,
+        .ec_wait_s = E.wait_s,
+        .period_s = E.period_s,
+        .now_us = clock_us,
+        .ctx = NULL,
+    };
+    return ectest_start(&cfg);
+}
+
+static void report_new(void (*say)(void *ctx, const char *line), void *ctx, unsigned upto)
+{
+    for (; E.reported < upto && E.reported < ectest_count(); E.reported++) {
+        const ectest_result_t *r = ectest_result(E.reported);
+        if (r->verdict == ECTEST_NOT_RUN) {
+            continue;
+        }
+        char line[400];
+        snprintf(line, sizeof line, "ectest: %s %s (%.3f s): %s",
+                 r->verdict == ECTEST_PASS ? "PASS" : r->verdict == ECTEST_FAIL ? "FAIL" : "ERROR",
+                 ectest_case(E.reported)->name, (double)(r->t_end_us - r->t_start_us) / 1e6,
+                 r->message);
+        say(ctx, line);
+    }
+}
+
+bool ectest_posix_poll(void (*say)(void *ctx, const char *line), void *ctx)
+{
+    if (!ectest_posix_on()) {
+        return false;
+    }
+    report_new(say, ctx, ectest_finished());
+    uint32_t seq;
+    const char *p = ectest_prompt(&seq);
+    if (seq != E.prompt_seq) {
+        E.prompt_seq = seq;
+        if (p != NULL) {
+            char line[300];
+            snprintf(line, sizeof line, "ectest: %s", p);
+            say(ctx, line);
+        }
+    }
+    return ectest_done();
+}
+
+int ectest_posix_finish(FILE *f, const char *link_desc)
+{
+    if (!ectest_posix_on()) {
+        return 0;
+    }
+    ectest_abandon();   /* a run stopped early: what was left is not finished */
+    int rc = 0;
+    if (E.junit != NULL) {
+        char tmp[4096];
+        snprintf(tmp, sizeof tmp, "%s.tmp", E.junit);
+        FILE *j = fopen(tmp, "w");
+        if (j == NULL) {
+            fprintf(stderr, "ins: --junit %s: %s\n", tmp, strerror(errno));
+            rc = 1;
+        } else {
+            int wr = ectest_write_junit(file_sink, j, link_desc);
+            if (fclose(j) != 0 || wr != 0 || rename(tmp, E.junit) != 0) {
+                fprintf(stderr, "ins: --junit %s: write error\n", E.junit);
+                remove(tmp);
+                rc = 1;
+            }
+        }
+    }
+    fprintf(f, "--- EC acceptance (interface.md; docs/ec-acceptance.md) ---\n");
+    (void)ectest_write_summary(file_sink, f);
+    unsigned run, failed, errors;
+    ectest_totals(&run, &failed, &errors);
+    if (E.junit != NULL && rc == 0) {
+        fprintf(f, "JUnit report: %s\n", E.junit);
+    }
+    fflush(f);
+    return rc != 0 || failed != 0 || errors != 0 || run == 0 ? 1 : 0;
+}

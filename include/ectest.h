@@ -1,0 +1,105 @@
+/* ectest.h - the INS as a test instrument: an acceptance run of the external
+ * computer (EC) against interface.md, case by case (docs/ec-acceptance.md).
+ *
+ * The run is a state machine in the frame context (the schedule row
+ * `ectest`, after `msg_output`): it arms one-shot faults and withheld
+ * answers through the protocol's test interface (proto.h, proto_test_*),
+ * reads the protocol's time-tagged events, and judges what the EC did.
+ * It never formats with stdio and never blocks. The background reads the
+ * results: a case's result is final once ectest_finished() counts it
+ * (release/acquire), and everything is final once ectest_done() is true;
+ * the report (JUnit XML, the summary table) is written from there
+ * (ectest_report.c). Off unless ectest_start() was called. */
+#ifndef ECTEST_H
+#define ECTEST_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#define ECTEST_T_RESP_US 10240u      /* interface.md 4: T_RESP */
+/* An EC's own timer runs on its clock; the INS sees its words with the
+ * host's delivery jitter: "not sooner than T_RESP" allows this much. */
+#define ECTEST_TIMER_TOL_US 1000u
+#define ECTEST_MAX_CASES 32u
+#define ECTEST_MSG_LEN 240u
+#define ECTEST_TEXT_LEN 3072u
+
+typedef enum {
+    ECTEST_NOT_RUN = 0,
+    ECTEST_PASS,
+    ECTEST_FAIL,        /* the EC did not do what the clause asks */
+    ECTEST_ERROR,       /* the case could not judge (events lost, a fault not applied,
+                         * the run stopped before it ended) */
+} ectest_verdict_t;
+
+typedef struct {
+    const char *name;
+    const char *clause;     /* "interface.md 4.4" */
+    const char *title;      /* what it checks, one line */
+    const char *assumes;    /* what it assumes where interface.md is silent, or NULL */
+} ectest_case_t;
+
+typedef struct {
+    uint8_t verdict;        /* ectest_verdict_t */
+    uint64_t t_start_us;    /* since the run started */
+    uint64_t t_end_us;
+    char message[ECTEST_MSG_LEN];    /* one line: the verdict's reason */
+    char evidence[ECTEST_TEXT_LEN];  /* what was sent, what came back, with time tags */
+    char figures[ECTEST_TEXT_LEN];   /* measurements (JUnit system-out) */
+} ectest_result_t;
+
+typedef struct {
+    uint32_t cases;         /* bit i: case i runs (ectest_parse) */
+    uint32_t ec_wait_s;     /* how long to wait for the EC to enable the link */
+    uint32_t period_s;      /* length of the `periods` case (interface.md 4.5: 60) */
+    /* real time in microseconds, or NULL: frame time (virtual time, tests) */
+    uint64_t (*now_us)(void *ctx);
+    void *ctx;
+} ectest_cfg_t;
+
+#define ECTEST_E_NAME (-5001)   /* ectest_parse: an unknown case name */
+
+/* The cases, in the order they run. */
+unsigned ectest_count(void);
+const ectest_case_t *ectest_case(unsigned i);
+/* Index of the case of this name, or -1. */
+int ectest_find(const char *name, size_t len);
+/* "all" or "NAME,NAME,...": the mask of cases. Returns 0, or ECTEST_E_NAME
+ * with the offending name copied to bad (cap bytes). */
+int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap);
+
+/* Arm a run (before the frames start). Returns 0 or -EINVAL. */
+int ectest_start(const ectest_cfg_t *cfg);
+bool ectest_active(void);
+/* The schedule row (frame context, every frame; nothing when not active). */
+void ectest_frame(uint64_t frame);
+
+/* ---- background ---- */
+bool ectest_done(void);
+/* Cases whose results are final, counted in run order over the whole table
+ * (a case not selected counts as soon as its turn has passed). */
+unsigned ectest_finished(void);
+/* Result of case i: final once i < ectest_finished() (or after the frames
+ * stopped). */
+const ectest_result_t *ectest_result(unsigned i);
+/* What the run waits for now (a prompt for the operator of a real EC), or
+ * NULL; *seq changes whenever the prompt does. */
+const char *ectest_prompt(uint32_t *seq);
+/* After the frames stopped: mark the case that was running, and those that
+ * never started, as not finished (ECTEST_ERROR, "the run stopped"). */
+void ectest_abandon(void);
+
+/* ---- the report (ectest_report.c, background) ---- */
+typedef int (*ectest_sink_t)(void *ctx, const char *s, size_t n);
+/* JUnit XML: one testsuite, one testcase per case run. Returns 0 or the
+ * sink's error. */
+int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc);
+/* The summary table, one line per case run, then a totals line. */
+int ectest_write_summary(ectest_sink_t sink, void *ctx);
+/* The cases with the clause each checks (ins --ec-test list). */
+int ectest_write_list(ectest_sink_t sink, void *ctx);
+/* Counts over the cases run. */
+void ectest_totals(unsigned *run, unsigned *failed, unsigned *errors);
+
+#endif

@@ -1,0 +1,1957 @@
+/* ectest.c - the acceptance run of the external computer (see ectest.h and
+ * docs/ec-acceptance.md).
+ *
+ * Frame context only. Each frame it takes the protocol's events
+ * (proto_test_take), rebuilds from them the transfers each way (an output
+ * attempt of the INS: SOM, RTR, words + EOM, the answer, its end; an input
+ * transfer of the EC: SOM/SOTM, RTR, EOM, the INS's verdict) and hands each
+ * finished transfer, link change and received EF to the case running; once
+ * per frame the case also gets a tick for its timers. Cases run one after
+ * the other in table order; a case arms what it needs (proto_test_set) and
+ * ends with a verdict, its evidence and its figures. Text is built with
+ * txt.h (no stdio). */
+#include "ectest.h"
+
+#include <errno.h>
+#include <stdatomic.h>
+#include <string.h>
+
+#include "alert.h"
+#include "msg.h"
+#include "pio.h"
+#include "pio_frame.h"
+#include "port_crit.h"
+#include "proto.h"
+#include "txt.h"
+
+#define US_PER_S 1000000ull
+#define PRECOND_WAIT_US (10u * US_PER_S)   /* the link back after a case */
+#define RESTART_WAIT_US (10u * US_PER_S)   /* the EC starts over after a drop */
+#define RETRY_WAIT_US (5u * US_PER_S)      /* the EC tries again after no answer */
+#define STEP_WAIT_US (3u * US_PER_S)       /* a step of enabling, a selection */
+#define SELECT_WINDOW_US (30u * US_PER_S)  /* the select case altogether */
+#define RTR_ACK_TRANSFERS 100u
+#define RTR_ACK_WINDOW_US (30u * US_PER_S)
+#define CONDUCT_MIN_US (10u * US_PER_S)
+#define MAX_SAMPLES 1200u                  /* response times kept for percentiles */
+#define MAX_EVIDENCE_ITEMS 6u              /* bad transfers shown in full */
+#define EV_BATCH 64u
+/* frames further apart than this: the host held the INS up, and the 10 ms
+ * deadlines of the case may have been missed in transit, not by the EC */
+#define STALL_US 5000u
+
+/* ---- the cases ---- */
+
+enum {
+    C_ENABLE = 0, C_SELECT, C_RTR_ACK, C_NAK_HEADER, C_NAK_COUNT, C_NAK_FIRST, C_NAK_LAST,
+    C_NAK_CHECK, C_RANGE, C_RESEND, C_NAK_TEST, C_LINK_DROP, C_INS_SILENT, C_ATTN1,
+    C_PERIODS, C_CONDUCT, C_COUNT
+};
+
+static const ectest_case_t k_cases[C_COUNT] = {
+    [C_ENABLE] = {"enable", "interface.md 4.4, 4.1, 4.2",
+        "the EC enables the link: SOTM + a test message the INS accepts; RTR and ACK within "
+        "T_RESP to the INS's test message and to the time and status message",
+        "the EC starts enabling by itself within --ec-wait; its first attempt is judged"},
+    [C_SELECT] = {"select", "interface.md 3.5, 4.5, 4.6",
+        "the EC selects attitude only, navigation only, both, and 0 (select data 0x0000 or "
+        "ATTN4); each selection is accepted and takes effect (the EC accepts the first messages "
+        "it selected); after disabling, the EC enables again and selects",
+        "the EC makes these selections itself during the case (its operator or its script, "
+        "docs/ec-acceptance.md), within 30 s; after disabling it enables again within 10 s"},
+    [C_RTR_ACK] = {"rtr_ack", "interface.md 4.2, 4",
+        "100 INS output transfers: every SOM answered with RTR and every EOM with ACK within "
+        "T_RESP (10.24 ms); the EC's response times min / p50 / p99 / max",
+        "T_RESP binds the EC's answers as it binds the INS's (4); measured by the INS from its "
+        "word written to the answer read"},
+    [C_NAK_HEADER] = {"nak_header", "interface.md 4.3 (check 1), 3",
+        "an attitude message with header type 0x07: the EC answers NAK within T_RESP, then ACKs "
+        "the INS's retransmission (the message as built)",
+        "the EC validates what it receives as 4.3 has the INS validate; that it does not use a "
+        "rejected message cannot be seen on the link"},
+    [C_NAK_COUNT] = {"nak_count", "interface.md 4.3 (check 2), 3",
+        "an attitude message whose header counts 15 words, with 14 sent: NAK within T_RESP, "
+        "then ACK of the retransmission",
+        "as nak_header"},
+    [C_NAK_FIRST] = {"nak_first", "interface.md 4.3 (check 3), 3",
+        "an attitude message with word 2 = 0xAAAB: NAK within T_RESP, then ACK of the "
+        "retransmission",
+        "as nak_header"},
+    [C_NAK_LAST] = {"nak_last", "interface.md 4.3 (check 3), 3",
+        "an attitude message with word 14 = 0x5554: NAK within T_RESP, then ACK of the "
+        "retransmission",
+        "as nak_header"},
+    [C_NAK_CHECK] = {"nak_check", "interface.md 1.1, 4.3 (check 2)",
+        "an attitude message with one frame in the middle carrying a bad check byte: the EC's "
+        "resynchronisation discards it, the message is a word short: NAK within T_RESP, then "
+        "ACK of the retransmission",
+        "as nak_header"},
+    [C_RANGE] = {"range_field", "interface.md 3.2, 4.3, 6",
+        "an attitude message with ROLL = 90 deg (valid range [-31, 31]), valid by 4.3: the EC "
+        "answers ACK within T_RESP",
+        "4.3 lists the only grounds for NAK; a field's valid range is what the INS's runtime "
+        "BIT checks (6): the EC accepts the message and may flag the value itself"},
+    [C_RESEND] = {"resend", "interface.md 4.2",
+        "the INS retransmits once after the EC's NAK (word 14 = 0x5554) and once after a T_RESP "
+        "expiry (the INS ignores the EC's ACK): the EC answers both retransmissions with RTR "
+        "and ACK within T_RESP",
+        "a retransmission carries the same words and the EC takes it again; whether the EC "
+        "counts it twice cannot be seen on the link"},
+    [C_NAK_TEST] = {"nak_test", "interface.md 4.4 (step 2), 3.5",
+        "the INS drops the link; when the EC enables again, the INS's test message has word 6 "
+        "= 0xFF01: the EC answers NAK within T_RESP, starts enabling over (SOTM) and completes it",
+        "the EC notices the dropped link and starts over within 10 s, each time"},
+    [C_LINK_DROP] = {"link_drop", "interface.md 4.4, 4.2",
+        "the INS drops the link (DOWN, answers nothing): the EC starts enabling over from step "
+        "1, completes it and selects again",
+        "interface.md gives the EC no sign of a dropped link but the silence (4.2: the INS goes "
+        "DOWN and says nothing): the EC must notice within 10 s"},
+    [C_INS_SILENT] = {"ins_silent", "interface.md 4.2, 4.4 (mirrored), 4",
+        "the INS withholds RTR to the EC's SOTM, then ACK to the EC's select data: each time the "
+        "EC waits at least T_RESP and tries again within 5 s (SOTM; SOM + the select data), and "
+        "the transfer then completes",
+        "the EC's T_RESP is the INS's (10.24 ms, less 1 ms for the host's delivery jitter); the "
+        "EC retransmits its select data once as 4.2 has the INS do, and starts enabling over "
+        "for its test message as 4.4 does for the INS's"},
+    [C_ATTN1] = {"attn1", "interface.md 2, 4.1, 4.4",
+        "the INS answers the EOM of the EC's test message with ATTN1 (the INS abandoned the "
+        "transfer): the EC starts over with SOTM within 5 s, sends no select data before, and "
+        "enabling completes",
+        "ATTN1 from the receiver ends the sender's transfer unaccepted (2): the EC takes its "
+        "test message as not delivered"},
+    [C_PERIODS] = {"periods", "interface.md 4.5, 4.2",
+        "with attitude and navigation selected, for 60 s (--ec-period): every attitude message "
+        "(61.44 ms) and navigation message (983.04 ms) answered with RTR and ACK within T_RESP; "
+        "no NAK, no timeout, no ATTN1",
+        NULL},
+    [C_CONDUCT] = {"conduct", "interface.md 1.1, 2, 4.1, 4.3, 4.6",
+        "through the whole run the EC sends only valid frames, only EFs of section 2 that its "
+        "state calls for, no data words outside its transfers, only messages the INS accepts, "
+        "no SOM before enabling completed and nothing but SOTM or ATTN2 while disabled",
+        "the INS's counters judge it: link errors, unknown EFs, protocol errors, stray data, "
+        "words beyond 32, NAKs sent, words ignored while disabled all stay 0 (at least 10 s "
+        "observed)"},
+};
+
+unsigned ectest_count(void)
+{
+    return C_COUNT;
+}
+
+const ectest_case_t *ectest_case(unsigned i)
+{
+    return i < C_COUNT ? &k_cases[i] : NULL;
+}
+
+int ectest_find(const char *name, size_t len)
+{
+    for (unsigned i = 0; i < C_COUNT; i++) {
+        if (strlen(k_cases[i].name) == len && strncmp(k_cases[i].name, name, len) == 0) {
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
+{
+    *mask = 0;
+    if (strcmp(spec, "all") == 0) {
+        *mask = (1u << C_COUNT) - 1u;
+        return 0;
+    }
+    const char *p = spec;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma != NULL ? (size_t)(comma - p) : strlen(p);
+        int i = ectest_find(p, len);
+        if (i < 0) {
+            if (bad != NULL && cap > 0) {
+                size_t k = len < cap - 1 ? len : cap - 1;
+                memcpy(bad, p, k);
+                bad[k] = '\0';
+            }
+            *mask = 0;
+            return ECTEST_E_NAME;
+        }
+        *mask |= 1u << (unsigned)i;
+        if (comma == NULL) {
+            return 0;
+        }
+        p = comma + 1;
+    }
+}
+
+/* ---- text without stdio ---- */
+
+typedef struct {
+    char *p;
+    size_t cap, len;
+} sb_t;
+
+static sb_t sb_of(char *p, size_t cap)
+{
+    sb_t b = {p, cap, strlen(p)};
+    return b;
+}
+
+static void sb_s(sb_t *b, const char *s)
+{
+    if (b->len + 1 < b->cap) {
+        b->len += txt_copy(b->p + b->len, b->cap - b->len, s);
+    }
+}
+
+static void sb_u(sb_t *b, uint64_t v)
+{
+    char t[24];
+    txt_fmt_uint(t, sizeof t, v);
+    sb_s(b, t);
+}
+
+static void sb_hex(sb_t *b, uint16_t v)
+{
+    static const char k_hex[] = "0123456789ABCDEF";
+    char t[7] = {'0', 'x', k_hex[v >> 12], k_hex[(v >> 8) & 15u], k_hex[(v >> 4) & 15u],
+                 k_hex[v & 15u], '\0'};
+    sb_s(b, t);
+}
+
+/* v with `digits` decimals of fraction, from an integer in 10^-digits units */
+static void sb_fixed(sb_t *b, uint64_t v, unsigned digits)
+{
+    uint64_t scale = 1;
+    for (unsigned i = 0; i < digits; i++) {
+        scale *= 10u;
+    }
+    sb_u(b, v / scale);
+    if (digits == 0) {
+        return;
+    }
+    char t[24];
+    uint64_t f = v % scale;
+    t[digits] = '\0';
+    for (unsigned i = digits; i > 0; i--) {
+        t[i - 1] = (char)('0' + f % 10u);
+        f /= 10u;
+    }
+    sb_s(b, ".");
+    sb_s(b, t);
+}
+
+/* ---- the state of the run ---- */
+
+/* An output attempt of the INS, as seen on the link. */
+typedef struct {
+    bool open;
+    uint32_t no;            /* attempts since the run started, 1-based */
+    uint8_t type, attempt;
+    uint8_t fault_armed;    /* the fault the attempt took (its SOM) */
+    uint8_t fault;          /* the fault its words carried (its EOM) */
+    bool rtr, rtr_withheld, eom, ans_withheld;
+    uint16_t ans;           /* PIO_EF_ACK, PIO_EF_NAK, PIO_EF_ATTN1 or 0 */
+    uint8_t end;            /* proto_out_end_t */
+    uint64_t t_som, t_rtr, t_eom, t_ans, t_end;
+} xout_t;
+
+/* how an input transfer of the EC ended, as ectest sees it */
+enum {
+    XIN_ACK = PROTO_IN_ACK, XIN_NAK = PROTO_IN_NAK, XIN_WITHHELD = PROTO_IN_WITHHELD,
+    XIN_ATTN1 = PROTO_IN_ATTN1,
+    XIN_NO_RTR = 10,        /* the test did not answer its SOM/SOTM */
+    XIN_REFUSED,            /* NAK at once: not ENABLED (4.1) */
+    XIN_TIMEOUT,            /* the INS's T_RESP ran out: ATTN1 */
+    XIN_ABANDONED,          /* a new SOM/SOTM, the EC's ATTN1/2/4, the link dropped */
+};
+
+typedef struct {
+    enum { XI_NONE = 0, XI_WAIT_RTR, XI_OPEN } st;
+    uint32_t no;
+    uint16_t ef;            /* SOM or SOTM */
+    uint8_t end;
+    uint8_t alert, type, n;
+    uint16_t id;            /* word 3 (select data: the identification) */
+    bool eom;
+    uint64_t t_start, t_rtr, t_eom, t_end;
+} xin_t;
+
+typedef enum { CE_TICK = 0, CE_OUT, CE_IN, CE_LINK, CE_RX } ce_kind_t;
+
+typedef struct {
+    ce_kind_t kind;
+    const xout_t *o;
+    const xin_t *i;
+    uint16_t word;          /* CE_LINK: the state; CE_RX: the EF */
+    bool withheld;          /* CE_RX: a test arm kept it from the protocol */
+    uint64_t t;
+} ce_t;
+
+typedef struct {
+    uint32_t link_errors, unknown_ef, protocol_errors, stray_data, excess_words, naks_sent,
+        ignored, attn2, attn4, withheld;
+} conduct_t;
+
+/* the scratch of the case running (reset when a case starts) */
+typedef struct {
+    int phase;
+    uint64_t t_begin, t_phase, t_mark, t_mark2;
+    uint32_t n, bad, tries, count_att, count_nav;
+    uint32_t seen, pend_types, off_state;
+    uint16_t pend_sel;
+    uint64_t pend_t;
+    xout_t keep;            /* the transfer the case is about */
+    xin_t keep_in;
+    uint32_t nrtr, nack;
+    uint32_t rtr_us[MAX_SAMPLES], ack_us[MAX_SAMPLES];
+    uint64_t max_gap_us;    /* the longest time between two frames of the case */
+    uint32_t first_no, last_no;     /* INS transfer numbers judged */
+} scratch_t;
+
+static struct {
+    bool active;
+    ectest_cfg_t cfg;
+    bool started;           /* the first frame ran */
+    bool finished_all;
+    unsigned cur;           /* the case running, C_COUNT when done */
+    bool cur_running;
+    uint64_t t0;            /* run start (us of the clock) */
+    uint64_t now;           /* this frame's time */
+    uint64_t last_now;      /* the previous frame's */
+    uint64_t frame;
+    xout_t o;
+    xin_t i;
+    uint32_t out_no, in_no;
+    proto_link_t link;
+    uint16_t sel;           /* the selection the INS accepted, 0 when none / not ENABLED */
+    bool ever_enabled;
+    conduct_t c0;
+    ectest_result_t res[C_COUNT];
+    scratch_t S;
+    const char *prompt;
+} T;
+
+static atomic_uint s_finished;
+static atomic_bool s_done;
+static atomic_uint s_prompt_seq;
+static const char *_Atomic s_prompt;
+
+bool ectest_active(void)
+{
+    return T.active;
+}
+
+int ectest_start(const ectest_cfg_t *cfg)
+{
+    if (cfg == NULL || cfg->cases == 0 || cfg->period_s == 0) {
+        return -EINVAL;
+    }
+    memset(&T, 0, sizeof T);
+    T.cfg = *cfg;
+    T.cfg.cases &= (1u << C_COUNT) - 1u;
+    T.active = true;
+    T.cur = 0;
+    atomic_store(&s_finished, 0);
+    atomic_store(&s_done, false);
+    atomic_store(&s_prompt_seq, 0);
+    atomic_store(&s_prompt, NULL);
+    return 0;
+}
+
+bool ectest_done(void)
+{
+    return atomic_load_explicit(&s_done, memory_order_acquire);
+}
+
+unsigned ectest_finished(void)
+{
+    return atomic_load_explicit(&s_finished, memory_order_acquire);
+}
+
+const ectest_result_t *ectest_result(unsigned i)
+{
+    return i < C_COUNT ? &T.res[i] : NULL;
+}
+
+const char *ectest_prompt(uint32_t *seq)
+{
+    if (seq != NULL) {
+        *seq = atomic_load_explicit(&s_prompt_seq, memory_order_acquire);
+    }
+    return atomic_load_explicit(&s_prompt, memory_order_acquire);
+}
+
+static void set_prompt(const char *p)
+{
+    if (p != T.prompt) {
+        T.prompt = p;
+        atomic_store_explicit(&s_prompt, p, memory_order_release);
+        atomic_fetch_add_explicit(&s_prompt_seq, 1, memory_order_release);
+    }
+}
+
+static uint64_t clock_now(uint64_t frame)
+{
+    return T.cfg.now_us != NULL ? T.cfg.now_us(T.cfg.ctx) : frame * PROTO_FRAME_US;
+}
+
+static uint64_t rel(uint64_t t)
+{
+    return t >= T.t0 ? t - T.t0 : 0;
+}
+
+/* a time tag: seconds since the run started, to the microsecond */
+static void sb_tt(sb_t *b, uint64_t t)
+{
+    sb_fixed(b, rel(t), 6);
+    sb_s(b, " s");
+}
+
+static void sb_dus(sb_t *b, uint64_t dt)
+{
+    sb_u(b, dt);
+    sb_s(b, " us");
+}
+
+static const char *type_name(uint8_t type)
+{
+    switch (type) {
+    case MSG_TYPE_ATTITUDE: return "attitude";
+    case MSG_TYPE_NAV: return "navigation";
+    case MSG_TYPE_TIME_STATUS: return "time and status";
+    case MSG_TYPE_TEST: return "test message";
+    case MSG_TYPE_SELECT: return "select data";
+    default: return "message";
+    }
+}
+
+static const char *fault_name(uint8_t f)
+{
+    switch (f) {
+    case PROTO_TF_BAD_TYPE: return "header type 0x07";
+    case PROTO_TF_BAD_COUNT: return "header count 15 (14 words sent)";
+    case PROTO_TF_BAD_FIRST: return "word 2 = 0xAAAB";
+    case PROTO_TF_BAD_LAST: return "word 14 = 0x5554";
+    case PROTO_TF_BAD_CHECK: return "one frame with a bad check byte";
+    case PROTO_TF_RANGE: return "ROLL = 90 deg";
+    case PROTO_TF_BAD_TEST: return "test word 6 = 0xFF01";
+    default: return "";
+    }
+}
+
+static const char *ef_name(uint16_t ef)
+{
+    const char *n = pio_ef_name(ef);
+    return n != NULL ? n : "?";
+}
+
+/* the lines of an output attempt: what the INS sent, what came back */
+static void sb_out(sb_t *b, const xout_t *o)
+{
+    sb_s(b, "  ");
+    sb_tt(b, o->t_som);
+    sb_s(b, o->type == MSG_TYPE_TEST ? "  INS>EC SOTM  (" : "  INS>EC SOM   (");
+    sb_s(b, type_name(o->type));
+    sb_s(b, ", INS transfer #");
+    sb_u(b, o->no);
+    sb_s(b, o->attempt ? ", retransmission)\n" : ")\n");
+    if (o->rtr) {
+        sb_s(b, "  ");
+        sb_tt(b, o->t_rtr);
+        sb_s(b, "  EC>INS RTR   after ");
+        sb_dus(b, o->t_rtr - o->t_som);
+        sb_s(b, o->rtr_withheld ? " (the INS ignored it: the test)\n" : "\n");
+    } else {
+        sb_s(b, "  (no RTR)\n");
+    }
+    if (o->eom) {
+        sb_s(b, "  ");
+        sb_tt(b, o->t_eom);
+        sb_s(b, "  INS>EC the words and EOM");
+        if (o->fault != PROTO_TF_NONE) {
+            sb_s(b, ", carrying ");
+            sb_s(b, fault_name(o->fault));
+        }
+        sb_s(b, "\n");
+    }
+    if (o->ans != 0) {
+        sb_s(b, "  ");
+        sb_tt(b, o->t_ans);
+        sb_s(b, "  EC>INS ");
+        sb_s(b, ef_name(o->ans));
+        sb_s(b, o->ans == PIO_EF_ATTN1 ? " " : "   ");
+        sb_s(b, "after ");
+        sb_dus(b, o->t_ans - (o->eom ? o->t_eom : o->t_som));
+        sb_s(b, o->ans_withheld ? " (the INS ignored it: the test)\n" : "\n");
+    } else if (o->eom) {
+        sb_s(b, "  (no answer to EOM)\n");
+    }
+    sb_s(b, "  ");
+    sb_tt(b, o->t_end);
+    switch (o->end) {
+    case PROTO_OUT_ACK: sb_s(b, "  the transfer is complete\n"); break;
+    case PROTO_OUT_NAK: sb_s(b, "  the INS takes the NAK\n"); break;
+    case PROTO_OUT_NO_RTR: sb_s(b, "  the INS's T_RESP expired waiting for RTR\n"); break;
+    case PROTO_OUT_NO_ACK: sb_s(b, "  the INS's T_RESP expired waiting for ACK\n"); break;
+    default: sb_s(b, "  the transfer was abandoned\n"); break;
+    }
+}
+
+static void sb_in(sb_t *b, const xin_t *i)
+{
+    sb_s(b, "  ");
+    sb_tt(b, i->t_start);
+    sb_s(b, "  EC>INS ");
+    sb_s(b, ef_name(i->ef));
+    sb_s(b, i->ef == PIO_EF_SOTM ? "  (EC transfer #" : "   (EC transfer #");
+    sb_u(b, i->no);
+    sb_s(b, ")\n");
+    if (i->end == XIN_NO_RTR) {
+        sb_s(b, "  (the INS did not answer it: the test)\n");
+        return;
+    }
+    if (i->end == XIN_REFUSED) {
+        sb_s(b, "  INS>EC NAK at once: communications not ENABLED (4.1)\n");
+        return;
+    }
+    if (i->t_rtr != 0) {
+        sb_s(b, "  ");
+        sb_tt(b, i->t_rtr);
+        sb_s(b, "  INS>EC RTR\n");
+    }
+    if (i->eom) {
+        sb_s(b, "  ");
+        sb_tt(b, i->t_eom);
+        sb_s(b, "  EC>INS ");
+        sb_u(b, i->n);
+        sb_s(b, " words (header type ");
+        sb_hex(b, i->type);
+        if (i->type == MSG_TYPE_SELECT) {
+            sb_s(b, ", identification ");
+            sb_hex(b, i->id);
+        }
+        sb_s(b, "), EOM\n");
+    }
+    sb_s(b, "  ");
+    sb_tt(b, i->t_end);
+    switch (i->end) {
+    case XIN_ACK: sb_s(b, "  INS>EC ACK\n"); break;
+    case XIN_NAK:
+        sb_s(b, "  INS>EC NAK: ");
+        sb_s(b, i->alert != 0 ? alert_text((alert_id_t)i->alert)
+                              : "the link was no longer ENABLED");
+        sb_s(b, "\n");
+        break;
+    case XIN_WITHHELD: sb_s(b, "  (the INS did not answer the EOM: the test)\n"); break;
+    case XIN_ATTN1: sb_s(b, "  INS>EC ATTN1 (the test)\n"); break;
+    case XIN_TIMEOUT: sb_s(b, "  INS>EC ATTN1: the INS's T_RESP expired (no EOM)\n"); break;
+    default: sb_s(b, "  the transfer was abandoned\n"); break;
+    }
+}
+
+/* ---- verdicts ---- */
+
+static ectest_result_t *R(void)
+{
+    return &T.res[T.cur];
+}
+
+static sb_t EV(void)
+{
+    return sb_of(R()->evidence, sizeof R()->evidence);
+}
+
+static sb_t FIG(void)
+{
+    return sb_of(R()->figures, sizeof R()->figures);
+}
+
+static void start_case(unsigned c, uint64_t t);
+
+/* Reset the protocol's arms: only the event log stays on. */
+static void arms_off(void)
+{
+    proto_test_t t;
+    memset(&t, 0, sizeof t);
+    t.observe = true;
+    proto_test_set(&t);
+}
+
+static void next_case(uint64_t t)
+{
+    unsigned c = T.cur + 1;
+    while (c < C_COUNT && (T.cfg.cases & (1u << c)) == 0) {
+        c++;
+    }
+    atomic_store_explicit(&s_finished, c, memory_order_release);
+    if (c >= C_COUNT) {
+        T.cur = C_COUNT;
+        T.cur_running = false;
+        T.finished_all = true;
+        proto_test_t off;
+        memset(&off, 0, sizeof off);
+        proto_test_set(&off);
+        set_prompt(NULL);
+        atomic_store_explicit(&s_done, true, memory_order_release);
+        return;
+    }
+    start_case(c, t);
+}
+
+static void verdict(ectest_verdict_t v, const char *why, uint64_t t)
+{
+    ectest_result_t *r = R();
+    r->verdict = (uint8_t)v;
+    r->t_end_us = rel(t);
+    txt_copy(r->message, sizeof r->message, why);
+    /* the host's part: how long the INS itself was held up */
+    sb_t fig = FIG();
+    sb_s(&fig, "the INS's frames: the longest time between two ");
+    sb_fixed(&fig, T.S.max_gap_us / 10u, 2);
+    sb_s(&fig, " ms (nominal 2.56 ms)\n");
+    if (v != ECTEST_PASS && T.S.max_gap_us > STALL_US) {
+        sb_t m = sb_of(r->message, sizeof r->message);
+        sb_s(&m, " [the host held the INS up ");
+        sb_fixed(&m, T.S.max_gap_us / 10u, 2);
+        sb_s(&m, " ms during the case]");
+    }
+    arms_off();
+    next_case(t);
+}
+
+static void pass(const char *why, uint64_t t)
+{
+    verdict(ECTEST_PASS, why, t);
+}
+
+static void fail(const char *why, uint64_t t)
+{
+    verdict(ECTEST_FAIL, why, t);
+}
+
+static void error(const char *why, uint64_t t)
+{
+    verdict(ECTEST_ERROR, why, t);
+}
+
+static void phase(int p, uint64_t t)
+{
+    T.S.phase = p;
+    T.S.t_phase = t;
+}
+
+static bool waited(const ce_t *e, uint64_t us)
+{
+    return e->kind == CE_TICK && T.now - T.S.t_phase >= us;
+}
+
+static void arm(const proto_test_t *a)
+{
+    proto_test_t t = *a;
+    t.observe = true;
+    proto_test_set(&t);
+}
+
+/* ---- judging a transfer ---- */
+
+static bool rtr_ok(const xout_t *o)
+{
+    return o->rtr && o->t_rtr - o->t_som <= ECTEST_T_RESP_US;
+}
+
+static bool ans_ok(const xout_t *o, uint16_t want)
+{
+    return o->eom && o->ans == want && o->t_ans - o->t_eom <= ECTEST_T_RESP_US;
+}
+
+/* RTR and ACK within T_RESP, and the transfer complete */
+static bool answered(const xout_t *o)
+{
+    return rtr_ok(o) && ans_ok(o, PIO_EF_ACK) && o->end == PROTO_OUT_ACK;
+}
+
+/* one line saying what went wrong with a transfer that was not answered */
+static void why_not(sb_t *b, const xout_t *o, uint16_t want)
+{
+    if (!o->rtr) {
+        sb_s(b, "no RTR to the SOM");
+    } else if (!rtr_ok(o)) {
+        sb_s(b, "RTR after ");
+        sb_dus(b, o->t_rtr - o->t_som);
+        sb_s(b, " (T_RESP 10240 us)");
+    } else if (!o->eom) {
+        sb_s(b, "the transfer ended before the words were sent");
+    } else if (o->ans == 0) {
+        sb_s(b, "no answer to EOM (want ");
+        sb_s(b, ef_name(want));
+        sb_s(b, ")");
+    } else if (o->ans != want) {
+        sb_s(b, ef_name(o->ans));
+        sb_s(b, " to EOM, want ");
+        sb_s(b, ef_name(want));
+    } else {
+        sb_s(b, ef_name(o->ans));
+        sb_s(b, " after ");
+        sb_dus(b, o->t_ans - o->t_eom);
+        sb_s(b, " (T_RESP 10240 us)");
+    }
+}
+
+/* fail the case over one transfer: the message and the transfer's lines */
+static void fail_out(const char *what, const xout_t *o, uint16_t want, uint64_t t)
+{
+    char msg[ECTEST_MSG_LEN] = "";
+    sb_t m = sb_of(msg, sizeof msg);
+    sb_s(&m, what);
+    sb_s(&m, ": ");
+    why_not(&m, o, want);
+    sb_t ev = EV();
+    sb_out(&ev, o);
+    fail(msg, t);
+}
+
+static void fail_in(const char *msg, const xin_t *i, uint64_t t)
+{
+    sb_t ev = EV();
+    sb_in(&ev, i);
+    fail(msg, t);
+}
+
+/* sort (shell sort: a few thousand compares for a thousand samples) */
+static void sort_u32(uint32_t *v, uint32_t n)
+{
+    static const uint32_t k_gaps[] = {701, 301, 132, 57, 23, 10, 4, 1};
+    for (unsigned g = 0; g < sizeof k_gaps / sizeof k_gaps[0]; g++) {
+        uint32_t gap = k_gaps[g];
+        for (uint32_t i = gap; i < n; i++) {
+            uint32_t x = v[i];
+            uint32_t j = i;
+            while (j >= gap && v[j - gap] > x) {
+                v[j] = v[j - gap];
+                j -= gap;
+            }
+            v[j] = x;
+        }
+    }
+}
+
+/* p-th percentile (nearest rank) of a sorted array */
+static uint32_t pct(const uint32_t *v, uint32_t n, uint32_t p)
+{
+    if (n == 0) {
+        return 0;
+    }
+    uint32_t k = (p * n + 99u) / 100u;
+    return v[k == 0 ? 0 : k - 1u];
+}
+
+static void sample(const xout_t *o)
+{
+    if (T.S.first_no == 0) {
+        T.S.first_no = o->no;
+    }
+    T.S.last_no = o->no;
+    if (o->rtr && T.S.nrtr < MAX_SAMPLES) {
+        T.S.rtr_us[T.S.nrtr++] = (uint32_t)(o->t_rtr - o->t_som);
+    }
+    if (o->eom && o->ans != 0 && T.S.nack < MAX_SAMPLES) {
+        T.S.ack_us[T.S.nack++] = (uint32_t)(o->t_ans - o->t_eom);
+    }
+}
+
+static void sb_range(sb_t *b)
+{
+    sb_s(b, "INS transfers #");
+    sb_u(b, T.S.first_no);
+    sb_s(b, " to #");
+    sb_u(b, T.S.last_no);
+    sb_s(b, " (numbered as ecsim numbers them when no word was lost)\n");
+}
+
+static void sb_stats(sb_t *b, const char *what, uint32_t *v, uint32_t n)
+{
+    sort_u32(v, n);
+    sb_s(b, what);
+    sb_s(b, ": n ");
+    sb_u(b, n);
+    if (n > 0) {
+        sb_s(b, ", min ");
+        sb_u(b, v[0]);
+        sb_s(b, " us, p50 ");
+        sb_u(b, pct(v, n, 50));
+        sb_s(b, " us, p99 ");
+        sb_u(b, pct(v, n, 99));
+        sb_s(b, " us, max ");
+        sb_u(b, v[n - 1]);
+        sb_s(b, " us");
+    }
+    sb_s(b, "\n");
+}
+
+/* A bad transfer among many: counted, the first few shown in full. */
+static void note_bad(const xout_t *o)
+{
+    T.S.bad++;
+    if (T.S.bad <= MAX_EVIDENCE_ITEMS) {
+        sb_t ev = EV();
+        sb_s(&ev, "- ");
+        why_not(&ev, o, PIO_EF_ACK);
+        sb_s(&ev, ":\n");
+        sb_out(&ev, o);
+    }
+}
+
+/* The common first phase: the link ENABLED with `need` selected. Returns
+ * true when it is (the case then arms and goes on). */
+static bool ready(const ce_t *e, uint16_t need)
+{
+    if (T.link == PROTO_ENABLED && (T.sel & need) == need) {
+        return true;
+    }
+    uint64_t wait = T.ever_enabled ? PRECOND_WAIT_US : (uint64_t)T.cfg.ec_wait_s * US_PER_S;
+    if (waited(e, wait)) {
+        char msg[ECTEST_MSG_LEN] = "";
+        sb_t m = sb_of(msg, sizeof msg);
+        sb_s(&m, T.ever_enabled ? "precondition: the link is not back ENABLED with selection "
+                                : "precondition: the EC never enabled the link with selection ");
+        sb_hex(&m, need);
+        sb_s(&m, " within ");
+        sb_u(&m, wait / US_PER_S);
+        sb_s(&m, " s (state ");
+        sb_s(&m, proto_link_name(T.link));
+        sb_s(&m, ", selection ");
+        sb_hex(&m, T.sel);
+        sb_s(&m, ")");
+        fail(msg, e->t);
+    }
+    return false;
+}
+
+/* ---- the cases ---- */
+
+static void c_enable(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    sb_t fig = FIG();
+    switch (S->phase) {
+    case 0:     /* the EC's SOTM + test message */
+        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end != XIN_NO_RTR) {
+            S->t_mark = e->i->t_start;
+            sb_in(&fig, e->i);
+            if (e->i->end != XIN_ACK) {
+                fail_in("the INS did not accept the EC's test message (step 1)", e->i, e->t);
+                return;
+            }
+            phase(2, e->t);
+        } else if (waited(e, (uint64_t)T.cfg.ec_wait_s * US_PER_S)) {
+            fail("no SOTM + test message from the EC within --ec-wait (step 1)", e->t);
+        }
+        return;
+    case 2:     /* the INS's test message (step 2) */
+    case 3:     /* time and status (step 3) */
+        if (e->kind == CE_OUT) {
+            uint8_t want = S->phase == 2 ? MSG_TYPE_TEST : MSG_TYPE_TIME_STATUS;
+            if (e->o->type != want) {
+                return;
+            }
+            sb_out(&fig, e->o);
+            if (!answered(e->o)) {
+                fail_out(S->phase == 2 ? "the INS's test message (step 2)"
+                                       : "the time and status message (step 3)",
+                         e->o, PIO_EF_ACK, e->t);
+                return;
+            }
+            phase(S->phase + 1, e->t);
+            return;
+        }
+        /* fall through */
+    case 4:
+        if (e->kind == CE_LINK && e->word == PROTO_ENABLED && S->phase == 4) {
+            sb_s(&fig, "enabled ");
+            sb_fixed(&fig, (e->t - S->t_mark) / 10u, 2);
+            sb_s(&fig, " ms after the EC's SOTM\n");
+            pass("enabled; every answer within T_RESP", e->t);
+        } else if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM) {
+            fail_in("the EC started enabling again before the INS completed it", e->i, e->t);
+        } else if (e->kind == CE_LINK && e->word == PROTO_DOWN) {
+            fail("the link went DOWN during enabling", e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("enabling did not complete within 3 s of the step before", e->t);
+        }
+        return;
+    default:
+        return;
+    }
+}
+
+enum { SEEN_ATT = 1u, SEEN_NAV = 2u, SEEN_BOTH = 4u, SEEN_OFF = 8u, SEEN_AGAIN = 16u };
+
+static void select_log(const char *what, uint16_t id, uint64_t t)
+{
+    sb_t fig = FIG();
+    sb_s(&fig, "  ");
+    sb_tt(&fig, t);
+    sb_s(&fig, "  ");
+    sb_s(&fig, what);
+    if (id != 0xFFFFu) {
+        sb_s(&fig, " ");
+        sb_hex(&fig, id);
+    }
+    sb_s(&fig, "\n");
+}
+
+static void c_select(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    if (S->phase == 0) {
+        set_prompt("select: make the EC select attitude only, navigation only, both, then "
+                   "disable (select 0 or ATTN4) and enable again");
+        phase(1, e->t);
+    }
+    switch (e->kind) {
+    case CE_IN:
+        if (e->i->ef == PIO_EF_SOTM && S->off_state == 1) {
+            S->off_state = 2;
+            S->t_mark = e->t;
+            select_log("SOTM: enabling again", 0xFFFFu, e->i->t_start);
+        }
+        if (e->i->ef != PIO_EF_SOM) {
+            return;
+        }
+        if (e->i->end != XIN_ACK) {
+            fail_in("the INS did not accept the EC's select data (3.5, 4.3)", e->i, e->t);
+            return;
+        }
+        if (e->i->id == 0) {
+            S->seen |= SEEN_OFF;
+            S->off_state = 1;
+            S->t_mark = e->t;
+            S->pend_types = 0;
+            select_log("select data", 0, e->i->t_end);
+            return;
+        }
+        S->pend_sel = e->i->id;
+        S->pend_types = e->i->id & MSG_SEL_VALID_MASK;
+        S->pend_t = e->i->t_end;
+        select_log("select data", e->i->id, e->i->t_end);
+        return;
+    case CE_RX:
+        if (e->word == PIO_EF_ATTN4 && !e->withheld) {
+            S->seen |= SEEN_OFF;
+            S->off_state = 1;
+            S->t_mark = e->t;
+            S->pend_types = 0;
+            select_log("ATTN4", 0xFFFFu, e->t);
+        } else if (T.link == PROTO_DISABLED && e->word != PIO_EF_SOTM &&
+                   e->word != PIO_EF_ATTN2) {
+            char msg[ECTEST_MSG_LEN] = "";
+            sb_t m = sb_of(msg, sizeof msg);
+            sb_s(&m, "the EC sent ");
+            sb_s(&m, ef_name(e->word));
+            sb_s(&m, " while communications were disabled (4.6)");
+            fail(msg, e->t);
+        }
+        return;
+    case CE_LINK:
+        if (e->word == PROTO_ENABLED && S->off_state == 2) {
+            S->off_state = 3;
+            S->t_mark = e->t;
+            select_log("ENABLED", 0xFFFFu, e->t);
+        }
+        return;
+    case CE_OUT: {
+        uint8_t bit = e->o->type == MSG_TYPE_ATTITUDE ? MSG_SEL_ATTITUDE
+                      : e->o->type == MSG_TYPE_NAV    ? MSG_SEL_NAV
+                                                      : 0;
+        if (bit == 0 || (S->pend_types & bit) == 0 || e->o->t_som < S->pend_t) {
+            return;
+        }
+        if (!answered(e->o)) {
+            fail_out("the first message the selection asked for was not accepted", e->o,
+                     PIO_EF_ACK, e->t);
+            return;
+        }
+        S->pend_types &= ~(uint32_t)bit;
+        if (S->pend_types == 0) {
+            S->seen |= S->pend_sel == MSG_SEL_ATTITUDE ? SEEN_ATT
+                       : S->pend_sel == MSG_SEL_NAV    ? SEEN_NAV
+                                                       : SEEN_BOTH;
+            if (S->off_state == 3) {
+                S->off_state = 0;
+                S->seen |= SEEN_AGAIN;
+            }
+            select_log("took effect: its first messages accepted, selection", S->pend_sel,
+                       e->o->t_end);
+        }
+        break;
+    }
+    case CE_TICK:
+        if (S->pend_types != 0 &&
+            T.now - S->pend_t > ((S->pend_types & MSG_SEL_NAV) ? 1500000u : 500000u)) {
+            char msg[ECTEST_MSG_LEN] = "";
+            sb_t m = sb_of(msg, sizeof msg);
+            sb_s(&m, "the selection ");
+            sb_hex(&m, S->pend_sel);
+            sb_s(&m, " took no effect: no message of it accepted within ");
+            sb_s(&m, (S->pend_types & MSG_SEL_NAV) ? "1.5 s" : "0.5 s");
+            fail(msg, e->t);
+            return;
+        }
+        if (S->off_state == 1 && T.now - S->t_mark > RESTART_WAIT_US) {
+            fail("the EC did not enable again within 10 s after disabling", e->t);
+            return;
+        }
+        if ((S->off_state == 2 || S->off_state == 3) && T.now - S->t_mark > STEP_WAIT_US) {
+            fail(S->off_state == 2 ? "enabling after disabling did not complete within 3 s"
+                                   : "no selection took effect within 3 s of enabling again",
+                 e->t);
+            return;
+        }
+        if (T.now - S->t_begin > SELECT_WINDOW_US) {
+            char msg[ECTEST_MSG_LEN] = "";
+            sb_t m = sb_of(msg, sizeof msg);
+            sb_s(&m, "not seen within 30 s:");
+            if (!(S->seen & SEEN_ATT)) {
+                sb_s(&m, " attitude only (0x0001);");
+            }
+            if (!(S->seen & SEEN_NAV)) {
+                sb_s(&m, " navigation only (0x0002);");
+            }
+            if (!(S->seen & SEEN_BOTH)) {
+                sb_s(&m, " both (0x0003);");
+            }
+            if (!(S->seen & SEEN_OFF)) {
+                sb_s(&m, " select 0x0000 or ATTN4;");
+            }
+            if ((S->seen & SEEN_OFF) && !(S->seen & SEEN_AGAIN)) {
+                sb_s(&m, " enabling again and selecting after disabling;");
+            }
+            fail(msg, e->t);
+        }
+        return;
+    default:
+        return;
+    }
+    if (S->seen == (SEEN_ATT | SEEN_NAV | SEEN_BOTH | SEEN_OFF | SEEN_AGAIN)) {
+        pass("attitude only, navigation only, both, disabled and enabled again: each took effect",
+             e->t);
+    }
+}
+
+static void c_rtr_ack(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    if (S->phase == 0) {
+        if (!ready(e, MSG_SEL_ATTITUDE)) {
+            return;
+        }
+        phase(1, e->t);
+        S->t_mark = e->t;
+    }
+    if (e->kind == CE_OUT && e->o->t_som >= S->t_mark &&
+        (e->o->type == MSG_TYPE_ATTITUDE || e->o->type == MSG_TYPE_NAV)) {
+        S->n++;
+        sample(e->o);
+        if (!answered(e->o)) {
+            note_bad(e->o);
+        }
+    }
+    bool full = S->n >= RTR_ACK_TRANSFERS;
+    if (!full && !waited(e, RTR_ACK_WINDOW_US)) {
+        return;
+    }
+    sb_t fig = FIG();
+    sb_s(&fig, "transfers ");
+    sb_u(&fig, S->n);
+    sb_s(&fig, ", not answered within T_RESP ");
+    sb_u(&fig, S->bad);
+    sb_s(&fig, "\n");
+    sb_range(&fig);
+    sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
+    sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
+    char msg[ECTEST_MSG_LEN] = "";
+    sb_t m = sb_of(msg, sizeof msg);
+    if (!full) {
+        sb_s(&m, "only ");
+        sb_u(&m, S->n);
+        sb_s(&m, " INS transfers in 30 s (selection ");
+        sb_hex(&m, T.sel);
+        sb_s(&m, ")");
+        fail(msg, e->t);
+        return;
+    }
+    sb_u(&m, S->bad);
+    sb_s(&m, " of ");
+    sb_u(&m, S->n);
+    sb_s(&m, " transfers not answered with RTR and ACK within T_RESP; RTR max ");
+    sb_u(&m, S->nrtr ? S->rtr_us[S->nrtr - 1] : 0);
+    sb_s(&m, " us, ACK max ");
+    sb_u(&m, S->nack ? S->ack_us[S->nack - 1] : 0);
+    sb_s(&m, " us");
+    if (S->bad == 0) {
+        pass(msg, e->t);
+    } else {
+        fail(msg, e->t);
+    }
+}
+
+/* nak_header ... range_field, and the first half of resend: one attitude
+ * transfer carrying fault f; want NAK (then the retransmission ACKed) or
+ * ACK. Returns true when the faulted transfer and its retransmission are
+ * judged good (the case decides what follows). */
+static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
+{
+    scratch_t *S = &T.S;
+    if (S->phase == 0) {
+        if (!ready(e, MSG_SEL_ATTITUDE)) {
+            return false;
+        }
+        proto_test_t a;
+        memset(&a, 0, sizeof a);
+        a.fault = f;
+        arm(&a);
+        phase(1, e->t);
+        return false;
+    }
+    if (S->phase == 1) {
+        if (e->kind == CE_OUT && e->o->type == MSG_TYPE_ATTITUDE && e->o->attempt == 0 &&
+            e->o->fault_armed == f) {
+            if (e->o->fault != f) {
+                /* BAD_CHECK: no word of this one let the frame be lost alone */
+                if (++S->tries >= 8) {
+                    error("no attitude message let the INS corrupt one frame alone", e->t);
+                    return false;
+                }
+                proto_test_t a;
+                memset(&a, 0, sizeof a);
+                a.fault = f;
+                arm(&a);
+                return false;
+            }
+            S->keep = *e->o;
+            sb_t fig = FIG();
+            sb_out(&fig, e->o);
+            char what[ECTEST_MSG_LEN] = "the attitude message carrying ";
+            sb_t w = sb_of(what, sizeof what);
+            sb_s(&w, fault_name(f));
+            if (!rtr_ok(e->o) || !ans_ok(e->o, want)) {
+                fail_out(what, e->o, want, e->t);
+                return false;
+            }
+            if (want == PIO_EF_ACK) {
+                return true;
+            }
+            phase(2, e->t);
+        } else if (waited(e, 2u * US_PER_S)) {
+            error("the INS sent no attitude message with the fault within 2 s", e->t);
+        }
+        return false;
+    }
+    if (S->phase == 2) {
+        if (e->kind == CE_OUT && e->o->type == MSG_TYPE_ATTITUDE && e->o->attempt == 1 &&
+            e->o->t_som >= S->keep.t_som) {
+            sb_t fig = FIG();
+            sb_out(&fig, e->o);
+            if (!answered(e->o)) {
+                fail_out("the INS's retransmission after the NAK", e->o, PIO_EF_ACK, e->t);
+                return false;
+            }
+            return true;
+        }
+        if (waited(e, US_PER_S)) {
+            error("the INS did not retransmit within 1 s of the NAK", e->t);
+        }
+    }
+    return false;
+}
+
+static void c_fault(const ce_t *e)
+{
+    static const uint8_t k_fault[C_COUNT] = {
+        [C_NAK_HEADER] = PROTO_TF_BAD_TYPE, [C_NAK_COUNT] = PROTO_TF_BAD_COUNT,
+        [C_NAK_FIRST] = PROTO_TF_BAD_FIRST, [C_NAK_LAST] = PROTO_TF_BAD_LAST,
+        [C_NAK_CHECK] = PROTO_TF_BAD_CHECK, [C_RANGE] = PROTO_TF_RANGE,
+    };
+    uint8_t f = k_fault[T.cur];
+    uint16_t want = f == PROTO_TF_RANGE ? PIO_EF_ACK : PIO_EF_NAK;
+    if (faulted(e, f, want)) {
+        pass(want == PIO_EF_ACK ? "ACK within T_RESP"
+                                : "NAK within T_RESP; the retransmission ACKed within T_RESP",
+             e->t);
+    }
+}
+
+static void c_resend(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    if (S->phase < 10) {
+        if (faulted(e, PROTO_TF_BAD_LAST, PIO_EF_NAK)) {
+            proto_test_t a;
+            memset(&a, 0, sizeof a);
+            a.deaf = PIO_EF_ACK;
+            arm(&a);
+            phase(10, e->t);
+        }
+        return;
+    }
+    if (S->phase == 10) {     /* the INS ignores the EC's ACK: T_RESP runs out */
+        if (e->kind == CE_OUT && e->o->attempt == 0 && e->o->ans_withheld) {
+            S->keep = *e->o;
+            sb_t fig = FIG();
+            sb_out(&fig, e->o);
+            phase(11, e->t);
+        } else if (waited(e, 2u * US_PER_S)) {
+            error("no transfer took the INS's deafness to ACK within 2 s", e->t);
+        }
+        return;
+    }
+    if (e->kind == CE_OUT && e->o->attempt == 1 && e->o->type == S->keep.type &&
+        e->o->t_som >= S->keep.t_som) {
+        sb_t fig = FIG();
+        sb_out(&fig, e->o);
+        if (!answered(e->o)) {
+            fail_out("the INS's retransmission after its T_RESP expired", e->o, PIO_EF_ACK,
+                     e->t);
+            return;
+        }
+        pass("both retransmissions (after a NAK, after a T_RESP expiry) answered within T_RESP",
+             e->t);
+    } else if (waited(e, US_PER_S)) {
+        error("the INS did not retransmit within 1 s of its T_RESP expiry", e->t);
+    }
+}
+
+/* the link dropped with these arms; phase 1 then waits for the EC to start
+ * over (a SOTM the INS takes) */
+static void drop_link(const proto_test_t *extra, uint64_t t)
+{
+    proto_test_t a;
+    if (extra != NULL) {
+        a = *extra;
+    } else {
+        memset(&a, 0, sizeof a);
+    }
+    a.mute = true;
+    arm(&a);
+    T.S.t_mark = t;
+    set_prompt("the INS has dropped the link: waiting for the EC to notice and enable again");
+    phase(1, t);
+}
+
+static void c_nak_test(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    switch (S->phase) {
+    case 0: {
+        if (!ready(e, 0)) {
+            return;
+        }
+        proto_test_t a;
+        memset(&a, 0, sizeof a);
+        a.fault = PROTO_TF_BAD_TEST;
+        drop_link(&a, e->t);
+        return;
+    }
+    case 1:
+        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end != XIN_NO_RTR) {
+            if (e->i->end != XIN_ACK) {
+                fail_in("the INS did not accept the EC's test message", e->i, e->t);
+                return;
+            }
+            phase(2, e->t);
+        } else if (waited(e, RESTART_WAIT_US)) {
+            fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
+        }
+        return;
+    case 2:
+        if (e->kind == CE_OUT && e->o->type == MSG_TYPE_TEST) {
+            sb_t fig = FIG();
+            sb_out(&fig, e->o);
+            if (e->o->fault != PROTO_TF_BAD_TEST) {
+                error("the INS's test message did not carry the fault", e->t);
+            } else if (!rtr_ok(e->o) || !ans_ok(e->o, PIO_EF_NAK)) {
+                fail_out("the INS's test message with word 6 = 0xFF01", e->o, PIO_EF_NAK, e->t);
+            } else {
+                phase(3, e->t);
+            }
+        } else if (waited(e, STEP_WAIT_US)) {
+            error("the INS's test message did not follow within 3 s", e->t);
+        }
+        return;
+    case 3:
+        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM) {
+            sb_t fig = FIG();
+            sb_in(&fig, e->i);
+            phase(4, e->t);
+        } else if (waited(e, RESTART_WAIT_US)) {
+            fail("the EC did not start enabling over within 10 s of its NAK", e->t);
+        }
+        return;
+    case 4:
+        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+            pass("NAK within T_RESP; the EC started over and the link is ENABLED", e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("enabling after the NAK did not complete within 3 s", e->t);
+        }
+        return;
+    default:
+        return;
+    }
+}
+
+static void c_link_drop(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    sb_t fig = FIG();
+    switch (S->phase) {
+    case 0:
+        if (ready(e, 0)) {
+            drop_link(NULL, e->t);
+        }
+        return;
+    case 1:
+        if (e->kind == CE_RX && e->withheld) {
+            S->n++;     /* what the EC said to a silent INS */
+        } else if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end != XIN_NO_RTR) {
+            sb_s(&fig, "the EC started over ");
+            sb_fixed(&fig, (e->i->t_start - S->t_mark) / 1000u, 3);
+            sb_s(&fig, " s after the link dropped (");
+            sb_u(&fig, S->n);
+            sb_s(&fig, " EFs from the EC went unanswered meanwhile)\n");
+            sb_in(&fig, e->i);
+            if (e->i->end != XIN_ACK) {
+                fail_in("the INS did not accept the EC's test message", e->i, e->t);
+                return;
+            }
+            phase(2, e->t);
+        } else if (waited(e, RESTART_WAIT_US)) {
+            fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
+        }
+        return;
+    case 2:
+        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+            phase(3, e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("enabling did not complete within 3 s of the EC's SOTM", e->t);
+        }
+        return;
+    case 3:
+        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOM && e->i->end == XIN_ACK &&
+            e->i->id != 0) {
+            sb_in(&fig, e->i);
+            pass("the EC started over, enabled the link and selected again", e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("no selection within 3 s of enabling again", e->t);
+        }
+        return;
+    default:
+        return;
+    }
+}
+
+/* the EC's next transfer after one the INS did not answer (at t0): not
+ * sooner than T_RESP, within 5 s, of the kind expected. Returns 1 ok, 0 wait,
+ * -1 failed (verdict given). */
+static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *what)
+{
+    if (e->kind == CE_IN) {
+        sb_t fig = FIG();
+        sb_in(&fig, e->i);
+        char msg[ECTEST_MSG_LEN] = "";
+        sb_t m = sb_of(msg, sizeof msg);
+        uint64_t dt = e->i->t_start - t0;
+        if (e->i->ef != want_ef) {
+            sb_s(&m, what);
+            sb_s(&m, ": the EC's next transfer began with ");
+            sb_s(&m, ef_name(e->i->ef));
+            sb_s(&m, ", want ");
+            sb_s(&m, ef_name(want_ef));
+            fail_in(msg, e->i, e->t);
+            return -1;
+        }
+        if (dt + ECTEST_TIMER_TOL_US < ECTEST_T_RESP_US) {
+            sb_s(&m, what);
+            sb_s(&m, ": the EC tried again after only ");
+            sb_dus(&m, dt);
+            sb_s(&m, " (T_RESP 10240 us)");
+            fail_in(msg, e->i, e->t);
+            return -1;
+        }
+        sb_s(&fig, "  the EC tried again ");
+        sb_dus(&fig, dt);
+        sb_s(&fig, " later\n");
+        if (e->i->end != XIN_ACK && e->i->end != XIN_WITHHELD) {
+            fail_in("the INS did not accept the EC's new attempt", e->i, e->t);
+            return -1;
+        }
+        return 1;
+    }
+    if (e->kind == CE_TICK && T.now - t0 > RETRY_WAIT_US) {
+        char msg[ECTEST_MSG_LEN] = "";
+        sb_t m = sb_of(msg, sizeof msg);
+        sb_s(&m, what);
+        sb_s(&m, ": the EC did not try again within 5 s");
+        fail(msg, e->t);
+        return -1;
+    }
+    return 0;
+}
+
+static void c_ins_silent(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    sb_t fig = FIG();
+    switch (S->phase) {
+    case 0:
+        if (ready(e, 0)) {
+            proto_test_t a;
+            memset(&a, 0, sizeof a);
+            a.no_rtr = PIO_EF_SOTM;
+            a.no_ack = PIO_EF_SOM;
+            drop_link(&a, e->t);
+        }
+        return;
+    case 1:     /* the EC's SOTM, left without RTR */
+        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end == XIN_NO_RTR) {
+            sb_s(&fig, "no RTR to the EC's SOTM:\n");
+            sb_in(&fig, e->i);
+            S->t_mark2 = e->i->t_start;
+            phase(2, e->t);
+        } else if (e->kind == CE_IN) {
+            fail_in("the EC started over without SOTM", e->i, e->t);
+        } else if (waited(e, RESTART_WAIT_US)) {
+            fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
+        }
+        return;
+    case 2: {
+        int r = retry_ok(e, PIO_EF_SOTM, S->t_mark2, "no RTR to its SOTM");
+        if (r > 0) {
+            phase(3, e->t);
+        }
+        return;
+    }
+    case 3:
+        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+            phase(4, e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("enabling did not complete within 3 s", e->t);
+        }
+        return;
+    case 4:     /* the EC's select data, its EOM left without ACK */
+        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOM && e->i->end == XIN_WITHHELD) {
+            sb_s(&fig, "no ACK to the EC's select data:\n");
+            sb_in(&fig, e->i);
+            S->t_mark2 = e->i->t_end;
+            S->pend_sel = e->i->id;
+            phase(5, e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("the EC sent no select data within 3 s of enabling", e->t);
+        }
+        return;
+    case 5: {
+        int r = retry_ok(e, PIO_EF_SOM, S->t_mark2, "no ACK to its select data");
+        if (r > 0) {
+            if (e->i->id != S->pend_sel) {
+                fail_in("the retransmitted select data differ from the first", e->i, e->t);
+                return;
+            }
+            pass("each time the EC waited T_RESP, tried again and the transfer completed",
+                 e->t);
+        }
+        return;
+    }
+    default:
+        return;
+    }
+}
+
+static void c_attn1(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    sb_t fig = FIG();
+    switch (S->phase) {
+    case 0:
+        if (ready(e, 0)) {
+            proto_test_t a;
+            memset(&a, 0, sizeof a);
+            a.attn1 = PIO_EF_SOTM;
+            drop_link(&a, e->t);
+        }
+        return;
+    case 1:
+        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end == XIN_ATTN1) {
+            sb_s(&fig, "ATTN1 to the EOM of the EC's test message:\n");
+            sb_in(&fig, e->i);
+            S->t_mark2 = e->i->t_end;
+            phase(2, e->t);
+        } else if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM) {
+            fail_in("the EC's test message transfer did not reach its EOM", e->i, e->t);
+        } else if (waited(e, RESTART_WAIT_US)) {
+            fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
+        }
+        return;
+    case 2:
+        if (e->kind == CE_IN) {
+            sb_in(&fig, e->i);
+            if (e->i->ef != PIO_EF_SOTM) {
+                fail_in("after ATTN1 the EC's next transfer was not a SOTM (test message)",
+                        e->i, e->t);
+                return;
+            }
+            sb_s(&fig, "  the EC started over ");
+            sb_dus(&fig, e->i->t_start - S->t_mark2);
+            sb_s(&fig, " after the ATTN1\n");
+            phase(3, e->t);
+        } else if (waited(e, RETRY_WAIT_US)) {
+            fail("the EC did not start over within 5 s of the ATTN1", e->t);
+        }
+        return;
+    case 3:
+        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+            pass("after ATTN1 the EC started over with SOTM and the link is ENABLED", e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("enabling after the ATTN1 did not complete within 3 s", e->t);
+        }
+        return;
+    default:
+        return;
+    }
+}
+
+static void c_periods(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    uint16_t both = MSG_SEL_ATTITUDE | MSG_SEL_NAV;
+    if (S->phase == 0) {
+        if (!ready(e, both)) {
+            return;
+        }
+        S->t_mark = e->t;
+        set_prompt(NULL);
+        phase(1, e->t);
+    }
+    switch (e->kind) {
+    case CE_OUT:
+        if (e->o->t_som < S->t_mark ||
+            (e->o->type != MSG_TYPE_ATTITUDE && e->o->type != MSG_TYPE_NAV)) {
+            return;
+        }
+        S->n++;
+        if (e->o->attempt == 0) {
+            if (e->o->type == MSG_TYPE_ATTITUDE) {
+                S->count_att++;
+            } else {
+                S->count_nav++;
+            }
+        }
+        sample(e->o);
+        if (!answered(e->o)) {
+            note_bad(e->o);
+        }
+        return;
+    case CE_LINK:
+        if (e->word != PROTO_ENABLED) {
+            fail("the link left ENABLED during the case", e->t);
+        }
+        return;
+    case CE_IN:
+        if (e->i->ef == PIO_EF_SOM && e->i->end == XIN_ACK && e->i->id != both) {
+            fail_in("the EC changed its selection during the case", e->i, e->t);
+        }
+        return;
+    case CE_TICK: {
+        uint64_t len = (uint64_t)T.cfg.period_s * US_PER_S;
+        if (T.now - S->t_mark < len) {
+            return;
+        }
+        uint32_t want_att = (uint32_t)(len / 61440u);
+        uint32_t want_nav = (uint32_t)(len / 983040u);
+        sb_t fig = FIG();
+        sb_s(&fig, "over ");
+        sb_u(&fig, T.cfg.period_s);
+        sb_s(&fig, " s: attitude messages ");
+        sb_u(&fig, S->count_att);
+        sb_s(&fig, " (expected ");
+        sb_u(&fig, want_att);
+        sb_s(&fig, "), navigation messages ");
+        sb_u(&fig, S->count_nav);
+        sb_s(&fig, " (expected ");
+        sb_u(&fig, want_nav);
+        sb_s(&fig, "), not answered within T_RESP ");
+        sb_u(&fig, S->bad);
+        sb_s(&fig, "\n");
+        sb_range(&fig);
+    sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
+        sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
+        char msg[ECTEST_MSG_LEN] = "";
+        sb_t m = sb_of(msg, sizeof msg);
+        sb_u(&m, S->bad);
+        sb_s(&m, " of ");
+        sb_u(&m, S->n);
+        sb_s(&m, " transfers not answered within T_RESP; attitude ");
+        sb_u(&m, S->count_att);
+        sb_s(&m, ", navigation ");
+        sb_u(&m, S->count_nav);
+        if (S->count_att + 1u < want_att || S->count_nav + 1u < want_nav) {
+            sb_s(&m, ": fewer messages than the periods give");
+            fail(msg, e->t);
+        } else if (S->bad != 0) {
+            fail(msg, e->t);
+        } else {
+            pass(msg, e->t);
+        }
+        return;
+    }
+    default:
+        return;
+    }
+}
+
+static void conduct_now(conduct_t *c)
+{
+    port_crit_t k = port_crit_enter();
+    const proto_counters_t *p = proto_counters();
+    const pio_counters_t *io = pio_counters();
+    c->link_errors = io->link_errors;
+    c->unknown_ef = p->unknown_ef;
+    c->protocol_errors = p->protocol_errors;
+    c->stray_data = p->stray_data;
+    c->excess_words = p->excess_words;
+    c->naks_sent = p->naks_sent;
+    c->ignored = p->ignored;
+    c->attn2 = p->attn2_received;
+    c->attn4 = p->attn4_received;
+    c->withheld = p->test_withheld;
+    port_crit_exit(k);
+}
+
+static void c_conduct(const ce_t *e)
+{
+    if (e->kind != CE_TICK || T.now - T.t0 < CONDUCT_MIN_US) {
+        return;
+    }
+    conduct_t c;
+    conduct_now(&c);
+    static const char *const k_names[] = {
+        "link errors (1.1)", "unknown EFs (2)", "protocol errors (2, 4.7)",
+        "stray data words (2)", "words beyond 32 (4.1)", "NAKs the INS sent (4.1, 4.3)",
+        "words ignored while disabled (4.6)",
+    };
+    const uint32_t d[] = {
+        c.link_errors - T.c0.link_errors, c.unknown_ef - T.c0.unknown_ef,
+        c.protocol_errors - T.c0.protocol_errors, c.stray_data - T.c0.stray_data,
+        c.excess_words - T.c0.excess_words, c.naks_sent - T.c0.naks_sent,
+        c.ignored - T.c0.ignored,
+    };
+    sb_t fig = FIG();
+    sb_t ev = EV();
+    uint32_t bad = 0;
+    for (unsigned k = 0; k < sizeof d / sizeof d[0]; k++) {
+        sb_s(&fig, k_names[k]);
+        sb_s(&fig, ": ");
+        sb_u(&fig, d[k]);
+        sb_s(&fig, "\n");
+        if (d[k] != 0) {
+            bad++;
+            sb_s(&ev, k_names[k]);
+            sb_s(&ev, ": ");
+            sb_u(&ev, d[k]);
+            sb_s(&ev, "\n");
+        }
+    }
+    sb_s(&fig, "ATTN2 received: ");
+    sb_u(&fig, c.attn2 - T.c0.attn2);
+    sb_s(&fig, ", ATTN4 received: ");
+    sb_u(&fig, c.attn4 - T.c0.attn4);
+    sb_s(&fig, ", words the test withheld: ");
+    sb_u(&fig, c.withheld - T.c0.withheld);
+    sb_s(&fig, "\nobserved for ");
+    sb_fixed(&fig, (T.now - T.t0) / 1000u, 3);
+    sb_s(&fig, " s\n");
+    if (bad == 0) {
+        pass("every counter of the EC's misconduct stayed 0", e->t);
+    } else {
+        fail("the INS counted words of the EC that interface.md does not allow", e->t);
+    }
+}
+
+typedef void (*case_fn_t)(const ce_t *e);
+
+static const case_fn_t k_fn[C_COUNT] = {
+    [C_ENABLE] = c_enable, [C_SELECT] = c_select, [C_RTR_ACK] = c_rtr_ack,
+    [C_NAK_HEADER] = c_fault, [C_NAK_COUNT] = c_fault, [C_NAK_FIRST] = c_fault,
+    [C_NAK_LAST] = c_fault, [C_NAK_CHECK] = c_fault, [C_RANGE] = c_fault,
+    [C_RESEND] = c_resend, [C_NAK_TEST] = c_nak_test, [C_LINK_DROP] = c_link_drop,
+    [C_INS_SILENT] = c_ins_silent, [C_ATTN1] = c_attn1, [C_PERIODS] = c_periods,
+    [C_CONDUCT] = c_conduct,
+};
+
+static void start_case(unsigned c, uint64_t t)
+{
+    T.cur = c;
+    T.cur_running = true;
+    memset(&T.S, 0, sizeof T.S);
+    T.S.t_begin = t;
+    T.S.t_phase = t;
+    ectest_result_t *r = &T.res[c];
+    memset(r, 0, sizeof *r);
+    r->t_start_us = c == C_CONDUCT ? 0 : rel(t);    /* conduct: the whole run */
+    arms_off();
+    if (c == C_ENABLE || !T.ever_enabled) {
+        set_prompt("waiting for the EC to enable the link (SOTM + test message)");
+    } else {
+        set_prompt(NULL);
+    }
+}
+
+static void dispatch(const ce_t *e)
+{
+    if (T.cur_running) {
+        k_fn[T.cur](e);
+    }
+}
+
+/* ---- the transfers, rebuilt from the events ---- */
+
+static void in_end(uint8_t how, uint64_t t)
+{
+    if (T.i.st == XI_NONE) {
+        return;
+    }
+    T.i.end = how;
+    T.i.t_end = t;
+    T.i.st = XI_NONE;
+    xin_t done = T.i;
+    ce_t e = {.kind = CE_IN, .i = &done, .t = t};
+    dispatch(&e);
+}
+
+static void on_event(const proto_event_t *ev)
+{
+    uint64_t t = ev->t_us;
+    switch (ev->ev) {
+    case PROTO_EV_TX:
+        switch (ev->word) {
+        case PIO_EF_SOM:
+        case PIO_EF_SOTM:   /* the INS's output starts */
+            memset(&T.o, 0, sizeof T.o);
+            T.o.open = true;
+            T.o.no = ++T.out_no;
+            T.o.type = ev->type;
+            T.o.attempt = ev->attempt;
+            T.o.fault_armed = ev->arg;
+            T.o.t_som = t;
+            break;
+        case PIO_EF_EOM:
+            if (T.o.open) {
+                T.o.eom = true;
+                T.o.t_eom = t;
+                T.o.fault = ev->arg;
+            }
+            break;
+        case PIO_EF_RTR:
+            if (T.i.st == XI_WAIT_RTR) {
+                T.i.st = XI_OPEN;
+                T.i.t_rtr = t;
+            }
+            break;
+        case PIO_EF_NAK:
+            if (T.i.st == XI_WAIT_RTR) {
+                in_end(XIN_REFUSED, t);
+            }
+            break;
+        case PIO_EF_ATTN1:
+            if (T.i.st == XI_OPEN) {
+                in_end(XIN_TIMEOUT, t);
+            }
+            break;
+        default:
+            break;
+        }
+        return;
+    case PROTO_EV_RX: {
+        bool withheld = ev->arg != 0;
+        switch (ev->word) {
+        case PIO_EF_RTR:
+            if (T.o.open && !T.o.rtr) {
+                T.o.rtr = true;
+                T.o.rtr_withheld = withheld;
+                T.o.t_rtr = t;
+            }
+            break;
+        case PIO_EF_ACK:
+        case PIO_EF_NAK:
+            if (T.o.open && T.o.ans == 0 && (T.o.eom || ev->word == PIO_EF_NAK)) {
+                T.o.ans = ev->word;
+                T.o.ans_withheld = withheld;
+                T.o.t_ans = t;
+            }
+            break;
+        case PIO_EF_ATTN1:
+            if (T.o.open && T.o.ans == 0) {
+                T.o.ans = PIO_EF_ATTN1;
+                T.o.t_ans = t;
+            }
+            if (!withheld) {
+                in_end(XIN_ABANDONED, t);
+            }
+            break;
+        case PIO_EF_SOM:
+        case PIO_EF_SOTM:
+            if (withheld && T.i.st == XI_NONE && ev->word == PIO_EF_SOM &&
+                T.link != PROTO_ENABLED) {
+                /* a SOM to a dropped link: not a transfer, only a word said */
+                break;
+            }
+            in_end(XIN_ABANDONED, t);
+            memset(&T.i, 0, sizeof T.i);
+            T.i.st = XI_WAIT_RTR;
+            T.i.no = ++T.in_no;
+            T.i.ef = ev->word;
+            T.i.t_start = t;
+            if (withheld) {
+                in_end(XIN_NO_RTR, t);
+            }
+            break;
+        case PIO_EF_EOM:
+            if (T.i.st == XI_OPEN && !withheld) {
+                T.i.eom = true;
+                T.i.t_eom = t;
+            }
+            break;
+        case PIO_EF_ATTN2:
+        case PIO_EF_ATTN4:
+            if (!withheld) {
+                in_end(XIN_ABANDONED, t);
+            }
+            break;
+        default:
+            break;
+        }
+        ce_t e = {.kind = CE_RX, .word = ev->word, .withheld = withheld, .t = t};
+        dispatch(&e);
+        return;
+    }
+    case PROTO_EV_IN_END:
+        if (T.i.st != XI_NONE) {
+            T.i.eom = true;
+            if (T.i.t_eom == 0) {
+                T.i.t_eom = t;
+            }
+            T.i.alert = ev->alert;
+            T.i.type = ev->type;
+            T.i.n = ev->n;
+            T.i.id = ev->word;
+            if (ev->arg == PROTO_IN_ACK && ev->type == MSG_TYPE_SELECT) {
+                T.sel = ev->word;
+            }
+            in_end(ev->arg, t);
+        }
+        return;
+    case PROTO_EV_OUT_END:
+        if (T.o.open) {
+            T.o.open = false;
+            T.o.end = ev->arg;
+            T.o.t_end = t;
+            xout_t done = T.o;
+            ce_t e = {.kind = CE_OUT, .o = &done, .t = t};
+            dispatch(&e);
+        }
+        return;
+    case PROTO_EV_LINK: {
+        /* an input transfer open goes on: the EC's SOTM itself takes the
+         * link DOWN before its transfer opens */
+        T.link = (proto_link_t)ev->word;
+        if (T.link != PROTO_ENABLED) {
+            T.sel = 0;
+        } else {
+            T.ever_enabled = true;
+        }
+        ce_t e = {.kind = CE_LINK, .word = ev->word, .t = t};
+        dispatch(&e);
+        return;
+    }
+    default:
+        return;
+    }
+}
+
+void ectest_frame(uint64_t frame)
+{
+    if (!T.active || T.finished_all) {
+        return;
+    }
+    T.frame = frame;
+    T.last_now = T.now;
+    T.now = clock_now(frame);
+    if (!T.started) {
+        T.started = true;
+        T.t0 = T.now;
+        T.link = proto_link_state();
+        T.ever_enabled = T.link == PROTO_ENABLED;
+        conduct_now(&T.c0);
+        arms_off();
+        T.cur = 0;
+        while (T.cur < C_COUNT && (T.cfg.cases & (1u << T.cur)) == 0) {
+            T.cur++;
+        }
+        atomic_store_explicit(&s_finished, T.cur, memory_order_release);
+        if (T.cur >= C_COUNT) {
+            T.finished_all = true;
+            atomic_store_explicit(&s_done, true, memory_order_release);
+            return;
+        }
+        start_case(T.cur, T.now);
+    } else if (T.now - T.last_now > T.S.max_gap_us) {
+        T.S.max_gap_us = T.now - T.last_now;
+    }
+    proto_event_t batch[EV_BATCH];
+    uint32_t lost = 0;
+    unsigned n;
+    do {
+        uint32_t l = 0;
+        n = proto_test_take(batch, EV_BATCH, &l);
+        lost += l;
+        for (unsigned k = 0; k < n && !T.finished_all; k++) {
+            on_event(&batch[k]);
+        }
+    } while (n == EV_BATCH && !T.finished_all);
+    if (T.finished_all) {
+        return;
+    }
+    if (lost != 0 && T.cur_running) {
+        char msg[ECTEST_MSG_LEN] = "";
+        sb_t m = sb_of(msg, sizeof msg);
+        sb_u(&m, lost);
+        sb_s(&m, " protocol events lost (the log was full): the evidence is incomplete");
+        error(msg, T.now);
+        if (T.finished_all) {
+            return;
+        }
+    }
+    ce_t tick = {.kind = CE_TICK, .t = T.now};
+    dispatch(&tick);
+}
+
+void ectest_abandon(void)
+{
+    if (!T.active || T.finished_all) {
+        return;
+    }
+    for (unsigned c = T.cur; c < C_COUNT; c++) {
+        if ((T.cfg.cases & (1u << c)) == 0) {
+            continue;
+        }
+        ectest_result_t *r = &T.res[c];
+        if (c != T.cur || !T.cur_running) {
+            memset(r, 0, sizeof *r);
+        }
+        r->verdict = ECTEST_ERROR;
+        r->t_end_us = rel(T.now);
+        txt_copy(r->message, sizeof r->message,
+                 c == T.cur && T.cur_running ? "the run stopped before the case ended"
+                                             : "not run: the run stopped before its turn");
+    }
+    T.finished_all = true;
+    atomic_store_explicit(&s_finished, C_COUNT, memory_order_release);
+    atomic_store_explicit(&s_done, true, memory_order_release);
+}

@@ -1,0 +1,180 @@
+/* ectest_report.c - the acceptance run's report (ectest.h): JUnit XML, the
+ * summary table, the list of cases. Background context: it reads results
+ * that are final (ectest_finished(), or the frames stopped) and formats with
+ * snprintf into a byte sink. */
+#include <stdio.h>
+#include <string.h>
+
+#include "ectest.h"
+
+static const char *verdict_name(uint8_t v)
+{
+    switch (v) {
+    case ECTEST_PASS: return "PASS";
+    case ECTEST_FAIL: return "FAIL";
+    case ECTEST_ERROR: return "ERROR";
+    default: return "-";
+    }
+}
+
+static int put(ectest_sink_t sink, void *ctx, const char *s)
+{
+    return sink(ctx, s, strlen(s));
+}
+
+/* s with the five XML entities escaped and control characters other than
+ * TAB and LF dropped (XML 1.0 does not allow them) */
+static int put_xml(ectest_sink_t sink, void *ctx, const char *s)
+{
+    char buf[256];
+    size_t k = 0;
+    for (const unsigned char *p = (const unsigned char *)s; *p != '\0'; p++) {
+        const char *rep = NULL;
+        char one[2] = {(char)*p, '\0'};
+        switch (*p) {
+        case '&': rep = "&amp;"; break;
+        case '<': rep = "&lt;"; break;
+        case '>': rep = "&gt;"; break;
+        case '"': rep = "&quot;"; break;
+        case '\'': rep = "&apos;"; break;
+        default:
+            if (*p < 0x20 && *p != '\t' && *p != '\n') {
+                continue;
+            }
+            rep = one;
+            break;
+        }
+        size_t n = strlen(rep);
+        if (k + n >= sizeof buf) {
+            int rc = sink(ctx, buf, k);
+            if (rc != 0) {
+                return rc;
+            }
+            k = 0;
+        }
+        memcpy(buf + k, rep, n);
+        k += n;
+    }
+    return k > 0 ? sink(ctx, buf, k) : 0;
+}
+
+void ectest_totals(unsigned *run, unsigned *failed, unsigned *errors)
+{
+    unsigned r = 0, f = 0, e = 0;
+    for (unsigned i = 0; i < ectest_count(); i++) {
+        const ectest_result_t *res = ectest_result(i);
+        if (res->verdict == ECTEST_NOT_RUN) {
+            continue;
+        }
+        r++;
+        f += res->verdict == ECTEST_FAIL;
+        e += res->verdict == ECTEST_ERROR;
+    }
+    *run = r;
+    *failed = f;
+    *errors = e;
+}
+
+#define TRY(x) do { int rc_ = (x); if (rc_ != 0) { return rc_; } } while (0)
+
+int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
+{
+    unsigned run, failed, errors;
+    ectest_totals(&run, &failed, &errors);
+    double total = 0.0;
+    for (unsigned i = 0; i < ectest_count(); i++) {
+        const ectest_result_t *r = ectest_result(i);
+        if (r->verdict != ECTEST_NOT_RUN && r->t_end_us > total * 1e6) {
+            total = (double)r->t_end_us / 1e6;
+        }
+    }
+    char line[512];
+    TRY(put(sink, ctx, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"));
+    snprintf(line, sizeof line,
+             "<testsuite name=\"ins-ec-acceptance\" tests=\"%u\" failures=\"%u\" errors=\"%u\" "
+             "skipped=\"0\" time=\"%.3f\">\n", run, failed, errors, total);
+    TRY(put(sink, ctx, line));
+    TRY(put(sink, ctx, "  <properties>\n    <property name=\"link\" value=\""));
+    TRY(put_xml(sink, ctx, link_desc != NULL ? link_desc : ""));
+    TRY(put(sink, ctx, "\"/>\n    <property name=\"interface\" value=\"docs/interface.md\"/>\n"
+                       "    <property name=\"T_RESP_us\" value=\"10240\"/>\n  </properties>\n"));
+    for (unsigned i = 0; i < ectest_count(); i++) {
+        const ectest_case_t *c = ectest_case(i);
+        const ectest_result_t *r = ectest_result(i);
+        if (r->verdict == ECTEST_NOT_RUN) {
+            continue;
+        }
+        snprintf(line, sizeof line,
+                 "  <testcase classname=\"ec.acceptance\" name=\"%s\" time=\"%.3f\">\n", c->name,
+                 (double)(r->t_end_us - r->t_start_us) / 1e6);
+        TRY(put(sink, ctx, line));
+        TRY(put(sink, ctx, "    <properties>\n      <property name=\"clause\" value=\""));
+        TRY(put_xml(sink, ctx, c->clause));
+        TRY(put(sink, ctx, "\"/>\n      <property name=\"checks\" value=\""));
+        TRY(put_xml(sink, ctx, c->title));
+        TRY(put(sink, ctx, "\"/>\n"));
+        if (c->assumes != NULL) {
+            TRY(put(sink, ctx, "      <property name=\"assumes\" value=\""));
+            TRY(put_xml(sink, ctx, c->assumes));
+            TRY(put(sink, ctx, "\"/>\n"));
+        }
+        TRY(put(sink, ctx, "    </properties>\n"));
+        if (r->verdict == ECTEST_FAIL || r->verdict == ECTEST_ERROR) {
+            const char *tag = r->verdict == ECTEST_FAIL ? "failure" : "error";
+            snprintf(line, sizeof line, "    <%s type=\"", tag);
+            TRY(put(sink, ctx, line));
+            TRY(put_xml(sink, ctx, c->clause));
+            TRY(put(sink, ctx, "\" message=\""));
+            TRY(put_xml(sink, ctx, r->message));
+            TRY(put(sink, ctx, "\">"));
+            TRY(put_xml(sink, ctx, r->message));
+            TRY(put(sink, ctx, "\n"));
+            TRY(put_xml(sink, ctx, r->evidence));
+            snprintf(line, sizeof line, "</%s>\n", tag);
+            TRY(put(sink, ctx, line));
+        }
+        TRY(put(sink, ctx, "    <system-out>"));
+        TRY(put_xml(sink, ctx, r->message));
+        TRY(put(sink, ctx, "\n"));
+        TRY(put_xml(sink, ctx, r->figures));
+        TRY(put(sink, ctx, "</system-out>\n  </testcase>\n"));
+    }
+    return put(sink, ctx, "</testsuite>\n");
+}
+
+int ectest_write_summary(ectest_sink_t sink, void *ctx)
+{
+    char line[512];
+    snprintf(line, sizeof line, "%-12s %-6s %8s  %s\n", "case", "result", "time_s", "why");
+    TRY(put(sink, ctx, line));
+    for (unsigned i = 0; i < ectest_count(); i++) {
+        const ectest_case_t *c = ectest_case(i);
+        const ectest_result_t *r = ectest_result(i);
+        if (r->verdict == ECTEST_NOT_RUN) {
+            continue;
+        }
+        snprintf(line, sizeof line, "%-12s %-6s %8.3f  %s\n", c->name, verdict_name(r->verdict),
+                 (double)(r->t_end_us - r->t_start_us) / 1e6, r->message);
+        TRY(put(sink, ctx, line));
+    }
+    unsigned run, failed, errors;
+    ectest_totals(&run, &failed, &errors);
+    snprintf(line, sizeof line, "%u cases: %u passed, %u failed, %u errors\n", run,
+             run - failed - errors, failed, errors);
+    return put(sink, ctx, line);
+}
+
+int ectest_write_list(ectest_sink_t sink, void *ctx)
+{
+    char line[640];
+    for (unsigned i = 0; i < ectest_count(); i++) {
+        const ectest_case_t *c = ectest_case(i);
+        snprintf(line, sizeof line, "%-12s %-36s %s\n", c->name, c->clause, c->title);
+        TRY(put(sink, ctx, line));
+        if (c->assumes != NULL) {
+            snprintf(line, sizeof line, "%-12s %-36s assumes: %s\n", "", "", c->assumes);
+            TRY(put(sink, ctx, line));
+        }
+    }
+    return 0;
+}
