@@ -39,6 +39,7 @@
 /* frames further apart than this: the host held the INS up, and the 10 ms
  * deadlines of the case may have been missed in transit, not by the EC */
 #define STALL_US 5000u
+#define SETTLE_US 100000u
 
 /* ---- the cases ---- */
 
@@ -323,6 +324,7 @@ static struct {
     uint32_t out_no, in_no;
     proto_link_t link;
     uint16_t sel;           /* the selection the INS accepted, 0 when none / not ENABLED */
+    uint64_t sel_t;         /* when it was accepted */
     bool ever_enabled;
     conduct_t c0;
     ectest_result_t res[C_COUNT];
@@ -804,7 +806,11 @@ static void note_bad(const xout_t *o)
  * true when it is (the case then arms and goes on). */
 static bool ready(const ce_t *e, uint16_t need)
 {
-    if (T.link == PROTO_ENABLED && (T.sel & need) == need) {
+    /* only at a tick: the events of this frame are taken, so what the case
+     * arms next applies to what comes after; and with no transfer of the EC
+     * open and its selection settled (an EC may act on its ACK) */
+    if (e->kind == CE_TICK && T.link == PROTO_ENABLED && (T.sel & need) == need &&
+        T.i.st == XI_NONE && T.now - T.sel_t >= SETTLE_US) {
         return true;
     }
     uint64_t wait = T.ever_enabled ? PRECOND_WAIT_US : (uint64_t)T.cfg.ec_wait_s * US_PER_S;
@@ -1232,6 +1238,7 @@ static void drop_link(const proto_test_t *extra, uint64_t t)
     }
     a.mute = true;
     arm(&a);
+    T.i.st = XI_NONE;       /* the INS forgot a transfer of the EC's that was open */
     T.S.t_mark = t;
     set_prompt("the INS has dropped the link: waiting for the EC to notice and enable again");
     phase(1, t);
@@ -1242,7 +1249,7 @@ static void c_nak_test(const ce_t *e)
     scratch_t *S = &T.S;
     switch (S->phase) {
     case 0: {
-        if (!ready(e, 0)) {
+        if (!ready(e, MSG_SEL_ATTITUDE)) {
             return;
         }
         proto_test_t a;
@@ -1304,7 +1311,7 @@ static void c_link_drop(const ce_t *e)
     sb_t fig = FIG();
     switch (S->phase) {
     case 0:
-        if (ready(e, 0)) {
+        if (ready(e, MSG_SEL_ATTITUDE)) {
             drop_link(NULL, e->t);
         }
         return;
@@ -1402,7 +1409,7 @@ static void c_ins_silent(const ce_t *e)
     sb_t fig = FIG();
     switch (S->phase) {
     case 0:
-        if (ready(e, 0)) {
+        if (ready(e, MSG_SEL_ATTITUDE)) {
             proto_test_t a;
             memset(&a, 0, sizeof a);
             a.no_rtr = PIO_EF_SOTM;
@@ -1470,7 +1477,7 @@ static void c_attn1(const ce_t *e)
     sb_t fig = FIG();
     switch (S->phase) {
     case 0:
-        if (ready(e, 0)) {
+        if (ready(e, MSG_SEL_ATTITUDE)) {
             proto_test_t a;
             memset(&a, 0, sizeof a);
             a.attn1 = PIO_EF_SOTM;
@@ -1591,9 +1598,13 @@ static void c_periods(const ce_t *e)
         sb_u(&m, S->count_att);
         sb_s(&m, ", navigation ");
         sb_u(&m, S->count_nav);
-        if (S->count_att + 1u < want_att || S->count_nav + 1u < want_nav) {
-            sb_s(&m, ": fewer messages than the periods give");
+        if (S->bad != 0) {
             fail(msg, e->t);
+        } else if (S->count_att * 10u < want_att * 9u || S->count_nav * 10u < want_nav * 9u) {
+            /* a tenth short: the INS's own shortfall (the link was not up, or
+             * its frames were held up and skipped), not the EC's */
+            sb_s(&m, ": the INS sent fewer messages than the periods give");
+            error(msg, e->t);
         } else if (S->bad != 0) {
             fail(msg, e->t);
         } else {
@@ -1797,9 +1808,10 @@ static void on_event(const proto_event_t *ev)
             break;
         case PIO_EF_SOM:
         case PIO_EF_SOTM:
-            if (withheld && T.i.st == XI_NONE && ev->word == PIO_EF_SOM &&
-                T.link != PROTO_ENABLED) {
-                /* a SOM to a dropped link: not a transfer, only a word said */
+            if (ev->word == PIO_EF_SOM &&
+                ((withheld && T.link != PROTO_ENABLED) || T.link == PROTO_DISABLED)) {
+                /* a SOM to a dropped or disabled link: the INS takes no
+                 * transfer from it, it is only a word said */
                 break;
             }
             in_end(XIN_ABANDONED, t);
@@ -1843,6 +1855,7 @@ static void on_event(const proto_event_t *ev)
             T.i.id = ev->word;
             if (ev->arg == PROTO_IN_ACK && ev->type == MSG_TYPE_SELECT) {
                 T.sel = ev->word;
+                T.sel_t = t;
             }
             in_end(ev->arg, t);
         }

@@ -32,3 +32,8 @@ foreach(script ${e2e_scripts})
   set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "INS_BIN=$<TARGET_FILE:ins>;INS_BUILD_DIR=${CMAKE_BINARY_DIR};INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+# the acceptance run's fault table: six runs of about 25 s, each retried on
+# a host that stalls (up to three attempts)
+if(TEST e2e.ectest_faults)
+  set_tests_properties(e2e.ectest_faults PROPERTIES TIMEOUT 900)
+endif()

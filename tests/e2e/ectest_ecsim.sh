@@ -1,0 +1,58 @@
+#!/bin/bash
+# e2e: ins --ec-test (the acceptance run of the EC, docs/ec-acceptance.md)
+# against tools/ecsim, the reference EC: every case passes over a pty (the
+# whole run, the periods case 60 s) and a subset over a FIFO pair; the
+# JUnit report read with xml.etree; the list and the usage errors.
+. "$(dirname "$0")/ectest_lib.bash"
+
+N_CASES=$("$INS_BIN" --ec-test list | grep -c '^[a-z]')
+
+usage_cases() {
+    local out rc
+    out=$("$INS_BIN" --ec-test list)
+    rc=$?
+    [ "$rc" -eq 0 ] && pass "--ec-test list exits 0" || fail "--ec-test list exit $rc"
+    [ "$N_CASES" -ge 16 ] && pass "$N_CASES cases listed" || fail "$N_CASES cases listed, want >= 16"
+    [ "$(echo "$out" | grep '^[a-z]' | grep -vc 'interface\.md')" -eq 0 ] \
+        && pass "every case cites its clause of interface.md" \
+        || fail "a case without its interface.md clause"
+    for bad in "--ec-test nosuch --link pty:$BASE/u.pty" "--ec-test all" \
+               "--ec-test all --link pty:$BASE/u.pty --virtual-time --duration 1" \
+               "--junit $BASE/u.xml" "--ec-test all --link pty:$BASE/u.pty --ec-wait 0"; do
+        # shellcheck disable=SC2086
+        "$INS_BIN" $bad </dev/null >"$BASE/u.out" 2>"$BASE/u.err"
+        rc=$?
+        if [ "$rc" -eq 2 ] && grep -q "^ins: " "$BASE/u.err"; then
+            pass "ins $bad: usage error ($(head -1 "$BASE/u.err"))"
+        else
+            fail "ins $bad: exit $rc, want 2 with a reason"
+        fi
+    done
+    [ ! -e "$BASE/u.xml" ] && pass "no report written on a usage error" || fail "u.xml written"
+}
+
+clean_pty() {
+    ectest_run all pty 60 all
+    [ "$INS_RC" -eq 0 ] && pass "ins --ec-test all exit 0" || fail "ins --ec-test all exit $INS_RC"
+    junit_check all --cases "$N_CASES"
+    grep -q "^$N_CASES cases: $N_CASES passed, 0 failed, 0 errors" "$WORK/all.out" \
+        && pass "the summary table: all passed" || fail "the summary table does not say all passed"
+    grep -q "JUnit report: $WORK/all.xml" "$WORK/all.out" && pass "the report is named" \
+        || fail "no 'JUnit report:' line"
+    echo "note: the whole acceptance run took $RUN_S s (docs/ec-acceptance.md: under 3 minutes)"
+}
+
+fifo_subset() {
+    local spec=enable,rtr_ack,nak_check,resend,link_drop,conduct
+    ectest_run sub fifo 10 "$spec"
+    [ "$INS_RC" -eq 0 ] && pass "--ec-test $spec over FIFOs: exit 0" \
+        || fail "--ec-test $spec over FIFOs: exit $INS_RC"
+    junit_check sub --cases 6
+}
+
+usage_cases
+FINAL=$FAILS
+ectest_attempt pty clean_pty || FINAL=$((FINAL + 1))
+ectest_attempt fifo fifo_subset || FINAL=$((FINAL + 1))
+FAILS=$FINAL
+finish

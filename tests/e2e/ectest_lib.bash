@@ -1,0 +1,101 @@
+# ectest_lib.bash - shared by tests/e2e/ectest_*.sh (sourced, not a test
+# itself): ins --ec-test against tools/ecsim in real time, the JUnit report
+# read by ectest_junit.py (Python's xml.etree). Builds on link_lib.bash.
+. "$(dirname "$0")/link_lib.bash"
+
+JUNIT_PY="$(dirname "$0")/ectest_junit.py"
+command -v python3 >/dev/null || { echo "FAIL: python3 is needed to read the JUnit report"; exit 1; }
+
+# The selections the select case waits for, as ecsim's script (docs/ec-acceptance.md):
+# attitude only, navigation only, both, then select 0 and enabling again.
+SELECT_SCRIPT=(--fault select@1s:att --fault select@2s:nav --fault select@3s:both
+               --fault select0@4s:500ms)
+
+# ecsim's warnings that a 10 ms deadline was missed in transit and that no
+# case of the acceptance run provokes (it withholds answers on purpose, so
+# "T_RESP expired awaiting", "ATTN1 from the INS" and "our ACK reached the
+# INS late" are expected; these two are not): the INS sent a SOM again
+# although ecsim had answered it, or ecsim's input timed out on the INS.
+EC_MISS_RE=(-e "while transfer #[0-9]* was open" -e "T_RESP expired after")
+
+# ectest_run NAME pty|fifo PERIOD_S SPEC [ecsim faults...]: the INS with
+# --ec-test SPEC and ecsim (with the selection script) until the INS ends;
+# its exit status in INS_RC, the report in $WORK/NAME.xml, the wall time in
+# RUN_S.
+ectest_run() {
+    local name=$1 kind=$2 period=$3 spec=$4 lspec path t0 f
+    shift 4
+    case $kind in
+    pty) lspec="pty:$WORK/$name.pty"; path="$WORK/$name.pty" ;;
+    fifo) lspec="fifo:$WORK/$name.fifo"; path="$WORK/$name.fifo/ins2ec" ;;
+    esac
+    local faults=()
+    for f in "$@"; do faults+=(--fault "$f"); done
+    t0=$(date +%s.%N)
+    start_ins "$name" "$lspec" --ec-test "$spec" --junit "$WORK/$name.xml" --ec-period "$period" \
+        --ec-wait 20
+    wait_path "$path" || return 1
+    "${RT[@]}" "$ECSIM" --link "$lspec" --quiet --duration 600 "${SELECT_SCRIPT[@]}" \
+        "${faults[@]}" >"$WORK/$name.ec.out" 2>"$WORK/$name.ec.err" &
+    local ec=$!
+    PIDS+=("$ec")
+    wait "$INS_PID"
+    INS_RC=$?
+    kill "$ec" 2>/dev/null
+    wait "$ec" 2>/dev/null
+    RUN_S=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+    sed -n '/^--- EC acceptance/,$p' "$WORK/$name.out"
+    echo "acceptance run: $RUN_S s wall"
+}
+
+# junit_check NAME ARGS...: ectest_junit.py on $WORK/NAME.xml; STALLED set
+# to the cases the INS marked as held up by the host.
+junit_check() {
+    local name=$1 out
+    shift
+    out=$(python3 "$JUNIT_PY" "$WORK/$name.xml" "$@")
+    local rc=$?
+    echo "$out" | sed 's/^/  /'
+    STALLED=$(echo "$out" | sed -n 's/^stalled: //p')
+    STALLED=${STALLED:-0}
+    [ "$rc" -eq 0 ] && pass "JUnit report $name.xml" || fail "JUnit report $name.xml"
+}
+
+# host_stalled: signs that the real-time premise did not hold in this
+# attempt (the INS's frames released over 5 ms late, a case the INS marked
+# as held up, or a deadline ecsim saw missed in transit that no case provokes).
+host_stalled() {
+    local stall misses
+    stall=$(max_stall_us)
+    misses=$(cat "$WORK"/*.ec.err 2>/dev/null | grep -c "${EC_MISS_RE[@]}")
+    echo "(longest hold-up of the INS's frames ${stall:-?} us, cases marked held up:" \
+         "${STALLED:-0}, deadline misses in transit seen by ecsim: $misses)"
+    [ "${STALLED:-0}" -gt 0 ] || [ "$misses" -gt 0 ] ||
+        awk -v s="${stall:-0}" 'BEGIN { exit !(s > 5000) }'
+}
+
+# ectest_attempt TAG FUNCTION: run it in $BASE/TAG.N; when it fails on a host
+# that stalled (host_stalled), once more, three attempts in all.
+ectest_attempt() {
+    local tag=$1 n
+    shift
+    for n in 1 2 3; do
+        WORK="$BASE/$tag.$n"
+        mkdir -p "$WORK"
+        FAILS=0
+        STALLED=0
+        "$@"
+        for p in "${PIDS[@]}"; do
+            kill "$p" 2>/dev/null
+        done
+        [ "$FAILS" -eq 0 ] && return 0
+        if [ "$n" -lt 3 ] && host_stalled; then
+            echo "RETRY: $FAILS check(s) of $tag failed on a host that missed real-time" \
+                 "deadlines; running it once more"
+            TOTAL_FAILS=$((TOTAL_FAILS + FAILS))
+            continue
+        fi
+        TOTAL_FAILS=$((TOTAL_FAILS + FAILS))
+        return 1
+    done
+}
