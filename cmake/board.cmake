@@ -42,9 +42,19 @@ set(INS_BOARD_DEFS
     CON_HISTORY=1u
     ALERT_LIST_CAP=50u
     # soft double precision on a 25 MHz M3: task budgets ten times the host's
-    INS_BUDGET_SCALE=10)
+    INS_BUDGET_SCALE=10
+    # the acceptance run of the EC is not in the image (below): its
+    # protocol event log is one entry, never recorded into
+    PROTO_TEST_EVENTS=1u)
 
-add_library(ins_core STATIC ${INS_CORE_SOURCES})
+# The acceptance run of the EC (src/ectest*.c, ins --ec-test) needs over
+# 100 KiB of RAM for its evidence and 20 KiB of flash: not in this 32 KiB /
+# 128 KiB image. drivers/board/ectest_board.c gives its schedule row a body
+# that does nothing (docs/ec-acceptance.md).
+set(INS_BOARD_CORE_SOURCES ${INS_CORE_SOURCES})
+list(FILTER INS_BOARD_CORE_SOURCES EXCLUDE REGEX ".*/src/ectest[a-z_]*\\.c$")
+list(APPEND INS_BOARD_CORE_SOURCES ${CMAKE_SOURCE_DIR}/drivers/board/ectest_board.c)
+add_library(ins_core STATIC ${INS_BOARD_CORE_SOURCES})
 target_include_directories(ins_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(ins_core PUBLIC ${INS_BOARD_DEFS})
 
