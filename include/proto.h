@@ -16,6 +16,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "ins_config.h"      /* PROTO_TEST_EVENTS */
 #include "msg.h"
 #include "pio_frame.h"
 
@@ -167,9 +168,6 @@ typedef struct {
     uint8_t n;
 } proto_event_t;
 
-#ifndef PROTO_TEST_EVENTS
-#define PROTO_TEST_EVENTS 512u      /* power of two */
-#endif
 #define PROTO_FRAME_US 2560u
 
 /* Frame context (both mask the handler themselves). Setting mute while it

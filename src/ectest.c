@@ -905,6 +905,126 @@ static void select_log(const char *what, uint16_t id, uint64_t t)
     sb_s(&fig, "\n");
 }
 
+static void select_off(uint64_t t)
+{
+    T.S.seen |= SEEN_OFF;
+    T.S.off_state = 1;
+    T.S.t_mark = t;
+    T.S.pend_types = 0;
+}
+
+static void select_in(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    if (e->i->ef == PIO_EF_SOTM && S->off_state == 1) {
+        S->off_state = 2;
+        S->t_mark = e->t;
+        select_log("SOTM: enabling again", 0xFFFFu, e->i->t_start);
+    }
+    if (e->i->ef != PIO_EF_SOM) {
+        return;
+    }
+    if (e->i->end != XIN_ACK) {
+        fail_in("the INS did not accept the EC's select data (3.5, 4.3)", e->i, e->t);
+        return;
+    }
+    select_log("select data", e->i->id, e->i->t_end);
+    if (e->i->id == 0) {
+        select_off(e->t);
+        return;
+    }
+    S->pend_sel = e->i->id;
+    S->pend_types = e->i->id & MSG_SEL_VALID_MASK;
+    S->pend_t = e->i->t_end;
+}
+
+static void select_rx(const ce_t *e)
+{
+    if (e->word == PIO_EF_ATTN4 && !e->withheld) {
+        select_off(e->t);
+        select_log("ATTN4", 0xFFFFu, e->t);
+    } else if (T.link == PROTO_DISABLED && e->word != PIO_EF_SOTM && e->word != PIO_EF_ATTN2) {
+        char msg[ECTEST_MSG_LEN] = "";
+        sb_t m = sb_of(msg, sizeof msg);
+        sb_s(&m, "the EC sent ");
+        sb_s(&m, ef_name(e->word));
+        sb_s(&m, " while communications were disabled (4.6)");
+        fail(msg, e->t);
+    }
+}
+
+/* the first message of each type a selection asked for */
+static void select_out(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    uint8_t bit = e->o->type == MSG_TYPE_ATTITUDE ? MSG_SEL_ATTITUDE
+                  : e->o->type == MSG_TYPE_NAV    ? MSG_SEL_NAV
+                                                  : 0;
+    if (bit == 0 || (S->pend_types & bit) == 0 || e->o->t_som < S->pend_t) {
+        return;
+    }
+    if (!answered(e->o)) {
+        fail_out("the first message the selection asked for was not accepted", e->o,
+                 PIO_EF_ACK, e->t);
+        return;
+    }
+    S->pend_types &= ~(uint32_t)bit;
+    if (S->pend_types != 0) {
+        return;
+    }
+    S->seen |= S->pend_sel == MSG_SEL_ATTITUDE ? SEEN_ATT
+               : S->pend_sel == MSG_SEL_NAV    ? SEEN_NAV
+                                               : SEEN_BOTH;
+    if (S->off_state == 3) {
+        S->off_state = 0;
+        S->seen |= SEEN_AGAIN;
+    }
+    select_log("took effect: its first messages accepted, selection", S->pend_sel, e->o->t_end);
+    if (S->seen == (SEEN_ATT | SEEN_NAV | SEEN_BOTH | SEEN_OFF | SEEN_AGAIN)) {
+        pass("attitude only, navigation only, both, disabled and enabled again: each took effect",
+             e->t);
+    }
+}
+
+static void select_missing(uint64_t t)
+{
+    uint32_t seen = T.S.seen;
+    char msg[ECTEST_MSG_LEN] = "";
+    sb_t m = sb_of(msg, sizeof msg);
+    sb_s(&m, "not seen within 30 s:");
+    sb_s(&m, (seen & SEEN_ATT) ? "" : " attitude only (0x0001);");
+    sb_s(&m, (seen & SEEN_NAV) ? "" : " navigation only (0x0002);");
+    sb_s(&m, (seen & SEEN_BOTH) ? "" : " both (0x0003);");
+    sb_s(&m, (seen & SEEN_OFF) ? "" : " select 0x0000 or ATTN4;");
+    if ((seen & SEEN_OFF) && !(seen & SEEN_AGAIN)) {
+        sb_s(&m, " enabling again and selecting after disabling;");
+    }
+    fail(msg, t);
+}
+
+static void select_tick(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    if (S->pend_types != 0 &&
+        T.now - S->pend_t > ((S->pend_types & MSG_SEL_NAV) ? 1500000u : 500000u)) {
+        char msg[ECTEST_MSG_LEN] = "";
+        sb_t m = sb_of(msg, sizeof msg);
+        sb_s(&m, "the selection ");
+        sb_hex(&m, S->pend_sel);
+        sb_s(&m, " took no effect: no message of it accepted within ");
+        sb_s(&m, (S->pend_types & MSG_SEL_NAV) ? "1.5 s" : "0.5 s");
+        fail(msg, e->t);
+    } else if (S->off_state == 1 && T.now - S->t_mark > RESTART_WAIT_US) {
+        fail("the EC did not enable again within 10 s after disabling", e->t);
+    } else if ((S->off_state == 2 || S->off_state == 3) && T.now - S->t_mark > STEP_WAIT_US) {
+        fail(S->off_state == 2 ? "enabling after disabling did not complete within 3 s"
+                               : "no selection took effect within 3 s of enabling again",
+             e->t);
+    } else if (T.now - S->t_begin > SELECT_WINDOW_US) {
+        select_missing(e->t);
+    }
+}
+
 static void c_select(const ce_t *e)
 {
     scratch_t *S = &T.S;
@@ -914,132 +1034,18 @@ static void c_select(const ce_t *e)
         phase(1, e->t);
     }
     switch (e->kind) {
-    case CE_IN:
-        if (e->i->ef == PIO_EF_SOTM && S->off_state == 1) {
-            S->off_state = 2;
-            S->t_mark = e->t;
-            select_log("SOTM: enabling again", 0xFFFFu, e->i->t_start);
-        }
-        if (e->i->ef != PIO_EF_SOM) {
-            return;
-        }
-        if (e->i->end != XIN_ACK) {
-            fail_in("the INS did not accept the EC's select data (3.5, 4.3)", e->i, e->t);
-            return;
-        }
-        if (e->i->id == 0) {
-            S->seen |= SEEN_OFF;
-            S->off_state = 1;
-            S->t_mark = e->t;
-            S->pend_types = 0;
-            select_log("select data", 0, e->i->t_end);
-            return;
-        }
-        S->pend_sel = e->i->id;
-        S->pend_types = e->i->id & MSG_SEL_VALID_MASK;
-        S->pend_t = e->i->t_end;
-        select_log("select data", e->i->id, e->i->t_end);
-        return;
-    case CE_RX:
-        if (e->word == PIO_EF_ATTN4 && !e->withheld) {
-            S->seen |= SEEN_OFF;
-            S->off_state = 1;
-            S->t_mark = e->t;
-            S->pend_types = 0;
-            select_log("ATTN4", 0xFFFFu, e->t);
-        } else if (T.link == PROTO_DISABLED && e->word != PIO_EF_SOTM &&
-                   e->word != PIO_EF_ATTN2) {
-            char msg[ECTEST_MSG_LEN] = "";
-            sb_t m = sb_of(msg, sizeof msg);
-            sb_s(&m, "the EC sent ");
-            sb_s(&m, ef_name(e->word));
-            sb_s(&m, " while communications were disabled (4.6)");
-            fail(msg, e->t);
-        }
-        return;
+    case CE_IN: select_in(e); break;
+    case CE_RX: select_rx(e); break;
     case CE_LINK:
         if (e->word == PROTO_ENABLED && S->off_state == 2) {
             S->off_state = 3;
             S->t_mark = e->t;
             select_log("ENABLED", 0xFFFFu, e->t);
         }
-        return;
-    case CE_OUT: {
-        uint8_t bit = e->o->type == MSG_TYPE_ATTITUDE ? MSG_SEL_ATTITUDE
-                      : e->o->type == MSG_TYPE_NAV    ? MSG_SEL_NAV
-                                                      : 0;
-        if (bit == 0 || (S->pend_types & bit) == 0 || e->o->t_som < S->pend_t) {
-            return;
-        }
-        if (!answered(e->o)) {
-            fail_out("the first message the selection asked for was not accepted", e->o,
-                     PIO_EF_ACK, e->t);
-            return;
-        }
-        S->pend_types &= ~(uint32_t)bit;
-        if (S->pend_types == 0) {
-            S->seen |= S->pend_sel == MSG_SEL_ATTITUDE ? SEEN_ATT
-                       : S->pend_sel == MSG_SEL_NAV    ? SEEN_NAV
-                                                       : SEEN_BOTH;
-            if (S->off_state == 3) {
-                S->off_state = 0;
-                S->seen |= SEEN_AGAIN;
-            }
-            select_log("took effect: its first messages accepted, selection", S->pend_sel,
-                       e->o->t_end);
-        }
         break;
-    }
-    case CE_TICK:
-        if (S->pend_types != 0 &&
-            T.now - S->pend_t > ((S->pend_types & MSG_SEL_NAV) ? 1500000u : 500000u)) {
-            char msg[ECTEST_MSG_LEN] = "";
-            sb_t m = sb_of(msg, sizeof msg);
-            sb_s(&m, "the selection ");
-            sb_hex(&m, S->pend_sel);
-            sb_s(&m, " took no effect: no message of it accepted within ");
-            sb_s(&m, (S->pend_types & MSG_SEL_NAV) ? "1.5 s" : "0.5 s");
-            fail(msg, e->t);
-            return;
-        }
-        if (S->off_state == 1 && T.now - S->t_mark > RESTART_WAIT_US) {
-            fail("the EC did not enable again within 10 s after disabling", e->t);
-            return;
-        }
-        if ((S->off_state == 2 || S->off_state == 3) && T.now - S->t_mark > STEP_WAIT_US) {
-            fail(S->off_state == 2 ? "enabling after disabling did not complete within 3 s"
-                                   : "no selection took effect within 3 s of enabling again",
-                 e->t);
-            return;
-        }
-        if (T.now - S->t_begin > SELECT_WINDOW_US) {
-            char msg[ECTEST_MSG_LEN] = "";
-            sb_t m = sb_of(msg, sizeof msg);
-            sb_s(&m, "not seen within 30 s:");
-            if (!(S->seen & SEEN_ATT)) {
-                sb_s(&m, " attitude only (0x0001);");
-            }
-            if (!(S->seen & SEEN_NAV)) {
-                sb_s(&m, " navigation only (0x0002);");
-            }
-            if (!(S->seen & SEEN_BOTH)) {
-                sb_s(&m, " both (0x0003);");
-            }
-            if (!(S->seen & SEEN_OFF)) {
-                sb_s(&m, " select 0x0000 or ATTN4;");
-            }
-            if ((S->seen & SEEN_OFF) && !(S->seen & SEEN_AGAIN)) {
-                sb_s(&m, " enabling again and selecting after disabling;");
-            }
-            fail(msg, e->t);
-        }
-        return;
-    default:
-        return;
-    }
-    if (S->seen == (SEEN_ATT | SEEN_NAV | SEEN_BOTH | SEEN_OFF | SEEN_AGAIN)) {
-        pass("attitude only, navigation only, both, disabled and enabled again: each took effect",
-             e->t);
+    case CE_OUT: select_out(e); break;
+    case CE_TICK: select_tick(e); break;
+    default: break;
     }
 }
 
@@ -1524,6 +1530,53 @@ static void c_attn1(const ce_t *e)
     }
 }
 
+static void periods_tick(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    uint64_t len = (uint64_t)T.cfg.period_s * US_PER_S;
+    if (T.now - S->t_mark < len) {
+        return;
+    }
+    uint32_t want_att = (uint32_t)(len / 61440u);
+    uint32_t want_nav = (uint32_t)(len / 983040u);
+    sb_t fig = FIG();
+    sb_s(&fig, "over ");
+    sb_u(&fig, T.cfg.period_s);
+    sb_s(&fig, " s: attitude messages ");
+    sb_u(&fig, S->count_att);
+    sb_s(&fig, " (expected ");
+    sb_u(&fig, want_att);
+    sb_s(&fig, "), navigation messages ");
+    sb_u(&fig, S->count_nav);
+    sb_s(&fig, " (expected ");
+    sb_u(&fig, want_nav);
+    sb_s(&fig, "), not answered within T_RESP ");
+    sb_u(&fig, S->bad);
+    sb_s(&fig, "\n");
+    sb_range(&fig);
+    sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
+    sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
+    char msg[ECTEST_MSG_LEN] = "";
+    sb_t m = sb_of(msg, sizeof msg);
+    sb_u(&m, S->bad);
+    sb_s(&m, " of ");
+    sb_u(&m, S->n);
+    sb_s(&m, " transfers not answered within T_RESP; attitude ");
+    sb_u(&m, S->count_att);
+    sb_s(&m, ", navigation ");
+    sb_u(&m, S->count_nav);
+    if (S->bad != 0) {
+        fail(msg, e->t);
+    } else if (S->count_att * 10u < want_att * 9u || S->count_nav * 10u < want_nav * 9u) {
+        /* a tenth short: the INS's own shortfall (the link was not up, or
+         * its frames were held up and skipped), not the EC's */
+        sb_s(&m, ": the INS sent fewer messages than the periods give");
+        error(msg, e->t);
+    } else {
+        pass(msg, e->t);
+    }
+}
+
 static void c_periods(const ce_t *e)
 {
     scratch_t *S = &T.S;
@@ -1565,53 +1618,9 @@ static void c_periods(const ce_t *e)
             fail_in("the EC changed its selection during the case", e->i, e->t);
         }
         return;
-    case CE_TICK: {
-        uint64_t len = (uint64_t)T.cfg.period_s * US_PER_S;
-        if (T.now - S->t_mark < len) {
-            return;
-        }
-        uint32_t want_att = (uint32_t)(len / 61440u);
-        uint32_t want_nav = (uint32_t)(len / 983040u);
-        sb_t fig = FIG();
-        sb_s(&fig, "over ");
-        sb_u(&fig, T.cfg.period_s);
-        sb_s(&fig, " s: attitude messages ");
-        sb_u(&fig, S->count_att);
-        sb_s(&fig, " (expected ");
-        sb_u(&fig, want_att);
-        sb_s(&fig, "), navigation messages ");
-        sb_u(&fig, S->count_nav);
-        sb_s(&fig, " (expected ");
-        sb_u(&fig, want_nav);
-        sb_s(&fig, "), not answered within T_RESP ");
-        sb_u(&fig, S->bad);
-        sb_s(&fig, "\n");
-        sb_range(&fig);
-    sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
-        sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
-        char msg[ECTEST_MSG_LEN] = "";
-        sb_t m = sb_of(msg, sizeof msg);
-        sb_u(&m, S->bad);
-        sb_s(&m, " of ");
-        sb_u(&m, S->n);
-        sb_s(&m, " transfers not answered within T_RESP; attitude ");
-        sb_u(&m, S->count_att);
-        sb_s(&m, ", navigation ");
-        sb_u(&m, S->count_nav);
-        if (S->bad != 0) {
-            fail(msg, e->t);
-        } else if (S->count_att * 10u < want_att * 9u || S->count_nav * 10u < want_nav * 9u) {
-            /* a tenth short: the INS's own shortfall (the link was not up, or
-             * its frames were held up and skipped), not the EC's */
-            sb_s(&m, ": the INS sent fewer messages than the periods give");
-            error(msg, e->t);
-        } else if (S->bad != 0) {
-            fail(msg, e->t);
-        } else {
-            pass(msg, e->t);
-        }
+    case CE_TICK:
+        periods_tick(e);
         return;
-    }
     default:
         return;
     }
@@ -1736,129 +1745,150 @@ static void in_end(uint8_t how, uint64_t t)
     dispatch(&e);
 }
 
+static void on_tx(const proto_event_t *ev, uint64_t t)
+{
+    switch (ev->word) {
+    case PIO_EF_SOM:
+    case PIO_EF_SOTM:   /* the INS's output starts */
+        memset(&T.o, 0, sizeof T.o);
+        T.o.open = true;
+        T.o.no = ++T.out_no;
+        T.o.type = ev->type;
+        T.o.attempt = ev->attempt;
+        T.o.fault_armed = ev->arg;
+        T.o.t_som = t;
+        break;
+    case PIO_EF_EOM:
+        if (T.o.open) {
+            T.o.eom = true;
+            T.o.t_eom = t;
+            T.o.fault = ev->arg;
+        }
+        break;
+    case PIO_EF_RTR:
+        if (T.i.st == XI_WAIT_RTR) {
+            T.i.st = XI_OPEN;
+            T.i.t_rtr = t;
+        }
+        break;
+    case PIO_EF_NAK:
+        if (T.i.st == XI_WAIT_RTR) {
+            in_end(XIN_REFUSED, t);
+        }
+        break;
+    case PIO_EF_ATTN1:
+        if (T.i.st == XI_OPEN) {
+            in_end(XIN_TIMEOUT, t);
+        }
+        break;
+    default:
+        break;
+    }
+}
+
+/* the EC starts a transfer (SOM or SOTM) */
+static void rx_start(uint16_t ef, bool withheld, uint64_t t)
+{
+    if (ef == PIO_EF_SOM &&
+        ((withheld && T.link != PROTO_ENABLED) || T.link == PROTO_DISABLED)) {
+        /* a SOM to a dropped or disabled link: the INS takes no transfer
+         * from it, it is only a word said */
+        return;
+    }
+    in_end(XIN_ABANDONED, t);
+    memset(&T.i, 0, sizeof T.i);
+    T.i.st = XI_WAIT_RTR;
+    T.i.no = ++T.in_no;
+    T.i.ef = ef;
+    T.i.t_start = t;
+    if (withheld) {
+        in_end(XIN_NO_RTR, t);
+    }
+}
+
+static void on_rx(const proto_event_t *ev, uint64_t t)
+{
+    bool withheld = ev->arg != 0;
+    switch (ev->word) {
+    case PIO_EF_RTR:
+        if (T.o.open && !T.o.rtr) {
+            T.o.rtr = true;
+            T.o.rtr_withheld = withheld;
+            T.o.t_rtr = t;
+        }
+        break;
+    case PIO_EF_ACK:
+    case PIO_EF_NAK:
+        if (T.o.open && T.o.ans == 0 && (T.o.eom || ev->word == PIO_EF_NAK)) {
+            T.o.ans = ev->word;
+            T.o.ans_withheld = withheld;
+            T.o.t_ans = t;
+        }
+        break;
+    case PIO_EF_ATTN1:
+        if (T.o.open && T.o.ans == 0) {
+            T.o.ans = PIO_EF_ATTN1;
+            T.o.t_ans = t;
+        }
+        if (!withheld) {
+            in_end(XIN_ABANDONED, t);
+        }
+        break;
+    case PIO_EF_SOM:
+    case PIO_EF_SOTM:
+        rx_start(ev->word, withheld, t);
+        break;
+    case PIO_EF_EOM:
+        if (T.i.st == XI_OPEN && !withheld) {
+            T.i.eom = true;
+            T.i.t_eom = t;
+        }
+        break;
+    case PIO_EF_ATTN2:
+    case PIO_EF_ATTN4:
+        if (!withheld) {
+            in_end(XIN_ABANDONED, t);
+        }
+        break;
+    default:
+        break;
+    }
+    ce_t e = {.kind = CE_RX, .word = ev->word, .withheld = withheld, .t = t};
+    dispatch(&e);
+}
+
+static void on_in_end(const proto_event_t *ev, uint64_t t)
+{
+    if (T.i.st == XI_NONE) {
+        return;
+    }
+    T.i.eom = true;
+    if (T.i.t_eom == 0) {
+        T.i.t_eom = t;
+    }
+    T.i.alert = ev->alert;
+    T.i.type = ev->type;
+    T.i.n = ev->n;
+    T.i.id = ev->word;
+    if (ev->arg == PROTO_IN_ACK && ev->type == MSG_TYPE_SELECT) {
+        T.sel = ev->word;
+        T.sel_t = t;
+    }
+    in_end(ev->arg, t);
+}
+
 static void on_event(const proto_event_t *ev)
 {
     uint64_t t = ev->t_us;
     switch (ev->ev) {
     case PROTO_EV_TX:
-        switch (ev->word) {
-        case PIO_EF_SOM:
-        case PIO_EF_SOTM:   /* the INS's output starts */
-            memset(&T.o, 0, sizeof T.o);
-            T.o.open = true;
-            T.o.no = ++T.out_no;
-            T.o.type = ev->type;
-            T.o.attempt = ev->attempt;
-            T.o.fault_armed = ev->arg;
-            T.o.t_som = t;
-            break;
-        case PIO_EF_EOM:
-            if (T.o.open) {
-                T.o.eom = true;
-                T.o.t_eom = t;
-                T.o.fault = ev->arg;
-            }
-            break;
-        case PIO_EF_RTR:
-            if (T.i.st == XI_WAIT_RTR) {
-                T.i.st = XI_OPEN;
-                T.i.t_rtr = t;
-            }
-            break;
-        case PIO_EF_NAK:
-            if (T.i.st == XI_WAIT_RTR) {
-                in_end(XIN_REFUSED, t);
-            }
-            break;
-        case PIO_EF_ATTN1:
-            if (T.i.st == XI_OPEN) {
-                in_end(XIN_TIMEOUT, t);
-            }
-            break;
-        default:
-            break;
-        }
+        on_tx(ev, t);
         return;
-    case PROTO_EV_RX: {
-        bool withheld = ev->arg != 0;
-        switch (ev->word) {
-        case PIO_EF_RTR:
-            if (T.o.open && !T.o.rtr) {
-                T.o.rtr = true;
-                T.o.rtr_withheld = withheld;
-                T.o.t_rtr = t;
-            }
-            break;
-        case PIO_EF_ACK:
-        case PIO_EF_NAK:
-            if (T.o.open && T.o.ans == 0 && (T.o.eom || ev->word == PIO_EF_NAK)) {
-                T.o.ans = ev->word;
-                T.o.ans_withheld = withheld;
-                T.o.t_ans = t;
-            }
-            break;
-        case PIO_EF_ATTN1:
-            if (T.o.open && T.o.ans == 0) {
-                T.o.ans = PIO_EF_ATTN1;
-                T.o.t_ans = t;
-            }
-            if (!withheld) {
-                in_end(XIN_ABANDONED, t);
-            }
-            break;
-        case PIO_EF_SOM:
-        case PIO_EF_SOTM:
-            if (ev->word == PIO_EF_SOM &&
-                ((withheld && T.link != PROTO_ENABLED) || T.link == PROTO_DISABLED)) {
-                /* a SOM to a dropped or disabled link: the INS takes no
-                 * transfer from it, it is only a word said */
-                break;
-            }
-            in_end(XIN_ABANDONED, t);
-            memset(&T.i, 0, sizeof T.i);
-            T.i.st = XI_WAIT_RTR;
-            T.i.no = ++T.in_no;
-            T.i.ef = ev->word;
-            T.i.t_start = t;
-            if (withheld) {
-                in_end(XIN_NO_RTR, t);
-            }
-            break;
-        case PIO_EF_EOM:
-            if (T.i.st == XI_OPEN && !withheld) {
-                T.i.eom = true;
-                T.i.t_eom = t;
-            }
-            break;
-        case PIO_EF_ATTN2:
-        case PIO_EF_ATTN4:
-            if (!withheld) {
-                in_end(XIN_ABANDONED, t);
-            }
-            break;
-        default:
-            break;
-        }
-        ce_t e = {.kind = CE_RX, .word = ev->word, .withheld = withheld, .t = t};
-        dispatch(&e);
+    case PROTO_EV_RX:
+        on_rx(ev, t);
         return;
-    }
     case PROTO_EV_IN_END:
-        if (T.i.st != XI_NONE) {
-            T.i.eom = true;
-            if (T.i.t_eom == 0) {
-                T.i.t_eom = t;
-            }
-            T.i.alert = ev->alert;
-            T.i.type = ev->type;
-            T.i.n = ev->n;
-            T.i.id = ev->word;
-            if (ev->arg == PROTO_IN_ACK && ev->type == MSG_TYPE_SELECT) {
-                T.sel = ev->word;
-                T.sel_t = t;
-            }
-            in_end(ev->arg, t);
-        }
+        on_in_end(ev, t);
         return;
     case PROTO_EV_OUT_END:
         if (T.o.open) {

@@ -77,8 +77,6 @@ static proto_t P;
 
 /* the acceptance test's event log: written by the handler and the frame
  * (both masked), taken by the frame under port_crit */
-_Static_assert((PROTO_TEST_EVENTS & (PROTO_TEST_EVENTS - 1u)) == 0 && PROTO_TEST_EVENTS > 0,
-               "PROTO_TEST_EVENTS must be a power of two");
 static proto_event_t s_ev[PROTO_TEST_EVENTS];
 static uint32_t s_ev_head, s_ev_tail, s_ev_lost;
 
@@ -383,8 +381,13 @@ static void output_done(uint64_t frame)
     start_next(frame);
 }
 
-/* A failed attempt: T_RESP expiry or NAK (the alert is raised by the caller). */
-static void output_failed(uint64_t frame)
+/* A failed attempt: T_RESP expiry (in_timers: the frame's first task) or
+ * NAK (the handler); the alert is raised by the caller. After a drop the
+ * next waiting message starts at once from the handler, but from the
+ * timers only at this frame's message task, after the messages due in
+ * this frame were built (a RESET GYRO's time and status message must not
+ * be overtaken by an older one: found by fuzz_proto). */
+static void output_failed(uint64_t frame, bool in_timers)
 {
     if (P.en == EN_TEST) {
         /* 4.4 step 2: not retransmitted; the EC restarts from step 1 */
@@ -409,7 +412,9 @@ static void output_failed(uint64_t frame)
         go_down("two messages dropped");     /* in a row: link lost */
         return;
     }
-    start_next(frame);
+    if (!in_timers) {
+        start_next(frame);
+    }
 }
 
 /* The i-th of n words as the acceptance test's fault f has it (proto.h). */
@@ -490,8 +495,9 @@ static void start_input(uint16_t ef, uint64_t frame)
     P.in_t0_us = now_us();
 }
 
-/* 4.3: returns 0 or the alert of the first failed check */
-static int validate(void)
+/* 4.3: true if the message passes; else false with the alert of the first
+ * failed check in *bad */
+static bool validate(alert_id_t *bad)
 {
     const uint16_t *w = P.in_w;
     uint32_t n = P.in_n;
@@ -499,22 +505,26 @@ static int validate(void)
     unsigned N = msg_type_words(want);
     if (n < 1 || (w[0] >> 8) != want ||
         (want == MSG_TYPE_SELECT && n >= 3 && (w[2] & ~MSG_SEL_VALID_MASK) != 0)) {
-        return ALERT_INVALID_MSG_TYPE;
+        *bad = ALERT_INVALID_MSG_TYPE;
+        return false;
     }
     if ((w[0] & 0xFFu) != N || n != N) {
-        return ALERT_INVALID_WORD_COUNT;
+        *bad = ALERT_INVALID_WORD_COUNT;
+        return false;
     }
     if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1] != MSG_TEST_WORD_LAST) {
-        return ALERT_INVALID_TEST_PATTERN;
+        *bad = ALERT_INVALID_TEST_PATTERN;
+        return false;
     }
     if (want == MSG_TYPE_TEST) {
         for (unsigned i = 0; i < N; i++) {
             if (w[i] != msg_test_word(i)) {
-                return ALERT_INVALID_TEST_PATTERN;
+                *bad = ALERT_INVALID_TEST_PATTERN;
+                return false;
             }
         }
     }
-    return 0;
+    return true;
 }
 
 static void accept_select(uint16_t id)
@@ -574,11 +584,11 @@ static void on_eom(uint64_t frame)
         send_ef(PIO_EF_ATTN1);
         return;
     }
-    int bad = validate();
-    if (bad != 0) {
-        tev_in_end(PROTO_IN_NAK, bad);
+    alert_id_t bad = ALERT_INVALID_MSG_TYPE;
+    if (!validate(&bad)) {
+        tev_in_end(PROTO_IN_NAK, (int)bad);
         send_ef(PIO_EF_NAK);
-        evt_alert((alert_id_t)bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
+        evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
         return;
     }
     /* a select that comes too late is NAKed below: its record says so */
@@ -660,37 +670,47 @@ static bool known_ef(uint16_t word)
     return pio_ef_name(word) != NULL;
 }
 
+static void on_data(uint16_t word, uint64_t frame)
+{
+    if (P.link == PROTO_DISABLED) {
+        P.c.ignored++;
+    } else if (P.in == IN_RECEIVING) {
+        if (P.in_n < PROTO_MAX_IN_WORDS) {
+            P.in_w[P.in_n] = word;
+        } else {
+            P.c.excess_words++;
+        }
+        P.in_n++;
+        P.in_deadline = deadline(frame);
+        P.in_t0_us = now_us();
+    } else {
+        P.c.stray_data++;
+    }
+}
+
+/* The acceptance test's part of a received word: the event, and true when
+ * an arm keeps the word from the protocol (counted). */
+static bool test_took(pio_kind_t kind, uint16_t word)
+{
+    bool withheld = (P.t.mute || P.t.no_rtr != 0 || P.t.deaf != 0) && test_withholds(kind, word);
+    if (kind == PIO_EF && known_ef(word)) {
+        tev(PROTO_EV_RX, word, 0, withheld ? 1u : 0u, 0);
+    }
+    if (withheld) {
+        P.c.test_withheld++;
+    }
+    return withheld;
+}
+
 void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
 {
     P.c.words_received++;
     P.now_frame = frame;
-    if (P.t.mute || P.t.no_rtr != 0 || P.t.deaf != 0) {
-        bool withheld = test_withholds(kind, word);
-        if (kind == PIO_EF && known_ef(word)) {
-            tev(PROTO_EV_RX, word, 0, withheld ? 1u : 0u, 0);
-        }
-        if (withheld) {
-            P.c.test_withheld++;
-            return;
-        }
-    } else if (kind == PIO_EF && known_ef(word)) {
-        tev(PROTO_EV_RX, word, 0, 0, 0);
+    if (test_took(kind, word)) {
+        return;
     }
     if (kind == PIO_DATA) {
-        if (P.link == PROTO_DISABLED) {
-            P.c.ignored++;
-        } else if (P.in == IN_RECEIVING) {
-            if (P.in_n < PROTO_MAX_IN_WORDS) {
-                P.in_w[P.in_n] = word;
-            } else {
-                P.c.excess_words++;
-            }
-            P.in_n++;
-            P.in_deadline = deadline(frame);
-            P.in_t0_us = now_us();
-        } else {
-            P.c.stray_data++;
-        }
+        on_data(word, frame);
         return;
     }
     if (P.link == PROTO_DISABLED && word != PIO_EF_ATTN2 && word != PIO_EF_SOTM) {
@@ -730,7 +750,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
             tev_out_end(PROTO_OUT_NAK);
             P.c.naks_received++;
             evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
-            output_failed(frame);
+            output_failed(frame, false);
         } else {
             P.c.protocol_errors++;
         }
@@ -787,7 +807,7 @@ void proto_timers(uint64_t frame)
         evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
                   took[0] != '\0' ? took : NULL);
         tev_out_end(P.out == OUT_WAIT_RTR ? PROTO_OUT_NO_RTR : PROTO_OUT_NO_ACK);
-        output_failed(frame);
+        output_failed(frame, true);
     }
 }
 

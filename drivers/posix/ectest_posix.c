@@ -127,7 +127,16 @@ int ectest_posix_begin(void)
     return ectest_start(&cfg);
 }
 
-static void report_new(void (*say)(void *ctx, const char *line), void *ctx, unsigned upto)
+static void say(con_t *con, const char *line)
+{
+    if (con != NULL && con->port != NULL && con->port->screen) {
+        con_notice(con, line);
+    } else {
+        fprintf(stderr, "ins: %s\n", line);
+    }
+}
+
+static void report_new(con_t *con, unsigned upto)
 {
     for (; E.reported < upto && E.reported < ectest_count(); E.reported++) {
         const ectest_result_t *r = ectest_result(E.reported);
@@ -139,16 +148,16 @@ static void report_new(void (*say)(void *ctx, const char *line), void *ctx, unsi
                  r->verdict == ECTEST_PASS ? "PASS" : r->verdict == ECTEST_FAIL ? "FAIL" : "ERROR",
                  ectest_case(E.reported)->name, (double)(r->t_end_us - r->t_start_us) / 1e6,
                  r->message);
-        say(ctx, line);
+        say(con, line);
     }
 }
 
-bool ectest_posix_poll(void (*say)(void *ctx, const char *line), void *ctx)
+bool ectest_posix_poll(con_t *con)
 {
     if (!ectest_posix_on()) {
         return false;
     }
-    report_new(say, ctx, ectest_finished());
+    report_new(con, ectest_finished());
     uint32_t seq;
     const char *p = ectest_prompt(&seq);
     if (seq != E.prompt_seq) {
@@ -156,7 +165,7 @@ bool ectest_posix_poll(void (*say)(void *ctx, const char *line), void *ctx)
         if (p != NULL) {
             char line[300];
             snprintf(line, sizeof line, "ectest: %s", p);
-            say(ctx, line);
+            say(con, line);
         }
     }
     return ectest_done();

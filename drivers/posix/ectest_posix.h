@@ -8,6 +8,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 
+#include "con.h"
+
 /* One of --ec-test SPEC, --junit FILE, --ec-wait S, --ec-period S (name
  * without the dashes). Returns 0, or -1 with the reason on stderr. */
 int ectest_posix_option(const char *name, const char *arg);
@@ -20,9 +22,10 @@ bool ectest_posix_on(void);
 int ectest_posix_check(const char *link, bool virtual_time);
 /* Arm the run, before the frames start. Returns 0 or a negative errno. */
 int ectest_posix_begin(void);
-/* Background, every pass: new progress lines and prompts go to say().
- * Returns true once the run is over (the caller stops the frames). */
-bool ectest_posix_poll(void (*say)(void *ctx, const char *line), void *ctx);
+/* Background, every pass: new progress lines and prompts (the console's
+ * notice on the screen, else stderr). Returns true once the run is over
+ * (the caller stops the frames). */
+bool ectest_posix_poll(con_t *con);
 /* After the frames stopped: the JUnit file (--junit), the summary table on
  * f. Returns the exit status: 0 when every case passed, 1 otherwise. */
 int ectest_posix_finish(FILE *f, const char *link_desc);
