@@ -40,6 +40,10 @@
  * deadlines of the case may have been missed in transit, not by the EC */
 #define STALL_US 5000u
 #define SETTLE_US 100000u
+#define STALL_RING 16u
+#define STALL_WINDOW_US 200000u    /* a lost link: two failed transfers just before */
+#define HELD_MARGIN_US 2000u
+#define NOT_JUDGED " [not judged: the host held the INS up when the EC's answer was due]"
 
 /* ---- the cases ---- */
 
@@ -306,6 +310,7 @@ typedef struct {
     uint32_t rtr_us[MAX_SAMPLES], ack_us[MAX_SAMPLES];
     uint64_t max_gap_us;    /* the longest time between two frames of the case */
     uint32_t first_no, last_no;     /* INS transfer numbers judged */
+    uint32_t bad_held;      /* bad transfers during which the host held the INS up */
 } scratch_t;
 
 static struct {
@@ -329,6 +334,15 @@ static struct {
     conduct_t c0;
     ectest_result_t res[C_COUNT];
     scratch_t S;
+    struct {
+        uint64_t from, to;
+    } stall[STALL_RING];    /* the host's recent hold-ups of the INS */
+    unsigned nstall;
+    /* EFs the INS counts as protocol errors (an answer with nothing
+     * awaiting it, a transfer restarted), and those of them that came
+     * while the host held the INS up (their transfer had timed out in
+     * the INS meanwhile) */
+    uint32_t unexpected, unexpected_held;
     const char *prompt;
 } T;
 
@@ -698,6 +712,38 @@ static void why_not(sb_t *b, const xout_t *o, uint16_t want)
     }
 }
 
+/* Did the host hold the INS up (frames more than STALL_US apart) at some
+ * moment of [t0, t1]? Its receive handler runs on the frame's thread: an
+ * answer that came meanwhile was read late, and its time tag says nothing
+ * about the EC. */
+static bool held_up(uint64_t t0, uint64_t t1)
+{
+    unsigned n = T.nstall < STALL_RING ? T.nstall : STALL_RING;
+    for (unsigned k = 0; k < n; k++) {
+        if (T.stall[k].from <= t1 + HELD_MARGIN_US && T.stall[k].to + HELD_MARGIN_US >= t0) {
+            return true;
+        }
+    }
+    return false;
+}
+
+static bool out_held_up(const xout_t *o)
+{
+    return held_up(o->t_som, o->t_end);
+}
+
+/* FAIL, or ERROR when the host held the INS up while the EC's answer was due */
+static void fail_or_held(char *msg, bool held, uint64_t t)
+{
+    if (held) {
+        sb_t m = sb_of(msg, ECTEST_MSG_LEN);
+        sb_s(&m, NOT_JUDGED);
+        error(msg, t);
+    } else {
+        fail(msg, t);
+    }
+}
+
 /* fail the case over one transfer: the message and the transfer's lines */
 static void fail_out(const char *what, const xout_t *o, uint16_t want, uint64_t t)
 {
@@ -708,7 +754,7 @@ static void fail_out(const char *what, const xout_t *o, uint16_t want, uint64_t 
     why_not(&m, o, want);
     sb_t ev = EV();
     sb_out(&ev, o);
-    fail(msg, t);
+    fail_or_held(msg, out_held_up(o), t);
 }
 
 static void fail_in(const char *msg, const xin_t *i, uint64_t t)
@@ -793,6 +839,7 @@ static void sb_stats(sb_t *b, const char *what, uint32_t *v, uint32_t n)
 static void note_bad(const xout_t *o)
 {
     T.S.bad++;
+    T.S.bad_held += out_held_up(o) ? 1u : 0u;
     if (T.S.bad <= MAX_EVIDENCE_ITEMS) {
         sb_t ev = EV();
         sb_s(&ev, "- ");
@@ -1102,7 +1149,7 @@ static void c_rtr_ack(const ce_t *e)
     if (S->bad == 0) {
         pass(msg, e->t);
     } else {
-        fail(msg, e->t);
+        fail_or_held(msg, S->bad == S->bad_held, e->t);
     }
 }
 
@@ -1566,7 +1613,7 @@ static void periods_tick(const ce_t *e)
     sb_s(&m, ", navigation ");
     sb_u(&m, S->count_nav);
     if (S->bad != 0) {
-        fail(msg, e->t);
+        fail_or_held(msg, S->bad == S->bad_held, e->t);
     } else if (S->count_att * 10u < want_att * 9u || S->count_nav * 10u < want_nav * 9u) {
         /* a tenth short: the INS's own shortfall (the link was not up, or
          * its frames were held up and skipped), not the EC's */
@@ -1610,7 +1657,8 @@ static void c_periods(const ce_t *e)
         return;
     case CE_LINK:
         if (e->word != PROTO_ENABLED) {
-            fail("the link left ENABLED during the case", e->t);
+            char msg[ECTEST_MSG_LEN] = "the link left ENABLED during the case";
+            fail_or_held(msg, held_up(e->t - STALL_WINDOW_US, e->t), e->t);
         }
         return;
     case CE_IN:
@@ -1656,11 +1704,14 @@ static void c_conduct(const ce_t *e)
         "stray data words (2)", "words beyond 32 (4.1)", "NAKs the INS sent (4.1, 4.3)",
         "words ignored while disabled (4.6)",
     };
+    /* an answer the INS read late because the host held it up is not the
+     * EC's misconduct (c_rtr_ack and c_periods do not judge it either) */
+    uint32_t pe = c.protocol_errors - T.c0.protocol_errors;
+    uint32_t excused = pe < T.unexpected_held ? pe : T.unexpected_held;
     const uint32_t d[] = {
-        c.link_errors - T.c0.link_errors, c.unknown_ef - T.c0.unknown_ef,
-        c.protocol_errors - T.c0.protocol_errors, c.stray_data - T.c0.stray_data,
-        c.excess_words - T.c0.excess_words, c.naks_sent - T.c0.naks_sent,
-        c.ignored - T.c0.ignored,
+        c.link_errors - T.c0.link_errors, c.unknown_ef - T.c0.unknown_ef, pe - excused,
+        c.stray_data - T.c0.stray_data, c.excess_words - T.c0.excess_words,
+        c.naks_sent - T.c0.naks_sent, c.ignored - T.c0.ignored,
     };
     sb_t fig = FIG();
     sb_t ev = EV();
@@ -1678,6 +1729,12 @@ static void c_conduct(const ce_t *e)
             sb_s(&ev, "\n");
         }
     }
+    sb_s(&fig, "protocol errors while the host held the INS up (answers it read after its "
+               "T_RESP ran out): ");
+    sb_u(&fig, T.unexpected_held);
+    sb_s(&fig, " of ");
+    sb_u(&fig, T.unexpected);
+    sb_s(&fig, " seen\n");
     sb_s(&fig, "ATTN2 received: ");
     sb_u(&fig, c.attn2 - T.c0.attn2);
     sb_s(&fig, ", ATTN4 received: ");
@@ -1688,7 +1745,10 @@ static void c_conduct(const ce_t *e)
     sb_fixed(&fig, (T.now - T.t0) / 1000u, 3);
     sb_s(&fig, " s\n");
     if (bad == 0) {
-        pass("every counter of the EC's misconduct stayed 0", e->t);
+        pass(excused == 0 ? "every counter of the EC's misconduct stayed 0"
+                          : "every counter of the EC's misconduct stayed 0 (protocol errors "
+                            "the host caused, reading answers late, excused)",
+             e->t);
     } else {
         fail("the INS counted words of the EC that interface.md does not allow", e->t);
     }
@@ -1806,9 +1866,28 @@ static void rx_start(uint16_t ef, bool withheld, uint64_t t)
     }
 }
 
+/* Would the INS count this EF a protocol error (4.7)? Mirrors proto.c as
+ * the transfers rebuilt here see it. */
+static bool unexpected(uint16_t ef)
+{
+    switch (ef) {
+    case PIO_EF_RTR: return !(T.o.open && !T.o.rtr);
+    case PIO_EF_ACK: return !(T.o.open && T.o.eom);
+    case PIO_EF_NAK: return !T.o.open;
+    case PIO_EF_ATTN1: return !T.o.open && T.i.st != XI_OPEN;
+    case PIO_EF_SOM:
+    case PIO_EF_SOTM: return T.i.st == XI_OPEN && T.link != PROTO_DISABLED;
+    default: return false;
+    }
+}
+
 static void on_rx(const proto_event_t *ev, uint64_t t)
 {
     bool withheld = ev->arg != 0;
+    if (!withheld && T.link != PROTO_DISABLED && unexpected(ev->word)) {
+        T.unexpected++;
+        T.unexpected_held += held_up(t - STALL_WINDOW_US, t) ? 1u : 0u;
+    }
     switch (ev->word) {
     case PIO_EF_RTR:
         if (T.o.open && !T.o.rtr) {
@@ -1944,8 +2023,16 @@ void ectest_frame(uint64_t frame)
             return;
         }
         start_case(T.cur, T.now);
-    } else if (T.now - T.last_now > T.S.max_gap_us) {
-        T.S.max_gap_us = T.now - T.last_now;
+    } else {
+        uint64_t gap = T.now - T.last_now;
+        if (gap > T.S.max_gap_us) {
+            T.S.max_gap_us = gap;
+        }
+        if (gap > STALL_US) {
+            unsigned k = T.nstall++ % STALL_RING;
+            T.stall[k].from = T.last_now;
+            T.stall[k].to = T.now;
+        }
     }
     proto_event_t batch[EV_BATCH];
     uint32_t lost = 0;

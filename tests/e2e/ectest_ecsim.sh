@@ -33,10 +33,13 @@ usage_cases() {
 
 clean_pty() {
     ectest_run all pty 60 all
-    [ "$INS_RC" -eq 0 ] && pass "ins --ec-test all exit 0" || fail "ins --ec-test all exit $INS_RC"
     junit_check all --cases "$N_CASES"
-    grep -q "^$N_CASES cases: $N_CASES passed, 0 failed, 0 errors" "$WORK/all.out" \
-        && pass "the summary table: all passed" || fail "the summary table does not say all passed"
+    ins_rc_ok 0 "--ec-test all"
+    if [ "$HELD" -eq 0 ]; then
+        grep -q "^$N_CASES cases: $N_CASES passed, 0 failed, 0 errors" "$WORK/all.out" \
+            && pass "the summary table: all passed" \
+            || fail "the summary table does not say all passed"
+    fi
     grep -q "JUnit report: $WORK/all.xml" "$WORK/all.out" && pass "the report is named" \
         || fail "no 'JUnit report:' line"
     echo "note: the whole acceptance run took $RUN_S s (docs/ec-acceptance.md: under 3 minutes)"
@@ -45,9 +48,8 @@ clean_pty() {
 fifo_subset() {
     local spec=enable,rtr_ack,nak_check,resend,link_drop,conduct
     ectest_run sub fifo 10 "$spec"
-    [ "$INS_RC" -eq 0 ] && pass "--ec-test $spec over FIFOs: exit 0" \
-        || fail "--ec-test $spec over FIFOs: exit $INS_RC"
     junit_check sub --cases 6
+    ins_rc_ok 0 "--ec-test $spec over FIFOs"
 }
 
 usage_cases

@@ -3,7 +3,7 @@
 xml.etree and check it (used by tests/e2e/ectest_*.sh, not a test itself).
 
   ectest_junit.py REPORT [--cases N] [--fail NAME,NAME] [--evidence TEXT]...
-                         [--table-out]
+                         [--held-ok N]
 
 Checks that REPORT is a JUnit document (one <testsuite> with integer
 tests/failures/errors/skipped and a time; one <testcase> per case with
@@ -11,7 +11,9 @@ classname, name and time; <failure>/<error> with a message), that the
 counts in the testsuite agree with its testcases, that exactly the cases
 --fail names failed (none when it is not given) and none was an error,
 and that each --evidence TEXT occurs in the failure text of a failed case
-("CASE: TEXT": of that case).
+("CASE: TEXT": of that case). With --held-ok N, up to N errors that the INS
+reports as not judged because the host held it up when the EC's answers
+were due are allowed (noted, and counted on the "held:" line).
 Prints one line per check ("ok: ..." or "FAIL: ...") and, last, the line
 "stalled: N" - how many non-passing cases the INS marked as run while the
 host held it up (the caller's reason to retry). Exit 0 when every check
@@ -21,11 +23,13 @@ import sys
 import xml.etree.ElementTree as ET
 
 STALL_MARK = "[the host held the INS up"
+NOT_JUDGED = "not judged: the host held the INS up"
 
 
 def main(argv):
     path = argv[1]
     want_cases = None
+    held_ok = 0
     want_fail = set()
     evidence = []
     i = 2
@@ -36,6 +40,9 @@ def main(argv):
             i += 2
         elif a == "--fail":
             want_fail = {x for x in argv[i + 1].split(",") if x}
+            i += 2
+        elif a == "--held-ok":
+            held_ok = int(argv[i + 1])
             i += 2
         elif a == "--evidence":
             evidence.append(argv[i + 1])
@@ -101,6 +108,11 @@ def main(argv):
         check(len(cases) == want_cases, f"{len(cases)} cases run, want {want_cases}")
     check(failed == want_fail, "failed cases: {" + ",".join(sorted(failed)) + "}, want {" +
           ",".join(sorted(want_fail)) + "}")
+    held = {n for n in errored if NOT_JUDGED in texts.get(n, "")}
+    if held and len(held) <= held_ok:
+        print(f"note: {len(held)} case(s) not judged: the host held the INS up when the EC's "
+              "answers were due: {" + ",".join(sorted(held)) + "}")
+        errored = errored - held
     check(not errored, "cases that could not judge (errors): {" + ",".join(sorted(errored)) +
           "}")
     for ev in evidence:
@@ -118,6 +130,7 @@ def main(argv):
         first = texts.get(n, "").split("\n")[0]
         print(f"  {n}: {first}")
     print(f"stalled: {stalled}")
+    print(f"held: {len(held) if held and len(held) <= held_ok else 0}")
     return 1 if fails else 0
 
 

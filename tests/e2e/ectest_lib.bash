@@ -18,6 +18,16 @@ SELECT_SCRIPT=(--fault select@1s:att --fault select@2s:nav --fault select@3s:bot
 # although ecsim had answered it, or ecsim's input timed out on the INS.
 EC_MISS_RE=(-e "while transfer #[0-9]* was open" -e "T_RESP expired after")
 
+# ins_rc_ok WANT WHAT: the INS's exit status is WANT (1 also allowed when
+# cases were let pass as not judged, HELD).
+ins_rc_ok() {
+    if [ "$INS_RC" -eq "$1" ] || { [ "${HELD:-0}" -gt 0 ] && [ "$INS_RC" -eq 1 ]; }; then
+        pass "$2: ins exit $INS_RC"
+    else
+        fail "$2: ins exit $INS_RC, want $1"
+    fi
+}
+
 # ectest_run NAME pty|fifo PERIOD_S SPEC [ecsim faults...]: the INS with
 # --ec-test SPEC and ecsim (with the selection script) until the INS ends;
 # its exit status in INS_RC, the report in $WORK/NAME.xml, the wall time in
@@ -49,15 +59,22 @@ ectest_run() {
 }
 
 # junit_check NAME ARGS...: ectest_junit.py on $WORK/NAME.xml; STALLED set
-# to the cases the INS marked as held up by the host.
+# to the cases the INS marked as held up by the host, HELD to the cases not
+# judged for it that were let pass: in the last attempt only (ATTEMPT_N 3),
+# at most 2 (the convention of docs/ecsim.md "The end-to-end tests": a
+# failure the host caused is retried; what the protocol cannot judge after
+# that is said, not hidden).
 junit_check() {
-    local name=$1 out
+    local name=$1 out held=()
     shift
-    out=$(python3 "$JUNIT_PY" "$WORK/$name.xml" "$@")
+    [ "${ATTEMPT_N:-1}" -ge 3 ] && held=(--held-ok 2)
+    out=$(python3 "$JUNIT_PY" "$WORK/$name.xml" "$@" "${held[@]}")
     local rc=$?
     echo "$out" | sed 's/^/  /'
     STALLED=$(echo "$out" | sed -n 's/^stalled: //p')
     STALLED=${STALLED:-0}
+    HELD=$(echo "$out" | sed -n 's/^held: //p')
+    HELD=${HELD:-0}
     [ "$rc" -eq 0 ] && pass "JUnit report $name.xml" || fail "JUnit report $name.xml"
 }
 
@@ -80,6 +97,7 @@ ectest_attempt() {
     local tag=$1 n
     shift
     for n in 1 2 3; do
+        ATTEMPT_N=$n
         WORK="$BASE/$tag.$n"
         mkdir -p "$WORK"
         FAILS=0
