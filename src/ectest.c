@@ -323,6 +323,7 @@ static struct {
     uint64_t t0;            /* run start (us of the clock) */
     uint64_t now;           /* this frame's time */
     uint64_t last_now;      /* the previous frame's */
+    uint64_t run_max_gap_us;    /* the longest time between two frames of the run */
     uint64_t frame;
     xout_t o;
     xin_t i;
@@ -619,15 +620,17 @@ static void verdict(ectest_verdict_t v, const char *why, uint64_t t)
     r->verdict = (uint8_t)v;
     r->t_end_us = rel(t);
     txt_copy(r->message, sizeof r->message, why);
-    /* the host's part: how long the INS itself was held up */
+    /* the host's part: how long the INS itself was held up (conduct: in the
+     * whole run) */
+    uint64_t gap = T.cur == C_CONDUCT ? T.run_max_gap_us : T.S.max_gap_us;
     sb_t fig = FIG();
     sb_s(&fig, "the INS's frames: the longest time between two ");
-    sb_fixed(&fig, T.S.max_gap_us / 10u, 2);
+    sb_fixed(&fig, gap / 10u, 2);
     sb_s(&fig, " ms (nominal 2.56 ms)\n");
-    if (v != ECTEST_PASS && T.S.max_gap_us > STALL_US) {
+    if (v != ECTEST_PASS && gap > STALL_US) {
         sb_t m = sb_of(r->message, sizeof r->message);
         sb_s(&m, " [the host held the INS up ");
-        sb_fixed(&m, T.S.max_gap_us / 10u, 2);
+        sb_fixed(&m, gap / 10u, 2);
         sb_s(&m, " ms during the case]");
     }
     arms_off();
@@ -2027,6 +2030,9 @@ void ectest_frame(uint64_t frame)
         uint64_t gap = T.now - T.last_now;
         if (gap > T.S.max_gap_us) {
             T.S.max_gap_us = gap;
+        }
+        if (gap > T.run_max_gap_us) {
+            T.run_max_gap_us = gap;
         }
         if (gap > STALL_US) {
             unsigned k = T.nstall++ % STALL_RING;

@@ -13,12 +13,16 @@ counts in the testsuite agree with its testcases, that exactly the cases
 and that each --evidence TEXT occurs in the failure text of a failed case
 ("CASE: TEXT": of that case). With --held-ok N, up to N errors that the INS
 reports as not judged because the host held it up when the EC's answers
-were due are allowed (noted, and counted on the "held:" line).
+were due are allowed (noted). With --transit (ecsim saw deadlines missed
+in transit), a failure of rtr_ack, periods or conduct that a few such
+misses account for is noted instead. The "held:" line counts the cases so
+let pass.
 Prints one line per check ("ok: ..." or "FAIL: ...") and, last, the line
 "stalled: N" - how many non-passing cases the INS marked as run while the
 host held it up (the caller's reason to retry). Exit 0 when every check
 passed, 1 otherwise.
 """
+import re
 import sys
 import xml.etree.ElementTree as ET
 
@@ -26,10 +30,33 @@ STALL_MARK = "[the host held the INS up"
 NOT_JUDGED = "not judged: the host held the INS up"
 
 
+def transit_explains(name, text, misses):
+    """The failure of a deadline-bound case that a few deadlines missed in
+    transit (seen by ecsim) account for, as docs/ecsim.md's check_recovered
+    lets the link tests: a few transfers of many (the link stayed up), or
+    protocol errors only (answers that came late)."""
+    first = text.split("\n")[0]
+    if name in ("rtr_ack", "periods"):
+        m = re.match(r"(\d+) of (\d+) transfers not answered", first)
+        if m and int(m.group(1)) * 20 <= int(m.group(2)):
+            return f"{m.group(1)} of {m.group(2)} transfers (at most 5%)"
+    if name == "conduct":
+        lines = [l for l in text.split("\n")[1:] if l.strip()]
+        if lines and all(l.startswith("protocol errors (2, 4.7): ") for l in lines):
+            k = int(lines[0].split(": ")[1])
+            # check_recovered: a late answer or two a miss (three here: RTR,
+            # the words' answer and the retransmission's)
+            if k <= 3 * misses + 2:
+                return (f"{k} protocol errors only, at most 3 for each of the {misses} "
+                        "transfers missed (answers the INS read after its T_RESP)")
+    return None
+
+
 def main(argv):
     path = argv[1]
     want_cases = None
     held_ok = 0
+    transit = False
     want_fail = set()
     evidence = []
     i = 2
@@ -41,6 +68,9 @@ def main(argv):
         elif a == "--fail":
             want_fail = {x for x in argv[i + 1].split(",") if x}
             i += 2
+        elif a == "--transit":
+            transit = True
+            i += 1
         elif a == "--held-ok":
             held_ok = int(argv[i + 1])
             i += 2
@@ -94,7 +124,7 @@ def main(argv):
                 into.add(name)
                 msg = el.get("message") or ""
                 check(msg != "", f"testcase {name}: <{tag}> has a message")
-                texts[name] = (el.text or "") + msg
+                texts[name] = el.text or msg
                 if STALL_MARK in msg:
                     stalled += 1
         so = c.find("system-out")
@@ -106,13 +136,25 @@ def main(argv):
           "testcases with <error>")
     if want_cases is not None:
         check(len(cases) == want_cases, f"{len(cases)} cases run, want {want_cases}")
-    check(failed == want_fail, "failed cases: {" + ",".join(sorted(failed)) + "}, want {" +
-          ",".join(sorted(want_fail)) + "}")
     held = {n for n in errored if NOT_JUDGED in texts.get(n, "")}
+    let_pass = 0
     if held and len(held) <= held_ok:
         print(f"note: {len(held)} case(s) not judged: the host held the INS up when the EC's "
               "answers were due: {" + ",".join(sorted(held)) + "}")
         errored = errored - held
+        let_pass += len(held)
+    if transit:
+        # the transfers the deadline cases show as missed
+        misses = sum(1 for n in ("rtr_ack", "periods") for line in texts.get(n, "").split("\n")
+                     if line.startswith("- "))
+        for n in sorted(failed - want_fail):
+            why = transit_explains(n, texts.get(n, ""), misses)
+            if why:
+                print(f"note: {n} failed, as deadlines missed in transit make it: {why}")
+                failed = failed - {n}
+                let_pass += 1
+    check(failed == want_fail, "failed cases: {" + ",".join(sorted(failed)) + "}, want {" +
+          ",".join(sorted(want_fail)) + "}")
     check(not errored, "cases that could not judge (errors): {" + ",".join(sorted(errored)) +
           "}")
     for ev in evidence:
@@ -130,7 +172,7 @@ def main(argv):
         first = texts.get(n, "").split("\n")[0]
         print(f"  {n}: {first}")
     print(f"stalled: {stalled}")
-    print(f"held: {len(held) if held and len(held) <= held_ok else 0}")
+    print(f"held: {let_pass}")
     return 1 if fails else 0
 
 

@@ -60,14 +60,20 @@ ectest_run() {
 
 # junit_check NAME ARGS...: ectest_junit.py on $WORK/NAME.xml; STALLED set
 # to the cases the INS marked as held up by the host, HELD to the cases not
-# judged for it that were let pass: in the last attempt only (ATTEMPT_N 3),
-# at most 2 (the convention of docs/ecsim.md "The end-to-end tests": a
-# failure the host caused is retried; what the protocol cannot judge after
-# that is said, not hidden).
+# judged for it that were let pass. In the last attempt only (ATTEMPT_N 3):
+# at most 2 cases not judged, and - when ecsim saw deadlines missed in
+# transit - failures of rtr_ack, periods or conduct that a few such misses
+# account for, are noted and let pass (the convention of docs/ecsim.md "The
+# end-to-end tests", check_recovered: a failure the host caused is retried;
+# what remains after that is said, not hidden).
 junit_check() {
     local name=$1 out held=()
     shift
-    [ "${ATTEMPT_N:-1}" -ge 3 ] && held=(--held-ok 2)
+    if [ "${ATTEMPT_N:-1}" -ge 3 ]; then
+        held=(--held-ok 2)
+        [ "$(cat "$WORK"/*.ec.err 2>/dev/null | grep -c "${EC_MISS_RE[@]}")" -gt 0 ] &&
+            held+=(--transit)
+    fi
     out=$(python3 "$JUNIT_PY" "$WORK/$name.xml" "$@" "${held[@]}")
     local rc=$?
     echo "$out" | sed 's/^/  /'
