@@ -11,6 +11,17 @@ command -v python3 >/dev/null || { echo "FAIL: python3 is needed to read the JUn
 SELECT_SCRIPT=(--fault select@1s:att --fault select@2s:nav --fault select@3s:both
                --fault select0@4s:500ms)
 
+# The INS and ecsim on one CPU (the last), where taskset works and
+# INS_E2E_NO_PIN is not set: on this VM one vCPU is now and then held up
+# for up to 100 ms while the other runs; on one CPU both are held up
+# together, the INS sees it (its frames fall apart) and does not judge the
+# EC by answers that could not come (docs/ec-acceptance.md, "Verdicts"),
+# instead of blaming the EC for a hold-up of its CPU alone.
+PIN=()
+if [ -z "${INS_E2E_NO_PIN:-}" ] && taskset -c "$(($(nproc) - 1))" true 2>/dev/null; then
+    PIN=(taskset -c "$(($(nproc) - 1))")
+fi
+
 # ecsim's warnings that a 10 ms deadline was missed in transit and that no
 # case of the acceptance run provokes (it withholds answers on purpose, so
 # "T_RESP expired awaiting", "ATTN1 from the INS" and "our ACK reached the
@@ -42,10 +53,13 @@ ectest_run() {
     local faults=()
     for f in "$@"; do faults+=(--fault "$f"); done
     t0=$(date +%s.%N)
-    start_ins "$name" "$lspec" --ec-test "$spec" --junit "$WORK/$name.xml" --ec-period "$period" \
-        --ec-wait 20
+    "${PIN[@]}" "$INS_BIN" --link "$lspec" --quiet "${INS_RT[@]}" --ec-test "$spec" \
+        --junit "$WORK/$name.xml" --ec-period "$period" --ec-wait 20 </dev/null \
+        >"$WORK/$name.out" 2>"$WORK/$name.err" &
+    INS_PID=$!
+    PIDS+=("$INS_PID")
     wait_path "$path" || return 1
-    "${RT[@]}" "$ECSIM" --link "$lspec" --quiet --duration 600 "${SELECT_SCRIPT[@]}" \
+    "${PIN[@]}" "${RT[@]}" "$ECSIM" --link "$lspec" --quiet --duration 600 "${SELECT_SCRIPT[@]}" \
         "${faults[@]}" >"$WORK/$name.ec.out" 2>"$WORK/$name.ec.err" &
     local ec=$!
     PIDS+=("$ec")
