@@ -31,9 +31,13 @@ foreach(script ${e2e_scripts})
   # real time on a shared machine: one at a time, never beside another test
   set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "INS_BIN=$<TARGET_FILE:ins>;INS_BUILD_DIR=${CMAKE_BINARY_DIR};INS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  # a script that runs a tool of a group not built is disabled (cmake/ins_groups.cmake)
+  ins_test_needs_tools(e2e.${name} ${script})
 endforeach()
 # the acceptance run's fault table: six runs of about 25 s, each retried on
 # a host that stalls (up to three attempts)
 if(TEST e2e.ectest_faults)
   set_tests_properties(e2e.ectest_faults PROPERTIES TIMEOUT 900)
 endif()
+
+include(coverage.cmake)   # the coverage preset: zero the counters first

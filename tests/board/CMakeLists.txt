@@ -9,11 +9,14 @@ set(_board_tests
     tresp            # T_RESP from the SOM leaving, 210 transfers
     bit_failures     # (c) each BIT failure on the board as on the host
     hardfault        # the HardFault handler reports and exits 5
-    console)         # UART0 line console: commands, alerts, QUIT
+    console          # UART0 line console: commands, alerts, QUIT
+    ddiv)            # the board's double division gives libgcc's bits
 foreach(_t ${_board_tests})
   add_test(NAME board.${_t}
            COMMAND ${CMAKE_COMMAND} -E env ${INS_BOARD_ENV}
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.sh)
   set_tests_properties(board.${_t} PROPERTIES LABELS board TIMEOUT 600
                        SKIP_RETURN_CODE 77)
+  # one that runs a host tool (ecsim) of a group not built is disabled
+  ins_test_needs_tools(board.${_t} ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.sh)
 endforeach()

@@ -2,6 +2,8 @@
 # itself): ins --ec-test against tools/ecsim in real time, the JUnit report
 # read by ectest_junit.py (Python's xml.etree). Builds on link_lib.bash.
 . "$(dirname "$0")/link_lib.bash"
+# named here too, for cmake/ins_groups.cmake (it reads one sourced file deep)
+ECSIM="$INS_BUILD_DIR/tools/ecsim"
 
 JUNIT_PY="$(dirname "$0")/ectest_junit.py"
 command -v python3 >/dev/null || { echo "FAIL: python3 is needed to read the JUnit report"; exit 1; }
