@@ -171,11 +171,9 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
         size_t len = comma != NULL ? (size_t)(comma - p) : strlen(p);
         int i = ectest_find(p, len);
         if (i < 0) {
-            if (bad != NULL && cap > 0) {
-                size_t k = len < cap - 1 ? len : cap - 1;
-                memcpy(bad, p, k);
-                bad[k] = '\0';
-            }
+            size_t k = len < cap - 1 ? len : cap - 1;
+            memcpy(bad, p, k);
+            bad[k] = '\0';
             *mask = 0;
             return ECTEST_E_NAME;
         }
@@ -200,11 +198,10 @@ static sb_t sb_of(char *p, size_t cap)
     return b;
 }
 
+/* txt_copy truncates: len stays below cap */
 static void sb_s(sb_t *b, const char *s)
 {
-    if (b->len + 1 < b->cap) {
-        b->len += txt_copy(b->p + b->len, b->cap - b->len, s);
-    }
+    b->len += txt_copy(b->p + b->len, b->cap - b->len, s);
 }
 
 static void sb_u(sb_t *b, uint64_t v)
@@ -222,7 +219,8 @@ static void sb_hex(sb_t *b, uint16_t v)
     sb_s(b, t);
 }
 
-/* v with `digits` decimals of fraction, from an integer in 10^-digits units */
+/* v with `digits` (1 to 6) decimals of fraction, from an integer in
+ * 10^-digits units */
 static void sb_fixed(sb_t *b, uint64_t v, unsigned digits)
 {
     uint64_t scale = 1;
@@ -230,9 +228,6 @@ static void sb_fixed(sb_t *b, uint64_t v, unsigned digits)
         scale *= 10u;
     }
     sb_u(b, v / scale);
-    if (digits == 0) {
-        return;
-    }
     char t[24];
     uint64_t f = v % scale;
     t[digits] = '\0';
@@ -253,10 +248,11 @@ typedef struct {
     uint8_t type, attempt;
     uint8_t fault_armed;    /* the fault the attempt took (its SOM) */
     uint8_t fault;          /* the fault its words carried (its EOM) */
-    bool rtr, rtr_withheld, eom, ans_withheld;
+    bool rtr, eom, ans_withheld;  /* (no case withholds an RTR of the EC's) */
     uint16_t ans;           /* PIO_EF_ACK, PIO_EF_NAK, PIO_EF_ATTN1 or 0 */
     uint8_t end;            /* proto_out_end_t */
     uint64_t t_som, t_rtr, t_eom, t_ans, t_end;
+    uint64_t t_ask;         /* the word an answer answers: the SOM, then the EOM */
 } xout_t;
 
 /* how an input transfer of the EC ended, as ectest sees it */
@@ -311,6 +307,7 @@ typedef struct {
     uint64_t max_gap_us;    /* the longest time between two frames of the case */
     uint32_t first_no, last_no;     /* INS transfer numbers judged */
     uint32_t bad_held;      /* bad transfers during which the host held the INS up */
+    uint32_t max_rtr, max_ack;  /* the slowest answers, us */
 } scratch_t;
 
 static struct {
@@ -319,7 +316,6 @@ static struct {
     bool started;           /* the first frame ran */
     bool finished_all;
     unsigned cur;           /* the case running, C_COUNT when done */
-    bool cur_running;
     uint64_t t0;            /* run start (us of the clock) */
     uint64_t now;           /* this frame's time */
     uint64_t last_now;      /* the previous frame's */
@@ -359,8 +355,8 @@ bool ectest_active(void)
 
 int ectest_start(const ectest_cfg_t *cfg)
 {
-    if (cfg == NULL || cfg->cases == 0 || cfg->period_s == 0) {
-        return -EINVAL;
+    if (cfg == NULL || (cfg->cases & ((1u << C_COUNT) - 1u)) == 0 || cfg->period_s == 0) {
+        return -EINVAL;     /* no case of the table, or no period */
     }
     memset(&T, 0, sizeof T);
     T.cfg = *cfg;
@@ -411,9 +407,10 @@ static uint64_t clock_now(uint64_t frame)
     return T.cfg.now_us != NULL ? T.cfg.now_us(T.cfg.ctx) : frame * PROTO_FRAME_US;
 }
 
+/* since the run started (every event is recorded after its first frame) */
 static uint64_t rel(uint64_t t)
 {
-    return t >= T.t0 ? t - T.t0 : 0;
+    return t - T.t0;
 }
 
 /* a time tag: seconds since the run started, to the microsecond */
@@ -429,36 +426,35 @@ static void sb_dus(sb_t *b, uint64_t dt)
     sb_s(b, " us");
 }
 
+/* the INS's messages (types 1 to 4) */
 static const char *type_name(uint8_t type)
 {
-    switch (type) {
-    case MSG_TYPE_ATTITUDE: return "attitude";
-    case MSG_TYPE_NAV: return "navigation";
-    case MSG_TYPE_TIME_STATUS: return "time and status";
-    case MSG_TYPE_TEST: return "test message";
-    case MSG_TYPE_SELECT: return "select data";
-    default: return "message";
-    }
+    static const char *const k_name[8] = {
+        [MSG_TYPE_ATTITUDE] = "attitude", [MSG_TYPE_NAV] = "navigation",
+        [MSG_TYPE_TIME_STATUS] = "time and status", [MSG_TYPE_TEST] = "test message",
+    };
+    return k_name[type & 7u];
 }
 
 static const char *fault_name(uint8_t f)
 {
-    switch (f) {
-    case PROTO_TF_BAD_TYPE: return "header type 0x07";
-    case PROTO_TF_BAD_COUNT: return "header count 15 (14 words sent)";
-    case PROTO_TF_BAD_FIRST: return "word 2 = 0xAAAB";
-    case PROTO_TF_BAD_LAST: return "word 14 = 0x5554";
-    case PROTO_TF_BAD_CHECK: return "one frame with a bad check byte";
-    case PROTO_TF_RANGE: return "ROLL = 90 deg";
-    case PROTO_TF_BAD_TEST: return "test word 6 = 0xFF01";
-    default: return "";
-    }
+    static const char *const k_name[PROTO_TF_COUNT] = {
+        [PROTO_TF_NONE] = "",
+        [PROTO_TF_BAD_TYPE] = "header type 0x07",
+        [PROTO_TF_BAD_COUNT] = "header count 15 (14 words sent)",
+        [PROTO_TF_BAD_FIRST] = "word 2 = 0xAAAB",
+        [PROTO_TF_BAD_LAST] = "word 14 = 0x5554",
+        [PROTO_TF_BAD_CHECK] = "one frame with a bad check byte",
+        [PROTO_TF_RANGE] = "ROLL = 90 deg",
+        [PROTO_TF_BAD_TEST] = "test word 6 = 0xFF01",
+    };
+    return k_name[f % PROTO_TF_COUNT];
 }
 
+/* (the events carry codes of section 2 only; sb_s takes NULL as "") */
 static const char *ef_name(uint16_t ef)
 {
-    const char *n = pio_ef_name(ef);
-    return n != NULL ? n : "?";
+    return pio_ef_name(ef);
 }
 
 /* the lines of an output attempt: what the INS sent, what came back */
@@ -476,7 +472,7 @@ static void sb_out(sb_t *b, const xout_t *o)
         sb_tt(b, o->t_rtr);
         sb_s(b, "  EC>INS RTR   after ");
         sb_dus(b, o->t_rtr - o->t_som);
-        sb_s(b, o->rtr_withheld ? " (the INS ignored it: the test)\n" : "\n");
+        sb_s(b, "\n");
     } else {
         sb_s(b, "  (no RTR)\n");
     }
@@ -497,7 +493,7 @@ static void sb_out(sb_t *b, const xout_t *o)
         sb_s(b, ef_name(o->ans));
         sb_s(b, o->ans == PIO_EF_ATTN1 ? " " : "   ");
         sb_s(b, "after ");
-        sb_dus(b, o->t_ans - (o->eom ? o->t_eom : o->t_som));
+        sb_dus(b, o->t_ans - o->t_ask);
         sb_s(b, o->ans_withheld ? " (the INS ignored it: the test)\n" : "\n");
     } else if (o->eom) {
         sb_s(b, "  (no answer to EOM)\n");
@@ -530,11 +526,9 @@ static void sb_in(sb_t *b, const xin_t *i)
         sb_s(b, "  INS>EC NAK at once: communications not ENABLED (4.1)\n");
         return;
     }
-    if (i->t_rtr != 0) {
-        sb_s(b, "  ");
-        sb_tt(b, i->t_rtr);
-        sb_s(b, "  INS>EC RTR\n");
-    }
+    sb_s(b, "  ");          /* (the INS answers a SOM/SOTM it takes at once) */
+    sb_tt(b, i->t_rtr);
+    sb_s(b, "  INS>EC RTR\n");
     if (i->eom) {
         sb_s(b, "  ");
         sb_tt(b, i->t_eom);
@@ -602,7 +596,6 @@ static void next_case(uint64_t t)
     atomic_store_explicit(&s_finished, c, memory_order_release);
     if (c >= C_COUNT) {
         T.cur = C_COUNT;
-        T.cur_running = false;
         T.finished_all = true;
         proto_test_t off;
         memset(&off, 0, sizeof off);
@@ -788,11 +781,7 @@ static void sort_u32(uint32_t *v, uint32_t n)
 /* p-th percentile (nearest rank) of a sorted array */
 static uint32_t pct(const uint32_t *v, uint32_t n, uint32_t p)
 {
-    if (n == 0) {
-        return 0;
-    }
-    uint32_t k = (p * n + 99u) / 100u;
-    return v[k == 0 ? 0 : k - 1u];
+    return v[(p * n + 99u) / 100u - 1u];   /* n > 0, p > 0: the rank is 1 .. n */
 }
 
 static void sample(const xout_t *o)
@@ -801,11 +790,14 @@ static void sample(const xout_t *o)
         T.S.first_no = o->no;
     }
     T.S.last_no = o->no;
+    uint32_t rtr = (uint32_t)(o->t_rtr - o->t_som), ack = (uint32_t)(o->t_ans - o->t_eom);
     if (o->rtr && T.S.nrtr < MAX_SAMPLES) {
-        T.S.rtr_us[T.S.nrtr++] = (uint32_t)(o->t_rtr - o->t_som);
+        T.S.rtr_us[T.S.nrtr++] = rtr;
+        T.S.max_rtr = rtr > T.S.max_rtr ? rtr : T.S.max_rtr;
     }
     if (o->eom && o->ans != 0 && T.S.nack < MAX_SAMPLES) {
-        T.S.ack_us[T.S.nack++] = (uint32_t)(o->t_ans - o->t_eom);
+        T.S.ack_us[T.S.nack++] = ack;
+        T.S.max_ack = ack > T.S.max_ack ? ack : T.S.max_ack;
     }
 }
 
@@ -852,6 +844,37 @@ static void note_bad(const xout_t *o)
     }
 }
 
+/* ---- what an event is ---- */
+
+/* the EC's transfer opened by ef ended */
+static bool in_ended(const ce_t *e, uint16_t ef)
+{
+    return e->kind == CE_IN && e->i->ef == ef;
+}
+
+static bool in_ended_as(const ce_t *e, uint16_t ef, uint8_t end)
+{
+    return in_ended(e, ef) && e->i->end == end;
+}
+
+/* a SOTM of the EC's that the INS took (answered with RTR) */
+static bool sotm_taken(const ce_t *e)
+{
+    return in_ended(e, PIO_EF_SOTM) && e->i->end != XIN_NO_RTR;
+}
+
+static bool enabled_now(const ce_t *e)
+{
+    return e->kind == CE_LINK && e->word == PROTO_ENABLED;
+}
+
+/* an INS output attempt ended, of this type (0: any), this attempt (-1: any) */
+static bool out_ended(const ce_t *e, uint8_t type, int attempt)
+{
+    return e->kind == CE_OUT && (type == 0 || e->o->type == type) &&
+           (attempt < 0 || e->o->attempt == attempt);
+}
+
 /* The common first phase: the link ENABLED with `need` selected. Returns
  * true when it is (the case then arms and goes on). */
 static bool ready(const ce_t *e, uint16_t need)
@@ -884,58 +907,51 @@ static bool ready(const ce_t *e, uint16_t need)
 
 /* ---- the cases ---- */
 
-static void c_enable(const ce_t *e)
+/* Enabling, steps 2 and 3 and the end: each INS transfer of the sequence
+ * as it ends (a restart or a lost link by the EC aborts the one open, and
+ * is judged with it), then ENABLED. */
+static void enable_steps(const ce_t *e)
 {
     scratch_t *S = &T.S;
     sb_t fig = FIG();
-    switch (S->phase) {
-    case 0:     /* the EC's SOTM + test message */
-        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end != XIN_NO_RTR) {
-            S->t_mark = e->i->t_start;
-            sb_in(&fig, e->i);
-            if (e->i->end != XIN_ACK) {
-                fail_in("the INS did not accept the EC's test message (step 1)", e->i, e->t);
-                return;
-            }
-            phase(2, e->t);
-        } else if (waited(e, (uint64_t)T.cfg.ec_wait_s * US_PER_S)) {
-            fail("no SOTM + test message from the EC within --ec-wait (step 1)", e->t);
-        }
-        return;
-    case 2:     /* the INS's test message (step 2) */
-    case 3:     /* time and status (step 3) */
-        if (e->kind == CE_OUT) {
-            uint8_t want = S->phase == 2 ? MSG_TYPE_TEST : MSG_TYPE_TIME_STATUS;
-            if (e->o->type != want) {
-                return;
-            }
-            sb_out(&fig, e->o);
-            if (!answered(e->o)) {
-                fail_out(S->phase == 2 ? "the INS's test message (step 2)"
-                                       : "the time and status message (step 3)",
-                         e->o, PIO_EF_ACK, e->t);
-                return;
-            }
-            phase(S->phase + 1, e->t);
+    if (e->kind == CE_OUT) {   /* (ENABLED comes before any other output) */
+        sb_out(&fig, e->o);
+        if (!answered(e->o)) {
+            fail_out(S->phase == 2 ? "the INS's test message (step 2)"
+                                   : "the time and status message (step 3)",
+                     e->o, PIO_EF_ACK, e->t);
             return;
         }
-        /* fall through */
-    case 4:
-        if (e->kind == CE_LINK && e->word == PROTO_ENABLED && S->phase == 4) {
-            sb_s(&fig, "enabled ");
-            sb_fixed(&fig, (e->t - S->t_mark) / 10u, 2);
-            sb_s(&fig, " ms after the EC's SOTM\n");
-            pass("enabled; every answer within T_RESP", e->t);
-        } else if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM) {
-            fail_in("the EC started enabling again before the INS completed it", e->i, e->t);
-        } else if (e->kind == CE_LINK && e->word == PROTO_DOWN) {
-            fail("the link went DOWN during enabling", e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            fail("enabling did not complete within 3 s of the step before", e->t);
+        phase(S->phase + 1, e->t);
+    } else if (enabled_now(e)) {
+        sb_s(&fig, "enabled ");
+        sb_fixed(&fig, (e->t - S->t_mark) / 10u, 2);
+        sb_s(&fig, " ms after the EC's SOTM\n");
+        pass("enabled; every answer within T_RESP", e->t);
+    } else if (waited(e, STEP_WAIT_US)) {
+        fail("enabling did not complete within 3 s of the step before", e->t);
+    }
+}
+
+static void c_enable(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    if (S->phase >= 2) {
+        enable_steps(e);
+        return;
+    }
+    /* step 1: the EC's SOTM + test message */
+    if (sotm_taken(e)) {
+        S->t_mark = e->i->t_start;
+        sb_t fig = FIG();
+        sb_in(&fig, e->i);
+        if (e->i->end != XIN_ACK) {
+            fail_in("the INS did not accept the EC's test message (step 1)", e->i, e->t);
+            return;
         }
-        return;
-    default:
-        return;
+        phase(2, e->t);
+    } else if (waited(e, (uint64_t)T.cfg.ec_wait_s * US_PER_S)) {
+        fail("no SOTM + test message from the EC within --ec-wait (step 1)", e->t);
     }
 }
 
@@ -990,7 +1006,7 @@ static void select_in(const ce_t *e)
 
 static void select_rx(const ce_t *e)
 {
-    if (e->word == PIO_EF_ATTN4 && !e->withheld) {
+    if (e->word == PIO_EF_ATTN4) {      /* (nothing is withheld in this case) */
         select_off(e->t);
         select_log("ATTN4", 0xFFFFu, e->t);
     } else if (T.link == PROTO_DISABLED && e->word != PIO_EF_SOTM && e->word != PIO_EF_ATTN2) {
@@ -1038,33 +1054,29 @@ static void select_out(const ce_t *e)
 
 static void select_missing(uint64_t t)
 {
-    uint32_t seen = T.S.seen;
+    static const struct {
+        uint32_t bit;
+        const char *text;
+    } k_what[] = {
+        {SEEN_ATT, " attitude only (0x0001);"}, {SEEN_NAV, " navigation only (0x0002);"},
+        {SEEN_BOTH, " both (0x0003);"}, {SEEN_OFF, " select 0x0000 or ATTN4;"},
+        {SEEN_AGAIN, " enabling again and selecting after disabling;"},
+    };
     char msg[ECTEST_MSG_LEN] = "";
     sb_t m = sb_of(msg, sizeof msg);
     sb_s(&m, "not seen within 30 s:");
-    sb_s(&m, (seen & SEEN_ATT) ? "" : " attitude only (0x0001);");
-    sb_s(&m, (seen & SEEN_NAV) ? "" : " navigation only (0x0002);");
-    sb_s(&m, (seen & SEEN_BOTH) ? "" : " both (0x0003);");
-    sb_s(&m, (seen & SEEN_OFF) ? "" : " select 0x0000 or ATTN4;");
-    if ((seen & SEEN_OFF) && !(seen & SEEN_AGAIN)) {
-        sb_s(&m, " enabling again and selecting after disabling;");
+    for (unsigned k = 0; k < sizeof k_what / sizeof k_what[0]; k++) {
+        sb_s(&m, (T.S.seen & k_what[k].bit) ? "" : k_what[k].text);
     }
     fail(msg, t);
 }
 
 static void select_tick(const ce_t *e)
 {
+    /* (a selection the INS does not follow is the INS's failing, and the
+     * window catches it) */
     scratch_t *S = &T.S;
-    if (S->pend_types != 0 &&
-        T.now - S->pend_t > ((S->pend_types & MSG_SEL_NAV) ? 1500000u : 500000u)) {
-        char msg[ECTEST_MSG_LEN] = "";
-        sb_t m = sb_of(msg, sizeof msg);
-        sb_s(&m, "the selection ");
-        sb_hex(&m, S->pend_sel);
-        sb_s(&m, " took no effect: no message of it accepted within ");
-        sb_s(&m, (S->pend_types & MSG_SEL_NAV) ? "1.5 s" : "0.5 s");
-        fail(msg, e->t);
-    } else if (S->off_state == 1 && T.now - S->t_mark > RESTART_WAIT_US) {
+    if (S->off_state == 1 && T.now - S->t_mark > RESTART_WAIT_US) {
         fail("the EC did not enable again within 10 s after disabling", e->t);
     } else if ((S->off_state == 2 || S->off_state == 3) && T.now - S->t_mark > STEP_WAIT_US) {
         fail(S->off_state == 2 ? "enabling after disabling did not complete within 3 s"
@@ -1145,9 +1157,9 @@ static void c_rtr_ack(const ce_t *e)
     sb_s(&m, " of ");
     sb_u(&m, S->n);
     sb_s(&m, " transfers not answered with RTR and ACK within T_RESP; RTR max ");
-    sb_u(&m, S->nrtr ? S->rtr_us[S->nrtr - 1] : 0);
+    sb_u(&m, S->max_rtr);
     sb_s(&m, " us, ACK max ");
-    sb_u(&m, S->nack ? S->ack_us[S->nack - 1] : 0);
+    sb_u(&m, S->max_ack);
     sb_s(&m, " us");
     if (S->bad == 0) {
         pass(msg, e->t);
@@ -1175,8 +1187,7 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
         return false;
     }
     if (S->phase == 1) {
-        if (e->kind == CE_OUT && e->o->type == MSG_TYPE_ATTITUDE && e->o->attempt == 0 &&
-            e->o->fault_armed == f) {
+        if (out_ended(e, MSG_TYPE_ATTITUDE, 0) && e->o->fault_armed == f) {
             if (e->o->fault != f) {
                 /* BAD_CHECK: no word of this one let the frame be lost alone */
                 if (++S->tries >= 8) {
@@ -1209,8 +1220,7 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
         return false;
     }
     if (S->phase == 2) {
-        if (e->kind == CE_OUT && e->o->type == MSG_TYPE_ATTITUDE && e->o->attempt == 1 &&
-            e->o->t_som >= S->keep.t_som) {
+        if (out_ended(e, MSG_TYPE_ATTITUDE, 1) && e->o->t_som >= S->keep.t_som) {
             sb_t fig = FIG();
             sb_out(&fig, e->o);
             if (!answered(e->o)) {
@@ -1256,7 +1266,7 @@ static void c_resend(const ce_t *e)
         return;
     }
     if (S->phase == 10) {     /* the INS ignores the EC's ACK: T_RESP runs out */
-        if (e->kind == CE_OUT && e->o->attempt == 0 && e->o->ans_withheld) {
+        if (out_ended(e, 0, 0) && e->o->ans_withheld) {
             S->keep = *e->o;
             sb_t fig = FIG();
             sb_out(&fig, e->o);
@@ -1266,8 +1276,7 @@ static void c_resend(const ce_t *e)
         }
         return;
     }
-    if (e->kind == CE_OUT && e->o->attempt == 1 && e->o->type == S->keep.type &&
-        e->o->t_som >= S->keep.t_som) {
+    if (out_ended(e, S->keep.type, 1) && e->o->t_som >= S->keep.t_som) {
         sb_t fig = FIG();
         sb_out(&fig, e->o);
         if (!answered(e->o)) {
@@ -1315,7 +1324,7 @@ static void c_nak_test(const ce_t *e)
         return;
     }
     case 1:
-        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end != XIN_NO_RTR) {
+        if (sotm_taken(e)) {
             if (e->i->end != XIN_ACK) {
                 fail_in("the INS did not accept the EC's test message", e->i, e->t);
                 return;
@@ -1326,7 +1335,7 @@ static void c_nak_test(const ce_t *e)
         }
         return;
     case 2:
-        if (e->kind == CE_OUT && e->o->type == MSG_TYPE_TEST) {
+        if (out_ended(e, MSG_TYPE_TEST, -1)) {
             sb_t fig = FIG();
             sb_out(&fig, e->o);
             if (e->o->fault != PROTO_TF_BAD_TEST) {
@@ -1341,7 +1350,7 @@ static void c_nak_test(const ce_t *e)
         }
         return;
     case 3:
-        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM) {
+        if (in_ended(e, PIO_EF_SOTM)) {
             sb_t fig = FIG();
             sb_in(&fig, e->i);
             phase(4, e->t);
@@ -1350,7 +1359,7 @@ static void c_nak_test(const ce_t *e)
         }
         return;
     case 4:
-        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+        if (enabled_now(e)) {
             pass("NAK within T_RESP; the EC started over and the link is ENABLED", e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling after the NAK did not complete within 3 s", e->t);
@@ -1374,7 +1383,7 @@ static void c_link_drop(const ce_t *e)
     case 1:
         if (e->kind == CE_RX && e->withheld) {
             S->n++;     /* what the EC said to a silent INS */
-        } else if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end != XIN_NO_RTR) {
+        } else if (sotm_taken(e)) {
             sb_s(&fig, "the EC started over ");
             sb_fixed(&fig, (e->i->t_start - S->t_mark) / 1000u, 3);
             sb_s(&fig, " s after the link dropped (");
@@ -1391,15 +1400,14 @@ static void c_link_drop(const ce_t *e)
         }
         return;
     case 2:
-        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+        if (enabled_now(e)) {
             phase(3, e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling did not complete within 3 s of the EC's SOTM", e->t);
         }
         return;
     case 3:
-        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOM && e->i->end == XIN_ACK &&
-            e->i->id != 0) {
+        if (in_ended_as(e, PIO_EF_SOM, XIN_ACK) && e->i->id != 0) {
             sb_in(&fig, e->i);
             pass("the EC started over, enabled the link and selected again", e->t);
         } else if (waited(e, STEP_WAIT_US)) {
@@ -1442,7 +1450,7 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *wh
         sb_s(&fig, "  the EC tried again ");
         sb_dus(&fig, dt);
         sb_s(&fig, " later\n");
-        if (e->i->end != XIN_ACK && e->i->end != XIN_WITHHELD) {
+        if (e->i->end != XIN_ACK) {
             fail_in("the INS did not accept the EC's new attempt", e->i, e->t);
             return -1;
         }
@@ -1474,14 +1482,12 @@ static void c_ins_silent(const ce_t *e)
         }
         return;
     case 1:     /* the EC's SOTM, left without RTR */
-        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end == XIN_NO_RTR) {
+        if (in_ended_as(e, PIO_EF_SOTM, XIN_NO_RTR)) {
             sb_s(&fig, "no RTR to the EC's SOTM:\n");
             sb_in(&fig, e->i);
             S->t_mark2 = e->i->t_start;
             phase(2, e->t);
-        } else if (e->kind == CE_IN) {
-            fail_in("the EC started over without SOTM", e->i, e->t);
-        } else if (waited(e, RESTART_WAIT_US)) {
+        } else if (waited(e, RESTART_WAIT_US)) {    /* (a SOM to the dropped link is no transfer) */
             fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
         }
         return;
@@ -1493,14 +1499,14 @@ static void c_ins_silent(const ce_t *e)
         return;
     }
     case 3:
-        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+        if (enabled_now(e)) {
             phase(4, e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling did not complete within 3 s", e->t);
         }
         return;
     case 4:     /* the EC's select data, its EOM left without ACK */
-        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOM && e->i->end == XIN_WITHHELD) {
+        if (in_ended_as(e, PIO_EF_SOM, XIN_WITHHELD)) {
             sb_s(&fig, "no ACK to the EC's select data:\n");
             sb_in(&fig, e->i);
             S->t_mark2 = e->i->t_end;
@@ -1541,12 +1547,12 @@ static void c_attn1(const ce_t *e)
         }
         return;
     case 1:
-        if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM && e->i->end == XIN_ATTN1) {
+        if (in_ended_as(e, PIO_EF_SOTM, XIN_ATTN1)) {
             sb_s(&fig, "ATTN1 to the EOM of the EC's test message:\n");
             sb_in(&fig, e->i);
             S->t_mark2 = e->i->t_end;
             phase(2, e->t);
-        } else if (e->kind == CE_IN && e->i->ef == PIO_EF_SOTM) {
+        } else if (in_ended(e, PIO_EF_SOTM)) {
             fail_in("the EC's test message transfer did not reach its EOM", e->i, e->t);
         } else if (waited(e, RESTART_WAIT_US)) {
             fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
@@ -1569,7 +1575,7 @@ static void c_attn1(const ce_t *e)
         }
         return;
     case 3:
-        if (e->kind == CE_LINK && e->word == PROTO_ENABLED) {
+        if (enabled_now(e)) {
             pass("after ATTN1 the EC started over with SOTM and the link is ENABLED", e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling after the ATTN1 did not complete within 3 s", e->t);
@@ -1665,7 +1671,7 @@ static void c_periods(const ce_t *e)
         }
         return;
     case CE_IN:
-        if (e->i->ef == PIO_EF_SOM && e->i->end == XIN_ACK && e->i->id != both) {
+        if (in_ended_as(e, PIO_EF_SOM, XIN_ACK)) {  /* the case's premise: one selection */
             fail_in("the EC changed its selection during the case", e->i, e->t);
         }
         return;
@@ -1771,7 +1777,6 @@ static const case_fn_t k_fn[C_COUNT] = {
 static void start_case(unsigned c, uint64_t t)
 {
     T.cur = c;
-    T.cur_running = true;
     memset(&T.S, 0, sizeof T.S);
     T.S.t_begin = t;
     T.S.t_phase = t;
@@ -1786,11 +1791,10 @@ static void start_case(unsigned c, uint64_t t)
     }
 }
 
+/* to the case running (events are taken only while one runs) */
 static void dispatch(const ce_t *e)
 {
-    if (T.cur_running) {
-        k_fn[T.cur](e);
-    }
+    k_fn[T.cur](e);
 }
 
 /* ---- the transfers, rebuilt from the events ---- */
@@ -1820,19 +1824,17 @@ static void on_tx(const proto_event_t *ev, uint64_t t)
         T.o.attempt = ev->attempt;
         T.o.fault_armed = ev->arg;
         T.o.t_som = t;
+        T.o.t_ask = t;
         break;
-    case PIO_EF_EOM:
-        if (T.o.open) {
-            T.o.eom = true;
-            T.o.t_eom = t;
-            T.o.fault = ev->arg;
-        }
+    case PIO_EF_EOM:        /* (after the RTR to the open attempt's SOM) */
+        T.o.eom = true;
+        T.o.t_eom = t;
+        T.o.t_ask = t;
+        T.o.fault = ev->arg;
         break;
-    case PIO_EF_RTR:
-        if (T.i.st == XI_WAIT_RTR) {
-            T.i.st = XI_OPEN;
-            T.i.t_rtr = t;
-        }
+    case PIO_EF_RTR:        /* (only to a SOM/SOTM the INS took: rx_start) */
+        T.i.st = XI_OPEN;
+        T.i.t_rtr = t;
         break;
     case PIO_EF_NAK:
         if (T.i.st == XI_WAIT_RTR) {
@@ -1869,17 +1871,15 @@ static void rx_start(uint16_t ef, bool withheld, uint64_t t)
     }
 }
 
-/* Would the INS count this EF a protocol error (4.7)? Mirrors proto.c as
- * the transfers rebuilt here see it. */
+/* An answer the INS counts as a protocol error (4.7: RTR, ACK or NAK with
+ * no transfer of its own awaiting it), as the transfers rebuilt here see
+ * it: after a hold-up, answers to transfers the INS gave up meanwhile. */
 static bool unexpected(uint16_t ef)
 {
     switch (ef) {
     case PIO_EF_RTR: return !(T.o.open && !T.o.rtr);
     case PIO_EF_ACK: return !(T.o.open && T.o.eom);
     case PIO_EF_NAK: return !T.o.open;
-    case PIO_EF_ATTN1: return !T.o.open && T.i.st != XI_OPEN;
-    case PIO_EF_SOM:
-    case PIO_EF_SOTM: return T.i.st == XI_OPEN && T.link != PROTO_DISABLED;
     default: return false;
     }
 }
@@ -1895,42 +1895,37 @@ static void on_rx(const proto_event_t *ev, uint64_t t)
     case PIO_EF_RTR:
         if (T.o.open && !T.o.rtr) {
             T.o.rtr = true;
-            T.o.rtr_withheld = withheld;
             T.o.t_rtr = t;
         }
         break;
     case PIO_EF_ACK:
     case PIO_EF_NAK:
-        if (T.o.open && T.o.ans == 0 && (T.o.eom || ev->word == PIO_EF_NAK)) {
+        if (T.o.open) {         /* (the first answer ends the transfer) */
             T.o.ans = ev->word;
             T.o.ans_withheld = withheld;
             T.o.t_ans = t;
         }
         break;
     case PIO_EF_ATTN1:
-        if (T.o.open && T.o.ans == 0) {
+        if (T.o.open) {
             T.o.ans = PIO_EF_ATTN1;
             T.o.t_ans = t;
         }
-        if (!withheld) {
-            in_end(XIN_ABANDONED, t);
-        }
+        in_end(XIN_ABANDONED, t);   /* (nothing open while the link is dropped) */
         break;
     case PIO_EF_SOM:
     case PIO_EF_SOTM:
         rx_start(ev->word, withheld, t);
         break;
     case PIO_EF_EOM:
-        if (T.i.st == XI_OPEN && !withheld) {
+        if (T.i.st == XI_OPEN) {
             T.i.eom = true;
             T.i.t_eom = t;
         }
         break;
     case PIO_EF_ATTN2:
     case PIO_EF_ATTN4:
-        if (!withheld) {
-            in_end(XIN_ABANDONED, t);
-        }
+        in_end(XIN_ABANDONED, t);
         break;
     default:
         break;
@@ -1939,15 +1934,10 @@ static void on_rx(const proto_event_t *ev, uint64_t t)
     dispatch(&e);
 }
 
+/* (an input the INS judged was opened by a SOM/SOTM it took: T.i) */
 static void on_in_end(const proto_event_t *ev, uint64_t t)
 {
-    if (T.i.st == XI_NONE) {
-        return;
-    }
-    T.i.eom = true;
-    if (T.i.t_eom == 0) {
-        T.i.t_eom = t;
-    }
+    T.i.eom = true;         /* its time: the RX EOM before */
     T.i.alert = ev->alert;
     T.i.type = ev->type;
     T.i.n = ev->n;
@@ -1972,16 +1962,15 @@ static void on_event(const proto_event_t *ev)
     case PROTO_EV_IN_END:
         on_in_end(ev, t);
         return;
-    case PROTO_EV_OUT_END:
-        if (T.o.open) {
-            T.o.open = false;
-            T.o.end = ev->arg;
-            T.o.t_end = t;
-            xout_t done = T.o;
-            ce_t e = {.kind = CE_OUT, .o = &done, .t = t};
-            dispatch(&e);
-        }
+    case PROTO_EV_OUT_END: {  /* (of the attempt whose SOM opened T.o) */
+        T.o.open = false;
+        T.o.end = ev->arg;
+        T.o.t_end = t;
+        xout_t done = T.o;
+        ce_t e = {.kind = CE_OUT, .o = &done, .t = t};
+        dispatch(&e);
         return;
+    }
     case PROTO_EV_LINK: {
         /* an input transfer open goes on: the EC's SOTM itself takes the
          * link DOWN before its transfer opens */
@@ -2015,16 +2004,12 @@ void ectest_frame(uint64_t frame)
         T.ever_enabled = T.link == PROTO_ENABLED;
         conduct_now(&T.c0);
         arms_off();
+        /* the first case selected (ectest_start wants one at least) */
         T.cur = 0;
-        while (T.cur < C_COUNT && (T.cfg.cases & (1u << T.cur)) == 0) {
+        while ((T.cfg.cases & (1u << T.cur)) == 0) {
             T.cur++;
         }
         atomic_store_explicit(&s_finished, T.cur, memory_order_release);
-        if (T.cur >= C_COUNT) {
-            T.finished_all = true;
-            atomic_store_explicit(&s_done, true, memory_order_release);
-            return;
-        }
         start_case(T.cur, T.now);
     } else {
         uint64_t gap = T.now - T.last_now;
@@ -2054,7 +2039,7 @@ void ectest_frame(uint64_t frame)
     if (T.finished_all) {
         return;
     }
-    if (lost != 0 && T.cur_running) {
+    if (lost != 0) {
         char msg[ECTEST_MSG_LEN] = "";
         sb_t m = sb_of(msg, sizeof msg);
         sb_u(&m, lost);
@@ -2078,13 +2063,13 @@ void ectest_abandon(void)
             continue;
         }
         ectest_result_t *r = &T.res[c];
-        if (c != T.cur || !T.cur_running) {
+        if (c != T.cur) {
             memset(r, 0, sizeof *r);
         }
         r->verdict = ECTEST_ERROR;
         r->t_end_us = rel(T.now);
         txt_copy(r->message, sizeof r->message,
-                 c == T.cur && T.cur_running ? "the run stopped before the case ended"
+                 c == T.cur ? "the run stopped before the case ended"
                                              : "not run: the run stopped before its turn");
     }
     T.finished_all = true;

@@ -50,6 +50,11 @@ void h_frames(uint64_t n)
     }
 }
 
+void h_skip(uint64_t n)
+{
+    s_next_frame += n;
+}
+
 uint64_t h_now(void)
 {
     return s_next_frame - 1;

@@ -24,6 +24,10 @@ typedef struct {
 void h_init(void);
 /* Run n more frames. */
 void h_frames(uint64_t n);
+/* Skip n frame numbers without running them, as the host's timer does
+ * after a hold-up longer than its catch-up (port_timer.h): the next frame
+ * run is n later. */
+void h_skip(uint64_t n);
 /* Number of the last frame run. */
 uint64_t h_now(void);
 /* EC -> INS */

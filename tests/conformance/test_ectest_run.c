@@ -12,6 +12,7 @@
  * INS's at least), a failed enabling retried after 1 s, silence (no message
  * for 0.5 s with attitude selected) and UP without ENABLED for 1 s start
  * enabling over. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -25,10 +26,36 @@
 #define FRAMES_PER_S 390u               /* 390.625 */
 #define EC_T_RESP 5u                    /* frames */
 
+/* One duty of the EC broken each (several may be combined). */
 typedef struct {
     bool ack_everything;    /* validates nothing: ACKs bad messages */
     bool hasty_retry;       /* retransmits its select data 1 frame after no ACK */
     bool deaf_to_silence;   /* never notices a dropped link */
+    bool never_starts;      /* never enables the link */
+    unsigned bad_test_at;   /* the test message of this enabling (1: the first) has a wrong word */
+    bool no_rtr_ins_test;   /* does not answer the INS's first SOTM */
+    bool attn1_ins_test;    /* answers the EOM of the INS's first test message with ATTN1 */
+    bool nak_ts;            /* NAKs the first time and status message */
+    bool nak_range;         /* NAKs a message with ROLL out of its valid range */
+    bool no_ack_after_nak;  /* after a NAK of its own, leaves the next EOM unanswered */
+    bool no_ack_again;      /* leaves a message identical to the last it ACKed unanswered */
+    bool no_script;         /* never changes its selection */
+    bool reserved_select;   /* its first scripted selection is 0x0007 */
+    bool chatter_disabled;  /* sends a SOM while disabled */
+    bool stays_disabled;    /* does not enable again after select 0 */
+    bool som_first;         /* after its enabling failed, select data first */
+    bool no_retry;          /* never tries again after an unanswered transfer */
+    bool quiet_after_first; /* selects nothing from its second enabling on */
+    unsigned die_at_ms;     /* stops doing anything this long after the start (0: never) */
+    unsigned die_up_at;     /* stops doing anything when UP in this enabling (0: never) */
+    bool stuck_after_nak;   /* after NAKing the INS's test message, never starts over */
+    bool stray_words;       /* three data words outside any transfer, once */
+    bool flood_rtr;         /* 600 RTRs at once, 3 s after the first ENABLED */
+    bool attn4_off;         /* disables with ATTN4 rather than select data 0x0000 */
+    bool nak_after_select;  /* NAKs the first attitude message after its first new selection */
+    bool no_test_words;     /* from its second enabling on, no words after RTR to its SOTM */
+    bool nak_all_att;       /* NAKs every attitude message */
+    bool attn2_first;       /* enables again from DISABLED with ATTN2 before its SOTM */
 } ec_bad_t;
 
 typedef struct {
@@ -52,6 +79,9 @@ typedef struct {
     bool got_test;
     uint64_t t_state, last_msg, retry_at, first_enabled;
     unsigned script;        /* selection script steps done */
+    unsigned enablings, ins_tests, ts_seen;
+    bool nak_just_sent, chattered, strayed, flooded, reselected, stuck, nak_next_att, dead;
+    msg_buf_t last_acked[8];
 } ec_t;
 
 static ec_t E;
@@ -76,12 +106,19 @@ static void out_start(void)
 
 static void enable_start(void)
 {
+    if (E.bad.attn2_first && E.st == E_DISABLED) {
+        h_send_ef(PIO_EF_ATTN2);        /* allowed while disabled (4.6) */
+    }
     E.in_open = false;
     E.got_test = false;
     E.sel_in_force = 0;
     E.retry_at = 0;
     set_state(E_DOWN);
     msg_build_test(&E.cur);
+    if (E.bad.bad_test_at != 0 && E.enablings + 1u == E.bad.bad_test_at) {
+        E.cur.w[5] ^= 1u;
+    }
+    E.enablings++;
     E.cur_test = true;
     E.attempt = 0;
     out_start();
@@ -100,13 +137,22 @@ static void retry_later(void)
 {
     E.out = O_IDLE;
     set_state(E_DOWN);
-    E.retry_at = now() + FRAMES_PER_S;
+    E.retry_at = E.bad.no_retry ? 0 : now() + FRAMES_PER_S;
+    if (E.bad.som_first) {
+        E.retry_at = 0;
+        send_select(MSG_SEL_ATTITUDE);  /* to a link that is not enabled */
+        E.retry_at = now() + FRAMES_PER_S;
+    }
 }
 
 static void out_failed(void)
 {
     if (E.cur_test) {
         retry_later();
+        return;
+    }
+    if (E.bad.no_retry) {
+        E.out = O_IDLE;
         return;
     }
     if (E.attempt == 0) {
@@ -138,7 +184,45 @@ static bool valid(void)
             }
         }
     }
+    if (E.bad.nak_range && type == MSG_TYPE_ATTITUDE) {
+        msg_buf_t m;
+        memcpy(m.w, E.w, sizeof m.w[0] * N);
+        m.n = (uint8_t)N;
+        double roll;
+        if (msg_get_field(&m, MSG_F_ROLL, &roll) == 0 && (roll > 31.0 || roll < -31.0)) {
+            return false;
+        }
+    }
     return true;
+}
+
+/* the EC's answer to an EOM, or 0 for none (its misbehaviours) */
+static uint16_t answer_eom(uint8_t type)
+{
+    bool was_nak = E.nak_just_sent;
+    E.nak_just_sent = false;
+    if (E.bad.no_ack_after_nak && was_nak) {
+        return 0;
+    }
+    if (type == MSG_TYPE_TEST && E.st == E_UP && E.ins_tests++ == 0 &&
+        (E.bad.no_rtr_ins_test || E.bad.attn1_ins_test)) {
+        return E.bad.attn1_ins_test ? PIO_EF_ATTN1 : 0;
+    }
+    if (type == MSG_TYPE_TIME_STATUS && E.bad.nak_ts && E.ts_seen++ == 0) {
+        return PIO_EF_NAK;
+    }
+    if (type == MSG_TYPE_ATTITUDE && E.bad.nak_all_att) {
+        return PIO_EF_NAK;
+    }
+    if (type == MSG_TYPE_ATTITUDE && E.nak_next_att) {
+        E.nak_next_att = false;
+        return PIO_EF_NAK;
+    }
+    if (E.bad.no_ack_again && type < 8 && E.n <= MSG_MAX_WORDS &&
+        memcmp(E.last_acked[type].w, E.w, E.n * sizeof E.w[0]) == 0) {
+        return 0;
+    }
+    return PIO_EF_ACK;
 }
 
 static void on_eom(void)
@@ -149,10 +233,24 @@ static void on_eom(void)
     E.in_open = false;
     if (!E.bad.ack_everything && !valid()) {
         h_send_ef(PIO_EF_NAK);
+        E.nak_just_sent = true;
+        if (E.bad.stuck_after_nak && E.in_ef == PIO_EF_SOTM) {
+            E.stuck = true;
+        }
+        return;
+    }
+    uint8_t type = (uint8_t)(E.w[0] >> 8);
+    uint16_t a = answer_eom(type);
+    if (a != PIO_EF_ACK) {
+        if (a != 0) {
+            h_send_ef(a);
+        }
         return;
     }
     h_send_ef(PIO_EF_ACK);
-    uint8_t type = (uint8_t)(E.w[0] >> 8);
+    if (type < 8) {
+        memcpy(E.last_acked[type].w, E.w, sizeof E.w[0] * (E.n <= MSG_MAX_WORDS ? E.n : 0));
+    }
     if (type == MSG_TYPE_TEST && E.st == E_UP) {
         E.got_test = true;
     } else if (type == MSG_TYPE_TIME_STATUS && E.st == E_UP && E.got_test) {
@@ -161,7 +259,7 @@ static void on_eom(void)
         if (E.first_enabled == 0) {
             E.first_enabled = now();
         }
-        E.sel_pending = true;
+        E.sel_pending = !E.bad.quiet_after_first || E.enablings <= 1;
         E.sel_next = MSG_SEL_ATTITUDE | MSG_SEL_NAV;
     } else if (type == MSG_TYPE_ATTITUDE || type == MSG_TYPE_NAV) {
         E.last_msg = now();
@@ -183,6 +281,9 @@ static void on_word(pio_kind_t k, uint16_t w)
         if (E.st == E_DOWN || E.st == E_DISABLED) {
             return;
         }
+        if (w == PIO_EF_SOTM && E.st == E_UP && E.bad.no_rtr_ins_test && E.ins_tests++ == 0) {
+            return;     /* the INS's first test message: no RTR */
+        }
         E.in_open = true;
         E.in_ef = w;
         E.n = 0;
@@ -193,7 +294,10 @@ static void on_word(pio_kind_t k, uint16_t w)
         on_eom();
         break;
     case PIO_EF_RTR:
-        if (E.out == O_RTR) {
+        if (E.out == O_RTR && E.cur_test && E.bad.no_test_words && E.enablings >= 2) {
+            E.out = O_ACK;          /* says nothing more: the INS's T_RESP runs out */
+            E.out_deadline = now() + 4u * EC_T_RESP;
+        } else if (E.out == O_RTR) {
             h_send_words(E.cur.w, E.cur.n);
             h_send_ef(PIO_EF_EOM);
             E.out = O_ACK;
@@ -205,12 +309,15 @@ static void on_word(pio_kind_t k, uint16_t w)
             E.out = O_IDLE;
             if (E.cur_test) {
                 set_state(E_UP);
+                E.dead = E.dead || (E.bad.die_up_at != 0 && E.enablings == E.bad.die_up_at);
             } else {
+                E.nak_next_att = E.bad.nak_after_select && E.script == 1 && E.cur_sel != 0 &&
+                                 E.cur_sel != E.sel_in_force;
                 E.sel_in_force = E.cur_sel;
                 E.last_msg = now();
                 if (E.cur_sel == 0) {
                     set_state(E_DISABLED);
-                    E.retry_at = now() + FRAMES_PER_S / 2u;
+                    E.retry_at = E.bad.stays_disabled ? 0 : now() + FRAMES_PER_S / 2u;
                 }
             }
         }
@@ -236,18 +343,47 @@ static void on_word(pio_kind_t k, uint16_t w)
     }
 }
 
+/* the misbehaviours that act by time */
+static void ec_misbehave(uint64_t t)
+{
+    uint64_t since = E.first_enabled != 0 ? t - E.first_enabled : 0;
+    if (E.bad.chatter_disabled && E.st == E_DISABLED && !E.chattered) {
+        E.chattered = true;
+        h_send_ef(PIO_EF_SOM);
+    }
+    if (E.bad.stray_words && E.first_enabled != 0 && since > 2u * FRAMES_PER_S && !E.strayed &&
+        E.out == O_IDLE) {
+        E.strayed = true;
+        h_send_data(0x1234);
+        h_send_data(0x5678);
+        h_send_data(0x9ABC);
+    }
+    if (E.bad.flood_rtr && E.first_enabled != 0 && since > 3u * FRAMES_PER_S && !E.flooded) {
+        E.flooded = true;
+        for (int i = 0; i < 600; i++) {
+            h_send_ef(PIO_EF_RTR);
+        }
+    }
+}
+
 /* what the INS wrote, until it has nothing more to say */
 static void ec_react(void)
 {
     h_word_t w;
     while (h_next(&w)) {
-        on_word(w.kind, w.word);
+        if (!E.dead) {
+            on_word(w.kind, w.word);
+        }
     }
 }
 
 static void ec_tick(void)
 {
     uint64_t t = now();
+    E.dead = E.dead || (E.bad.die_at_ms != 0 && t * 256u >= E.bad.die_at_ms * 100u);
+    if (E.dead) {
+        return;
+    }
     if (E.in_open && t >= E.in_deadline) {
         E.in_open = false;
         h_send_ef(PIO_EF_ATTN1);
@@ -258,9 +394,10 @@ static void ec_tick(void)
     if (E.retry_at != 0 && t >= E.retry_at) {
         enable_start();
     }
-    if (E.st == E_UP && t - E.t_state > FRAMES_PER_S) {
+    if (E.st == E_UP && t - E.t_state > FRAMES_PER_S && !E.stuck) {
         enable_start();
     }
+    ec_misbehave(t);
     if (E.st == E_ENABLED && !E.bad.deaf_to_silence && (E.sel_in_force & MSG_SEL_ATTITUDE) &&
         t - E.last_msg > FRAMES_PER_S / 2u) {
         enable_start();
@@ -271,16 +408,24 @@ static void ec_tick(void)
         uint16_t sel;
     } k_script[] = {{1, MSG_SEL_ATTITUDE}, {2, MSG_SEL_NAV}, {3, MSG_SEL_ATTITUDE | MSG_SEL_NAV},
                     {4, 0}};
-    if (E.first_enabled != 0 && E.script < 4 &&
+    if (E.first_enabled != 0 && E.script < 4 && !E.bad.no_script &&
+        !(E.bad.quiet_after_first && E.enablings >= 2) &&
         t - E.first_enabled >= k_script[E.script].at_s * FRAMES_PER_S && E.st == E_ENABLED &&
         E.out == O_IDLE) {
         E.sel_pending = true;
-        E.sel_next = k_script[E.script].sel;
+        E.sel_next = E.bad.reserved_select && E.script == 0 ? 0x0007u : k_script[E.script].sel;
         E.script++;
     }
     if (E.sel_pending && E.st == E_ENABLED && E.out == O_IDLE) {
         E.sel_pending = false;
-        send_select(E.sel_next);
+        if (E.sel_next == 0 && E.bad.attn4_off) {
+            h_send_ef(PIO_EF_ATTN4);
+            set_state(E_DISABLED);
+            E.sel_in_force = 0;
+            E.retry_at = now() + FRAMES_PER_S / 2u;
+        } else {
+            send_select(E.sel_next);
+        }
     }
 }
 
@@ -290,6 +435,21 @@ static int print_sink(void *ctx, const char *s, size_t n)
     return fwrite(s, 1, n, stdout) == n ? 0 : -1;
 }
 
+/* A hold-up of the host: at the first frame from this one (0: none) after
+ * which the INS has written words, 40 frame numbers pass unrun before the
+ * EC reads them (the timer skips them, as after a 100 ms hold-up). */
+static uint64_t s_stall_at;
+static uint64_t s_stall_len = 40;    /* frame numbers the hold-up skips */
+static bool s_stall_any;             /* at that frame, words pending or not */
+
+/* ectest's clock given as a hook (real-time runs give the host's): the
+ * frame time, as the protocol's events have it without one */
+static uint64_t frame_clock(void *ctx)
+{
+    (void)ctx;
+    return h_now() * PROTO_FRAME_US;
+}
+
 /* One acceptance run of these cases against the EC, in virtual time, to
  * its end (or max_s). */
 static void run(const char *spec, ec_bad_t bad, unsigned max_s)
@@ -297,19 +457,26 @@ static void run(const char *spec, ec_bad_t bad, unsigned max_s)
     h_init();
     memset(&E, 0, sizeof E);
     E.bad = bad;
-    E.retry_at = 10;
+    E.retry_at = bad.never_starts ? 0 : 10;
     uint32_t mask = 0;
-    CHECK_EQ(ectest_parse(spec, &mask, NULL, 0), 0);
-    ectest_cfg_t cfg = {.cases = mask, .ec_wait_s = 5, .period_s = 5, .now_us = NULL};
+    char bad_name[16];
+    CHECK_EQ(ectest_parse(spec, &mask, bad_name, sizeof bad_name), 0);
+    ectest_cfg_t cfg = {.cases = mask, .ec_wait_s = 5, .period_s = 5,
+                        .now_us = s_stall_at != 0 ? frame_clock : NULL};
     CHECK_EQ(ectest_start(&cfg), 0);
     for (uint64_t f = 0; f < (uint64_t)max_s * FRAMES_PER_S && !ectest_done(); f++) {
         h_frames(1);
+        if (s_stall_at != 0 && h_now() >= s_stall_at && (s_stall_any || h_queued() > 0)) {
+            s_stall_at = 0;
+            h_skip(s_stall_len);
+            h_frames(1);    /* the INS runs first after the hold-up */
+        }
         ec_react();
         ec_tick();
         ec_react();
         h_events();     /* keep the event queue empty */
     }
-    CHECK(ectest_done());
+    CHECK(ectest_done() || max_s < 10);    /* a run cut short on purpose */
     printf("--- %s, the EC%s%s%s:\n", spec, bad.ack_everything ? " ACKs everything" : "",
            bad.hasty_retry ? " retries too soon" : "", bad.deaf_to_silence ? " never notices" : "");
     (void)ectest_write_summary(print_sink, NULL);
@@ -351,7 +518,7 @@ static int count_sink(void *ctx, const char *s, size_t n)
 
 static void good_ec_passes_everything(void)
 {
-    ec_bad_t none = {false, false, false};
+    ec_bad_t none = {0};
     run("all", none, 200);
     expect("", 0);
     unsigned n, failed, errors;
@@ -369,7 +536,7 @@ static void good_ec_passes_everything(void)
 
 static void ec_that_acks_everything(void)
 {
-    ec_bad_t b = {true, false, false};
+    ec_bad_t b = {.ack_everything = true};
     run("all", b, 200);
     expect("nak_header,nak_count,nak_first,nak_last,nak_check,resend,nak_test", ECTEST_FAIL);
     int i = ectest_find("nak_header", 10);
@@ -379,7 +546,7 @@ static void ec_that_acks_everything(void)
 
 static void ec_that_retries_too_soon(void)
 {
-    ec_bad_t b = {false, true, false};
+    ec_bad_t b = {.hasty_retry = true};
     run("ins_silent", b, 60);
     CHECK_EQ(verdict("ins_silent"), ECTEST_FAIL);
     int i = ectest_find("ins_silent", 10);
@@ -388,7 +555,7 @@ static void ec_that_retries_too_soon(void)
 
 static void ec_that_never_notices(void)
 {
-    ec_bad_t b = {false, false, true};
+    ec_bad_t b = {.deaf_to_silence = true};
     run("link_drop,periods", b, 60);
     CHECK_EQ(verdict("link_drop"), ECTEST_FAIL);
     int i = ectest_find("link_drop", 9);
@@ -397,6 +564,233 @@ static void ec_that_never_notices(void)
     CHECK_EQ(verdict("periods"), ECTEST_FAIL);
     i = ectest_find("periods", 7);
     CHECK(strstr(ectest_result((unsigned)i)->message, "precondition") != NULL);
+}
+
+/* the case's verdict is want and its message says what */
+static void expect_case(const char *name, unsigned want, const char *what)
+{
+    int i = ectest_find(name, strlen(name));
+    CHECK(i >= 0);
+    if (i < 0) {
+        return;
+    }
+    const ectest_result_t *r = ectest_result((unsigned)i);
+    if (r->verdict == want && strstr(r->message, what) != NULL) {
+        tcheck_pass();
+    } else {
+        tcheck_fail(__FILE__, __LINE__, "case %s: verdict %u, want %u with '%s': %s\n%s", name,
+                    (unsigned)r->verdict, want, what, r->message, r->evidence);
+    }
+}
+
+/* each duty broken alone fails the case that judges it, saying why */
+static void broken_duties(void)
+{
+    run("enable,rtr_ack", (ec_bad_t){.never_starts = true}, 60);
+    expect_case("enable", ECTEST_FAIL, "no SOTM + test message from the EC");
+    expect_case("rtr_ack", ECTEST_FAIL, "precondition: the EC never enabled the link");
+    run("enable", (ec_bad_t){.bad_test_at = 1}, 20);
+    expect_case("enable", ECTEST_FAIL, "the INS did not accept the EC's test message");
+    run("enable", (ec_bad_t){.no_rtr_ins_test = true}, 20);
+    expect_case("enable", ECTEST_FAIL, "the INS's test message (step 2): no RTR to the SOM");
+    run("enable", (ec_bad_t){.attn1_ins_test = true}, 20);
+    expect_case("enable", ECTEST_FAIL, "ATTN1 to EOM, want ACK");
+    run("enable", (ec_bad_t){.nak_ts = true}, 20);
+    expect_case("enable", ECTEST_FAIL, "the time and status message (step 3): NAK to EOM");
+    run("range_field", (ec_bad_t){.nak_range = true}, 20);
+    expect_case("range_field", ECTEST_FAIL, "ROLL = 90 deg: NAK to EOM, want ACK");
+    run("nak_header,resend", (ec_bad_t){.no_ack_after_nak = true}, 30);
+    expect_case("nak_header", ECTEST_FAIL, "the INS's retransmission after the NAK");
+    expect_case("resend", ECTEST_FAIL, "the INS's retransmission after the NAK");
+    run("resend", (ec_bad_t){.no_ack_again = true}, 30);
+    expect_case("resend", ECTEST_FAIL, "retransmission after its T_RESP expired");
+    run("select", (ec_bad_t){.no_script = true}, 60);
+    expect_case("select", ECTEST_FAIL, "not seen within 30 s: attitude only (0x0001); "
+                                       "navigation only (0x0002); select 0x0000 or ATTN4;");
+    run("select,conduct", (ec_bad_t){.reserved_select = true}, 60);
+    expect_case("select", ECTEST_FAIL, "the INS did not accept the EC's select data");
+    expect_case("conduct", ECTEST_FAIL, "the INS counted words of the EC");
+    run("select", (ec_bad_t){.chatter_disabled = true}, 60);
+    expect_case("select", ECTEST_FAIL, "the EC sent SOM while communications were disabled");
+    run("select", (ec_bad_t){.stays_disabled = true}, 60);
+    expect_case("select", ECTEST_FAIL, "did not enable again within 10 s after disabling");
+    run("attn1", (ec_bad_t){.som_first = true}, 60);
+    expect_case("attn1", ECTEST_FAIL, "after ATTN1 the EC's next transfer was not a SOTM");
+    run("ins_silent", (ec_bad_t){.no_retry = true}, 60);
+    expect_case("ins_silent", ECTEST_FAIL, "no RTR to its SOTM: the EC did not try again");
+    run("link_drop", (ec_bad_t){.quiet_after_first = true}, 60);
+    expect_case("link_drop", ECTEST_FAIL, "no selection within 3 s of enabling again");
+    run("nak_test", (ec_bad_t){.stuck_after_nak = true}, 60);
+    expect_case("nak_test", ECTEST_FAIL, "did not start enabling over within 10 s of its NAK");
+    run("conduct", (ec_bad_t){.stray_words = true}, 30);
+    expect_case("conduct", ECTEST_FAIL, "the INS counted words of the EC");
+    int i = ectest_find("conduct", 7);
+    CHECK(strstr(ectest_result((unsigned)i)->evidence, "stray data words (2): 3") != NULL);
+    run("rtr_ack,conduct", (ec_bad_t){.flood_rtr = true}, 60);
+    expect_case("rtr_ack", ECTEST_ERROR, "protocol events lost");
+    expect_case("conduct", ECTEST_FAIL, "the INS counted words of the EC");
+    run("select", (ec_bad_t){.attn4_off = true, .attn2_first = true}, 60);
+    expect_case("select", ECTEST_PASS, "disabled and enabled again");
+    i = ectest_find("select", 6);
+    CHECK(strstr(ectest_result((unsigned)i)->figures, "ATTN4") != NULL);
+    run("select", (ec_bad_t){.nak_after_select = true}, 60);
+    expect_case("select", ECTEST_FAIL, "the first message the selection asked for was not "
+                                       "accepted: NAK to EOM, want ACK");
+    run("attn1", (ec_bad_t){.no_test_words = true}, 60);
+    expect_case("attn1", ECTEST_FAIL, "the EC's test message transfer did not reach its EOM");
+    run("link_drop", (ec_bad_t){.no_test_words = true}, 60);
+    expect_case("link_drop", ECTEST_FAIL, "the INS did not accept the EC's test message");
+    /* the EC stops doing anything in the middle of a case: that step times out */
+    static const struct {
+        const char *spec;
+        ec_bad_t bad;
+        const char *name, *what;
+    } k_stop[] = {
+        {"nak_test", {.die_at_ms = 300}, "nak_test", "did not start enabling over within 10 s"},
+        {"link_drop", {.die_at_ms = 300}, "link_drop", "did not start enabling over within 10 s"},
+        {"ins_silent", {.die_at_ms = 300}, "ins_silent", "did not start enabling over"},
+        {"attn1", {.die_at_ms = 300}, "attn1", "did not start enabling over within 10 s"},
+        {"resend", {.die_at_ms = 190}, "resend", "no transfer took the INS's deafness"},
+        {"link_drop", {.die_up_at = 2}, "link_drop", "enabling did not complete within 3 s"},
+        {"attn1", {.die_up_at = 3}, "attn1", "enabling after the ATTN1 did not complete"},
+        {"nak_test", {.die_up_at = 3}, "nak_test", "enabling after the NAK did not complete"},
+        {"ins_silent", {.die_up_at = 3}, "ins_silent", "enabling did not complete within 3 s"},
+        {"select", {.die_up_at = 2}, "select", "enabling after disabling did not complete"},
+        {"ins_silent", {.quiet_after_first = true}, "ins_silent", "sent no select data within 3 s"},
+        {"select", {.quiet_after_first = true}, "select", "no selection took effect within 3 s"},
+        {"attn1", {.no_retry = true}, "attn1", "did not start over within 5 s of the ATTN1"},
+        {"nak_test", {.bad_test_at = 2}, "nak_test", "the INS did not accept the EC's test message"},
+    };
+    for (unsigned k = 0; k < sizeof k_stop / sizeof k_stop[0]; k++) {
+        run(k_stop[k].spec, k_stop[k].bad, 60);
+        unsigned want = strstr(k_stop[k].what, "deafness") != NULL ? ECTEST_ERROR : ECTEST_FAIL;
+        expect_case(k_stop[k].name, want, k_stop[k].what);
+    }
+    /* many transfers refused: counted, the first few shown */
+    run("rtr_ack", (ec_bad_t){.nak_all_att = true, .no_script = true}, 60);
+    expect_case("rtr_ack", ECTEST_FAIL, "transfers not answered with RTR and ACK");
+    i = ectest_find("rtr_ack", 7);
+    CHECK(strstr(ectest_result((unsigned)i)->evidence, "- NAK to EOM, want ACK:") != NULL);
+    /* the EC gone in the middle: the link is lost, the transfers stop */
+    run("rtr_ack", (ec_bad_t){.die_at_ms = 2000, .no_script = true}, 60);
+    expect_case("rtr_ack", ECTEST_FAIL, "INS transfers in 30 s");
+    run("rtr_ack", (ec_bad_t){.die_at_ms = 140, .no_script = true}, 60);
+    expect_case("rtr_ack", ECTEST_FAIL, "INS transfers in 30 s");
+    i = ectest_find("rtr_ack", 7);
+    CHECK(strstr(ectest_result((unsigned)i)->figures, "RTR after SOM: n 0\n") != NULL);
+    run("periods", (ec_bad_t){.die_at_ms = 1500, .no_script = true}, 60);
+    expect_case("periods", ECTEST_FAIL, "the link left ENABLED during the case");
+    /* the selection script changes the selection inside the periods case */
+    run("periods", (ec_bad_t){0}, 30);
+    expect_case("periods", ECTEST_FAIL, "the EC changed its selection during the case");
+}
+
+/* the host held the INS up while the EC's answer was due: not judged */
+static void host_stall_not_judged(void)
+{
+    s_stall_at = 3u * FRAMES_PER_S;
+    run("rtr_ack,conduct", (ec_bad_t){.no_script = true}, 60);
+    expect_case("rtr_ack", ECTEST_ERROR, "[not judged: the host held the INS up");
+    expect_case("conduct", ECTEST_PASS, "excused");
+    int i = ectest_find("rtr_ack", 7);
+    CHECK(strstr(ectest_result((unsigned)i)->figures, "the longest time between two 104.96 ms") !=
+          NULL);
+}
+
+/* a hold-up and, later, refusals of the EC's own: the latter are judged */
+static void host_stall_and_refusals(void)
+{
+    s_stall_at = 3u * FRAMES_PER_S;
+    run("rtr_ack", (ec_bad_t){.no_script = true, .nak_after_select = true, .nak_all_att = true},
+        60);
+    expect_case("rtr_ack", ECTEST_FAIL, "transfers not answered");
+}
+
+/* the INS held up 1.5 s between two messages: it sent a tenth fewer than
+ * the periods give, which is its own shortfall (ERROR), not the EC's */
+static void host_stall_shortfall(void)
+{
+    s_stall_at = 2u * FRAMES_PER_S + 10u;
+    s_stall_len = 600;
+    s_stall_any = true;
+    run("periods", (ec_bad_t){.no_script = true, .deaf_to_silence = true}, 60);
+    s_stall_len = 40;
+    s_stall_any = false;
+    expect_case("periods", ECTEST_ERROR, "the INS sent fewer messages than the periods give");
+}
+
+static int s_sink_calls, s_sink_fail_at;
+static int failing_sink(void *ctx, const char *s, size_t n)
+{
+    (void)ctx;
+    (void)s;
+    (void)n;
+    return s_sink_calls++ == s_sink_fail_at ? -5 : 0;
+}
+
+/* a run stopped early: the case running and those after are errors; the
+ * report says so, escapes what it writes, and passes a sink's error on */
+static void stopped_run_and_report(void)
+{
+    run("all", (ec_bad_t){0}, 2);
+    CHECK(!ectest_done());
+    ectest_abandon();
+    CHECK(ectest_done());
+    CHECK_EQ(ectest_finished(), ectest_count());
+    expect_case("enable", ECTEST_PASS, "enabled");
+    expect_case("select", ECTEST_ERROR, "the run stopped before the case ended");
+    expect_case("periods", ECTEST_ERROR, "not run: the run stopped before its turn");
+    ectest_abandon();           /* twice: nothing more */
+    unsigned n, failed, errors;
+    ectest_totals(&n, &failed, &errors);
+    CHECK_EQ(n, ectest_count());
+    CHECK_EQ(errors, ectest_count() - 1u);
+    junit_len = 0;
+    CHECK_EQ(ectest_write_junit(count_sink, NULL, "a\"b<&>'\x01\tc"), 0);
+    CHECK_EQ(ectest_write_summary(count_sink, NULL), 0);
+    CHECK_EQ(ectest_write_list(count_sink, NULL), 0);
+    CHECK(junit_len > 2000);
+    int (*const writers[])(ectest_sink_t, void *) = {ectest_write_summary, ectest_write_list};
+    for (s_sink_fail_at = 0; s_sink_fail_at < 2000; s_sink_fail_at++) {
+        s_sink_calls = 0;
+        int rc = ectest_write_junit(failing_sink, NULL, "link");
+        if (s_sink_calls <= s_sink_fail_at) {
+            CHECK_EQ(rc, 0);    /* the sink never failed: every call was made */
+            break;
+        }
+        CHECK_EQ(rc, -5);
+    }
+    CHECK(s_sink_fail_at > 50);
+    for (unsigned w = 0; w < 2; w++) {
+        for (s_sink_fail_at = 0; s_sink_fail_at < 200; s_sink_fail_at++) {
+            s_sink_calls = 0;
+            int rc = writers[w](failing_sink, NULL);
+            if (s_sink_calls <= s_sink_fail_at) {
+                CHECK_EQ(rc, 0);
+                break;
+            }
+            CHECK_EQ(rc, -5);
+        }
+    }
+}
+
+static void bad_arguments(void)
+{
+    ectest_cfg_t cfg = {.cases = 0, .ec_wait_s = 5, .period_s = 5};
+    CHECK_EQ(ectest_start(NULL), -EINVAL);
+    CHECK_EQ(ectest_start(&cfg), -EINVAL);
+    cfg.cases = 1u << 31;           /* no case of the table */
+    CHECK_EQ(ectest_start(&cfg), -EINVAL);
+    cfg.cases = 1;
+    cfg.period_s = 0;
+    CHECK_EQ(ectest_start(&cfg), -EINVAL);
+    CHECK(ectest_case(ectest_count()) == NULL);
+    CHECK(ectest_result(ectest_count()) == NULL);
+    CHECK(ectest_find("enabl", 5) < 0);
+    uint32_t seq;
+    (void)ectest_prompt(&seq);
+    (void)ectest_prompt(NULL);
+    tcheck_pass();
 }
 
 static void parse_and_list(void)
@@ -417,10 +811,16 @@ static void parse_and_list(void)
 
 int main(void)
 {
+    bad_arguments();
     parse_and_list();
     good_ec_passes_everything();
     ec_that_acks_everything();
     ec_that_retries_too_soon();
     ec_that_never_notices();
+    broken_duties();
+    host_stall_not_judged();
+    host_stall_and_refusals();
+    host_stall_shortfall();
+    stopped_run_and_report();
     return tcheck_done();
 }
