@@ -507,6 +507,7 @@ static void expect(const char *list, unsigned other)
     }
 }
 
+
 static int junit_len;
 static int count_sink(void *ctx, const char *s, size_t n)
 {
@@ -534,6 +535,7 @@ static void good_ec_passes_everything(void)
     CHECK(junit_len > 1000);
 }
 
+
 static void ec_that_acks_everything(void)
 {
     ec_bad_t b = {.ack_everything = true};
@@ -541,6 +543,9 @@ static void ec_that_acks_everything(void)
     expect("nak_header,nak_count,nak_first,nak_last,nak_check,resend,nak_test", ECTEST_FAIL);
     int i = ectest_find("nak_header", 10);
     CHECK(strstr(ectest_result((unsigned)i)->message, "ACK to EOM, want NAK") != NULL);
+    junit_len = 0;          /* the report of failures */
+    CHECK_EQ(ectest_write_junit(count_sink, NULL, "loop"), 0);
+    CHECK(junit_len > 5000);
     CHECK(strstr(ectest_result((unsigned)i)->evidence, "carrying header type 0x07") != NULL);
 }
 
@@ -551,6 +556,9 @@ static void ec_that_retries_too_soon(void)
     CHECK_EQ(verdict("ins_silent"), ECTEST_FAIL);
     int i = ectest_find("ins_silent", 10);
     CHECK(strstr(ectest_result((unsigned)i)->message, "tried again after only 2560 us") != NULL);
+    junit_len = 0;          /* a subset: the cases not run are not in the report */
+    CHECK_EQ(ectest_write_junit(count_sink, NULL, NULL), 0);
+    CHECK(junit_len > 500);
 }
 
 static void ec_that_never_notices(void)
