@@ -30,7 +30,7 @@ RUNS=$(echo "$ROWS" | cut -d'|' -f1 | awk '!seen[$0]++')
 echo "fault table: $(echo "$ROWS" | wc -l) rows in $(echo "$RUNS" | wc -l) runs"
 
 one_run() {
-    local run=$1 faults=() fails="" ev=() row f c e
+    local run=$1 faults=() fails="" ev=() f c e
     while IFS='|' read -r _ f c e; do
         faults+=("$f")
         fails="$fails,$c"
