@@ -50,6 +50,12 @@
 #define PIO_TX_QUEUE_BYTES 2048u    /* the word driver's transmit queue: 512 words */
 #endif
 
+/* the acceptance test's event log in the protocol (proto.h, proto_test_take):
+ * the frame empties it every 2.56 ms */
+#ifndef PROTO_TEST_EVENTS
+#define PROTO_TEST_EVENTS 512u
+#endif
+
 /* ---- the schedule ---- */
 #ifndef INS_BUDGET_SCALE
 #define INS_BUDGET_SCALE 1          /* task budgets are the host's times this */
@@ -68,6 +74,7 @@ _Static_assert(INS_CONFIG_POW2(INS_TRACE_QUEUE_LEN),
 _Static_assert(INS_CONFIG_POW2(INS_CMD_QUEUE_LEN), "INS_CMD_QUEUE_LEN: a power of two (ring.h)");
 _Static_assert(INS_CONFIG_POW2(PIO_TX_QUEUE_BYTES) && PIO_TX_QUEUE_BYTES >= 4u,
                "PIO_TX_QUEUE_BYTES: a power of two, at least one word frame");
+_Static_assert(INS_CONFIG_POW2(PROTO_TEST_EVENTS), "PROTO_TEST_EVENTS: a power of two");
 _Static_assert(ALERT_LIST_CAP >= ALERT_LIST_MIN, "ALERT_LIST_CAP: spec 3.4 wants 50 at least");
 _Static_assert(CON_HISTORY >= 1u, "CON_HISTORY: at least one line");
 _Static_assert(DX_BUF_LEN >= DX_LINE_MAX, "DX_BUF_LEN: a DX record must fit the buffer");

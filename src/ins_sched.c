@@ -3,6 +3,7 @@
  * velocity, position, then message output; exec_init() checks it. */
 #include "ins.h"
 
+#include "ectest.h"
 #include "ins_config.h"
 #include "ins_tasks.h"
 #include "motion.h"
@@ -28,6 +29,9 @@ const exec_row_t ins_schedule[] = {
      * 16); the look-ahead prepares the step in the block before */
     {"position",     ins_task_position,    MOTION_POS_FRAMES, MOTION_POS_OFFSET, BUDGET(150)},
     {"msg_output",   ins_task_msg_output,    1,   0, BUDGET(300)},
+    /* the acceptance run of the EC (ins --ec-test), right after the
+     * message output it judges; returns at once when no run is armed */
+    {"ectest",       ectest_frame,           1,   0, BUDGET(100)},
     /* offset 200: even (never a position frame) and 8 mod 16 (never a
      * 16-frame row) */
     {"rtbit",        ins_task_rtbit,       384, 200, BUDGET(500)},

@@ -34,5 +34,10 @@ foreach(script ${e2e_scripts})
   # a script that runs a tool of a group not built is disabled (cmake/ins_groups.cmake)
   ins_test_needs_tools(e2e.${name} ${script})
 endforeach()
+# the acceptance run's fault table: six runs of about 25 s, each retried on
+# a host that stalls (up to three attempts)
+if(TEST e2e.ectest_faults)
+  set_tests_properties(e2e.ectest_faults PROPERTIES TIMEOUT 900)
+endif()
 
 include(coverage.cmake)   # the coverage preset: zero the counters first

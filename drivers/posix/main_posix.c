@@ -25,6 +25,7 @@
 #include "cmd.h"
 #include "con.h"
 #include "dx_posix.h"
+#include "ectest_posix.h"
 #include "opts_posix.h"
 #include "out_posix.h"
 #include "port_clock.h"
@@ -93,7 +94,7 @@ static int h_open(void *ctx)
         }
         fputs(trace_header(), h->trace);
     }
-    return 0;
+    return ectest_posix_begin() == 0 ? 0 : RUN_EXIT_ERROR;    /* --ec-test */
 }
 
 static void h_trace(void *ctx, const char *row, size_t len, con_t *con)
@@ -135,7 +136,7 @@ static bool h_wait(void *ctx, con_t *con, bool busy)
     if (sigtimedwait(&h->winch, NULL, &tick) == SIGWINCH) {
         con_key(con, CON_KEY_RESIZE, port_clock_ns());
     }
-    return posix_stop_requested();
+    return posix_stop_requested() || ectest_posix_poll(con);   /* --ec-test over */
 }
 
 static int h_close(void *ctx)
@@ -152,7 +153,8 @@ static int h_close(void *ctx)
         fprintf(stderr, "ins: pcap file incomplete\n");
         st = RUN_EXIT_ERROR;
     }
-    return st;
+    /* --ec-test: the report, and exit status 1 unless every case passed */
+    return ectest_posix_finish(stdout, port_link_describe()) != 0 ? RUN_EXIT_ERROR : st;
 }
 
 static void h_stats(void *ctx, con_t *con)

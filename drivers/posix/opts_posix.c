@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ectest_posix.h"
 #include "out_posix.h"
 #include "param.h"
 #include "port_clock.h"
@@ -36,9 +37,13 @@ void opts_posix_usage(FILE *f)
         "                        or stdout is not a terminal)\n"
         "  --script FILE         timed commands, one '@<sim seconds> <command>' a line\n"
         "  --dx-dir DIR          directory of DX files (default: the working directory)\n"
+        "  --ec-test list|all|NAME,NAME  acceptance run of the EC (docs/ec-acceptance.md)\n"
+        "  --junit FILE          its JUnit XML report\n"
+        "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
+        "  --ec-period S         length of the periods case (default 60)\n"
         "  --help                this text\n"
         "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
-        "1 other errors\n");
+        "1 other errors (with --ec-test: 1 also when a case did not pass)\n");
 }
 
 /* "N" in [lo, hi] for option name. Returns 0 or -1 (said on stderr). */
@@ -124,6 +129,10 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         {"headless", no_argument, NULL, 'H'},
         {"script", required_argument, NULL, 'S'},
         {"dx-dir", required_argument, NULL, 'D'},
+        {"ec-test", required_argument, NULL, 'E'},
+        {"junit", required_argument, NULL, 'E'},
+        {"ec-wait", required_argument, NULL, 'E'},
+        {"ec-period", required_argument, NULL, 'E'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
@@ -132,9 +141,10 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
     o->trace_every = 384;
     o->link = "none";
     o->dx_dir = ".";
-    int c;
-    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
-        if (apply_opt(o, c, optarg) != 0) {
+    int c, li = 0;
+    while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+        int rc = c == 'E' ? ectest_posix_option(lo[li].name, optarg) : apply_opt(o, c, optarg);
+        if (rc != 0) {
             return -1;
         }
     }
@@ -146,7 +156,11 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         fprintf(stderr, "ins: --virtual-time needs --duration\n");
         return -1;
     }
-    return 0;
+    if (ectest_posix_listing()) {
+        ectest_posix_list(stdout);      /* like --help: the list, and done */
+        exit(0);
+    }
+    return ectest_posix_check(o->link, o->virtual_time != 0);
 }
 
 char *opts_posix_read_file(const char *path, size_t *len, size_t max)
