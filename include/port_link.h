@@ -21,7 +21,10 @@ void port_link_close(void);
  * Called with the link interrupt masked (port_crit). */
 int port_link_write(const uint8_t *buf, size_t len);
 /* Drain received bytes into pio_rx_isr() now (a safety net the frame calls
- * under port_crit in case an interrupt was missed). */
+ * under port_crit in case an interrupt was missed). A port whose interrupt
+ * reads in bulk (the host's SIGIO) bounds what its interrupt takes between
+ * two of these calls, so that a flooding EC cannot starve the frames; this
+ * call starts a new allowance. */
 void port_link_service(void);
 /* Background housekeeping: reopen a peer that went away. Never blocks. */
 void port_link_poll(void);

@@ -70,11 +70,16 @@ static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
 {
     alert_t removed;
     int r = alert_list_add(&c->alerts, a, &removed);
-    char value[ALERT_DETAIL_LEN + 40];
-    snprintf(value, sizeof value, "%s%s", a->detail,
-             r == ALERT_DROPPED ? (a->detail[0] ? " [not listed: list full]"
-                                                : "[not listed: list full]") : "");
-    int rc = dx_record(&c->dx, DX_EV_ALERT, a->gmt_ms, a->frame, alert_text(a->id), value);
+    int rc;
+    {
+        /* in a block of its own: its bytes and line's below share the
+         * stack (the console's deepest chain on the board, stack_usage.py) */
+        char value[ALERT_DETAIL_LEN + 40];
+        snprintf(value, sizeof value, "%s%s", a->detail,
+                 r == ALERT_DROPPED ? (a->detail[0] ? " [not listed: list full]"
+                                                    : "[not listed: list full]") : "");
+        rc = dx_record(&c->dx, DX_EV_ALERT, a->gmt_ms, a->frame, alert_text(a->id), value);
+    }
     if (rc == 0 && r == ALERT_REPLACED) {
         /* removed by the replacement: at the time of the alert that replaced it */
         rc = dx_record(&c->dx, DX_EV_ALERT_REMOVED, a->gmt_ms, a->frame,

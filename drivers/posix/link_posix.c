@@ -45,25 +45,33 @@ static char s_link_path[512];         /* pty symlink we made */
 static char s_tx_path[512];
 static char s_desc[1200];
 
-/* At most this much per call: an EC that writes as fast as the INS reads
- * would otherwise keep the handler (or the frame's service call) in this
- * loop forever and starve the frames, as a TSan build under a burst did.
- * What is left stays in the kernel's buffer (backpressure on the EC) and is
- * read by the next SIGIO or by the next frame's port_link_service. */
+/* The link interrupt's budget: at most this many bytes between two of the
+ * frame's service calls. An EC that writes as fast as the INS reads would
+ * otherwise keep the frame thread in the handler (each read lets the EC
+ * write more and raise SIGIO again) and starve the frames: seen in a TSan
+ * soak, where every read's interceptor delivers the next SIGIO, so the
+ * pending loop never ended. Past the budget the handler leaves the bytes in
+ * the kernel's buffer (backpressure on the EC, like an RX interrupt kept
+ * disabled until the frame looks), and port_link_service, which resets the
+ * budget, reads them. Both run in the frame thread (the handler interrupts
+ * it), so a plain counter is enough. 4 KiB per frame is 1.6 MB/s, far
+ * above anything a well-behaved EC sends. */
 #define LINK_RX_BUDGET_BYTES 4096u
+
+static volatile sig_atomic_t s_rx_taken;   /* bytes read since the frame's service */
 
 static void rx_body(void)
 {
     uint8_t buf[512];
-    size_t taken = 0;
     if (s_rx_fd < 0) {
         return;
     }
-    while (taken < LINK_RX_BUDGET_BYTES) {
-        ssize_t n = read(s_rx_fd, buf, sizeof buf);
+    while ((unsigned)s_rx_taken < LINK_RX_BUDGET_BYTES) {
+        size_t room = LINK_RX_BUDGET_BYTES - (unsigned)s_rx_taken;
+        ssize_t n = read(s_rx_fd, buf, room < sizeof buf ? room : sizeof buf);
         if (n > 0) {
+            s_rx_taken += (sig_atomic_t)n;
             pio_rx_isr(buf, (size_t)n);
-            taken += (size_t)n;
             continue;
         }
         if (n < 0 && errno == EINTR) {
@@ -280,6 +288,7 @@ int port_link_write(const uint8_t *buf, size_t len)
  * for the INS's next word: found by fuzz_proto). */
 void port_link_service(void)
 {
+    s_rx_taken = 0;    /* a new budget: masked here, the handler cannot be in rx_body */
     rx_body();
     pio_tx_kick();
 }

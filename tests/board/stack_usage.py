@@ -38,7 +38,8 @@ RULES = [
     (r"^board_systick_isr$", r"^run_frame$"),
     (r"^(proto_\w+|make_due.*|start_enabling_\w+|start_next.*|send_ef.*|send\b.*|"
      r"output_failed.*|on_rtr.*|output_done.*|start_transfer.*|start_message.*|start_input.*|"
-     r"measure_expiry.*|real_time_up.*|now_us.*|on_eom.*|on_sotm.*|accept_select.*)$",
+     r"measure_expiry.*|real_time_up.*|now_us.*|on_eom.*|on_sotm.*|accept_select.*|"
+     r"tev.*|set_link.*)$",
      r"^(build_message|send_word|clock_us)$"),
     # the run (src/run.c) and the board's platform hooks (main_board.c):
     # each call site its own hook
