@@ -23,7 +23,7 @@ static int nul_write(const char *l)
     return 0;
 }
 
-static const port_con_t k_port = {.name = "fuzz", .screen = false, .write_line = nul_write};
+static const port_con_t k_port = {.name = "fuzz", .screen = NULL, .write_line = nul_write};
 
 static char s_file[1 << 16];
 static size_t s_len;

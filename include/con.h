@@ -52,7 +52,7 @@ typedef struct {
     alert_list_t alerts;
     con_edit_t edit;
     dx_writer_t dx;
-    con_screen_t scr;
+    con_screen_t *scr;           /* the port's screen model; NULL in lines mode */
     bool show_all;
     bool show_link;             /* SHOW LINK page (RESUME ends it) */
     bool have_held;              /* input_waits: a line waiting for room */

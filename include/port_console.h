@@ -18,7 +18,10 @@
 
 typedef struct port_con {
     const char *name;
-    bool screen;                 /* full-screen back end (else lines) */
+    /* A full-screen back end's own screen model (con_screen.h), which the
+     * console fills and draw() shows; NULL for a line back end, which then
+     * costs no screen memory (the board's 2 KB). */
+    con_screen_t *screen;
     /* Returns 0 or a negative errno (e.g. -ENOTTY: no usable terminal). */
     int (*open)(void);
     void (*close)(void);

@@ -13,7 +13,7 @@
 
 static bool screen_mode(const con_t *c)
 {
-    return c->port != NULL && c->port->screen;
+    return c->scr != NULL;
 }
 
 static void emit(con_t *c, const char *line)
@@ -362,16 +362,19 @@ void con_key(con_t *c, int key, uint64_t now_ns)
         c->eof = true;
         return;
     }
+    if (c->scr == NULL && (key == CON_KEY_REDRAW || key == CON_KEY_RESIZE)) {
+        return;      /* a line console has no screen to redraw */
+    }
     if (key == CON_KEY_REDRAW) {
-        c->scr.dirty = (1u << CON_ROWS) - 1u;
+        c->scr->dirty = (1u << CON_ROWS) - 1u;
         return;
     }
     if (key == CON_KEY_RESIZE) {
         int rows = CON_ROWS, cols = CON_COLS;
         if (c->port != NULL && c->port->size != NULL && c->port->size(&rows, &cols) == 0) {
-            con_screen_size(&c->scr, rows, cols);
+            con_screen_size(c->scr, rows, cols);
         }
-        c->scr.dirty = (1u << CON_ROWS) - 1u;
+        c->scr->dirty = (1u << CON_ROWS) - 1u;
         return;
     }
     char line[CON_EDIT_MAX + 1];
@@ -447,7 +450,7 @@ static void stopped_page(const con_t *c, char rows[CON_STATUS_ROWS][CON_COLS + 1
 
 static void render(con_t *c)
 {
-    con_screen_t *s = &c->scr;
+    con_screen_t *s = c->scr;
     if (s->small) {
         con_screen_put(s, 0, s->small_msg);
         for (int r = 1; r < CON_ROWS; r++) {
@@ -561,11 +564,11 @@ void con_step(con_t *c, uint64_t now_ns)
         return;
     }
     render(c);
-    if (c->scr.dirty != 0 || c->input_dirty) {
+    if (c->scr->dirty != 0 || c->input_dirty) {
         if (c->port->draw != NULL) {
-            (void)c->port->draw(&c->scr);
+            (void)c->port->draw(c->scr);
         }
-        c->scr.dirty = 0;
+        c->scr->dirty = 0;
     }
     c->alerts_dirty = c->input_dirty = c->status_dirty = false;
 }
@@ -580,7 +583,10 @@ int con_init(con_t *c, const con_cfg_t *cfg)
     alert_list_init(&c->alerts, ALERT_LIST_MIN);
     con_edit_init(&c->edit);
     dx_init(&c->dx, cfg->dx_sink, cfg->dataset_name);
-    con_screen_init(&c->scr);
+    c->scr = c->port != NULL ? c->port->screen : NULL;
+    if (c->scr != NULL) {
+        con_screen_init(c->scr);
+    }
     if (c->port != NULL && c->port->open != NULL) {
         int rc = c->port->open();
         if (rc != 0) {
@@ -590,7 +596,7 @@ int con_init(con_t *c, const con_cfg_t *cfg)
     if (screen_mode(c) && c->port->size != NULL) {
         int rows = CON_ROWS, cols = CON_COLS;
         if (c->port->size(&rows, &cols) == 0) {
-            con_screen_size(&c->scr, rows, cols);
+            con_screen_size(c->scr, rows, cols);
         }
     }
     return 0;
@@ -603,7 +609,7 @@ void con_close(con_t *c)
     if (screen_mode(c)) {
         render(c);
         if (c->port->draw != NULL) {
-            (void)c->port->draw(&c->scr);
+            (void)c->port->draw(c->scr);
         }
     }
     if (c->port != NULL && c->port->close != NULL) {
@@ -657,5 +663,5 @@ const dx_writer_t *con_dx(const con_t *c)
 
 const con_screen_t *con_screen(const con_t *c)
 {
-    return &c->scr;
+    return c->scr;
 }

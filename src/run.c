@@ -102,8 +102,8 @@ int run_bit_stopped(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_
         char why[64];
         snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
         con_set_stopped(&s_con, why, "Start the program with --ignore-bit to run anyway.");
-        bool waits = pf->stopped_waits || s_con.port->screen;
-        if (waits && pf->stopped_note != NULL && !s_con.port->screen) {
+        bool waits = pf->stopped_waits || s_con.port->screen != NULL;
+        if (waits && pf->stopped_note != NULL && s_con.port->screen == NULL) {
             pf->print(pf->ctx, pf->stopped_note);
         }
         bool stop = false;

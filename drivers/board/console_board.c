@@ -141,7 +141,7 @@ static void uc_bell(void)
 
 static const port_con_t k_uart0 = {
     .name = "uart0",
-    .screen = false,
+    .screen = NULL,
     .open = uc_open,
     .close = uc_close,
     .getkey = uc_getkey,

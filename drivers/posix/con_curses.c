@@ -134,9 +134,11 @@ static void cu_bell(void)
     beep();
 }
 
+static con_screen_t s_screen;     /* the model the console fills for us */
+
 static const port_con_t k_curses = {
     .name = "curses",
-    .screen = true,
+    .screen = &s_screen,
     .open = cu_open,
     .close = cu_close,
     .getkey = cu_getkey,

@@ -94,7 +94,7 @@ static int hl_write_line(const char *line)
 
 static const port_con_t k_headless = {
     .name = "headless",
-    .screen = false,
+    .screen = NULL,
     .open = hl_open,
     .close = hl_close,
     .getkey = hl_getkey,

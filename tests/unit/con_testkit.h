@@ -25,6 +25,7 @@
 KIT char kit_lines[KIT_LINES][KIT_LINE_LEN];
 KIT int kit_nlines;
 KIT con_screen_t kit_drawn;      /* what the screen shows */
+KIT con_screen_t kit_screen_buf; /* the screen ports' model (port_con_t.screen) */
 KIT int kit_draws, kit_bells;
 KIT int kit_keys[256];
 KIT int kit_nkeys, kit_keypos;
@@ -79,12 +80,12 @@ KIT void kit_bell(void)
 }
 
 KIT const port_con_t kit_lines_port = {
-    .name = "kit-lines", .screen = false, .open = kit_open, .close = kit_close,
+    .name = "kit-lines", .screen = NULL, .open = kit_open, .close = kit_close,
     .getkey = kit_getkey, .write_line = kit_write_line,
 };
 
 KIT const port_con_t kit_screen_port = {
-    .name = "kit-screen", .screen = true, .open = kit_open, .close = kit_close,
+    .name = "kit-screen", .screen = &kit_screen_buf, .open = kit_open, .close = kit_close,
     .getkey = kit_getkey, .write_line = NULL, .size = kit_size, .draw = kit_draw,
     .bell = kit_bell,
 };

@@ -89,9 +89,8 @@ static void test_back_ends(void)
     con_step(&c, now);
     CHECK(has_alert(&c, ALERT_INVALID_ENTRY));
     CHECK_EQ(c.bells, 1u);              /* counted though nothing rings */
-    c.scr.dirty = 0;
-    con_key(&c, CON_KEY_RESIZE, now);
-    CHECK_EQ(con_screen(&c)->dirty, (1u << CON_ROWS) - 1u);
+    con_key(&c, CON_KEY_RESIZE, now);     /* no screen model: nothing to mark */
+    CHECK(con_screen(&c) == NULL);
     con_notice(&c, "nobody reads this");
     CHECK_EQ(con_submit(&c, "SHOW ALL"), 0);
     con_close(&c);
@@ -109,7 +108,7 @@ static void test_back_ends(void)
 
     /* a screen whose size cannot be read: 80 x 24 assumed, then a resize
      * that fails keeps it; no draw, no bell: nothing breaks */
-    static const port_con_t k_blind = {.name = "blind", .screen = true, .open = kit_open,
+    static const port_con_t k_blind = {.name = "blind", .screen = &kit_screen_buf, .open = kit_open,
                                        .close = count_close, .getkey = kit_getkey,
                                        .size = fail_size};
     cc.port = &k_blind;
@@ -129,7 +128,7 @@ static void test_back_ends(void)
     CHECK_EQ(s_closes, 1);
 
     /* a screen without size: 80 x 24 */
-    static const port_con_t k_nosize = {.name = "nosize", .screen = true,
+    static const port_con_t k_nosize = {.name = "nosize", .screen = &kit_screen_buf,
                                         .draw = kit_draw};
     cc.port = &k_nosize;
     CHECK_EQ(con_init(&c, &cc), 0);
@@ -155,13 +154,14 @@ static void test_keys(void)
     CHECK_EQ(kit_con.lines_submitted, 0u);
     CHECK_EQ(kit_nlines, 0);
 
-    /* redraw and resize mark every row for drawing */
-    kit_con.scr.dirty = 0;
+    /* lines mode has no screen model at all (no memory for one: the
+     * board); redraw and resize are then no-ops that print nothing */
+    CHECK(con_screen(&kit_con) == NULL);
+    int before = kit_nlines;
     con_key(&kit_con, CON_KEY_REDRAW, kit_now_ns);
-    CHECK_EQ(con_screen(&kit_con)->dirty, (1u << CON_ROWS) - 1u);
-    kit_con.scr.dirty = 0;
-    con_key(&kit_con, CON_KEY_RESIZE, kit_now_ns);      /* no size in lines mode */
-    CHECK_EQ(con_screen(&kit_con)->dirty, (1u << CON_ROWS) - 1u);
+    con_key(&kit_con, CON_KEY_RESIZE, kit_now_ns);
+    CHECK(con_screen(&kit_con) == NULL);
+    CHECK_EQ(kit_nlines, before);
 
     /* a line of 128 characters: refused at ENTER with a notice, and the
      * keys beyond 127 were refused (no bell back end: silent) */

@@ -317,7 +317,7 @@ static void test_run_failures(void)
 
     /* a screen that does not open: the line console */
     fresh();
-    static const port_con_t k_tty_screen = {.name = "tty-screen", .screen = true,
+    static const port_con_t k_tty_screen = {.name = "tty-screen", .screen = &kit_screen_buf,
                                             .open = kit_open_fail_tty};
     s_pf.screen = &k_tty_screen;
     s_o.duration_s = 0.01;
