@@ -90,9 +90,24 @@ int exec_init(exec_t *ex, const exec_row_t *rows, uint32_t nrows,
     return 0;
 }
 
+/* frame % period == offset in 32-bit arithmetic: on the Cortex-M3 a 64-bit
+ * remainder is a library call of a few hundred cycles, and every row asks
+ * every frame (15 rows: about a tenth of the board's mean frame). With
+ * frame = hi * 2^32 + lo, frame % p = ((hi % p) * (2^32 % p) + lo % p) % p,
+ * where every product stays below p * p < 2^32 (p <= 65 535). */
 bool exec_row_due(const exec_row_t *row, uint64_t frame)
 {
-    return frame % row->period == row->offset;
+    uint32_t p = row->period;
+    if (p <= 1u) {
+        return row->offset == 0u;     /* period 1: every frame */
+    }
+    uint32_t m = (uint32_t)frame % p;
+    uint32_t hi = (uint32_t)(frame >> 32);
+    if (hi != 0u) {
+        uint32_t two32_mod_p = (0xFFFFFFFFu % p + 1u) % p;
+        m = ((hi % p) * two32_mod_p % p + m) % p;
+    }
+    return m == row->offset;
 }
 
 void exec_frame(exec_t *ex, uint64_t frame)

@@ -89,6 +89,38 @@ static int arm_timer(uint64_t *base_ns)
     return 0;
 }
 
+/* The frame thread's own signal mask (the link and tick interrupts open),
+ * and the wait for the next release. The wait gives up after a few frames
+ * without a tick and puts that mask back: ThreadSanitizer's runtime (gcc
+ * 12's libtsan) can leave a thread with every signal blocked after it ran
+ * deferred handlers that nest (seen in the TSan soak: the frame thread's
+ * SigBlk all ones, the tick pending, the frames stopped for good). Without
+ * TSan the kernel restores the mask on every handler return and the timeout
+ * only ever finds it unchanged. */
+static sigset_t s_frame_mask;
+
+#define RELEASE_WAIT_NS 20000000L      /* 20 ms: about 8 frames */
+
+static int wait_release(void)
+{
+    struct timespec until;
+    if (clock_gettime(CLOCK_REALTIME, &until) != 0) {
+        return sem_wait(&s_sem);
+    }
+    until.tv_nsec += RELEASE_WAIT_NS;
+    if (until.tv_nsec >= 1000000000L) {
+        until.tv_nsec -= 1000000000L;
+        until.tv_sec++;
+    }
+    if (sem_timedwait(&s_sem, &until) == 0) {
+        return 0;
+    }
+    if (errno == ETIMEDOUT) {
+        (void)pthread_sigmask(SIG_SETMASK, &s_frame_mask, NULL);
+    }
+    return -1;
+}
+
 static void run_real(void)
 {
     uint64_t base_ns = 0;
@@ -101,8 +133,8 @@ static void run_real(void)
     uint64_t next = 0;
     uint32_t catchup = s_cfg.max_catchup == 0 ? 1 : s_cfg.max_catchup;
     while (!atomic_load(&s_stop) && (s_cfg.max_frames == 0 || next < s_cfg.max_frames)) {
-        if (sem_wait(&s_sem) != 0) {
-            continue;   /* EINTR */
+        if (wait_release() != 0) {
+            continue;   /* EINTR, or the safety timeout */
         }
         uint64_t rel = atomic_load_explicit(&s_released, memory_order_acquire);
         s_stats.released = rel;
@@ -140,6 +172,7 @@ static void *frame_thread(void *arg)
     sigset_t set;
     posix_irq_sigset(&set);
     pthread_sigmask(SIG_UNBLOCK, &set, NULL);
+    pthread_sigmask(SIG_SETMASK, NULL, &s_frame_mask);
     if (s_cfg.rt_priority > 0) {
         struct sched_param sp = {.sched_priority = s_cfg.rt_priority};
         if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {

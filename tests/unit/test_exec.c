@@ -231,6 +231,23 @@ static void test_frames(void)
     CHECK_EQ(ex.order_errors, 2);
     CHECK(exec_row_due(&k_good[1], 19));
     CHECK(!exec_row_due(&k_good[1], 18));
+    /* the 32-bit remainder against the 64-bit one, beyond 2^32 frames too,
+     * for the schedule's periods and the largest one */
+    static const uint16_t k_periods[] = {1, 2, 3, 16, 384, 508, 1000, 65521, 65535};
+    uint64_t x = 0x9E3779B97F4A7C15ull;
+    for (unsigned k = 0; k < sizeof k_periods / sizeof k_periods[0]; k++) {
+        for (int n = 0; n < 2000; n++) {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            uint64_t f = n < 1000 ? x : (x >> (n % 40));     /* small and huge frames */
+            exec_row_t r = {.name = "r", .fn = NULL, .period = k_periods[k],
+                            .offset = (uint16_t)(f % k_periods[k]), .budget_us = 1};
+            CHECK(exec_row_due(&r, f));
+            r.offset = (uint16_t)((f + 1u) % k_periods[k]);
+            CHECK(exec_row_due(&r, f) == (k_periods[k] == 1u));
+        }
+    }
 }
 
 static void test_overruns(void)
