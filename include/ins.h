@@ -76,6 +76,8 @@ typedef struct {
     bool ibit_passed;
     msg_buf_t out_att, out_nav; /* the output buffers runtime BIT checks */
     bool out_att_valid, out_nav_valid;
+    uint64_t built_frame;       /* the last frame that built one of them */
+    bool rtbit_deferred;        /* runtime BIT's pass moved to the next frame */
 } ins_t;
 
 /* Initialize: initial BIT (bit.h) result given, parameters, motion at frame

@@ -40,6 +40,8 @@ typedef struct {
     uint64_t skipped;         /* frames not run: backlog beyond max_catchup */
     uint64_t lat_max_ns;      /* worst release latency (real time) */
     uint64_t lat_sum_ns;      /* sum of release latencies */
+    uint64_t mask_restored;   /* host: ticks awaited in vain with the frame thread's
+                               * signal mask found changed (a TSan runtime), put back */
 } port_timer_stats_t;
 
 /* Start releasing frames. Returns 0 or a negative errno. */

@@ -138,6 +138,9 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
         g.out_nav = *out;
         g.out_nav_valid = true;
     }
+    if (type == MSG_TYPE_ATTITUDE || type == MSG_TYPE_NAV) {
+        g.built_frame = g.frame;
+    }
     return 0;
 }
 
@@ -398,9 +401,29 @@ int ins_rtbit_pass(void)
     return rtbit_pass(g.out_att_valid ? &g.out_att : NULL, g.out_nav_valid ? &g.out_nav : NULL);
 }
 
+/* Runtime BIT's pass never shares a frame with the building of a periodic
+ * message (the board's worst frame: an attitude message and the pass
+ * together came to over 640 us): when this frame built one, the pass runs
+ * in the next frame (rtbit_late). Messages are built in attitude frames
+ * only (every 24 frames), so the next frame builds none. */
 void ins_task_rtbit(uint64_t frame)
 {
+    if (g.built_frame == frame && (g.out_att_valid || g.out_nav_valid)) {
+        g.rtbit_deferred = true;
+        return;
+    }
+    if (proto_link_state() == PROTO_ENABLED) {
+        (void)ins_rtbit_pass();
+    }
+}
+
+void ins_task_rtbit_late(uint64_t frame)
+{
     (void)frame;
+    if (!g.rtbit_deferred) {
+        return;
+    }
+    g.rtbit_deferred = false;
     if (proto_link_state() == PROTO_ENABLED) {
         (void)ins_rtbit_pass();
     }

@@ -35,6 +35,9 @@ const exec_row_t ins_schedule[] = {
     /* offset 200: even (never a position frame) and 8 mod 16 (never a
      * 16-frame row) */
     {"rtbit",        ins_task_rtbit,       384, 200, BUDGET(500)},
+    /* the pass, when rtbit's frame built a message: 201 is 9 mod 16 (never
+     * a 16-frame row); a position frame may meet it (each is light) */
+    {"rtbit_late",   ins_task_rtbit_late,  384, 201, BUDGET(500)},
     {"trace",        ins_task_trace,         1,   0, BUDGET(100)},
     /* the NMEA samples (nmea_feed.c): a test every frame, a copy of the
      * state in the first frame of every 100 ms of GMT */

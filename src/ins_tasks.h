@@ -14,6 +14,7 @@ void ins_task_velocity(uint64_t frame);
 void ins_task_position(uint64_t frame);
 void ins_task_msg_output(uint64_t frame);
 void ins_task_rtbit(uint64_t frame);
+void ins_task_rtbit_late(uint64_t frame);   /* the pass rtbit moved on */
 void ins_task_trace(uint64_t frame);
 void ins_task_snapshot(uint64_t frame);
 /* nmea_feed.c: the NMEA samples (10 Hz, when ins --nmea is on) */

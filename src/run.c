@@ -265,6 +265,10 @@ static void stats_exec(const run_platform_t *pf)
                "mean %.1f us max %.1f us\n", (double)ts.released, (double)ts.run,
                (double)ts.slips, (double)ts.skipped, per(ts.lat_sum_ns, ts.run, 1000.0),
                (double)ts.lat_max_ns / 1000.0);
+    if (ts.mask_restored != 0u) {
+        run_printf(pf, "timer: the frame thread's signal mask was found changed and put back "
+                   "%.0f times\n", (double)ts.mask_restored);
+    }
 }
 
 static void stats_link(const run_platform_t *pf)

@@ -116,7 +116,11 @@ static int wait_release(void)
         return 0;
     }
     if (errno == ETIMEDOUT) {
-        (void)pthread_sigmask(SIG_SETMASK, &s_frame_mask, NULL);
+        sigset_t now;
+        if (pthread_sigmask(SIG_SETMASK, &s_frame_mask, &now) == 0 &&
+            (sigismember(&now, SIGIO) == 1 || sigismember(&now, posix_timer_signal()) == 1)) {
+            s_stats.mask_restored++;
+        }
     }
     return -1;
 }
