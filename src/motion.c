@@ -468,6 +468,16 @@ static const param_id_t k_osc_param[MOTION_OSC_COUNT] = {
     PARAM_ROLL_AMP, PARAM_PITCH_AMP, PARAM_YAW_AMP,
     PARAM_SURGE_AMP, PARAM_SWAY_AMP, PARAM_HEAVE_AMP};
 
+/* sine() reads a degree of freedom's frequency and phase as the two
+ * parameters after its amplitude: param.h must keep that order. */
+#define MOTION_DOF_ORDER(AMP, FREQ, PHASE) ((FREQ) == (AMP) + 1 && (PHASE) == (AMP) + 2)
+_Static_assert(MOTION_DOF_ORDER(PARAM_ROLL_AMP, PARAM_ROLL_FREQ, PARAM_ROLL_PHASE), "roll");
+_Static_assert(MOTION_DOF_ORDER(PARAM_PITCH_AMP, PARAM_PITCH_FREQ, PARAM_PITCH_PHASE), "pitch");
+_Static_assert(MOTION_DOF_ORDER(PARAM_YAW_AMP, PARAM_YAW_FREQ, PARAM_YAW_PHASE), "yaw");
+_Static_assert(MOTION_DOF_ORDER(PARAM_SURGE_AMP, PARAM_SURGE_FREQ, PARAM_SURGE_PHASE), "surge");
+_Static_assert(MOTION_DOF_ORDER(PARAM_SWAY_AMP, PARAM_SWAY_FREQ, PARAM_SWAY_PHASE), "sway");
+_Static_assert(MOTION_DOF_ORDER(PARAM_HEAVE_AMP, PARAM_HEAVE_FREQ, PARAM_HEAVE_PHASE), "heave");
+
 /* A sin(w t + phi), and its derivative, for one degree of freedom. */
 static void sine(const param_set_t *p, param_id_t amp, double t, double *x, double *dx)
 {

@@ -38,9 +38,11 @@ RULES = [
     (r"^board_systick_isr$", r"^run_frame$"),
     (r"^(proto_\w+|make_due.*|start_enabling_\w+|start_next.*|send_ef.*|send\b.*|"
      r"output_failed.*|on_rtr.*|output_done.*|start_transfer.*|start_message.*|start_input.*|"
-     r"measure_expiry.*|real_time_up.*|now_us.*|on_eom.*|on_sotm.*|accept_select.*|"
-     r"tev.*|set_link.*)$",
+     r"measure_expiry.*|real_time_up.*|now_us.*|on_eom.*|on_sotm.*|accept_select.*)$",
      r"^(build_message|send_word|clock_us)$"),
+    # the acceptance run's event log (proto.c tev*, and set_link which
+    # inlines it): only the clock hook for its time tag
+    (r"^(tev.*|set_link.*)$", r"^clock_us$"),
     # the run (src/run.c) and the board's platform hooks (main_board.c):
     # each call site its own hook
     (r"^(run_printf.*|param_error.*|stats_\w+|open_console.*|run_start.*)$", r"^b_print$"),
