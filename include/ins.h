@@ -52,7 +52,7 @@ typedef struct {
     uint16_t status, bit_word;
     uint32_t fault_active;      /* msg_faults_t.active */
     cmd_dx_state_t dx;
-    uint32_t evt_dropped;
+    uint32_t events_dropped;      /* evt_dropped() */
     uint32_t trace_dropped;
     uint32_t cmd_dropped;
     pio_counters_t pio;         /* word driver: link errors, words */

@@ -464,7 +464,7 @@ static void count_text(char *out, size_t cap, int n, const char *what)
 static void apply_faults(void)
 {
     msg_faults_t f = s_faults;
-    if (s_fstage.all_off) {
+    if (s_fstage.all_off != 0) {
         f.active = 0;
         (void)evt_dx(DX_EV_FAULT, "ALL", "OFF");
     }
@@ -472,7 +472,7 @@ static void apply_faults(void)
     int names = s_fstage.all_off ? 1 : 0;
     for (int i = 0; i < MSG_F_COUNT; i++) {
         uint32_t bit = (uint32_t)1 << i;
-        if (s_fstage.set_mask & bit) {
+        if ((s_fstage.set_mask & bit) != 0u) {
             f.value[i] = s_fstage.value[i];
             f.active |= bit;
         }
@@ -480,13 +480,13 @@ static void apply_faults(void)
             continue;
         }
         const char *name = msg_field((msg_field_id_t)i)->name;
-        if (s_fstage.set_mask & bit) {
+        if ((s_fstage.set_mask & bit) != 0u) {
             (void)evt_dx_value(DX_EV_FAULT, name, s_fstage.value[i]);
             names++;
-        } else if (s_fstage.off_mask & bit) {
+        } else if ((s_fstage.off_mask & bit) != 0u) {
             (void)evt_dx(DX_EV_FAULT, name, "OFF");
             names++;
-        }
+        } else { /* otherwise nothing to do */ }
     }
     s_faults = f;      /* msg_build applies it from the next message */
     char text[EVT_TEXT_LEN];

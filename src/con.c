@@ -202,7 +202,7 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
             snprintf(text, sizeof text, "DX OFF");
         }
         notice_at(c, e->gmt_ms, text);
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 /* ---- events ---- */
@@ -265,7 +265,7 @@ void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
             c->status_dirty = true;
         } else if (e->code == EVT_CON_QUIT) {
             c->quit = true;
-        }
+        } else { /* otherwise nothing to do */ }
         break;
     case EVT_DX_CTRL:
         dx_control(c, e, now_ns);
@@ -299,7 +299,7 @@ static bool is_quit(const char *line)
         if (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') {
             continue;    /* txt_normalize's blanks, without a copy */
         }
-        char u = (*p >= 'a' && *p <= 'z') ? (char)(*p - 'a' + 'A') : *p;
+        char u = (*p >= 'a' && *p <= 'z') ? (char)(*p + ('A' - 'a')) : *p;
         if (*want == '\0' || u != *want) {
             return false;
         }
@@ -358,7 +358,7 @@ void con_key(con_t *c, int key, uint64_t now_ns)
         return;
     }
     if (key == CON_KEY_REDRAW) {
-        c->scr.dirty = (1u << CON_ROWS) - 1u;
+        c->scr.dirty = ((uint32_t)1u << CON_ROWS) - 1u;
         return;
     }
     if (key == CON_KEY_RESIZE) {
@@ -366,7 +366,7 @@ void con_key(con_t *c, int key, uint64_t now_ns)
         if (c->port != NULL && c->port->size != NULL && c->port->size(&rows, &cols) == 0) {
             con_screen_size(&c->scr, rows, cols);
         }
-        c->scr.dirty = (1u << CON_ROWS) - 1u;
+        c->scr.dirty = ((uint32_t)1u << CON_ROWS) - 1u;
         return;
     }
     char line[CON_EDIT_MAX + 1];
@@ -383,7 +383,7 @@ void con_key(con_t *c, int key, uint64_t now_ns)
         }
     } else if (r == CON_EDIT_REFUSED && c->port->bell != NULL) {
         c->port->bell();
-    }
+    } else { /* otherwise nothing to do */ }
     c->input_dirty = true;
 }
 
@@ -499,7 +499,7 @@ static void render(con_t *c)
     } else {
         snprintf(help, sizeof help,
              "ESC next alert | SHOW ALL, SHOW LINK, RESUME | QUIT   lost: ev %u ln %u tr %u",
-             c->have_snap ? (unsigned)c->snap.evt_dropped : 0u,
+             c->have_snap ? (unsigned)c->snap.events_dropped : 0u,
              c->have_snap ? (unsigned)c->snap.cmd_dropped : 0u,
              c->have_snap ? (unsigned)c->snap.trace_dropped : 0u);
     }

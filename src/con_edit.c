@@ -107,7 +107,7 @@ static int submit_key(con_edit_t *e, char *out, size_t cap, bool *overflowed)
 int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed)
 {
     if (key == '\t') {
-        key = ' ';   /* blanks and tabs are the same to the language */
+        key = (int)' ';   /* blanks and tabs are the same to the language */
     }
     if (key >= 0x20 && key <= 0x7e) {
         return insert_key(e, key);

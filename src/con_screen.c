@@ -37,7 +37,7 @@ void con_screen_init(con_screen_t *s)
     for (int r = 0; r < CON_ROWS; r++) {
         fill_row(s->row[r], "");
     }
-    s->dirty = (1u << CON_ROWS) - 1u;
+    s->dirty = ((uint32_t)1u << CON_ROWS) - 1u;
     s->cur_row = CON_INPUT_ROW;
     s->cur_col = (int)strlen(CON_PROMPT);
 }
@@ -51,7 +51,7 @@ void con_screen_put(con_screen_t *s, int r, const char *text)
     fill_row(tmp, text);
     if (memcmp(tmp, s->row[r], CON_COLS) != 0) {
         memcpy(s->row[r], tmp, sizeof tmp);
-        s->dirty |= 1u << r;
+        s->dirty |= (uint32_t)1u << r;
     }
 }
 
@@ -59,7 +59,7 @@ void con_screen_size(con_screen_t *s, int rows, int cols)
 {
     bool small = rows < CON_ROWS || cols < CON_COLS;
     if (small != s->small) {
-        s->dirty = (1u << CON_ROWS) - 1u;
+        s->dirty = ((uint32_t)1u << CON_ROWS) - 1u;
     }
     s->small = small;
     if (small) {
@@ -361,7 +361,7 @@ void con_fmt_alert_line(char *out, size_t cap, const alert_t *a)
 
 void con_fmt_reply(char *out, size_t cap, const evt_t *e)
 {
-    if (e->has_value) {
+    if (e->has_value != 0u) {
         snprintf(out, cap, "%s = %.10g%s%s", e->name, e->value, e->text[0] ? " " : "", e->text);
     } else {
         snprintf(out, cap, "%s%s%s", e->name, e->text[0] ? " " : "", e->text);

@@ -31,7 +31,7 @@ int dx_name_check(const char *name, char *out, size_t cap)
             out[0] = '\0';
             return -EINVAL;
         }
-        out[n] = (c >= 'A' && c <= 'Z') ? (char)(c - 'A' + 'a') : c;
+        out[n] = (c >= 'A' && c <= 'Z') ? (char)(c + ('a' - 'A')) : c;
     }
     out[n] = '\0';
     return n == 0 ? -EINVAL : 0;
@@ -156,7 +156,7 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
 
 void dx_event_value(const evt_t *e, char *out, size_t cap)
 {
-    if (e->has_value) {
+    if (e->has_value != 0u) {
         snprintf(out, cap, "%.10g", e->value);
     } else {
         txt_copy(out, cap, e->text);

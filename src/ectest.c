@@ -190,28 +190,28 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
 typedef struct {
     char *p;
     size_t cap, len;
-} sb_t;
+} ect_sb_t;
 
-static sb_t sb_of(char *p, size_t cap)
+static ect_sb_t sb_of(char *p, size_t cap)
 {
-    sb_t b = {p, cap, strlen(p)};
+    ect_sb_t b = {p, cap, strlen(p)};
     return b;
 }
 
 /* txt_copy truncates: len stays below cap */
-static void sb_s(sb_t *b, const char *s)
+static void sb_s(ect_sb_t *b, const char *s)
 {
     b->len += txt_copy(b->p + b->len, b->cap - b->len, s);
 }
 
-static void sb_u(sb_t *b, uint64_t v)
+static void sb_u(ect_sb_t *b, uint64_t v)
 {
     char t[24];
     txt_fmt_uint(t, sizeof t, v);
     sb_s(b, t);
 }
 
-static void sb_hex(sb_t *b, uint16_t v)
+static void sb_hex(ect_sb_t *b, uint16_t v)
 {
     static const char k_hex[] = "0123456789ABCDEF";
     char t[7] = {'0', 'x', k_hex[v >> 12], k_hex[(v >> 8) & 15u], k_hex[(v >> 4) & 15u],
@@ -221,7 +221,7 @@ static void sb_hex(sb_t *b, uint16_t v)
 
 /* v with `digits` (1 to 6) decimals of fraction, from an integer in
  * 10^-digits units */
-static void sb_fixed(sb_t *b, uint64_t v, unsigned digits)
+static void sb_fixed(ect_sb_t *b, uint64_t v, unsigned digits)
 {
     uint64_t scale = 1;
     for (unsigned i = 0; i < digits; i++) {
@@ -414,13 +414,13 @@ static uint64_t rel(uint64_t t)
 }
 
 /* a time tag: seconds since the run started, to the microsecond */
-static void sb_tt(sb_t *b, uint64_t t)
+static void sb_tt(ect_sb_t *b, uint64_t t)
 {
     sb_fixed(b, rel(t), 6);
     sb_s(b, " s");
 }
 
-static void sb_dus(sb_t *b, uint64_t dt)
+static void sb_dus(ect_sb_t *b, uint64_t dt)
 {
     sb_u(b, dt);
     sb_s(b, " us");
@@ -458,7 +458,7 @@ static const char *ef_name(uint16_t ef)
 }
 
 /* the lines of an output attempt: what the INS sent, what came back */
-static void sb_out(sb_t *b, const xout_t *o)
+static void sb_out(ect_sb_t *b, const xout_t *o)
 {
     sb_s(b, "  ");
     sb_tt(b, o->t_som);
@@ -497,7 +497,7 @@ static void sb_out(sb_t *b, const xout_t *o)
         sb_s(b, o->ans_withheld ? " (the INS ignored it: the test)\n" : "\n");
     } else if (o->eom) {
         sb_s(b, "  (no answer to EOM)\n");
-    }
+    } else { /* otherwise nothing to do */ }
     sb_s(b, "  ");
     sb_tt(b, o->t_end);
     switch (o->end) {
@@ -509,7 +509,7 @@ static void sb_out(sb_t *b, const xout_t *o)
     }
 }
 
-static void sb_in(sb_t *b, const xin_t *i)
+static void sb_in(ect_sb_t *b, const xin_t *i)
 {
     sb_s(b, "  ");
     sb_tt(b, i->t_start);
@@ -566,12 +566,12 @@ static ectest_result_t *R(void)
     return &T.res[T.cur];
 }
 
-static sb_t EV(void)
+static ect_sb_t EV(void)
 {
     return sb_of(R()->evidence, sizeof R()->evidence);
 }
 
-static sb_t FIG(void)
+static ect_sb_t FIG(void)
 {
     return sb_of(R()->figures, sizeof R()->figures);
 }
@@ -616,12 +616,12 @@ static void verdict(ectest_verdict_t v, const char *why, uint64_t t)
     /* the host's part: how long the INS itself was held up (conduct: in the
      * whole run) */
     uint64_t gap = T.cur == C_CONDUCT ? T.run_max_gap_us : T.S.max_gap_us;
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     sb_s(&fig, "the INS's frames: the longest time between two ");
     sb_fixed(&fig, gap / 10u, 2);
     sb_s(&fig, " ms (nominal 2.56 ms)\n");
     if (v != ECTEST_PASS && gap > STALL_US) {
-        sb_t m = sb_of(r->message, sizeof r->message);
+        ect_sb_t m = sb_of(r->message, sizeof r->message);
         sb_s(&m, " [the host held the INS up ");
         sb_fixed(&m, gap / 10u, 2);
         sb_s(&m, " ms during the case]");
@@ -682,7 +682,7 @@ static bool answered(const xout_t *o)
 }
 
 /* one line saying what went wrong with a transfer that was not answered */
-static void why_not(sb_t *b, const xout_t *o, uint16_t want)
+static void why_not(ect_sb_t *b, const xout_t *o, uint16_t want)
 {
     if (!o->rtr) {
         sb_s(b, "no RTR to the SOM");
@@ -732,7 +732,7 @@ static bool out_held_up(const xout_t *o)
 static void fail_or_held(char *msg, bool held, uint64_t t)
 {
     if (held) {
-        sb_t m = sb_of(msg, ECTEST_MSG_LEN);
+        ect_sb_t m = sb_of(msg, ECTEST_MSG_LEN);
         sb_s(&m, NOT_JUDGED);
         error(msg, t);
     } else {
@@ -744,18 +744,18 @@ static void fail_or_held(char *msg, bool held, uint64_t t)
 static void fail_out(const char *what, const xout_t *o, uint16_t want, uint64_t t)
 {
     char msg[ECTEST_MSG_LEN] = "";
-    sb_t m = sb_of(msg, sizeof msg);
+    ect_sb_t m = sb_of(msg, sizeof msg);
     sb_s(&m, what);
     sb_s(&m, ": ");
     why_not(&m, o, want);
-    sb_t ev = EV();
+    ect_sb_t ev = EV();
     sb_out(&ev, o);
     fail_or_held(msg, out_held_up(o), t);
 }
 
 static void fail_in(const char *msg, const xin_t *i, uint64_t t)
 {
-    sb_t ev = EV();
+    ect_sb_t ev = EV();
     sb_in(&ev, i);
     fail(msg, t);
 }
@@ -801,7 +801,7 @@ static void sample(const xout_t *o)
     }
 }
 
-static void sb_range(sb_t *b)
+static void sb_range(ect_sb_t *b)
 {
     sb_s(b, "INS transfers #");
     sb_u(b, T.S.first_no);
@@ -810,7 +810,7 @@ static void sb_range(sb_t *b)
     sb_s(b, " (numbered as ecsim numbers them when no word was lost)\n");
 }
 
-static void sb_stats(sb_t *b, const char *what, uint32_t *v, uint32_t n)
+static void sb_stats(ect_sb_t *b, const char *what, uint32_t *v, uint32_t n)
 {
     sort_u32(v, n);
     sb_s(b, what);
@@ -836,7 +836,7 @@ static void note_bad(const xout_t *o)
     T.S.bad++;
     T.S.bad_held += out_held_up(o) ? 1u : 0u;
     if (T.S.bad <= MAX_EVIDENCE_ITEMS) {
-        sb_t ev = EV();
+        ect_sb_t ev = EV();
         sb_s(&ev, "- ");
         why_not(&ev, o, PIO_EF_ACK);
         sb_s(&ev, ":\n");
@@ -889,7 +889,7 @@ static bool ready(const ce_t *e, uint16_t need)
     uint64_t wait = T.ever_enabled ? PRECOND_WAIT_US : (uint64_t)T.cfg.ec_wait_s * US_PER_S;
     if (waited(e, wait)) {
         char msg[ECTEST_MSG_LEN] = "";
-        sb_t m = sb_of(msg, sizeof msg);
+        ect_sb_t m = sb_of(msg, sizeof msg);
         sb_s(&m, T.ever_enabled ? "precondition: the link is not back ENABLED with selection "
                                 : "precondition: the EC never enabled the link with selection ");
         sb_hex(&m, need);
@@ -913,7 +913,7 @@ static bool ready(const ce_t *e, uint16_t need)
 static void enable_steps(const ce_t *e)
 {
     scratch_t *S = &T.S;
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     if (e->kind == CE_OUT) {   /* (ENABLED comes before any other output) */
         sb_out(&fig, e->o);
         if (!answered(e->o)) {
@@ -930,7 +930,7 @@ static void enable_steps(const ce_t *e)
         pass("enabled; every answer within T_RESP", e->t);
     } else if (waited(e, STEP_WAIT_US)) {
         fail("enabling did not complete within 3 s of the step before", e->t);
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 static void c_enable(const ce_t *e)
@@ -943,7 +943,7 @@ static void c_enable(const ce_t *e)
     /* step 1: the EC's SOTM + test message */
     if (sotm_taken(e)) {
         S->t_mark = e->i->t_start;
-        sb_t fig = FIG();
+        ect_sb_t fig = FIG();
         sb_in(&fig, e->i);
         if (e->i->end != XIN_ACK) {
             fail_in("the INS did not accept the EC's test message (step 1)", e->i, e->t);
@@ -952,14 +952,14 @@ static void c_enable(const ce_t *e)
         phase(2, e->t);
     } else if (waited(e, (uint64_t)T.cfg.ec_wait_s * US_PER_S)) {
         fail("no SOTM + test message from the EC within --ec-wait (step 1)", e->t);
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 enum { SEEN_ATT = 1u, SEEN_NAV = 2u, SEEN_BOTH = 4u, SEEN_OFF = 8u, SEEN_AGAIN = 16u };
 
 static void select_log(const char *what, uint16_t id, uint64_t t)
 {
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     sb_s(&fig, "  ");
     sb_tt(&fig, t);
     sb_s(&fig, "  ");
@@ -1011,12 +1011,12 @@ static void select_rx(const ce_t *e)
         select_log("ATTN4", 0xFFFFu, e->t);
     } else if (T.link == PROTO_DISABLED && e->word != PIO_EF_SOTM && e->word != PIO_EF_ATTN2) {
         char msg[ECTEST_MSG_LEN] = "";
-        sb_t m = sb_of(msg, sizeof msg);
+        ect_sb_t m = sb_of(msg, sizeof msg);
         sb_s(&m, "the EC sent ");
         sb_s(&m, ef_name(e->word));
         sb_s(&m, " while communications were disabled (4.6)");
         fail(msg, e->t);
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 /* the first message of each type a selection asked for */
@@ -1063,7 +1063,7 @@ static void select_missing(uint64_t t)
         {SEEN_AGAIN, " enabling again and selecting after disabling;"},
     };
     char msg[ECTEST_MSG_LEN] = "";
-    sb_t m = sb_of(msg, sizeof msg);
+    ect_sb_t m = sb_of(msg, sizeof msg);
     sb_s(&m, "not seen within 30 s:");
     for (unsigned k = 0; k < sizeof k_what / sizeof k_what[0]; k++) {
         sb_s(&m, (T.S.seen & k_what[k].bit) ? "" : k_what[k].text);
@@ -1084,7 +1084,7 @@ static void select_tick(const ce_t *e)
              e->t);
     } else if (T.now - S->t_begin > SELECT_WINDOW_US) {
         select_missing(e->t);
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 static void c_select(const ce_t *e)
@@ -1133,7 +1133,7 @@ static void c_rtr_ack(const ce_t *e)
     if (!full && !waited(e, RTR_ACK_WINDOW_US)) {
         return;
     }
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     sb_s(&fig, "transfers ");
     sb_u(&fig, S->n);
     sb_s(&fig, ", not answered within T_RESP ");
@@ -1143,7 +1143,7 @@ static void c_rtr_ack(const ce_t *e)
     sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
     sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
     char msg[ECTEST_MSG_LEN] = "";
-    sb_t m = sb_of(msg, sizeof msg);
+    ect_sb_t m = sb_of(msg, sizeof msg);
     if (!full) {
         sb_s(&m, "only ");
         sb_u(&m, S->n);
@@ -1201,10 +1201,10 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
                 return false;
             }
             S->keep = *e->o;
-            sb_t fig = FIG();
+            ect_sb_t fig = FIG();
             sb_out(&fig, e->o);
             char what[ECTEST_MSG_LEN] = "the attitude message carrying ";
-            sb_t w = sb_of(what, sizeof what);
+            ect_sb_t w = sb_of(what, sizeof what);
             sb_s(&w, fault_name(f));
             if (!rtr_ok(e->o) || !ans_ok(e->o, want)) {
                 fail_out(what, e->o, want, e->t);
@@ -1216,12 +1216,12 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
             phase(2, e->t);
         } else if (waited(e, 2u * US_PER_S)) {
             error("the INS sent no attitude message with the fault within 2 s", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return false;
     }
     if (S->phase == 2) {
         if (out_ended(e, MSG_TYPE_ATTITUDE, 1) && e->o->t_som >= S->keep.t_som) {
-            sb_t fig = FIG();
+            ect_sb_t fig = FIG();
             sb_out(&fig, e->o);
             if (!answered(e->o)) {
                 fail_out("the INS's retransmission after the NAK", e->o, PIO_EF_ACK, e->t);
@@ -1268,16 +1268,16 @@ static void c_resend(const ce_t *e)
     if (S->phase == 10) {     /* the INS ignores the EC's ACK: T_RESP runs out */
         if (out_ended(e, 0, 0) && e->o->ans_withheld) {
             S->keep = *e->o;
-            sb_t fig = FIG();
+            ect_sb_t fig = FIG();
             sb_out(&fig, e->o);
             phase(11, e->t);
         } else if (waited(e, 2u * US_PER_S)) {
             error("no transfer took the INS's deafness to ACK within 2 s", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     }
     if (out_ended(e, S->keep.type, 1) && e->o->t_som >= S->keep.t_som) {
-        sb_t fig = FIG();
+        ect_sb_t fig = FIG();
         sb_out(&fig, e->o);
         if (!answered(e->o)) {
             fail_out("the INS's retransmission after its T_RESP expired", e->o, PIO_EF_ACK,
@@ -1288,7 +1288,7 @@ static void c_resend(const ce_t *e)
              e->t);
     } else if (waited(e, US_PER_S)) {
         error("the INS did not retransmit within 1 s of its T_RESP expiry", e->t);
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 /* the link dropped with these arms; phase 1 then waits for the EC to start
@@ -1332,11 +1332,11 @@ static void c_nak_test(const ce_t *e)
             phase(2, e->t);
         } else if (waited(e, RESTART_WAIT_US)) {
             fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 2:
         if (out_ended(e, MSG_TYPE_TEST, -1)) {
-            sb_t fig = FIG();
+            ect_sb_t fig = FIG();
             sb_out(&fig, e->o);
             if (e->o->fault != PROTO_TF_BAD_TEST) {
                 error("the INS's test message did not carry the fault", e->t);
@@ -1347,23 +1347,23 @@ static void c_nak_test(const ce_t *e)
             }
         } else if (waited(e, STEP_WAIT_US)) {
             error("the INS's test message did not follow within 3 s", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 3:
         if (in_ended(e, PIO_EF_SOTM)) {
-            sb_t fig = FIG();
+            ect_sb_t fig = FIG();
             sb_in(&fig, e->i);
             phase(4, e->t);
         } else if (waited(e, RESTART_WAIT_US)) {
             fail("the EC did not start enabling over within 10 s of its NAK", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 4:
         if (enabled_now(e)) {
             pass("NAK within T_RESP; the EC started over and the link is ENABLED", e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling after the NAK did not complete within 3 s", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     default:
         return;
@@ -1373,7 +1373,7 @@ static void c_nak_test(const ce_t *e)
 static void c_link_drop(const ce_t *e)
 {
     scratch_t *S = &T.S;
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     switch (S->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
@@ -1397,14 +1397,14 @@ static void c_link_drop(const ce_t *e)
             phase(2, e->t);
         } else if (waited(e, RESTART_WAIT_US)) {
             fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 2:
         if (enabled_now(e)) {
             phase(3, e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling did not complete within 3 s of the EC's SOTM", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 3:
         if (in_ended_as(e, PIO_EF_SOM, XIN_ACK) && e->i->id != 0) {
@@ -1412,7 +1412,7 @@ static void c_link_drop(const ce_t *e)
             pass("the EC started over, enabled the link and selected again", e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("no selection within 3 s of enabling again", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     default:
         return;
@@ -1425,10 +1425,10 @@ static void c_link_drop(const ce_t *e)
 static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *what)
 {
     if (e->kind == CE_IN) {
-        sb_t fig = FIG();
+        ect_sb_t fig = FIG();
         sb_in(&fig, e->i);
         char msg[ECTEST_MSG_LEN] = "";
-        sb_t m = sb_of(msg, sizeof msg);
+        ect_sb_t m = sb_of(msg, sizeof msg);
         uint64_t dt = e->i->t_start - t0;
         if (e->i->ef != want_ef) {
             sb_s(&m, what);
@@ -1458,7 +1458,7 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *wh
     }
     if (e->kind == CE_TICK && T.now - t0 > RETRY_WAIT_US) {
         char msg[ECTEST_MSG_LEN] = "";
-        sb_t m = sb_of(msg, sizeof msg);
+        ect_sb_t m = sb_of(msg, sizeof msg);
         sb_s(&m, what);
         sb_s(&m, ": the EC did not try again within 5 s");
         fail(msg, e->t);
@@ -1470,7 +1470,7 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *wh
 static void c_ins_silent(const ce_t *e)
 {
     scratch_t *S = &T.S;
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     switch (S->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
@@ -1489,7 +1489,7 @@ static void c_ins_silent(const ce_t *e)
             phase(2, e->t);
         } else if (waited(e, RESTART_WAIT_US)) {    /* (a SOM to the dropped link is no transfer) */
             fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 2: {
         int r = retry_ok(e, PIO_EF_SOTM, S->t_mark2, "no RTR to its SOTM");
@@ -1503,7 +1503,7 @@ static void c_ins_silent(const ce_t *e)
             phase(4, e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling did not complete within 3 s", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 4:     /* the EC's select data, its EOM left without ACK */
         if (in_ended_as(e, PIO_EF_SOM, XIN_WITHHELD)) {
@@ -1514,7 +1514,7 @@ static void c_ins_silent(const ce_t *e)
             phase(5, e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("the EC sent no select data within 3 s of enabling", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 5: {
         int r = retry_ok(e, PIO_EF_SOM, S->t_mark2, "no ACK to its select data");
@@ -1536,7 +1536,7 @@ static void c_ins_silent(const ce_t *e)
 static void c_attn1(const ce_t *e)
 {
     scratch_t *S = &T.S;
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     switch (S->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
@@ -1556,7 +1556,7 @@ static void c_attn1(const ce_t *e)
             fail_in("the EC's test message transfer did not reach its EOM", e->i, e->t);
         } else if (waited(e, RESTART_WAIT_US)) {
             fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 2:
         if (e->kind == CE_IN) {
@@ -1572,14 +1572,14 @@ static void c_attn1(const ce_t *e)
             phase(3, e->t);
         } else if (waited(e, RETRY_WAIT_US)) {
             fail("the EC did not start over within 5 s of the ATTN1", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     case 3:
         if (enabled_now(e)) {
             pass("after ATTN1 the EC started over with SOTM and the link is ENABLED", e->t);
         } else if (waited(e, STEP_WAIT_US)) {
             fail("enabling after the ATTN1 did not complete within 3 s", e->t);
-        }
+        } else { /* otherwise nothing to do */ }
         return;
     default:
         return;
@@ -1595,7 +1595,7 @@ static void periods_tick(const ce_t *e)
     }
     uint32_t want_att = (uint32_t)(len / 61440u);
     uint32_t want_nav = (uint32_t)(len / 983040u);
-    sb_t fig = FIG();
+    ect_sb_t fig = FIG();
     sb_s(&fig, "over ");
     sb_u(&fig, T.cfg.period_s);
     sb_s(&fig, " s: attitude messages ");
@@ -1613,7 +1613,7 @@ static void periods_tick(const ce_t *e)
     sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
     sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
     char msg[ECTEST_MSG_LEN] = "";
-    sb_t m = sb_of(msg, sizeof msg);
+    ect_sb_t m = sb_of(msg, sizeof msg);
     sb_u(&m, S->bad);
     sb_s(&m, " of ");
     sb_u(&m, S->n);
@@ -1722,8 +1722,8 @@ static void c_conduct(const ce_t *e)
         c.stray_data - T.c0.stray_data, c.excess_words - T.c0.excess_words,
         c.naks_sent - T.c0.naks_sent, c.ignored - T.c0.ignored,
     };
-    sb_t fig = FIG();
-    sb_t ev = EV();
+    ect_sb_t fig = FIG();
+    ect_sb_t ev = EV();
     uint32_t bad = 0;
     for (unsigned k = 0; k < sizeof d / sizeof d[0]; k++) {
         sb_s(&fig, k_names[k]);
@@ -2041,7 +2041,7 @@ void ectest_frame(uint64_t frame)
     }
     if (lost != 0) {
         char msg[ECTEST_MSG_LEN] = "";
-        sb_t m = sb_of(msg, sizeof msg);
+        ect_sb_t m = sb_of(msg, sizeof msg);
         sb_u(&m, lost);
         sb_s(&m, " protocol events lost (the log was full): the evidence is incomplete");
         error(msg, T.now);

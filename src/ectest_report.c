@@ -67,8 +67,8 @@ void ectest_totals(unsigned *run, unsigned *failed, unsigned *errors)
             continue;
         }
         r++;
-        f += res->verdict == ECTEST_FAIL;
-        e += res->verdict == ECTEST_ERROR;
+        f += (res->verdict == ECTEST_FAIL) ? 1u : 0u;
+        e += (res->verdict == ECTEST_ERROR) ? 1u : 0u;
     }
     *run = r;
     *failed = f;

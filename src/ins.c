@@ -137,7 +137,7 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
     } else if (type == MSG_TYPE_NAV) {
         g.out_nav = *out;
         g.out_nav_valid = true;
-    }
+    } else { /* otherwise nothing to do */ }
     return 0;
 }
 
@@ -231,7 +231,7 @@ static bool report_bit(uint16_t bit_word)
     bool bit_ran = (bit_word & MSG_BW_IBIT_RUN) != 0;
     bool bit_failed = false;
     for (size_t i = 0; i < sizeof k_bit_alerts / sizeof k_bit_alerts[0]; i++) {
-        if (g.bit_word & k_bit_alerts[i].bit) {
+        if ((g.bit_word & k_bit_alerts[i].bit) != 0u) {
             evt_alert(k_bit_alerts[i].alert, NULL, NULL);
             bit_failed = true;
         }
@@ -424,7 +424,7 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->bit_word = ins_bit_word();
     s->fault_active = cmd_faults()->active;
     s->dx = cmd_dx_state();
-    s->evt_dropped = evt_dropped();
+    s->events_dropped = evt_dropped();
     s->trace_dropped = ring_dropped(&s_trace);
     s->cmd_dropped = ring_dropped(&s_cmd);
     s->db = g.db;

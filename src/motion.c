@@ -410,7 +410,7 @@ static bool rhumb_stage(motion_rhumb_t *r)
         } else if (r->f2 < -limit) {
             r->f2 = -limit;
             r->dphi = r->f2 - r->f1;
-        }
+        } else { /* otherwise nothing to do */ }
         if (fabs(r->dphi) < 1e-12) {
             r->f2 = r->f1;      /* case 2: along the parallel, phi2 = phi1 exactly */
             r->stage = RH_CASE2_A;
@@ -902,7 +902,7 @@ static bool predict_position(motion_t *m, uint64_t n, uint64_t block_n)
         rotate(y->xs, y->xc, cr, sr, &ys, &yc);
     } else if (r == 1) {
         rotate(y->xs, y->xc, y->c1, y->s1, &ys, &yc);
-    }
+    } else { /* otherwise nothing to do */ }
     double heading, heading_rate;
     predict_heading(s, n, ys, y->w * yc, &heading, &heading_rate);
     /* the speed of frame n is that of its block start */

@@ -153,7 +153,7 @@ void nmea_civil_date(int32_t day, int *year, int *month, int *mday)
 
 static int finish_field(out_t *o, char *buf)
 {
-    if (o->overflow) {
+    if (o->overflow != 0) {
         buf[0] = '\0';
         return -ENOSPC;
     }

@@ -265,7 +265,7 @@ static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
                 (void)param_defaults(out, (int)v);
             } else if (pass == 1 && id != PARAM_SEA_STATE) {
                 out->v[id] = v;
-            }
+            } else { /* otherwise nothing to do */ }
         }
     }
     return 0;

@@ -191,7 +191,7 @@ static void send_ef_ev(uint16_t ef, uint8_t type, uint8_t arg, uint8_t attempt)
         P.c.acks_sent++;
     } else if (ef == PIO_EF_ATTN1) {
         P.c.attn1_sent++;
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 static void send_ef(uint16_t ef)

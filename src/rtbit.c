@@ -86,7 +86,7 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
     list[0] = '\0';
     for (int i = 0; i < RTBIT_ITEM_COUNT; i++) {
         uint64_t bit = (uint64_t)1 << i;
-        if (fresh & bit) {
+        if ((fresh & bit) != 0u) {
             evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
         }
         if ((failing & bit) && k + 2 < sizeof list) {

@@ -340,7 +340,7 @@ int run_frames(const run_platform_t *pf, const run_opts_t *o)
     } else if (jrc != 0) {
         run_printf(pf, "ins: frame timer failed: %s\n", strerror(-jrc));
         st = RUN_EXIT_ERROR;
-    }
+    } else { /* otherwise nothing to do */ }
     int cst = pf->close != NULL ? pf->close(pf->ctx) : 0;
     double sim_s = simtime_s(ins_exec()->frames);
     run_printf(pf, "ins: %.3f s simulated in %.3f s wall (x%.0f)\n", sim_s, wall_s,

@@ -67,7 +67,7 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
                         s->heading_rate_dps, s->speed_kt, s->surge_ft, s->sway_ft,
                         s->heave_ft, s->vel_n_fps, s->vel_e_fps, s->vel_z_fps,
                         s->vi_n_ft, s->vi_e_ft, s->lat_deg, s->lon_deg};
-    if (exact) {
+    if (exact != 0) {
         return format_exact(s, v, sizeof v / sizeof v[0], buf, len);
     }
     char gmt[16];

@@ -17,7 +17,7 @@ int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
             continue;
         }
         if (c >= 'a' && c <= 'z') {
-            c = (char)(c - 'a' + 'A');
+            c = (char)(c + ('A' - 'a'));
         }
         if (k + 1 >= cap) {
             dst[0] = '\0';
@@ -46,7 +46,7 @@ static double scale10(double v, int scale)
     bool down = scale < 0;
     unsigned e = (unsigned)(down ? -scale : scale);
     for (unsigned k = 0; e != 0u && k < sizeof k_p10_bin / sizeof k_p10_bin[0]; k++, e >>= 1) {
-        if (e & 1u) {
+        if ((e & 1u) != 0u) {
             v = down ? v / k_p10_bin[k] : v * k_p10_bin[k];
         }
     }
@@ -125,7 +125,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
             }
         } else if (!dot) {
             scale++;
-        }
+        } else { /* otherwise nothing to do */ }
     }
     if (digits == 0) {
         return -EINVAL;

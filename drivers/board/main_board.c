@@ -54,7 +54,7 @@ static int b_open(void *ctx)
         board_con_write("TRACE ", 6);
         board_con_puts(trace_header());
     }
-    if (s_opts.fault_test) {
+    if (s_opts.fault_test != 0) {
         /* a read where the AN385 has no memory: a precise BusFault,
          * escalated to HardFault (the configurable faults stay disabled) */
         board_con_printf("ins: --fault-test: reading 0x%08lx\n", 0x30000000ul);

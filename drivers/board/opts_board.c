@@ -120,7 +120,7 @@ int opts_board_parse(opts_board_t *o)
             return -1;
         } else if (value_opt(o, a, argv[++i]) != 0) {
             return -1;
-        }
+        } else { /* otherwise nothing to do */ }
     }
     return 0;
 }

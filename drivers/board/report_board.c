@@ -9,14 +9,14 @@
 
 void board_print_bit_report(const bit_report_t *r)
 {
-    if (r->bit_word & MSG_BW_REGISTER) {
+    if ((r->bit_word & MSG_BW_REGISTER) != 0u) {
         board_con_printf("bit: register test: %u-bit walk, bit %u: wrote 0x%08lx%08lx read "
                          "0x%08lx%08lx\n",
                          r->reg_width, r->reg_index, (unsigned long)(r->reg_expected >> 32),
                          (unsigned long)r->reg_expected, (unsigned long)(r->reg_read >> 32),
                          (unsigned long)r->reg_read);
     }
-    if (r->bit_word & MSG_BW_ADDRESS) {
+    if ((r->bit_word & MSG_BW_ADDRESS) != 0u) {
         board_con_printf("bit: address test: %lu mismatches, first in %s at 0x%08lx: wrote "
                          "0x%08lx read 0x%08lx\n",
                          (unsigned long)r->mem_failures,
@@ -24,7 +24,7 @@ void board_print_bit_report(const bit_report_t *r)
                          (unsigned long)r->mem_addr, (unsigned long)r->mem_expected,
                          (unsigned long)r->mem_read);
     }
-    if (r->bit_word & MSG_BW_ARITHMETIC) {
+    if ((r->bit_word & MSG_BW_ARITHMETIC) != 0u) {
         const char *what = r->arith_which == 0 ? "sin(30 deg)"
                            : r->arith_which == 1 ? "cos(60 deg)" : "sqrt(0.25)";
         double v = r->arith_value;
@@ -39,7 +39,7 @@ void board_print_bit_report(const bit_report_t *r)
                              what, (unsigned long)(b >> 32), (unsigned long)b);
         }
     }
-    if (r->bit_word & MSG_BW_CHECKSUM) {
+    if ((r->bit_word & MSG_BW_CHECKSUM) != 0u) {
         board_con_printf("bit: checksum test: %s (stored 0x%08lx, computed 0x%08lx)\n",
                          bit_crc_strerror(r->crc_status), (unsigned long)r->crc_stored,
                          (unsigned long)r->crc_computed);

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# tools/misra.sh - MISRA C:2012 check of the firmware with cppcheck's MISRA
+# addon; part of the README's test command. docs/misra.md is the
+# compliance record; this prints its summary table and exits 1 on any
+# finding it does not cover (tools/misra_check.py).
+#
+#   tools/misra.sh [-o FILE]     FILE: keep cppcheck's raw findings
+#
+# Scope: src/, bit/, drivers/board/ and the headers they include (include/,
+# drivers/board/*.h); drivers/posix/ (host only) is left out. The code is
+# seen as the board builds it: its queue sizes from cmake/board.cmake and
+# drivers/board/ on the include path. System headers are not analysed.
+# Besides the MISRA rules, cppcheck's own checks of severity error and
+# warning count as findings too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+keep=
+while [ $# -gt 0 ]; do
+    case $1 in
+    -o) keep=$2; shift 2 ;;
+    *) echo "usage: tools/misra.sh [-o FILE]" >&2; exit 2 ;;
+    esac
+done
+command -v cppcheck >/dev/null 2>&1 || { echo "misra: cppcheck not found (tools/prereq.sh)" >&2; exit 1; }
+# the board's definitions (cmake/board.cmake, INS_BOARD_DEFS)
+defs=$(sed -n '/^set(INS_BOARD_DEFS/,/)/p' cmake/board.cmake |
+       sed 's/#.*//' | grep -o '[A-Z_][A-Z0-9_]*=[0-9a-z]*' | sed 's/^/-D/')
+out=$(mktemp); trap 'rm -f "$out"' EXIT
+start=$(date +%s)
+# shellcheck disable=SC2086
+nice -n 10 cppcheck -j2 --addon=misra --std=c11 --language=c \
+    -Iinclude -Idrivers/board $defs \
+    --enable=warning --suppress=missingIncludeSystem \
+    --template='{file}:{line}:{column}: {severity}: {id}: {message}' --quiet \
+    src bit/*.c drivers/board >"$out" 2>&1 || true
+[ -n "$keep" ] && cp "$out" "$keep"
+if grep -q -E '^(cppcheck|Bailing|.*: (error|warning): (syntaxError|internalAstError|cppcheckError|preprocessorErrorDirective|internalError))' "$out"; then
+    grep -E 'syntaxError|internalAstError|cppcheckError|preprocessorErrorDirective|internalError|^Bailing' "$out" >&2
+    echo "misra: cppcheck could not analyse the code (above)" >&2
+    exit 1
+fi
+echo "misra: $(cppcheck --version), MISRA C:2012 addon; src/ bit/ drivers/board/ include/ ($(($(date +%s) - start)) s)"
+python3 tools/misra_check.py "$out" tools/misra-deviations.txt tools/misra-open.txt
