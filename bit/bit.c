@@ -222,7 +222,7 @@ uint16_t bit_checksum_test(bit_report_t *rep)
 uint16_t bit_run(bit_report_t *rep)
 {
     if (rep != NULL) {
-        memset(rep, 0, sizeof *rep);
+        (void)memset(rep, 0, sizeof *rep);
     }
     uint16_t w = MSG_BW_IBIT_RUN;
     w |= bit_register_test(rep);

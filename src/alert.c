@@ -58,7 +58,7 @@ int alert_lookup(const char *text)
 
 void alert_list_init(alert_list_t *l, uint32_t cap)
 {
-    memset(l, 0, sizeof *l);
+    (void)memset(l, 0, sizeof *l);
     if (cap < ALERT_LIST_MIN) {
         cap = ALERT_LIST_MIN;
     }

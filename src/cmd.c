@@ -135,13 +135,13 @@ static void sb_num(sb_t *b, double v)
 static void why_name(why_t *w, const char *s, size_t n)
 {
     size_t k = n < sizeof w->name - 1 ? n : sizeof w->name - 1;
-    memcpy(w->name, s, k);
+    (void)memcpy(w->name, s, k);
     w->name[k] = '\0';
 }
 
 static void why_text(why_t *w, const char *s)
 {
-    txt_copy(w->text, sizeof w->text, s);
+    (void)txt_copy(w->text, sizeof w->text, s);
 }
 
 static void why_value(why_t *w, double v)
@@ -153,12 +153,12 @@ static void why_value(why_t *w, double v)
 static void post_alert(alert_id_t id, const why_t *w)
 {
     evt_t e;
-    memset(&e, 0, sizeof e);
+    (void)memset(&e, 0, sizeof e);
     e.kind = EVT_ALERT;
     e.code = (uint16_t)id;
     if (w != NULL) {
-        txt_copy(e.name, sizeof e.name, w->name);
-        txt_copy(e.text, sizeof e.text, w->text);
+        (void)txt_copy(e.name, sizeof e.name, w->name);
+        (void)txt_copy(e.text, sizeof e.text, w->text);
         e.has_value = w->has_value ? 1 : 0;
         e.value = w->value;
     }
@@ -169,13 +169,13 @@ static void post_reply(uint16_t code, const char *name, const char *text,
                        bool has_value, double value)
 {
     evt_t e;
-    memset(&e, 0, sizeof e);
+    (void)memset(&e, 0, sizeof e);
     e.kind = EVT_REPLY;
     e.code = code;
     e.has_value = has_value ? 1 : 0;
     e.value = value;
-    txt_copy(e.name, sizeof e.name, name);
-    txt_copy(e.text, sizeof e.text, text);
+    (void)txt_copy(e.name, sizeof e.name, name);
+    (void)txt_copy(e.text, sizeof e.text, text);
     (void)evt_post(&e);
 }
 
@@ -269,7 +269,7 @@ static int split_assign(const char *s, why_t *w, char *name, size_t cap, const c
     if (nl >= cap) {
         return -2;
     }
-    memcpy(name, s, nl);
+    (void)memcpy(name, s, nl);
     name[nl] = '\0';
     *rhs = eq + 1;
     return 0;
@@ -412,7 +412,7 @@ static bool fault_stage_empty(void)
 
 static void fault_stage_clear(void)
 {
-    memset(&s_fstage, 0, sizeof s_fstage);
+    (void)memset(&s_fstage, 0, sizeof s_fstage);
 }
 
 /* ---- ENTER / CANCEL (the database update, spec 3.5) ---- */
@@ -432,8 +432,8 @@ static void on_param_reject(void *ctx, param_id_t id, double value)
     (void)ctx;
     const param_info_t *pi = param_info(id);
     why_t w;
-    memset(&w, 0, sizeof w);
-    txt_copy(w.name, sizeof w.name, pi->name);
+    (void)memset(&w, 0, sizeof w);
+    (void)txt_copy(w.name, sizeof w.name, pi->name);
     why_value(&w, value);
     range_text(&w, "at ENTER: out of range", pi->min, pi->max, false, NULL);
     post_alert(ALERT_INVALID_SET, &w);
@@ -491,7 +491,7 @@ static void apply_faults(void)
     s_faults = f;      /* msg_build applies it from the next message */
     char text[EVT_TEXT_LEN];
     count_text(text, sizeof text, names, names == 1 ? "change" : "changes");
-    evt_alert(ALERT_FAULT_CHANGES_COMPLETED, NULL, text);
+    (void)evt_alert(ALERT_FAULT_CHANGES_COMPLETED, NULL, text);
 }
 
 static bool cmd_enter(why_t *w)
@@ -507,7 +507,7 @@ static bool cmd_enter(why_t *w)
         if (n > 0) {
             char text[EVT_TEXT_LEN];
             count_text(text, sizeof text, n, n == 1 ? "parameter" : "parameters");
-            evt_alert(ALERT_PARAM_CHANGES_COMPLETED, NULL, text);
+            (void)evt_alert(ALERT_PARAM_CHANGES_COMPLETED, NULL, text);
         }
     }
     if (faults) {
@@ -546,7 +546,7 @@ static double current_value(param_id_t id)
  * noinline: its frame adds to cmd_execute's only while it runs. */
 __attribute__((noinline)) static void show_link(void)
 {
-    evt_simple(EVT_CONSOLE, EVT_CON_SHOW_LINK, NULL);
+    (void)evt_simple(EVT_CONSOLE, EVT_CON_SHOW_LINK, NULL);
     post_reply(CMD_REPLY_ALL, "LINK", proto_link_name(proto_link_state()), false, 0.0);
     for (int i = 0; i < LINKSTAT_COUNT; i++) {
         port_crit_t c = port_crit_enter();
@@ -563,7 +563,7 @@ static bool cmd_show(const char *s, why_t *w)
         return true;
     }
     if (strcmp(s, "ALL") == 0) {
-        evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
+        (void)evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
         for (int i = 0; i < PARAM_COUNT; i++) {
             const param_info_t *pi = param_info((param_id_t)i);
             post_reply(CMD_REPLY_ALL, pi->name, pi->unit, true, current_value((param_id_t)i));
@@ -628,14 +628,14 @@ static bool cmd_turn(const char *s, uint64_t frame, why_t *w)
         why_text(w, "course missing");
         return reject(w, ALERT_INVALID_TURN_COMMAND);
     }
-    txt_copy(w->name, sizeof w->name, "COURSE");
+    (void)txt_copy(w->name, sizeof w->name, "COURSE");
     if (whole_number(s, &course) != 0) {
         why_text(w, "course not a number");
         return reject(w, ALERT_INVALID_COURSE_CHANGE);
     }
     int rc = s_app->turn(dir, rate, course, frame);
     if (rc == MOTION_E_RATE) {
-        txt_copy(w->name, sizeof w->name, "RATE");
+        (void)txt_copy(w->name, sizeof w->name, "RATE");
         why_value(w, rate);
         why_text(w, "not in (0, 2] deg/s");
         return reject(w, ALERT_INVALID_TURN_COMMAND);
@@ -672,15 +672,15 @@ static bool cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why
         return true;
     }
     if (rc == MOTION_E_TIME) {
-        txt_copy(w->name, sizeof w->name, "MINUTES");
+        (void)txt_copy(w->name, sizeof w->name, "MINUTES");
         why_value(w, minutes);
         why_text(w, "not in [0, 120]");
     } else if (!(kt >= 0.0 && kt <= MOTION_SPEED_MAX_KT)) {
-        txt_copy(w->name, sizeof w->name, "SPEED");
+        (void)txt_copy(w->name, sizeof w->name, "SPEED");
         why_value(w, kt);
         why_text(w, "not in [0, 40] kt");
     } else {
-        txt_copy(w->name, sizeof w->name, "SPEED");
+        (void)txt_copy(w->name, sizeof w->name, "SPEED");
         why_value(w, kt);
         why_text(w, dir == MOTION_INCREASE ? "INCREASE: below the current speed"
                                            : "DECREASE: above the current speed");
@@ -698,12 +698,12 @@ static void reset_gyro(uint64_t frame)
 static void post_dx_ctrl(evt_dx_ctrl_t what, const char *name)
 {
     evt_t e;
-    memset(&e, 0, sizeof e);
+    (void)memset(&e, 0, sizeof e);
     e.kind = EVT_DX_CTRL;
     e.code = (uint16_t)what;
     e.has_value = 1;
     e.value = (double)s_dx_session;
-    txt_copy(e.text, sizeof e.text, name);
+    (void)txt_copy(e.text, sizeof e.text, name);
     (void)evt_post(&e);
 }
 
@@ -745,7 +745,7 @@ int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
 {
     char buf[CMD_LINE_MAX + 2];
     why_t w;
-    memset(&w, 0, sizeof w);
+    (void)memset(&w, 0, sizeof w);
     int n = txt_normalize(line, strlen(line), buf, sizeof buf);
     bool ok = true;
     const char *s = buf;
@@ -759,10 +759,10 @@ int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
     } else if (strcmp(buf, "CANCEL") == 0) {
         cmd_cancel();
     } else if (strcmp(buf, "RESUME") == 0) {
-        evt_simple(EVT_CONSOLE, EVT_CON_RESUME, NULL);
+        (void)evt_simple(EVT_CONSOLE, EVT_CON_RESUME, NULL);
     } else if (strcmp(buf, "QUIT") == 0) {
         s_quit = true;
-        evt_simple(EVT_CONSOLE, EVT_CON_QUIT, NULL);
+        (void)evt_simple(EVT_CONSOLE, EVT_CON_QUIT, NULL);
     } else if (strcmp(buf, "RESETGYRO") == 0) {
         reset_gyro(frame);
     } else if (take(&s, "SET") == 0) {
@@ -781,7 +781,7 @@ int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
         ok = cmd_dx(s, &w);
     } else {
         /* the line as typed is the best description of what is wrong */
-        txt_copy(w.text, sizeof w.text, line);
+        (void)txt_copy(w.text, sizeof w.text, line);
         ok = reject(&w, ALERT_INVALID_ENTRY);
     }
     if (ok) {
@@ -797,12 +797,12 @@ int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
 void cmd_init(const cmd_app_t *app)
 {
     s_app = app;
-    memset(&s_faults, 0, sizeof s_faults);
+    (void)memset(&s_faults, 0, sizeof s_faults);
     s_dx = CMD_DX_OFF;
     s_quit = false;
     param_stage_clear(&s_pstage);
     fault_stage_clear();
-    cmd_script_load("", 0, NULL);
+    (void)cmd_script_load("", 0, NULL);    /* the empty script: cannot fail */
 }
 
 void cmd_frame(uint64_t frame)

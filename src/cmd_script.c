@@ -75,7 +75,7 @@ static int parse_line(const char *p, size_t n, script_line_t *out)
             return CMD_E_SCRIPT_SYNTAX;
         }
     }
-    memcpy(out->text, p + i, end - i);
+    (void)memcpy(out->text, p + i, end - i);
     out->text[end - i] = '\0';
     out->frame = frame_at(t);
     return 0;
@@ -87,7 +87,7 @@ int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
     if (err == NULL) {
         err = &local;
     }
-    memset(err, 0, sizeof *err);
+    (void)memset(err, 0, sizeof *err);
     s_n = 0;
     s_next = 0;
     size_t pos = 0, n;
@@ -136,14 +136,14 @@ const char *cmd_script_strerror(int code)
 static void post_echo(const char *line)
 {
     evt_t e;
-    memset(&e, 0, sizeof e);
+    (void)memset(&e, 0, sizeof e);
     e.kind = EVT_REPLY;
     e.code = CMD_REPLY_ECHO;
     size_t n = strlen(line);
     size_t a = n < EVT_NAME_LEN - 1 ? n : EVT_NAME_LEN - 1;
-    memcpy(e.name, line, a);
+    (void)memcpy(e.name, line, a);
     e.name[a] = '\0';
-    txt_copy(e.text, sizeof e.text, line + a);
+    (void)txt_copy(e.text, sizeof e.text, line + a);
     e.has_value = n > a + (EVT_TEXT_LEN - 1) ? 1 : 0;   /* 1: cut short */
     (void)evt_post(&e);
 }

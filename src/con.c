@@ -27,8 +27,8 @@ static void emit(con_t *c, const char *line)
 static void emit_at(con_t *c, uint32_t gmt, const char *prefix, const char *text)
 {
     char g[16], line[256];   /* the time, a blank, up to 239 characters */
-    simtime_fmt_gmt(gmt, g, sizeof g);
-    snprintf(line, sizeof line, "%s %s%s", g, prefix, text);
+    (void)simtime_fmt_gmt(gmt, g, sizeof g);
+    (void)snprintf(line, sizeof line, "%s %s%s", g, prefix, text);
     emit(c, line);
 }
 
@@ -46,7 +46,7 @@ static void emit_now(con_t *c, const char *prefix, const char *text)
 static void notice_at(con_t *c, uint32_t gmt, const char *text)
 {
     if (screen_mode(c)) {
-        txt_copy(c->reply, sizeof c->reply, text);
+        (void)txt_copy(c->reply, sizeof c->reply, text);
         c->input_dirty = true;
     } else {
         emit_at(c, gmt, "", text);
@@ -71,9 +71,9 @@ static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
     alert_t removed;
     int r = alert_list_add(&c->alerts, a, &removed);
     char value[ALERT_DETAIL_LEN + 40];
-    snprintf(value, sizeof value, "%s%s", a->detail,
-             r == ALERT_DROPPED ? (a->detail[0] ? " [not listed: list full]"
-                                                : "[not listed: list full]") : "");
+    (void)snprintf(value, sizeof value, "%s%s", a->detail,
+                   r == ALERT_DROPPED ? (a->detail[0] ? " [not listed: list full]"
+                                                      : "[not listed: list full]") : "");
     int rc = dx_record(&c->dx, DX_EV_ALERT, a->gmt_ms, a->frame, alert_text(a->id), value);
     if (rc == 0 && r == ALERT_REPLACED) {
         /* removed by the replacement: at the time of the alert that replaced it */
@@ -96,10 +96,10 @@ static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
 void con_raise(con_t *c, alert_id_t id, const char *detail, uint64_t now_ns)
 {
     alert_t a;
-    memset(&a, 0, sizeof a);
+    (void)memset(&a, 0, sizeof a);
     a.id = id;
     simtime_now(&a.frame, &a.gmt_ms);
-    txt_copy(a.detail, sizeof a.detail, detail);
+    (void)txt_copy(a.detail, sizeof a.detail, detail);
     add_alert(c, &a, now_ns);
     raise_dx_failures(c);
 }
@@ -117,8 +117,8 @@ static void next_alert(con_t *c)
     c->alerts_dirty = true;
     if (!screen_mode(c)) {
         char text[128];
-        snprintf(text, sizeof text, "ESC: %s removed, %u pending", alert_text(removed.id),
-                 (unsigned)alert_list_pending(&c->alerts));
+        (void)snprintf(text, sizeof text, "ESC: %s removed, %u pending", alert_text(removed.id),
+                       (unsigned)alert_list_pending(&c->alerts));
         emit_now(c, "", text);
     }
     if (rc != 0) {
@@ -136,11 +136,11 @@ static void dx_failed(con_t *c, int rc, uint64_t now_ns)
 {
     const dx_writer_t *w = &c->dx;
     alert_t *a = &c->dx_alert;
-    memset(a, 0, sizeof *a);
+    (void)memset(a, 0, sizeof *a);
     bool open = w->err_op != NULL && strcmp(w->err_op, "open") == 0;
     a->id = open ? ALERT_UNABLE_TO_OPEN_DX : ALERT_DX_WRITE_ERROR;
     simtime_now(&a->frame, &a->gmt_ms);
-    snprintf(a->detail, sizeof a->detail, "%s: %s", w->name, dx_strerror(rc));
+    (void)snprintf(a->detail, sizeof a->detail, "%s: %s", w->name, dx_strerror(rc));
     c->dx_alert_ns = now_ns;
     c->dx_alert_pending = true;
 }
@@ -185,7 +185,7 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
             dx_failed(c, rc, now_ns);
             return;
         }
-        snprintf(text, sizeof text, "DX ON %s", c->dx.name);
+        (void)snprintf(text, sizeof text, "DX ON %s", c->dx.name);
         notice_at(c, e->gmt_ms, text);
     } else if (e->code == EVT_DX_OFF) {
         bool was_on = c->dx.state == DX_STATE_ON;
@@ -196,10 +196,10 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
         }
         if (was_on) {
             /* %.0f: exact below 2^53; newlib-nano has no %llu */
-            snprintf(text, sizeof text, "DX OFF %s (%.0f records)", c->dx.name,
-                     (double)c->dx.records);
+            (void)snprintf(text, sizeof text, "DX OFF %s (%.0f records)", c->dx.name,
+                           (double)c->dx.records);
         } else {
-            snprintf(text, sizeof text, "DX OFF");
+            (void)snprintf(text, sizeof text, "DX OFF");
         }
         notice_at(c, e->gmt_ms, text);
     } else { /* otherwise nothing to do */ }
@@ -211,10 +211,10 @@ static void reply(con_t *c, const evt_t *e)
 {
     if (e->code == CMD_REPLY_ECHO) {
         char line[CMD_LINE_MAX + 8];
-        snprintf(line, sizeof line, "%s%s%s", e->name, e->text, e->has_value ? "..." : "");
+        (void)snprintf(line, sizeof line, "%s%s%s", e->name, e->text, e->has_value ? "..." : "");
         if (screen_mode(c)) {
             char text[CON_COLS * 2];
-            snprintf(text, sizeof text, "script> %s", line);
+            (void)snprintf(text, sizeof text, "script> %s", line);
             notice_at(c, e->gmt_ms, text);
         } else {
             emit_at(c, e->gmt_ms, "> ", line);
@@ -234,7 +234,7 @@ void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
     switch (e->kind) {
     case EVT_ALERT: {
         alert_t a;
-        memset(&a, 0, sizeof a);
+        (void)memset(&a, 0, sizeof a);
         a.id = e->code < ALERT_COUNT ? (alert_id_t)e->code : ALERT_INVALID_ENTRY;
         a.gmt_ms = e->gmt_ms;
         a.frame = e->frame;
@@ -333,7 +333,7 @@ int con_submit(con_t *c, const char *line)
     }
     int rc = ins_submit_line(line);
     if (rc == -ENOSPC && c->cfg.input_waits) {
-        txt_copy(c->held, sizeof c->held, line);   /* retried by con_poll_input */
+        (void)txt_copy(c->held, sizeof c->held, line);   /* retried by con_poll_input */
         c->have_held = true;
         return 0;
     }
@@ -422,21 +422,21 @@ static void stopped_page(const con_t *c, char rows[CON_STATUS_ROWS][CON_COLS + 1
     uint32_t gmt;
     simtime_now(&frame, &gmt);
     char g[16];
-    simtime_fmt_gmt(gmt, g, sizeof g);
+    (void)simtime_fmt_gmt(gmt, g, sizeof g);
     char r[CON_STATUS_ROWS][CON_COLS * 2];
-    memset(r, 0, sizeof r);
-    snprintf(r[0], sizeof r[0], "GMT %s   SIMULATION STOPPED", g);
-    snprintf(r[2], sizeof r[2], "%s", c->stop_why);
-    snprintf(r[4], sizeof r[4], "The frames do not run: no motion, nothing is sent on the link.");
-    snprintf(r[5], sizeof r[5], "The failed tests are in the alert display: ESC shows the next.");
-    snprintf(r[6], sizeof r[6], "Commands are refused; QUIT ends the program.");
-    snprintf(r[7], sizeof r[7], "%s", c->stop_hint);
+    (void)memset(r, 0, sizeof r);
+    (void)snprintf(r[0], sizeof r[0], "GMT %s   SIMULATION STOPPED", g);
+    (void)snprintf(r[2], sizeof r[2], "%s", c->stop_why);
+    (void)snprintf(r[4], sizeof r[4], "The frames do not run: no motion, nothing is sent on the link.");
+    (void)snprintf(r[5], sizeof r[5], "The failed tests are in the alert display: ESC shows the next.");
+    (void)snprintf(r[6], sizeof r[6], "Commands are refused; QUIT ends the program.");
+    (void)snprintf(r[7], sizeof r[7], "%s", c->stop_hint);
     if (c->have_snap) {
-        snprintf(r[9], sizeof r[9], "STATUS 0x%04X  BIT_WORD 0x%04X", (unsigned)c->snap.status,
-                 (unsigned)c->snap.bit_word);
+        (void)snprintf(r[9], sizeof r[9], "STATUS 0x%04X  BIT_WORD 0x%04X", (unsigned)c->snap.status,
+                       (unsigned)c->snap.bit_word);
     }
     for (int i = 0; i < CON_STATUS_ROWS; i++) {
-        txt_copy(rows[i], CON_COLS + 1, r[i]);
+        (void)txt_copy(rows[i], CON_COLS + 1, r[i]);
     }
 }
 
@@ -495,13 +495,13 @@ static void render(con_t *c)
     }
     char help[CON_COLS + 40];
     if (c->stopped) {
-        snprintf(help, sizeof help, "ESC next alert | QUIT ends the program   (simulation stopped)");
+        (void)snprintf(help, sizeof help, "ESC next alert | QUIT ends the program   (simulation stopped)");
     } else {
-        snprintf(help, sizeof help,
-             "ESC next alert | SHOW ALL, SHOW LINK, RESUME | QUIT   lost: ev %u ln %u tr %u",
-             c->have_snap ? (unsigned)c->snap.events_dropped : 0u,
-             c->have_snap ? (unsigned)c->snap.cmd_dropped : 0u,
-             c->have_snap ? (unsigned)c->snap.trace_dropped : 0u);
+        (void)snprintf(help, sizeof help,
+                   "ESC next alert | SHOW ALL, SHOW LINK, RESUME | QUIT   lost: ev %u ln %u tr %u",
+                   c->have_snap ? (unsigned)c->snap.events_dropped : 0u,
+                   c->have_snap ? (unsigned)c->snap.cmd_dropped : 0u,
+                   c->have_snap ? (unsigned)c->snap.trace_dropped : 0u);
     }
     con_screen_put(s, CON_HELP_ROW, help);
     s->cur_row = CON_INPUT_ROW;
@@ -569,7 +569,7 @@ void con_step(con_t *c, uint64_t now_ns)
 
 int con_init(con_t *c, const con_cfg_t *cfg)
 {
-    memset(c, 0, sizeof *c);
+    (void)memset(c, 0, sizeof *c);
     c->cfg = *cfg;
     c->port = cfg->port;
     alert_list_init(&c->alerts, ALERT_LIST_MIN);
@@ -618,9 +618,9 @@ void con_set_stopped(con_t *c, const char *why, const char *hint)
     c->status_dirty = true;
     if (!screen_mode(c)) {
         char text[CON_COLS * 3];
-        snprintf(text, sizeof text,
-                 "SIMULATION STOPPED: %s. Commands are refused; QUIT ends the program.%s%s",
-                 c->stop_why, c->stop_hint[0] != '\0' ? " " : "", c->stop_hint);
+        (void)snprintf(text, sizeof text,
+                       "SIMULATION STOPPED: %s. Commands are refused; QUIT ends the program.%s%s",
+                       c->stop_why, c->stop_hint[0] != '\0' ? " " : "", c->stop_hint);
         emit_now(c, "", text);
     }
 }

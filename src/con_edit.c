@@ -29,7 +29,7 @@ int con_edit_byte_key(bool *last_cr, uint8_t c)
 
 void con_edit_init(con_edit_t *e)
 {
-    memset(e, 0, sizeof *e);
+    (void)memset(e, 0, sizeof *e);
 }
 
 static void set_line(con_edit_t *e, const char *s)
@@ -50,7 +50,7 @@ static void remember(con_edit_t *e)
         memmove(e->hist[0], e->hist[1], sizeof e->hist[0] * (CON_HISTORY - 1));
         e->nhist--;
     }
-    txt_copy(e->hist[e->nhist++], sizeof e->hist[0], e->line);
+    (void)txt_copy(e->hist[e->nhist++], sizeof e->hist[0], e->line);
 }
 
 /* A printable character at the cursor. */
@@ -92,7 +92,7 @@ static int history_key(con_edit_t *e, int key)
 /* Enter: the line out, into the history, a fresh line. */
 static int submit_key(con_edit_t *e, char *out, size_t cap, bool *overflowed)
 {
-    txt_copy(out, cap, e->line);
+    (void)txt_copy(out, cap, e->line);
     if (overflowed != NULL) {
         *overflowed = e->overflow;
     }

@@ -33,7 +33,7 @@ static void fill_row(char *dst, const char *text)
 
 void con_screen_init(con_screen_t *s)
 {
-    memset(s, 0, sizeof *s);
+    (void)memset(s, 0, sizeof *s);
     for (int r = 0; r < CON_ROWS; r++) {
         fill_row(s->row[r], "");
     }
@@ -50,7 +50,7 @@ void con_screen_put(con_screen_t *s, int r, const char *text)
     char tmp[CON_COLS + 1];
     fill_row(tmp, text);
     if (memcmp(tmp, s->row[r], CON_COLS) != 0) {
-        memcpy(s->row[r], tmp, sizeof tmp);
+        (void)memcpy(s->row[r], tmp, sizeof tmp);
         s->dirty |= (uint32_t)1u << r;
     }
 }
@@ -63,9 +63,9 @@ void con_screen_size(con_screen_t *s, int rows, int cols)
     }
     s->small = small;
     if (small) {
-        snprintf(s->small_msg, sizeof s->small_msg,
-                 "Terminal too small: the console needs 80 x 24, this one is %d x %d. "
-                 "Enlarge it.", cols, rows);
+        (void)snprintf(s->small_msg, sizeof s->small_msg,
+                       "Terminal too small: the console needs 80 x 24, this one is %d x %d. "
+                       "Enlarge it.", cols, rows);
     }
 }
 
@@ -80,7 +80,7 @@ void con_fmt_latlon(char *out, size_t cap, double deg, bool is_lat)
     long long whole_min = (long long)(tenk / 10000.0);
     int d = (int)(whole_min / 60);
     double m = (tenk - (double)(d * 60) * 10000.0) / 10000.0;
-    snprintf(out, cap, is_lat ? "%c %02d %07.4f'" : "%c %03d %07.4f'", hemi, d, m);
+    (void)snprintf(out, cap, is_lat ? "%c %02d %07.4f'" : "%c %03d %07.4f'", hemi, d, m);
 }
 
 double con_param_value(const ins_snapshot_t *s, param_id_t id)
@@ -101,43 +101,43 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
 {
     const motion_state_t *m = &s->motion;
     char gmt[16], tgr[16], lat[24], lon[24];
-    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
-    simtime_fmt_gmt(s->tgr_ms, tgr, sizeof tgr);
+    (void)simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
+    (void)simtime_fmt_gmt(s->tgr_ms, tgr, sizeof tgr);
     con_fmt_latlon(lat, sizeof lat, m->lat_rad * RAD2DEG, true);
     con_fmt_latlon(lon, sizeof lon, m->lon_rad * RAD2DEG, false);
     char r[CON_STATUS_ROWS][128];
-    memset(r, 0, sizeof r);
-    snprintf(r[0], sizeof r[0], "GMT %s   TGR %s   SIM %11.3f s   SEA STATE %d",
-             gmt, tgr, s->t_s, s->sea_state);
-    snprintf(r[1], sizeof r[1], "LATITUDE  %s     LONGITUDE  %s", lat, lon);
-    snprintf(r[2], sizeof r[2], "HEADING %8.3f deg     COURSE %8.3f deg     SPEED %7.3f kt",
-             m->heading_deg, m->course_deg, m->speed_kt);
+    (void)memset(r, 0, sizeof r);
+    (void)snprintf(r[0], sizeof r[0], "GMT %s   TGR %s   SIM %11.3f s   SEA STATE %d",
+                   gmt, tgr, s->t_s, s->sea_state);
+    (void)snprintf(r[1], sizeof r[1], "LATITUDE  %s     LONGITUDE  %s", lat, lon);
+    (void)snprintf(r[2], sizeof r[2], "HEADING %8.3f deg     COURSE %8.3f deg     SPEED %7.3f kt",
+                   m->heading_deg, m->course_deg, m->speed_kt);
     if (m->turning) {
-        snprintf(r[3], sizeof r[3], "TURN    TO %s AT %.3f deg/s UNTIL COURSE %.3f",
-                 m->turn_dir < 0 ? "PORT" : "STARBOARD", m->turn_rate_dps, m->turn_to_deg);
+        (void)snprintf(r[3], sizeof r[3], "TURN    TO %s AT %.3f deg/s UNTIL COURSE %.3f",
+                       m->turn_dir < 0 ? "PORT" : "STARBOARD", m->turn_rate_dps, m->turn_to_deg);
     } else {
-        snprintf(r[3], sizeof r[3], "TURN    none");
+        (void)snprintf(r[3], sizeof r[3], "TURN    none");
     }
     if (m->speed_changing) {
         double left = m->spd_t0_s + m->spd_dur_s - s->t_s;
-        snprintf(r[4], sizeof r[4], "SPEED CHANGE  %s TO %.3f kt, %.1f s to go",
-                 m->spd_to_kt >= m->spd_from_kt ? "INCREASE" : "DECREASE", m->spd_to_kt,
-                 left > 0 ? left : 0.0);
+        (void)snprintf(r[4], sizeof r[4], "SPEED CHANGE  %s TO %.3f kt, %.1f s to go",
+                       m->spd_to_kt >= m->spd_from_kt ? "INCREASE" : "DECREASE", m->spd_to_kt,
+                       left > 0 ? left : 0.0);
     } else {
-        snprintf(r[4], sizeof r[4], "SPEED CHANGE  none");
+        (void)snprintf(r[4], sizeof r[4], "SPEED CHANGE  none");
     }
-    snprintf(r[5], sizeof r[5], "ROLL  %+9.3f deg    ROLL RATE    %+9.4f deg/s    V_N %+9.3f ft/s",
-             m->roll_deg, m->roll_rate_dps, m->vel_n_fps);
-    snprintf(r[6], sizeof r[6], "PITCH %+9.3f deg    PITCH RATE   %+9.4f deg/s    V_E %+9.3f ft/s",
-             m->pitch_deg, m->pitch_rate_dps, m->vel_e_fps);
-    snprintf(r[7], sizeof r[7], "YAW   %+9.3f deg    HEADING RATE %+9.4f deg/s    V_Z %+9.3f ft/s",
-             m->yaw_deg, m->heading_rate_dps, m->vel_z_fps);
-    snprintf(r[8], sizeof r[8], "VEL INTEGRAL  N %+13.3f ft    E %+13.3f ft", m->vi_n_ft, m->vi_e_ft);
-    snprintf(r[9], sizeof r[9], "SURGE %+8.3f ft      SWAY %+8.3f ft      HEAVE %+8.3f ft",
-             m->surge_ft, m->sway_ft, m->heave_ft);
+    (void)snprintf(r[5], sizeof r[5], "ROLL  %+9.3f deg    ROLL RATE    %+9.4f deg/s    V_N %+9.3f ft/s",
+                   m->roll_deg, m->roll_rate_dps, m->vel_n_fps);
+    (void)snprintf(r[6], sizeof r[6], "PITCH %+9.3f deg    PITCH RATE   %+9.4f deg/s    V_E %+9.3f ft/s",
+                   m->pitch_deg, m->pitch_rate_dps, m->vel_e_fps);
+    (void)snprintf(r[7], sizeof r[7], "YAW   %+9.3f deg    HEADING RATE %+9.4f deg/s    V_Z %+9.3f ft/s",
+                   m->yaw_deg, m->heading_rate_dps, m->vel_z_fps);
+    (void)snprintf(r[8], sizeof r[8], "VEL INTEGRAL  N %+13.3f ft    E %+13.3f ft", m->vi_n_ft, m->vi_e_ft);
+    (void)snprintf(r[9], sizeof r[9], "SURGE %+8.3f ft      SWAY %+8.3f ft      HEAVE %+8.3f ft",
+                   m->surge_ft, m->sway_ft, m->heave_ft);
     char faults[24], staged[48];
     if (s->fault_active == 0) {
-        snprintf(faults, sizeof faults, "none");
+        (void)snprintf(faults, sizeof faults, "none");
     } else {
         int n = 0;
         for (int i = 0; i < MSG_F_COUNT; i++) {
@@ -146,15 +146,15 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
         snprintf(faults, sizeof faults, "%d field%s held", n, n == 1 ? "" : "s");
     }
     if (s->staged_params == 0 && s->staged_faults == 0) {
-        snprintf(staged, sizeof staged, "none");
+        (void)snprintf(staged, sizeof staged, "none");
     } else {
-        snprintf(staged, sizeof staged, "%u SET %u FAULT",
-                 (unsigned)s->staged_params, (unsigned)s->staged_faults);
+        (void)snprintf(staged, sizeof staged, "%u SET %u FAULT",
+                       (unsigned)s->staged_params, (unsigned)s->staged_faults);
     }
-    snprintf(r[10], sizeof r[10], "STATUS 0x%04X  BIT_WORD 0x%04X  FAULTS %s  STAGED %s",
-             (unsigned)s->status, (unsigned)s->bit_word, faults, staged);
+    (void)snprintf(r[10], sizeof r[10], "STATUS 0x%04X  BIT_WORD 0x%04X  FAULTS %s  STAGED %s",
+                   (unsigned)s->status, (unsigned)s->bit_word, faults, staged);
     if (s->staged_params != 0 || s->staged_faults != 0) {
-        snprintf(r[11], sizeof r[11], "staged changes wait for ENTER (CANCEL discards them)");
+        (void)snprintf(r[11], sizeof r[11], "staged changes wait for ENTER (CANCEL discards them)");
     } else {
         r[11][0] = '\0';
     }
@@ -177,16 +177,16 @@ static void put_cell(char r[][CON_COLS + 1], int row, int col, const char *cell)
 void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s)
 {
     char r[CON_STATUS_ROWS][CON_COLS + 1];
-    memset(r, 0, sizeof r);
-    snprintf(r[0], sizeof r[0], "ALL PARAMETERS (periodic display suspended: RESUME restores it)");
+    (void)memset(r, 0, sizeof r);
+    (void)snprintf(r[0], sizeof r[0], "ALL PARAMETERS (periodic display suspended: RESUME restores it)");
     /* 28 parameters in three columns of 26 characters, rows 1..10: the
      * longest name has 11 characters, the longest unit ("RAD/S") 5, and a
      * blank stays between the columns */
     for (int i = 0; i < PARAM_COUNT; i++) {
         const param_info_t *pi = param_info((param_id_t)i);
         char cell[40];
-        snprintf(cell, sizeof cell, "%-11s%8.4g %-5s", pi->name,
-                 con_param_value(s, (param_id_t)i), pi->unit);
+        (void)snprintf(cell, sizeof cell, "%-11s%8.4g %-5s", pi->name,
+                       con_param_value(s, (param_id_t)i), pi->unit);
         put_cell(r, 1 + i % 10, (i / 10) * 26, cell);
     }
     for (int i = 0; i < CON_STATUS_ROWS; i++) {
@@ -197,15 +197,15 @@ void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapsh
 void con_fmt_show_link(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s)
 {
     char r[CON_STATUS_ROWS][CON_COLS + 1];
-    memset(r, 0, sizeof r);
-    snprintf(r[0], sizeof r[0], "LINK %s, OUTPUT 0x%04X (display suspended: RESUME restores it)",
-             proto_link_name(s->link), (unsigned)s->data_id);
+    (void)memset(r, 0, sizeof r);
+    (void)snprintf(r[0], sizeof r[0], "LINK %s, OUTPUT 0x%04X (display suspended: RESUME restores it)",
+                   proto_link_name(s->link), (unsigned)s->data_id);
     linkstat_t st[LINKSTAT_COUNT];
     linkstat_list(&s->proto, &s->pio, st);
     /* 32 counters in three columns of 26 characters, rows 1..11 */
     for (int i = 0; i < LINKSTAT_COUNT; i++) {
         char cell[40];
-        snprintf(cell, sizeof cell, "%-16s%9" PRIu32, st[i].name, st[i].value);
+        (void)snprintf(cell, sizeof cell, "%-16s%9" PRIu32, st[i].name, st[i].value);
         put_cell(r, 1 + i % 11, (i / 11) * 26, cell);
     }
     for (int i = 0; i < CON_STATUS_ROWS; i++) {
@@ -233,15 +233,15 @@ void con_fmt_alert(char rows[2][CON_COLS + 1], const alert_list_t *l)
     char r0[128], r1[128];
     uint32_t pending = alert_list_pending(l);
     if (a == NULL) {
-        snprintf(r0, sizeof r0, "no alert");
+        (void)snprintf(r0, sizeof r0, "no alert");
         r1[0] = '\0';
     } else {
         char gmt[16];
-        simtime_fmt_gmt(a->gmt_ms, gmt, sizeof gmt);
+        (void)simtime_fmt_gmt(a->gmt_ms, gmt, sizeof gmt);
         char pend[24];
-        snprintf(pend, sizeof pend, "%u PENDING", (unsigned)pending);
-        snprintf(r0, sizeof r0, "%s  %-50.50s %13s", gmt, alert_text(a->id), pend);
-        snprintf(r1, sizeof r1, "  %s", a->detail);
+        (void)snprintf(pend, sizeof pend, "%u PENDING", (unsigned)pending);
+        (void)snprintf(r0, sizeof r0, "%s  %-50.50s %13s", gmt, alert_text(a->id), pend);
+        (void)snprintf(r1, sizeof r1, "  %s", a->detail);
     }
     fill_row(rows[0], r0);
     fill_row(rows[1], r1);
@@ -263,50 +263,50 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
                      bool have_snap, const dx_writer_t *dx, const char *link_desc)
 {
     char r[4][160];
-    memset(r, 0, sizeof r);
+    (void)memset(r, 0, sizeof r);
     if (dx == NULL) {
         snprintf(r[0], sizeof r[0], "DX %s", have_snap && s->dx == CMD_DX_ON ? "ON" : "OFF");
     } else if (dx->state == DX_STATE_ON) {
         /* counts as %.0f: exact below 2^53; newlib-nano has no %llu */
-        snprintf(r[0], sizeof r[0], "DX ON     file %s   %.0f records", dx->name,
-                 (double)(dx->records + dx->buf_records));
+        (void)snprintf(r[0], sizeof r[0], "DX ON     file %s   %.0f records", dx->name,
+                       (double)(dx->records + dx->buf_records));
     } else if (dx->state == DX_STATE_ERROR) {
-        snprintf(r[0], sizeof r[0], "DX ERROR  file %s: %s failed: %s (DX ON retries)",
-                 dx->name, dx->err_op != NULL ? dx->err_op : "?", strerror(-dx->err));
+        (void)snprintf(r[0], sizeof r[0], "DX ERROR  file %s: %s failed: %s (DX ON retries)",
+                       dx->name, dx->err_op != NULL ? dx->err_op : "?", strerror(-dx->err));
     } else if (dx->name[0] != '\0') {
-        snprintf(r[0], sizeof r[0], "DX OFF    last file %s, %.0f records", dx->name,
-                 (double)dx->records);
+        (void)snprintf(r[0], sizeof r[0], "DX OFF    last file %s, %.0f records", dx->name,
+                       (double)dx->records);
     } else {
-        snprintf(r[0], sizeof r[0], "DX OFF");
+        (void)snprintf(r[0], sizeof r[0], "DX OFF");
     }
     (void)link_desc;     /* named on the label row (con_fmt_dx_label) */
     if (!have_snap) {
-        snprintf(r[1], sizeof r[1], "LINK ?");
+        (void)snprintf(r[1], sizeof r[1], "LINK ?");
     } else {
         const proto_counters_t *p = &s->proto;
-        snprintf(r[1], sizeof r[1],
-                 "LINK %-8s  OUTPUT %s (0x%04X)   ATTN RX 1:%" PRIu32 " 2:%" PRIu32
-                 " 4:%" PRIu32 "  TX 1:%" PRIu32,
-                 proto_link_name(s->link), selection_name(s->data_id), (unsigned)s->data_id,
-                 p->attn1_received, p->attn2_received, p->attn4_received, p->attn1_sent);
-        snprintf(r[2], sizeof r[2],
-                 "SENT att %" PRIu32 " nav %" PRIu32 " t&s %" PRIu32 " test %" PRIu32
-                 "  RECEIVED test %" PRIu32 " select %" PRIu32 "  NAK rx %" PRIu32
-                 " tx %" PRIu32,
-                 p->msgs_sent[MSG_TYPE_ATTITUDE], p->msgs_sent[MSG_TYPE_NAV],
-                 p->msgs_sent[MSG_TYPE_TIME_STATUS], p->msgs_sent[MSG_TYPE_TEST],
-                 p->msgs_received[MSG_TYPE_TEST], p->msgs_received[MSG_TYPE_SELECT],
-                 p->naks_received, p->naks_sent);
+        (void)snprintf(r[1], sizeof r[1],
+                       "LINK %-8s  OUTPUT %s (0x%04X)   ATTN RX 1:%" PRIu32 " 2:%" PRIu32
+                       " 4:%" PRIu32 "  TX 1:%" PRIu32,
+                       proto_link_name(s->link), selection_name(s->data_id), (unsigned)s->data_id,
+                       p->attn1_received, p->attn2_received, p->attn4_received, p->attn1_sent);
+        (void)snprintf(r[2], sizeof r[2],
+                       "SENT att %" PRIu32 " nav %" PRIu32 " t&s %" PRIu32 " test %" PRIu32
+                       "  RECEIVED test %" PRIu32 " select %" PRIu32 "  NAK rx %" PRIu32
+                       " tx %" PRIu32,
+                       p->msgs_sent[MSG_TYPE_ATTITUDE], p->msgs_sent[MSG_TYPE_NAV],
+                       p->msgs_sent[MSG_TYPE_TIME_STATUS], p->msgs_sent[MSG_TYPE_TEST],
+                       p->msgs_received[MSG_TYPE_TEST], p->msgs_received[MSG_TYPE_SELECT],
+                       p->naks_received, p->naks_sent);
         /* every anomaly, compactly (SHOW LINK names them in full); the word
          * driver counts the bytes resynchronisation discarded */
         uint32_t link_err = s->pio.link_errors > p->link_errors ? s->pio.link_errors
                                                                 : p->link_errors;
-        snprintf(r[3], sizeof r[3],
-                 "RETX %" PRIu32 " DROP %" PRIu32 " TMO %" PRIu32 " ABRT %" PRIu32
-                 " REPL %" PRIu32 "  ERR link %" PRIu32 " proto %" PRIu32 " stray %" PRIu32
-                 " >32 %" PRIu32 " ign %" PRIu32,
-                 p->retransmissions, p->drops, p->timeouts, p->aborted, p->replaced,
-                 link_err, p->protocol_errors, p->stray_data, p->excess_words, p->ignored);
+        (void)snprintf(r[3], sizeof r[3],
+                       "RETX %" PRIu32 " DROP %" PRIu32 " TMO %" PRIu32 " ABRT %" PRIu32
+                       " REPL %" PRIu32 "  ERR link %" PRIu32 " proto %" PRIu32 " stray %" PRIu32
+                       " >32 %" PRIu32 " ign %" PRIu32,
+                       p->retransmissions, p->drops, p->timeouts, p->aborted, p->replaced,
+                       link_err, p->protocol_errors, p->stray_data, p->excess_words, p->ignored);
     }
     for (int i = 0; i < 4; i++) {
         fill_row(rows[i], r[i]);
@@ -351,20 +351,20 @@ void con_fmt_alert_detail(char *out, size_t cap, const evt_t *e)
 void con_fmt_alert_line(char *out, size_t cap, const alert_t *a)
 {
     char gmt[16];
-    simtime_fmt_gmt(a->gmt_ms, gmt, sizeof gmt);
+    (void)simtime_fmt_gmt(a->gmt_ms, gmt, sizeof gmt);
     if (a->detail[0] != '\0') {
-        snprintf(out, cap, "%s ALERT %s: %s", gmt, alert_text(a->id), a->detail);
+        (void)snprintf(out, cap, "%s ALERT %s: %s", gmt, alert_text(a->id), a->detail);
     } else {
-        snprintf(out, cap, "%s ALERT %s", gmt, alert_text(a->id));
+        (void)snprintf(out, cap, "%s ALERT %s", gmt, alert_text(a->id));
     }
 }
 
 void con_fmt_reply(char *out, size_t cap, const evt_t *e)
 {
     if (e->has_value != 0u) {
-        snprintf(out, cap, "%s = %.10g%s%s", e->name, e->value, e->text[0] ? " " : "", e->text);
+        (void)snprintf(out, cap, "%s = %.10g%s%s", e->name, e->value, e->text[0] ? " " : "", e->text);
     } else {
-        snprintf(out, cap, "%s%s%s", e->name, e->text[0] ? " " : "", e->text);
+        (void)snprintf(out, cap, "%s%s%s", e->name, e->text[0] ? " " : "", e->text);
     }
 }
 
@@ -372,16 +372,16 @@ void con_fmt_status_line(char *out, size_t cap, const ins_snapshot_t *s,
                          const dx_writer_t *dx)
 {
     char gmt[16];
-    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
+    (void)simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     const motion_state_t *m = &s->motion;
     const char *dxs = dx != NULL ? dx_state_name(dx->state)
                                  : (s->dx == CMD_DX_ON ? "ON" : "OFF");
-    snprintf(out, cap,
-             "%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
-             "lat %.5f lon %.5f link %s dx %s status 0x%04X",
-             gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
-             m->pitch_deg, m->lat_rad * RAD2DEG, m->lon_rad * RAD2DEG,
-             proto_link_name(s->link), dxs, (unsigned)s->status);
+    (void)snprintf(out, cap,
+                   "%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
+                   "lat %.5f lon %.5f link %s dx %s status 0x%04X",
+                   gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
+                   m->pitch_deg, m->lat_rad * RAD2DEG, m->lon_rad * RAD2DEG,
+                   proto_link_name(s->link), dxs, (unsigned)s->status);
 }
 
 void con_fmt_link_counters(char *out, size_t cap, const proto_counters_t *p,

@@ -130,7 +130,7 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
               uint64_t frame, const char *name, const char *value)
 {
     char gmt[16];
-    simtime_fmt_gmt(gmt_ms, gmt, sizeof gmt);
+    (void)simtime_fmt_gmt(gmt_ms, gmt, sizeof gmt);
     /* simulation time of the frame, to the millisecond */
     uint64_t t_ms = (simtime_us(frame) + 500u) / 1000u;
     /* whole seconds as %.0f: exact below 2^53, and newlib-nano (the
@@ -157,9 +157,9 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
 void dx_event_value(const evt_t *e, char *out, size_t cap)
 {
     if (e->has_value != 0u) {
-        snprintf(out, cap, "%.10g", e->value);
+        (void)snprintf(out, cap, "%.10g", e->value);
     } else {
-        txt_copy(out, cap, e->text);
+        (void)txt_copy(out, cap, e->text);
     }
 }
 
@@ -167,12 +167,12 @@ void dx_event_value(const evt_t *e, char *out, size_t cap)
 
 void dx_init(dx_writer_t *w, const dx_sink_t *sink, const char *dataset_name)
 {
-    memset(w, 0, sizeof *w);
+    (void)memset(w, 0, sizeof *w);
     if (sink != NULL) {
         w->sink = *sink;
     }
     if (dataset_name != NULL) {
-        txt_copy(w->dataset_name, sizeof w->dataset_name, dataset_name);
+        (void)txt_copy(w->dataset_name, sizeof w->dataset_name, dataset_name);
     }
 }
 
@@ -218,7 +218,7 @@ static int append(dx_writer_t *w, const char *line, size_t len, bool is_record)
             return rc;
         }
     }
-    memcpy(w->buf + w->n, line, len);
+    (void)memcpy(w->buf + w->n, line, len);
     w->n += len;
     if (is_record) {
         w->buf_records++;
@@ -262,7 +262,7 @@ int dx_start(dx_writer_t *w, uint32_t session, const char *name)
     w->buf_records = 0;
     w->err = 0;
     w->err_op = NULL;
-    txt_copy(w->name, sizeof w->name, name);
+    (void)txt_copy(w->name, sizeof w->name, name);
     char checked[DX_NAME_MAX + 1];
     if (dx_name_check(name, checked, sizeof checked) != 0) {
         w->state = DX_STATE_OFF;
@@ -336,7 +336,7 @@ int dx_note_lost(dx_writer_t *w, uint32_t total, uint32_t gmt_ms, uint64_t frame
         return 0;
     }
     char value[64];
-    snprintf(value, sizeof value, "%u events lost (event queue full)", (unsigned)fresh);
+    (void)snprintf(value, sizeof value, "%u events lost (event queue full)", (unsigned)fresh);
     int rc = dx_record(w, DX_EV_ALERT, gmt_ms, frame, "DX Records Lost", value);
     if (rc == 0) {
         w->evt_lost_seen = total;

@@ -24,7 +24,7 @@
 #include "proto.h"
 #include "txt.h"
 
-#define US_PER_S 1000000ull
+#define US_PER_S 1000000ULL
 #define PRECOND_WAIT_US (10u * US_PER_S)   /* the link back after a case */
 #define RESTART_WAIT_US (10u * US_PER_S)   /* the EC starts over after a drop */
 #define RETRY_WAIT_US (5u * US_PER_S)      /* the EC tries again after no answer */
@@ -172,7 +172,7 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
         int i = ectest_find(p, len);
         if (i < 0) {
             size_t k = len < cap - 1 ? len : cap - 1;
-            memcpy(bad, p, k);
+            (void)memcpy(bad, p, k);
             bad[k] = '\0';
             *mask = 0;
             return ECTEST_E_NAME;
@@ -207,7 +207,7 @@ static void sb_s(ect_sb_t *b, const char *s)
 static void sb_u(ect_sb_t *b, uint64_t v)
 {
     char t[24];
-    txt_fmt_uint(t, sizeof t, v);
+    (void)txt_fmt_uint(t, sizeof t, v);
     sb_s(b, t);
 }
 
@@ -358,7 +358,7 @@ int ectest_start(const ectest_cfg_t *cfg)
     if (cfg == NULL || (cfg->cases & ((1u << C_COUNT) - 1u)) == 0 || cfg->period_s == 0) {
         return -EINVAL;     /* no case of the table, or no period */
     }
-    memset(&T, 0, sizeof T);
+    (void)memset(&T, 0, sizeof T);
     T.cfg = *cfg;
     T.cfg.cases &= (1u << C_COUNT) - 1u;
     T.active = true;
@@ -582,7 +582,7 @@ static void start_case(unsigned c, uint64_t t);
 static void arms_off(void)
 {
     proto_test_t t;
-    memset(&t, 0, sizeof t);
+    (void)memset(&t, 0, sizeof t);
     t.observe = true;
     proto_test_set(&t);
 }
@@ -598,7 +598,7 @@ static void next_case(uint64_t t)
         T.cur = C_COUNT;
         T.finished_all = true;
         proto_test_t off;
-        memset(&off, 0, sizeof off);
+        (void)memset(&off, 0, sizeof off);
         proto_test_set(&off);
         set_prompt(NULL);
         atomic_store_explicit(&s_done, true, memory_order_release);
@@ -612,7 +612,7 @@ static void verdict(ectest_verdict_t v, const char *why, uint64_t t)
     ectest_result_t *r = R();
     r->verdict = (uint8_t)v;
     r->t_end_us = rel(t);
-    txt_copy(r->message, sizeof r->message, why);
+    (void)txt_copy(r->message, sizeof r->message, why);
     /* the host's part: how long the INS itself was held up (conduct: in the
      * whole run) */
     uint64_t gap = T.cur == C_CONDUCT ? T.run_max_gap_us : T.S.max_gap_us;
@@ -1180,7 +1180,7 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
             return false;
         }
         proto_test_t a;
-        memset(&a, 0, sizeof a);
+        (void)memset(&a, 0, sizeof a);
         a.fault = f;
         arm(&a);
         phase(1, e->t);
@@ -1195,7 +1195,7 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
                     return false;
                 }
                 proto_test_t a;
-                memset(&a, 0, sizeof a);
+                (void)memset(&a, 0, sizeof a);
                 a.fault = f;
                 arm(&a);
                 return false;
@@ -1258,7 +1258,7 @@ static void c_resend(const ce_t *e)
     if (S->phase < 10) {
         if (faulted(e, PROTO_TF_BAD_LAST, PIO_EF_NAK)) {
             proto_test_t a;
-            memset(&a, 0, sizeof a);
+            (void)memset(&a, 0, sizeof a);
             a.deaf = PIO_EF_ACK;
             arm(&a);
             phase(10, e->t);
@@ -1299,7 +1299,7 @@ static void drop_link(const proto_test_t *extra, uint64_t t)
     if (extra != NULL) {
         a = *extra;
     } else {
-        memset(&a, 0, sizeof a);
+        (void)memset(&a, 0, sizeof a);
     }
     a.mute = true;
     arm(&a);
@@ -1318,7 +1318,7 @@ static void c_nak_test(const ce_t *e)
             return;
         }
         proto_test_t a;
-        memset(&a, 0, sizeof a);
+        (void)memset(&a, 0, sizeof a);
         a.fault = PROTO_TF_BAD_TEST;
         drop_link(&a, e->t);
         return;
@@ -1475,7 +1475,7 @@ static void c_ins_silent(const ce_t *e)
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
             proto_test_t a;
-            memset(&a, 0, sizeof a);
+            (void)memset(&a, 0, sizeof a);
             a.no_rtr = PIO_EF_SOTM;
             a.no_ack = PIO_EF_SOM;
             drop_link(&a, e->t);
@@ -1541,7 +1541,7 @@ static void c_attn1(const ce_t *e)
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
             proto_test_t a;
-            memset(&a, 0, sizeof a);
+            (void)memset(&a, 0, sizeof a);
             a.attn1 = PIO_EF_SOTM;
             drop_link(&a, e->t);
         }
@@ -1777,11 +1777,11 @@ static const case_fn_t k_fn[C_COUNT] = {
 static void start_case(unsigned c, uint64_t t)
 {
     T.cur = c;
-    memset(&T.S, 0, sizeof T.S);
+    (void)memset(&T.S, 0, sizeof T.S);
     T.S.t_begin = t;
     T.S.t_phase = t;
     ectest_result_t *r = &T.res[c];
-    memset(r, 0, sizeof *r);
+    (void)memset(r, 0, sizeof *r);
     r->t_start_us = c == C_CONDUCT ? 0 : rel(t);    /* conduct: the whole run */
     arms_off();
     if (c == C_ENABLE || !T.ever_enabled) {
@@ -1817,7 +1817,7 @@ static void on_tx(const proto_event_t *ev, uint64_t t)
     switch (ev->word) {
     case PIO_EF_SOM:
     case PIO_EF_SOTM:   /* the INS's output starts */
-        memset(&T.o, 0, sizeof T.o);
+        (void)memset(&T.o, 0, sizeof T.o);
         T.o.open = true;
         T.o.no = ++T.out_no;
         T.o.type = ev->type;
@@ -1861,7 +1861,7 @@ static void rx_start(uint16_t ef, bool withheld, uint64_t t)
         return;
     }
     in_end(XIN_ABANDONED, t);
-    memset(&T.i, 0, sizeof T.i);
+    (void)memset(&T.i, 0, sizeof T.i);
     T.i.st = XI_WAIT_RTR;
     T.i.no = ++T.in_no;
     T.i.ef = ef;
@@ -2064,13 +2064,13 @@ void ectest_abandon(void)
         }
         ectest_result_t *r = &T.res[c];
         if (c != T.cur) {
-            memset(r, 0, sizeof *r);
+            (void)memset(r, 0, sizeof *r);
         }
         r->verdict = ECTEST_ERROR;
         r->t_end_us = rel(T.now);
-        txt_copy(r->message, sizeof r->message,
-                 c == T.cur ? "the run stopped before the case ended"
-                                             : "not run: the run stopped before its turn");
+        (void)txt_copy(r->message, sizeof r->message,
+                       c == T.cur ? "the run stopped before the case ended"
+                                                   : "not run: the run stopped before its turn");
     }
     T.finished_all = true;
     atomic_store_explicit(&s_finished, C_COUNT, memory_order_release);

@@ -52,7 +52,7 @@ static int put_xml(ectest_sink_t sink, void *ctx, const char *s)
             }
             k = 0;
         }
-        memcpy(buf + k, rep, n);
+        (void)memcpy(buf + k, rep, n);
         k += n;
     }
     return k > 0 ? sink(ctx, buf, k) : 0;
@@ -90,9 +90,9 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
     }
     char line[512];
     TRY(put(sink, ctx, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"));
-    snprintf(line, sizeof line,
-             "<testsuite name=\"ins-ec-acceptance\" tests=\"%u\" failures=\"%u\" errors=\"%u\" "
-             "skipped=\"0\" time=\"%.3f\">\n", run, failed, errors, total);
+    (void)snprintf(line, sizeof line,
+                   "<testsuite name=\"ins-ec-acceptance\" tests=\"%u\" failures=\"%u\" errors=\"%u\" "
+                   "skipped=\"0\" time=\"%.3f\">\n", run, failed, errors, total);
     TRY(put(sink, ctx, line));
     TRY(put(sink, ctx, "  <properties>\n    <property name=\"link\" value=\""));
     TRY(put_xml(sink, ctx, link_desc != NULL ? link_desc : ""));
@@ -104,9 +104,9 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
         if (r->verdict == ECTEST_NOT_RUN) {
             continue;
         }
-        snprintf(line, sizeof line,
-                 "  <testcase classname=\"ec.acceptance\" name=\"%s\" time=\"%.3f\">\n", c->name,
-                 (double)(r->t_end_us - r->t_start_us) / 1e6);
+        (void)snprintf(line, sizeof line,
+                       "  <testcase classname=\"ec.acceptance\" name=\"%s\" time=\"%.3f\">\n", c->name,
+                       (double)(r->t_end_us - r->t_start_us) / 1e6);
         TRY(put(sink, ctx, line));
         TRY(put(sink, ctx, "    <properties>\n      <property name=\"clause\" value=\""));
         TRY(put_xml(sink, ctx, c->clause));
@@ -121,7 +121,7 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
         TRY(put(sink, ctx, "    </properties>\n"));
         if (r->verdict == ECTEST_FAIL || r->verdict == ECTEST_ERROR) {
             const char *tag = r->verdict == ECTEST_FAIL ? "failure" : "error";
-            snprintf(line, sizeof line, "    <%s type=\"", tag);
+            (void)snprintf(line, sizeof line, "    <%s type=\"", tag);
             TRY(put(sink, ctx, line));
             TRY(put_xml(sink, ctx, c->clause));
             TRY(put(sink, ctx, "\" message=\""));
@@ -130,7 +130,7 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
             TRY(put_xml(sink, ctx, r->message));
             TRY(put(sink, ctx, "\n"));
             TRY(put_xml(sink, ctx, r->evidence));
-            snprintf(line, sizeof line, "</%s>\n", tag);
+            (void)snprintf(line, sizeof line, "</%s>\n", tag);
             TRY(put(sink, ctx, line));
         }
         TRY(put(sink, ctx, "    <system-out>"));
@@ -145,7 +145,7 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
 int ectest_write_summary(ectest_sink_t sink, void *ctx)
 {
     char line[512];
-    snprintf(line, sizeof line, "%-12s %-6s %8s  %s\n", "case", "result", "time_s", "why");
+    (void)snprintf(line, sizeof line, "%-12s %-6s %8s  %s\n", "case", "result", "time_s", "why");
     TRY(put(sink, ctx, line));
     for (unsigned i = 0; i < ectest_count(); i++) {
         const ectest_case_t *c = ectest_case(i);
@@ -153,14 +153,14 @@ int ectest_write_summary(ectest_sink_t sink, void *ctx)
         if (r->verdict == ECTEST_NOT_RUN) {
             continue;
         }
-        snprintf(line, sizeof line, "%-12s %-6s %8.3f  %s\n", c->name, verdict_name(r->verdict),
-                 (double)(r->t_end_us - r->t_start_us) / 1e6, r->message);
+        (void)snprintf(line, sizeof line, "%-12s %-6s %8.3f  %s\n", c->name, verdict_name(r->verdict),
+                       (double)(r->t_end_us - r->t_start_us) / 1e6, r->message);
         TRY(put(sink, ctx, line));
     }
     unsigned run, failed, errors;
     ectest_totals(&run, &failed, &errors);
-    snprintf(line, sizeof line, "%u cases: %u passed, %u failed, %u errors\n", run,
-             run - failed - errors, failed, errors);
+    (void)snprintf(line, sizeof line, "%u cases: %u passed, %u failed, %u errors\n", run,
+                   run - failed - errors, failed, errors);
     return put(sink, ctx, line);
 }
 
@@ -169,10 +169,10 @@ int ectest_write_list(ectest_sink_t sink, void *ctx)
     char line[640];
     for (unsigned i = 0; i < ectest_count(); i++) {
         const ectest_case_t *c = ectest_case(i);
-        snprintf(line, sizeof line, "%-12s %-36s %s\n", c->name, c->clause, c->title);
+        (void)snprintf(line, sizeof line, "%-12s %-36s %s\n", c->name, c->clause, c->title);
         TRY(put(sink, ctx, line));
         if (c->assumes != NULL) {
-            snprintf(line, sizeof line, "%-12s %-36s assumes: %s\n", "", "", c->assumes);
+            (void)snprintf(line, sizeof line, "%-12s %-36s assumes: %s\n", "", "", c->assumes);
             TRY(put(sink, ctx, line));
         }
     }

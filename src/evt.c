@@ -64,13 +64,13 @@ static bool post(evt_kind_t kind, uint16_t code, const char *name,
                  const char *text, bool has_value, double value)
 {
     evt_t e;
-    memset(&e, 0, sizeof e);
+    (void)memset(&e, 0, sizeof e);
     e.kind = (uint8_t)kind;
     e.code = code;
     e.has_value = has_value ? 1 : 0;
     e.value = value;
-    txt_copy(e.name, sizeof e.name, name);
-    txt_copy(e.text, sizeof e.text, text);
+    (void)txt_copy(e.name, sizeof e.name, name);
+    (void)txt_copy(e.text, sizeof e.text, text);
     return evt_post(&e);
 }
 

@@ -80,7 +80,7 @@ int exec_init(exec_t *ex, const exec_row_t *rows, uint32_t nrows,
     if (rc != 0) {
         return rc;
     }
-    memset(ex, 0, sizeof *ex);
+    (void)memset(ex, 0, sizeof *ex);
     ex->rows = rows;
     ex->nrows = nrows;
     ex->frame_cyc = (uint64_t)((double)EXEC_FRAME_US * cycles_per_us);

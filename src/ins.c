@@ -91,7 +91,7 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
     (void)ctx;
     const motion_state_t *m = &g.motion.s;
     double v[MSG_F_COUNT];
-    memset(v, 0, sizeof v);
+    (void)memset(v, 0, sizeof v);
     uint32_t gmt = simtime_gmt_ms(g.gmt0_ms, g.frame);
     uint16_t status = ins_status_word();
     switch (type) {
@@ -232,12 +232,12 @@ static bool report_bit(uint16_t bit_word)
     bool bit_failed = false;
     for (size_t i = 0; i < sizeof k_bit_alerts / sizeof k_bit_alerts[0]; i++) {
         if ((g.bit_word & k_bit_alerts[i].bit) != 0u) {
-            evt_alert(k_bit_alerts[i].alert, NULL, NULL);
+            (void)evt_alert(k_bit_alerts[i].alert, NULL, NULL);
             bit_failed = true;
         }
     }
     if (bit_ran && !bit_failed) {
-        evt_alert(ALERT_IBIT_OK, NULL, NULL);
+        (void)evt_alert(ALERT_IBIT_OK, NULL, NULL);
     }
     g.ibit_passed = bit_ran && !bit_failed;
     return bit_failed;
@@ -247,7 +247,7 @@ static bool report_bit(uint16_t bit_word)
  * sea state. Returns 0 or the PARAM_E_* code, its alert raised. */
 static int init_params(const ins_config_t *cfg, param_file_error_t *perr)
 {
-    memset(perr, 0, sizeof *perr);
+    (void)memset(perr, 0, sizeof *perr);
     int rc;
     if (cfg->params_text != NULL) {
         rc = param_parse_file(cfg->params_text, cfg->params_len, cfg->sea_state, &g.db, perr);
@@ -255,7 +255,7 @@ static int init_params(const ins_config_t *cfg, param_file_error_t *perr)
         rc = param_defaults(&g.db, cfg->sea_state);
         if (rc != 0) {
             perr->code = rc;
-            txt_copy(perr->name, sizeof perr->name, "SEA_STATE");
+            (void)txt_copy(perr->name, sizeof perr->name, "SEA_STATE");
             perr->value = cfg->sea_state;
         }
     }
@@ -263,11 +263,11 @@ static int init_params(const ins_config_t *cfg, param_file_error_t *perr)
         return 0;
     }
     if (perr->beyond) {
-        evt_alert(ALERT_INVALID_SET, perr->name, "out of range (beyond a double)");
+        (void)evt_alert(ALERT_INVALID_SET, perr->name, "out of range (beyond a double)");
     } else if (perr->code == PARAM_E_RANGE || perr->code == PARAM_E_SEA) {
-        evt_alert_value(ALERT_INVALID_SET, perr->name, perr->value);
+        (void)evt_alert_value(ALERT_INVALID_SET, perr->name, perr->value);
     } else {
-        evt_alert(ALERT_INVALID_SET, perr->name, param_strerror(perr->code));
+        (void)evt_alert(ALERT_INVALID_SET, perr->name, param_strerror(perr->code));
     }
     return rc;
 }
@@ -276,7 +276,7 @@ static void ahead_init(void);
 
 int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr)
 {
-    memset(&g, 0, sizeof g);
+    (void)memset(&g, 0, sizeof g);
     g.cfg = *cfg;
     evt_init(cfg->block_when_full);
     (void)ring_init(&s_trace, s_trace_store, sizeof s_trace_store[0], INS_TRACE_QUEUE_LEN);
@@ -309,10 +309,10 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     proto_init(&hooks);
     rtbit_init();
     cmd_init(&k_cmd_app);
-    evt_alert(ALERT_PARAM_INIT_COMPLETE, cfg->params_name, NULL);
+    (void)evt_alert(ALERT_PARAM_INIT_COMPLETE, cfg->params_name, NULL);
     evt_dx_value(DX_EV_DATASET, cfg->params_name != NULL ? cfg->params_name : "defaults",
                  (double)g.sea_state);
-    evt_dx(DX_EV_COMMS, NULL, proto_link_name(proto_link_state()));
+    (void)evt_dx(DX_EV_COMMS, NULL, proto_link_name(proto_link_state()));
     return 0;
 }
 
@@ -469,7 +469,7 @@ void ins_task_nmea(uint64_t frame)
     }
     const motion_state_t *m = &g.motion.s;
     nmea_sample_t s;
-    memset(&s, 0, sizeof s);
+    (void)memset(&s, 0, sizeof s);
     s.frame = frame;
     s.rate = rate;
     s.lat_deg = motion_lat_deg(&g.motion);
@@ -506,7 +506,7 @@ static struct {
 /* At ins_init, once the executive has its rows. */
 static void ahead_init(void)
 {
-    memset(&s_ahead, 0, sizeof s_ahead);
+    (void)memset(&s_ahead, 0, sizeof s_ahead);
     s_ahead.busy_cyc = (uint64_t)((double)AHEAD_BUSY_US * port_cycles_per_us());
     for (uint32_t k = 0; k < VARYING_ROWS; k++) {
         for (uint32_t i = 0; i < g.exec.nrows; i++) {
@@ -545,7 +545,7 @@ void ins_task_snapshot(uint64_t frame)
 int ins_submit_line(const char *line)
 {
     line_t l;
-    txt_copy(l.text, sizeof l.text, line);
+    (void)txt_copy(l.text, sizeof l.text, line);
     return ring_push(&s_cmd, &l) ? 0 : -ENOSPC;
 }
 
@@ -555,7 +555,7 @@ bool ins_take_line(char *buf, size_t len)
     if (!ring_pop(&s_cmd, &l)) {
         return false;
     }
-    txt_copy(buf, len, l.text);
+    (void)txt_copy(buf, len, l.text);
     return true;
 }
 

@@ -47,8 +47,8 @@
 static bool same(double a, double b)
 {
     uint64_t x, y;
-    memcpy(&x, &a, sizeof x);
-    memcpy(&y, &b, sizeof y);
+    (void)memcpy(&x, &a, sizeof x);
+    (void)memcpy(&y, &b, sizeof y);
     return x == y;
 }
 
@@ -211,11 +211,11 @@ double motion_log1p(double x)
     double v = 1.0 + x;
     double corr = (x - (v - 1.0)) / v;
     uint64_t b;
-    memcpy(&b, &v, sizeof b);
+    (void)memcpy(&b, &v, sizeof b);
     int e = (int)((b >> 52) & 0x7ffu) - 1023;
     b = (b & 0x000fffffffffffffull) | 0x3ff0000000000000ull;
     double f;
-    memcpy(&f, &b, sizeof f);
+    (void)memcpy(&f, &b, sizeof f);
     if (f > SQRT2) {
         f *= 0.5;
         e++;
@@ -229,7 +229,7 @@ double motion_log1p(double x)
 static uint64_t bits_of(double x)
 {
     uint64_t b;
-    memcpy(&b, &x, sizeof b);
+    (void)memcpy(&b, &x, sizeof b);
     return b;
 }
 
@@ -1052,7 +1052,7 @@ void motion_ahead_frame(motion_t *m, uint64_t n, bool busy)
 
 void motion_init(motion_t *m, const param_set_t *p)
 {
-    memset(m, 0, sizeof *m);
+    (void)memset(m, 0, sizeof *m);
     m->p = p;
     motion_state_t *s = &m->s;
     s->course_deg = motion_wrap360(p->v[PARAM_SHIP_COURSE]);

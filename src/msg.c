@@ -202,7 +202,7 @@ unsigned msg_type_words(uint8_t type)
 static void frame_words(msg_buf_t *out, uint8_t type)
 {
     unsigned n = msg_type_words(type);
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     out->n = (uint8_t)n;
     out->w[0] = (uint16_t)((unsigned)type << 8 | n);
     out->w[1] = MSG_TEST_WORD_FIRST;
@@ -239,8 +239,8 @@ int msg_build(msg_buf_t *out, uint8_t type, const double values[MSG_F_COUNT],
 
 void msg_build_test(msg_buf_t *out)
 {
-    memset(out, 0, sizeof *out);
-    memcpy(out->w, k_test, sizeof k_test);
+    (void)memset(out, 0, sizeof *out);
+    (void)memcpy(out->w, k_test, sizeof k_test);
     out->n = MSG_N_TEST;
 }
 

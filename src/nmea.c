@@ -416,7 +416,7 @@ int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
         }
         return -ENOSPC;
     }
-    memcpy(buf, tmp, n);
+    (void)memcpy(buf, tmp, n);
     buf[n] = '\0';
     return (int)n;
 }

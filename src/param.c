@@ -118,7 +118,7 @@ int param_defaults(param_set_t *out, int sea_state)
         return PARAM_E_SEA;
     }
     int c = sea_state - 1;
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     load_sine(out, PARAM_HEAVE_AMP, k_heave, c);
     load_sine(out, PARAM_PITCH_AMP, k_pitch, c);
     load_sine(out, PARAM_ROLL_AMP, k_roll, c);
@@ -207,7 +207,7 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
     }
     int len = txt_normalize(line, cut, buf, sizeof buf);
     if (len < 0) {
-        txt_copy(err->name, sizeof err->name, "(line too long)");
+        (void)txt_copy(err->name, sizeof err->name, "(line too long)");
         return PARAM_E_SYNTAX;
     }
     if (len == 0) {
@@ -215,11 +215,11 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
     }
     char *eq = strchr(buf, '=');
     if (eq == NULL || eq == buf) {
-        txt_copy(err->name, sizeof err->name, buf);
+        (void)txt_copy(err->name, sizeof err->name, buf);
         return PARAM_E_SYNTAX;
     }
     *eq = '\0';
-    txt_copy(err->name, sizeof err->name, buf);
+    (void)txt_copy(err->name, sizeof err->name, buf);
     int pid = param_lookup(buf);
     if (pid < 0 || !(k_info[pid].flags & PARAM_F_FILE)) {
         return PARAM_E_NAME;
@@ -274,11 +274,11 @@ static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
 int param_parse_file(const char *text, size_t len, int default_sea_state,
                      param_set_t *out, param_file_error_t *err)
 {
-    memset(err, 0, sizeof *err);
+    (void)memset(err, 0, sizeof *err);
     int rc = param_defaults(out, default_sea_state);
     if (rc != 0) {
         err->code = rc;
-        txt_copy(err->name, sizeof err->name, "SEA_STATE");
+        (void)txt_copy(err->name, sizeof err->name, "SEA_STATE");
         return rc;
     }
     rc = file_pass(text, len, 0, out, err);

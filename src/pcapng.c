@@ -36,9 +36,9 @@ static void put_opt(wr_t *w, uint16_t code, const void *val, size_t n)
 {
     le16(w->p, code);
     le16(w->p + 2, (uint16_t)n);
-    memset(w->p + 4, 0, pad4(n));
+    (void)memset(w->p + 4, 0, pad4(n));
     if (n > 0) {
-        memcpy(w->p + 4, val, n);
+        (void)memcpy(w->p + 4, val, n);
     }
     w->p += opt_size(n);
 }
@@ -80,7 +80,7 @@ int pcapng_shb(uint8_t *buf, size_t len, const char *userappl)
     le32(w.p, PCAPNG_BYTE_ORDER_MAGIC);
     le16(w.p + 4, 1);               /* version 1.0 */
     le16(w.p + 6, 0);
-    memset(w.p + 8, 0xFF, 8);       /* section length: not given (-1) */
+    (void)memset(w.p + 8, 0xFF, 8);       /* section length: not given (-1) */
     w.p += 16;
     if (opts > 0) {
         put_str_opt(&w, PCAPNG_OPT_SHB_USERAPPL, userappl);
@@ -128,9 +128,9 @@ int pcapng_epb(uint8_t *buf, size_t len, uint32_t if_id, uint64_t ts_us,
     le32(w.p + 12, n);              /* captured */
     le32(w.p + 16, n);              /* original */
     w.p += 20;
-    memset(w.p, 0, pad4(n));
+    (void)memset(w.p, 0, pad4(n));
     if (n > 0) {
-        memcpy(w.p, data, n);
+        (void)memcpy(w.p, data, n);
     }
     w.p += pad4(n);
     if (flags != 0) {
@@ -157,7 +157,7 @@ static int sink(pcapng_writer_t *w, const uint8_t *p, size_t n)
 
 int pcapng_writer_open(pcapng_writer_t *w, pcapng_sink_fn fn, void *ctx, const char *userappl)
 {
-    memset(w, 0, sizeof *w);
+    (void)memset(w, 0, sizeof *w);
     w->write = fn;
     w->ctx = ctx;
     if (fn == NULL) {

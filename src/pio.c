@@ -24,7 +24,7 @@ void pio_init(void)
 {
     pio_dec_init(&s_dec);
     s_tx_head = s_tx_tail = 0;
-    memset(&s_cnt, 0, sizeof s_cnt);
+    (void)memset(&s_cnt, 0, sizeof s_cnt);
     s_junk_n = 0;
 }
 
@@ -71,7 +71,7 @@ void pio_rx_isr(const uint8_t *bytes, size_t n)
         unsigned nheld = s_dec.n;
         uint32_t disc = s_dec.discarded;
         if (tap) {
-            memcpy(held, s_dec.buf, nheld);
+            (void)memcpy(held, s_dec.buf, nheld);
         }
         bool done = pio_dec_push(&s_dec, bytes[i], &kind, &word);
         if (tap) {

@@ -36,7 +36,7 @@ int pio_frame_spoil_check(uint8_t f[PIO_FRAME_BYTES])
 
 void pio_dec_init(pio_dec_t *d)
 {
-    memset(d, 0, sizeof *d);
+    (void)memset(d, 0, sizeof *d);
 }
 
 static bool line_ok(uint8_t b)
@@ -50,7 +50,7 @@ bool pio_dec_push(pio_dec_t *d, uint8_t byte, pio_kind_t *kind, uint16_t *word)
     for (;;) {
         /* drop leading bytes that cannot start a frame */
         if (d->n > 0 && !line_ok(d->buf[0])) {
-            memmove(d->buf, d->buf + 1, --d->n);
+            (void)memmove(d->buf, d->buf + 1, --d->n);
             d->discarded++;
             continue;
         }
@@ -65,7 +65,7 @@ bool pio_dec_push(pio_dec_t *d, uint8_t byte, pio_kind_t *kind, uint16_t *word)
             return true;
         }
         /* bad check: slide one byte and look again */
-        memmove(d->buf, d->buf + 1, --d->n);
+        (void)memmove(d->buf, d->buf + 1, --d->n);
         d->discarded++;
     }
 }

@@ -34,11 +34,11 @@ void pio_tap_push(uint8_t dir, uint64_t t_ns, const uint8_t *bytes, unsigned n)
         return;
     }
     pio_tap_rec_t r;
-    memset(&r, 0, sizeof r);
+    (void)memset(&r, 0, sizeof r);
     r.t_ns = t_ns;
     r.dir = dir;
     r.n = (uint8_t)n;
-    memcpy(r.bytes, bytes, n);
+    (void)memcpy(r.bytes, bytes, n);
     if (ring_push(&s_ring, &r)) {
         s_pushed++;
     }

@@ -93,7 +93,7 @@ const char *proto_link_name(proto_link_t s)
 
 void proto_init(const proto_hooks_t *hooks)
 {
-    memset(&P, 0, sizeof P);
+    (void)memset(&P, 0, sizeof P);
     P.h = *hooks;
     P.link = PROTO_DOWN;
     s_ev_head = s_ev_tail = s_ev_lost = 0;
@@ -214,7 +214,7 @@ static void set_link(proto_link_t s)
     }
     P.link = s;
     tev(PROTO_EV_LINK, (uint16_t)s, 0, 0, 0);
-    evt_dx(DX_EV_COMMS, NULL, proto_link_name(s));
+    (void)evt_dx(DX_EV_COMMS, NULL, proto_link_name(s));
 }
 
 static void clear_output_queue(void)
@@ -249,7 +249,7 @@ static void stop_link(proto_link_t to, const char *cause)
     P.drops_in_row = 0;
     set_link(to);
     if (was_up || to == PROTO_DISABLED) {
-        evt_alert(ALERT_EC_COMMS_DOWN, cause, NULL);
+        (void)evt_alert(ALERT_EC_COMMS_DOWN, cause, NULL);
     }
 }
 
@@ -305,7 +305,7 @@ static void measure_expiry(char *text, size_t cap)
         P.c.tresp_rtr_sum_us += us;
     }
     size_t k = txt_fmt_uint(text, cap - 3, us);
-    txt_copy(text + k, cap - k, " us");
+    (void)txt_copy(text + k, cap - k, " us");
 }
 
 static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
@@ -376,7 +376,7 @@ static void output_done(uint64_t frame)
     if (P.en == EN_TIME_STATUS) {
         P.en = EN_NONE;
         set_link(PROTO_ENABLED);
-        evt_alert(ALERT_EC_COMMS_ENABLED, NULL, NULL);
+        (void)evt_alert(ALERT_EC_COMMS_ENABLED, NULL, NULL);
     }
     start_next(frame);
 }
@@ -403,7 +403,7 @@ static void output_failed(uint64_t frame, bool in_timers)
     }
     P.out = OUT_IDLE;
     P.c.drops++;
-    evt_alert(ALERT_RETRANSMISSION_FAILED, NULL, NULL);
+    (void)evt_alert(ALERT_RETRANSMISSION_FAILED, NULL, NULL);
     if (P.en == EN_TIME_STATUS) {
         go_down("time and status failed");   /* enabling failed at step 3 */
         return;
@@ -548,7 +548,7 @@ static void accept_select(uint16_t id)
     if (!(id & MSG_SEL_NAV)) {
         P.pend[SLOT_NAV] = false;
     }
-    evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
+    (void)evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
 }
 
 /* The acceptance test's record of an input transfer's end (proto.h). */
@@ -597,7 +597,7 @@ static void on_eom(uint64_t frame)
         send_ef(PIO_EF_ACK);
         P.c.msgs_received[MSG_TYPE_TEST]++;
         set_link(PROTO_UP);
-        evt_alert(ALERT_EC_COMMS_UP, NULL, NULL);
+        (void)evt_alert(ALERT_EC_COMMS_UP, NULL, NULL);
         start_enabling_test(frame);
         return;
     }
@@ -631,7 +631,7 @@ static void on_attn1(void)
         P.c.aborted++;
         P.out = OUT_IDLE;
     }
-    evt_alert(ALERT_ATTN1_RECEIVED, NULL, NULL);
+    (void)evt_alert(ALERT_ATTN1_RECEIVED, NULL, NULL);
     if (enabling) {
         go_down("ATTN1 during enabling");
     }
@@ -749,7 +749,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         if (P.out != OUT_IDLE) {
             tev_out_end(PROTO_OUT_NAK);
             P.c.naks_received++;
-            evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
+            (void)evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
             output_failed(frame, false);
         } else {
             P.c.protocol_errors++;
@@ -798,7 +798,7 @@ void proto_timers(uint64_t frame)
         P.in = IN_IDLE;
         P.c.timeouts++;
         send_ef(PIO_EF_ATTN1);
-        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "no EOM", NULL);
+        (void)evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "no EOM", NULL);
     }
     if (P.out != OUT_IDLE && frame >= P.out_deadline && real_time_up(P.out_t0_us)) {
         P.c.timeouts++;

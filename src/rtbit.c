@@ -71,7 +71,7 @@ static const char *item_name(int i)
 int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
 {
     uint64_t t0 = port_cycles();
-    evt_dx(DX_EV_RTBIT_ENTRY, NULL, NULL);
+    (void)evt_dx(DX_EV_RTBIT_ENTRY, NULL, NULL);
     uint64_t failing = 0;
     int bad = 0;
     if (att != NULL) {
@@ -87,7 +87,7 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
     for (int i = 0; i < RTBIT_ITEM_COUNT; i++) {
         uint64_t bit = (uint64_t)1 << i;
         if ((fresh & bit) != 0u) {
-            evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
+            (void)evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
         }
         if ((failing & bit) && k + 2 < sizeof list) {
             if (k > 0) {

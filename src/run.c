@@ -100,7 +100,7 @@ int run_bit_stopped(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_
     if (open_console(pf, o, true) == 0) {
         (void)con_drain(&s_con, port_clock_ns());
         char why[64];
-        snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
+        (void)snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
         con_set_stopped(&s_con, why, "Start the program with --ignore-bit to run anyway.");
         bool waits = pf->stopped_waits || s_con.port->screen;
         if (waits && pf->stopped_note != NULL && !s_con.port->screen) {
@@ -218,7 +218,7 @@ __attribute__((noinline)) static void end_line(void)
     char line[256];
     con_fmt_status_line(line, sizeof line - 6, &s_con.snap, con_dx(&s_con));
     size_t n = strlen(line);
-    memcpy(line + n, " (end)", 7);
+    (void)memcpy(line + n, " (end)", 7);
     (void)s_con.port->write_line(line);
 }
 

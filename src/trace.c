@@ -21,7 +21,7 @@ static char *put_bits(char *p, double v)
 {
     static const char k_hex[] = "0123456789abcdef";
     uint64_t b;
-    memcpy(&b, &v, sizeof b);
+    (void)memcpy(&b, &v, sizeof b);
     *p++ = ',';
     for (int i = 15; i >= 0; i--) {
         p[i] = k_hex[b & 0xfu];
@@ -50,7 +50,7 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     }
     p = put_bits(p, s->t_s);
     *p++ = ',';
-    simtime_fmt_gmt(s->gmt_ms, p, 13);
+    (void)simtime_fmt_gmt(s->gmt_ms, p, 13);
     p += strlen(p);
     for (size_t i = 0; i < nv; i++) {
         p = put_bits(p, v[i]);
@@ -71,7 +71,7 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
         return format_exact(s, v, sizeof v / sizeof v[0], buf, len);
     }
     char gmt[16];
-    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
+    (void)simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     /* the frame as %.0f: exact below 2^53; newlib-nano has no %llu */
     int n = snprintf(buf, len, "%.0f,%.12g,%s", (double)s->frame, s->t_s, gmt);
     for (size_t i = 0; i < sizeof v / sizeof v[0] && n >= 0 && (size_t)n < len; i++) {

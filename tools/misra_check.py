@@ -55,7 +55,7 @@ def rule_key(rule):
 def read_record(path):
     rows = []
     for n, raw in enumerate(open(path), 1):
-        s = raw.split("#", 1)[0].strip() if not raw.lstrip().startswith("#") else ""
+        s = "" if raw.lstrip().startswith("#") else raw.strip()
         if s:
             rows.append((n, s))
     return rows

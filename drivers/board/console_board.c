@@ -90,9 +90,9 @@ void board_con_printf(const char *fmt, ...)
 void board_con_hex32(uint32_t v)
 {
     static const char k_hex[] = "0123456789abcdef";
-    char s[10] = {'0', 'x'};
-    for (int i = 0; i < 8; i++) {
-        s[2 + i] = k_hex[(v >> (28 - 4 * i)) & 0xfu];
+    char s[10] = "0x";           /* no NUL written: 10 characters */
+    for (unsigned i = 0u; i < 8u; i++) {
+        s[2u + i] = k_hex[(v >> (28u - (4u * i))) & 0xfu];
     }
     board_con_write(s, sizeof s);
 }
@@ -114,8 +114,10 @@ static int uc_getkey(void)
     uint8_t c;
     while (ring_pop(&s_rx, &c)) {
         int key = con_edit_byte_key(&s_last_cr, c);
+        if (key == CON_KEY_NONE) {
+            continue;
+        }
         switch (key) {
-        case CON_KEY_NONE: continue;
         case CON_KEY_ENTER: board_con_write("\n", 1); break;
         case CON_KEY_BACKSPACE: board_con_write("\b \b", 3); break;
         case CON_KEY_ESC: break;

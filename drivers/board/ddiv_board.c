@@ -72,8 +72,8 @@ static inline __attribute__((always_inline)) uint64_t div_digits(uint64_t ma, ui
 double __wrap___aeabi_ddiv(double a, double b)
 {
     uint64_t ua, ub;
-    memcpy(&ua, &a, sizeof ua);
-    memcpy(&ub, &b, sizeof ub);
+    (void)memcpy(&ua, &a, sizeof ua);
+    (void)memcpy(&ub, &b, sizeof ub);
     uint32_t ea = (uint32_t)(ua >> 52) & 0x7ffu, eb = (uint32_t)(ub >> 52) & 0x7ffu;
     if (ea - 1u >= 0x7feu || eb - 1u >= 0x7feu) {
         return __real___aeabi_ddiv(a, b);   /* zero, subnormal, infinite, NaN */
@@ -92,7 +92,7 @@ double __wrap___aeabi_ddiv(double a, double b)
         /* a power of two: the quotient is the dividend's significand */
         uint64_t r = sign | ((uint64_t)e << 52) | (ma & MANT);
         double q;
-        memcpy(&q, &r, sizeof q);
+        (void)memcpy(&q, &r, sizeof q);
         return q;
     }
     /* q = floor(ma 2^52 / mb), both scaled by 2^11 so that the divisor's
@@ -119,6 +119,6 @@ double __wrap___aeabi_ddiv(double a, double b)
     }
     uint64_t r = sign | ((uint64_t)e << 52) | (q & MANT);
     double d;
-    memcpy(&d, &r, sizeof d);
+    (void)memcpy(&d, &r, sizeof d);
     return d;
 }

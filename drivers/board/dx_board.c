@@ -26,7 +26,7 @@ int board_dx_set_dir(const char *dir)
     if (strlen(dir) > DIR_MAX) {
         return -ENAMETOOLONG;
     }
-    txt_copy(s_dir, sizeof s_dir, dir);
+    (void)txt_copy(s_dir, sizeof s_dir, dir);
     return 0;
 }
 

@@ -16,7 +16,6 @@
  * (tests/board/stack_usage.py); the stack is painted again when the frames
  * start, so start-up and run are measured apart. */
 #include <errno.h>
-#include <stdio.h>
 #include <string.h>
 
 #include "bit.h"
@@ -220,7 +219,7 @@ int main(void)
     pf.dx_sink = board_dx_sink();
     pf.dx_dir = board_dx_dir();
     run_opts_t r;
-    memset(&r, 0, sizeof r);
+    (void)memset(&r, 0, sizeof r);
     r.cfg.sea_state = s_opts.sea_state;
     r.cfg.ignore_bit = s_opts.ignore_bit != 0;
     r.cfg.block_when_full = false;  /* the frame is an interrupt: it never waits */

@@ -59,7 +59,7 @@ static int value_opt(opts_board_t *o, const char *a, const char *v)
             board_con_puts("ins: --params: at most 127 characters\n");
             return -1;
         }
-        strcpy(s_params_path, v);
+        (void)strcpy(s_params_path, v);
         o->params = s_params_path;
     } else if (strcmp(a, "--gmt") == 0) {
         if (simtime_parse_gmt(v, &o->gmt0_ms) != 0) {
@@ -93,7 +93,7 @@ static int value_opt(opts_board_t *o, const char *a, const char *v)
 
 int opts_board_parse(opts_board_t *o)
 {
-    memset(o, 0, sizeof *o);
+    (void)memset(o, 0, sizeof *o);
     o->sea_state = PARAM_SEA_STATE_DEFAULT;
     char cmdline[CMDLINE_MAX];
     if (board_cmdline(cmdline, sizeof cmdline) != 0) {

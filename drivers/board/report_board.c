@@ -34,7 +34,7 @@ void board_print_bit_report(const bit_report_t *r)
             /* a broken result may be any double: newlib's conversion of
              * huge or tiny ones takes more heap than the firmware has */
             uint64_t b;
-            memcpy(&b, &v, sizeof b);
+            (void)memcpy(&b, &v, sizeof b);
             board_con_printf("bit: arithmetic test: %s gave IEEE-754 0x%08lx%08lx, not 0.5\n",
                              what, (unsigned long)(b >> 32), (unsigned long)b);
         }

@@ -90,7 +90,7 @@ int port_timer_start(const port_timer_cfg_t *cfg)
     }
     port_crit_t c = port_crit_enter();     /* the SysTick handler reads these */
     s_cfg = *cfg;
-    memset(&s_stats, 0, sizeof s_stats);
+    (void)memset(&s_stats, 0, sizeof s_stats);
     s_next = 0;
     s_stop = false;
     s_done = false;
