@@ -8,7 +8,8 @@
 #
 # Scope: src/, bit/, drivers/board/ and the headers they include (include/,
 # drivers/board/*.h); drivers/posix/ (host only) is left out. The code is
-# seen as the board builds it: its queue sizes from cmake/board.cmake and
+# seen as the board builds it (a 32-bit ARM, int and pointers of 32 bits),
+# with its queue sizes from cmake/board.cmake and
 # drivers/board/ on the include path. System headers are not analysed.
 # Besides the MISRA rules, cppcheck's own checks of severity error and
 # warning count as findings too.
@@ -28,7 +29,7 @@ defs=$(sed -n '/^set(INS_BOARD_DEFS/,/)/p' cmake/board.cmake |
 out=$(mktemp); trap 'rm -f "$out"' EXIT
 start=$(date +%s)
 # shellcheck disable=SC2086
-nice -n 10 cppcheck -j2 --addon=misra --std=c11 --language=c \
+nice -n 10 cppcheck -j2 --addon=misra --std=c11 --language=c --platform=arm32-wchar_t4 \
     -Iinclude -Idrivers/board $defs \
     --enable=warning --suppress=missingIncludeSystem \
     --template='{file}:{line}:{column}: {severity}: {id}: {message}' --quiet \

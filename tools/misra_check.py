@@ -2,7 +2,11 @@
 """tools/misra_check.py - judge cppcheck's MISRA C:2012 findings against the
 compliance record (docs/misra.md); run by tools/misra.sh.
 
-  misra_check.py FINDINGS DEVIATIONS OPEN
+  misra_check.py [--print-open] FINDINGS DEVIATIONS OPEN
+
+--print-open prints, instead of the table, what tools/misra-open.txt would
+be for the findings that no deviation covers (to lower it after fixes;
+docs/misra.md, "Open findings").
 
 FINDINGS    cppcheck's output, one "file:line:col: severity: id: text" per line
 DEVIATIONS  tools/misra-deviations.txt: "ID RULE FILES [/REGEX/]" per line;
@@ -62,7 +66,11 @@ def read_record(path):
 
 
 def main():
-    findings_path, dev_path, open_path = sys.argv[1:4]
+    args = sys.argv[1:]
+    print_open = bool(args) and args[0] == "--print-open"
+    if print_open:
+        args = args[1:]
+    findings_path, dev_path, open_path = args[:3]
     devs = []
     for n, s in read_record(dev_path):
         m = re.match(r"^(\S+)\s+(\S+)\s+(\S+)(?:\s+/(.*)/)?$", s)
@@ -108,11 +116,15 @@ def main():
         if dev:
             deviated[rule] += 1
             used[dev[0]] += 1
-        elif inopen[(rule, f)] < opened[(rule, f)]:
+        elif print_open or inopen[(rule, f)] < opened[(rule, f)]:
             inopen[(rule, f)] += 1
         else:
             new.append(f"{f}:{ln}:{m.group('col')}: {rid}: {text.strip()}")
 
+    if print_open:
+        for (r, f), v in sorted(inopen.items(), key=lambda kv: (rule_key(kv[0][0]), kv[0][1])):
+            print(f"{r:<8} {f:<36} {v}")
+        return 0
     print(f"{'rule':<18} {'category':<10} {'findings':>8} {'deviated':>8} {'open':>6} {'new':>5}")
     rules = sorted(set(found) | {r for r, _ in opened}, key=rule_key)
     tot = [0, 0, 0, 0]

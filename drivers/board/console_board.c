@@ -90,7 +90,7 @@ void board_con_printf(const char *fmt, ...)
 void board_con_hex32(uint32_t v)
 {
     static const char k_hex[] = "0123456789abcdef";
-    char s[10] = "0x";           /* no NUL written: 10 characters */
+    char s[10] = {'0', 'x', '0', '0', '0', '0', '0', '0', '0', '0'};   /* no NUL: 10 written */
     for (unsigned i = 0u; i < 8u; i++) {
         s[2u + i] = k_hex[(v >> (28u - (4u * i))) & 0xfu];
     }
