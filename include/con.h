@@ -56,7 +56,7 @@ typedef struct {
     bool show_all;
     bool show_link;             /* SHOW LINK page (RESUME ends it) */
     bool have_held;              /* input_waits: a line waiting for room */
-    char held[CON_EDIT_MAX + 1];
+    char held[CON_EDIT_MAX + 1u];
     bool have_snap;
     ins_snapshot_t snap;
     bool snap_wanted;            /* a snapshot was requested and not yet used */

@@ -33,10 +33,10 @@ enum {
 #define CON_EDIT_MAX CMD_LINE_MAX     /* characters of a line */
 
 typedef struct {
-    char line[CON_EDIT_MAX + 1];
+    char line[CON_EDIT_MAX + 1u];
     uint32_t len, cur;                /* length, cursor (0..len) */
     bool overflow;                    /* characters were refused */
-    char hist[CON_HISTORY][CON_EDIT_MAX + 1];
+    char hist[CON_HISTORY][CON_EDIT_MAX + 1u];
     uint32_t nhist, hpos;             /* entries; browsing position (nhist = none) */
 } con_edit_t;
 

@@ -65,7 +65,7 @@ typedef struct {
     dx_sink_t sink;
     dx_state_t state;
     uint32_t session;            /* the session of the file (or of the failure) */
-    char name[DX_NAME_MAX + 1];  /* the file */
+    char name[DX_NAME_MAX + 1u];  /* the file */
     int err;                     /* negative errno of the failure (ERROR) */
     const char *err_op;          /* "open", "write" or "close" */
     uint64_t records;            /* records written in this session */

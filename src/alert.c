@@ -48,7 +48,7 @@ const char *alert_text(alert_id_t id)
 
 int alert_lookup(const char *text)
 {
-    for (int i = 0; i < ALERT_COUNT; i++) {
+    for (int i = 0; i < (int)ALERT_COUNT; i++) {
         if (strcmp(k_text[i], text) == 0) {
             return i;
         }

@@ -115,7 +115,7 @@ static void sb_num(sb_t *b, double v)
     while (k > 0) {
         sb_ch(b, d[--k]);
     }
-    if (fp != 0) {
+    if (fp != 0u) {
         char f[7];
         for (int i = 5; i >= 0; i--) {
             f[i] = (char)('0' + fp % 10u);
@@ -470,7 +470,7 @@ static void apply_faults(void)
     }
     f.active &= ~s_fstage.off_mask;
     int names = s_fstage.all_off ? 1 : 0;
-    for (int i = 0; i < MSG_F_COUNT; i++) {
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
         uint32_t bit = (uint32_t)1 << i;
         if ((s_fstage.set_mask & bit) != 0u) {
             f.value[i] = s_fstage.value[i];
@@ -564,7 +564,7 @@ static bool cmd_show(const char *s, why_t *w)
     }
     if (strcmp(s, "ALL") == 0) {
         (void)evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
-        for (int i = 0; i < PARAM_COUNT; i++) {
+        for (int i = 0; i < (int)PARAM_COUNT; i++) {
             const param_info_t *pi = param_info((param_id_t)i);
             post_reply(CMD_REPLY_ALL, pi->name, pi->unit, true, current_value((param_id_t)i));
         }
@@ -727,7 +727,7 @@ static bool cmd_dx(const char *s, why_t *w)
         why_text(w, "already on");
         return reject(w, ALERT_INVALID_DX_REQUEST);
     }
-    char name[DX_NAME_MAX + 1];
+    char name[DX_NAME_MAX + 1u];
     if (dx_name_check(s, name, sizeof name) != 0) {
         why_name(w, s, strlen(s));
         why_text(w, "1-32 of A-Z 0-9 _ - . (no path)");
@@ -743,7 +743,7 @@ static bool cmd_dx(const char *s, why_t *w)
 
 int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
 {
-    char buf[CMD_LINE_MAX + 2];
+    char buf[CMD_LINE_MAX + 2u];
     why_t w;
     (void)memset(&w, 0, sizeof w);
     int n = txt_normalize(line, strlen(line), buf, sizeof buf);
@@ -841,13 +841,13 @@ cmd_fault_stage_t *cmd_fault_stage(void)
 void cmd_staged(uint16_t *params, uint16_t *faults)
 {
     uint16_t p = 0, f = s_fstage.all_off ? 1 : 0;
-    for (int i = 0; i < PARAM_COUNT; i++) {
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
         if (s_pstage.mask & ((uint64_t)1 << i)) {
             p++;
         }
     }
     uint32_t m = s_fstage.set_mask | s_fstage.off_mask;
-    for (int i = 0; i < MSG_F_COUNT; i++) {
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
         if ((m & ((uint32_t)1 << i)) && first_of_name(i)) {
             f++;
         }

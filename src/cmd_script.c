@@ -15,7 +15,7 @@
 
 typedef struct {
     uint64_t frame;
-    char text[CMD_LINE_MAX + 1];
+    char text[CMD_LINE_MAX + 1u];
 } script_line_t;
 
 static script_line_t s_lines[CMD_SCRIPT_MAX_LINES];
@@ -110,7 +110,7 @@ int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
             /* insertion keeps equal times in file order */
             uint32_t k = s_n;
             while (k > 0 && s_lines[k - 1].frame > l.frame) {
-                s_lines[k] = s_lines[k - 1];
+                s_lines[k] = s_lines[k - 1u];
                 k--;
             }
             s_lines[k] = l;

@@ -210,7 +210,7 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
 static void reply(con_t *c, const evt_t *e)
 {
     if (e->code == CMD_REPLY_ECHO) {
-        char line[CMD_LINE_MAX + 8];
+        char line[CMD_LINE_MAX + 8u];
         (void)snprintf(line, sizeof line, "%s%s%s", e->name, e->text, e->has_value ? "..." : "");
         if (screen_mode(c)) {
             char text[CON_COLS * 2];
@@ -369,7 +369,7 @@ void con_key(con_t *c, int key, uint64_t now_ns)
         c->scr.dirty = ((uint32_t)1u << CON_ROWS) - 1u;
         return;
     }
-    char line[CON_EDIT_MAX + 1];
+    char line[CON_EDIT_MAX + 1u];
     bool overflow = false;
     int r = con_edit_key(&c->edit, key, line, sizeof line, &overflow);
     if (r == CON_EDIT_SUBMIT) {

@@ -15,7 +15,7 @@ int con_edit_byte_key(bool *last_cr, uint8_t c)
     if (c == '\n' || c == '\r') {
         return CON_KEY_ENTER;
     }
-    if (c == 0x1b) {
+    if (c == 0x1bu) {
         return CON_KEY_ESC;
     }
     if (c == 0x7f || c == 0x08) {
@@ -40,7 +40,7 @@ static void set_line(con_edit_t *e, const char *s)
 
 static void remember(con_edit_t *e)
 {
-    if (e->len == 0) {
+    if (e->len == 0u) {
         return;
     }
     if (e->nhist > 0 && strcmp(e->hist[e->nhist - 1], e->line) == 0) {
@@ -116,7 +116,7 @@ int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed
     case CON_KEY_ENTER:
         return submit_key(e, out, cap, overflowed);
     case CON_KEY_BACKSPACE:
-        if (e->cur == 0) {
+        if (e->cur == 0u) {
             return CON_EDIT_REFUSED;
         }
         memmove(e->line + e->cur - 1, e->line + e->cur, e->len - e->cur + 1);
@@ -131,7 +131,7 @@ int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed
         e->len--;
         return CON_EDIT_NONE;
     case CON_KEY_LEFT:
-        if (e->cur > 0) {
+        if (e->cur > 0u) {
             e->cur--;
         }
         return CON_EDIT_NONE;

@@ -136,11 +136,11 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
     (void)snprintf(r[9], sizeof r[9], "SURGE %+8.3f ft      SWAY %+8.3f ft      HEAVE %+8.3f ft",
                    m->surge_ft, m->sway_ft, m->heave_ft);
     char faults[24], staged[48];
-    if (s->fault_active == 0) {
+    if (s->fault_active == 0u) {
         (void)snprintf(faults, sizeof faults, "none");
     } else {
         int n = 0;
-        for (int i = 0; i < MSG_F_COUNT; i++) {
+        for (int i = 0; i < (int)MSG_F_COUNT; i++) {
             n += (s->fault_active >> i) & 1u;
         }
         snprintf(faults, sizeof faults, "%d field%s held", n, n == 1 ? "" : "s");
@@ -182,7 +182,7 @@ void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapsh
     /* 28 parameters in three columns of 26 characters, rows 1..10: the
      * longest name has 11 characters, the longest unit ("RAD/S") 5, and a
      * blank stays between the columns */
-    for (int i = 0; i < PARAM_COUNT; i++) {
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
         const param_info_t *pi = param_info((param_id_t)i);
         char cell[40];
         (void)snprintf(cell, sizeof cell, "%-11s%8.4g %-5s", pi->name,

@@ -263,7 +263,7 @@ int dx_start(dx_writer_t *w, uint32_t session, const char *name)
     w->err = 0;
     w->err_op = NULL;
     (void)txt_copy(w->name, sizeof w->name, name);
-    char checked[DX_NAME_MAX + 1];
+    char checked[DX_NAME_MAX + 1u];
     if (dx_name_check(name, checked, sizeof checked) != 0) {
         w->state = DX_STATE_OFF;
         return fail(w, "open", -EINVAL);
@@ -328,7 +328,7 @@ int dx_event(dx_writer_t *w, const evt_t *e)
 int dx_note_lost(dx_writer_t *w, uint32_t total, uint32_t gmt_ms, uint64_t frame)
 {
     uint32_t fresh = total - w->evt_lost_seen;
-    if (fresh == 0) {
+    if (fresh == 0u) {
         return 0;
     }
     if (w->state != DX_STATE_ON) {

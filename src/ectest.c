@@ -231,7 +231,7 @@ static void sb_fixed(ect_sb_t *b, uint64_t v, unsigned digits)
     char t[24];
     uint64_t f = v % scale;
     t[digits] = '\0';
-    for (unsigned i = digits; i > 0; i--) {
+    for (unsigned i = digits; i > 0u; i--) {
         t[i - 1] = (char)('0' + f % 10u);
         f /= 10u;
     }
@@ -486,7 +486,7 @@ static void sb_out(ect_sb_t *b, const xout_t *o)
         }
         sb_s(b, "\n");
     }
-    if (o->ans != 0) {
+    if (o->ans != 0u) {
         sb_s(b, "  ");
         sb_tt(b, o->t_ans);
         sb_s(b, "  EC>INS ");
@@ -692,7 +692,7 @@ static void why_not(ect_sb_t *b, const xout_t *o, uint16_t want)
         sb_s(b, " (T_RESP 10240 us)");
     } else if (!o->eom) {
         sb_s(b, "the transfer ended before the words were sent");
-    } else if (o->ans == 0) {
+    } else if (o->ans == 0u) {
         sb_s(b, "no answer to EOM (want ");
         sb_s(b, ef_name(want));
         sb_s(b, ")");
@@ -786,7 +786,7 @@ static uint32_t pct(const uint32_t *v, uint32_t n, uint32_t p)
 
 static void sample(const xout_t *o)
 {
-    if (T.S.first_no == 0) {
+    if (T.S.first_no == 0u) {
         T.S.first_no = o->no;
     }
     T.S.last_no = o->no;
@@ -816,7 +816,7 @@ static void sb_stats(ect_sb_t *b, const char *what, uint32_t *v, uint32_t n)
     sb_s(b, what);
     sb_s(b, ": n ");
     sb_u(b, n);
-    if (n > 0) {
+    if (n > 0u) {
         sb_s(b, ", min ");
         sb_u(b, v[0]);
         sb_s(b, " us, p50 ");
@@ -824,7 +824,7 @@ static void sb_stats(ect_sb_t *b, const char *what, uint32_t *v, uint32_t n)
         sb_s(b, " us, p99 ");
         sb_u(b, pct(v, n, 99));
         sb_s(b, " us, max ");
-        sb_u(b, v[n - 1]);
+        sb_u(b, v[n - 1u]);
         sb_s(b, " us");
     }
     sb_s(b, "\n");
@@ -995,7 +995,7 @@ static void select_in(const ce_t *e)
         return;
     }
     select_log("select data", e->i->id, e->i->t_end);
-    if (e->i->id == 0) {
+    if (e->i->id == 0u) {
         select_off(e->t);
         return;
     }
@@ -1035,13 +1035,13 @@ static void select_out(const ce_t *e)
         return;
     }
     S->pend_types &= ~(uint32_t)bit;
-    if (S->pend_types != 0) {
+    if (S->pend_types != 0u) {
         return;
     }
     S->seen |= S->pend_sel == MSG_SEL_ATTITUDE ? SEEN_ATT
                : S->pend_sel == MSG_SEL_NAV    ? SEEN_NAV
                                                : SEEN_BOTH;
-    if (S->off_state == 3) {
+    if (S->off_state == 3u) {
         S->off_state = 0;
         S->seen |= SEEN_AGAIN;
     }
@@ -1161,7 +1161,7 @@ static void c_rtr_ack(const ce_t *e)
     sb_s(&m, " us, ACK max ");
     sb_u(&m, S->max_ack);
     sb_s(&m, " us");
-    if (S->bad == 0) {
+    if (S->bad == 0u) {
         pass(msg, e->t);
     } else {
         fail_or_held(msg, S->bad == S->bad_held, e->t);
@@ -1621,7 +1621,7 @@ static void periods_tick(const ce_t *e)
     sb_u(&m, S->count_att);
     sb_s(&m, ", navigation ");
     sb_u(&m, S->count_nav);
-    if (S->bad != 0) {
+    if (S->bad != 0u) {
         fail_or_held(msg, S->bad == S->bad_held, e->t);
     } else if (S->count_att * 10u < want_att * 9u || S->count_nav * 10u < want_nav * 9u) {
         /* a tenth short: the INS's own shortfall (the link was not up, or
@@ -1652,7 +1652,7 @@ static void c_periods(const ce_t *e)
             return;
         }
         S->n++;
-        if (e->o->attempt == 0) {
+        if (e->o->attempt == 0u) {
             if (e->o->type == MSG_TYPE_ATTITUDE) {
                 S->count_att++;
             } else {
@@ -1730,7 +1730,7 @@ static void c_conduct(const ce_t *e)
         sb_s(&fig, ": ");
         sb_u(&fig, d[k]);
         sb_s(&fig, "\n");
-        if (d[k] != 0) {
+        if (d[k] != 0u) {
             bad++;
             sb_s(&ev, k_names[k]);
             sb_s(&ev, ": ");
@@ -1753,7 +1753,7 @@ static void c_conduct(const ce_t *e)
     sb_s(&fig, "\nobserved for ");
     sb_fixed(&fig, (T.now - T.t0) / 1000u, 3);
     sb_s(&fig, " s\n");
-    if (bad == 0) {
+    if (bad == 0u) {
         pass(excused == 0 ? "every counter of the EC's misconduct stayed 0"
                           : "every counter of the EC's misconduct stayed 0 (protocol errors "
                             "the host caused, reading answers late, excused)",
@@ -1886,7 +1886,7 @@ static bool unexpected(uint16_t ef)
 
 static void on_rx(const proto_event_t *ev, uint64_t t)
 {
-    bool withheld = ev->arg != 0;
+    bool withheld = ev->arg != 0u;
     if (!withheld && T.link != PROTO_DISABLED && unexpected(ev->word)) {
         T.unexpected++;
         T.unexpected_held += held_up(t - STALL_WINDOW_US, t) ? 1u : 0u;
@@ -2006,7 +2006,7 @@ void ectest_frame(uint64_t frame)
         arms_off();
         /* the first case selected (ectest_start wants one at least) */
         T.cur = 0;
-        while ((T.cfg.cases & (1u << T.cur)) == 0) {
+        while ((T.cfg.cases & (1u << T.cur)) == 0u) {
             T.cur++;
         }
         atomic_store_explicit(&s_finished, T.cur, memory_order_release);
@@ -2039,7 +2039,7 @@ void ectest_frame(uint64_t frame)
     if (T.finished_all) {
         return;
     }
-    if (lost != 0) {
+    if (lost != 0u) {
         char msg[ECTEST_MSG_LEN] = "";
         ect_sb_t m = sb_of(msg, sizeof msg);
         sb_u(&m, lost);
@@ -2059,7 +2059,7 @@ void ectest_abandon(void)
         return;
     }
     for (unsigned c = T.cur; c < C_COUNT; c++) {
-        if ((T.cfg.cases & (1u << c)) == 0) {
+        if ((T.cfg.cases & (1u << c)) == 0u) {
             continue;
         }
         ectest_result_t *r = &T.res[c];

@@ -74,7 +74,7 @@ uint16_t ins_status_word(void)
     if (g.motion.s.speed_changing) {
         st |= MSG_ST_SPEED_CHANGE;
     }
-    if (cmd_faults()->active != 0) {
+    if (cmd_faults()->active != 0u) {
         st |= MSG_ST_FAULT_ACTIVE;
     }
     if (cmd_dx_state() == CMD_DX_ON) {
@@ -228,7 +228,7 @@ static const struct {
 static bool report_bit(uint16_t bit_word)
 {
     g.bit_word = bit_word;
-    bool bit_ran = (bit_word & MSG_BW_IBIT_RUN) != 0;
+    bool bit_ran = (bit_word & MSG_BW_IBIT_RUN) != 0u;
     bool bit_failed = false;
     for (size_t i = 0; i < sizeof k_bit_alerts / sizeof k_bit_alerts[0]; i++) {
         if ((g.bit_word & k_bit_alerts[i].bit) != 0u) {
@@ -389,10 +389,10 @@ void ins_task_msg_output(uint64_t frame)
 int ins_rtbit_pass(void)
 {
     uint16_t sel = proto_data_id();
-    if ((sel & MSG_SEL_ATTITUDE) == 0) {
+    if ((sel & MSG_SEL_ATTITUDE) == 0u) {
         g.out_att_valid = false;
     }
-    if ((sel & MSG_SEL_NAV) == 0) {
+    if ((sel & MSG_SEL_NAV) == 0u) {
         g.out_nav_valid = false;
     }
     return rtbit_pass(g.out_att_valid ? &g.out_att : NULL, g.out_nav_valid ? &g.out_nav : NULL);
@@ -464,7 +464,7 @@ void ins_task_trace(uint64_t frame)
 void ins_task_nmea(uint64_t frame)
 {
     uint8_t rate = nmea_feed_take_due(g.gmt0_ms, frame);
-    if (rate == 0) {
+    if (rate == 0u) {
         return;
     }
     const motion_state_t *m = &g.motion.s;

@@ -655,7 +655,7 @@ static void att_osc_frame(motion_t *m, int i, uint64_t n)
         o->age = 0;
     }
     o->n = n;
-    if (r == 0) {
+    if (r == 0u) {
         o->bs = o->s;
         o->bc = o->c;
         o->bn = n;
@@ -896,11 +896,11 @@ static bool predict_position(motion_t *m, uint64_t n, uint64_t block_n)
     }
     uint32_t r = (uint32_t)(n - block_n);
     double ys = y->xs, yc = y->xc;
-    if (r > 1) {
+    if (r > 1u) {
         double cr, sr;
         yaw_rot(m, r, &cr, &sr);
         rotate(y->xs, y->xc, cr, sr, &ys, &yc);
-    } else if (r == 1) {
+    } else if (r == 1u) {
         rotate(y->xs, y->xc, y->c1, y->s1, &ys, &yc);
     } else { /* otherwise nothing to do */ }
     double heading, heading_rate;

@@ -176,7 +176,7 @@ const msg_field_t *msg_field(msg_field_id_t id)
 int msg_field_lookup(const char *name, msg_field_id_t *out, int max)
 {
     int n = 0;
-    for (int i = 0; i < MSG_F_COUNT; i++) {
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
         if (strcmp(k_fields[i].name, name) == 0) {
             if (n < max) {
                 out[n] = (msg_field_id_t)i;
@@ -206,7 +206,7 @@ static void frame_words(msg_buf_t *out, uint8_t type)
     out->n = (uint8_t)n;
     out->w[0] = (uint16_t)((unsigned)type << 8 | n);
     out->w[1] = MSG_TEST_WORD_FIRST;
-    out->w[n - 1] = MSG_TEST_WORD_LAST;
+    out->w[n - 1u] = MSG_TEST_WORD_LAST;
 }
 
 int msg_build(msg_buf_t *out, uint8_t type, const double values[MSG_F_COUNT],
@@ -217,7 +217,7 @@ int msg_build(msg_buf_t *out, uint8_t type, const double values[MSG_F_COUNT],
         return -EINVAL;
     }
     frame_words(out, type);
-    for (int i = 0; i < MSG_F_COUNT; i++) {
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
         const msg_field_t *f = &k_fields[i];
         if (f->type != type) {
             continue;
@@ -227,11 +227,11 @@ int msg_build(msg_buf_t *out, uint8_t type, const double values[MSG_F_COUNT],
             v = faults->value[i];
         }
         uint32_t raw = msg_encode(f->enc, v);
-        if (msg_enc_words(f->enc) == 2) {
-            out->w[f->word - 1] = (uint16_t)(raw >> 16);
+        if (msg_enc_words(f->enc) == 2u) {
+            out->w[f->word - 1u] = (uint16_t)(raw >> 16);
             out->w[f->word] = (uint16_t)raw;
         } else {
-            out->w[f->word - 1] = (uint16_t)raw;
+            out->w[f->word - 1u] = (uint16_t)raw;
         }
     }
     return 0;
@@ -261,8 +261,8 @@ int msg_get_field(const msg_buf_t *m, msg_field_id_t id, double *out)
     if (f == NULL || m->n != msg_type_words(f->type) || (m->w[0] >> 8) != f->type) {
         return -EINVAL;
     }
-    uint32_t raw = m->w[f->word - 1];
-    if (msg_enc_words(f->enc) == 2) {
+    uint32_t raw = m->w[f->word - 1u];
+    if (msg_enc_words(f->enc) == 2u) {
         raw = raw << 16 | m->w[f->word];
     }
     *out = msg_decode(f->enc, raw);

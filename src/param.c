@@ -81,7 +81,7 @@ const param_info_t *param_info(param_id_t id)
 
 int param_lookup(const char *name)
 {
-    for (int i = 0; i < PARAM_COUNT; i++) {
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
         if (strcmp(k_info[i].name, name) == 0) {
             return i;
         }
@@ -152,14 +152,14 @@ void param_stage_clear(param_stage_t *st)
 
 bool param_stage_empty(const param_stage_t *st)
 {
-    return st->mask == 0;
+    return st->mask == 0u;
 }
 
 int param_commit(param_set_t *db, param_stage_t *st, param_cb_t on_change,
                  param_cb_t on_reject, void *ctx)
 {
     int applied = 0;
-    for (int i = 0; i < PARAM_COUNT; i++) {
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
         if (!(st->mask & ((uint64_t)1 << i))) {
             continue;
         }

@@ -37,7 +37,7 @@ static void put_opt(wr_t *w, uint16_t code, const void *val, size_t n)
     le16(w->p, code);
     le16(w->p + 2, (uint16_t)n);
     (void)memset(w->p + 4, 0, pad4(n));
-    if (n > 0) {
+    if (n > 0u) {
         (void)memcpy(w->p + 4, val, n);
     }
     w->p += opt_size(n);
@@ -82,7 +82,7 @@ int pcapng_shb(uint8_t *buf, size_t len, const char *userappl)
     le16(w.p + 6, 0);
     (void)memset(w.p + 8, 0xFF, 8);       /* section length: not given (-1) */
     w.p += 16;
-    if (opts > 0) {
+    if (opts > 0u) {
         put_str_opt(&w, PCAPNG_OPT_SHB_USERAPPL, userappl);
         put_opt(&w, PCAPNG_OPT_END, NULL, 0);
     }
@@ -129,11 +129,11 @@ int pcapng_epb(uint8_t *buf, size_t len, uint32_t if_id, uint64_t ts_us,
     le32(w.p + 16, n);              /* original */
     w.p += 20;
     (void)memset(w.p, 0, pad4(n));
-    if (n > 0) {
+    if (n > 0u) {
         (void)memcpy(w.p, data, n);
     }
     w.p += pad4(n);
-    if (flags != 0) {
+    if (flags != 0u) {
         uint8_t f[4];
         le32(f, flags);
         put_opt(&w, PCAPNG_OPT_EPB_FLAGS, f, 4);

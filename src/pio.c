@@ -30,7 +30,7 @@ void pio_init(void)
 
 static void junk_flush(uint64_t t_ns)
 {
-    if (s_junk_n > 0) {
+    if (s_junk_n > 0u) {
         pio_tap_push(PIO_TAP_IN, t_ns, s_junk, s_junk_n);
         s_junk_n = 0;
     }

@@ -24,7 +24,7 @@ int pio_frame_spoil_check(uint8_t f[PIO_FRAME_BYTES])
         return -1;
     }
     uint8_t good = pio_frame_check(f[0], f[1], f[2]);
-    for (uint8_t m = 0x01; m != 0; m = (uint8_t)(m << 1)) {
+    for (uint8_t m = 0x01; m != 0u; m = (uint8_t)(m << 1)) {
         uint8_t bad = (uint8_t)(good ^ m);
         if (!line_ok(bad)) {
             f[3] = bad;

@@ -532,7 +532,7 @@ static void accept_select(uint16_t id)
     uint16_t current = P.sel_pending ? P.sel_new : P.data_id;
     send_ef(PIO_EF_ACK);
     P.c.msgs_received[MSG_TYPE_SELECT]++;
-    if (id == 0) {
+    if (id == 0u) {
         disable("select data 0x0000");  /* 3.5: always, even with none in force */
         return;
     }

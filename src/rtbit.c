@@ -35,7 +35,7 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
                                                               : RTBIT_ITEM_NAV_FRAME);
         bad++;
     }
-    for (int i = 0; i < MSG_F_COUNT; i++) {
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
         const msg_field_t *f = msg_field((msg_field_id_t)i);
         if (f->type != type) {
             continue;
@@ -45,7 +45,7 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
         if (msg_get_field(m, (msg_field_id_t)i, &v) != 0) {
             ok = false;
         } else if (i == MSG_F_NAV_STATUS) {
-            ok = ((uint16_t)v & MSG_ST_RESERVED_MASK) == 0;
+            ok = ((uint16_t)v & MSG_ST_RESERVED_MASK) == 0u;
         } else {
             ok = !f->bit_checked || in_range(f, v);
         }
@@ -90,14 +90,14 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
             (void)evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
         }
         if ((failing & bit) && k + 2 < sizeof list) {
-            if (k > 0) {
+            if (k > 0u) {
                 list[k++] = ' ';
             }
             k += txt_copy(list + k, sizeof list - k, item_name(i));
         }
     }
     s_failing = failing;
-    if (failing != 0) {
+    if (failing != 0u) {
         s_latched = true;
     }
     s_runs++;

@@ -172,7 +172,7 @@ static bool trace_rows(const run_platform_t *pf, const run_opts_t *o)
 static bool bg_pass(const run_platform_t *pf, const run_opts_t *o)
 {
     uint64_t now = port_clock_ns();
-    bool did = con_drain(&s_con, now) > 0;
+    bool did = con_drain(&s_con, now) > 0u;
     did = trace_rows(pf, o) || did;
     con_poll_input(&s_con, now);
     con_step(&s_con, now);
@@ -225,7 +225,7 @@ __attribute__((noinline)) static void end_line(void)
 /* Everything the frames posted, then the final state. */
 static void run_end(const run_platform_t *pf, const run_opts_t *o)
 {
-    while (con_drain(&s_con, port_clock_ns()) > 0) {
+    while (con_drain(&s_con, port_clock_ns()) > 0u) {
     }
     (void)trace_rows(pf, o);
     ins_snapshot_take(&s_con.snap);     /* no second copy on the stack */
@@ -287,7 +287,7 @@ static void stats_link(const run_platform_t *pf)
         run_printf(pf, "%s %s %lu", i > 0 ? "," : "", st[i].name, (unsigned long)st[i].value);
     }
     pf->print(pf->ctx, "\n");
-    if (pc->tresp_rtr_n > 0) {
+    if (pc->tresp_rtr_n > 0u) {
         run_printf(pf, "link T_RESP (SOM written to the INS giving up, no RTR): %lu expiries, "
                    "min %lu us, mean %.0f us, max %lu us\n", (unsigned long)pc->tresp_rtr_n,
                    (unsigned long)pc->tresp_rtr_min_us,

@@ -82,8 +82,8 @@ static char *put_num(char *p, uint32_t v, int digits)
 
 char *simtime_fmt_gmt(uint32_t ms, char *buf, size_t len)
 {
-    if (len < 13) {
-        if (len > 0) {
+    if (len < 13u) {
+        if (len > 0u) {
             buf[0] = '\0';
         }
         return buf;

@@ -43,7 +43,7 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     do {
         digits[nd++] = (char)('0' + (int)(f % 10u));
         f /= 10u;
-    } while (f != 0);
+    } while (f != 0u);
     char *p = buf;
     while (nd > 0) {
         *p++ = digits[--nd];

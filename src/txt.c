@@ -8,7 +8,7 @@
 int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
 {
     size_t k = 0;
-    if (cap == 0) {
+    if (cap == 0u) {
         return -ENOSPC;
     }
     for (size_t i = 0; i < n && src[i] != '\0'; i++) {
@@ -87,7 +87,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
 {
     size_t i = 0;
     bool neg = false;
-    if (n == 0) {
+    if (n == 0u) {
         return -EINVAL;
     }
     if (s[0] == '+' || s[0] == '-') {
@@ -159,7 +159,7 @@ bool txt_starts(const char *s, const char *prefix)
 size_t txt_copy(char *dst, size_t cap, const char *src)
 {
     size_t k = 0;
-    if (cap == 0) {
+    if (cap == 0u) {
         return 0;
     }
     if (src != NULL) {

@@ -26,10 +26,13 @@ command -v cppcheck >/dev/null 2>&1 || { echo "misra: cppcheck not found (tools/
 # the board's definitions (cmake/board.cmake, INS_BOARD_DEFS)
 defs=$(sed -n '/^set(INS_BOARD_DEFS/,/)/p' cmake/board.cmake |
        sed 's/#.*//' | grep -o '[A-Z_][A-Z0-9_]*=[0-9a-z]*' | sed 's/^/-D/')
-out=$(mktemp); trap 'rm -f "$out"' EXIT
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+out=$tmp/findings.txt
+python3 tools/misra_check.py --rule-texts >"$tmp/rules.txt"
+printf '{ "script": "misra.py", "args": ["--rule-texts=%s"] }\n' "$tmp/rules.txt" >"$tmp/misra.json"
 start=$(date +%s)
 # shellcheck disable=SC2086
-nice -n 10 cppcheck -j2 --addon=misra --std=c11 --language=c --platform=arm32-wchar_t4 \
+nice -n 10 cppcheck -j2 --addon="$tmp/misra.json" --std=c11 --language=c --platform=arm32-wchar_t4 \
     -Iinclude -Idrivers/board $defs \
     --enable=warning --suppress=missingIncludeSystem \
     --template='{file}:{line}:{column}: {severity}: {id}: {message}' --quiet \

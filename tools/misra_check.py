@@ -43,6 +43,26 @@ LINE = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<sev>\w+): "
                   r"(?P<id>[A-Za-z0-9_.-]+): ?(?P<text>.*)$")
 
 
+# the rules of MISRA C:2012 with Amendments 1 and 2: (chapter, last rule)
+CHAPTERS = [(1, 4), (2, 7), (3, 2), (4, 2), (5, 9), (6, 2), (7, 4), (8, 14), (9, 5), (10, 8),
+            (11, 9), (12, 5), (13, 6), (14, 4), (15, 7), (16, 7), (17, 8), (18, 8), (19, 2),
+            (20, 14), (21, 21), (22, 10)]
+
+
+def rule_texts():
+    """A rule-texts file for the addon: number and category only (the rules'
+    own words are the MISRA document's); it makes every finding's message
+    name its rule, so that cppcheck does not merge two rules' findings at
+    one place."""
+    out = ["Appendix A Summary of guidelines", ""]
+    for ch, last in CHAPTERS:
+        for k in range(1, last + 1):
+            r = f"{ch}.{k}"
+            out += [f"Rule {r} {category(r)}", f"MISRA C:2012 rule {r} ({category(r)})", ""]
+    out.append("Appendix B")
+    return "\n".join(out) + "\n"
+
+
 def category(rule):
     if not re.match(r"^\d+\.\d+$", rule):
         return "cppcheck"
@@ -67,6 +87,9 @@ def read_record(path):
 
 def main():
     args = sys.argv[1:]
+    if args == ["--rule-texts"]:
+        sys.stdout.write(rule_texts())
+        return 0
     print_open = bool(args) and args[0] == "--print-open"
     if print_open:
         args = args[1:]

@@ -44,7 +44,7 @@ void board_uart0_rx_isr(void)
 
 bool board_console_rx_pending(void)
 {
-    return ring_count(&s_rx) != 0;
+    return ring_count(&s_rx) != 0u;
 }
 
 uint32_t board_console_rx_dropped(void)

@@ -30,7 +30,7 @@ port_crit_t port_crit_enter(void)
 
 void port_crit_exit(port_crit_t saved)
 {
-    if ((saved & 1u) == 0) {
+    if ((saved & 1u) == 0u) {
         __asm__ volatile("cpsie i" ::: "memory");
     }
 }

@@ -15,7 +15,7 @@
 
 #define DIR_MAX 95u
 
-static char s_dir[DIR_MAX + 1];
+static char s_dir[DIR_MAX + 1u];
 static int s_fd = -1;
 
 int board_dx_set_dir(const char *dir)
@@ -43,7 +43,7 @@ static int bd_open(void *ctx, const char *name)
     size_t k = 0;
     if (s_dir[0] != '\0') {
         k = txt_copy(path, sizeof path, s_dir);
-        if (path[k - 1] != '/') {
+        if (path[k - 1u] != '/') {
             path[k++] = '/';
         }
     }

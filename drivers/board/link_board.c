@@ -78,7 +78,7 @@ void board_uart1_tx_isr(void)
 {
     UART_INT(UART1_BASE) = UART_INT_TX;
     pio_tx_kick();
-    if (pio_tx_pending() == 0) {
+    if (pio_tx_pending() == 0u) {
         UART_CTRL(UART1_BASE) &= ~UART_CTRL_TXIE;
     }
 }

@@ -49,7 +49,7 @@ static int b_open(void *ctx)
         return RUN_EXIT_ERROR;
     }
     board_con_printf("ins: link %s\n", port_link_describe());
-    if (s_opts.trace_every != 0) {
+    if (s_opts.trace_every != 0u) {
         board_con_write("TRACE ", 6);
         board_con_puts(trace_header());
     }
@@ -99,7 +99,7 @@ static void b_stats(void *ctx, con_t *con)
                      (unsigned long)board_console_rx_dropped());
     size_t run = board_stack_used();
     size_t all = s_stack_startup > run ? s_stack_startup : run;
-    if (s_stack_startup == 0) {
+    if (s_stack_startup == 0u) {
         board_con_printf("board: stack used %lu of %lu bytes (no run), heap used %lu of %lu "
                          "bytes\n", (unsigned long)run, (unsigned long)board_stack_size(),
                          (unsigned long)board_heap_used(), (unsigned long)board_heap_size());
@@ -177,7 +177,7 @@ __attribute__((noinline, noclone)) static int start_bit(uint16_t *bit_word)
 __attribute__((noinline, noclone)) static int start(const run_platform_t *pf, run_opts_t *r,
                                                     uint16_t bit_word)
 {
-    char ptext[MAX_PARAM_FILE + 1];
+    char ptext[MAX_PARAM_FILE + 1u];
     if (s_opts.params != NULL) {
         int st = load_params(s_opts.params, ptext, &r->cfg);
         if (st != 0) {

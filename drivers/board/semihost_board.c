@@ -37,7 +37,7 @@ void board_exit(int status)
 
 int board_cmdline(char *buf, size_t len)
 {
-    if (len == 0) {
+    if (len == 0u) {
         return -EINVAL;
     }
     uint32_t block[2] = {(uint32_t)(uintptr_t)buf, (uint32_t)len};
@@ -46,7 +46,7 @@ int board_cmdline(char *buf, size_t len)
         buf[0] = '\0';
         return -EIO;
     }
-    buf[len - 1] = '\0';
+    buf[len - 1u] = '\0';
     return 0;
 }
 

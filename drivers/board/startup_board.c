@@ -112,7 +112,7 @@ size_t board_stack_restart(void)
     __asm__ volatile("mrs %0, primask" : "=r"(primask));
     __asm__ volatile("cpsid i" ::: "memory");
     paint_stack();
-    if ((primask & 1u) == 0) {
+    if ((primask & 1u) == 0u) {
         __asm__ volatile("cpsie i" ::: "memory");
     }
     return used;
