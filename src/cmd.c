@@ -585,7 +585,7 @@ static bool cmd_show(const char *s, why_t *w)
     sb_t b;
     sb_init(&b, text, sizeof text);
     sb_str(&b, pi->unit);
-    if (s_pstage.mask & ((uint64_t)1 << id)) {
+    if ((s_pstage.mask & ((uint64_t)1 << id)) != 0u) {
         sb_str(&b, pi->unit[0] != '\0' ? " (staged " : "(staged ");
         sb_num(&b, s_pstage.v[id]);
         sb_ch(&b, ')');
@@ -842,7 +842,7 @@ void cmd_staged(uint16_t *params, uint16_t *faults)
 {
     uint16_t p = 0, f = s_fstage.all_off ? 1 : 0;
     for (int i = 0; i < (int)PARAM_COUNT; i++) {
-        if (s_pstage.mask & ((uint64_t)1 << i)) {
+        if ((s_pstage.mask & ((uint64_t)1 << i)) != 0u) {
             p++;
         }
     }

@@ -609,8 +609,8 @@ void con_close(con_t *c)
 void con_set_stopped(con_t *c, const char *why, const char *hint)
 {
     c->stopped = true;
-    txt_copy(c->stop_why, sizeof c->stop_why, why != NULL ? why : "stopped");
-    txt_copy(c->stop_hint, sizeof c->stop_hint, hint != NULL ? hint : "");
+    (void)txt_copy(c->stop_why, sizeof c->stop_why, why != NULL ? why : "stopped");
+    (void)txt_copy(c->stop_hint, sizeof c->stop_hint, hint != NULL ? hint : "");
     /* no frame runs to publish one: the state as initialization left it */
     ins_snapshot_take(&c->snap);
     c->have_snap = true;

@@ -143,7 +143,7 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
         for (int i = 0; i < (int)MSG_F_COUNT; i++) {
             n += (s->fault_active >> i) & 1u;
         }
-        snprintf(faults, sizeof faults, "%d field%s held", n, n == 1 ? "" : "s");
+        (void)snprintf(faults, sizeof faults, "%d field%s held", n, n == 1 ? "" : "s");
     }
     if (s->staged_params == 0 && s->staged_faults == 0) {
         (void)snprintf(staged, sizeof staged, "none");
@@ -216,7 +216,7 @@ void con_fmt_show_link(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snaps
 void con_fmt_dx_label(char *out, size_t cap, const char *link_desc)
 {
     char t[CON_COLS * 2];
-    snprintf(t, sizeof t, "-- DX / INTERFACE: %s ", link_desc != NULL ? link_desc : "?");
+    (void)snprintf(t, sizeof t, "-- DX / INTERFACE: %s ", link_desc != NULL ? link_desc : "?");
     size_t n = strlen(t);
     while (n < CON_COLS && n + 1 < sizeof t) {
         t[n++] = '-';
@@ -265,7 +265,7 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
     char r[4][160];
     (void)memset(r, 0, sizeof r);
     if (dx == NULL) {
-        snprintf(r[0], sizeof r[0], "DX %s", have_snap && s->dx == CMD_DX_ON ? "ON" : "OFF");
+        (void)snprintf(r[0], sizeof r[0], "DX %s", have_snap && s->dx == CMD_DX_ON ? "ON" : "OFF");
     } else if (dx->state == DX_STATE_ON) {
         /* counts as %.0f: exact below 2^53; newlib-nano has no %llu */
         (void)snprintf(r[0], sizeof r[0], "DX ON     file %s   %.0f records", dx->name,
@@ -323,7 +323,7 @@ void con_fmt_input(char *row, size_t cap, const char *line, uint32_t cursor, int
     if ((int)cursor > width) {
         start = cursor - (uint32_t)width;
     }
-    snprintf(row, cap, "%s%.*s", CON_PROMPT, width, start < len ? line + start : "");
+    (void)snprintf(row, cap, "%s%.*s", CON_PROMPT, width, start < len ? line + start : "");
     if (cur_col != NULL) {
         *cur_col = (int)strlen(CON_PROMPT) + (int)(cursor - start);
     }

@@ -162,7 +162,7 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
 {
     *mask = 0;
     if (strcmp(spec, "all") == 0) {
-        *mask = (1u << C_COUNT) - 1u;
+        *mask = ((uint32_t)1u << C_COUNT) - 1u;
         return 0;
     }
     const char *p = spec;
@@ -355,12 +355,12 @@ bool ectest_active(void)
 
 int ectest_start(const ectest_cfg_t *cfg)
 {
-    if (cfg == NULL || (cfg->cases & ((1u << C_COUNT) - 1u)) == 0 || cfg->period_s == 0) {
+    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << C_COUNT) - 1u)) == 0 || cfg->period_s == 0) {
         return -EINVAL;     /* no case of the table, or no period */
     }
     (void)memset(&T, 0, sizeof T);
     T.cfg = *cfg;
-    T.cfg.cases &= (1u << C_COUNT) - 1u;
+    T.cfg.cases &= ((uint32_t)1u << C_COUNT) - 1u;
     T.active = true;
     T.cur = 0;
     atomic_store(&s_finished, 0);
@@ -590,7 +590,7 @@ static void arms_off(void)
 static void next_case(uint64_t t)
 {
     unsigned c = T.cur + 1;
-    while (c < C_COUNT && (T.cfg.cases & (1u << c)) == 0) {
+    while (c < C_COUNT && (T.cfg.cases & ((uint32_t)1u << c)) == 0) {
         c++;
     }
     atomic_store_explicit(&s_finished, c, memory_order_release);
@@ -2059,7 +2059,7 @@ void ectest_abandon(void)
         return;
     }
     for (unsigned c = T.cur; c < C_COUNT; c++) {
-        if ((T.cfg.cases & (1u << c)) == 0u) {
+        if ((T.cfg.cases & ((uint32_t)1u << c)) == 0u) {
             continue;
         }
         ectest_result_t *r = &T.res[c];

@@ -310,8 +310,8 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     rtbit_init();
     cmd_init(&k_cmd_app);
     (void)evt_alert(ALERT_PARAM_INIT_COMPLETE, cfg->params_name, NULL);
-    evt_dx_value(DX_EV_DATASET, cfg->params_name != NULL ? cfg->params_name : "defaults",
-                 (double)g.sea_state);
+    (void)evt_dx_value(DX_EV_DATASET, cfg->params_name != NULL ? cfg->params_name : "defaults",
+                       (double)g.sea_state);
     (void)evt_dx(DX_EV_COMMS, NULL, proto_link_name(proto_link_state()));
     return 0;
 }

@@ -588,7 +588,7 @@ static void on_eom(uint64_t frame)
     if (!validate(&bad)) {
         tev_in_end(PROTO_IN_NAK, (int)bad);
         send_ef(PIO_EF_NAK);
-        evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
+        (void)evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
         return;
     }
     /* a select that comes too late is NAKed below: its record says so */
@@ -804,8 +804,8 @@ void proto_timers(uint64_t frame)
         P.c.timeouts++;
         char took[16];
         measure_expiry(took, sizeof took);
-        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
-                  took[0] != '\0' ? took : NULL);
+        (void)evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
+                        took[0] != '\0' ? took : NULL);
         tev_out_end(P.out == OUT_WAIT_RTR ? PROTO_OUT_NO_RTR : PROTO_OUT_NO_ACK);
         output_failed(frame, true);
     }

@@ -108,8 +108,8 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
     k = txt_fmt_uint(dur, sizeof dur - 5, tenths / 10u);
     dur[k++] = '.';
     dur[k++] = (char)('0' + (int)(tenths % 10u));
-    txt_copy(dur + k, sizeof dur - k, "us");
-    evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0 ? list : "PASS");
+    (void)txt_copy(dur + k, sizeof dur - k, "us");
+    (void)evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0 ? list : "PASS");
     return bad;
 }
 

@@ -31,7 +31,7 @@
 #define SYST_CSR_TICKINT 0x2u
 #define SYST_CSR_CLKSOURCE 0x4u     /* processor clock */
 #define SCB_ICSR BOARD_REG(0xe000ed04u)
-#define SCB_ICSR_PENDSTSET (1u << 26)
+#define SCB_ICSR_PENDSTSET 0x04000000u   /* bit 26 */
 #define SCB_ICSR_VECTACTIVE 0x1ffu
 #define SCB_SHPR3 BOARD_REG(0xe000ed20u)
 #define SCB_CCR BOARD_REG(0xe000ed14u)

@@ -36,7 +36,7 @@ void board_console_init(void)
 void board_uart0_rx_isr(void)
 {
     UART_INT(UART0_BASE) = UART_INT_RX;
-    while (UART_STATE(UART0_BASE) & UART_STATE_RXFULL) {
+    while ((UART_STATE(UART0_BASE) & UART_STATE_RXFULL) != 0u) {
         uint8_t c = (uint8_t)UART_DATA(UART0_BASE);
         (void)ring_push(&s_rx, &c);    /* full: counted, the byte is lost */
     }
@@ -54,7 +54,7 @@ uint32_t board_console_rx_dropped(void)
 
 static void put_raw(char c)
 {
-    while (UART_STATE(UART0_BASE) & UART_STATE_TXFULL) {
+    while ((UART_STATE(UART0_BASE) & UART_STATE_TXFULL) != 0u) {
     }
     UART_DATA(UART0_BASE) = (uint8_t)c;
 }

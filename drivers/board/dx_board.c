@@ -47,7 +47,7 @@ static int bd_open(void *ctx, const char *name)
             path[k++] = '/';
         }
     }
-    txt_copy(path + k, sizeof path - k, name);
+    (void)txt_copy(path + k, sizeof path - k, name);
     if (s_fd >= 0) {
         (void)board_host_close(s_fd);    /* the writer closes first; be safe */
         s_fd = -1;

@@ -54,7 +54,7 @@ int port_link_write(const uint8_t *buf, size_t len)
         /* the rest when the transmitter frees; if it freed before the
          * interrupt was enabled, no interrupt comes: go on writing */
         UART_CTRL(UART1_BASE) |= UART_CTRL_TXIE;
-        if (UART_STATE(UART1_BASE) & UART_STATE_TXFULL) {
+        if ((UART_STATE(UART1_BASE) & UART_STATE_TXFULL) != 0u) {
             return (int)n;
         }
     }
@@ -62,7 +62,7 @@ int port_link_write(const uint8_t *buf, size_t len)
 
 static void rx_drain(void)
 {
-    while (UART_STATE(UART1_BASE) & UART_STATE_RXFULL) {
+    while ((UART_STATE(UART1_BASE) & UART_STATE_RXFULL) != 0u) {
         uint8_t b = (uint8_t)UART_DATA(UART1_BASE);
         pio_rx_isr(&b, 1);
     }

@@ -75,7 +75,7 @@ void board_systick_isr(void)
     s_cfg.fn(s_cfg.ctx, s_next);
     s_next++;
     s_stats.run++;
-    if (SCB_ICSR & SCB_ICSR_PENDSTSET) {
+    if ((SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u) {
         s_stats.slips++;     /* the next tick came while this frame ran */
     }
 }
