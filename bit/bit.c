@@ -36,7 +36,7 @@ static void hook(bit_hook_point_t point, uint32_t a, uint32_t b, volatile void *
 static void reg_fail(bit_report_t *rep, unsigned width, unsigned index, uint64_t expected,
                      uint64_t got)
 {
-    if (rep != NULL && rep->reg_width == 0) {
+    if (rep != NULL && rep->reg_width == 0u) {
         rep->reg_width = (uint8_t)width;
         rep->reg_index = (uint8_t)index;
         rep->reg_expected = expected;
@@ -163,7 +163,7 @@ uint16_t bit_arith_test(bit_report_t *rep)
     uint16_t fail = 0;
     for (unsigned i = 0; i < 3u; i++) {
         if (!(fabs(r[i] - k_expected) <= k_tol)) {     /* NaN fails too */
-            if (rep != NULL && fail == 0) {
+            if (rep != NULL && fail == 0u) {
                 rep->arith_which = (uint8_t)i;
                 rep->arith_value = r[i];
             }
@@ -191,7 +191,7 @@ uint16_t bit_checksum_test(bit_report_t *rep)
     if (r.magic == BIT_CRC_MAGIC_UNSTAMPED) {
         status = BIT_CRC_UNSTAMPED;
     } else if (r.magic != BIT_CRC_MAGIC_STAMPED || r.check != bit_crc_record_check(&r) ||
-               r.nranges == 0 || r.nranges > BIT_CRC_MAX_RANGES) {
+               r.nranges == 0u || r.nranges > BIT_CRC_MAX_RANGES) {
         status = BIT_CRC_BAD_RECORD;
     } else {
         for (uint32_t i = 0; i < r.nranges; i++) {

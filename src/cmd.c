@@ -111,7 +111,7 @@ static void sb_num(sb_t *b, double v)
     do {
         d[k++] = (char)('0' + ip % 10u);
         ip /= 10u;
-    } while (ip != 0 && k < (int)sizeof d);
+    } while (ip != 0u && k < (int)sizeof d);
     while (k > 0) {
         sb_ch(b, d[--k]);
     }
@@ -198,7 +198,7 @@ static size_t number_len(const char *s)
 static int take_number(const char **s, double *v)
 {
     size_t n = number_len(*s);
-    if (n == 0 || txt_parse_number(*s, n, v) != 0) {
+    if (n == 0u || txt_parse_number(*s, n, v) != 0) {
         return -1;
     }
     *s += n;
@@ -210,7 +210,7 @@ static int take_number(const char **s, double *v)
 static int whole_number(const char *s, double *v)
 {
     size_t n = strlen(s);
-    return n > 0 ? txt_parse_number(s, n, v) : -EINVAL;
+    return n > 0u ? txt_parse_number(s, n, v) : -EINVAL;
 }
 
 
@@ -807,7 +807,7 @@ void cmd_init(const cmd_app_t *app)
 
 void cmd_frame(uint64_t frame)
 {
-    if (s_dx == CMD_DX_ON && s_dx_session != 0 && dx_failed_session() == s_dx_session) {
+    if (s_dx == CMD_DX_ON && s_dx_session != 0u && dx_failed_session() == s_dx_session) {
         s_dx = CMD_DX_ERROR;
     }
     cmd_script_run(frame);

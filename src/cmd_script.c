@@ -61,7 +61,7 @@ static int parse_line(const char *p, size_t n, script_line_t *out)
         i++;
     }
     size_t end = n;
-    while (end > i && is_blank(p[end - 1])) {
+    while (end > i && is_blank(p[end - 1u])) {
         end--;
     }
     if (end == i) {

@@ -556,7 +556,7 @@ void con_step(con_t *c, uint64_t now_ns)
         return;
     }
     render(c);
-    if (c->scr.dirty != 0 || c->input_dirty) {
+    if (c->scr.dirty != 0u || c->input_dirty) {
         if (c->port->draw != NULL) {
             (void)c->port->draw(&c->scr);
         }

@@ -339,11 +339,11 @@ void con_fmt_alert_detail(char *out, size_t cap, const evt_t *e)
         k += (size_t)snprintf(out + k, cap - k, "%s", e->name);
     }
     if (e->has_value && k < cap) {
-        k += (size_t)snprintf(out + k, cap - k, "%s%.10g", k > 0 ? " = " : "", e->value);
+        k += (size_t)snprintf(out + k, cap - k, "%s%.10g", k > 0u ? " = " : "", e->value);
     }
     if (e->text[0] != '\0' && k < cap) {
         /* the reason in parentheses after a name or value, else alone */
-        k += (size_t)snprintf(out + k, cap - k, k > 0 ? " (%s)" : "%s", e->text);
+        k += (size_t)snprintf(out + k, cap - k, k > 0u ? " (%s)" : "%s", e->text);
     }
     (void)k;
 }

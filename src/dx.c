@@ -27,14 +27,14 @@ int dx_name_check(const char *name, char *out, size_t cap)
         }
         bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
                   (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-        if (!ok || (n == 0 && c == '.')) {
+        if (!ok || (n == 0u && c == '.')) {
             out[0] = '\0';
             return -EINVAL;
         }
         out[n] = (c >= 'A' && c <= 'Z') ? (char)(c + ('a' - 'A')) : c;
     }
     out[n] = '\0';
-    return n == 0 ? -EINVAL : 0;
+    return n == 0u ? -EINVAL : 0;
 }
 
 /* ---- session reports ---- */
@@ -194,7 +194,7 @@ static int fail(dx_writer_t *w, const char *op, int err)
 
 int dx_flush(dx_writer_t *w)
 {
-    if (w->state != DX_STATE_ON || w->n == 0) {
+    if (w->state != DX_STATE_ON || w->n == 0u) {
         return 0;
     }
     int rc = w->sink.write(w->sink.ctx, w->buf, w->n);

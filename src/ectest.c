@@ -232,7 +232,7 @@ static void sb_fixed(ect_sb_t *b, uint64_t v, unsigned digits)
     uint64_t f = v % scale;
     t[digits] = '\0';
     for (unsigned i = digits; i > 0u; i--) {
-        t[i - 1] = (char)('0' + f % 10u);
+        t[i - 1u] = (char)('0' + f % 10u);
         f /= 10u;
     }
     sb_s(b, ".");
@@ -548,7 +548,7 @@ static void sb_in(ect_sb_t *b, const xin_t *i)
     case XIN_ACK: sb_s(b, "  INS>EC ACK\n"); break;
     case XIN_NAK:
         sb_s(b, "  INS>EC NAK: ");
-        sb_s(b, i->alert != 0 ? alert_text((alert_id_t)i->alert)
+        sb_s(b, i->alert != 0u ? alert_text((alert_id_t)i->alert)
                               : "the link was no longer ENABLED");
         sb_s(b, "\n");
         break;
@@ -795,7 +795,7 @@ static void sample(const xout_t *o)
         T.S.rtr_us[T.S.nrtr++] = rtr;
         T.S.max_rtr = rtr > T.S.max_rtr ? rtr : T.S.max_rtr;
     }
-    if (o->eom && o->ans != 0 && T.S.nack < MAX_SAMPLES) {
+    if (o->eom && o->ans != 0u && T.S.nack < MAX_SAMPLES) {
         T.S.ack_us[T.S.nack++] = ack;
         T.S.max_ack = ack > T.S.max_ack ? ack : T.S.max_ack;
     }
@@ -871,7 +871,7 @@ static bool enabled_now(const ce_t *e)
 /* an INS output attempt ended, of this type (0: any), this attempt (-1: any) */
 static bool out_ended(const ce_t *e, uint8_t type, int attempt)
 {
-    return e->kind == CE_OUT && (type == 0 || e->o->type == type) &&
+    return e->kind == CE_OUT && (type == 0u || e->o->type == type) &&
            (attempt < 0 || e->o->attempt == attempt);
 }
 
@@ -982,7 +982,7 @@ static void select_off(uint64_t t)
 static void select_in(const ce_t *e)
 {
     scratch_t *S = &T.S;
-    if (e->i->ef == PIO_EF_SOTM && S->off_state == 1) {
+    if (e->i->ef == PIO_EF_SOTM && S->off_state == 1u) {
         S->off_state = 2;
         S->t_mark = e->t;
         select_log("SOTM: enabling again", 0xFFFFu, e->i->t_start);
@@ -1076,10 +1076,10 @@ static void select_tick(const ce_t *e)
     /* (a selection the INS does not follow is the INS's failing, and the
      * window catches it) */
     scratch_t *S = &T.S;
-    if (S->off_state == 1 && T.now - S->t_mark > RESTART_WAIT_US) {
+    if (S->off_state == 1u && T.now - S->t_mark > RESTART_WAIT_US) {
         fail("the EC did not enable again within 10 s after disabling", e->t);
     } else if ((S->off_state == 2 || S->off_state == 3) && T.now - S->t_mark > STEP_WAIT_US) {
-        fail(S->off_state == 2 ? "enabling after disabling did not complete within 3 s"
+        fail(S->off_state == 2u ? "enabling after disabling did not complete within 3 s"
                                : "no selection took effect within 3 s of enabling again",
              e->t);
     } else if (T.now - S->t_begin > SELECT_WINDOW_US) {
@@ -1407,7 +1407,7 @@ static void c_link_drop(const ce_t *e)
         } else { /* otherwise nothing to do */ }
         return;
     case 3:
-        if (in_ended_as(e, PIO_EF_SOM, XIN_ACK) && e->i->id != 0) {
+        if (in_ended_as(e, PIO_EF_SOM, XIN_ACK) && e->i->id != 0u) {
             sb_in(&fig, e->i);
             pass("the EC started over, enabled the link and selected again", e->t);
         } else if (waited(e, STEP_WAIT_US)) {
@@ -1754,7 +1754,7 @@ static void c_conduct(const ce_t *e)
     sb_fixed(&fig, (T.now - T.t0) / 1000u, 3);
     sb_s(&fig, " s\n");
     if (bad == 0u) {
-        pass(excused == 0 ? "every counter of the EC's misconduct stayed 0"
+        pass(excused == 0u ? "every counter of the EC's misconduct stayed 0"
                           : "every counter of the EC's misconduct stayed 0 (protocol errors "
                             "the host caused, reading answers late, excused)",
              e->t);

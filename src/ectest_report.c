@@ -55,7 +55,7 @@ static int put_xml(ectest_sink_t sink, void *ctx, const char *s)
         (void)memcpy(buf + k, rep, n);
         k += n;
     }
-    return k > 0 ? sink(ctx, buf, k) : 0;
+    return k > 0u ? sink(ctx, buf, k) : 0;
 }
 
 void ectest_totals(unsigned *run, unsigned *failed, unsigned *errors)

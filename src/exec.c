@@ -38,16 +38,16 @@ int exec_check_table(const exec_row_t *rows, uint32_t nrows,
         bad_row = &dummy;
     }
     *bad_row = 0;
-    if (rows == NULL || nrows == 0 || nrows > EXEC_MAX_ROWS) {
+    if (rows == NULL || nrows == 0u || nrows > EXEC_MAX_ROWS) {
         return EXEC_E_SIZE;
     }
     for (uint32_t i = 0; i < nrows; i++) {
         *bad_row = i;
-        if (rows[i].fn == NULL || rows[i].name == NULL || rows[i].period == 0 ||
+        if (rows[i].fn == NULL || rows[i].name == NULL || rows[i].period == 0u ||
             rows[i].offset >= rows[i].period) {
             return EXEC_E_PERIOD;
         }
-        if (rows[i].budget_us == 0 || rows[i].budget_us > EXEC_FRAME_US) {
+        if (rows[i].budget_us == 0u || rows[i].budget_us > EXEC_FRAME_US) {
             return EXEC_E_BUDGET;
         }
         if (find_row(rows, i, rows[i].name) >= 0) {
@@ -97,7 +97,7 @@ bool exec_row_due(const exec_row_t *row, uint64_t frame)
 
 void exec_frame(exec_t *ex, uint64_t frame)
 {
-    if (ex->frames != 0 && frame <= ex->last_frame) {
+    if (ex->frames != 0u && frame <= ex->last_frame) {
         ex->order_errors++;
     }
     uint64_t start = port_cycles();

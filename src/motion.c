@@ -636,12 +636,12 @@ static void att_osc_frame(motion_t *m, int i, uint64_t n)
         return;
     }
     uint32_t r = (uint32_t)(n % MOTION_BLOCK_FRAMES);
-    if (r == 0 && o->xn == n) {
+    if (r == 0u && o->xn == n) {
         o->s = o->xs;           /* the block start prepared ahead */
         o->c = o->xc;
         o->age = o->xage;
     } else if (o->n != MOTION_NO_FRAME && n == o->n + 1 && o->age < AGE_MAX) {
-        if (i == MOTION_OSC_YAW && r > 1 && n == m->pos_n && o->bn == n - r) {
+        if (i == MOTION_OSC_YAW && r > 1u && n == m->pos_n && o->bn == n - r) {
             double cr, sr;
             yaw_rot(m, r, &cr, &sr);
             rotate(o->bs, o->bc, cr, sr, &o->s, &o->c);
@@ -1033,7 +1033,7 @@ void motion_ahead_frame(motion_t *m, uint64_t n, bool busy)
         m->ahead_n = N;             /* a new block: its list from the start */
         m->ahead_item = ITEM_ATT;
     }
-    if (slot == 0 || busy) {
+    if (slot == 0u || busy) {
         return;
     }
     while (m->ahead_item <= ITEM_POS_STAGE) {

@@ -272,8 +272,8 @@ int msg_get_field(const msg_buf_t *m, msg_field_id_t id, double *out)
 int msg_check_frame(const msg_buf_t *m, uint8_t type)
 {
     unsigned n = msg_type_words(type);
-    if (n == 0 || m->n != n || m->w[0] != (uint16_t)((unsigned)type << 8 | n) ||
-        m->w[1] != MSG_TEST_WORD_FIRST || m->w[n - 1] != MSG_TEST_WORD_LAST) {
+    if (n == 0u || m->n != n || m->w[0] != (uint16_t)((unsigned)type << 8 | n) ||
+        m->w[1] != MSG_TEST_WORD_FIRST || m->w[n - 1u] != MSG_TEST_WORD_LAST) {
         return -EINVAL;
     }
     return 0;

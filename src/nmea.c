@@ -42,7 +42,7 @@ static void put_u(out_t *o, uint64_t v, int digits)
     do {
         d[n++] = (char)('0' + (int)(v % 10u));
         v /= 10u;
-    } while (v != 0 && n < 20);
+    } while (v != 0u && n < 20);
     while (n < digits && n < 20) {
         d[n++] = '0';
     }
@@ -163,7 +163,7 @@ static int finish_field(out_t *o, char *buf)
 
 static int field_out(char *buf, size_t len, out_t *o)
 {
-    if (buf == NULL || len == 0) {
+    if (buf == NULL || len == 0u) {
         return -ENOSPC;
     }
     o->p = buf;
@@ -392,13 +392,13 @@ static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
 {
     if ((unsigned)id >= NMEA_COUNT || s == NULL) {
-        if (buf != NULL && len > 0) {
+        if (buf != NULL && len > 0u) {
             buf[0] = '\0';
         }
         return -EINVAL;
     }
     char tmp[128];
-    out_t o = {tmp, tmp + sizeof tmp - 1, 0};
+    out_t o = {tmp, tmp + sizeof tmp - 1u, 0};
     put_c(&o, '$');
     put_body(&o, id, s);
     size_t body = (size_t)(o.p - tmp) - 1u;
@@ -411,7 +411,7 @@ int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
     put_c(&o, '\n');
     size_t n = (size_t)(o.p - tmp);
     if (o.overflow || n > NMEA_MAX_CHARS || buf == NULL || n + 1u > len) {
-        if (buf != NULL && len > 0) {
+        if (buf != NULL && len > 0u) {
             buf[0] = '\0';
         }
         return -ENOSPC;

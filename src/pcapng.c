@@ -72,7 +72,7 @@ static int frame_block(uint8_t *buf, size_t len, uint32_t type, size_t total, wr
 int pcapng_shb(uint8_t *buf, size_t len, const char *userappl)
 {
     size_t opts = str_opt_size(userappl);
-    size_t total = 8u + 16u + (opts > 0 ? opts + 4u : 0u) + 4u;
+    size_t total = 8u + 16u + (opts > 0u ? opts + 4u : 0u) + 4u;
     wr_t w;
     if (frame_block(buf, len, PCAPNG_BT_SHB, total, &w) != 0) {
         return -ENOSPC;
@@ -113,10 +113,10 @@ int pcapng_idb(uint8_t *buf, size_t len, uint16_t linktype, uint32_t snaplen,
 int pcapng_epb(uint8_t *buf, size_t len, uint32_t if_id, uint64_t ts_us,
                const uint8_t *data, uint32_t n, uint32_t flags)
 {
-    if (n > PCAPNG_SNAPLEN || (n > 0 && data == NULL)) {
+    if (n > PCAPNG_SNAPLEN || (n > 0u && data == NULL)) {
         return -EINVAL;
     }
-    size_t opts = flags != 0 ? opt_size(4) + 4u : 0u;
+    size_t opts = flags != 0u ? opt_size(4) + 4u : 0u;
     size_t total = 8u + 20u + pad4(n) + opts + 4u;
     wr_t w;
     if (frame_block(buf, len, PCAPNG_BT_EPB, total, &w) != 0) {

@@ -49,7 +49,7 @@ bool pio_dec_push(pio_dec_t *d, uint8_t byte, pio_kind_t *kind, uint16_t *word)
     d->buf[d->n++] = byte;
     for (;;) {
         /* drop leading bytes that cannot start a frame */
-        if (d->n > 0 && !line_ok(d->buf[0])) {
+        if (d->n > 0u && !line_ok(d->buf[0])) {
             (void)memmove(d->buf, d->buf + 1, --d->n);
             d->discarded++;
             continue;

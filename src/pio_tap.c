@@ -30,7 +30,7 @@ bool pio_tap_on(void)
 
 void pio_tap_push(uint8_t dir, uint64_t t_ns, const uint8_t *bytes, unsigned n)
 {
-    if (!pio_tap_on() || n == 0 || n > PIO_TAP_MAX_BYTES) {
+    if (!pio_tap_on() || n == 0u || n > PIO_TAP_MAX_BYTES) {
         return;
     }
     pio_tap_rec_t r;

@@ -295,7 +295,7 @@ static void measure_expiry(char *text, size_t cap)
     uint64_t dt = now_us() - P.out_t0_us;
     uint32_t us = dt > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)dt;
     if (P.out == OUT_WAIT_RTR) {
-        if (P.c.tresp_rtr_n == 0 || us < P.c.tresp_rtr_min_us) {
+        if (P.c.tresp_rtr_n == 0u || us < P.c.tresp_rtr_min_us) {
             P.c.tresp_rtr_min_us = us;
         }
         if (us > P.c.tresp_rtr_max_us) {
@@ -422,18 +422,18 @@ static uint16_t faulted_word(uint8_t f, unsigned i, unsigned n, uint16_t w)
 {
     switch (f) {
     case PROTO_TF_BAD_TYPE:
-        return i == 0 ? (uint16_t)(0x0700u | (w & 0x00FFu)) : w;
+        return i == 0u ? (uint16_t)(0x0700u | (w & 0x00FFu)) : w;
     case PROTO_TF_BAD_COUNT:
-        return i == 0 ? (uint16_t)((w & 0xFF00u) | ((w + 1u) & 0x00FFu)) : w;
+        return i == 0u ? (uint16_t)((w & 0xFF00u) | ((w + 1u) & 0x00FFu)) : w;
     case PROTO_TF_BAD_FIRST:
-        return i == 1 ? (uint16_t)(w ^ 0x0001u) : w;
+        return i == 1u ? (uint16_t)(w ^ 0x0001u) : w;
     case PROTO_TF_BAD_LAST:
         return i + 1u == n ? (uint16_t)(w ^ 0x0001u) : w;
     case PROTO_TF_RANGE:
         return i + 1u == msg_field(MSG_F_ROLL)->word ? (uint16_t)msg_encode(MSG_ENC_BAM16S, 90.0)
                                                       : w;
     case PROTO_TF_BAD_TEST:
-        return i == 5 ? (uint16_t)(w ^ 0x0001u) : w;
+        return i == 5u ? (uint16_t)(w ^ 0x0001u) : w;
     default:
         return w;
     }
@@ -503,7 +503,7 @@ static bool validate(alert_id_t *bad)
     uint32_t n = P.in_n;
     uint8_t want = P.in_ef == PIO_EF_SOTM ? MSG_TYPE_TEST : MSG_TYPE_SELECT;
     unsigned N = msg_type_words(want);
-    if (n < 1 || (w[0] >> 8) != want ||
+    if (n < 1u || (w[0] >> 8) != want ||
         (want == MSG_TYPE_SELECT && n >= 3 && (w[2] & ~MSG_SEL_VALID_MASK) != 0)) {
         *bad = ALERT_INVALID_MSG_TYPE;
         return false;
@@ -512,7 +512,7 @@ static bool validate(alert_id_t *bad)
         *bad = ALERT_INVALID_WORD_COUNT;
         return false;
     }
-    if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1] != MSG_TEST_WORD_LAST) {
+    if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1u] != MSG_TEST_WORD_LAST) {
         *bad = ALERT_INVALID_TEST_PATTERN;
         return false;
     }
@@ -570,14 +570,14 @@ static void on_eom(uint64_t frame)
         return;
     }
     P.in = IN_IDLE;
-    if (P.t.no_ack != 0 && P.t.no_ack == P.in_ef) {
+    if (P.t.no_ack != 0u && P.t.no_ack == P.in_ef) {
         /* the acceptance test: the EOM goes unanswered, the transfer forgotten */
         P.t.no_ack = 0;
         P.c.test_withheld++;
         tev_in_end(PROTO_IN_WITHHELD, 0);
         return;
     }
-    if (P.t.attn1 != 0 && P.t.attn1 == P.in_ef) {
+    if (P.t.attn1 != 0u && P.t.attn1 == P.in_ef) {
         /* the acceptance test: the transfer abandoned, as on a T_RESP expiry */
         P.t.attn1 = 0;
         tev_in_end(PROTO_IN_ATTN1, 0);
@@ -656,7 +656,7 @@ static bool test_withholds(pio_kind_t kind, uint16_t word)
     }
     /* the first attempt of a periodic message (not enabling) */
     bool periodic = !P.out_test && P.en == EN_NONE && P.out_attempt == 0;
-    if (P.t.deaf != 0 && P.t.deaf == word && periodic &&
+    if (P.t.deaf != 0u && P.t.deaf == word && periodic &&
         ((word == PIO_EF_RTR && P.out == OUT_WAIT_RTR) ||
          (word == PIO_EF_ACK && P.out == OUT_WAIT_ACK))) {
         P.t.deaf = 0;
@@ -824,10 +824,10 @@ void proto_frame(uint64_t frame)
             P.sel_pending = false;
         }
         uint64_t k = frame - P.sel_frame;
-        if ((P.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0) {
+        if ((P.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0u) {
             make_due(SLOT_ATT, frame);
         }
-        if ((P.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0) {
+        if ((P.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0u) {
             make_due(SLOT_NAV, frame);
         }
         if (P.ts_request) {

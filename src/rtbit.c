@@ -105,7 +105,7 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
      * time), in microseconds with one decimal, in the name column */
     char dur[EVT_NAME_LEN];
     uint64_t tenths = (uint64_t)((double)(port_cycles() - t0) * 10.0 / port_cycles_per_us() + 0.5);
-    k = txt_fmt_uint(dur, sizeof dur - 5, tenths / 10u);
+    k = txt_fmt_uint(dur, sizeof dur - 5u, tenths / 10u);
     dur[k++] = '.';
     dur[k++] = (char)('0' + (int)(tenths % 10u));
     (void)txt_copy(dur + k, sizeof dur - k, "us");

@@ -216,7 +216,7 @@ static int run_loop(const run_platform_t *pf, const run_opts_t *o, double *wall_
 __attribute__((noinline)) static void end_line(void)
 {
     char line[256];
-    con_fmt_status_line(line, sizeof line - 6, &s_con.snap, con_dx(&s_con));
+    con_fmt_status_line(line, sizeof line - 6u, &s_con.snap, con_dx(&s_con));
     size_t n = strlen(line);
     (void)memcpy(line + n, " (end)", 7);
     (void)s_con.port->write_line(line);
@@ -240,7 +240,7 @@ static void run_end(const run_platform_t *pf, const run_opts_t *o)
 
 static double per(uint64_t total, uint64_t n, double scale)
 {
-    return n != 0 ? (double)total / scale / (double)n : 0.0;
+    return n != 0u ? (double)total / scale / (double)n : 0.0;
 }
 
 static void stats_exec(const run_platform_t *pf)

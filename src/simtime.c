@@ -38,7 +38,7 @@ void simtime_now(uint64_t *frame, uint32_t *gmt_ms)
         unsigned gmt = atomic_load_explicit(&s_gmt, memory_order_relaxed);
         atomic_thread_fence(memory_order_acquire);
         unsigned s2 = atomic_load_explicit(&s_seq, memory_order_relaxed);
-        if ((s1 & 1u) == 0 && s1 == s2) {
+        if ((s1 & 1u) == 0u && s1 == s2) {
             *frame = ((uint64_t)hi << 32) | lo;
             *gmt_ms = gmt;
             return;

@@ -116,7 +116,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
         }
         digits++;
         if (sig < 18) {
-            if (mant != 0 || c != '0') {
+            if (mant != 0u || c != '0') {
                 sig++;
             }
             mant = mant * 10u + (uint64_t)(c - '0');
@@ -139,7 +139,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
     double v = scale10((double)mant, scale);
     /* a number, but one no double holds: too large, or a non-zero value
      * that underflows (below the smallest normal double) */
-    if (mant != 0 && (v > DBL_MAX || v < DBL_MIN)) {
+    if (mant != 0u && (v > DBL_MAX || v < DBL_MIN)) {
         return -ERANGE;
     }
     *out = neg ? -v : v;

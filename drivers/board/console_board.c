@@ -84,7 +84,7 @@ void board_con_printf(const char *fmt, ...)
     if (n < 0) {
         return;
     }
-    board_con_write(buf, (size_t)n < sizeof buf ? (size_t)n : sizeof buf - 1);
+    board_con_write(buf, (size_t)n < sizeof buf ? (size_t)n : sizeof buf - 1u);
 }
 
 void board_con_hex32(uint32_t v)

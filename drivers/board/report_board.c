@@ -25,8 +25,8 @@ void board_print_bit_report(const bit_report_t *r)
                          (unsigned long)r->mem_read);
     }
     if ((r->bit_word & MSG_BW_ARITHMETIC) != 0u) {
-        const char *what = r->arith_which == 0 ? "sin(30 deg)"
-                           : r->arith_which == 1 ? "cos(60 deg)" : "sqrt(0.25)";
+        const char *what = r->arith_which == 0u ? "sin(30 deg)"
+                           : r->arith_which == 1u ? "cos(60 deg)" : "sqrt(0.25)";
         double v = r->arith_value;
         if ((v > 1e-5 && v < 1e10) || (v < -1e-5 && v > -1e10)) {
             board_con_printf("bit: arithmetic test: %s gave %.17g, not 0.5\n", what, v);

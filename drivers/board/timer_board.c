@@ -61,7 +61,7 @@ void board_systick_isr(void)
     if (!s_running) {
         return;
     }
-    if (s_stop || (s_cfg.max_frames != 0 && s_next >= s_cfg.max_frames)) {
+    if (s_stop || (s_cfg.max_frames != 0u && s_next >= s_cfg.max_frames)) {
         s_running = false;
         s_done = true;
         return;
