@@ -60,18 +60,18 @@ static void reg_fail(bit_report_t *rep, unsigned width, unsigned index, uint64_t
             const T one_l = (T)(i + 1u < (W) ? (T)((T)1u << (i + 1u)) : (T)0u);      \
             const T one_r = (T)(i > 0u ? (T)((T)1u << (i - 1u)) : (T)0u);            \
             const T zero_l = (T)~one_l;                                               \
-            VAR = one;                                                                \
-            hook(BIT_HOOK_REGISTER, (W), i, &VAR, sizeof VAR);                        \
-            T r1 = VAR;                                                               \
-            VAR = zero;                                                               \
-            hook(BIT_HOOK_REGISTER, (W), i, &VAR, sizeof VAR);                        \
-            T r0 = VAR;                                                               \
-            VAR = (T)(r1 << 1);                                                       \
-            T s1 = VAR;                                                               \
-            VAR = (T)(r1 >> 1);                                                       \
-            T s2 = VAR;                                                               \
-            VAR = (T)~(T)((T)~r0 << 1);                                               \
-            T z1 = VAR;                                                               \
+            (VAR) = one;                                                              \
+            hook(BIT_HOOK_REGISTER, (W), i, &(VAR), sizeof (VAR));                  \
+            T r1 = (VAR);                                                             \
+            (VAR) = zero;                                                             \
+            hook(BIT_HOOK_REGISTER, (W), i, &(VAR), sizeof (VAR));                  \
+            T r0 = (VAR);                                                             \
+            (VAR) = (T)(r1 << 1);                                                     \
+            T s1 = (VAR);                                                             \
+            (VAR) = (T)(r1 >> 1);                                                     \
+            T s2 = (VAR);                                                             \
+            (VAR) = (T)~(T)((T)~r0 << 1);                                             \
+            T z1 = (VAR);                                                             \
             if (r1 != one) {                                                          \
                 reg_fail(rep, (W), i, one, r1);                                       \
                 fail = MSG_BW_REGISTER;                                               \

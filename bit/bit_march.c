@@ -138,6 +138,9 @@ NO_ASAN static void address_lines(march_t *m, bit_region_t r, uintptr_t b, uintp
         }
     }
     for (unsigned k = 0; k < n; k++) {
+        /* a slot is b + 4 * off inside a region (linker symbols or the test
+         * area), never 0; the analyser cannot see the regions */
+        /* NOLINTNEXTLINE(clang-analyzer-core.NullDereference) */
         bit_state.addr_backup[k] = *(volatile uint32_t *)bit_state.addr_slot[k];
     }
     for (int pass = 0; pass < 2; pass++) {
@@ -170,7 +173,7 @@ NO_ASAN static void march_block(march_t *m, bit_region_t r, uint32_t blk, volati
             w[i] = x;
         }
         bit_hook_info_t h = {.point = BIT_HOOK_MARCH, .a = (uint32_t)r, .b = blk,
-                             .addr = w, .size = n * 4u};
+                             .addr = w, .size = (size_t)n * 4u};
         bit_test_hook(&h);
         for (uint32_t i = 0; i < n; i++) {
             check(m, r, &w[i], x);

@@ -299,7 +299,7 @@ static bool is_quit(const char *line)
         if (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') {
             continue;    /* txt_normalize's blanks, without a copy */
         }
-        char u = (*p >= 'a' && *p <= 'z') ? (char)(*p + ('A' - 'a')) : *p;
+        char u = (char)((*p >= 'a' && *p <= 'z') ? (*p + ('A' - 'a')) : *p);
         if (*want == '\0' || u != *want) {
             return false;
         }

@@ -23,7 +23,7 @@ static void fill_row(char *dst, const char *text)
     size_t k = 0;
     for (; text != NULL && text[k] != '\0' && k < CON_COLS; k++) {
         char c = text[k];
-        dst[k] = (c >= 0x20 && c <= 0x7e) ? c : ' ';
+        dst[k] = (char)((c >= 0x20 && c <= 0x7e) ? c : ' ');
     }
     for (; k < CON_COLS; k++) {
         dst[k] = ' ';
@@ -73,7 +73,7 @@ void con_screen_size(con_screen_t *s, int rows, int cols)
 
 void con_fmt_latlon(char *out, size_t cap, double deg, bool is_lat)
 {
-    char hemi = is_lat ? (deg < 0 ? 'S' : 'N') : (deg < 0 ? 'W' : 'E');
+    char hemi = (char)(is_lat ? (deg < 0 ? 'S' : 'N') : (deg < 0 ? 'W' : 'E'));
     double a = fabs(deg);
     /* round to the 1e-4 minute shown, then split, so 59.99995' carries */
     double tenk = floor(a * 60.0 * 10000.0 + 0.5);
@@ -141,7 +141,9 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
     } else {
         int n = 0;
         for (int i = 0; i < (int)MSG_F_COUNT; i++) {
-            n += (s->fault_active >> i) & 1u;
+            if (((s->fault_active >> i) & 1u) != 0u) {
+                n++;
+            }
         }
         (void)snprintf(faults, sizeof faults, "%d field%s held", n, n == 1 ? "" : "s");
     }

@@ -31,7 +31,7 @@ int dx_name_check(const char *name, char *out, size_t cap)
             out[0] = '\0';
             return -EINVAL;
         }
-        out[n] = (c >= 'A' && c <= 'Z') ? (char)(c + ('a' - 'A')) : c;
+        out[n] = (char)((c >= 'A' && c <= 'Z') ? (c + ('a' - 'A')) : c);
     }
     out[n] = '\0';
     return n == 0u ? -EINVAL : 0;
@@ -136,7 +136,8 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
     /* whole seconds as %.0f: exact below 2^53, and newlib-nano (the
      * board's printf) has no %llu */
     int n = snprintf(out, cap, "%s,%.0f.%03u,%s,", gmt,
-                     (double)(t_ms / 1000u), (unsigned)(t_ms % 1000u),
+                     (double)(t_ms / 1000u), /* NOLINT(bugprone-integer-division): whole s */
+                     (unsigned)(t_ms % 1000u),
                      dx_kind_name(kind));
     if (n < 0 || (size_t)n >= cap) {
         return -ENOSPC;

@@ -52,7 +52,7 @@ static int put_xml(ectest_sink_t sink, void *ctx, const char *s)
             }
             k = 0;
         }
-        (void)memcpy(buf + k, rep, n);
+        (void)memcpy(buf + k, rep, n);   /* NOLINT(bugprone-not-null-terminated-result): bytes with a length */
         k += n;
     }
     return k > 0u ? sink(ctx, buf, k) : 0;
@@ -84,7 +84,7 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
     double total = 0.0;
     for (unsigned i = 0; i < ectest_count(); i++) {
         const ectest_result_t *r = ectest_result(i);
-        if (r->verdict != ECTEST_NOT_RUN && r->t_end_us > total * 1e6) {
+        if (r->verdict != ECTEST_NOT_RUN && (double)r->t_end_us > total * 1e6) {
             total = (double)r->t_end_us / 1e6;
         }
     }

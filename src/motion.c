@@ -743,6 +743,8 @@ void motion_velocity_frame(motion_t *m, uint64_t n)
     motion_state_t *s = &m->s;
     motion_vel_in_t in;
     vel_gather(m, &in);
+    /* the same bits, not equal values: -0.0 is not 0.0 here (docs/misra.md, R-21.16) */
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c) */
     if (m->vel_n == n && (m->vel_done & VEL_OUT) && memcmp(&in, &m->vel_in, sizeof in) == 0) {
         s->vel_n_fps = m->vel_n_fps;        /* prepared ahead from these inputs */
         s->vel_e_fps = m->vel_e_fps;

@@ -110,7 +110,7 @@ static void put_latlon(out_t *o, double deg, int deg_digits, char pos, char neg)
     put_c(o, '.');
     put_u(o, rem % 1000000u, 6);
     put_c(o, ',');
-    put_c(o, deg < 0 && u != 0 ? neg : pos);
+    put_c(o, (char)(deg < 0 && u != 0 ? neg : pos));
 }
 
 static void put_time(out_t *o, uint32_t ms)

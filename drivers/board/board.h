@@ -19,7 +19,9 @@
 #include "dx.h"
 
 #define BOARD_CPU_HZ 25000000u
-#define BOARD_FRAME_CYCLES (BOARD_CPU_HZ / 1000000u * 2560u)   /* 64000 */
+/* 2.56 ms of cycles, a plain constant so that it widens without a cast */
+#define BOARD_FRAME_CYCLES 64000u
+_Static_assert(BOARD_FRAME_CYCLES == BOARD_CPU_HZ / 1000000u * 2560u, "BOARD_FRAME_CYCLES: 2.56 ms");
 
 #define BOARD_REG(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
 

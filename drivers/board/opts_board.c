@@ -7,6 +7,7 @@
 #include "board.h"
 #include "param.h"
 #include "simtime.h"
+#include "txt.h"
 
 #define CMDLINE_MAX 512u
 #define PARAMS_PATH_MAX 128u
@@ -59,7 +60,7 @@ static int value_opt(opts_board_t *o, const char *a, const char *v)
             board_con_puts("ins: --params: at most 127 characters\n");
             return -1;
         }
-        (void)strcpy(s_params_path, v);
+        (void)txt_copy(s_params_path, sizeof s_params_path, v);   /* fits: checked above */
         o->params = s_params_path;
     } else if (strcmp(a, "--gmt") == 0) {
         if (simtime_parse_gmt(v, &o->gmt0_ms) != 0) {
