@@ -85,6 +85,33 @@ def read_record(path):
     return rows
 
 
+STREAMS = re.compile(r"\b(FILE|fopen|fclose|fread|fwrite|fgets|fputs|fputc|fprintf|printf|"
+                     r"puts|putchar|getchar|scanf|sscanf|fscanf|perror|fflush|stdin|stdout|"
+                     r"stderr|vprintf|vfprintf)\b")
+
+
+def stdio_streams(devs):
+    """R-21.6 holds only while the files it names use no stream of
+    <stdio.h>, only its buffer formatters: check that, comments and string
+    literals left out."""
+    bad = []
+    for d in devs:
+        if d[1] != "21.6":
+            continue
+        for g in d[2]:
+            p = os.path.join(ROOT, g)
+            if not os.path.isfile(p):
+                continue
+            text = open(p, errors="replace").read()
+            text = re.sub(r"/\*.*?\*/", lambda m: re.sub(r"[^\n]", " ", m.group(0)), text, flags=re.S)
+            text = re.sub(r'"(\\.|[^"\\\n])*"', '""', text)
+            for n, line in enumerate(text.split("\n"), 1):
+                m = STREAMS.search(line)
+                if m:
+                    bad.append(f"{g}:{n}:1: 21.6 ({d[0]} allows the buffer formatters only): {m.group(1)}")
+    return bad
+
+
 def main():
     args = sys.argv[1:]
     if args == ["--rule-texts"]:
@@ -172,6 +199,8 @@ def main():
         print(f"misra: note: deviation {d} covers nothing now")
     for d in bad:
         print(f"misra: deviation {d} has no entry (**{d}**) in docs/misra.md")
+    for s in stdio_streams(devs):
+        new.append(s)
     for s in new:
         print("misra: NEW " + s)
     if new or bad:

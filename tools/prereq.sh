@@ -8,7 +8,8 @@
 #                             the host build, the console tests (tmux), the
 #                             board (arm-none-eabi-gcc, newlib, QEMU), the
 #                             judges of the NMEA and link-capture tests
-#                             (gpsd, gpspipe, tshark, socat)
+#                             (gpsd, gpspipe, tshark, socat), the coding
+#                             standard's checkers (cppcheck, clang-tidy)
 #   tools/prereq.sh build     the run command's needs: the host build only
 #   tools/prereq.sh --check [all|build]   report, install nothing
 #
@@ -85,6 +86,8 @@ check() {
     prog unshare util-linux                     # a real full disk (private tmpfs)
     prog clang clang                            # the fuzzers (libFuzzer)
     prog gcovr gcovr                            # the coverage report (tools/coverage-report.sh)
+    prog cppcheck cppcheck                      # MISRA C:2012 (tools/misra.sh)
+    prog clang-tidy clang-tidy                  # tools/tidy.sh
     if command -v clang >/dev/null 2>&1; then
         local fz
         fz=$(clang -print-file-name=libclang_rt.fuzzer-x86_64.a 2>/dev/null)
