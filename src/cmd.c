@@ -327,7 +327,7 @@ static uint32_t field_bits(const msg_field_id_t *ids, int n)
 {
     uint32_t m = 0;
     for (int i = 0; i < n; i++) {
-        m |= (uint32_t)1 << ids[i];
+        m |= (uint32_t)1 << (unsigned)ids[i];
     }
     return m;
 }
@@ -471,7 +471,7 @@ static void apply_faults(void)
     f.active &= ~s_fstage.off_mask;
     int names = s_fstage.all_off ? 1 : 0;
     for (int i = 0; i < (int)MSG_F_COUNT; i++) {
-        uint32_t bit = (uint32_t)1 << i;
+        uint32_t bit = (uint32_t)1 << (unsigned)i;
         if ((s_fstage.set_mask & bit) != 0u) {
             f.value[i] = s_fstage.value[i];
             f.active |= bit;
@@ -585,7 +585,7 @@ static bool cmd_show(const char *s, why_t *w)
     sb_t b;
     sb_init(&b, text, sizeof text);
     sb_str(&b, pi->unit);
-    if ((s_pstage.mask & ((uint64_t)1 << id)) != 0u) {
+    if ((s_pstage.mask & ((uint64_t)1 << (unsigned)id)) != 0u) {
         sb_str(&b, pi->unit[0] != '\0' ? " (staged " : "(staged ");
         sb_num(&b, s_pstage.v[id]);
         sb_ch(&b, ')');
@@ -842,13 +842,13 @@ void cmd_staged(uint16_t *params, uint16_t *faults)
 {
     uint16_t p = 0, f = s_fstage.all_off ? 1 : 0;
     for (int i = 0; i < (int)PARAM_COUNT; i++) {
-        if ((s_pstage.mask & ((uint64_t)1 << i)) != 0u) {
+        if ((s_pstage.mask & ((uint64_t)1 << (unsigned)i)) != 0u) {
             p++;
         }
     }
     uint32_t m = s_fstage.set_mask | s_fstage.off_mask;
     for (int i = 0; i < (int)MSG_F_COUNT; i++) {
-        if ((m & ((uint32_t)1 << i)) && first_of_name(i)) {
+        if (((m & ((uint32_t)1 << (unsigned)i)) != 0u) && first_of_name(i)) {
             f++;
         }
     }

@@ -51,7 +51,7 @@ void con_screen_put(con_screen_t *s, int r, const char *text)
     fill_row(tmp, text);
     if (memcmp(tmp, s->row[r], CON_COLS) != 0) {
         (void)memcpy(s->row[r], tmp, sizeof tmp);
-        s->dirty |= (uint32_t)1u << r;
+        s->dirty |= (uint32_t)1u << (unsigned)r;
     }
 }
 
@@ -141,7 +141,7 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
     } else {
         int n = 0;
         for (int i = 0; i < (int)MSG_F_COUNT; i++) {
-            if (((s->fault_active >> i) & 1u) != 0u) {
+            if (((s->fault_active >> (unsigned)i) & 1u) != 0u) {
                 n++;
             }
         }

@@ -162,7 +162,7 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
 {
     *mask = 0;
     if (strcmp(spec, "all") == 0) {
-        *mask = ((uint32_t)1u << C_COUNT) - 1u;
+        *mask = ((uint32_t)1u << (unsigned)C_COUNT) - 1u;
         return 0;
     }
     const char *p = spec;
@@ -355,12 +355,12 @@ bool ectest_active(void)
 
 int ectest_start(const ectest_cfg_t *cfg)
 {
-    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << C_COUNT) - 1u)) == 0 || cfg->period_s == 0) {
+    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << (unsigned)C_COUNT) - 1u)) == 0 || cfg->period_s == 0) {
         return -EINVAL;     /* no case of the table, or no period */
     }
     (void)memset(&T, 0, sizeof T);
     T.cfg = *cfg;
-    T.cfg.cases &= ((uint32_t)1u << C_COUNT) - 1u;
+    T.cfg.cases &= ((uint32_t)1u << (unsigned)C_COUNT) - 1u;
     T.active = true;
     T.cur = 0;
     atomic_store(&s_finished, 0);

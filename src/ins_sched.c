@@ -12,8 +12,8 @@
  * (docs/performance.md); a slower CPU scales them (the board: its soft
  * double precision is about ten times the host's budget), never beyond the
  * minor frame. */
-#define BUDGET(us) ((us) * INS_BUDGET_SCALE > EXEC_FRAME_US ? EXEC_FRAME_US \
-                                                            : (us) * INS_BUDGET_SCALE)
+#define BUDGET_SCALED(us) ((uint32_t)(us) * (uint32_t)INS_BUDGET_SCALE)
+#define BUDGET(us) (BUDGET_SCALED(us) > EXEC_FRAME_US ? EXEC_FRAME_US : BUDGET_SCALED(us))
 
 const exec_row_t ins_schedule[] = {
     /* name           function            period offset budget_us */

@@ -223,7 +223,7 @@ int msg_build(msg_buf_t *out, uint8_t type, const double values[MSG_F_COUNT],
             continue;
         }
         double v = values[i];
-        if (faults != NULL && (faults->active & (1u << i))) {
+        if (faults != NULL && ((faults->active & (1u << (unsigned)i)) != 0u)) {
             v = faults->value[i];
         }
         uint32_t raw = msg_encode(f->enc, v);

@@ -141,7 +141,7 @@ int param_stage(param_stage_t *st, param_id_t id, double value)
         return rc;
     }
     st->v[id] = value;
-    st->mask |= (uint64_t)1 << id;
+    st->mask |= (uint64_t)1 << (unsigned)id;
     return 0;
 }
 
@@ -160,7 +160,7 @@ int param_commit(param_set_t *db, param_stage_t *st, param_cb_t on_change,
 {
     int applied = 0;
     for (int i = 0; i < (int)PARAM_COUNT; i++) {
-        if (!(st->mask & ((uint64_t)1 << i))) {
+        if ((st->mask & ((uint64_t)1 << (unsigned)i)) == 0u) {
             continue;
         }
         if (param_check((param_id_t)i, st->v[i]) != 0) {

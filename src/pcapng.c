@@ -16,8 +16,8 @@ static void le16(uint8_t *p, uint16_t v)
 
 static void le32(uint8_t *p, uint32_t v)
 {
-    for (int i = 0; i < 4; i++) {
-        p[i] = (uint8_t)(v >> (8 * i));
+    for (unsigned i = 0u; i < 4u; i++) {
+        p[i] = (uint8_t)(v >> (8u * i));
     }
 }
 

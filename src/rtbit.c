@@ -50,7 +50,7 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
             ok = !f->bit_checked || in_range(f, v);
         }
         if (!ok) {
-            *failing |= (uint64_t)1 << i;
+            *failing |= (uint64_t)1 << (unsigned)i;
             bad++;
         }
     }
@@ -85,7 +85,7 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
     size_t k = 0;
     list[0] = '\0';
     for (int i = 0; i < RTBIT_ITEM_COUNT; i++) {
-        uint64_t bit = (uint64_t)1 << i;
+        uint64_t bit = (uint64_t)1 << (unsigned)i;
         if ((fresh & bit) != 0u) {
             (void)evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
         }
