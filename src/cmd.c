@@ -68,7 +68,7 @@ static void sb_init(sb_t *b, char *p, size_t cap)
 
 static void sb_ch(sb_t *b, char c)
 {
-    if (b->n + 1 < b->cap) {
+    if (b->n + 1u < b->cap) {
         b->p[b->n++] = c;
         b->p[b->n] = '\0';
     }

@@ -47,7 +47,7 @@ static void remember(con_edit_t *e)
         return;   /* no duplicates in a row */
     }
     if (e->nhist == CON_HISTORY) {
-        (void)memmove(e->hist[0], e->hist[1], sizeof e->hist[0] * (CON_HISTORY - 1));
+        (void)memmove(e->hist[0], e->hist[1], sizeof e->hist[0] * (CON_HISTORY - 1u));
         e->nhist--;
     }
     (void)txt_copy(e->hist[e->nhist++], sizeof e->hist[0], e->line);
@@ -127,7 +127,7 @@ int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed
         if (e->cur == e->len) {
             return CON_EDIT_REFUSED;
         }
-        (void)memmove(e->line + e->cur, e->line + e->cur + 1, e->len - e->cur);
+        (void)memmove(e->line + e->cur, e->line + e->cur + 1u, e->len - e->cur);
         e->len--;
         return CON_EDIT_NONE;
     case CON_KEY_LEFT:

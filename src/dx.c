@@ -143,11 +143,11 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
         return -ENOSPC;
     }
     size_t k = (size_t)n;
-    if (!put_field(out, cap, &k, name) || k + 1 >= cap) {
+    if (!put_field(out, cap, &k, name) || k + 1u >= cap) {
         return -ENOSPC;
     }
     out[k++] = ',';
-    if (!put_field(out, cap, &k, value) || k + 1 >= cap) {
+    if (!put_field(out, cap, &k, value) || k + 1u >= cap) {
         return -ENOSPC;
     }
     out[k++] = '\n';

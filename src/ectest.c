@@ -589,7 +589,7 @@ static void arms_off(void)
 
 static void next_case(uint64_t t)
 {
-    unsigned c = T.cur + 1;
+    unsigned c = T.cur + 1u;
     while (c < C_COUNT && (T.cfg.cases & ((uint32_t)1u << c)) == 0) {
         c++;
     }

@@ -640,12 +640,12 @@ static void att_osc_frame(motion_t *m, int i, uint64_t n)
         o->s = o->xs;           /* the block start prepared ahead */
         o->c = o->xc;
         o->age = o->xage;
-    } else if (o->n != MOTION_NO_FRAME && n == o->n + 1 && o->age < AGE_MAX) {
+    } else if (o->n != MOTION_NO_FRAME && n == o->n + 1u && o->age < AGE_MAX) {
         if (i == MOTION_OSC_YAW && r > 1u && n == m->pos_n && o->bn == n - r) {
             double cr, sr;
             yaw_rot(m, r, &cr, &sr);
             rotate(o->bs, o->bc, cr, sr, &o->s, &o->c);
-            o->age = o->bage + 1;
+            o->age = o->bage + 1u;
         } else {
             rotate(o->s, o->c, o->c1, o->s1, &o->s, &o->c);
             o->age++;
@@ -828,7 +828,7 @@ static void prepare_next(motion_osc_t *o, uint64_t from_n, double from_s, double
 {
     if (!anchor && from_n == next_n - MOTION_BLOCK_FRAMES && from_age < AGE_MAX) {
         rotate(from_s, from_c, o->cb, o->sb, &o->xs, &o->xc);
-        o->xage = from_age + 1;
+        o->xage = from_age + 1u;
     } else {
         osc_closed(o, next_n, &o->xs, &o->xc);
         o->xage = 0;

@@ -167,7 +167,7 @@ static int field_out(char *buf, size_t len, out_t *o)
         return -ENOSPC;
     }
     o->p = buf;
-    o->end = buf + len - 1;
+    o->end = buf + len - 1u;
     o->overflow = 0;
     return 0;
 }

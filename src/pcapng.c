@@ -63,9 +63,9 @@ static int frame_block(uint8_t *buf, size_t len, uint32_t type, size_t total, wr
     }
     le32(buf, type);
     le32(buf + 4, (uint32_t)total);
-    le32(buf + total - 4, (uint32_t)total);
+    le32(buf + total - 4u, (uint32_t)total);
     w->p = buf + 8;
-    w->end = buf + total - 4;
+    w->end = buf + total - 4u;
     return 0;
 }
 

@@ -304,7 +304,7 @@ static void measure_expiry(char *text, size_t cap)
         P.c.tresp_rtr_n++;
         P.c.tresp_rtr_sum_us += us;
     }
-    size_t k = txt_fmt_uint(text, cap - 3, us);
+    size_t k = txt_fmt_uint(text, cap - 3u, us);
     (void)txt_copy(text + k, cap - k, " us");
 }
 

@@ -26,8 +26,8 @@ bool ring_push(ring_t *r, const void *elem)
         atomic_fetch_add_explicit(&r->dropped, 1, memory_order_relaxed);
         return false;
     }
-    (void)memcpy(r->buf + (size_t)(head & (r->cap - 1)) * r->elem_size, elem, r->elem_size);
-    atomic_store_explicit(&r->head, head + 1, memory_order_release);
+    (void)memcpy(r->buf + (size_t)(head & (r->cap - 1u)) * r->elem_size, elem, r->elem_size);
+    atomic_store_explicit(&r->head, head + 1u, memory_order_release);
     return true;
 }
 
@@ -38,8 +38,8 @@ bool ring_pop(ring_t *r, void *elem)
     if (head == tail) {
         return false;
     }
-    (void)memcpy(elem, r->buf + (size_t)(tail & (r->cap - 1)) * r->elem_size, r->elem_size);
-    atomic_store_explicit(&r->tail, tail + 1, memory_order_release);
+    (void)memcpy(elem, r->buf + (size_t)(tail & (r->cap - 1u)) * r->elem_size, r->elem_size);
+    atomic_store_explicit(&r->tail, tail + 1u, memory_order_release);
     return true;
 }
 

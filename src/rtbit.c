@@ -89,7 +89,7 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
         if ((fresh & bit) != 0u) {
             (void)evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
         }
-        if ((failing & bit) && k + 2 < sizeof list) {
+        if ((failing & bit) && k + 2u < sizeof list) {
             if (k > 0u) {
                 list[k++] = ' ';
             }

@@ -77,7 +77,7 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
     for (size_t i = 0; i < sizeof v / sizeof v[0] && n >= 0 && (size_t)n < len; i++) {
         n += snprintf(buf + n, len - (size_t)n, ",%.12g", v[i]);
     }
-    if (n < 0 || (size_t)n + 1 >= len) {
+    if (n < 0 || (size_t)n + 1u >= len) {
         return -ENOSPC;
     }
     buf[n++] = '\n';

@@ -19,7 +19,7 @@ int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
         if (c >= 'a' && c <= 'z') {
             c = (char)(c + ('A' - 'a'));
         }
-        if (k + 1 >= cap) {
+        if (k + 1u >= cap) {
             dst[0] = '\0';
             return -ENOSPC;
         }
@@ -163,7 +163,7 @@ size_t txt_copy(char *dst, size_t cap, const char *src)
         return 0;
     }
     if (src != NULL) {
-        while (src[k] != '\0' && k + 1 < cap) {
+        while (src[k] != '\0' && k + 1u < cap) {
             dst[k] = src[k];
             k++;
         }
@@ -183,7 +183,7 @@ bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line,
     }
     *line = text + *pos;
     *n = end - *pos;
-    *pos = end + 1;
+    *pos = end + 1u;
     return true;
 }
 

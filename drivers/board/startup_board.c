@@ -165,7 +165,7 @@ static const uint32_t *find_exception_frame(void)
     for (unsigned i = 0; i < 32u && sp + i + 8u < __stack_top; i++) {
         uint32_t v = sp[i];
         if (v == 0xfffffff1u || v == 0xfffffff9u) {
-            return sp + i + 1;
+            return sp + i + 1u;
         }
         if (v == 0xfffffffdu) {
             const uint32_t *psp;
