@@ -214,7 +214,7 @@ uint16_t bit_checksum_test(bit_report_t *rep)
         rep->crc_computed = crc;
         rep->crc_bytes = bytes;
     }
-    return status == BIT_CRC_OK ? 0 : MSG_BW_CHECKSUM;
+    return status == BIT_CRC_OK ? 0u : MSG_BW_CHECKSUM;
 }
 
 /* ---- the sequence ---- */

@@ -89,7 +89,7 @@ static void sb_num(sb_t *b, double v)
         sb_str(b, "nan");
         return;
     }
-    if (v < 0) {
+    if (v < 0.0) {
         sb_ch(b, '-');
         v = -v;
     }

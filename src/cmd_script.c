@@ -170,5 +170,5 @@ uint32_t cmd_script_done(void)
 
 uint64_t cmd_script_frame(uint32_t i)
 {
-    return i < s_n ? s_lines[i].frame : 0;
+    return i < s_n ? s_lines[i].frame : 0u;
 }

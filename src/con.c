@@ -178,7 +178,7 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
 {
     char text[96];
     if (e->code == EVT_DX_ON) {
-        uint32_t session = e->has_value ? (uint32_t)e->value : 0;
+        uint32_t session = e->has_value ? (uint32_t)e->value : 0u;
         /* without a sink (a platform with no file system) the open fails */
         int rc = dx_start(&c->dx, session, e->text);
         if (rc != 0) {

@@ -122,7 +122,7 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
         double left = m->spd_t0_s + m->spd_dur_s - s->t_s;
         (void)snprintf(r[4], sizeof r[4], "SPEED CHANGE  %s TO %.3f kt, %.1f s to go",
                        m->spd_to_kt >= m->spd_from_kt ? "INCREASE" : "DECREASE", m->spd_to_kt,
-                       left > 0 ? left : 0.0);
+                       left > 0.0 ? left : 0.0);
     } else {
         (void)snprintf(r[4], sizeof r[4], "SPEED CHANGE  none");
     }

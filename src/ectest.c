@@ -590,7 +590,7 @@ static void arms_off(void)
 static void next_case(uint64_t t)
 {
     unsigned c = T.cur + 1u;
-    while (c < C_COUNT && (T.cfg.cases & ((uint32_t)1u << c)) == 0) {
+    while (c < C_COUNT && (T.cfg.cases & ((uint32_t)1u << c)) == 0u) {
         c++;
     }
     atomic_store_explicit(&s_finished, c, memory_order_release);
@@ -1025,7 +1025,7 @@ static void select_out(const ce_t *e)
     scratch_t *S = &T.S;
     uint8_t bit = e->o->type == MSG_TYPE_ATTITUDE ? MSG_SEL_ATTITUDE
                   : e->o->type == MSG_TYPE_NAV    ? MSG_SEL_NAV
-                                                  : 0;
+                                                  : 0u;
     if (bit == 0 || (S->pend_types & bit) == 0 || e->o->t_som < S->pend_t) {
         return;
     }
@@ -1782,7 +1782,7 @@ static void start_case(unsigned c, uint64_t t)
     T.S.t_phase = t;
     ectest_result_t *r = &T.res[c];
     (void)memset(r, 0, sizeof *r);
-    r->t_start_us = c == C_CONDUCT ? 0 : rel(t);    /* conduct: the whole run */
+    r->t_start_us = c == C_CONDUCT ? 0u : rel(t);    /* conduct: the whole run */
     arms_off();
     if (c == C_ENABLE || !T.ever_enabled) {
         set_prompt("waiting for the EC to enable the link (SOTM + test message)");

@@ -52,12 +52,12 @@ bool evt_pop(evt_t *e)
 
 uint32_t evt_dropped(void)
 {
-    return s_ready ? ring_dropped(&s_ring) : 0;
+    return s_ready ? ring_dropped(&s_ring) : 0u;
 }
 
 uint32_t evt_pending(void)
 {
-    return s_ready ? ring_count(&s_ring) : 0;
+    return s_ready ? ring_count(&s_ring) : 0u;
 }
 
 static bool post(evt_kind_t kind, uint16_t code, const char *name,

@@ -246,7 +246,7 @@ void msg_build_test(msg_buf_t *out)
 
 uint16_t msg_test_word(unsigned i)
 {
-    return i < MSG_N_TEST ? k_test[i] : 0;
+    return i < MSG_N_TEST ? k_test[i] : 0u;
 }
 
 void msg_build_select(msg_buf_t *out, uint16_t data_id)

@@ -84,7 +84,7 @@ static void put_angle(out_t *o, double deg)
         return;
     }
     double r = fmod(deg, 360.0);
-    if (r < 0) {
+    if (r < 0.0) {
         r += 360.0;
     }
     uint64_t u = (uint64_t)llround(r * 100.0);

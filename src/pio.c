@@ -62,7 +62,7 @@ void pio_rx_isr(const uint8_t *bytes, size_t n)
     uint32_t gmt;
     simtime_now(&frame, &gmt);
     bool tap = pio_tap_on();
-    uint64_t t_ns = tap ? port_clock_ns() : 0;
+    uint64_t t_ns = tap ? port_clock_ns() : 0u;
     for (size_t i = 0; i < n; i++) {
         pio_kind_t kind = PIO_DATA;
         uint16_t word = 0;

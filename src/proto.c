@@ -271,7 +271,7 @@ static void disable(const char *cause)
 static void start_transfer(uint64_t frame)
 {
     send_ef_ev(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM, out_type(),
-               P.out_attempt == 0 ? P.out_fault : 0, (uint8_t)P.out_attempt);
+               P.out_attempt == 0 ? P.out_fault : 0u, (uint8_t)P.out_attempt);
     P.out_t0_us = now_us();
     P.out = OUT_WAIT_RTR;
     P.out_deadline = deadline(frame);

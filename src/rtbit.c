@@ -109,7 +109,7 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
     dur[k++] = '.';
     dur[k++] = (char)('0' + (int)(tenths % 10u));
     (void)txt_copy(dur + k, sizeof dur - k, "us");
-    (void)evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0 ? list : "PASS");
+    (void)evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0u ? list : "PASS");
     return bad;
 }
 

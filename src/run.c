@@ -344,7 +344,7 @@ int run_frames(const run_platform_t *pf, const run_opts_t *o)
     int cst = pf->close != NULL ? pf->close(pf->ctx) : 0;
     double sim_s = simtime_s(ins_exec()->frames);
     run_printf(pf, "ins: %.3f s simulated in %.3f s wall (x%.0f)\n", sim_s, wall_s,
-               wall_s > 0 ? sim_s / wall_s : 0.0);
+               wall_s > 0.0 ? sim_s / wall_s : 0.0);
     stats_exec(pf);
     stats_link(pf);
     stats_console(pf);
