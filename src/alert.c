@@ -48,7 +48,7 @@ const char *alert_text(alert_id_t id)
 
 int alert_lookup(const char *text)
 {
-    for (int i = 0; i < ALERT_COUNT; i++) {
+    for (int i = 0; i < (int)ALERT_COUNT; i++) {
         if (strcmp(k_text[i], text) == 0) {
             return i;
         }
@@ -58,7 +58,7 @@ int alert_lookup(const char *text)
 
 void alert_list_init(alert_list_t *l, uint32_t cap)
 {
-    memset(l, 0, sizeof *l);
+    (void)memset(l, 0, sizeof *l);
     if (cap < ALERT_LIST_MIN) {
         cap = ALERT_LIST_MIN;
     }

@@ -15,7 +15,7 @@ int con_edit_byte_key(bool *last_cr, uint8_t c)
     if (c == '\n' || c == '\r') {
         return CON_KEY_ENTER;
     }
-    if (c == 0x1b) {
+    if (c == 0x1bu) {
         return CON_KEY_ESC;
     }
     if (c == 0x7f || c == 0x08) {
@@ -29,7 +29,7 @@ int con_edit_byte_key(bool *last_cr, uint8_t c)
 
 void con_edit_init(con_edit_t *e)
 {
-    memset(e, 0, sizeof *e);
+    (void)memset(e, 0, sizeof *e);
 }
 
 static void set_line(con_edit_t *e, const char *s)
@@ -40,17 +40,17 @@ static void set_line(con_edit_t *e, const char *s)
 
 static void remember(con_edit_t *e)
 {
-    if (e->len == 0) {
+    if (e->len == 0u) {
         return;
     }
     if (e->nhist > 0 && strcmp(e->hist[e->nhist - 1], e->line) == 0) {
         return;   /* no duplicates in a row */
     }
     if (e->nhist == CON_HISTORY) {
-        memmove(e->hist[0], e->hist[1], sizeof e->hist[0] * (CON_HISTORY - 1));
+        (void)memmove(e->hist[0], e->hist[1], sizeof e->hist[0] * (CON_HISTORY - 1u));
         e->nhist--;
     }
-    txt_copy(e->hist[e->nhist++], sizeof e->hist[0], e->line);
+    (void)txt_copy(e->hist[e->nhist++], sizeof e->hist[0], e->line);
 }
 
 /* A printable character at the cursor. */
@@ -60,7 +60,7 @@ static int insert_key(con_edit_t *e, int key)
         e->overflow = true;
         return CON_EDIT_REFUSED;
     }
-    memmove(e->line + e->cur + 1, e->line + e->cur, e->len - e->cur + 1);
+    (void)memmove(e->line + e->cur + 1, e->line + e->cur, e->len - e->cur + 1);
     e->line[e->cur++] = (char)key;
     e->len++;
     e->hpos = e->nhist;
@@ -92,7 +92,7 @@ static int history_key(con_edit_t *e, int key)
 /* Enter: the line out, into the history, a fresh line. */
 static int submit_key(con_edit_t *e, char *out, size_t cap, bool *overflowed)
 {
-    txt_copy(out, cap, e->line);
+    (void)txt_copy(out, cap, e->line);
     if (overflowed != NULL) {
         *overflowed = e->overflow;
     }
@@ -107,7 +107,7 @@ static int submit_key(con_edit_t *e, char *out, size_t cap, bool *overflowed)
 int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed)
 {
     if (key == '\t') {
-        key = ' ';   /* blanks and tabs are the same to the language */
+        key = (int)' ';   /* blanks and tabs are the same to the language */
     }
     if (key >= 0x20 && key <= 0x7e) {
         return insert_key(e, key);
@@ -116,10 +116,10 @@ int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed
     case CON_KEY_ENTER:
         return submit_key(e, out, cap, overflowed);
     case CON_KEY_BACKSPACE:
-        if (e->cur == 0) {
+        if (e->cur == 0u) {
             return CON_EDIT_REFUSED;
         }
-        memmove(e->line + e->cur - 1, e->line + e->cur, e->len - e->cur + 1);
+        (void)memmove(e->line + e->cur - 1, e->line + e->cur, e->len - e->cur + 1);
         e->cur--;
         e->len--;
         return CON_EDIT_NONE;
@@ -127,11 +127,11 @@ int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed
         if (e->cur == e->len) {
             return CON_EDIT_REFUSED;
         }
-        memmove(e->line + e->cur, e->line + e->cur + 1, e->len - e->cur);
+        (void)memmove(e->line + e->cur, e->line + e->cur + 1u, e->len - e->cur);
         e->len--;
         return CON_EDIT_NONE;
     case CON_KEY_LEFT:
-        if (e->cur > 0) {
+        if (e->cur > 0u) {
             e->cur--;
         }
         return CON_EDIT_NONE;

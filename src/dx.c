@@ -27,14 +27,14 @@ int dx_name_check(const char *name, char *out, size_t cap)
         }
         bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
                   (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-        if (!ok || (n == 0 && c == '.')) {
+        if (!ok || (n == 0u && c == '.')) {
             out[0] = '\0';
             return -EINVAL;
         }
-        out[n] = (c >= 'A' && c <= 'Z') ? (char)(c - 'A' + 'a') : c;
+        out[n] = (char)((c >= 'A' && c <= 'Z') ? (c + ('a' - 'A')) : c);
     }
     out[n] = '\0';
-    return n == 0 ? -EINVAL : 0;
+    return n == 0u ? -EINVAL : 0;
 }
 
 /* ---- session reports ---- */
@@ -130,23 +130,24 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
               uint64_t frame, const char *name, const char *value)
 {
     char gmt[16];
-    simtime_fmt_gmt(gmt_ms, gmt, sizeof gmt);
+    (void)simtime_fmt_gmt(gmt_ms, gmt, sizeof gmt);
     /* simulation time of the frame, to the millisecond */
     uint64_t t_ms = (simtime_us(frame) + 500u) / 1000u;
     /* whole seconds as %.0f: exact below 2^53, and newlib-nano (the
      * board's printf) has no %llu */
     int n = snprintf(out, cap, "%s,%.0f.%03u,%s,", gmt,
-                     (double)(t_ms / 1000u), (unsigned)(t_ms % 1000u),
+                     (double)(t_ms / 1000u), /* NOLINT(bugprone-integer-division): whole s */
+                     (unsigned)(t_ms % 1000u),
                      dx_kind_name(kind));
     if (n < 0 || (size_t)n >= cap) {
         return -ENOSPC;
     }
     size_t k = (size_t)n;
-    if (!put_field(out, cap, &k, name) || k + 1 >= cap) {
+    if (!put_field(out, cap, &k, name) || k + 1u >= cap) {
         return -ENOSPC;
     }
     out[k++] = ',';
-    if (!put_field(out, cap, &k, value) || k + 1 >= cap) {
+    if (!put_field(out, cap, &k, value) || k + 1u >= cap) {
         return -ENOSPC;
     }
     out[k++] = '\n';
@@ -156,10 +157,10 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
 
 void dx_event_value(const evt_t *e, char *out, size_t cap)
 {
-    if (e->has_value) {
-        snprintf(out, cap, "%.10g", e->value);
+    if (e->has_value != 0u) {
+        (void)snprintf(out, cap, "%.10g", e->value);
     } else {
-        txt_copy(out, cap, e->text);
+        (void)txt_copy(out, cap, e->text);
     }
 }
 
@@ -167,12 +168,12 @@ void dx_event_value(const evt_t *e, char *out, size_t cap)
 
 void dx_init(dx_writer_t *w, const dx_sink_t *sink, const char *dataset_name)
 {
-    memset(w, 0, sizeof *w);
+    (void)memset(w, 0, sizeof *w);
     if (sink != NULL) {
         w->sink = *sink;
     }
     if (dataset_name != NULL) {
-        txt_copy(w->dataset_name, sizeof w->dataset_name, dataset_name);
+        (void)txt_copy(w->dataset_name, sizeof w->dataset_name, dataset_name);
     }
 }
 
@@ -194,7 +195,7 @@ static int fail(dx_writer_t *w, const char *op, int err)
 
 int dx_flush(dx_writer_t *w)
 {
-    if (w->state != DX_STATE_ON || w->n == 0) {
+    if (w->state != DX_STATE_ON || w->n == 0u) {
         return 0;
     }
     int rc = w->sink.write(w->sink.ctx, w->buf, w->n);
@@ -218,7 +219,7 @@ static int append(dx_writer_t *w, const char *line, size_t len, bool is_record)
             return rc;
         }
     }
-    memcpy(w->buf + w->n, line, len);
+    (void)memcpy(w->buf + w->n, line, len);
     w->n += len;
     if (is_record) {
         w->buf_records++;
@@ -262,8 +263,8 @@ int dx_start(dx_writer_t *w, uint32_t session, const char *name)
     w->buf_records = 0;
     w->err = 0;
     w->err_op = NULL;
-    txt_copy(w->name, sizeof w->name, name);
-    char checked[DX_NAME_MAX + 1];
+    (void)txt_copy(w->name, sizeof w->name, name);
+    char checked[DX_NAME_MAX + 1u];
     if (dx_name_check(name, checked, sizeof checked) != 0) {
         w->state = DX_STATE_OFF;
         return fail(w, "open", -EINVAL);
@@ -328,7 +329,7 @@ int dx_event(dx_writer_t *w, const evt_t *e)
 int dx_note_lost(dx_writer_t *w, uint32_t total, uint32_t gmt_ms, uint64_t frame)
 {
     uint32_t fresh = total - w->evt_lost_seen;
-    if (fresh == 0) {
+    if (fresh == 0u) {
         return 0;
     }
     if (w->state != DX_STATE_ON) {
@@ -336,7 +337,7 @@ int dx_note_lost(dx_writer_t *w, uint32_t total, uint32_t gmt_ms, uint64_t frame
         return 0;
     }
     char value[64];
-    snprintf(value, sizeof value, "%u events lost (event queue full)", (unsigned)fresh);
+    (void)snprintf(value, sizeof value, "%u events lost (event queue full)", (unsigned)fresh);
     int rc = dx_record(w, DX_EV_ALERT, gmt_ms, frame, "DX Records Lost", value);
     if (rc == 0) {
         w->evt_lost_seen = total;

@@ -52,25 +52,25 @@ bool evt_pop(evt_t *e)
 
 uint32_t evt_dropped(void)
 {
-    return s_ready ? ring_dropped(&s_ring) : 0;
+    return s_ready ? ring_dropped(&s_ring) : 0u;
 }
 
 uint32_t evt_pending(void)
 {
-    return s_ready ? ring_count(&s_ring) : 0;
+    return s_ready ? ring_count(&s_ring) : 0u;
 }
 
 static bool post(evt_kind_t kind, uint16_t code, const char *name,
                  const char *text, bool has_value, double value)
 {
     evt_t e;
-    memset(&e, 0, sizeof e);
+    (void)memset(&e, 0, sizeof e);
     e.kind = (uint8_t)kind;
     e.code = code;
     e.has_value = has_value ? 1 : 0;
     e.value = value;
-    txt_copy(e.name, sizeof e.name, name);
-    txt_copy(e.text, sizeof e.text, text);
+    (void)txt_copy(e.name, sizeof e.name, name);
+    (void)txt_copy(e.text, sizeof e.text, text);
     return evt_post(&e);
 }
 

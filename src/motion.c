@@ -47,8 +47,8 @@
 static bool same(double a, double b)
 {
     uint64_t x, y;
-    memcpy(&x, &a, sizeof x);
-    memcpy(&y, &b, sizeof y);
+    (void)memcpy(&x, &a, sizeof x);
+    (void)memcpy(&y, &b, sizeof y);
     return x == y;
 }
 
@@ -211,11 +211,11 @@ double motion_log1p(double x)
     double v = 1.0 + x;
     double corr = (x - (v - 1.0)) / v;
     uint64_t b;
-    memcpy(&b, &v, sizeof b);
+    (void)memcpy(&b, &v, sizeof b);
     int e = (int)((b >> 52) & 0x7ffu) - 1023;
     b = (b & 0x000fffffffffffffull) | 0x3ff0000000000000ull;
     double f;
-    memcpy(&f, &b, sizeof f);
+    (void)memcpy(&f, &b, sizeof f);
     if (f > SQRT2) {
         f *= 0.5;
         e++;
@@ -229,7 +229,7 @@ double motion_log1p(double x)
 static uint64_t bits_of(double x)
 {
     uint64_t b;
-    memcpy(&b, &x, sizeof b);
+    (void)memcpy(&b, &x, sizeof b);
     return b;
 }
 
@@ -410,7 +410,7 @@ static bool rhumb_stage(motion_rhumb_t *r)
         } else if (r->f2 < -limit) {
             r->f2 = -limit;
             r->dphi = r->f2 - r->f1;
-        }
+        } else { /* otherwise nothing to do */ }
         if (fabs(r->dphi) < 1e-12) {
             r->f2 = r->f1;      /* case 2: along the parallel, phi2 = phi1 exactly */
             r->stage = RH_CASE2_A;
@@ -646,16 +646,16 @@ static void att_osc_frame(motion_t *m, int i, uint64_t n)
         return;
     }
     uint32_t r = (uint32_t)(n % MOTION_BLOCK_FRAMES);
-    if (r == 0 && o->xn == n) {
+    if (r == 0u && o->xn == n) {
         o->s = o->xs;           /* the block start prepared ahead */
         o->c = o->xc;
         o->age = o->xage;
-    } else if (o->n != MOTION_NO_FRAME && n == o->n + 1 && o->age < AGE_MAX) {
-        if (i == MOTION_OSC_YAW && r > 1 && n == m->pos_n && o->bn == n - r) {
+    } else if (o->n != MOTION_NO_FRAME && n == o->n + 1u && o->age < AGE_MAX) {
+        if (i == MOTION_OSC_YAW && r > 1u && n == m->pos_n && o->bn == n - r) {
             double cr, sr;
             yaw_rot(m, r, &cr, &sr);
             rotate(o->bs, o->bc, cr, sr, &o->s, &o->c);
-            o->age = o->bage + 1;
+            o->age = o->bage + 1u;
         } else {
             rotate(o->s, o->c, o->c1, o->s1, &o->s, &o->c);
             o->age++;
@@ -665,7 +665,7 @@ static void att_osc_frame(motion_t *m, int i, uint64_t n)
         o->age = 0;
     }
     o->n = n;
-    if (r == 0) {
+    if (r == 0u) {
         o->bs = o->s;
         o->bc = o->c;
         o->bn = n;
@@ -753,6 +753,8 @@ void motion_velocity_frame(motion_t *m, uint64_t n)
     motion_state_t *s = &m->s;
     motion_vel_in_t in;
     vel_gather(m, &in);
+    /* the same bits, not equal values: -0.0 is not 0.0 here (docs/misra.md, R-21.16) */
+    /* NOLINTNEXTLINE(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c) */
     if (m->vel_n == n && (m->vel_done & VEL_OUT) && memcmp(&in, &m->vel_in, sizeof in) == 0) {
         s->vel_n_fps = m->vel_n_fps;        /* prepared ahead from these inputs */
         s->vel_e_fps = m->vel_e_fps;
@@ -836,7 +838,7 @@ static void prepare_next(motion_osc_t *o, uint64_t from_n, double from_s, double
 {
     if (!anchor && from_n == next_n - MOTION_BLOCK_FRAMES && from_age < AGE_MAX) {
         rotate(from_s, from_c, o->cb, o->sb, &o->xs, &o->xc);
-        o->xage = from_age + 1;
+        o->xage = from_age + 1u;
     } else {
         osc_closed(o, next_n, &o->xs, &o->xc);
         o->xage = 0;
@@ -906,13 +908,13 @@ static bool predict_position(motion_t *m, uint64_t n, uint64_t block_n)
     }
     uint32_t r = (uint32_t)(n - block_n);
     double ys = y->xs, yc = y->xc;
-    if (r > 1) {
+    if (r > 1u) {
         double cr, sr;
         yaw_rot(m, r, &cr, &sr);
         rotate(y->xs, y->xc, cr, sr, &ys, &yc);
-    } else if (r == 1) {
+    } else if (r == 1u) {
         rotate(y->xs, y->xc, y->c1, y->s1, &ys, &yc);
-    }
+    } else { /* otherwise nothing to do */ }
     double heading, heading_rate;
     predict_heading(s, n, ys, y->w * yc, &heading, &heading_rate);
     /* the speed of frame n is that of its block start */
@@ -1043,7 +1045,7 @@ void motion_ahead_frame(motion_t *m, uint64_t n, bool busy)
         m->ahead_n = N;             /* a new block: its list from the start */
         m->ahead_item = ITEM_ATT;
     }
-    if (slot == 0 || busy) {
+    if (slot == 0u || busy) {
         return;
     }
     while (m->ahead_item <= ITEM_POS_STAGE) {
@@ -1062,7 +1064,7 @@ void motion_ahead_frame(motion_t *m, uint64_t n, bool busy)
 
 void motion_init(motion_t *m, const param_set_t *p)
 {
-    memset(m, 0, sizeof *m);
+    (void)memset(m, 0, sizeof *m);
     m->p = p;
     motion_state_t *s = &m->s;
     s->course_deg = motion_wrap360(p->v[PARAM_SHIP_COURSE]);

@@ -42,7 +42,7 @@ static void put_u(out_t *o, uint64_t v, int digits)
     do {
         d[n++] = (char)('0' + (int)(v % 10u));
         v /= 10u;
-    } while (v != 0 && n < 20);
+    } while (v != 0u && n < 20);
     while (n < digits && n < 20) {
         d[n++] = '0';
     }
@@ -84,7 +84,7 @@ static void put_angle(out_t *o, double deg)
         return;
     }
     double r = fmod(deg, 360.0);
-    if (r < 0) {
+    if (r < 0.0) {
         r += 360.0;
     }
     uint64_t u = (uint64_t)llround(r * 100.0);
@@ -110,7 +110,7 @@ static void put_latlon(out_t *o, double deg, int deg_digits, char pos, char neg)
     put_c(o, '.');
     put_u(o, rem % 1000000u, 6);
     put_c(o, ',');
-    put_c(o, deg < 0 && u != 0 ? neg : pos);
+    put_c(o, (char)(deg < 0 && u != 0 ? neg : pos));
 }
 
 static void put_time(out_t *o, uint32_t ms)
@@ -153,7 +153,7 @@ void nmea_civil_date(int32_t day, int *year, int *month, int *mday)
 
 static int finish_field(out_t *o, char *buf)
 {
-    if (o->overflow) {
+    if (o->overflow != 0) {
         buf[0] = '\0';
         return -ENOSPC;
     }
@@ -163,11 +163,11 @@ static int finish_field(out_t *o, char *buf)
 
 static int field_out(char *buf, size_t len, out_t *o)
 {
-    if (buf == NULL || len == 0) {
+    if (buf == NULL || len == 0u) {
         return -ENOSPC;
     }
     o->p = buf;
-    o->end = buf + len - 1;
+    o->end = buf + len - 1u;
     o->overflow = 0;
     return 0;
 }
@@ -392,13 +392,13 @@ static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
 {
     if ((unsigned)id >= NMEA_COUNT || s == NULL) {
-        if (buf != NULL && len > 0) {
+        if (buf != NULL && len > 0u) {
             buf[0] = '\0';
         }
         return -EINVAL;
     }
     char tmp[128];
-    out_t o = {tmp, tmp + sizeof tmp - 1, 0};
+    out_t o = {tmp, tmp + sizeof tmp - 1u, 0};
     put_c(&o, '$');
     put_body(&o, id, s);
     size_t body = (size_t)(o.p - tmp) - 1u;
@@ -411,12 +411,12 @@ int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
     put_c(&o, '\n');
     size_t n = (size_t)(o.p - tmp);
     if (o.overflow || n > NMEA_MAX_CHARS || buf == NULL || n + 1u > len) {
-        if (buf != NULL && len > 0) {
+        if (buf != NULL && len > 0u) {
             buf[0] = '\0';
         }
         return -ENOSPC;
     }
-    memcpy(buf, tmp, n);
+    (void)memcpy(buf, tmp, n);
     buf[n] = '\0';
     return (int)n;
 }

@@ -81,7 +81,7 @@ const param_info_t *param_info(param_id_t id)
 
 int param_lookup(const char *name)
 {
-    for (int i = 0; i < PARAM_COUNT; i++) {
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
         if (strcmp(k_info[i].name, name) == 0) {
             return i;
         }
@@ -118,7 +118,7 @@ int param_defaults(param_set_t *out, int sea_state)
         return PARAM_E_SEA;
     }
     int c = sea_state - 1;
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     load_sine(out, PARAM_HEAVE_AMP, k_heave, c);
     load_sine(out, PARAM_PITCH_AMP, k_pitch, c);
     load_sine(out, PARAM_ROLL_AMP, k_roll, c);
@@ -141,7 +141,7 @@ int param_stage(param_stage_t *st, param_id_t id, double value)
         return rc;
     }
     st->v[id] = value;
-    st->mask |= (uint64_t)1 << id;
+    st->mask |= (uint64_t)1 << (unsigned)id;
     return 0;
 }
 
@@ -152,15 +152,15 @@ void param_stage_clear(param_stage_t *st)
 
 bool param_stage_empty(const param_stage_t *st)
 {
-    return st->mask == 0;
+    return st->mask == 0u;
 }
 
 int param_commit(param_set_t *db, param_stage_t *st, param_cb_t on_change,
                  param_cb_t on_reject, void *ctx)
 {
     int applied = 0;
-    for (int i = 0; i < PARAM_COUNT; i++) {
-        if (!(st->mask & ((uint64_t)1 << i))) {
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
+        if ((st->mask & ((uint64_t)1 << (unsigned)i)) == 0u) {
             continue;
         }
         if (param_check((param_id_t)i, st->v[i]) != 0) {
@@ -207,7 +207,7 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
     }
     int len = txt_normalize(line, cut, buf, sizeof buf);
     if (len < 0) {
-        txt_copy(err->name, sizeof err->name, "(line too long)");
+        (void)txt_copy(err->name, sizeof err->name, "(line too long)");
         return PARAM_E_SYNTAX;
     }
     if (len == 0) {
@@ -215,11 +215,11 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
     }
     char *eq = strchr(buf, '=');
     if (eq == NULL || eq == buf) {
-        txt_copy(err->name, sizeof err->name, buf);
+        (void)txt_copy(err->name, sizeof err->name, buf);
         return PARAM_E_SYNTAX;
     }
     *eq = '\0';
-    txt_copy(err->name, sizeof err->name, buf);
+    (void)txt_copy(err->name, sizeof err->name, buf);
     int pid = param_lookup(buf);
     if (pid < 0 || !(k_info[pid].flags & PARAM_F_FILE)) {
         return PARAM_E_NAME;
@@ -265,7 +265,7 @@ static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
                 (void)param_defaults(out, (int)v);
             } else if (pass == 1 && id != PARAM_SEA_STATE) {
                 out->v[id] = v;
-            }
+            } else { /* otherwise nothing to do */ }
         }
     }
     return 0;
@@ -274,11 +274,11 @@ static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
 int param_parse_file(const char *text, size_t len, int default_sea_state,
                      param_set_t *out, param_file_error_t *err)
 {
-    memset(err, 0, sizeof *err);
+    (void)memset(err, 0, sizeof *err);
     int rc = param_defaults(out, default_sea_state);
     if (rc != 0) {
         err->code = rc;
-        txt_copy(err->name, sizeof err->name, "SEA_STATE");
+        (void)txt_copy(err->name, sizeof err->name, "SEA_STATE");
         return rc;
     }
     rc = file_pass(text, len, 0, out, err);

@@ -16,8 +16,8 @@ static void le16(uint8_t *p, uint16_t v)
 
 static void le32(uint8_t *p, uint32_t v)
 {
-    for (int i = 0; i < 4; i++) {
-        p[i] = (uint8_t)(v >> (8 * i));
+    for (unsigned i = 0u; i < 4u; i++) {
+        p[i] = (uint8_t)(v >> (8u * i));
     }
 }
 
@@ -36,9 +36,9 @@ static void put_opt(wr_t *w, uint16_t code, const void *val, size_t n)
 {
     le16(w->p, code);
     le16(w->p + 2, (uint16_t)n);
-    memset(w->p + 4, 0, pad4(n));
-    if (n > 0) {
-        memcpy(w->p + 4, val, n);
+    (void)memset(w->p + 4, 0, pad4(n));
+    if (n > 0u) {
+        (void)memcpy(w->p + 4, val, n);
     }
     w->p += opt_size(n);
 }
@@ -63,16 +63,16 @@ static int frame_block(uint8_t *buf, size_t len, uint32_t type, size_t total, wr
     }
     le32(buf, type);
     le32(buf + 4, (uint32_t)total);
-    le32(buf + total - 4, (uint32_t)total);
+    le32(buf + total - 4u, (uint32_t)total);
     w->p = buf + 8;
-    w->end = buf + total - 4;
+    w->end = buf + total - 4u;
     return 0;
 }
 
 int pcapng_shb(uint8_t *buf, size_t len, const char *userappl)
 {
     size_t opts = str_opt_size(userappl);
-    size_t total = 8u + 16u + (opts > 0 ? opts + 4u : 0u) + 4u;
+    size_t total = 8u + 16u + (opts > 0u ? opts + 4u : 0u) + 4u;
     wr_t w;
     if (frame_block(buf, len, PCAPNG_BT_SHB, total, &w) != 0) {
         return -ENOSPC;
@@ -80,9 +80,9 @@ int pcapng_shb(uint8_t *buf, size_t len, const char *userappl)
     le32(w.p, PCAPNG_BYTE_ORDER_MAGIC);
     le16(w.p + 4, 1);               /* version 1.0 */
     le16(w.p + 6, 0);
-    memset(w.p + 8, 0xFF, 8);       /* section length: not given (-1) */
+    (void)memset(w.p + 8, 0xFF, 8);       /* section length: not given (-1) */
     w.p += 16;
-    if (opts > 0) {
+    if (opts > 0u) {
         put_str_opt(&w, PCAPNG_OPT_SHB_USERAPPL, userappl);
         put_opt(&w, PCAPNG_OPT_END, NULL, 0);
     }
@@ -113,10 +113,10 @@ int pcapng_idb(uint8_t *buf, size_t len, uint16_t linktype, uint32_t snaplen,
 int pcapng_epb(uint8_t *buf, size_t len, uint32_t if_id, uint64_t ts_us,
                const uint8_t *data, uint32_t n, uint32_t flags)
 {
-    if (n > PCAPNG_SNAPLEN || (n > 0 && data == NULL)) {
+    if (n > PCAPNG_SNAPLEN || (n > 0u && data == NULL)) {
         return -EINVAL;
     }
-    size_t opts = flags != 0 ? opt_size(4) + 4u : 0u;
+    size_t opts = flags != 0u ? opt_size(4) + 4u : 0u;
     size_t total = 8u + 20u + pad4(n) + opts + 4u;
     wr_t w;
     if (frame_block(buf, len, PCAPNG_BT_EPB, total, &w) != 0) {
@@ -128,12 +128,12 @@ int pcapng_epb(uint8_t *buf, size_t len, uint32_t if_id, uint64_t ts_us,
     le32(w.p + 12, n);              /* captured */
     le32(w.p + 16, n);              /* original */
     w.p += 20;
-    memset(w.p, 0, pad4(n));
-    if (n > 0) {
-        memcpy(w.p, data, n);
+    (void)memset(w.p, 0, pad4(n));
+    if (n > 0u) {
+        (void)memcpy(w.p, data, n);
     }
     w.p += pad4(n);
-    if (flags != 0) {
+    if (flags != 0u) {
         uint8_t f[4];
         le32(f, flags);
         put_opt(&w, PCAPNG_OPT_EPB_FLAGS, f, 4);
@@ -157,7 +157,7 @@ static int sink(pcapng_writer_t *w, const uint8_t *p, size_t n)
 
 int pcapng_writer_open(pcapng_writer_t *w, pcapng_sink_fn fn, void *ctx, const char *userappl)
 {
-    memset(w, 0, sizeof *w);
+    (void)memset(w, 0, sizeof *w);
     w->write = fn;
     w->ctx = ctx;
     if (fn == NULL) {

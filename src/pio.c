@@ -24,13 +24,13 @@ void pio_init(void)
 {
     pio_dec_init(&s_dec);
     s_tx_head = s_tx_tail = 0;
-    memset(&s_cnt, 0, sizeof s_cnt);
+    (void)memset(&s_cnt, 0, sizeof s_cnt);
     s_junk_n = 0;
 }
 
 static void junk_flush(uint64_t t_ns)
 {
-    if (s_junk_n > 0) {
+    if (s_junk_n > 0u) {
         pio_tap_push(PIO_TAP_IN, t_ns, s_junk, s_junk_n);
         s_junk_n = 0;
     }
@@ -62,7 +62,7 @@ void pio_rx_isr(const uint8_t *bytes, size_t n)
     uint32_t gmt;
     simtime_now(&frame, &gmt);
     bool tap = pio_tap_on();
-    uint64_t t_ns = tap ? port_clock_ns() : 0;
+    uint64_t t_ns = tap ? port_clock_ns() : 0u;
     for (size_t i = 0; i < n; i++) {
         pio_kind_t kind = PIO_DATA;
         uint16_t word = 0;
@@ -71,7 +71,7 @@ void pio_rx_isr(const uint8_t *bytes, size_t n)
         unsigned nheld = s_dec.n;
         uint32_t disc = s_dec.discarded;
         if (tap) {
-            memcpy(held, s_dec.buf, nheld);
+            (void)memcpy(held, s_dec.buf, nheld);
         }
         bool done = pio_dec_push(&s_dec, bytes[i], &kind, &word);
         if (tap) {

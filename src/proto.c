@@ -93,7 +93,7 @@ const char *proto_link_name(proto_link_t s)
 
 void proto_init(const proto_hooks_t *hooks)
 {
-    memset(&P, 0, sizeof P);
+    (void)memset(&P, 0, sizeof P);
     P.h = *hooks;
     P.link = PROTO_DOWN;
     s_ev_head = s_ev_tail = s_ev_lost = 0;
@@ -191,7 +191,7 @@ static void send_ef_ev(uint16_t ef, uint8_t type, uint8_t arg, uint8_t attempt)
         P.c.acks_sent++;
     } else if (ef == PIO_EF_ATTN1) {
         P.c.attn1_sent++;
-    }
+    } else { /* otherwise nothing to do */ }
 }
 
 static void send_ef(uint16_t ef)
@@ -214,7 +214,7 @@ static void set_link(proto_link_t s)
     }
     P.link = s;
     tev(PROTO_EV_LINK, (uint16_t)s, 0, 0, 0);
-    evt_dx(DX_EV_COMMS, NULL, proto_link_name(s));
+    (void)evt_dx(DX_EV_COMMS, NULL, proto_link_name(s));
 }
 
 static void clear_output_queue(void)
@@ -249,7 +249,7 @@ static void stop_link(proto_link_t to, const char *cause)
     P.drops_in_row = 0;
     set_link(to);
     if (was_up || to == PROTO_DISABLED) {
-        evt_alert(ALERT_EC_COMMS_DOWN, cause, NULL);
+        (void)evt_alert(ALERT_EC_COMMS_DOWN, cause, NULL);
     }
 }
 
@@ -271,7 +271,7 @@ static void disable(const char *cause)
 static void start_transfer(uint64_t frame)
 {
     send_ef_ev(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM, out_type(),
-               P.out_attempt == 0 ? P.out_fault : 0, (uint8_t)P.out_attempt);
+               P.out_attempt == 0 ? P.out_fault : 0u, (uint8_t)P.out_attempt);
     P.out_t0_us = now_us();
     P.out = OUT_WAIT_RTR;
     P.out_deadline = deadline(frame);
@@ -295,7 +295,7 @@ static void measure_expiry(char *text, size_t cap)
     uint64_t dt = now_us() - P.out_t0_us;
     uint32_t us = dt > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)dt;
     if (P.out == OUT_WAIT_RTR) {
-        if (P.c.tresp_rtr_n == 0 || us < P.c.tresp_rtr_min_us) {
+        if (P.c.tresp_rtr_n == 0u || us < P.c.tresp_rtr_min_us) {
             P.c.tresp_rtr_min_us = us;
         }
         if (us > P.c.tresp_rtr_max_us) {
@@ -304,8 +304,8 @@ static void measure_expiry(char *text, size_t cap)
         P.c.tresp_rtr_n++;
         P.c.tresp_rtr_sum_us += us;
     }
-    size_t k = txt_fmt_uint(text, cap - 3, us);
-    txt_copy(text + k, cap - k, " us");
+    size_t k = txt_fmt_uint(text, cap - 3u, us);
+    (void)txt_copy(text + k, cap - k, " us");
 }
 
 static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
@@ -376,7 +376,7 @@ static void output_done(uint64_t frame)
     if (P.en == EN_TIME_STATUS) {
         P.en = EN_NONE;
         set_link(PROTO_ENABLED);
-        evt_alert(ALERT_EC_COMMS_ENABLED, NULL, NULL);
+        (void)evt_alert(ALERT_EC_COMMS_ENABLED, NULL, NULL);
     }
     start_next(frame);
 }
@@ -403,7 +403,7 @@ static void output_failed(uint64_t frame, bool in_timers)
     }
     P.out = OUT_IDLE;
     P.c.drops++;
-    evt_alert(ALERT_RETRANSMISSION_FAILED, NULL, NULL);
+    (void)evt_alert(ALERT_RETRANSMISSION_FAILED, NULL, NULL);
     if (P.en == EN_TIME_STATUS) {
         go_down("time and status failed");   /* enabling failed at step 3 */
         return;
@@ -422,18 +422,18 @@ static uint16_t faulted_word(uint8_t f, unsigned i, unsigned n, uint16_t w)
 {
     switch (f) {
     case PROTO_TF_BAD_TYPE:
-        return i == 0 ? (uint16_t)(0x0700u | (w & 0x00FFu)) : w;
+        return i == 0u ? (uint16_t)(0x0700u | (w & 0x00FFu)) : w;
     case PROTO_TF_BAD_COUNT:
-        return i == 0 ? (uint16_t)((w & 0xFF00u) | ((w + 1u) & 0x00FFu)) : w;
+        return i == 0u ? (uint16_t)((w & 0xFF00u) | ((w + 1u) & 0x00FFu)) : w;
     case PROTO_TF_BAD_FIRST:
-        return i == 1 ? (uint16_t)(w ^ 0x0001u) : w;
+        return i == 1u ? (uint16_t)(w ^ 0x0001u) : w;
     case PROTO_TF_BAD_LAST:
         return i + 1u == n ? (uint16_t)(w ^ 0x0001u) : w;
     case PROTO_TF_RANGE:
         return i + 1u == msg_field(MSG_F_ROLL)->word ? (uint16_t)msg_encode(MSG_ENC_BAM16S, 90.0)
                                                       : w;
     case PROTO_TF_BAD_TEST:
-        return i == 5 ? (uint16_t)(w ^ 0x0001u) : w;
+        return i == 5u ? (uint16_t)(w ^ 0x0001u) : w;
     default:
         return w;
     }
@@ -503,7 +503,7 @@ static bool validate(alert_id_t *bad)
     uint32_t n = P.in_n;
     uint8_t want = P.in_ef == PIO_EF_SOTM ? MSG_TYPE_TEST : MSG_TYPE_SELECT;
     unsigned N = msg_type_words(want);
-    if (n < 1 || (w[0] >> 8) != want ||
+    if (n < 1u || (w[0] >> 8) != want ||
         (want == MSG_TYPE_SELECT && n >= 3 && (w[2] & ~MSG_SEL_VALID_MASK) != 0)) {
         *bad = ALERT_INVALID_MSG_TYPE;
         return false;
@@ -512,7 +512,7 @@ static bool validate(alert_id_t *bad)
         *bad = ALERT_INVALID_WORD_COUNT;
         return false;
     }
-    if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1] != MSG_TEST_WORD_LAST) {
+    if (w[1] != MSG_TEST_WORD_FIRST || w[N - 1u] != MSG_TEST_WORD_LAST) {
         *bad = ALERT_INVALID_TEST_PATTERN;
         return false;
     }
@@ -532,7 +532,7 @@ static void accept_select(uint16_t id)
     uint16_t current = P.sel_pending ? P.sel_new : P.data_id;
     send_ef(PIO_EF_ACK);
     P.c.msgs_received[MSG_TYPE_SELECT]++;
-    if (id == 0) {
+    if (id == 0u) {
         disable("select data 0x0000");  /* 3.5: always, even with none in force */
         return;
     }
@@ -548,7 +548,7 @@ static void accept_select(uint16_t id)
     if (!(id & MSG_SEL_NAV)) {
         P.pend[SLOT_NAV] = false;
     }
-    evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
+    (void)evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
 }
 
 /* The acceptance test's record of an input transfer's end (proto.h). */
@@ -570,14 +570,14 @@ static void on_eom(uint64_t frame)
         return;
     }
     P.in = IN_IDLE;
-    if (P.t.no_ack != 0 && P.t.no_ack == P.in_ef) {
+    if (P.t.no_ack != 0u && P.t.no_ack == P.in_ef) {
         /* the acceptance test: the EOM goes unanswered, the transfer forgotten */
         P.t.no_ack = 0;
         P.c.test_withheld++;
         tev_in_end(PROTO_IN_WITHHELD, 0);
         return;
     }
-    if (P.t.attn1 != 0 && P.t.attn1 == P.in_ef) {
+    if (P.t.attn1 != 0u && P.t.attn1 == P.in_ef) {
         /* the acceptance test: the transfer abandoned, as on a T_RESP expiry */
         P.t.attn1 = 0;
         tev_in_end(PROTO_IN_ATTN1, 0);
@@ -588,7 +588,7 @@ static void on_eom(uint64_t frame)
     if (!validate(&bad)) {
         tev_in_end(PROTO_IN_NAK, (int)bad);
         send_ef(PIO_EF_NAK);
-        evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
+        (void)evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
         return;
     }
     /* a select that comes too late is NAKed below: its record says so */
@@ -597,7 +597,7 @@ static void on_eom(uint64_t frame)
         send_ef(PIO_EF_ACK);
         P.c.msgs_received[MSG_TYPE_TEST]++;
         set_link(PROTO_UP);
-        evt_alert(ALERT_EC_COMMS_UP, NULL, NULL);
+        (void)evt_alert(ALERT_EC_COMMS_UP, NULL, NULL);
         start_enabling_test(frame);
         return;
     }
@@ -631,7 +631,7 @@ static void on_attn1(void)
         P.c.aborted++;
         P.out = OUT_IDLE;
     }
-    evt_alert(ALERT_ATTN1_RECEIVED, NULL, NULL);
+    (void)evt_alert(ALERT_ATTN1_RECEIVED, NULL, NULL);
     if (enabling) {
         go_down("ATTN1 during enabling");
     }
@@ -656,7 +656,7 @@ static bool test_withholds(pio_kind_t kind, uint16_t word)
     }
     /* the first attempt of a periodic message (not enabling) */
     bool periodic = !P.out_test && P.en == EN_NONE && P.out_attempt == 0;
-    if (P.t.deaf != 0 && P.t.deaf == word && periodic &&
+    if (P.t.deaf != 0u && P.t.deaf == word && periodic &&
         ((word == PIO_EF_RTR && P.out == OUT_WAIT_RTR) ||
          (word == PIO_EF_ACK && P.out == OUT_WAIT_ACK))) {
         P.t.deaf = 0;
@@ -749,7 +749,7 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         if (P.out != OUT_IDLE) {
             tev_out_end(PROTO_OUT_NAK);
             P.c.naks_received++;
-            evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
+            (void)evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
             output_failed(frame, false);
         } else {
             P.c.protocol_errors++;
@@ -798,14 +798,14 @@ void proto_timers(uint64_t frame)
         P.in = IN_IDLE;
         P.c.timeouts++;
         send_ef(PIO_EF_ATTN1);
-        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "no EOM", NULL);
+        (void)evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "no EOM", NULL);
     }
     if (P.out != OUT_IDLE && frame >= P.out_deadline && real_time_up(P.out_t0_us)) {
         P.c.timeouts++;
         char took[16];
         measure_expiry(took, sizeof took);
-        evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
-                  took[0] != '\0' ? took : NULL);
+        (void)evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
+                        took[0] != '\0' ? took : NULL);
         tev_out_end(P.out == OUT_WAIT_RTR ? PROTO_OUT_NO_RTR : PROTO_OUT_NO_ACK);
         output_failed(frame, true);
     }
@@ -824,10 +824,10 @@ void proto_frame(uint64_t frame)
             P.sel_pending = false;
         }
         uint64_t k = frame - P.sel_frame;
-        if ((P.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0) {
+        if ((P.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0u) {
             make_due(SLOT_ATT, frame);
         }
-        if ((P.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0) {
+        if ((P.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0u) {
             make_due(SLOT_NAV, frame);
         }
         if (P.ts_request) {

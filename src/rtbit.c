@@ -35,7 +35,7 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
                                                               : RTBIT_ITEM_NAV_FRAME);
         bad++;
     }
-    for (int i = 0; i < MSG_F_COUNT; i++) {
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
         const msg_field_t *f = msg_field((msg_field_id_t)i);
         if (f->type != type) {
             continue;
@@ -45,12 +45,12 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
         if (msg_get_field(m, (msg_field_id_t)i, &v) != 0) {
             ok = false;
         } else if (i == MSG_F_NAV_STATUS) {
-            ok = ((uint16_t)v & MSG_ST_RESERVED_MASK) == 0;
+            ok = ((uint16_t)v & MSG_ST_RESERVED_MASK) == 0u;
         } else {
             ok = !f->bit_checked || in_range(f, v);
         }
         if (!ok) {
-            *failing |= (uint64_t)1 << i;
+            *failing |= (uint64_t)1 << (unsigned)i;
             bad++;
         }
     }
@@ -71,7 +71,7 @@ static const char *item_name(int i)
 int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
 {
     uint64_t t0 = port_cycles();
-    evt_dx(DX_EV_RTBIT_ENTRY, NULL, NULL);
+    (void)evt_dx(DX_EV_RTBIT_ENTRY, NULL, NULL);
     uint64_t failing = 0;
     int bad = 0;
     if (att != NULL) {
@@ -85,19 +85,19 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
     size_t k = 0;
     list[0] = '\0';
     for (int i = 0; i < RTBIT_ITEM_COUNT; i++) {
-        uint64_t bit = (uint64_t)1 << i;
-        if (fresh & bit) {
-            evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
+        uint64_t bit = (uint64_t)1 << (unsigned)i;
+        if ((fresh & bit) != 0u) {
+            (void)evt_alert(ALERT_RUNTIME_BIT_FAILURE, item_name(i), NULL);
         }
-        if ((failing & bit) && k + 2 < sizeof list) {
-            if (k > 0) {
+        if ((failing & bit) && k + 2u < sizeof list) {
+            if (k > 0u) {
                 list[k++] = ' ';
             }
             k += txt_copy(list + k, sizeof list - k, item_name(i));
         }
     }
     s_failing = failing;
-    if (failing != 0) {
+    if (failing != 0u) {
         s_latched = true;
     }
     s_runs++;
@@ -105,11 +105,11 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
      * time), in microseconds with one decimal, in the name column */
     char dur[EVT_NAME_LEN];
     uint64_t tenths = (uint64_t)((double)(port_cycles() - t0) * 10.0 / port_cycles_per_us() + 0.5);
-    k = txt_fmt_uint(dur, sizeof dur - 5, tenths / 10u);
+    k = txt_fmt_uint(dur, sizeof dur - 5u, tenths / 10u);
     dur[k++] = '.';
     dur[k++] = (char)('0' + (int)(tenths % 10u));
-    txt_copy(dur + k, sizeof dur - k, "us");
-    evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0 ? list : "PASS");
+    (void)txt_copy(dur + k, sizeof dur - k, "us");
+    (void)evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0u ? list : "PASS");
     return bad;
 }
 

@@ -100,7 +100,7 @@ int run_bit_stopped(const run_platform_t *pf, const run_opts_t *o, uint16_t bit_
     if (open_console(pf, o, true) == 0) {
         (void)con_drain(&s_con, port_clock_ns());
         char why[64];
-        snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
+        (void)snprintf(why, sizeof why, "Initial BIT failed (BIT_WORD 0x%04X)", (unsigned)bit_word);
         con_set_stopped(&s_con, why, "Start the program with --ignore-bit to run anyway.");
         bool waits = pf->stopped_waits || s_con.port->screen != NULL;
         if (waits && pf->stopped_note != NULL && s_con.port->screen == NULL) {
@@ -172,7 +172,7 @@ static bool trace_rows(const run_platform_t *pf, const run_opts_t *o)
 static bool bg_pass(const run_platform_t *pf, const run_opts_t *o)
 {
     uint64_t now = port_clock_ns();
-    bool did = con_drain(&s_con, now) > 0;
+    bool did = con_drain(&s_con, now) > 0u;
     did = trace_rows(pf, o) || did;
     con_poll_input(&s_con, now);
     con_step(&s_con, now);
@@ -216,16 +216,16 @@ static int run_loop(const run_platform_t *pf, const run_opts_t *o, double *wall_
 __attribute__((noinline)) static void end_line(void)
 {
     char line[256];
-    con_fmt_status_line(line, sizeof line - 6, &s_con.snap, con_dx(&s_con));
+    con_fmt_status_line(line, sizeof line - 6u, &s_con.snap, con_dx(&s_con));
     size_t n = strlen(line);
-    memcpy(line + n, " (end)", 7);
+    (void)memcpy(line + n, " (end)", 7);
     (void)s_con.port->write_line(line);
 }
 
 /* Everything the frames posted, then the final state. */
 static void run_end(const run_platform_t *pf, const run_opts_t *o)
 {
-    while (con_drain(&s_con, port_clock_ns()) > 0) {
+    while (con_drain(&s_con, port_clock_ns()) > 0u) {
     }
     (void)trace_rows(pf, o);
     ins_snapshot_take(&s_con.snap);     /* no second copy on the stack */
@@ -240,7 +240,7 @@ static void run_end(const run_platform_t *pf, const run_opts_t *o)
 
 static double per(uint64_t total, uint64_t n, double scale)
 {
-    return n != 0 ? (double)total / scale / (double)n : 0.0;
+    return n != 0u ? (double)total / scale / (double)n : 0.0;
 }
 
 static void stats_exec(const run_platform_t *pf)
@@ -291,7 +291,7 @@ static void stats_link(const run_platform_t *pf)
         run_printf(pf, "%s %s %lu", i > 0 ? "," : "", st[i].name, (unsigned long)st[i].value);
     }
     pf->print(pf->ctx, "\n");
-    if (pc->tresp_rtr_n > 0) {
+    if (pc->tresp_rtr_n > 0u) {
         run_printf(pf, "link T_RESP (SOM written to the INS giving up, no RTR): %lu expiries, "
                    "min %lu us, mean %.0f us, max %lu us\n", (unsigned long)pc->tresp_rtr_n,
                    (unsigned long)pc->tresp_rtr_min_us,
@@ -344,11 +344,11 @@ int run_frames(const run_platform_t *pf, const run_opts_t *o)
     } else if (jrc != 0) {
         run_printf(pf, "ins: frame timer failed: %s\n", strerror(-jrc));
         st = RUN_EXIT_ERROR;
-    }
+    } else { /* otherwise nothing to do */ }
     int cst = pf->close != NULL ? pf->close(pf->ctx) : 0;
     double sim_s = simtime_s(ins_exec()->frames);
     run_printf(pf, "ins: %.3f s simulated in %.3f s wall (x%.0f)\n", sim_s, wall_s,
-               wall_s > 0 ? sim_s / wall_s : 0.0);
+               wall_s > 0.0 ? sim_s / wall_s : 0.0);
     stats_exec(pf);
     stats_link(pf);
     stats_console(pf);

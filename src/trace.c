@@ -21,7 +21,7 @@ static char *put_bits(char *p, double v)
 {
     static const char k_hex[] = "0123456789abcdef";
     uint64_t b;
-    memcpy(&b, &v, sizeof b);
+    (void)memcpy(&b, &v, sizeof b);
     *p++ = ',';
     for (int i = 15; i >= 0; i--) {
         p[i] = k_hex[b & 0xfu];
@@ -43,14 +43,14 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     do {
         digits[nd++] = (char)('0' + (int)(f % 10u));
         f /= 10u;
-    } while (f != 0);
+    } while (f != 0u);
     char *p = buf;
     while (nd > 0) {
         *p++ = digits[--nd];
     }
     p = put_bits(p, s->t_s);
     *p++ = ',';
-    simtime_fmt_gmt(s->gmt_ms, p, 13);
+    (void)simtime_fmt_gmt(s->gmt_ms, p, 13);
     p += strlen(p);
     for (size_t i = 0; i < nv; i++) {
         p = put_bits(p, v[i]);
@@ -67,17 +67,17 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
                         s->heading_rate_dps, s->speed_kt, s->surge_ft, s->sway_ft,
                         s->heave_ft, s->vel_n_fps, s->vel_e_fps, s->vel_z_fps,
                         s->vi_n_ft, s->vi_e_ft, s->lat_deg, s->lon_deg};
-    if (exact) {
+    if (exact != 0) {
         return format_exact(s, v, sizeof v / sizeof v[0], buf, len);
     }
     char gmt[16];
-    simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
+    (void)simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     /* the frame as %.0f: exact below 2^53; newlib-nano has no %llu */
     int n = snprintf(buf, len, "%.0f,%.12g,%s", (double)s->frame, s->t_s, gmt);
     for (size_t i = 0; i < sizeof v / sizeof v[0] && n >= 0 && (size_t)n < len; i++) {
         n += snprintf(buf + n, len - (size_t)n, ",%.12g", v[i]);
     }
-    if (n < 0 || (size_t)n + 1 >= len) {
+    if (n < 0 || (size_t)n + 1u >= len) {
         return -ENOSPC;
     }
     buf[n++] = '\n';

@@ -8,7 +8,7 @@
 int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
 {
     size_t k = 0;
-    if (cap == 0) {
+    if (cap == 0u) {
         return -ENOSPC;
     }
     for (size_t i = 0; i < n && src[i] != '\0'; i++) {
@@ -17,9 +17,9 @@ int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
             continue;
         }
         if (c >= 'a' && c <= 'z') {
-            c = (char)(c - 'a' + 'A');
+            c = (char)(c + ('A' - 'a'));
         }
-        if (k + 1 >= cap) {
+        if (k + 1u >= cap) {
             dst[0] = '\0';
             return -ENOSPC;
         }
@@ -46,7 +46,7 @@ static double scale10(double v, int scale)
     bool down = scale < 0;
     unsigned e = (unsigned)(down ? -scale : scale);
     for (unsigned k = 0; e != 0u && k < sizeof k_p10_bin / sizeof k_p10_bin[0]; k++, e >>= 1) {
-        if (e & 1u) {
+        if ((e & 1u) != 0u) {
             v = down ? v / k_p10_bin[k] : v * k_p10_bin[k];
         }
     }
@@ -87,7 +87,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
 {
     size_t i = 0;
     bool neg = false;
-    if (n == 0) {
+    if (n == 0u) {
         return -EINVAL;
     }
     if (s[0] == '+' || s[0] == '-') {
@@ -116,7 +116,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
         }
         digits++;
         if (sig < 18) {
-            if (mant != 0 || c != '0') {
+            if (mant != 0u || c != '0') {
                 sig++;
             }
             mant = mant * 10u + (uint64_t)(c - '0');
@@ -125,7 +125,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
             }
         } else if (!dot) {
             scale++;
-        }
+        } else { /* otherwise nothing to do */ }
     }
     if (digits == 0) {
         return -EINVAL;
@@ -139,7 +139,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
     double v = scale10((double)mant, scale);
     /* a number, but one no double holds: too large, or a non-zero value
      * that underflows (below the smallest normal double) */
-    if (mant != 0 && (v > DBL_MAX || v < DBL_MIN)) {
+    if (mant != 0u && (v > DBL_MAX || v < DBL_MIN)) {
         return -ERANGE;
     }
     *out = neg ? -v : v;
@@ -159,11 +159,11 @@ bool txt_starts(const char *s, const char *prefix)
 size_t txt_copy(char *dst, size_t cap, const char *src)
 {
     size_t k = 0;
-    if (cap == 0) {
+    if (cap == 0u) {
         return 0;
     }
     if (src != NULL) {
-        while (src[k] != '\0' && k + 1 < cap) {
+        while (src[k] != '\0' && k + 1u < cap) {
             dst[k] = src[k];
             k++;
         }
@@ -183,7 +183,7 @@ bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line,
     }
     *line = text + *pos;
     *n = end - *pos;
-    *pos = end + 1;
+    *pos = end + 1u;
     return true;
 }
 

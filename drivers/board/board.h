@@ -19,7 +19,9 @@
 #include "dx.h"
 
 #define BOARD_CPU_HZ 25000000u
-#define BOARD_FRAME_CYCLES (BOARD_CPU_HZ / 1000000u * 2560u)   /* 64000 */
+/* 2.56 ms of cycles, a plain constant so that it widens without a cast */
+#define BOARD_FRAME_CYCLES 64000u
+_Static_assert(BOARD_FRAME_CYCLES == BOARD_CPU_HZ / 1000000u * 2560u, "BOARD_FRAME_CYCLES: 2.56 ms");
 
 #define BOARD_REG(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
 
@@ -31,7 +33,7 @@
 #define SYST_CSR_TICKINT 0x2u
 #define SYST_CSR_CLKSOURCE 0x4u     /* processor clock */
 #define SCB_ICSR BOARD_REG(0xe000ed04u)
-#define SCB_ICSR_PENDSTSET (1u << 26)
+#define SCB_ICSR_PENDSTSET 0x04000000u   /* bit 26 */
 #define SCB_ICSR_VECTACTIVE 0x1ffu
 #define SCB_SHPR3 BOARD_REG(0xe000ed20u)
 #define SCB_CCR BOARD_REG(0xe000ed14u)

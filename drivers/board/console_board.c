@@ -36,7 +36,7 @@ void board_console_init(void)
 void board_uart0_rx_isr(void)
 {
     UART_INT(UART0_BASE) = UART_INT_RX;
-    while (UART_STATE(UART0_BASE) & UART_STATE_RXFULL) {
+    while ((UART_STATE(UART0_BASE) & UART_STATE_RXFULL) != 0u) {
         uint8_t c = (uint8_t)UART_DATA(UART0_BASE);
         (void)ring_push(&s_rx, &c);    /* full: counted, the byte is lost */
     }
@@ -44,7 +44,7 @@ void board_uart0_rx_isr(void)
 
 bool board_console_rx_pending(void)
 {
-    return ring_count(&s_rx) != 0;
+    return ring_count(&s_rx) != 0u;
 }
 
 uint32_t board_console_rx_dropped(void)
@@ -54,7 +54,7 @@ uint32_t board_console_rx_dropped(void)
 
 static void put_raw(char c)
 {
-    while (UART_STATE(UART0_BASE) & UART_STATE_TXFULL) {
+    while ((UART_STATE(UART0_BASE) & UART_STATE_TXFULL) != 0u) {
     }
     UART_DATA(UART0_BASE) = (uint8_t)c;
 }
@@ -84,15 +84,15 @@ void board_con_printf(const char *fmt, ...)
     if (n < 0) {
         return;
     }
-    board_con_write(buf, (size_t)n < sizeof buf ? (size_t)n : sizeof buf - 1);
+    board_con_write(buf, (size_t)n < sizeof buf ? (size_t)n : sizeof buf - 1u);
 }
 
 void board_con_hex32(uint32_t v)
 {
     static const char k_hex[] = "0123456789abcdef";
-    char s[10] = {'0', 'x'};
-    for (int i = 0; i < 8; i++) {
-        s[2 + i] = k_hex[(v >> (28 - 4 * i)) & 0xfu];
+    char s[10] = {'0', 'x', '0', '0', '0', '0', '0', '0', '0', '0'};   /* no NUL: 10 written */
+    for (unsigned i = 0u; i < 8u; i++) {
+        s[2u + i] = k_hex[(v >> (28u - (4u * i))) & 0xfu];
     }
     board_con_write(s, sizeof s);
 }
@@ -114,8 +114,10 @@ static int uc_getkey(void)
     uint8_t c;
     while (ring_pop(&s_rx, &c)) {
         int key = con_edit_byte_key(&s_last_cr, c);
+        if (key == CON_KEY_NONE) {
+            continue;
+        }
         switch (key) {
-        case CON_KEY_NONE: continue;
         case CON_KEY_ENTER: board_con_write("\n", 1); break;
         case CON_KEY_BACKSPACE: board_con_write("\b \b", 3); break;
         case CON_KEY_ESC: break;

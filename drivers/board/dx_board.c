@@ -15,7 +15,7 @@
 
 #define DIR_MAX 95u
 
-static char s_dir[DIR_MAX + 1];
+static char s_dir[DIR_MAX + 1u];
 static int s_fd = -1;
 
 int board_dx_set_dir(const char *dir)
@@ -26,7 +26,7 @@ int board_dx_set_dir(const char *dir)
     if (strlen(dir) > DIR_MAX) {
         return -ENAMETOOLONG;
     }
-    txt_copy(s_dir, sizeof s_dir, dir);
+    (void)txt_copy(s_dir, sizeof s_dir, dir);
     return 0;
 }
 
@@ -43,11 +43,11 @@ static int bd_open(void *ctx, const char *name)
     size_t k = 0;
     if (s_dir[0] != '\0') {
         k = txt_copy(path, sizeof path, s_dir);
-        if (path[k - 1] != '/') {
+        if (path[k - 1u] != '/') {
             path[k++] = '/';
         }
     }
-    txt_copy(path + k, sizeof path - k, name);
+    (void)txt_copy(path + k, sizeof path - k, name);
     if (s_fd >= 0) {
         (void)board_host_close(s_fd);    /* the writer closes first; be safe */
         s_fd = -1;

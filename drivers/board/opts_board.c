@@ -7,6 +7,7 @@
 #include "board.h"
 #include "param.h"
 #include "simtime.h"
+#include "txt.h"
 
 #define CMDLINE_MAX 512u
 #define PARAMS_PATH_MAX 128u
@@ -59,7 +60,7 @@ static int value_opt(opts_board_t *o, const char *a, const char *v)
             board_con_puts("ins: --params: at most 127 characters\n");
             return -1;
         }
-        strcpy(s_params_path, v);
+        (void)txt_copy(s_params_path, sizeof s_params_path, v);   /* fits: checked above */
         o->params = s_params_path;
     } else if (strcmp(a, "--gmt") == 0) {
         if (simtime_parse_gmt(v, &o->gmt0_ms) != 0) {
@@ -93,7 +94,7 @@ static int value_opt(opts_board_t *o, const char *a, const char *v)
 
 int opts_board_parse(opts_board_t *o)
 {
-    memset(o, 0, sizeof *o);
+    (void)memset(o, 0, sizeof *o);
     o->sea_state = PARAM_SEA_STATE_DEFAULT;
     char cmdline[CMDLINE_MAX];
     if (board_cmdline(cmdline, sizeof cmdline) != 0) {
@@ -120,7 +121,7 @@ int opts_board_parse(opts_board_t *o)
             return -1;
         } else if (value_opt(o, a, argv[++i]) != 0) {
             return -1;
-        }
+        } else { /* otherwise nothing to do */ }
     }
     return 0;
 }

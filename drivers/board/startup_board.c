@@ -112,7 +112,7 @@ size_t board_stack_restart(void)
     __asm__ volatile("mrs %0, primask" : "=r"(primask));
     __asm__ volatile("cpsid i" ::: "memory");
     paint_stack();
-    if ((primask & 1u) == 0) {
+    if ((primask & 1u) == 0u) {
         __asm__ volatile("cpsie i" ::: "memory");
     }
     return used;
@@ -165,7 +165,7 @@ static const uint32_t *find_exception_frame(void)
     for (unsigned i = 0; i < 32u && sp + i + 8u < __stack_top; i++) {
         uint32_t v = sp[i];
         if (v == 0xfffffff1u || v == 0xfffffff9u) {
-            return sp + i + 1;
+            return sp + i + 1u;
         }
         if (v == 0xfffffffdu) {
             const uint32_t *psp;

@@ -61,7 +61,7 @@ void board_systick_isr(void)
     if (!s_running) {
         return;
     }
-    if (s_stop || (s_cfg.max_frames != 0 && s_next >= s_cfg.max_frames)) {
+    if (s_stop || (s_cfg.max_frames != 0u && s_next >= s_cfg.max_frames)) {
         s_running = false;
         s_done = true;
         return;
@@ -75,7 +75,7 @@ void board_systick_isr(void)
     s_cfg.fn(s_cfg.ctx, s_next);
     s_next++;
     s_stats.run++;
-    if (SCB_ICSR & SCB_ICSR_PENDSTSET) {
+    if ((SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u) {
         s_stats.slips++;     /* the next tick came while this frame ran */
     }
 }
@@ -90,7 +90,7 @@ int port_timer_start(const port_timer_cfg_t *cfg)
     }
     port_crit_t c = port_crit_enter();     /* the SysTick handler reads these */
     s_cfg = *cfg;
-    memset(&s_stats, 0, sizeof s_stats);
+    (void)memset(&s_stats, 0, sizeof s_stats);
     s_next = 0;
     s_stop = false;
     s_done = false;
