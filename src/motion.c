@@ -470,7 +470,8 @@ static const param_id_t k_osc_param[MOTION_OSC_COUNT] = {
 
 /* sine() reads a degree of freedom's frequency and phase as the two
  * parameters after its amplitude: param.h must keep that order. */
-#define MOTION_DOF_ORDER(AMP, FREQ, PHASE) ((FREQ) == (AMP) + 1 && (PHASE) == (AMP) + 2)
+#define MOTION_DOF_ORDER(AMP, FREQ, PHASE) \
+    (((int)(FREQ) == ((int)(AMP) + 1)) && ((int)(PHASE) == ((int)(AMP) + 2)))
 _Static_assert(MOTION_DOF_ORDER(PARAM_ROLL_AMP, PARAM_ROLL_FREQ, PARAM_ROLL_PHASE), "roll");
 _Static_assert(MOTION_DOF_ORDER(PARAM_PITCH_AMP, PARAM_PITCH_FREQ, PARAM_PITCH_PHASE), "pitch");
 _Static_assert(MOTION_DOF_ORDER(PARAM_YAW_AMP, PARAM_YAW_FREQ, PARAM_YAW_PHASE), "yaw");
