@@ -22,32 +22,10 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_C_COMPILER MATCHES "arm
                       "cmake --preset board (cmake/arm-none-eabi.cmake)")
 endif()
 
-# Queue sizes for 24 KiB of RAM (the defaults in src/ are the host's;
-# queue lengths are powers of two, ring.h). Events: an ENTER of every
-# parameter posts 25 at once; trace: the background empties it every frame
-# it gets (8 rows: 20 ms at a row every frame); transmit: 128 words, where
-# the protocol has one message in flight at a time (at most 15 words and
-# its EOM) besides its replies.
-set(INS_BOARD_DEFS
-    INS_EVT_QUEUE_LEN=32u
-    INS_TRACE_QUEUE_LEN=8u
-    INS_CMD_QUEUE_LEN=8u
-    PIO_TX_QUEUE_BYTES=512u
-    BIT_TEST_AREA_BYTES=8192u
-    # the console (src/con.c): no scripts (no --script on the board; 2 is
-    # the least the table's code compiles warning-free with), a DX buffer of
-    # 384 bytes (a record is at most 320; written out every background
-    # pass), no line history (line mode has no Up / Down keys), the alert
-    # list at the 50 entries the console uses
-    CMD_SCRIPT_MAX_LINES=2u
-    DX_BUF_LEN=384u
-    CON_HISTORY=1u
-    ALERT_LIST_CAP=50u
-    # soft double precision on a 25 MHz M3: task budgets ten times the host's
-    INS_BUDGET_SCALE=10
-    # the acceptance run of the EC is not in the image (below): its
-    # protocol event log is one entry, never recorded into
-    PROTO_TEST_EVENTS=1u)
+# The board's sizes for 24 KiB of RAM are the overlay of include/ins_config.h,
+# drivers/board/ins_config_board.h (the defaults there are the host's); the
+# whole build sees them, as ins_config.h is read first by every user.
+set(INS_BOARD_DEFS "INS_CONFIG_OVERLAY=\"ins_config_board.h\"")
 
 # The acceptance run of the EC (src/ectest*.c, ins --ec-test) needs over
 # 100 KiB of RAM for its evidence and 20 KiB of flash: not in this 32 KiB /
@@ -57,7 +35,8 @@ set(INS_BOARD_CORE_SOURCES ${INS_CORE_SOURCES})
 list(FILTER INS_BOARD_CORE_SOURCES EXCLUDE REGEX ".*/src/ectest[a-z_]*\\.c$")
 list(APPEND INS_BOARD_CORE_SOURCES ${CMAKE_SOURCE_DIR}/drivers/board/ectest_board.c)
 add_library(ins_core STATIC ${INS_BOARD_CORE_SOURCES})
-target_include_directories(ins_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(ins_core PUBLIC ${CMAKE_SOURCE_DIR}/include
+                                           ${CMAKE_SOURCE_DIR}/drivers/board)
 target_compile_definitions(ins_core PUBLIC ${INS_BOARD_DEFS})
 # each object's frame sizes (.su next to the object), read by
 # tests/board/stack_usage.py for the worst-case stack

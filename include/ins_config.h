@@ -3,7 +3,7 @@
  *
  * A platform's overlay is read first: CMake defines INS_CONFIG_OVERLAY as
  * the header's name (the board: drivers/board/ins_config_board.h, which
- * sizes the queues for 32 KiB of RAM); every value it leaves alone keeps
+ * sizes the queues for 24 KiB of RAM); every value it leaves alone keeps
  * the default below. No source file defines its own size any more. */
 #ifndef INS_CONFIG_H
 #define INS_CONFIG_H

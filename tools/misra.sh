@@ -9,7 +9,7 @@
 # Scope: src/, bit/, drivers/board/ and the headers they include (include/,
 # drivers/board/*.h); drivers/posix/ (host only) is left out. The code is
 # seen as the board builds it (a 32-bit ARM, int and pointers of 32 bits),
-# with its queue sizes from cmake/board.cmake and
+# with its queue sizes from drivers/board/ins_config_board.h and
 # drivers/board/ on the include path. System headers are not analysed.
 # Besides the MISRA rules, cppcheck's own checks of severity error and
 # warning count as findings too.
@@ -23,9 +23,11 @@ while [ $# -gt 0 ]; do
     esac
 done
 command -v cppcheck >/dev/null 2>&1 || { echo "misra: cppcheck not found (tools/prereq.sh)" >&2; exit 1; }
-# the board's definitions (cmake/board.cmake, INS_BOARD_DEFS)
-defs=$(sed -n '/^set(INS_BOARD_DEFS/,/)/p' cmake/board.cmake |
-       sed 's/#.*//' | grep -o '[A-Z_][A-Z0-9_]*=[0-9a-z]*' | sed 's/^/-D/')
+# the board's sizes: its overlay of include/ins_config.h, as cmake/board.cmake
+# names it (drivers/board/ins_config_board.h)
+defs='-DINS_CONFIG_OVERLAY="ins_config_board.h"'
+grep -q 'INS_CONFIG_OVERLAY=\\"ins_config_board.h\\"' cmake/board.cmake ||
+    { echo "misra: cmake/board.cmake no longer names ins_config_board.h as the overlay" >&2; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 out=$tmp/findings.txt
 python3 tools/misra_check.py --rule-texts >"$tmp/rules.txt"
