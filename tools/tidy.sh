@@ -8,15 +8,15 @@
 #
 # src/ and bit/ are analysed as the host builds them; drivers/board/ as
 # the board does (arm-none-eabi, newlib's headers, the board's queue sizes
-# from cmake/board.cmake), since it only builds there.
+# from drivers/board/ins_config_board.h), since it only builds there.
 set -u
 cd "$(dirname "$0")/.."
 TIDY=${CLANG_TIDY:-clang-tidy}
 command -v "$TIDY" >/dev/null 2>&1 || { echo "tidy: $TIDY not found (tools/prereq.sh)" >&2; exit 1; }
 
-# the board's definitions (cmake/board.cmake, INS_BOARD_DEFS)
-BOARD_DEFS=$(sed -n '/^set(INS_BOARD_DEFS/,/)/p' cmake/board.cmake |
-             sed 's/#.*//' | grep -o '[A-Z_][A-Z0-9_]*=[0-9a-z]*' | sed 's/^/-D/' | tr '\n' ' ')
+# the board's sizes: its overlay of include/ins_config.h, as cmake/board.cmake
+# names it (drivers/board/ins_config_board.h)
+BOARD_DEFS='-DINS_CONFIG_OVERLAY="ins_config_board.h"'
 ARM_INC=$(arm-none-eabi-gcc -print-sysroot 2>/dev/null)/include
 [ -d "$ARM_INC" ] || ARM_INC=/usr/lib/arm-none-eabi/include
 
