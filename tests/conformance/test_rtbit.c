@@ -210,9 +210,38 @@ static void rtbit_dx_records(void)
     CHECK_EQ(exit_pass, 1);
 }
 
+/* A pass never shares a frame with a periodic message's build: when frame
+ * 200 (mod 384) built one, the pass runs in frame 201 (rtbit_late). Every
+ * phase of the attitude messages (24 frames) is tried. */
+static void pass_moves_off_a_message_frame(void)
+{
+    int moved = 0, kept = 0;
+    for (int phase = 0; phase < 24; phase++) {
+        h_init();
+        h_frames((uint32_t)(1000 + phase));
+        ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);
+        for (int n = 0; n < 2; n++) {
+            run_to_next_rtbit();
+            const ins_t *g = ins_state();
+            uint64_t at = g->frame % 384u;
+            CHECK(at == 200u || at == 201u);
+            if (at == 201u) {
+                CHECK_EQ(g->built_frame, g->frame - 1u);    /* 200 built one */
+                moved++;
+            } else {
+                CHECK(g->built_frame != g->frame);          /* nothing built in 200 */
+                kept++;
+            }
+        }
+    }
+    CHECK(moved > 0);
+    CHECK(kept > 0);
+}
+
 int main(void)
 {
     runs_only_when_enabled();
+    pass_moves_off_a_message_frame();
     faulted_field_is_caught();
     every_failing_field_alerts_once();
     corrupted_buffer_is_caught();
