@@ -3,7 +3,7 @@
 xml.etree and check it (used by tests/e2e/ectest_*.sh, not a test itself).
 
   ectest_junit.py REPORT [--cases N] [--fail NAME,NAME] [--evidence TEXT]...
-                         [--held-ok N]
+                         [--held-ok N] [--stalled-ok N]
 
 Checks that REPORT is a JUnit document (one <testsuite> with integer
 tests/failures/errors/skipped and a time; one <testcase> per case with
@@ -15,8 +15,11 @@ and that each --evidence TEXT occurs in the failure text of a failed case
 reports as not judged because the host held it up when the EC's answers
 were due are allowed (noted). With --transit (ecsim saw deadlines missed
 in transit), a failure of rtr_ack, periods or conduct that a few such
-misses account for is noted instead. The "held:" line counts the cases so
-let pass.
+misses account for is noted instead. With --stalled-ok N, up to N failures
+(of cases not named by --fail) during which the INS says the host held it
+up for at least two T_RESP (20.48 ms: no response time of the EC can be
+judged then) are noted instead. The "held:" line counts the cases so let
+pass.
 Prints one line per check ("ok: ..." or "FAIL: ...") and, last, the line
 "stalled: N" - how many non-passing cases the INS marked as run while the
 host held it up (the caller's reason to retry). Exit 0 when every check
@@ -27,6 +30,8 @@ import sys
 import xml.etree.ElementTree as ET
 
 STALL_MARK = "[the host held the INS up"
+STALL_MS_RE = re.compile(r"\[the host held the INS up ([0-9.]+) ms")
+STALL_OK_MS = 2 * 10.24     # two T_RESP
 NOT_JUDGED = "not judged: the host held the INS up"
 
 
@@ -56,6 +61,7 @@ def main(argv):
     path = argv[1]
     want_cases = None
     held_ok = 0
+    stalled_ok = 0
     transit = False
     want_fail = set()
     evidence = []
@@ -73,6 +79,9 @@ def main(argv):
             i += 1
         elif a == "--held-ok":
             held_ok = int(argv[i + 1])
+            i += 2
+        elif a == "--stalled-ok":
+            stalled_ok = int(argv[i + 1])
             i += 2
         elif a == "--evidence":
             evidence.append(argv[i + 1])
@@ -110,6 +119,7 @@ def main(argv):
     cases = root.findall("testcase")
     failed, errored, stalled = set(), set(), 0
     texts = {}
+    msgs = {}
     for c in cases:
         name = c.get("name")
         ok = name is not None and c.get("classname") is not None
@@ -125,6 +135,7 @@ def main(argv):
                 msg = el.get("message") or ""
                 check(msg != "", f"testcase {name}: <{tag}> has a message")
                 texts[name] = el.text or msg
+                msgs[name] = msg
                 if STALL_MARK in msg:
                     stalled += 1
         so = c.find("system-out")
@@ -151,6 +162,18 @@ def main(argv):
             why = transit_explains(n, texts.get(n, ""), misses)
             if why:
                 print(f"note: {n} failed, as deadlines missed in transit make it: {why}")
+                failed = failed - {n}
+                let_pass += 1
+    if stalled_ok > 0:
+        held_up = []
+        for n in sorted(failed - want_fail):
+            m = STALL_MS_RE.search(msgs.get(n, ""))
+            if m and float(m.group(1)) >= STALL_OK_MS:
+                held_up.append((n, m.group(1)))
+        if held_up and len(held_up) <= stalled_ok:
+            for n, ms in held_up:
+                print(f"note: {n} failed while the host held the INS up {ms} ms "
+                      f"(>= {STALL_OK_MS:.2f} ms, two T_RESP): not judged")
                 failed = failed - {n}
                 let_pass += 1
     check(failed == want_fail, "failed cases: {" + ",".join(sorted(failed)) + "}, want {" +

@@ -79,14 +79,15 @@ ectest_run() {
 # judged for it that were let pass. In the last attempt only (ATTEMPT_N 3):
 # at most 2 cases not judged, and - when ecsim saw deadlines missed in
 # transit - failures of rtr_ack, periods or conduct that a few such misses
-# account for, are noted and let pass (the convention of docs/ecsim.md "The
+# account for, and up to 3 failures during which the INS says the host held
+# it up for two T_RESP or more, are noted and let pass (the convention of docs/ecsim.md "The
 # end-to-end tests", check_recovered: a failure the host caused is retried;
 # what remains after that is said, not hidden).
 junit_check() {
     local name=$1 out held=()
     shift
     if [ "${ATTEMPT_N:-1}" -ge 3 ]; then
-        held=(--held-ok 2)
+        held=(--held-ok 2 --stalled-ok 3)
         [ "$(cat "$WORK"/*.ec.err 2>/dev/null | grep -c "${EC_MISS_RE[@]}")" -gt 0 ] &&
             held+=(--transit)
     fi
