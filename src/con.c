@@ -182,7 +182,7 @@ static void dx_write_out(con_t *c, bool stop, uint64_t now_ns)
 static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
 {
     char text[96];
-    if (e->code == EVT_DX_ON) {
+    if (e->code == (unsigned)EVT_DX_ON) {
         uint32_t session = e->has_value ? (uint32_t)e->value : 0u;
         /* without a sink (a platform with no file system) the open fails */
         int rc = dx_start(&c->dx, session, e->text);
@@ -192,7 +192,7 @@ static void dx_control(con_t *c, const evt_t *e, uint64_t now_ns)
         }
         (void)snprintf(text, sizeof text, "DX ON %s", c->dx.name);
         notice_at(c, e->gmt_ms, text);
-    } else if (e->code == EVT_DX_OFF) {
+    } else if (e->code == (unsigned)EVT_DX_OFF) {
         bool was_on = c->dx.state == DX_STATE_ON;
         int rc = dx_stop(&c->dx);
         if (rc != 0) {
@@ -240,7 +240,7 @@ void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
     case EVT_ALERT: {
         alert_t a;
         (void)memset(&a, 0, sizeof a);
-        a.id = e->code < ALERT_COUNT ? (alert_id_t)e->code : ALERT_INVALID_ENTRY;
+        a.id = e->code < (unsigned)ALERT_COUNT ? (alert_id_t)e->code : ALERT_INVALID_ENTRY;
         a.gmt_ms = e->gmt_ms;
         a.frame = e->frame;
         con_fmt_alert_detail(a.detail, sizeof a.detail, e);
@@ -258,17 +258,17 @@ void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
         reply(c, e);
         break;
     case EVT_CONSOLE:
-        if (e->code == EVT_CON_SHOW_ALL || e->code == EVT_CON_SHOW_LINK) {
-            c->show_all = e->code == EVT_CON_SHOW_ALL;
-            c->show_link = e->code == EVT_CON_SHOW_LINK;
+        if (e->code == (unsigned)EVT_CON_SHOW_ALL || e->code == (unsigned)EVT_CON_SHOW_LINK) {
+            c->show_all = e->code == (unsigned)EVT_CON_SHOW_ALL;
+            c->show_link = e->code == (unsigned)EVT_CON_SHOW_LINK;
             c->next_snap_ns = 0;     /* the page at once, not in up to a second */
             c->status_dirty = true;
-        } else if (e->code == EVT_CON_RESUME) {
+        } else if (e->code == (unsigned)EVT_CON_RESUME) {
             c->show_all = false;
             c->show_link = false;
             c->next_snap_ns = 0;
             c->status_dirty = true;
-        } else if (e->code == EVT_CON_QUIT) {
+        } else if (e->code == (unsigned)EVT_CON_QUIT) {
             c->quit = true;
         } else { /* otherwise nothing to do */ }
         break;

@@ -8,20 +8,20 @@
 int con_edit_byte_key(bool *last_cr, uint8_t c)
 {
     bool was_cr = *last_cr;
-    *last_cr = c == '\r';
-    if (c == '\n' && was_cr) {
+    *last_cr = c == (uint8_t)'\r';
+    if (c == (uint8_t)'\n' && was_cr) {
         return CON_KEY_NONE;   /* CR LF from a terminal is one end of line */
     }
-    if (c == '\n' || c == '\r') {
+    if (c == (uint8_t)'\n' || c == (uint8_t)'\r') {
         return CON_KEY_ENTER;
     }
     if (c == 0x1bu) {
         return CON_KEY_ESC;
     }
-    if (c == 0x7f || c == 0x08) {
+    if (c == 0x7fu || c == 0x08u) {
         return CON_KEY_BACKSPACE;
     }
-    if (c == '\t' || (c >= 0x20 && c <= 0x7e)) {
+    if (c == (uint8_t)'\t' || (c >= 0x20u && c <= 0x7eu)) {
         return c;
     }
     return CON_KEY_NONE;
@@ -43,7 +43,7 @@ static void remember(con_edit_t *e)
     if (e->len == 0u) {
         return;
     }
-    if (e->nhist > 0 && strcmp(e->hist[e->nhist - 1], e->line) == 0) {
+    if (e->nhist > 0u && strcmp(e->hist[e->nhist - 1u], e->line) == 0) {
         return;   /* no duplicates in a row */
     }
     if (e->nhist == CON_HISTORY) {
@@ -60,7 +60,7 @@ static int insert_key(con_edit_t *e, int key)
         e->overflow = true;
         return CON_EDIT_REFUSED;
     }
-    (void)memmove(e->line + e->cur + 1, e->line + e->cur, e->len - e->cur + 1);
+    (void)memmove(e->line + e->cur + 1u, e->line + e->cur, e->len - e->cur + 1u);
     e->line[e->cur++] = (char)key;
     e->len++;
     e->hpos = e->nhist;
@@ -71,7 +71,7 @@ static int insert_key(con_edit_t *e, int key)
 static int history_key(con_edit_t *e, int key)
 {
     if (key == CON_KEY_UP) {
-        if (e->hpos == 0 || e->nhist == 0) {
+        if (e->hpos == 0u || e->nhist == 0u) {
             return CON_EDIT_REFUSED;
         }
         if (e->hpos > e->nhist) {
@@ -106,7 +106,7 @@ static int submit_key(con_edit_t *e, char *out, size_t cap, bool *overflowed)
 
 int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed)
 {
-    if (key == '\t') {
+    if (key == (int)'\t') {
         key = (int)' ';   /* blanks and tabs are the same to the language */
     }
     if (key >= 0x20 && key <= 0x7e) {
@@ -119,7 +119,7 @@ int con_edit_key(con_edit_t *e, int key, char *out, size_t cap, bool *overflowed
         if (e->cur == 0u) {
             return CON_EDIT_REFUSED;
         }
-        (void)memmove(e->line + e->cur - 1, e->line + e->cur, e->len - e->cur + 1);
+        (void)memmove(e->line + e->cur - 1u, e->line + e->cur, e->len - e->cur + 1u);
         e->cur--;
         e->len--;
         return CON_EDIT_NONE;

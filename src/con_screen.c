@@ -21,11 +21,11 @@
 static void fill_row(char *dst, const char *text)
 {
     size_t k = 0;
-    for (; text != NULL && text[k] != '\0' && k < CON_COLS; k++) {
+    for (; text != NULL && text[k] != '\0' && k < (size_t)CON_COLS; k++) {
         char c = text[k];
-        dst[k] = (char)((c >= 0x20 && c <= 0x7e) ? c : ' ');
+        dst[k] = (char)((c >= ' ' && c <= '~') ? c : ' ');
     }
-    for (; k < CON_COLS; k++) {
+    for (; k < (size_t)CON_COLS; k++) {
         dst[k] = ' ';
     }
     dst[CON_COLS] = '\0';
@@ -73,13 +73,13 @@ void con_screen_size(con_screen_t *s, int rows, int cols)
 
 void con_fmt_latlon(char *out, size_t cap, double deg, bool is_lat)
 {
-    char hemi = (char)(is_lat ? (deg < 0 ? 'S' : 'N') : (deg < 0 ? 'W' : 'E'));
+    char hemi = (char)(is_lat ? (deg < 0.0 ? 'S' : 'N') : (deg < 0.0 ? 'W' : 'E'));
     double a = fabs(deg);
     /* round to the 1e-4 minute shown, then split, so 59.99995' carries */
     double tenk = floor(a * 60.0 * 10000.0 + 0.5);
     long long whole_min = (long long)(tenk / 10000.0);
     int d = (int)(whole_min / 60);
-    double m = (tenk - (double)(d * 60) * 10000.0) / 10000.0;
+    double m = (tenk - (double)d * 60.0 * 10000.0) / 10000.0;
     (void)snprintf(out, cap, is_lat ? "%c %02d %07.4f'" : "%c %03d %07.4f'", hemi, d, m);
 }
 
@@ -91,7 +91,7 @@ double con_param_value(const ins_snapshot_t *s, param_id_t id)
     case PARAM_LONGITUDE: return s->motion.lon_rad * RAD2DEG;
     case PARAM_SPEED: return s->motion.speed_kt;
     case PARAM_SEA_STATE: return (double)s->sea_state;
-    default: return (unsigned)id < PARAM_COUNT ? s->db.v[id] : 0.0;
+    default: return (unsigned)id < (unsigned)PARAM_COUNT ? s->db.v[id] : 0.0;
     }
 }
 
@@ -147,7 +147,7 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
         }
         (void)snprintf(faults, sizeof faults, "%d field%s held", n, n == 1 ? "" : "s");
     }
-    if (s->staged_params == 0 && s->staged_faults == 0) {
+    if (s->staged_params == 0u && s->staged_faults == 0u) {
         (void)snprintf(staged, sizeof staged, "none");
     } else {
         (void)snprintf(staged, sizeof staged, "%u SET %u FAULT",
@@ -155,7 +155,7 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
     }
     (void)snprintf(r[10], sizeof r[10], "STATUS 0x%04X  BIT_WORD 0x%04X  FAULTS %s  STAGED %s",
                    (unsigned)s->status, (unsigned)s->bit_word, faults, staged);
-    if (s->staged_params != 0 || s->staged_faults != 0) {
+    if (s->staged_params != 0u || s->staged_faults != 0u) {
         (void)snprintf(r[11], sizeof r[11], "staged changes wait for ENTER (CANCEL discards them)");
     } else {
         r[11][0] = '\0';
@@ -173,7 +173,7 @@ static void put_cell(char r[][CON_COLS + 1], int row, int col, const char *cell)
         r[row][len++] = ' ';
     }
     r[row][len] = '\0';
-    (void)txt_copy(r[row] + len, CON_COLS + 1 - len, cell);
+    (void)txt_copy(r[row] + len, (size_t)CON_COLS + 1u - len, cell);
 }
 
 void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s)
@@ -220,10 +220,10 @@ void con_fmt_dx_label(char *out, size_t cap, const char *link_desc)
     char t[CON_COLS * 2];
     (void)snprintf(t, sizeof t, "-- DX / INTERFACE: %s ", link_desc != NULL ? link_desc : "?");
     size_t n = strlen(t);
-    while (n < CON_COLS && n + 1 < sizeof t) {
+    while (n < (size_t)CON_COLS && n + 1u < sizeof t) {
         t[n++] = '-';
     }
-    t[n < CON_COLS ? n : CON_COLS] = '\0';
+    t[n < (size_t)CON_COLS ? n : (size_t)CON_COLS] = '\0';
     (void)txt_copy(out, cap, t);
 }
 
@@ -270,8 +270,9 @@ void con_fmt_dx_link(char rows[4][CON_COLS + 1], const ins_snapshot_t *s,
         (void)snprintf(r[0], sizeof r[0], "DX %s", have_snap && s->dx == CMD_DX_ON ? "ON" : "OFF");
     } else if (dx->state == DX_STATE_ON) {
         /* counts as %.0f: exact below 2^53; newlib-nano has no %llu */
+        const uint64_t records = dx->records + dx->buf_records;
         (void)snprintf(r[0], sizeof r[0], "DX ON     file %s   %.0f records", dx->name,
-                       (double)(dx->records + dx->buf_records));
+                       (double)records);
     } else if (dx->state == DX_STATE_ERROR) {
         (void)snprintf(r[0], sizeof r[0], "DX ERROR  file %s: %s failed: %s (DX ON retries)",
                        dx->name, dx->err_op != NULL ? dx->err_op : "?", strerror(-dx->err));
@@ -327,7 +328,8 @@ void con_fmt_input(char *row, size_t cap, const char *line, uint32_t cursor, int
     }
     (void)snprintf(row, cap, "%s%.*s", CON_PROMPT, width, start < len ? line + start : "");
     if (cur_col != NULL) {
-        *cur_col = (int)strlen(CON_PROMPT) + (int)(cursor - start);
+        const size_t shown = cursor - start;   /* 0..width */
+        *cur_col = (int)strlen(CON_PROMPT) + (int)shown;
     }
 }
 
