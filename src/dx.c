@@ -71,7 +71,7 @@ const char *dx_header(void)
 
 const char *dx_kind_name(dx_kind_t kind)
 {
-    return (unsigned)kind < DX_EV_COUNT ? k_kind[kind] : "?";
+    return (unsigned)kind < (unsigned)DX_EV_COUNT ? k_kind[kind] : "?";
 }
 
 const char *dx_state_name(dx_state_t s)
@@ -97,27 +97,27 @@ static bool put_field(char *out, size_t cap, size_t *k, const char *s)
         s = "";
     }
     size_t n = strlen(s);
-    bool quote = n > 0 && (s[0] == ' ' || s[n - 1] == ' ');
+    bool quote = n > 0u && (s[0] == ' ' || s[n - 1u] == ' ');
     for (size_t i = 0; i < n && !quote; i++) {
         quote = s[i] == ',' || s[i] == '"' || s[i] == '\n' || s[i] == '\r';
     }
-    if (quote && *k + 1 < cap) {
+    if (quote && *k + 1u < cap) {
         out[(*k)++] = '"';
     }
     for (size_t i = 0; i < n; i++) {
         if (quote && s[i] == '"') {
-            if (*k + 1 >= cap) {
+            if (*k + 1u >= cap) {
                 return false;
             }
             out[(*k)++] = '"';
         }
-        if (*k + 1 >= cap) {
+        if (*k + 1u >= cap) {
             return false;
         }
         out[(*k)++] = s[i];
     }
     if (quote) {
-        if (*k + 1 >= cap) {
+        if (*k + 1u >= cap) {
             return false;
         }
         out[(*k)++] = '"';
@@ -135,8 +135,9 @@ int dx_format(char *out, size_t cap, dx_kind_t kind, uint32_t gmt_ms,
     uint64_t t_ms = (simtime_us(frame) + 500u) / 1000u;
     /* whole seconds as %.0f: exact below 2^53, and newlib-nano (the
      * board's printf) has no %llu */
+    const uint64_t t_s = t_ms / 1000u;   /* whole seconds */
     int n = snprintf(out, cap, "%s,%.0f.%03u,%s,", gmt,
-                     (double)(t_ms / 1000u), /* NOLINT(bugprone-integer-division): whole s */
+                     (double)t_s,
                      (unsigned)(t_ms % 1000u),
                      dx_kind_name(kind));
     if (n < 0 || (size_t)n >= cap) {
@@ -311,15 +312,15 @@ int dx_stop(dx_writer_t *w)
 
 int dx_event(dx_writer_t *w, const evt_t *e)
 {
-    if (e->kind != EVT_DX) {
+    if (e->kind != (unsigned)EVT_DX) {
         return 0;
     }
-    if (e->code == DX_EV_DATASET) {
+    if (e->code == (unsigned)DX_EV_DATASET) {
         w->dataset = *e;
         w->have_dataset = true;
         return record_event(w, e, w->dataset_name[0] != '\0' ? w->dataset_name : NULL);
     }
-    if (e->code == DX_EV_COMMS) {
+    if (e->code == (unsigned)DX_EV_COMMS) {
         w->comms = *e;
         w->have_comms = true;
     }

@@ -168,10 +168,10 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
     const char *p = spec;
     for (;;) {
         const char *comma = strchr(p, ',');
-        size_t len = comma != NULL ? (size_t)(comma - p) : strlen(p);
+        size_t len = strcspn(p, ",");   /* up to comma, or the whole rest */
         int i = ectest_find(p, len);
         if (i < 0) {
-            size_t k = len < cap - 1 ? len : cap - 1;
+            size_t k = len < cap - 1u ? len : cap - 1u;
             (void)memcpy(bad, p, k);
             bad[k] = '\0';
             *mask = 0;
@@ -355,7 +355,7 @@ bool ectest_active(void)
 
 int ectest_start(const ectest_cfg_t *cfg)
 {
-    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << (unsigned)C_COUNT) - 1u)) == 0 || cfg->period_s == 0) {
+    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << (unsigned)C_COUNT) - 1u)) == 0u || cfg->period_s == 0u) {
         return -EINVAL;     /* no case of the table, or no period */
     }
     (void)memset(&T, 0, sizeof T);
@@ -448,7 +448,7 @@ static const char *fault_name(uint8_t f)
         [PROTO_TF_RANGE] = "ROLL = 90 deg",
         [PROTO_TF_BAD_TEST] = "test word 6 = 0xFF01",
     };
-    return k_name[f % PROTO_TF_COUNT];
+    return k_name[f % (unsigned)PROTO_TF_COUNT];
 }
 
 /* (the events carry codes of section 2 only; sb_s takes NULL as "") */
@@ -480,7 +480,7 @@ static void sb_out(ect_sb_t *b, const xout_t *o)
         sb_s(b, "  ");
         sb_tt(b, o->t_eom);
         sb_s(b, "  INS>EC the words and EOM");
-        if (o->fault != PROTO_TF_NONE) {
+        if (o->fault != (unsigned)PROTO_TF_NONE) {
             sb_s(b, ", carrying ");
             sb_s(b, fault_name(o->fault));
         }
@@ -678,7 +678,7 @@ static bool ans_ok(const xout_t *o, uint16_t want)
 /* RTR and ACK within T_RESP, and the transfer complete */
 static bool answered(const xout_t *o)
 {
-    return rtr_ok(o) && ans_ok(o, PIO_EF_ACK) && o->end == PROTO_OUT_ACK;
+    return rtr_ok(o) && ans_ok(o, PIO_EF_ACK) && o->end == (unsigned)PROTO_OUT_ACK;
 }
 
 /* one line saying what went wrong with a transfer that was not answered */
@@ -865,14 +865,14 @@ static bool sotm_taken(const ce_t *e)
 
 static bool enabled_now(const ce_t *e)
 {
-    return e->kind == CE_LINK && e->word == PROTO_ENABLED;
+    return e->kind == CE_LINK && e->word == (unsigned)PROTO_ENABLED;
 }
 
 /* an INS output attempt ended, of this type (0: any), this attempt (-1: any) */
 static bool out_ended(const ce_t *e, uint8_t type, int attempt)
 {
     return e->kind == CE_OUT && (type == 0u || e->o->type == type) &&
-           (attempt < 0 || e->o->attempt == attempt);
+           (attempt < 0 || (int)e->o->attempt == attempt);
 }
 
 /* The common first phase: the link ENABLED with `need` selected. Returns
@@ -1026,7 +1026,7 @@ static void select_out(const ce_t *e)
     uint8_t bit = e->o->type == MSG_TYPE_ATTITUDE ? MSG_SEL_ATTITUDE
                   : e->o->type == MSG_TYPE_NAV    ? MSG_SEL_NAV
                                                   : 0u;
-    if (bit == 0 || (S->pend_types & bit) == 0 || e->o->t_som < S->pend_t) {
+    if (bit == 0u || (S->pend_types & bit) == 0u || e->o->t_som < S->pend_t) {
         return;
     }
     if (!answered(e->o)) {
@@ -1078,7 +1078,7 @@ static void select_tick(const ce_t *e)
     scratch_t *S = &T.S;
     if (S->off_state == 1u && T.now - S->t_mark > RESTART_WAIT_US) {
         fail("the EC did not enable again within 10 s after disabling", e->t);
-    } else if ((S->off_state == 2 || S->off_state == 3) && T.now - S->t_mark > STEP_WAIT_US) {
+    } else if ((S->off_state == 2u || S->off_state == 3u) && T.now - S->t_mark > STEP_WAIT_US) {
         fail(S->off_state == 2u ? "enabling after disabling did not complete within 3 s"
                                : "no selection took effect within 3 s of enabling again",
              e->t);
@@ -1099,7 +1099,7 @@ static void c_select(const ce_t *e)
     case CE_IN: select_in(e); break;
     case CE_RX: select_rx(e); break;
     case CE_LINK:
-        if (e->word == PROTO_ENABLED && S->off_state == 2) {
+        if (e->word == (unsigned)PROTO_ENABLED && S->off_state == 2u) {
             S->off_state = 3;
             S->t_mark = e->t;
             select_log("ENABLED", 0xFFFFu, e->t);
@@ -1244,7 +1244,7 @@ static void c_fault(const ce_t *e)
         [C_NAK_CHECK] = PROTO_TF_BAD_CHECK, [C_RANGE] = PROTO_TF_RANGE,
     };
     uint8_t f = k_fault[T.cur];
-    uint16_t want = f == PROTO_TF_RANGE ? PIO_EF_ACK : PIO_EF_NAK;
+    uint16_t want = f == (unsigned)PROTO_TF_RANGE ? PIO_EF_ACK : PIO_EF_NAK;
     if (faulted(e, f, want)) {
         pass(want == PIO_EF_ACK ? "ACK within T_RESP"
                                 : "NAK within T_RESP; the retransmission ACKed within T_RESP",
@@ -1338,7 +1338,7 @@ static void c_nak_test(const ce_t *e)
         if (out_ended(e, MSG_TYPE_TEST, -1)) {
             ect_sb_t fig = FIG();
             sb_out(&fig, e->o);
-            if (e->o->fault != PROTO_TF_BAD_TEST) {
+            if (e->o->fault != (unsigned)PROTO_TF_BAD_TEST) {
                 error("the INS's test message did not carry the fault", e->t);
             } else if (!rtr_ok(e->o) || !ans_ok(e->o, PIO_EF_NAK)) {
                 fail_out("the INS's test message with word 6 = 0xFF01", e->o, PIO_EF_NAK, e->t);
@@ -1665,7 +1665,7 @@ static void c_periods(const ce_t *e)
         }
         return;
     case CE_LINK:
-        if (e->word != PROTO_ENABLED) {
+        if (e->word != (unsigned)PROTO_ENABLED) {
             char msg[ECTEST_MSG_LEN] = "the link left ENABLED during the case";
             fail_or_held(msg, held_up(e->t - STALL_WINDOW_US, e->t), e->t);
         }
@@ -1942,7 +1942,7 @@ static void on_in_end(const proto_event_t *ev, uint64_t t)
     T.i.type = ev->type;
     T.i.n = ev->n;
     T.i.id = ev->word;
-    if (ev->arg == PROTO_IN_ACK && ev->type == MSG_TYPE_SELECT) {
+    if (ev->arg == (unsigned)PROTO_IN_ACK && ev->type == (unsigned)MSG_TYPE_SELECT) {
         T.sel = ev->word;
         T.sel_t = t;
     }
