@@ -63,12 +63,12 @@ void ectest_totals(unsigned *run, unsigned *failed, unsigned *errors)
     unsigned r = 0, f = 0, e = 0;
     for (unsigned i = 0; i < ectest_count(); i++) {
         const ectest_result_t *res = ectest_result(i);
-        if (res->verdict == ECTEST_NOT_RUN) {
+        if (res->verdict == (unsigned)ECTEST_NOT_RUN) {
             continue;
         }
         r++;
-        f += (res->verdict == ECTEST_FAIL) ? 1u : 0u;
-        e += (res->verdict == ECTEST_ERROR) ? 1u : 0u;
+        f += (res->verdict == (unsigned)ECTEST_FAIL) ? 1u : 0u;
+        e += (res->verdict == (unsigned)ECTEST_ERROR) ? 1u : 0u;
     }
     *run = r;
     *failed = f;
@@ -84,7 +84,7 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
     double total = 0.0;
     for (unsigned i = 0; i < ectest_count(); i++) {
         const ectest_result_t *r = ectest_result(i);
-        if (r->verdict != ECTEST_NOT_RUN && (double)r->t_end_us > total * 1e6) {
+        if (r->verdict != (unsigned)ECTEST_NOT_RUN && (double)r->t_end_us > total * 1e6) {
             total = (double)r->t_end_us / 1e6;
         }
     }
@@ -101,12 +101,13 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
     for (unsigned i = 0; i < ectest_count(); i++) {
         const ectest_case_t *c = ectest_case(i);
         const ectest_result_t *r = ectest_result(i);
-        if (r->verdict == ECTEST_NOT_RUN) {
+        if (r->verdict == (unsigned)ECTEST_NOT_RUN) {
             continue;
         }
+        const uint64_t took_us = r->t_end_us - r->t_start_us;
         (void)snprintf(line, sizeof line,
                        "  <testcase classname=\"ec.acceptance\" name=\"%s\" time=\"%.3f\">\n", c->name,
-                       (double)(r->t_end_us - r->t_start_us) / 1e6);
+                       (double)took_us / 1e6);
         TRY(put(sink, ctx, line));
         TRY(put(sink, ctx, "    <properties>\n      <property name=\"clause\" value=\""));
         TRY(put_xml(sink, ctx, c->clause));
@@ -119,8 +120,8 @@ int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc)
             TRY(put(sink, ctx, "\"/>\n"));
         }
         TRY(put(sink, ctx, "    </properties>\n"));
-        if (r->verdict == ECTEST_FAIL || r->verdict == ECTEST_ERROR) {
-            const char *tag = r->verdict == ECTEST_FAIL ? "failure" : "error";
+        if (r->verdict == (unsigned)ECTEST_FAIL || r->verdict == (unsigned)ECTEST_ERROR) {
+            const char *tag = r->verdict == (unsigned)ECTEST_FAIL ? "failure" : "error";
             (void)snprintf(line, sizeof line, "    <%s type=\"", tag);
             TRY(put(sink, ctx, line));
             TRY(put_xml(sink, ctx, c->clause));
@@ -150,11 +151,12 @@ int ectest_write_summary(ectest_sink_t sink, void *ctx)
     for (unsigned i = 0; i < ectest_count(); i++) {
         const ectest_case_t *c = ectest_case(i);
         const ectest_result_t *r = ectest_result(i);
-        if (r->verdict == ECTEST_NOT_RUN) {
+        if (r->verdict == (unsigned)ECTEST_NOT_RUN) {
             continue;
         }
+        const uint64_t took_us = r->t_end_us - r->t_start_us;
         (void)snprintf(line, sizeof line, "%-12s %-6s %8.3f  %s\n", c->name, verdict_name(r->verdict),
-                       (double)(r->t_end_us - r->t_start_us) / 1e6, r->message);
+                       (double)took_us / 1e6, r->message);
         TRY(put(sink, ctx, line));
     }
     unsigned run, failed, errors;
