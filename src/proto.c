@@ -316,9 +316,9 @@ static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
     /* an armed fault goes with the first attempt of the transfer it names */
     P.out_fault = PROTO_TF_NONE;
     uint8_t type = out_type();
-    if (P.t.fault == PROTO_TF_BAD_TEST ? test
-                                       : (P.t.fault != PROTO_TF_NONE && !test &&
-                                          type == MSG_TYPE_ATTITUDE && P.en == EN_NONE)) {
+    if (P.t.fault == (unsigned)PROTO_TF_BAD_TEST ? test
+                                       : (P.t.fault != (unsigned)PROTO_TF_NONE && !test &&
+                                          type == (unsigned)MSG_TYPE_ATTITUDE && P.en == EN_NONE)) {
         P.out_fault = P.t.fault;
         P.t.fault = PROTO_TF_NONE;
     }
@@ -445,13 +445,13 @@ static void on_rtr(uint64_t frame)
         P.c.protocol_errors++;
         return;
     }
-    uint8_t f = P.out_attempt == 0 ? P.out_fault : PROTO_TF_NONE;
+    uint8_t f = P.out_attempt == 0 ? P.out_fault : (uint8_t)PROTO_TF_NONE;
     unsigned n = P.out_msg.n;
     /* a bad check byte: on the first word from the middle on whose bytes
      * the peer's resynchronisation loses that frame alone */
-    bool spoil = f == PROTO_TF_BAD_CHECK && P.h.send_bad_check != NULL;
+    bool spoil = f == (unsigned)PROTO_TF_BAD_CHECK && P.h.send_bad_check != NULL;
     uint8_t carried = f;
-    if (f == PROTO_TF_BAD_CHECK && !spoil) {
+    if (f == (unsigned)PROTO_TF_BAD_CHECK && !spoil) {
         carried = PROTO_TF_NONE;
     }
     for (unsigned i = 0; i < n; i++) {
@@ -504,7 +504,7 @@ static bool validate(alert_id_t *bad)
     uint8_t want = P.in_ef == PIO_EF_SOTM ? MSG_TYPE_TEST : MSG_TYPE_SELECT;
     unsigned N = msg_type_words(want);
     if (n < 1u || (w[0] >> 8) != want ||
-        (want == MSG_TYPE_SELECT && n >= 3 && (w[2] & ~MSG_SEL_VALID_MASK) != 0)) {
+        (want == (unsigned)MSG_TYPE_SELECT && n >= 3u && (w[2] & ~MSG_SEL_VALID_MASK) != 0u)) {
         *bad = ALERT_INVALID_MSG_TYPE;
         return false;
     }
@@ -554,10 +554,10 @@ static void accept_select(uint16_t id)
 /* The acceptance test's record of an input transfer's end (proto.h). */
 static void tev_in_end(proto_in_end_t how, int alert)
 {
-    tev(PROTO_EV_IN_END, P.in_n >= 3 ? P.in_w[2] : 0, P.in_n >= 1 ? (uint8_t)(P.in_w[0] >> 8) : 0,
+    tev(PROTO_EV_IN_END, P.in_n >= 3u ? P.in_w[2] : 0u, P.in_n >= 1u ? (uint8_t)(P.in_w[0] >> 8) : 0u,
         (uint8_t)how, 0);
     proto_event_t *e = tev_last();
-    if (e != NULL && e->ev == PROTO_EV_IN_END) {
+    if (e != NULL && e->ev == (unsigned)PROTO_EV_IN_END) {
         e->alert = (uint8_t)alert;
         e->n = (uint8_t)(P.in_n > 255u ? 255u : P.in_n);
     }
@@ -692,7 +692,7 @@ static void on_data(uint16_t word, uint64_t frame)
  * an arm keeps the word from the protocol (counted). */
 static bool test_took(pio_kind_t kind, uint16_t word)
 {
-    bool withheld = (P.t.mute || P.t.no_rtr != 0 || P.t.deaf != 0) && test_withholds(kind, word);
+    bool withheld = (P.t.mute || P.t.no_rtr != 0u || P.t.deaf != 0u) && test_withholds(kind, word);
     if (kind == PIO_EF && known_ef(word)) {
         tev(PROTO_EV_RX, word, 0, withheld ? 1u : 0u, 0);
     }
@@ -857,7 +857,7 @@ void proto_test_set(const proto_test_t *t)
         s_ev_head = s_ev_tail = s_ev_lost = 0;
     }
     P.t = *t;
-    if (P.t.fault >= PROTO_TF_COUNT) {
+    if (P.t.fault >= (unsigned)PROTO_TF_COUNT) {
         P.t.fault = PROTO_TF_NONE;
     }
     if (drop) {
