@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdbool.h>
+#include <stddef.h>
 #include <string.h>
 
 #define FT_TO_M 0.3048
@@ -40,7 +41,8 @@ static void put_u(out_t *o, uint64_t v, int digits)
     char d[20];
     int n = 0;
     do {
-        d[n++] = (char)('0' + (int)(v % 10u));
+        const uint64_t digit = v % 10u;
+        d[n++] = (char)('0' + (int)digit);
         v /= 10u;
     } while (v != 0u && n < 20);
     while (n < digits && n < 20) {
@@ -67,7 +69,7 @@ static void put_fixed(out_t *o, double v, int decimals, int int_digits)
         return;
     }
     uint64_t u = counts(v, decimals);
-    if (v < 0 && u != 0) {
+    if (v < 0.0 && u != 0u) {
         put_c(o, '-');
     }
     put_u(o, u / k_pow10[decimals], int_digits);
@@ -110,7 +112,7 @@ static void put_latlon(out_t *o, double deg, int deg_digits, char pos, char neg)
     put_c(o, '.');
     put_u(o, rem % 1000000u, 6);
     put_c(o, ',');
-    put_c(o, (char)(deg < 0 && u != 0 ? neg : pos));
+    put_c(o, (char)(deg < 0.0 && u != 0u ? neg : pos));
 }
 
 static void put_time(out_t *o, uint32_t ms)
@@ -158,7 +160,8 @@ static int finish_field(out_t *o, char *buf)
         return -ENOSPC;
     }
     *o->p = '\0';
-    return (int)(o->p - buf);
+    const ptrdiff_t n = o->p - buf;   /* below the buffer's size */
+    return (int)n;
 }
 
 static int field_out(char *buf, size_t len, out_t *o)
@@ -221,13 +224,13 @@ const char *nmea_name(nmea_id_t id)
         [NMEA_VTG] = "VTG",     [NMEA_ZDA] = "ZDA", [NMEA_VHW] = "VHW",
         [NMEA_HDT] = "HDT",     [NMEA_ROT] = "ROT", [NMEA_PTNTHTM] = "PTNTHTM",
     };
-    return (unsigned)id < NMEA_COUNT ? k_names[id] : "?";
+    return (unsigned)id < (unsigned)NMEA_COUNT ? k_names[id] : "?";
 }
 
 int nmea_plan(const nmea_sample_t *s, nmea_id_t out[NMEA_COUNT])
 {
     int n = 0;
-    bool att = (s->rate & NMEA_RATE_10HZ) != 0, nav = (s->rate & NMEA_RATE_1HZ) != 0;
+    bool att = (s->rate & NMEA_RATE_10HZ) != 0u, nav = (s->rate & NMEA_RATE_1HZ) != 0u;
     if (att) {
         out[n++] = NMEA_PASHR;
     }
@@ -277,7 +280,8 @@ static void put_position(out_t *o, nmea_id_t id, const nmea_sample_t *s)
         put_c(o, ',');
         put_u(o, (uint64_t)d, 2);
         put_u(o, (uint64_t)mo, 2);
-        put_u(o, (uint64_t)(y % 100), 2);
+        const int yy = y % 100;
+        put_u(o, (uint64_t)yy, 2);
         put_s(o, ",,,E");      /* no magnetic variation; mode E: estimated */
         break;
     default:
@@ -391,7 +395,7 @@ static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 
 int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
 {
-    if ((unsigned)id >= NMEA_COUNT || s == NULL) {
+    if ((unsigned)id >= (unsigned)NMEA_COUNT || s == NULL) {
         if (buf != NULL && len > 0u) {
             buf[0] = '\0';
         }
@@ -401,7 +405,8 @@ int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
     out_t o = {tmp, tmp + sizeof tmp - 1u, 0};
     put_c(&o, '$');
     put_body(&o, id, s);
-    size_t body = (size_t)(o.p - tmp) - 1u;
+    const ptrdiff_t head = o.p - tmp;   /* '$' and the body: 1..127 */
+    size_t body = (size_t)head - 1u;
     uint8_t x = nmea_checksum(tmp + 1, body);
     static const char k_hex[] = "0123456789ABCDEF";
     put_c(&o, '*');
@@ -409,7 +414,8 @@ int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
     put_c(&o, k_hex[x & 0xFu]);
     put_c(&o, '\r');
     put_c(&o, '\n');
-    size_t n = (size_t)(o.p - tmp);
+    const ptrdiff_t whole = o.p - tmp;
+    size_t n = (size_t)whole;
     if (o.overflow || n > NMEA_MAX_CHARS || buf == NULL || n + 1u > len) {
         if (buf != NULL && len > 0u) {
             buf[0] = '\0';
