@@ -212,7 +212,8 @@ double motion_log1p(double x)
     double corr = (x - (v - 1.0)) / v;
     uint64_t b;
     (void)memcpy(&b, &v, sizeof b);
-    int e = (int)((b >> 52) & 0x7ffu) - 1023;
+    const uint64_t biased = (b >> 52) & 0x7ffu;   /* the exponent field */
+    int e = (int)biased - 1023;
     b = (b & 0x000fffffffffffffull) | 0x3ff0000000000000ull;
     double f;
     (void)memcpy(&f, &b, sizeof f);
@@ -278,7 +279,7 @@ static bool turn_at(const motion_state_t *s, double t, double *course, double *r
         *rate = 0.0;
         return true;
     }
-    *course = motion_wrap360(s->turn_from_deg + s->turn_dir * swept);
+    *course = motion_wrap360(s->turn_from_deg + (double)s->turn_dir * swept);
     *rate = s->turn_dir * s->turn_rate_dps;
     return false;
 }
@@ -482,7 +483,7 @@ _Static_assert(MOTION_DOF_ORDER(PARAM_HEAVE_AMP, PARAM_HEAVE_FREQ, PARAM_HEAVE_P
 /* A sin(w t + phi), and its derivative, for one degree of freedom. */
 static void sine(const param_set_t *p, param_id_t amp, double t, double *x, double *dx)
 {
-    double a = p->v[amp], w = p->v[amp + 1], ph = p->v[amp + 2] * DEG2RAD;
+    double a = p->v[amp], w = p->v[(unsigned)amp + 1u], ph = p->v[(unsigned)amp + 2u] * DEG2RAD;
     double arg = w * t + ph;
     double sn, cs;
     motion_sincos_rad(arg, &sn, &cs);
@@ -970,7 +971,8 @@ static bool ahead_velocity(motion_t *m, uint64_t N)
 static bool ahead_item(motion_t *m, int item, uint64_t n, uint64_t N)
 {
     /* one sinusoid re-anchored per block (6 of every ANCHOR_BLOCKS) */
-    int anchor = (int)((N / MOTION_BLOCK_FRAMES) % ANCHOR_BLOCKS);
+    const uint64_t block = (N / MOTION_BLOCK_FRAMES) % ANCHOR_BLOCKS;
+    int anchor = (int)block;
     motion_osc_t *o = m->osc;
     switch (item) {
     case ITEM_ATT:

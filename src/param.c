@@ -108,8 +108,8 @@ int param_check(param_id_t id, double value)
 static void load_sine(param_set_t *p, param_id_t amp, const double t[3][7], int col)
 {
     p->v[amp] = t[T3_A][col];
-    p->v[amp + 1] = t[T3_W][col];
-    p->v[amp + 2] = t[T3_P][col];
+    p->v[(unsigned)amp + 1u] = t[T3_W][col];
+    p->v[(unsigned)amp + 2u] = t[T3_P][col];
 }
 
 int param_defaults(param_set_t *out, int sea_state)
@@ -230,14 +230,14 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
         /* a number, but beyond what a double holds: out of every range */
         err->value = 0.0;
         err->beyond = true;
-        return pid == PARAM_SEA_STATE ? PARAM_E_SEA : PARAM_E_RANGE;
+        return pid == (int)PARAM_SEA_STATE ? PARAM_E_SEA : PARAM_E_RANGE;
     }
     if (nr != 0) {
         return PARAM_E_NUMBER;
     }
     err->value = *value;
     if (param_check((param_id_t)pid, *value) != 0) {
-        return pid == PARAM_SEA_STATE ? PARAM_E_SEA : PARAM_E_RANGE;
+        return pid == (int)PARAM_SEA_STATE ? PARAM_E_SEA : PARAM_E_RANGE;
     }
     *id = pid;
     return 0;
@@ -261,9 +261,9 @@ static int file_pass(const char *text, size_t len, int pass, param_set_t *out,
             return rc;
         }
         if (rc == 0) {
-            if (pass == 0 && id == PARAM_SEA_STATE) {
+            if (pass == 0 && id == (int)PARAM_SEA_STATE) {
                 (void)param_defaults(out, (int)v);
-            } else if (pass == 1 && id != PARAM_SEA_STATE) {
+            } else if (pass == 1 && id != (int)PARAM_SEA_STATE) {
                 out->v[id] = v;
             } else { /* otherwise nothing to do */ }
         }
