@@ -13,9 +13,9 @@
 #include "msg.h"
 
 /* pseudo-fields for the frame checks, after the message fields */
-#define RTBIT_ITEM_ATT_FRAME  MSG_F_COUNT          /* header / test words */
-#define RTBIT_ITEM_NAV_FRAME  (MSG_F_COUNT + 1)
-#define RTBIT_ITEM_COUNT      (MSG_F_COUNT + 2)
+#define RTBIT_ITEM_ATT_FRAME  ((int)MSG_F_COUNT)          /* header / test words */
+#define RTBIT_ITEM_NAV_FRAME  ((int)MSG_F_COUNT + 1)
+#define RTBIT_ITEM_COUNT      ((int)MSG_F_COUNT + 2)
 
 void rtbit_init(void);
 /* One pass over the buffers being sent: att / nav is NULL when that

@@ -31,8 +31,9 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
 {
     int bad = 0;
     if (msg_check_frame(m, type) != 0) {
-        *failing |= (uint64_t)1 << (type == MSG_TYPE_ATTITUDE ? RTBIT_ITEM_ATT_FRAME
-                                                              : RTBIT_ITEM_NAV_FRAME);
+        const int item = type == (unsigned)MSG_TYPE_ATTITUDE ? RTBIT_ITEM_ATT_FRAME
+                                                             : RTBIT_ITEM_NAV_FRAME;
+        *failing |= (uint64_t)1 << (unsigned)item;
         bad++;
     }
     for (int i = 0; i < (int)MSG_F_COUNT; i++) {
@@ -44,7 +45,7 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
         bool ok;
         if (msg_get_field(m, (msg_field_id_t)i, &v) != 0) {
             ok = false;
-        } else if (i == MSG_F_NAV_STATUS) {
+        } else if (i == (int)MSG_F_NAV_STATUS) {
             ok = ((uint16_t)v & MSG_ST_RESERVED_MASK) == 0u;
         } else {
             ok = !f->bit_checked || in_range(f, v);
@@ -104,10 +105,13 @@ int rtbit_pass(const msg_buf_t *att, const msg_buf_t *nav)
     /* the pass's duration (the ENTRY and EXIT records share the frame's
      * time), in microseconds with one decimal, in the name column */
     char dur[EVT_NAME_LEN];
-    uint64_t tenths = (uint64_t)((double)(port_cycles() - t0) * 10.0 / port_cycles_per_us() + 0.5);
+    const uint64_t cycles = port_cycles() - t0;
+    const double tenths_f = (double)cycles * 10.0 / port_cycles_per_us() + 0.5;
+    uint64_t tenths = (uint64_t)tenths_f;
     k = txt_fmt_uint(dur, sizeof dur - 5u, tenths / 10u);
     dur[k++] = '.';
-    dur[k++] = (char)('0' + (int)(tenths % 10u));
+    const uint64_t digit = tenths % 10u;
+    dur[k++] = (char)('0' + (int)digit);
     (void)txt_copy(dur + k, sizeof dur - k, "us");
     (void)evt_dx(DX_EV_RTBIT_EXIT, dur, failing != 0u ? list : "PASS");
     return bad;
