@@ -9,6 +9,7 @@
 #include "cmd.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "alert.h"
@@ -102,7 +103,8 @@ static void sb_num(sb_t *b, double v)
         ip = (uint64_t)(v + 0.5);      /* no room for a fraction in 64 bits */
         fp = 0;
     } else {
-        uint64_t scaled = (uint64_t)(v * 1e6 + 0.5);
+        const double scaled_f = v * 1e6 + 0.5;
+        uint64_t scaled = (uint64_t)scaled_f;
         ip = scaled / 1000000u;
         fp = scaled % 1000000u;
     }
@@ -134,7 +136,7 @@ static void sb_num(sb_t *b, double v)
 
 static void why_name(why_t *w, const char *s, size_t n)
 {
-    size_t k = n < sizeof w->name - 1 ? n : sizeof w->name - 1;
+    size_t k = n < sizeof w->name - 1u ? n : sizeof w->name - 1u;
     (void)memcpy(w->name, s, k);
     w->name[k] = '\0';
 }
@@ -264,7 +266,8 @@ static int split_assign(const char *s, why_t *w, char *name, size_t cap, const c
         why_name(w, s, strlen(s));
         return -1;
     }
-    size_t nl = (size_t)(eq - s);
+    const ptrdiff_t name_len = eq - s;   /* > 0: eq is after s */
+    size_t nl = (size_t)name_len;
     why_name(w, s, nl);
     if (nl >= cap) {
         return -2;
@@ -407,7 +410,7 @@ static bool cmd_fault(const char *s, why_t *w)
 
 static bool fault_stage_empty(void)
 {
-    return !s_fstage.all_off && s_fstage.set_mask == 0 && s_fstage.off_mask == 0;
+    return !s_fstage.all_off && s_fstage.set_mask == 0u && s_fstage.off_mask == 0u;
 }
 
 static void fault_stage_clear(void)

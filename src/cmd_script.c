@@ -109,7 +109,7 @@ int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
         if (rc == 0) {
             /* insertion keeps equal times in file order */
             uint32_t k = s_n;
-            while (k > 0 && s_lines[k - 1].frame > l.frame) {
+            while (k > 0u && s_lines[k - 1u].frame > l.frame) {
                 s_lines[k] = s_lines[k - 1u];
                 k--;
             }
@@ -140,11 +140,11 @@ static void post_echo(const char *line)
     e.kind = EVT_REPLY;
     e.code = CMD_REPLY_ECHO;
     size_t n = strlen(line);
-    size_t a = n < EVT_NAME_LEN - 1 ? n : EVT_NAME_LEN - 1;
+    size_t a = n < (size_t)EVT_NAME_LEN - 1u ? n : (size_t)EVT_NAME_LEN - 1u;
     (void)memcpy(e.name, line, a);
     e.name[a] = '\0';
     (void)txt_copy(e.text, sizeof e.text, line + a);
-    e.has_value = n > a + (EVT_TEXT_LEN - 1) ? 1 : 0;   /* 1: cut short */
+    e.has_value = n > a + ((size_t)EVT_TEXT_LEN - 1u) ? 1 : 0;   /* 1: cut short */
     (void)evt_post(&e);
 }
 
