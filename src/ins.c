@@ -461,7 +461,7 @@ void ins_snapshot_take(ins_snapshot_t *out)
 
 void ins_task_trace(uint64_t frame)
 {
-    if (g.cfg.trace_every != 0 && frame % g.cfg.trace_every == 0) {
+    if (g.cfg.trace_every != 0u && frame % g.cfg.trace_every == 0u) {
         const motion_state_t *m = &g.motion.s;
         trace_sample_t t = {
             .frame = frame, .t_s = simtime_s(frame),
@@ -530,7 +530,8 @@ static struct {
 static void ahead_init(void)
 {
     (void)memset(&s_ahead, 0, sizeof s_ahead);
-    s_ahead.busy_cyc = (uint64_t)((double)AHEAD_BUSY_US * port_cycles_per_us());
+    const double busy_cyc = (double)AHEAD_BUSY_US * port_cycles_per_us();
+    s_ahead.busy_cyc = (uint64_t)busy_cyc;
     for (uint32_t k = 0; k < VARYING_ROWS; k++) {
         for (uint32_t i = 0; i < g.exec.nrows; i++) {
             if (strcmp(g.exec.rows[i].name, k_varying_rows[k]) == 0) {

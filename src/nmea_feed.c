@@ -73,7 +73,8 @@ void nmea_feed_time(uint32_t gmt0_ms, int32_t day0, uint64_t frame, int32_t *day
                     uint32_t *gmt_ms)
 {
     uint64_t ms = total_ms(gmt0_ms, frame);
-    *day = day0 + (int32_t)(ms / SIMTIME_DAY_MS);
+    const uint64_t days = ms / SIMTIME_DAY_MS;
+    *day = day0 + (int32_t)days;
     *gmt_ms = (uint32_t)(ms % SIMTIME_DAY_MS);
 }
 

@@ -6,7 +6,7 @@
 
 int ring_init(ring_t *r, void *storage, uint32_t elem_size, uint32_t cap)
 {
-    if (storage == NULL || elem_size == 0 || cap == 0 || (cap & (cap - 1)) != 0) {
+    if (storage == NULL || elem_size == 0u || cap == 0u || (cap & (cap - 1u)) != 0u) {
         return -EINVAL;
     }
     r->buf = storage;

@@ -207,7 +207,8 @@ static int run_loop(const run_platform_t *pf, const run_opts_t *o, double *wall_
         }
     }
     rc = port_timer_join();
-    *wall_s = (double)(port_clock_ns() - t0) / 1e9;
+    const uint64_t wall_ns = port_clock_ns() - t0;
+    *wall_s = (double)wall_ns / 1e9;
     return rc;
 }
 

@@ -49,7 +49,8 @@ void simtime_now(uint64_t *frame, uint32_t *gmt_ms)
 double simtime_s(uint64_t frame)
 {
     /* n * 2560 us is exact in 64 bits; one rounding in the division */
-    return (double)(frame * EXEC_FRAME_US) / 1e6;
+    const uint64_t us = frame * EXEC_FRAME_US;
+    return (double)us / 1e6;
 }
 
 uint64_t simtime_us(uint64_t frame)
@@ -68,7 +69,8 @@ uint64_t simtime_frames(double seconds)
     if (!(seconds > 0.0)) {
         return 0;
     }
-    return (uint64_t)(seconds * 1e6 / (double)EXEC_FRAME_US + 0.5);
+    const double frames = seconds * 1e6 / (double)EXEC_FRAME_US + 0.5;
+    return (uint64_t)frames;
 }
 
 static char *put_num(char *p, uint32_t v, int digits)
@@ -109,7 +111,7 @@ static int get_num(const char **s, int digits, uint32_t *out)
         if (c < '0' || c > '9') {
             return -EINVAL;
         }
-        v = v * 10u + (uint32_t)(c - '0');
+        v = v * 10u + ((uint32_t)c - (uint32_t)'0');   /* c is '0'..'9' */
     }
     *s += digits;
     *out = v;
@@ -119,8 +121,15 @@ static int get_num(const char **s, int digits, uint32_t *out)
 int simtime_parse_gmt(const char *s, uint32_t *ms_of_day)
 {
     uint32_t h, m, sec, frac = 0;
-    if (s == NULL || get_num(&s, 2, &h) != 0 || *s++ != ':' ||
-        get_num(&s, 2, &m) != 0 || *s++ != ':' || get_num(&s, 2, &sec) != 0) {
+    if (s == NULL || get_num(&s, 2, &h) != 0 || *s != ':') {
+        return -EINVAL;
+    }
+    s++;
+    if (get_num(&s, 2, &m) != 0 || *s != ':') {
+        return -EINVAL;
+    }
+    s++;
+    if (get_num(&s, 2, &sec) != 0) {
         return -EINVAL;
     }
     if (*s == '.') {
@@ -129,7 +138,7 @@ int simtime_parse_gmt(const char *s, uint32_t *ms_of_day)
             return -EINVAL;
         }
     }
-    if (*s != '\0' || h > 23 || m > 59 || sec > 59) {
+    if (*s != '\0' || h > 23u || m > 59u || sec > 59u) {
         return -EINVAL;
     }
     *ms_of_day = ((h * 60u + m) * 60u + sec) * 1000u + frac;

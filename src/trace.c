@@ -4,6 +4,7 @@
 #include "trace.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -41,7 +42,8 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     int nd = 0;
     uint64_t f = s->frame;
     do {
-        digits[nd++] = (char)('0' + (int)(f % 10u));
+        const uint64_t digit = f % 10u;
+        digits[nd++] = (char)('0' + (int)digit);
         f /= 10u;
     } while (f != 0u);
     char *p = buf;
@@ -57,7 +59,8 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     }
     *p++ = '\n';
     *p = '\0';
-    return (int)(p - buf);
+    const ptrdiff_t len = p - buf;   /* below the buffer's size */
+    return (int)len;
 }
 
 int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)

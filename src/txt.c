@@ -17,7 +17,7 @@ int txt_normalize(const char *src, size_t n, char *dst, size_t cap)
             continue;
         }
         if (c >= 'a' && c <= 'z') {
-            c = (char)(c + ('A' - 'a'));
+            c += 'A' - 'a';
         }
         if (k + 1u >= cap) {
             dst[0] = '\0';
@@ -45,10 +45,13 @@ static double scale10(double v, int scale)
     }
     bool down = scale < 0;
     unsigned e = (unsigned)(down ? -scale : scale);
-    for (unsigned k = 0; e != 0u && k < sizeof k_p10_bin / sizeof k_p10_bin[0]; k++, e >>= 1) {
+    unsigned k = 0;
+    while (e != 0u && k < sizeof k_p10_bin / sizeof k_p10_bin[0]) {
         if ((e & 1u) != 0u) {
             v = down ? v / k_p10_bin[k] : v * k_p10_bin[k];
         }
+        k++;
+        e >>= 1;
     }
     return v;
 }
@@ -119,7 +122,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
             if (mant != 0u || c != '0') {
                 sig++;
             }
-            mant = mant * 10u + (uint64_t)(c - '0');
+            mant = mant * 10u + ((uint64_t)c - (uint64_t)'0');   /* c is '0'..'9' */
             if (dot) {
                 scale--;
             }
@@ -131,7 +134,7 @@ int txt_parse_number(const char *s, size_t n, double *out)
         return -EINVAL;
     }
     if (i < n) {
-        int rc = parse_exponent(s, i + 1, n, mant != 0, &scale);
+        int rc = parse_exponent(s, i + 1u, n, mant != 0u, &scale);
         if (rc != 0) {
             return rc;
         }
@@ -192,11 +195,12 @@ size_t txt_fmt_uint(char *dst, size_t cap, uint64_t v)
     char rev[20];
     size_t n = 0;
     do {
-        rev[n++] = (char)('0' + (int)(v % 10u));
+        const uint64_t digit = v % 10u;
+        rev[n++] = (char)('0' + (int)digit);
         v /= 10u;
     } while (v != 0u && n < sizeof rev);
     size_t k = 0;
-    while (n > 0 && k + 1 < cap) {
+    while (n > 0u && k + 1u < cap) {
         dst[k++] = rev[--n];
     }
     dst[k] = '\0';
