@@ -131,7 +131,7 @@ NO_ASAN static void address_lines(march_t *m, bit_region_t r, uintptr_t b, uintp
     uint32_t nwords = (uint32_t)((e - b) / 4u);
     unsigned n = 0;
     /* offsets 0, 1, 2, 4, 8, ... words, the ones not skipped */
-    for (uint32_t off = 0; off < nwords && n < BIT_ADDR_SLOTS; off = off == 0 ? 1 : off * 2u) {
+    for (uint32_t off = 0; off < nwords && n < BIT_ADDR_SLOTS; off = off == 0u ? 1u : off * 2u) {
         uintptr_t a = b + (uintptr_t)off * 4u;
         if (!skipped(m, a)) {
             bit_state.addr_slot[n++] = a;
@@ -256,5 +256,5 @@ uint16_t bit_address_test(bit_report_t *rep)
             rep->mem_read = m.read;
         }
     }
-    return m.failures != 0 ? MSG_BW_ADDRESS : 0;
+    return m.failures != 0u ? MSG_BW_ADDRESS : 0u;
 }

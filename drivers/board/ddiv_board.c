@@ -56,7 +56,8 @@ static inline __attribute__((always_inline)) uint64_t div_digits(uint64_t ma, ui
         uint64_t p_lo = mid << 32 | (uint32_t)pl;
         uint32_t p_hi = (uint32_t)(mid >> 32);
         uint64_t d_lo = x_lo - p_lo;
-        int32_t d_hi = (int32_t)(x_hi - p_hi - (x_lo < p_lo));
+        const uint32_t d_hi_u = x_hi - p_hi - (x_lo < p_lo ? 1u : 0u);   /* the borrow */
+        int32_t d_hi = (int32_t)d_hi_u;
         if (d_hi < 0) {
             qhat--;         /* one too big: add V back (rare) */
             d_lo += v64;

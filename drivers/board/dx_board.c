@@ -39,7 +39,7 @@ static int bd_open(void *ctx, const char *name)
 {
     (void)ctx;
     /* name is dx_name_check()ed: letters, digits, '_', '-', '.', no path */
-    char path[DIR_MAX + 2 + DX_NAME_MAX + 1];
+    char path[DIR_MAX + 2u + DX_NAME_MAX + 1u];
     size_t k = 0;
     if (s_dir[0] != '\0') {
         k = txt_copy(path, sizeof path, s_dir);

@@ -31,18 +31,20 @@ void *_sbrk(ptrdiff_t incr)
         return (void *)-1;
     }
     char *old = s_brk;
-    s_brk += incr;
+    s_brk = &s_brk[incr];
     return old;
 }
 
 size_t board_heap_used(void)
 {
-    return (size_t)(s_brk - __heap_start);
+    const ptrdiff_t used = s_brk - __heap_start;   /* >= 0: _sbrk keeps it in the heap */
+    return (size_t)used;
 }
 
 size_t board_heap_size(void)
 {
-    return (size_t)(__heap_end - __heap_start);
+    const ptrdiff_t size = __heap_end - __heap_start;
+    return (size_t)size;
 }
 
 /* stdout and stderr go to the console */
