@@ -57,8 +57,10 @@ static void reg_fail(bit_report_t *rep, unsigned width, unsigned index, uint64_t
         for (unsigned i = 0; i < (W); i++) {                                          \
             const T one = (T)((T)1u << i);                                            \
             const T zero = (T)~one;                                                   \
-            const T one_l = (T)(i + 1u < (W) ? (T)((T)1u << (i + 1u)) : (T)0u);      \
-            const T one_r = (T)(i > 0u ? (T)((T)1u << (i - 1u)) : (T)0u);            \
+            const unsigned up = i + 1u;  /* the neighbours' bits (dn unused at 0) */  \
+            const unsigned dn = i - 1u;                                               \
+            const T one_l = (T)(up < (W) ? (T)((T)1u << up) : (T)0u);                 \
+            const T one_r = (T)(i > 0u ? (T)((T)1u << dn) : (T)0u);                   \
             const T zero_l = (T)~one_l;                                               \
             (VAR) = one;                                                              \
             hook(BIT_HOOK_REGISTER, (W), i, &(VAR), sizeof (VAR));                  \

@@ -59,8 +59,8 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     }
     *p++ = '\n';
     *p = '\0';
-    const ptrdiff_t len = p - buf;   /* below the buffer's size */
-    return (int)len;
+    const ptrdiff_t used = p - buf;   /* below the buffer's size */
+    return (int)used;
 }
 
 int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)

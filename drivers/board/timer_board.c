@@ -151,7 +151,8 @@ uint64_t port_cycles(void)
         }
         /* a tick pending but not yet counted (masked, or inside the
          * SysTick handler) has wrapped the counter once */
-        uint64_t c = (uint64_t)t1 * BOARD_FRAME_CYCLES + (BOARD_FRAME_CYCLES - 1u - v);
+        const uint32_t into = BOARD_FRAME_CYCLES - 1u - v;   /* cycles into the frame */
+        uint64_t c = (uint64_t)t1 * BOARD_FRAME_CYCLES + into;
         return pend1 ? c + BOARD_FRAME_CYCLES : c;
     }
 }
