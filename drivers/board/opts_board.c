@@ -1,6 +1,7 @@
 /* opts_board.c - the firmware's options (see opts_board.h). */
 #include "opts_board.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -29,7 +30,8 @@ void opts_board_usage(void)
 static int split(char *s, char **argv, int max)
 {
     int n = 0;
-    for (char *p = s; *p != '\0' && n < max;) {
+    char *p = s;
+    while (*p != '\0' && n < max) {
         while (*p == ' ' || *p == '\t') {
             *p++ = '\0';
         }
@@ -44,13 +46,17 @@ static int split(char *s, char **argv, int max)
     return n;
 }
 
-/* An option with a value. Returns 0, or -1 after saying what is wrong. */
+/* An option with a value. Returns 0, or -1 after saying what is wrong.
+ * strtol and strtod: errno cleared before, ERANGE refused after (MISRA
+ * 22.8, 22.9); the clamped values of an overflow are outside every range
+ * here anyway, so only a double's underflow is refused in addition. */
 static int value_opt(opts_board_t *o, const char *a, const char *v)
 {
     char *end = NULL;
     if (strcmp(a, "--sea-state") == 0) {
+        errno = 0;
         long n = strtol(v, &end, 10);
-        if (*end != '\0' || n < 1 || n > 7) {
+        if (errno == ERANGE || *end != '\0' || n < 1 || n > 7) {
             board_con_puts("ins: --sea-state must be 1 to 7\n");
             return -1;
         }
@@ -68,8 +74,9 @@ static int value_opt(opts_board_t *o, const char *a, const char *v)
             return -1;
         }
     } else if (strcmp(a, "--duration") == 0) {
+        errno = 0;
         o->duration_s = strtod(v, &end);
-        if (*end != '\0' || !(o->duration_s > 0.0) || o->duration_s > 1e9) {
+        if (errno == ERANGE || *end != '\0' || !(o->duration_s > 0.0) || o->duration_s > 1e9) {
             board_con_puts("ins: --duration must be a positive number of seconds\n");
             return -1;
         }
@@ -79,8 +86,9 @@ static int value_opt(opts_board_t *o, const char *a, const char *v)
             return -1;
         }
     } else if (strcmp(a, "--trace-every") == 0) {
+        errno = 0;
         long n = strtol(v, &end, 10);
-        if (*end != '\0' || n < 1 || n > 100000000) {
+        if (errno == ERANGE || *end != '\0' || n < 1 || n > 100000000) {
             board_con_puts("ins: --trace-every must be a positive number of frames\n");
             return -1;
         }
@@ -102,7 +110,10 @@ int opts_board_parse(opts_board_t *o)
     }
     char *argv[32];
     int argc = split(cmdline, argv, 32);
-    int i = argc > 0 && strncmp(argv[0], "--", 2) != 0 ? 1 : 0;
+    int i = 0;
+    if (argc > 0 && strncmp(argv[0], "--", 2u) != 0) {
+        i = 1;    /* the image's name */
+    }
     for (; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--ignore-bit") == 0) {
