@@ -125,6 +125,9 @@ bool msg_enc_representable(msg_enc_t enc, double value);
 
 /* ---- fields ---- */
 const msg_field_t *msg_field(msg_field_id_t id);
+/* lo <= value < hi (or <= hi when !hi_open), f's valid range (section 6);
+ * false for NaN. Compares on the bits (cheap in soft float). */
+bool msg_value_in_range(const msg_field_t *f, double value);
 /* All fields with this (upper-case) FAULT name: writes ids into out (up to
  * max) and returns how many (0 = unknown name). */
 int msg_field_lookup(const char *name, msg_field_id_t *out, int max);

@@ -53,14 +53,59 @@ static double lsb(msg_enc_t enc)
     }
 }
 
-/* Round to nearest, ties away from zero, then clamp to [lo, hi] counts.
- * NaN goes to lo. Written without llround on out-of-range input. */
+/* The encodings test and compare doubles on their bits: on the board (soft
+ * float) a library comparison costs 20-40 instructions and isfinite() two
+ * of them, and they were half of an attitude message's build
+ * (docs/performance.md). The results are those of the comparisons they
+ * replace, NaN and signed zeros included (tests/unit/test_msg_encode.c
+ * checks them against the straightforward form). */
+#define D_SIGN 0x8000000000000000u
+#define D_EXP 0x7FF0000000000000u
+
+static uint64_t dbits(double x)
+{
+    uint64_t b;
+    (void)memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+/* NaN or infinity */
+static bool not_finite(uint64_t b)
+{
+    return (b & D_EXP) == D_EXP;
+}
+
+/* A key in which the order of non-NaN doubles is the order of the
+ * integers (-0 just below +0, which no comparison below can tell). */
+static uint64_t order_key(uint64_t b)
+{
+    return (b & D_SIGN) != 0u ? ~b : (b | D_SIGN);
+}
+
+/* |x| < m, for m > 0 finite; false for NaN */
+static bool abs_below(uint64_t b, double m)
+{
+    return (b & ~D_SIGN) < dbits(m);
+}
+
+/* fmod(x, m) for m > 0 finite: x itself when |x| < m (what fmod returns
+ * there, -0 included), without the call */
+static double fmod_pos(double x, double m)
+{
+    return abs_below(dbits(x), m) ? x : fmod(x, m);
+}
+
+/* Round to nearest, ties away from zero, then clamp to [lo, hi] counts
+ * (lo < hi, hi > 0). NaN goes to lo. Written without llround on
+ * out-of-range input. */
 static uint32_t sat(double counts, double lo, double hi)
 {
-    if (!(counts > lo)) {
+    uint64_t b = dbits(counts);
+    /* !(counts > lo): NaN (above infinity without its sign) or <= lo */
+    if ((b & ~D_SIGN) > D_EXP || order_key(b) <= order_key(dbits(lo))) {
         return (uint32_t)(int64_t)lo;
     }
-    if (counts >= hi) {
+    if (order_key(b) >= order_key(dbits(hi))) {
         return (uint32_t)(int64_t)hi;
     }
     return (uint32_t)(int64_t)llround(counts);
@@ -70,10 +115,10 @@ static uint32_t sat(double counts, double lo, double hi)
  * never sees a huge value, then round the signed count and keep the low bits. */
 static uint32_t wrap(double counts, double modulus, uint32_t mask)
 {
-    if (!isfinite(counts)) {
+    if (not_finite(dbits(counts))) {
         return 0;
     }
-    double r = fmod(counts, modulus);
+    double r = fmod_pos(counts, modulus);
     return (uint32_t)((uint64_t)llround(r) & mask);
 }
 
@@ -82,14 +127,17 @@ uint32_t msg_encode(msg_enc_t enc, double v)
     switch (enc) {
     case MSG_ENC_BAM16S:
     case MSG_ENC_BAM16U:
-        return wrap(fmod(v, 360.0) / lsb(enc), 65536.0, 0xFFFFu);
+        return wrap(fmod_pos(v, 360.0) / (360.0 / 65536.0), 65536.0, 0xFFFFu);
     case MSG_ENC_BAM32S:
-        return wrap(fmod(v, 360.0) / lsb(enc), TWO32, 0xFFFFFFFFu);
+        return wrap(fmod_pos(v, 360.0) / (360.0 / TWO32), TWO32, 0xFFFFFFFFu);
     case MSG_ENC_DIST32:
         return wrap(v * 8.0, TWO32, 0xFFFFFFFFu);
+    /* the LSBs 2^-10 and 2^-7: multiplying by 2^10 or 2^7 is dividing by
+     * the LSB, to the bit, and cheaper */
     case MSG_ENC_RATE16:
+        return sat(v * 1024.0, -32768.0, 32767.0) & 0xFFFFu;
     case MSG_ENC_VEL16:
-        return sat(v / lsb(enc), -32768.0, 32767.0) & 0xFFFFu;
+        return sat(v * 128.0, -32768.0, 32767.0) & 0xFFFFu;
     case MSG_ENC_SPEED16:
         return sat(v * 1024.0, 0.0, 65535.0);
     case MSG_ENC_TIME32:
@@ -163,6 +211,22 @@ bool msg_enc_representable(msg_enc_t enc, double v)
         return false;
     }
     return true;
+}
+
+bool msg_value_in_range(const msg_field_t *f, double v)
+{
+    uint64_t b = dbits(v);
+    if ((b & ~D_SIGN) > D_EXP) {
+        return false;                   /* NaN: no comparison holds */
+    }
+    if ((b & ~D_SIGN) == 0u) {
+        b = 0u;                         /* -0 compares as +0 */
+    }
+    const uint64_t k = order_key(b);
+    if (k < order_key(dbits(f->lo))) {
+        return false;
+    }
+    return f->hi_open ? k < order_key(dbits(f->hi)) : k <= order_key(dbits(f->hi));
 }
 
 const msg_field_t *msg_field(msg_field_id_t id)

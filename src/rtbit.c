@@ -19,14 +19,6 @@ void rtbit_init(void)
     s_latched = false;
 }
 
-static bool in_range(const msg_field_t *f, double v)
-{
-    if (!(v >= f->lo)) {
-        return false;
-    }
-    return f->hi_open ? v < f->hi : v <= f->hi;
-}
-
 int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
 {
     int bad = 0;
@@ -48,7 +40,7 @@ int rtbit_check(const msg_buf_t *m, uint8_t type, uint64_t *failing)
         } else if (i == (int)MSG_F_NAV_STATUS) {
             ok = ((uint16_t)v & MSG_ST_RESERVED_MASK) == 0u;
         } else {
-            ok = !f->bit_checked || in_range(f, v);
+            ok = !f->bit_checked || msg_value_in_range(f, v);
         }
         if (!ok) {
             *failing |= (uint64_t)1 << (unsigned)i;
