@@ -74,6 +74,9 @@ typedef struct {
     uint16_t bit_word;          /* BIT_WORD of interface.md 3.6 (initial BIT;
                                  * bit 4 comes from rtbit_latched()) */
     bool ibit_passed;
+    /* the data of each type's latest message, taken in the frame it fell
+     * due, fault holds applied (fields of the three types are disjoint) */
+    double sample[MSG_F_COUNT];
     msg_buf_t out_att, out_nav; /* the output buffers runtime BIT checks */
     bool out_att_valid, out_nav_valid;
     uint64_t built_frame;       /* the last frame that built one of them */

@@ -139,6 +139,9 @@ unsigned msg_type_words(uint8_t type);
  * RAW16 as whole numbers); only the fields of the type are read. */
 int msg_build(msg_buf_t *out, uint8_t type, const double values[MSG_F_COUNT],
               const msg_faults_t *faults);
+/* The fault holds of a type's fields put into values[] (what msg_build
+ * does with faults): the values then carry them (a sample, ins.c). */
+void msg_apply_faults(double values[MSG_F_COUNT], uint8_t type, const msg_faults_t *faults);
 void msg_build_test(msg_buf_t *out);
 void msg_build_select(msg_buf_t *out, uint16_t data_id);
 /* The i-th word (0-based) of the fixed test message. */

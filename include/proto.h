@@ -65,9 +65,13 @@ typedef struct {
 
 /* What the protocol needs from the rest of the INS. */
 typedef struct {
-    /* Build the message of this type (attitude, navigation, time and
-     * status) with the data of the current frame; frame context, masked.
-     * Returns 0 or a negative errno. */
+    /* Take the data of the current frame for a message of this type
+     * (attitude, navigation, time and status): the frame it falls due;
+     * frame context, masked. Returns 0 or a negative errno. */
+    int (*sample)(void *ctx, uint8_t type);
+    /* Build the message of this type from its latest sample (a later
+     * frame's message task, or the same); frame context, masked. Returns 0
+     * or a negative errno. */
     int (*build)(void *ctx, uint8_t type, msg_buf_t *out);
     /* Send one word (the word driver, pio.h). Returns 0 or negative. */
     int (*send)(void *ctx, pio_kind_t kind, uint16_t word);
@@ -89,8 +93,10 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame);
  * transfer, retransmission or drop for an output one). */
 void proto_timers(uint64_t frame);
 /* Frame, message output (masked): enabling step 3, the selection taking
- * effect, messages falling due, starting the next output transfer. */
-void proto_frame(uint64_t frame);
+ * effect, messages falling due (sampled), building one sampled message (at
+ * most one a frame, none when !may_build: a frame kept for runtime BIT),
+ * starting the next output transfer. */
+void proto_frame(uint64_t frame, bool may_build);
 /* RESET GYRO: one more time and status message when enabled (frame). */
 void proto_request_time_status(void);
 

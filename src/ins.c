@@ -84,14 +84,15 @@ uint16_t ins_status_word(void)
     return st;
 }
 
-/* ---- messages: the data of the current frame ---- */
+/* ---- messages: sampled in the frame they fall due, built later ---- */
 
-static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
+/* The data of the current frame for a message of this type (proto's
+ * sample hook: the frame it falls due, interface.md 4.5). */
+static int sample_message(void *ctx, uint8_t type)
 {
     (void)ctx;
     const motion_state_t *m = &g.motion.s;
-    double v[MSG_F_COUNT];
-    (void)memset(v, 0, sizeof v);
+    double *v = g.sample;
     uint32_t gmt = simtime_gmt_ms(g.gmt0_ms, g.frame);
     uint16_t status = ins_status_word();
     switch (type) {
@@ -126,7 +127,17 @@ static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
     default:
         return -EINVAL;
     }
-    int rc = msg_build(out, type, v, cmd_faults());
+    msg_apply_faults(v, type, cmd_faults());
+    return 0;
+}
+
+/* The message of this type from its latest sample (proto's build hook: at
+ * most one a frame, so that the attitude and navigation messages due in
+ * the same frame are not both built in it). */
+static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
+{
+    (void)ctx;
+    int rc = msg_build(out, type, g.sample, NULL);
     if (rc != 0) {
         return rc;
     }
@@ -275,7 +286,7 @@ static int init_params(const ins_config_t *cfg, param_file_error_t *perr)
     return rc;
 }
 
-static void ahead_init(void);
+static int ahead_init(void);
 
 int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr)
 {
@@ -304,9 +315,11 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
                   ins_required_rate_count, port_cycles_per_us()) != 0) {
         return INS_E_SCHED;
     }
-    ahead_init();
+    if (ahead_init() != 0) {
+        return INS_E_SCHED;
+    }
     pio_init();
-    proto_hooks_t hooks = {.build = build_message, .send = send_word,
+    proto_hooks_t hooks = {.sample = sample_message, .build = build_message, .send = send_word,
                            .send_bad_check = send_word_bad_check,
                            .now_us = cfg->real_time ? clock_us : NULL, .ctx = NULL};
     proto_init(&hooks);
@@ -383,7 +396,8 @@ void ins_task_msg_output(uint64_t frame)
 {
     port_crit_t c = port_crit_enter();
     port_link_service();
-    proto_frame(frame);
+    /* runtime BIT's moved pass has this frame to itself (ins_task_rtbit) */
+    proto_frame(frame, !g.rtbit_deferred);
     port_crit_exit(c);
 }
 
@@ -404,8 +418,8 @@ int ins_rtbit_pass(void)
 /* Runtime BIT's pass never shares a frame with the building of a periodic
  * message (the board's worst frame: an attitude message and the pass
  * together came to over 640 us): when this frame built one, the pass runs
- * in the next frame (rtbit_late). Messages are built in attitude frames
- * only (every 24 frames), so the next frame builds none. */
+ * in the next frame (rtbit_late), in which the message task builds none
+ * (a message sampled then is built in the frame after). */
 void ins_task_rtbit(uint64_t frame)
 {
     if (g.built_frame == frame && (g.out_att_valid || g.out_nav_valid)) {
@@ -510,14 +524,15 @@ void ins_task_nmea(uint64_t frame)
 /* After the frame's own work: a slice of the next 16-frame block start's
  * and the next position frame's work (motion.h), which changes nothing the
  * other rows or the messages of this frame read. None in a frame made long
- * by the rows whose time varies - a message built, runtime BIT, a
- * snapshot, a command - more than AHEAD_BUSY_US together (they take 38 us
+ * by the rows whose time varies - a message built, runtime BIT (in its
+ * frame or the next), a snapshot, a command - more than AHEAD_BUSY_US together (they take 38 us
  * of the board's frame when idle, a message 150-450): the slice waits for
  * a lighter frame. Their time by the executive's own clock: what they
  * added to their totals in this frame. */
 #define AHEAD_BUSY_US 100u
 
-static const char *const k_varying_rows[] = {"commands", "msg_output", "rtbit", "snapshot"};
+static const char *const k_varying_rows[] = {"commands", "msg_output", "rtbit", "rtbit_late",
+                                             "snapshot"};
 #define VARYING_ROWS (sizeof k_varying_rows / sizeof k_varying_rows[0])
 
 static struct {
@@ -526,8 +541,10 @@ static struct {
     uint64_t prev, busy_cyc;
 } s_ahead;
 
-/* At ins_init, once the executive has its rows. */
-static void ahead_init(void)
+/* At ins_init, once the executive has its rows: each varying row must be
+ * one of them (a row renamed or added without its name here would let the
+ * slice share a frame with it: rtbit_late did, 629 us on the board). */
+static int ahead_init(void)
 {
     (void)memset(&s_ahead, 0, sizeof s_ahead);
     const double busy_cyc = (double)AHEAD_BUSY_US * port_cycles_per_us();
@@ -539,6 +556,7 @@ static void ahead_init(void)
             }
         }
     }
+    return s_ahead.n == VARYING_ROWS ? 0 : INS_E_SCHED;
 }
 
 void ins_task_motion_ahead(uint64_t frame)

@@ -301,6 +301,15 @@ int msg_build(msg_buf_t *out, uint8_t type, const double values[MSG_F_COUNT],
     return 0;
 }
 
+void msg_apply_faults(double values[MSG_F_COUNT], uint8_t type, const msg_faults_t *faults)
+{
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
+        if (k_fields[i].type == type && (faults->active & (1u << (unsigned)i)) != 0u) {
+            values[i] = faults->value[i];
+        }
+    }
+}
+
 void msg_build_test(msg_buf_t *out)
 {
     (void)memset(out, 0, sizeof *out);

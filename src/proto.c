@@ -30,6 +30,8 @@ typedef enum { OUT_IDLE = 0, OUT_WAIT_RTR, OUT_WAIT_ACK } out_state_t;
  * it, because only the frame reads the application's data) or open */
 typedef enum { EN_NONE = 0, EN_TEST = 2, EN_TS_DUE = 4, EN_TIME_STATUS = 3 } en_step_t;
 
+typedef enum { PEND_NONE = 0, PEND_SAMPLED, PEND_BUILT } pend_t;
+
 /* pending output slots in priority order (4.2) */
 enum { SLOT_ATT = 0, SLOT_NAV, SLOT_TS, SLOT_COUNT };
 static const uint8_t k_slot_type[SLOT_COUNT] = {
@@ -59,8 +61,11 @@ typedef struct {
     uint64_t out_t0_us;        /* when the SOM/SOTM or the EOM went to the link */
     en_step_t en;
 
-    bool pend[SLOT_COUNT];
+    /* a slot's message: sampled in the frame it fell due, built (at most
+     * one a frame, the frame's message task), then sent */
+    pend_t pend[SLOT_COUNT];
     msg_buf_t pend_msg[SLOT_COUNT];
+    bool built_this_frame;
     uint32_t drops_in_row;
 
     proto_counters_t c;
@@ -220,7 +225,7 @@ static void set_link(proto_link_t s)
 static void clear_output_queue(void)
 {
     for (int i = 0; i < SLOT_COUNT; i++) {
-        P.pend[i] = false;
+        P.pend[i] = PEND_NONE;
     }
     P.ts_request = false;
     P.sel_pending = false;
@@ -331,10 +336,13 @@ static void start_next(uint64_t frame)
         return;
     }
     for (int i = 0; i < SLOT_COUNT; i++) {
-        if (P.pend[i]) {
-            P.pend[i] = false;
+        if (P.pend[i] == PEND_BUILT) {
+            P.pend[i] = PEND_NONE;
             start_message(&P.pend_msg[i], false, frame);
             return;
+        }
+        if (P.pend[i] == PEND_SAMPLED) {
+            return;         /* the next frame's message task builds it first */
         }
     }
 }
@@ -353,10 +361,12 @@ static void start_enabling_test(uint64_t frame)
 static void start_enabling_ts(uint64_t frame)
 {
     msg_buf_t m;
-    if (P.h.build(P.h.ctx, MSG_TYPE_TIME_STATUS, &m) != 0) {
+    if (P.h.sample(P.h.ctx, MSG_TYPE_TIME_STATUS) != 0 ||
+        P.h.build(P.h.ctx, MSG_TYPE_TIME_STATUS, &m) != 0) {
         go_down("time and status not built");
         return;
     }
+    P.built_this_frame = true;
     P.en = EN_TIME_STATUS;
     start_message(&m, false, frame);
 }
@@ -543,10 +553,10 @@ static void accept_select(uint16_t id)
     P.sel_pending = true;
     /* a type no longer selected is not sent */
     if (!(id & MSG_SEL_ATTITUDE)) {
-        P.pend[SLOT_ATT] = false;
+        P.pend[SLOT_ATT] = PEND_NONE;
     }
     if (!(id & MSG_SEL_NAV)) {
-        P.pend[SLOT_NAV] = false;
+        P.pend[SLOT_NAV] = PEND_NONE;
     }
     (void)evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
 }
@@ -777,18 +787,39 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
 
 /* ---- frame ---- */
 
-static void make_due(int slot, uint64_t frame)
+/* The data is taken in the frame the message falls due (4.5) */
+static void make_due(int slot)
 {
-    (void)frame;
-    msg_buf_t m;
-    if (P.h.build(P.h.ctx, k_slot_type[slot], &m) != 0) {
+    if (P.h.sample(P.h.ctx, k_slot_type[slot]) != 0) {
         return;
     }
-    if (P.pend[slot]) {
+    if (P.pend[slot] != PEND_NONE) {
         P.c.replaced++;             /* the newest data wins */
     }
-    P.pend_msg[slot] = m;
-    P.pend[slot] = true;
+    P.pend[slot] = PEND_SAMPLED;
+}
+
+/* Builds the first sampled message in priority order, once a frame: on the
+ * board a build is about 100 us, and the attitude and navigation messages
+ * fall due together every 384 frames (docs/protocol.md). */
+static void build_one(bool may_build)
+{
+    if (P.built_this_frame || !may_build) {
+        return;
+    }
+    for (int i = 0; i < SLOT_COUNT; i++) {
+        if (P.pend[i] == PEND_SAMPLED) {
+            msg_buf_t m;
+            if (P.h.build(P.h.ctx, k_slot_type[i], &m) != 0) {
+                P.pend[i] = PEND_NONE;
+                return;
+            }
+            P.pend_msg[i] = m;
+            P.pend[i] = PEND_BUILT;
+            P.built_this_frame = true;
+            return;
+        }
+    }
 }
 
 void proto_timers(uint64_t frame)
@@ -811,9 +842,10 @@ void proto_timers(uint64_t frame)
     }
 }
 
-void proto_frame(uint64_t frame)
+void proto_frame(uint64_t frame, bool may_build)
 {
     P.now_frame = frame;
+    P.built_this_frame = false;
     if (P.en == EN_TS_DUE && P.out == OUT_IDLE) {
         start_enabling_ts(frame);
     }
@@ -825,15 +857,16 @@ void proto_frame(uint64_t frame)
         }
         uint64_t k = frame - P.sel_frame;
         if ((P.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0u) {
-            make_due(SLOT_ATT, frame);
+            make_due(SLOT_ATT);
         }
         if ((P.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0u) {
-            make_due(SLOT_NAV, frame);
+            make_due(SLOT_NAV);
         }
         if (P.ts_request) {
             P.ts_request = false;
-            make_due(SLOT_TS, frame);
+            make_due(SLOT_TS);
         }
+        build_one(may_build);
         start_next(frame);
     }
 }

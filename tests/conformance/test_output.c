@@ -196,11 +196,43 @@ static void priority_attitude_then_navigation(void)
     msg_buf_t m;
     CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
     CHECK_EQ(m.w[0], 0x010E);
+    uint32_t att_tag = (uint32_t)m.w[2] << 16 | m.w[3];
     h_send_ef(PIO_EF_ACK);
-    EXPECT_EF(PIO_EF_SOM);      /* the navigation message follows */
+    /* one message is built a frame (docs/protocol.md): the navigation
+     * message, sampled in the frame both fell due, is built in the next
+     * frame's message task and follows then */
+    EXPECT_NOTHING();
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);
     h_send_ef(PIO_EF_RTR);
     CHECK_EQ(READ_MESSAGE(&m), MSG_N_NAV);
     CHECK_EQ(m.w[0], 0x020F);
+    /* its data is that of the frame it fell due: the attitude's time tag */
+    CHECK_EQ((uint32_t)m.w[2] << 16 | m.w[3], att_tag);
+    h_send_ef(PIO_EF_ACK);
+    EXPECT_NOTHING();
+}
+
+/* The same with an EC that answers only after a few frames: the
+ * navigation message, built in the frame after the two fell due, starts at
+ * the attitude's ACK, from the link handler. */
+static void priority_navigation_waits_built(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);
+    h_frames(1);
+    EXPECT_EF(PIO_EF_SOM);
+    h_frames(2);                /* the EC slow: the navigation message is built meanwhile */
+    EXPECT_NOTHING();
+    h_send_ef(PIO_EF_RTR);
+    msg_buf_t m;
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_ATTITUDE);
+    uint32_t att_tag = (uint32_t)m.w[2] << 16 | m.w[3];
+    h_send_ef(PIO_EF_ACK);
+    EXPECT_EF(PIO_EF_SOM);      /* at once, no frame between */
+    h_send_ef(PIO_EF_RTR);
+    CHECK_EQ(READ_MESSAGE(&m), MSG_N_NAV);
+    CHECK_EQ((uint32_t)m.w[2] << 16 | m.w[3], att_tag);
     h_send_ef(PIO_EF_ACK);
     EXPECT_NOTHING();
 }
@@ -215,6 +247,10 @@ static void priority_all_three(void)
     h_frames(1);
     static const uint16_t order[] = {0x010E, 0x020F, 0x030A};
     for (int i = 0; i < 3; i++) {
+        if (i > 0) {
+            EXPECT_NOTHING();   /* built in the next frame (one a frame) */
+            h_frames(1);
+        }
         EXPECT_EF(PIO_EF_SOM);
         h_send_ef(PIO_EF_RTR);
         msg_buf_t m;
@@ -298,6 +334,7 @@ int main(void)
     two_drops_link_down();
     attn1_aborts_output();
     priority_attitude_then_navigation();
+    priority_navigation_waits_built();
     priority_all_three();
     replacement_of_waiting_message();
     full_peer_is_counted_not_waited_for();

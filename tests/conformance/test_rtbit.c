@@ -216,7 +216,11 @@ static void rtbit_dx_records(void)
 static void pass_moves_off_a_message_frame(void)
 {
     int moved = 0, kept = 0;
-    for (int phase = 0; phase < 24; phase++) {
+    /* every phase of the navigation message (384 frames), so that both
+     * messages fall due in runtime BIT's frame in one of them: the
+     * attitude is built there, the pass moves, and the navigation message
+     * waits a frame more (the message task builds none in the pass's) */
+    for (int phase = 0; phase < 384; phase++) {
         h_init();
         h_frames((uint32_t)(1000 + phase));
         ENABLE(MSG_SEL_ATTITUDE | MSG_SEL_NAV);

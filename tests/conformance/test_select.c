@@ -78,9 +78,10 @@ static void select_new_periods(void)
     CHECK_EQ(h_alert_count(ALERT_SELECT_RECEIVED), 1);
     uint64_t sel = h_now() + 1;     /* takes effect in the next frame */
     s_n = 0;
-    serve(384 * 3 + 1);
+    serve(384 * 3 + 2);
     check_period(MSG_TYPE_ATTITUDE, 24, sel);
-    check_period(MSG_TYPE_NAV, 384, sel);
+    /* due with an attitude message, built in the next frame (one a frame) */
+    check_period(MSG_TYPE_NAV, 384, sel + 1);
     CHECK_EQ(count_type(MSG_TYPE_ATTITUDE), 384 * 3 / 24 + 1);
     CHECK_EQ(count_type(MSG_TYPE_NAV), 4);
     CHECK_EQ(count_type(MSG_TYPE_TIME_STATUS), 0);
