@@ -25,11 +25,11 @@ ENTRY(board_reset_isr)
 
 /* The stack: the worst case that tests/board/stack_usage.py computes from
  * the code (every phase of main with the interrupts that can preempt it,
- * nested; 4372 bytes), rounded up; the measured use is about 2.8 KiB at
- * start-up (the parameter file on the stack) and 1.4-1.9 KiB in a run
- * (board_perf). The heap: newlib's floating-point formatting only, 628
+ * nested; 4204 bytes), rounded up to 64; board_perf fails if it ever
+ * exceeds this. The measured use is about 2.8 KiB at start-up (the
+ * parameter file on the stack) and 1.5-1.9 KiB in a run (board_perf). The heap: newlib's floating-point formatting only, 628
  * bytes at most for the values the firmware prints (docs/board.md). */
-STACK_SIZE = 4416;
+STACK_SIZE = 4224;
 HEAP_SIZE = 768;
 
 SECTIONS

@@ -37,7 +37,16 @@ echo "== footprint of $INS_ELF"
     }'
 echo "stack, from the code (tests/board/stack_usage.py):"
 python3 "$here/stack_usage.py" --su-dir "$INS_BOARD_DIR/CMakeFiles/ins_core.dir" \
-    --su-dir "$INS_BOARD_DIR/CMakeFiles/ins.dir" "$INS_ELF" 2>&1 | sed 's/^/  /'
+    --su-dir "$INS_BOARD_DIR/CMakeFiles/ins.dir" "$INS_ELF" >"$tmp/stack" 2>&1
+sed 's/^/  /' "$tmp/stack"
+# the stack the linker script reserves must hold the worst case from the code
+worst=$(sed -n 's/^stack_usage: worst case \([0-9]*\) bytes$/\1/p' "$tmp/stack")
+reserved=$("$INS_ARM_SIZE" -A "$INS_ELF" | awk '$1 == ".stack" { print $2 }')
+if [ -z "$worst" ] || [ -z "$reserved" ] || [ "$reserved" -lt "$worst" ]; then
+    echo "FAIL: the stack reserved (${reserved:-?} bytes, linker/mps2_an385.ld) is below the worst case (${worst:-?} bytes)"
+    exit 1
+fi
+echo "  the stack reserved, $reserved bytes, holds the worst case, $worst bytes"
 
 args="--duration 60 --gmt 12:00:00 --quiet --params $here/motion.params"
 for shift in 6 5; do

@@ -36,10 +36,10 @@ from collections import defaultdict
 RULES = [
     (r"^exec_frame$", r"^ins_task_\w+$"),
     (r"^board_systick_isr$", r"^run_frame$"),
-    (r"^(proto_\w+|make_due.*|start_enabling_\w+|start_next.*|send_ef.*|send\b.*|"
+    (r"^(proto_\w+|make_due.*|build_one.*|start_enabling_\w+|start_next.*|send_ef.*|send\b.*|"
      r"output_failed.*|on_rtr.*|output_done.*|start_transfer.*|start_message.*|start_input.*|"
      r"measure_expiry.*|real_time_up.*|now_us.*|on_eom.*|on_sotm.*|accept_select.*)$",
-     r"^(build_message|send_word|clock_us)$"),
+     r"^(sample_message|build_message|send_word|clock_us)$"),
     # the acceptance run's event log (proto.c tev*, and set_link which
     # inlines it): only the clock hook for its time tag
     (r"^(tev.*|set_link.*)$", r"^clock_us$"),
