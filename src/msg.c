@@ -69,6 +69,11 @@ static uint64_t dbits(double x)
     return b;
 }
 
+static bool is_nan(uint64_t b)
+{
+    return (b & ~D_SIGN) > D_EXP;   /* above infinity, the sign aside */
+}
+
 /* NaN or infinity */
 static bool not_finite(uint64_t b)
 {
@@ -101,8 +106,8 @@ static double fmod_pos(double x, double m)
 static uint32_t sat(double counts, double lo, double hi)
 {
     uint64_t b = dbits(counts);
-    /* !(counts > lo): NaN (above infinity without its sign) or <= lo */
-    if ((b & ~D_SIGN) > D_EXP || order_key(b) <= order_key(dbits(lo))) {
+    /* !(counts > lo): NaN or <= lo */
+    if (is_nan(b) || order_key(b) <= order_key(dbits(lo))) {
         return (uint32_t)(int64_t)lo;
     }
     if (order_key(b) >= order_key(dbits(hi))) {
@@ -216,8 +221,8 @@ bool msg_enc_representable(msg_enc_t enc, double v)
 bool msg_value_in_range(const msg_field_t *f, double v)
 {
     uint64_t b = dbits(v);
-    if ((b & ~D_SIGN) > D_EXP) {
-        return false;                   /* NaN: no comparison holds */
+    if (is_nan(b)) {
+        return false;                   /* no comparison holds */
     }
     if ((b & ~D_SIGN) == 0u) {
         b = 0u;                         /* -0 compares as +0 */

@@ -65,7 +65,6 @@ typedef struct {
      * one a frame, the frame's message task), then sent */
     pend_t pend[SLOT_COUNT];
     msg_buf_t pend_msg[SLOT_COUNT];
-    bool built_this_frame;
     uint32_t drops_in_row;
 
     proto_counters_t c;
@@ -366,7 +365,6 @@ static void start_enabling_ts(uint64_t frame)
         go_down("time and status not built");
         return;
     }
-    P.built_this_frame = true;
     P.en = EN_TIME_STATUS;
     start_message(&m, false, frame);
 }
@@ -802,11 +800,8 @@ static void make_due(int slot)
 /* Builds the first sampled message in priority order, once a frame: on the
  * board a build is about 100 us, and the attitude and navigation messages
  * fall due together every 384 frames (docs/protocol.md). */
-static void build_one(bool may_build)
+static void build_one(void)
 {
-    if (P.built_this_frame || !may_build) {
-        return;
-    }
     for (int i = 0; i < SLOT_COUNT; i++) {
         if (P.pend[i] == PEND_SAMPLED) {
             msg_buf_t m;
@@ -816,7 +811,6 @@ static void build_one(bool may_build)
             }
             P.pend_msg[i] = m;
             P.pend[i] = PEND_BUILT;
-            P.built_this_frame = true;
             return;
         }
     }
@@ -845,9 +839,10 @@ void proto_timers(uint64_t frame)
 void proto_frame(uint64_t frame, bool may_build)
 {
     P.now_frame = frame;
-    P.built_this_frame = false;
+    bool build = may_build;
     if (P.en == EN_TS_DUE && P.out == OUT_IDLE) {
-        start_enabling_ts(frame);
+        start_enabling_ts(frame);   /* builds one: this frame's */
+        build = false;
     }
     if (P.link == PROTO_ENABLED) {
         if (P.sel_pending) {
@@ -866,7 +861,9 @@ void proto_frame(uint64_t frame, bool may_build)
             P.ts_request = false;
             make_due(SLOT_TS);
         }
-        build_one(may_build);
+        if (build) {
+            build_one();
+        }
         start_next(frame);
     }
 }
