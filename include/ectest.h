@@ -58,7 +58,9 @@ typedef struct {
     void *ctx;
 } ectest_cfg_t;
 
-#define ECTEST_E_NAME (-5001)   /* ectest_parse: an unknown case name */
+/* Error codes: the -7000 range is the acceptance run's (exec -1000, param -2000,
+ * motion -3000, ins -4000, cmd -5000, dx -6000). */
+#define ECTEST_E_NAME (-7001)   /* ectest_parse: an unknown case name */
 
 /* The cases, in the order they run. */
 unsigned ectest_count(void);
@@ -92,9 +94,18 @@ void ectest_abandon(void);
 
 /* ---- the report (ectest_report.c, background) ---- */
 typedef int (*ectest_sink_t)(void *ctx, const char *s, size_t n);
-/* JUnit XML: one testsuite, one testcase per case run. Returns 0 or the
- * sink's error. */
-int ectest_write_junit(ectest_sink_t sink, void *ctx, const char *link_desc);
+/* What the report says about where and when the run was made. */
+typedef struct {
+    const char *link_desc;  /* the EC's link ("pty:/tmp/x"), or NULL */
+    const char *timestamp;  /* the run's start, UTC, "YYYY-MM-DDTHH:MM:SS" (the Ant
+                             * schema's form: no zone), or NULL: the epoch */
+    const char *hostname;   /* or NULL / "": "localhost", as the schema asks */
+} ectest_junit_meta_t;
+/* JUnit XML in the Ant format (tests/junit/ant-junit.xsd): one testsuite
+ * with the suite's and every case's properties, one testcase per case run
+ * (a failure or an error with the evidence as its text), every case's
+ * figures in the suite's system-out. Returns 0 or the sink's error. */
+int ectest_write_junit(ectest_sink_t sink, void *ctx, const ectest_junit_meta_t *meta);
 /* The summary table, one line per case run, then a totals line. */
 int ectest_write_summary(ectest_sink_t sink, void *ctx);
 /* The cases with the clause each checks (ins --ec-test list). */

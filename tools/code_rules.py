@@ -8,7 +8,10 @@ checked by the README's test command so that they stay true:
      back (no file-level circles between modules);
   4. both mains (drivers/*/main_*.c) are under 250 lines;
   5. nothing in src/ include/ drivers/ bit/ tools/ docs/ README.md points
-     at the specification's folder outside the repository ("shared/").
+     at the specification's folder outside the repository ("shared/");
+  6. error codes (`#define PREFIX_E_NAME (-N)` in include/ and drivers/):
+     every value is used once, and each prefix keeps to its own thousand
+     (exec -1000, param -2000, ...), so a code names its module.
 
 Prints every violation and exits 1 if there is one, else prints a summary
 and exits 0.
@@ -103,12 +106,42 @@ def shared_refs():
             if not line.startswith("tools/code_rules.py")]
 
 
+def error_codes():
+    """Every PREFIX_E_* code distinct, and one thousand-range per prefix."""
+    seen = {}
+    ranges = {}
+    bad = []
+    for d in ("include", "drivers", "src"):
+        for dp, _, fn in os.walk(os.path.join(ROOT, d)):
+            for f in sorted(fn):
+                if not f.endswith(".h"):
+                    continue
+                p = os.path.join(dp, f)
+                for k, line in enumerate(open(p, errors="replace"), 1):
+                    m = re.match(r"#define\s+(([A-Z0-9]+)_E_[A-Z0-9_]+)\s+\(?\s*(-\d+)\s*\)?", line)
+                    if not m:
+                        continue
+                    name, prefix, val = m.group(1), m.group(2), int(m.group(3))
+                    where = f"{rel(p)}:{k}"
+                    if val in seen and seen[val][0] != name:
+                        bad.append(f"{where}: {name} = {val}, the value of {seen[val][0]} "
+                                   f"({seen[val][1]})")
+                    seen.setdefault(val, (name, where))
+                    rng = -((-val) // 1000)
+                    ranges.setdefault(rng, set()).add(prefix)
+    for rng, prefixes in sorted(ranges.items()):
+        if len(prefixes) > 1:
+            bad.append(f"error range {rng * 1000} shared by " + ", ".join(sorted(prefixes)))
+    return bad
+
+
 def main():
     checks = [("functions of at most 80 lines", long_functions),
               ("ins_state() only in src/ins.c", ins_state_calls),
               ("no include circles in src/", include_cycles),
               ("mains under 250 lines", long_mains),
-              ("no ../shared references", shared_refs)]
+              ("no ../shared references", shared_refs),
+              ("error codes distinct, a range per module", error_codes)]
     failed = 0
     for name, fn in checks:
         bad = fn()

@@ -82,6 +82,7 @@ check() {
     prog gpspipe gpsd-clients
     prog socat socat                            # the NMEA test's UDP listener
     prog tshark tshark                          # the link-capture judge
+    prog xmllint libxml2-utils                  # the JUnit report against the Ant schema
     prog python3 python3                        # stopped-terminal and bell cases (pty)
     prog unshare util-linux                     # a real full disk (private tmpfs)
     prog clang clang                            # the fuzzers (libFuzzer)

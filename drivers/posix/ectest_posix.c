@@ -5,9 +5,12 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "ectest.h"
 #include "port_clock.h"
+#include "run.h"
 
 #define EC_WAIT_DEFAULT_S 30u
 #define EC_PERIOD_DEFAULT_S 60u     /* interface.md 4.5, the issue: 60 s */
@@ -20,7 +23,8 @@ static struct {
     bool list;
     unsigned reported;      /* cases whose progress line was printed */
     uint32_t prompt_seq;
-} E = {NULL, NULL, EC_WAIT_DEFAULT_S, EC_PERIOD_DEFAULT_S, 0, false, 0, 0};
+    char started[24];       /* the run's start, UTC, for the JUnit timestamp */
+} E = {NULL, NULL, EC_WAIT_DEFAULT_S, EC_PERIOD_DEFAULT_S, 0, false, 0, 0, ""};
 
 static int seconds(const char *opt, const char *arg, uint32_t lo, uint32_t hi, uint32_t *out)
 {
@@ -124,6 +128,14 @@ int ectest_posix_begin(void)
         .now_us = clock_us,
         .ctx = NULL,
     };
+    /* the host's wall clock, read once: when the run was made (the INS's
+     * simulated GMT may be anything) */
+    time_t now = time(NULL);
+    struct tm tm;
+    if (now == (time_t)-1 || gmtime_r(&now, &tm) == NULL ||
+        strftime(E.started, sizeof E.started, "%Y-%m-%dT%H:%M:%S", &tm) == 0) {
+        E.started[0] = '\0';
+    }
     return ectest_start(&cfg);
 }
 
@@ -186,7 +198,17 @@ int ectest_posix_finish(FILE *f, const char *link_desc)
             fprintf(stderr, "ins: --junit %s: %s\n", tmp, strerror(errno));
             rc = 1;
         } else {
-            int wr = ectest_write_junit(file_sink, j, link_desc);
+            char host[256];
+            if (gethostname(host, sizeof host) != 0) {
+                host[0] = '\0';
+            }
+            host[sizeof host - 1u] = '\0';
+            const ectest_junit_meta_t meta = {
+                .link_desc = link_desc,
+                .timestamp = E.started[0] != '\0' ? E.started : NULL,
+                .hostname = host,
+            };
+            int wr = ectest_write_junit(file_sink, j, &meta);
             if (fclose(j) != 0 || wr != 0 || rename(tmp, E.junit) != 0) {
                 fprintf(stderr, "ins: --junit %s: write error\n", E.junit);
                 remove(tmp);
@@ -201,6 +223,18 @@ int ectest_posix_finish(FILE *f, const char *link_desc)
     if (E.junit != NULL && rc == 0) {
         fprintf(f, "JUnit report: %s\n", E.junit);
     }
+    if (rc != 0 || failed != 0) {
+        fprintf(f, "ectest: %s\n", rc != 0 ? "ERROR: the report was not written" :
+                "FAILED: the EC failed a case (exit status 1)");
+    } else if (errors != 0 || run == 0) {
+        fprintf(f, "ectest: INCONCLUSIVE: no case failed, %u could not judge (exit status 5)\n",
+                run == 0 ? 0u : errors);
+    } else {
+        fprintf(f, "ectest: PASSED: every case (%u)\n", run);
+    }
     fflush(f);
-    return rc != 0 || failed != 0 || errors != 0 || run == 0 ? 1 : 0;
+    if (rc != 0 || failed != 0) {
+        return RUN_EXIT_ERROR;
+    }
+    return errors != 0 || run == 0 ? RUN_EXIT_INCONCLUSIVE : RUN_EXIT_OK;
 }

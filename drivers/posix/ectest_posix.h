@@ -27,7 +27,10 @@ int ectest_posix_begin(void);
  * (the caller stops the frames). */
 bool ectest_posix_poll(con_t *con);
 /* After the frames stopped: the JUnit file (--junit), the summary table on
- * f. Returns the exit status: 0 when every case passed, 1 otherwise. */
+ * f. Returns the exit status: RUN_EXIT_OK when every case passed,
+ * RUN_EXIT_ERROR when a case failed (the EC's fault) or the report could
+ * not be written, RUN_EXIT_INCONCLUSIVE when no case failed but one could
+ * not judge (or none ran). */
 int ectest_posix_finish(FILE *f, const char *link_desc);
 
 #endif

@@ -153,8 +153,10 @@ static int h_close(void *ctx)
         fprintf(stderr, "ins: pcap file incomplete\n");
         st = RUN_EXIT_ERROR;
     }
-    /* --ec-test: the report, and exit status 1 unless every case passed */
-    return ectest_posix_finish(stdout, port_link_describe()) != 0 ? RUN_EXIT_ERROR : st;
+    /* --ec-test: the report, and its exit status unless every case passed
+     * (1: the EC failed, 5: inconclusive) */
+    const int ec = ectest_posix_finish(stdout, port_link_describe());
+    return ec != RUN_EXIT_OK ? ec : st;
 }
 
 static void h_stats(void *ctx, con_t *con)

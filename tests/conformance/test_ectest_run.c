@@ -509,6 +509,8 @@ static void expect(const char *list, unsigned other)
 
 
 static int junit_len;
+static const ectest_junit_meta_t s_meta_loop = {"loop", NULL, NULL};
+static const ectest_junit_meta_t s_meta_odd = {"a\"b<&>'\x01\tc", "2026-12-31T23:59:59", "h<o>st"};
 static int count_sink(void *ctx, const char *s, size_t n)
 {
     (void)ctx;
@@ -531,7 +533,7 @@ static void good_ec_passes_everything(void)
     int i = ectest_find("rtr_ack", 7);
     CHECK(strstr(ectest_result((unsigned)i)->figures, "RTR after SOM: n 100") != NULL);
     junit_len = 0;
-    CHECK_EQ(ectest_write_junit(count_sink, NULL, "loop"), 0);
+    CHECK_EQ(ectest_write_junit(count_sink, NULL, &s_meta_loop), 0);
     CHECK(junit_len > 1000);
 }
 
@@ -544,7 +546,7 @@ static void ec_that_acks_everything(void)
     int i = ectest_find("nak_header", 10);
     CHECK(strstr(ectest_result((unsigned)i)->message, "ACK to EOM, want NAK") != NULL);
     junit_len = 0;          /* the report of failures */
-    CHECK_EQ(ectest_write_junit(count_sink, NULL, "loop"), 0);
+    CHECK_EQ(ectest_write_junit(count_sink, NULL, &s_meta_loop), 0);
     CHECK(junit_len > 5000);
     CHECK(strstr(ectest_result((unsigned)i)->evidence, "carrying header type 0x07") != NULL);
 }
@@ -754,14 +756,14 @@ static void stopped_run_and_report(void)
     CHECK_EQ(n, ectest_count());
     CHECK_EQ(errors, ectest_count() - 1u);
     junit_len = 0;
-    CHECK_EQ(ectest_write_junit(count_sink, NULL, "a\"b<&>'\x01\tc"), 0);
+    CHECK_EQ(ectest_write_junit(count_sink, NULL, &s_meta_odd), 0);
     CHECK_EQ(ectest_write_summary(count_sink, NULL), 0);
     CHECK_EQ(ectest_write_list(count_sink, NULL), 0);
     CHECK(junit_len > 2000);
     int (*const writers[])(ectest_sink_t, void *) = {ectest_write_summary, ectest_write_list};
     for (s_sink_fail_at = 0; s_sink_fail_at < 2000; s_sink_fail_at++) {
         s_sink_calls = 0;
-        int rc = ectest_write_junit(failing_sink, NULL, "link");
+        int rc = ectest_write_junit(failing_sink, NULL, &s_meta_loop);
         if (s_sink_calls <= s_sink_fail_at) {
             CHECK_EQ(rc, 0);    /* the sink never failed: every call was made */
             break;

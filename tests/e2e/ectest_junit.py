@@ -5,7 +5,8 @@ xml.etree and check it (used by tests/e2e/ectest_*.sh, not a test itself).
   ectest_junit.py REPORT [--cases N] [--fail NAME,NAME] [--evidence TEXT]...
                          [--held-ok N] [--stalled-ok N]
 
-Checks that REPORT is a JUnit document (one <testsuite> with integer
+Checks that REPORT validates against the Ant JUnit schema
+(tests/junit/ant-junit.xsd, with xmllint), that it is a JUnit document (one <testsuite> with integer
 tests/failures/errors/skipped and a time; one <testcase> per case with
 classname, name and time; <failure>/<error> with a message), that the
 counts in the testsuite agree with its testcases, that exactly the cases
@@ -25,9 +26,14 @@ Prints one line per check ("ok: ..." or "FAIL: ...") and, last, the line
 host held it up (the caller's reason to retry). Exit 0 when every check
 passed, 1 otherwise.
 """
+import os
 import re
+import shutil
+import subprocess
 import sys
 import xml.etree.ElementTree as ET
+
+SCHEMA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "junit", "ant-junit.xsd")
 
 STALL_MARK = "[the host held the INS up"
 STALL_MS_RE = re.compile(r"\[the host held the INS up ([0-9.]+) ms")
@@ -103,6 +109,13 @@ def main(argv):
         print(f"FAIL: {path} is not XML: {e}")
         print("stalled: 0")
         return 1
+    if shutil.which("xmllint"):
+        r = subprocess.run(["xmllint", "--noout", "--schema", SCHEMA, path],
+                           capture_output=True, text=True, check=False)
+        check(r.returncode == 0, "valid against the Ant JUnit schema (xmllint): " +
+              (r.stderr.strip().splitlines() or ["ok"])[-1])
+    else:
+        check(False, "xmllint (libxml2-utils) to validate the report: not found")
     check(root.tag == "testsuite", f"the root element is <testsuite> ({root.tag})")
     attrs = {}
     for k in ("tests", "failures", "errors", "skipped"):
@@ -138,8 +151,9 @@ def main(argv):
                 msgs[name] = msg
                 if STALL_MARK in msg:
                     stalled += 1
-        so = c.find("system-out")
-        check(so is not None, f"testcase {name}: <system-out> with the figures")
+        so = root.find("system-out")
+        check(so is not None and f"[{name}] " in (so.text or ""),
+              f"testcase {name}: its figures in the suite's <system-out>")
     check(attrs["tests"] == len(cases), f"tests={attrs['tests']} = {len(cases)} testcases")
     check(attrs["failures"] == len(failed), f"failures={attrs['failures']} = {len(failed)} "
           "testcases with <failure>")
