@@ -3,10 +3,11 @@
  * QEMU hw/arm/mps2.c, AN385: ZBT SSRAM1 at 0x00000000 (4 MiB, where the
  * image is loaded and the vector table is read at reset: the "flash"), ZBT
  * SSRAM2/3 at 0x20000000 (4 MiB, data). The regions below are the budgets
- * of issue 5, not the memories: the link fails when the image outgrows
- * them.
+ * (flash of issue 5, RAM of issue 11), not the memories: the link fails
+ * when the image outgrows them (tests/board/budgets.sh prints the figures
+ * and checks the stack rule).
  *   FLASH   128 KiB  vectors, code, read-only data, .data's load image
- *   RAM      32 KiB  .data, .bss, heap (newlib), stack
+ *   RAM      24 KiB  .data, .bss, heap (newlib), stack
  *   BITRAM    8 KiB  initial BIT's test area, besides the RAM budget
  *
  * Symbols initial BIT relies on (the same names as GNU ld's default
@@ -17,7 +18,7 @@
 MEMORY
 {
     FLASH  (rx)  : ORIGIN = 0x00000000, LENGTH = 128K
-    RAM    (rwx) : ORIGIN = 0x20000000, LENGTH = 32K
+    RAM    (rwx) : ORIGIN = 0x20000000, LENGTH = 24K
     BITRAM (rw)  : ORIGIN = 0x20008000, LENGTH = 8K
 }
 

@@ -10,7 +10,8 @@ set(_board_tests
     bit_failures     # (c) each BIT failure on the board as on the host
     hardfault        # the HardFault handler reports and exits 5
     console          # UART0 line console: commands, alerts, QUIT
-    ddiv)            # the board's double division gives libgcc's bits
+    ddiv             # the board's double division gives libgcc's bits
+    budgets)         # flash, RAM and the stack rule against their budgets
 foreach(_t ${_board_tests})
   add_test(NAME board.${_t}
            COMMAND ${CMAKE_COMMAND} -E env ${INS_BOARD_ENV}

@@ -2,9 +2,10 @@
 # Footprint and frame timing of the board image (not a test: prints figures
 # for docs/performance.md). cmake --build --preset board --target board_perf
 #  1. flash and RAM use from the ELF's sections, against the budgets (flash
-#     128 KiB; RAM 24 KiB of issue 11, the linker's region is issue 5's
-#     32 KiB), the worst-case stack from the code (stack_usage.py, with
-#     -fstack-usage) and the stack and heap measured in the runs below
+#     128 KiB, RAM 24 KiB: the linker's regions), the worst-case stack from
+#     the code (stack_usage.py, with -fstack-usage): tests/board/budgets.sh,
+#     also the test board.budgets; and the stack and heap measured in the
+#     runs below
 #  2. the executive's frame times over 60 s of a ship under way
 #     (tests/board/motion.params), at -icount shift=6 (15.6 MIPS, the rate
 #     the tests use) and shift=5 (31 MIPS, an optimistic bound), side by side
@@ -19,34 +20,8 @@ tmp=$(mktemp -d)
 qemu_pid=""
 trap '[ -n "$qemu_pid" ] && kill "$qemu_pid" 2>/dev/null; rm -rf "$tmp"' EXIT
 
-echo "== footprint of $INS_ELF"
-"$INS_ARM_SIZE" -A "$INS_ELF" | awk '
-    $1 == ".text" || $1 == ".init_array" || $1 == ".ARM.exidx" { code += $2 }
-    $1 == ".data" { data = $2 }
-    $1 == ".bss" { bss = $2 }
-    $1 == ".heap" { heap = $2 }
-    $1 == ".stack" { stack = $2 }
-    $1 == ".bit_test_area" { bit = $2 }
-    END {
-        flash = code + data; ram = data + bss + heap + stack
-        printf "flash: %6d bytes (code+rodata %d, .data image %d) of 131072 (%.1f%%)\n",
-               flash, code, data, 100 * flash / 131072
-        printf "RAM:   %6d bytes (.data %d, .bss %d, heap %d, stack %d) of 24576 (%.1f%%)\n",
-               ram, data, bss, heap, stack, 100 * ram / 24576
-        printf "BIT test area: %d bytes (besides the RAM budget)\n", bit
-    }'
-echo "stack, from the code (tests/board/stack_usage.py):"
-python3 "$here/stack_usage.py" --su-dir "$INS_BOARD_DIR/CMakeFiles/ins_core.dir" \
-    --su-dir "$INS_BOARD_DIR/CMakeFiles/ins.dir" "$INS_ELF" >"$tmp/stack" 2>&1
-sed 's/^/  /' "$tmp/stack"
-# the stack the linker script reserves must hold the worst case from the code
-worst=$(sed -n 's/^stack_usage: worst case \([0-9]*\) bytes$/\1/p' "$tmp/stack")
-reserved=$("$INS_ARM_SIZE" -A "$INS_ELF" | awk '$1 == ".stack" { print $2 }')
-if [ -z "$worst" ] || [ -z "$reserved" ] || [ "$reserved" -lt "$worst" ]; then
-    echo "FAIL: the stack reserved (${reserved:-?} bytes, linker/mps2_an385.ld) is below the worst case (${worst:-?} bytes)"
-    exit 1
-fi
-echo "  the stack reserved, $reserved bytes, holds the worst case, $worst bytes"
+# 1. the footprint and the stack rule: the board test board.budgets
+. "$here/budgets.sh" || exit 1
 
 args="--duration 60 --gmt 12:00:00 --quiet --params $here/motion.params"
 for shift in 6 5; do
