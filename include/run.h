@@ -34,10 +34,11 @@
 #define RUN_EXIT_USAGE 2
 #define RUN_EXIT_PARAMS 3
 #define RUN_EXIT_BIT 4
-/* --ec-test: no case failed, but at least one could not judge (an ERROR:
+/* (5 is the board's HardFault stop, drivers/board/startup_board.c)
+ * --ec-test: no case failed, but at least one could not judge (an ERROR:
  * the host held the INS up, a precondition never came, the run stopped), or
  * none ran; 1 is an EC failure (docs/ec-acceptance.md, "Exit status") */
-#define RUN_EXIT_INCONCLUSIVE 5
+#define RUN_EXIT_INCONCLUSIVE 7
 
 /* What the run is asked to do (the platform's options). */
 typedef struct {

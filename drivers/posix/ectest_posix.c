@@ -227,7 +227,7 @@ int ectest_posix_finish(FILE *f, const char *link_desc)
         fprintf(f, "ectest: %s\n", rc != 0 ? "ERROR: the report was not written" :
                 "FAILED: the EC failed a case (exit status 1)");
     } else if (errors != 0 || run == 0) {
-        fprintf(f, "ectest: INCONCLUSIVE: no case failed, %u could not judge (exit status 5)\n",
+        fprintf(f, "ectest: INCONCLUSIVE: no case failed, %u could not judge (exit status 7)\n",
                 run == 0 ? 0u : errors);
     } else {
         fprintf(f, "ectest: PASSED: every case (%u)\n", run);

@@ -154,7 +154,7 @@ static int h_close(void *ctx)
         st = RUN_EXIT_ERROR;
     }
     /* --ec-test: the report, and its exit status unless every case passed
-     * (1: the EC failed, 5: inconclusive) */
+     * (1: the EC failed, 7: inconclusive) */
     const int ec = ectest_posix_finish(stdout, port_link_describe());
     return ec != RUN_EXIT_OK ? ec : st;
 }

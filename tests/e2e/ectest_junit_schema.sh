@@ -3,7 +3,7 @@
 # (tests/junit/ant-junit.xsd) with xmllint, and its exit status
 # (docs/ec-acceptance.md, "Exit status"), for each kind of verdict:
 #   - no EC at all on the link: every case an <error> (the run could not
-#     judge), exit 5 (inconclusive);
+#     judge), exit 7 (inconclusive);
 #   - the reference EC: every case passes, exit 0;
 #   - an EC that does not answer the INS's first SOM: `enable` a <failure>,
 #     exit 1.
@@ -51,7 +51,7 @@ no_ec() {
     "$INS_BIN" --link "pty:$BASE/noec.pty" --quiet --ec-test enable,rtr_ack,conduct --ec-wait 1 \
         --junit "$x" </dev/null >"$BASE/noec.out" 2>"$BASE/noec.err"
     local rc=$?
-    [ "$rc" -eq 5 ] && pass "no EC: ins exit 5 (inconclusive)" || fail "no EC: ins exit $rc, want 5"
+    [ "$rc" -eq 7 ] && pass "no EC: ins exit 7 (inconclusive)" || fail "no EC: ins exit $rc, want 7"
     grep -q '^ectest: INCONCLUSIVE' "$BASE/noec.out" && pass "no EC: the verdict line says INCONCLUSIVE" \
         || fail "no EC: no 'ectest: INCONCLUSIVE' line"
     valid "$x" "no EC"

@@ -31,10 +31,10 @@ fi
 # although ecsim had answered it, or ecsim's input timed out on the INS.
 EC_MISS_RE=(-e "while transfer #[0-9]* was open" -e "T_RESP expired after")
 
-# ins_rc_ok WANT WHAT: the INS's exit status is WANT (1 or 5 also allowed
-# when cases were let pass as not judged, HELD: 1 a failure, 5 inconclusive).
+# ins_rc_ok WANT WHAT: the INS's exit status is WANT (1 or 7 also allowed
+# when cases were let pass as not judged, HELD: 1 a failure, 7 inconclusive).
 ins_rc_ok() {
-    if [ "$INS_RC" -eq "$1" ] || { [ "${HELD:-0}" -gt 0 ] && { [ "$INS_RC" -eq 1 ] || [ "$INS_RC" -eq 5 ]; }; }; then
+    if [ "$INS_RC" -eq "$1" ] || { [ "${HELD:-0}" -gt 0 ] && { [ "$INS_RC" -eq 1 ] || [ "$INS_RC" -eq 7 ]; }; }; then
         pass "$2: ins exit $INS_RC"
     else
         fail "$2: ins exit $INS_RC, want $1"
