@@ -48,6 +48,9 @@ ins_tool(ecsim toollib ins_iface ins_posix_base)    # + the monotonic clock
 ins_tool(insmon toollib ins_iface ins_posix_base)   # + a pty pair, the pcapng file
 ins_tool(soak toollib ins_iface)
 ins_tool(ins-demo toollib)                          # runs ins, ecsim, insmon
+if(TARGET ins-demo)   # its report at the end (docs/report.md)
+  target_compile_definitions(ins-demo PRIVATE INS_REPORT_PATH="${CMAKE_SOURCE_DIR}/tools/ins-report")
+endif()
 
 # INS_BUILD_ORACLES
 # tracecheck reads the INS's own schedule table (src/ins_sched.c), whose

@@ -3,8 +3,16 @@
  * through tools/insmon), prints where ecsim's log is, a progress line every
  * few seconds, and ecsim's summary at the end.
  *
+ * The ship is under way from the start: off Cape Henry (Virginia) at sea
+ * state 5, course 080 at 16 kt (a parameter file), and a short script turns
+ * it and changes its speed so that every part of the console moves; the run
+ * is traced, its DX file and link capture kept, and at the end
+ * tools/ins-report makes a page of plots of it (docs/report.md) and the
+ * path is printed. --stopped starts as the INS does by itself (lat 0, lon 0,
+ * stopped, no script, no report).
+ *
  *   ins-demo [--fifo] [--monitor] [--duration S] [--select SEL]
- *            [--no-progress] [-- INS_OPTIONS...]
+ *            [--no-progress] [--stopped] [--no-report] [-- INS_OPTIONS...]
  *
  * The programs are found next to this one in the build tree (build/host/ins,
  * build/host/tools/ecsim, build/host/tools/insmon); INS_BIN overrides the INS.
@@ -39,10 +47,38 @@ static void usage(FILE *f)
         "  --duration S     stop the INS after S seconds (default: until Ctrl-C / QUIT)\n"
         "  --select SEL     what ecsim selects: att, nav, both (default), none, 0xNNNN\n"
         "  --no-progress    no progress line every 5 s\n"
+        "  --stopped        no voyage: the INS's own start (lat 0, lon 0, stopped),\n"
+        "                   no script, no trace, no report\n"
+        "  --no-report      the voyage, but no report at the end\n"
         "  --progress       a progress line every 5 s (the default unless the INS\n"
         "                   has a terminal console)\n"
         "Everything after -- goes to the INS (e.g. -- --sea-state 5).\n");
 }
+
+#ifndef INS_REPORT_PATH
+#define INS_REPORT_PATH "tools/ins-report"
+#endif
+
+/* The voyage: where the ship is at the start (parameter file, operator.md
+ * 4) and what the operator does (script, console.md 8; sim seconds). */
+static const char s_voyage_params[] =
+    "# ins-demo: under way off Cape Henry, Virginia, outbound\n"
+    "SEA_STATE = 5\n"
+    "LATITUDE = 36.93\n"
+    "LONGITUDE = -75.95\n"
+    "SPEED = 16\n"
+    "SHIP_COURSE = 80\n";
+static const char s_voyage_script[] =
+    "@0    DX ON demo.csv\n"
+    "@6    TURN TO STARBOARD AT 3 UNTIL COURSE 135\n"
+    "@30   INCREASE SPEED TO 24 IN 1\n"
+    "@75   SET ROLL_AMP = 20\n"
+    "@75   ENTER\n"
+    "@100  TURN TO PORT AT 2 UNTIL COURSE 45\n"
+    "@160  DECREASE SPEED TO 12 IN 1\n"
+    "@220  TURN TO STARBOARD AT 3 UNTIL COURSE 100\n"
+    "@240  SET ROLL_AMP = 13.4\n"
+    "@240  ENTER\n";
 
 static char s_dir[DIR_MAX];
 static char s_self_dir[DIR_MAX];
@@ -188,6 +224,64 @@ static void scan_log(progress_t *p, const char *path)
     fclose(f);
 }
 
+static bool write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        return false;
+    }
+    bool ok = fputs(text, f) >= 0;
+    return (fclose(f) == 0) && ok;
+}
+
+/* tools/ins-report over what the run left; prints where the page is. */
+static void make_report(const char *dir, const char *script)
+{
+    const char *tool = getenv("INS_REPORT");
+    if (tool == NULL || tool[0] == '\0') {
+        tool = INS_REPORT_PATH;
+    }
+    if (!executable(tool)) {
+        printf("ins-demo: no report: %s is not there\n", tool);
+        return;
+    }
+    char trace[PATH_MAX], dx[PATH_MAX], pcap[PATH_MAX], out[PATH_MAX], log[PATH_MAX];
+    snprintf(trace, sizeof trace, "%s/trace.csv", dir);
+    snprintf(dx, sizeof dx, "%s/demo.csv", dir);
+    snprintf(pcap, sizeof pcap, "%s/link.pcapng", dir);
+    snprintf(out, sizeof out, "%s/report", dir);
+    snprintf(log, sizeof log, "%s/report.log", dir);
+    char *argv[20];
+    int a = 0;
+    argv[a++] = (char *)tool;
+    argv[a++] = "--title";
+    argv[a++] = "ins-demo: under way off Cape Henry";
+    argv[a++] = "--trace";
+    argv[a++] = trace;
+    if (access(dx, R_OK) == 0) {
+        argv[a++] = "--dx";
+        argv[a++] = dx;
+    }
+    if (access(pcap, R_OK) == 0) {
+        argv[a++] = "--pcap";
+        argv[a++] = pcap;
+    }
+    argv[a++] = "--script";
+    argv[a++] = (char *)script;
+    argv[a++] = "-o";
+    argv[a++] = out;
+    argv[a] = NULL;
+    printf("ins-demo: making the report (tools/ins-report) ...\n");
+    fflush(stdout);
+    pid_t p = spawn(argv, log, true);
+    int st = 0;
+    if (p < 0 || waitpid(p, &st, 0) != p || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        printf("ins-demo: no report: ins-report failed (matplotlib missing? see %s)\n", log);
+        return;
+    }
+    printf("ins-demo: report: %s/index.html\n", out);
+}
+
 static int ins_has_console(const char *ins)
 {
     /* an INS with the curses console takes --headless (console issue) */
@@ -198,7 +292,7 @@ static int ins_has_console(const char *ins)
 
 int main(int argc, char **argv)
 {
-    bool fifo = false, monitor = false;
+    bool fifo = false, monitor = false, voyage = true, report = true;
     int progress = -1;
     const char *duration = NULL, *select = "both";
     int ins_extra = argc;
@@ -214,6 +308,10 @@ int main(int argc, char **argv)
             progress = 1;
         } else if (strcmp(argv[i], "--no-progress") == 0) {
             progress = 0;
+        } else if (strcmp(argv[i], "--stopped") == 0) {
+            voyage = false;
+        } else if (strcmp(argv[i], "--no-report") == 0) {
+            report = false;
         } else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
             duration = argv[++i];
         } else if (strcmp(argv[i], "--select") == 0 && i + 1 < argc) {
@@ -276,6 +374,17 @@ int main(int argc, char **argv)
     snprintf(ec_sum, sizeof ec_sum, "%s/ecsim.summary", s_dir);
     snprintf(mon_log, sizeof mon_log, "%s/insmon.log", s_dir);
     snprintf(mon_err, sizeof mon_err, "%s/insmon.err", s_dir);
+    char v_params[PATH_MAX], v_script[PATH_MAX], v_trace[PATH_MAX], v_pcap[PATH_MAX];
+    snprintf(v_params, sizeof v_params, "%s/voyage.params", s_dir);
+    snprintf(v_script, sizeof v_script, "%s/voyage.script", s_dir);
+    snprintf(v_trace, sizeof v_trace, "%s/trace.csv", s_dir);
+    snprintf(v_pcap, sizeof v_pcap, "%s/link.pcapng", s_dir);
+    if (voyage && (!write_file(v_params, s_voyage_params) ||
+                   !write_file(v_script, s_voyage_script))) {
+        fprintf(stderr, "ins-demo: cannot write the voyage into %s: %s\n", s_dir,
+                strerror(errno));
+        return 1;
+    }
 
     printf("ins-demo: the INS with tools/ecsim (the external computer) attached over %s%s.\n"
            "ins-demo: ecsim's log, one line per message: %s   (tail -f it)\n",
@@ -283,7 +392,11 @@ int main(int argc, char **argv)
     if (monitor) {
         printf("ins-demo: insmon's word log: %s\n", mon_log);
     }
-    printf("ins-demo: stop with Ctrl-C%s.\n\n", duration ? " or wait" : "");
+    if (voyage) {
+        printf("ins-demo: under way off Cape Henry, 36.93 N 75.95 W, course 080, 16 kt, sea "
+               "state 5; the script (%s) turns and changes speed\n", v_script);
+    }
+    printf("ins-demo: stop with QUIT or Ctrl-C%s.\n\n", duration ? " or wait" : "");
     fflush(stdout);
 
     /* the INS: foreground, the terminal is its own */
@@ -295,6 +408,13 @@ int main(int argc, char **argv)
     if (duration != NULL) {
         iargv[ia++] = "--duration";
         iargv[ia++] = (char *)duration;
+    }
+    if (voyage) {
+        char *const vargs[] = {"--params", v_params, "--script", v_script, "--dx-dir", s_dir,
+                               "--trace", v_trace, "--trace-every", "16", "--pcap", v_pcap};
+        for (size_t k = 0; k < sizeof vargs / sizeof vargs[0]; k++) {
+            iargv[ia++] = vargs[k];
+        }
     }
     for (int i = ins_extra; i < argc && ia < MAX_ARGS - 1; i++) {
         iargv[ia++] = argv[i];
@@ -383,6 +503,9 @@ int main(int argc, char **argv)
         printf("  full summary and logs in %s\n", s_dir);
     } else {
         printf("  none: ecsim did not write one; see %s\n", ec_log);
+    }
+    if (voyage && report) {
+        make_report(s_dir, v_script);
     }
     if (WIFEXITED(status)) {
         return WEXITSTATUS(status);
