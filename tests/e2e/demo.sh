@@ -3,9 +3,15 @@
 # over a pty), without a terminal, so the INS runs headless:
 #  1. --duration 4: exit status 0, and ecsim's summary shows the link
 #     enabled and both messages flowing with no error;
+#     The ship is under way (the voyage: a parameter file off Cape Henry
+#     and a script): the trace starts at 36.93 N 75.95 W at 16 kt, the
+#     script's first turn began (the course moves), no command was refused;
+#     at the end the report is made (tools/ins-report, when /usr/bin/python3
+#     has matplotlib) and its path printed: index.html with its figures;
 #  2. no --duration, SIGTERM to ins-demo after 3 s (as when its terminal
 #     closes): it stops the INS, prints ecsim's summary and leaves no ecsim
-#     running.
+#     running;
+#  3. --stopped: the INS's own start (latitude 0, stopped), no report.
 set -uo pipefail
 : "${INS_BUILD_DIR:?INS_BUILD_DIR is not set (run through ctest)}"
 DEMO="$INS_BUILD_DIR/tools/ins-demo"
@@ -24,8 +30,8 @@ demo_dir() { sed -n 's/.*full summary and logs in \(.*\)$/\1/p' "$1" | tail -1; 
 # key FILE KEY: a key=value of ecsim's summary
 key() { sed -n "s/^$2=//p" "$1" | tail -1; }
 
-echo "--- ins-demo --duration 4"
-TMPDIR=$work "$DEMO" --duration 4 --no-progress </dev/null >"$work/a.out" 2>&1
+echo "--- ins-demo --duration 9"
+TMPDIR=$work "$DEMO" --duration 9 --no-progress </dev/null >"$work/a.out" 2>&1
 rc=$?
 [ "$rc" -eq 0 ] && pass "exit status 0" || { fail "exit status $rc"; tail -20 "$work/a.out"; }
 d=$(demo_dir "$work/a.out")
@@ -34,11 +40,11 @@ if [ -n "$d" ] && [ -f "$d/ecsim.summary" ]; then
     [ "$(key "$s" enabled)" = "1" ] && pass "ecsim: link enabled" || fail "ecsim: link not enabled"
     a=$(key "$s" att_msgs)
     n=$(key "$s" nav_msgs)
-    # about 3.9 s selected: 63 attitude and 4 navigation messages
-    [ "${a:-0}" -ge 55 ] && pass "ecsim: $a attitude messages (>= 55)" \
-        || fail "ecsim: ${a:-no} attitude messages, want >= 55"
-    [ "${n:-0}" -ge 3 ] && pass "ecsim: $n navigation messages (>= 3)" \
-        || fail "ecsim: ${n:-no} navigation messages, want >= 3"
+    # about 8.9 s selected: 144 attitude and 9 navigation messages
+    [ "${a:-0}" -ge 130 ] && pass "ecsim: $a attitude messages (>= 130)" \
+        || fail "ecsim: ${a:-no} attitude messages, want >= 130"
+    [ "${n:-0}" -ge 8 ] && pass "ecsim: $n navigation messages (>= 8)" \
+        || fail "ecsim: ${n:-no} navigation messages, want >= 8"
     for k in naks_sent naks_received link_errors invalid_msgs range_errors; do
         [ "$(key "$s" $k)" = "0" ] && pass "ecsim: $k = 0" || fail "ecsim: $k = $(key "$s" $k)"
     done
@@ -47,6 +53,35 @@ else
 fi
 grep -q "ins-demo: ecsim's summary" "$work/a.out" && pass "the summary was printed" \
     || fail "ins-demo printed no summary"
+# the voyage: trace columns t, latitude, longitude, speed, course
+tcol() { awk -F, -v c="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i; next }
+                            { v = $k } NR == 2 { print $k; exit }' "$1"; }
+tlast() { awk -F, -v c="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i; next }
+                             { v = $k } END { print v }' "$1"; }
+tr="$d/trace.csv"
+if [ -s "$tr" ]; then
+    [ "$(tcol "$tr" latitude)" = "36.93" ] && [ "$(tcol "$tr" longitude)" = "-75.95" ] \
+        && pass "under way off Cape Henry: $(tcol "$tr" latitude) $(tcol "$tr" longitude)" \
+        || fail "start position $(tcol "$tr" latitude) $(tcol "$tr" longitude), want 36.93 -75.95"
+    [ "$(tcol "$tr" speed)" = "16" ] && pass "speed 16 kt from the start" \
+        || fail "start speed $(tcol "$tr" speed), want 16"
+    c=$(tlast "$tr" course)
+    awk -v c="$c" 'BEGIN { exit !(c > 80.5 && c < 135) }' && pass "the script's turn: course $c at the end" \
+        || fail "course $c at the end: the turn at 6 s did not run"
+else
+    fail "no trace in $d"
+fi
+grep -q ',ALERT,Invalid' "$d/demo.csv" && fail "a command of the voyage was refused: $(grep ',ALERT,Invalid' "$d/demo.csv")" \
+    || pass "no command of the voyage refused (DX $(($(wc -l < "$d/demo.csv") - 1)) records)"
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+    r=$(sed -n 's/^ins-demo: report: //p' "$work/a.out")
+    [ -n "$r" ] && [ -s "$r" ] && [ "$(grep -o '<figure id=' "$r" | wc -l)" -ge 7 ] \
+        && pass "the report: $r, $(grep -o '<figure id=' "$r" | wc -l) figures" \
+        || { fail "no report printed or written ('$r')"; grep "ins-demo: .*report" "$work/a.out"; }
+else
+    grep -q "ins-demo: no report" "$work/a.out" && pass "no matplotlib: 'no report' said" \
+        || fail "no matplotlib and no word about the report"
+fi
 
 echo "--- SIGTERM to ins-demo"
 TMPDIR=$work "$DEMO" --no-progress </dev/null >"$work/b.out" 2>&1 &
@@ -67,6 +102,14 @@ grep -q "ins-demo: ecsim's summary" "$work/b.out" && pass "the summary was print
 d=$(demo_dir "$work/b.out")
 [ -n "$d" ] && [ "$(key "$d/ecsim.summary" enabled)" = "1" ] && pass "ecsim: link was enabled" \
     || fail "ecsim: no enabled link in its summary"
+
+echo "--- ins-demo --stopped"
+TMPDIR=$work "$DEMO" --stopped --duration 2 --no-progress </dev/null >"$work/c.out" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] && pass "--stopped: exit 0" || fail "--stopped: exit $rc"
+d=$(demo_dir "$work/c.out")
+[ -n "$d" ] && [ ! -e "$d/trace.csv" ] && ! grep -q "report" "$work/c.out" \
+    && pass "--stopped: no voyage, no report" || fail "--stopped still made a voyage or report"
 left=$(pgrep -f "$work" | tr '\n' ' ')
 [ -z "$left" ] && pass "no ecsim or INS left running" || fail "still running: $left"
 
