@@ -9,7 +9,9 @@
 #                             board (arm-none-eabi-gcc, newlib, QEMU), the
 #                             judges of the NMEA and link-capture tests
 #                             (gpsd, gpspipe, tshark, socat), the coding
-#                             standard's checkers (cppcheck, clang-tidy)
+#                             standard's checkers (cppcheck, clang-tidy),
+#                             the run report's (matplotlib for
+#                             /usr/bin/python3) and its browser (chromium)
 #   tools/prereq.sh build     the run command's needs: the host build only
 #   tools/prereq.sh --check [all|build]   report, install nothing
 #
@@ -23,7 +25,7 @@ for a in "$@"; do
     --check) check_only=1 ;;
     all | build) scope=$a ;;
     -h | --help)
-        sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
+        sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'
         exit 0
         ;;
     *)
@@ -88,6 +90,11 @@ check() {
     prog gcovr gcovr                            # the coverage report (tools/coverage-report.sh)
     prog cppcheck cppcheck                      # MISRA C:2012 (tools/misra.sh)
     prog clang-tidy clang-tidy                  # tools/tidy.sh
+    # tools/ins-report: Debian's matplotlib is for Debian's python3 (a
+    # python3 earlier in PATH, pyenv or a venv, may not have it)
+    /usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1 ||
+        need python3-matplotlib "matplotlib for /usr/bin/python3 (tools/ins-report)"
+    prog chromium chromium                      # the report in a browser (e2e)
     if command -v clang >/dev/null 2>&1; then
         local fz
         fz=$(clang -print-file-name=libclang_rt.fuzzer-x86_64.a 2>/dev/null)
