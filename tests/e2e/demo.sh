@@ -14,6 +14,7 @@
 #  3. --stopped: the INS's own start (latitude 0, stopped), no report.
 set -uo pipefail
 : "${INS_BUILD_DIR:?INS_BUILD_DIR is not set (run through ctest)}"
+: "${INS_SOURCE_DIR:?INS_SOURCE_DIR is not set (run through ctest)}"
 DEMO="$INS_BUILD_DIR/tools/ins-demo"
 work=$(mktemp -d)
 FAILS=0
@@ -58,6 +59,10 @@ tcol() { awk -F, -v c="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k =
                             { v = $k } NR == 2 { print $k; exit }' "$1"; }
 tlast() { awk -F, -v c="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i; next }
                              { v = $k } END { print v }' "$1"; }
+cmp -s "$d/voyage.params" "$INS_SOURCE_DIR/docs/voyage.params" &&
+    cmp -s "$d/voyage.script" "$INS_SOURCE_DIR/docs/voyage.script" &&
+    pass "the voyage written is docs/voyage.params and docs/voyage.script" ||
+    fail "the demo's voyage differs from docs/voyage.params, docs/voyage.script"
 tr="$d/trace.csv"
 if [ -s "$tr" ]; then
     [ "$(tcol "$tr" latitude)" = "36.93" ] && [ "$(tcol "$tr" longitude)" = "-75.95" ] \

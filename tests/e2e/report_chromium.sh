@@ -32,9 +32,8 @@ browser() {
         --no-first-run --disable-extensions --user-data-dir="$work/profile" "$@"
 }
 
-sed -n 's/^    "\(.*\)\\n"[;]*$/\1/p' "$INS_SOURCE_DIR/tools/ins-demo/ins-demo.c" > "$work/all.txt"
-grep -E '^[A-Z_]+ = ' "$work/all.txt" > "$work/voyage.params"
-grep -E '^@' "$work/all.txt" > "$work/voyage.script"
+# the voyage of tools/ins-demo (demo.sh checks that it writes these files)
+cp "$INS_SOURCE_DIR/docs/voyage.params" "$INS_SOURCE_DIR/docs/voyage.script" "$work/"
 (cd "$work" && "$INS" --headless --quiet --virtual-time --duration 120 --gmt 08:00:00 \
     --params voyage.params --script voyage.script --dx-dir . \
     --trace trace.csv --trace-every 16 > voyage.out 2>&1) || fail "the voyage run failed"

@@ -34,13 +34,11 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# the voyage of tools/ins-demo/ins-demo.c
-sed -n 's/^    "\(.*\)\\n"[;]*$/\1/p' "$INS_SOURCE_DIR/tools/ins-demo/ins-demo.c" > "$work/all.txt"
-grep -E '^[A-Z_]+ = ' "$work/all.txt" > "$work/voyage.params"
-grep -E '^@' "$work/all.txt" > "$work/voyage.script"
+# the voyage of tools/ins-demo (demo.sh checks that it writes these files)
+cp "$INS_SOURCE_DIR/docs/voyage.params" "$INS_SOURCE_DIR/docs/voyage.script" "$work/"
 [ "$(wc -l < "$work/voyage.params")" -ge 5 ] && [ "$(wc -l < "$work/voyage.script")" -ge 6 ] \
     && pass "the demo's voyage: $(wc -l < "$work/voyage.script") script lines" \
-    || fail "no voyage found in ins-demo.c"
+    || fail "no voyage in docs/voyage.params, docs/voyage.script"
 
 echo "--- 1. the voyage, 300 s in virtual time"
 (cd "$work" && nice -n 5 "$INS" --headless --quiet --virtual-time --duration 300 --gmt 08:00:00 \
