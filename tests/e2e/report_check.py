@@ -11,6 +11,12 @@
   report_check.py spike TRACE
       a one-frame spike injected into a long copy of the trace survives the
       decimation (tools/ins-report's minmax_decimate, called directly).
+  report_check.py ant IN OUT
+      IN (the INS's JUnit report) rewritten in the Ant schema's form the
+      report also reads: the properties CASE.clause / CASE.checks /
+      CASE.assumes at suite level, each case's figures in the suite's
+      system-out under a "[case] VERDICT: message" line; the last case made
+      a failure (message + evidence) so that a FAIL row is shown too.
   report_check.py shot PNG
       a screenshot that is not blank (pixel variance, matplotlib's reader).
 Exit status 0 when every check passed; each check prints ok: / FAIL:.
@@ -281,6 +287,46 @@ def check_spike(trace):
     check(77.5 not in tr2["roll"][1::step] or step <= 1, "a stride of the same size misses it")
 
 
+def to_ant(src, dst):
+    root = ET.parse(src).getroot()
+    props = root.find("properties")
+    if props is None:
+        props = ET.SubElement(root, "properties")
+    out = []
+    cases = root.findall("testcase")
+    for i, c in enumerate(cases):
+        name = c.get("name")
+        cp = c.find("properties")
+        if cp is not None:
+            for pr in cp.findall("property"):
+                ET.SubElement(props, "property", name=f"{name}.{pr.get('name')}",
+                              value=pr.get("value"))
+            c.remove(cp)
+        so = c.find("system-out")
+        text = ""
+        if so is not None:
+            text = so.text or ""
+            c.remove(so)
+        lines = text.strip().splitlines() or [""]
+        verdict = "PASS"
+        if i == len(cases) - 1 and c.find("failure") is None:
+            f = ET.SubElement(c, "failure", message="made to fail by the test: " + lines[0],
+                              type="interface.md")
+            f.text = "made to fail by the test: " + lines[0] + "\n" + "\n".join(lines[1:])
+            root.set("failures", str(int(root.get("failures", "0")) + 1))
+        for tag, v in (("failure", "FAIL"), ("error", "ERROR")):
+            e = c.find(tag)
+            if e is not None:
+                verdict = v
+                lines[0] = e.get("message", lines[0])
+        out.append(f"[{name}] {verdict}: {lines[0]}")
+        out += lines[1:]
+    so = ET.SubElement(root, "system-out")
+    so.text = "\n".join(out) + "\n"
+    ET.ElementTree(root).write(dst, encoding="UTF-8", xml_declaration=True)
+    print(f"ok: {dst}: {len(cases)} cases in the Ant form")
+
+
 def check_shot(path):
     import matplotlib
     matplotlib.use("Agg")
@@ -305,6 +351,8 @@ def main(a):
         check_page(a[1], opts)
     elif a[0] == "spike":
         check_spike(a[1])
+    elif a[0] == "ant":
+        to_ant(a[1], a[2])
     elif a[0] == "shot":
         check_shot(a[1])
     print("all checks passed" if not FAILS else f"{len(FAILS)} check(s) failed")

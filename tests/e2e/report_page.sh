@@ -8,6 +8,8 @@
 #     html.parser (every figure, every image a whole PNG, the tables' numbers
 #     equal the inputs: the trace and DX read with csv, the capture against
 #     the INS's own counters, the verdicts against the XML);
+#     the same with the JUnit report rewritten in the Ant schema's form
+#     (suite-level properties and system-out), one case made a failure;
 #  4. a one-frame spike in a day-long copy of the trace survives the
 #     decimation (minmax_decimate called directly).
 # The verdicts of run 2 are not judged here (a loaded host may fail a case):
@@ -75,6 +77,17 @@ cat "$work/rep.out"
 /usr/bin/python3 "$CHECK" page "$work/rep" --trace "$work/trace.csv" --dx "$work/demo.csv" \
     --pcap "$work/r.pcapng" --ins-log "$work/ins.log" --junit "$work/r.xml" --turns "3 / 2" \
     || fail "the page's checks"
+
+echo "--- the JUnit report in the Ant schema's form (suite-level properties and system-out)"
+/usr/bin/python3 "$CHECK" ant "$work/r.xml" "$work/ant.xml" || fail "the Ant form"
+"$REPORT" --junit "$work/ant.xml" --pcap "$work/r.pcapng" --trace "$work/trace.csv" \
+    --dx "$work/demo.csv" -o "$work/rep-ant" > /dev/null 2>&1 || fail "ins-report on the Ant form"
+/usr/bin/python3 "$CHECK" page "$work/rep-ant" --trace "$work/trace.csv" --dx "$work/demo.csv" \
+    --pcap "$work/r.pcapng" --ins-log "$work/ins.log" --junit "$work/ant.xml" \
+    || fail "the page of the Ant form"
+grep -q '<span class="FAIL">FAIL</span>' "$work/rep-ant/index.html" &&
+    grep -q 'made to fail by the test' "$work/rep-ant/index.html" &&
+    pass "the failed case: FAIL with its message" || fail "no FAIL row with its message"
 
 echo "--- bad input: a clear error, exit 1"
 printf 'not,a,trace\n1,2,3\n' > "$work/bad.csv"
