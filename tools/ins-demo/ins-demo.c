@@ -70,13 +70,13 @@ static const char s_voyage_params[] =
     "SHIP_COURSE = 80\n";
 static const char s_voyage_script[] =
     "@0    DX ON demo.csv\n"
-    "@6    TURN TO STARBOARD AT 3 UNTIL COURSE 135\n"
+    "@6    TURN TO STARBOARD AT 2 UNTIL COURSE 135\n"
     "@30   INCREASE SPEED TO 24 IN 1\n"
     "@75   SET ROLL_AMP = 20\n"
     "@75   ENTER\n"
-    "@100  TURN TO PORT AT 2 UNTIL COURSE 45\n"
+    "@100  TURN TO PORT AT 1.5 UNTIL COURSE 45\n"
     "@160  DECREASE SPEED TO 12 IN 1\n"
-    "@220  TURN TO STARBOARD AT 3 UNTIL COURSE 100\n"
+    "@220  TURN TO STARBOARD AT 2 UNTIL COURSE 100\n"
     "@240  SET ROLL_AMP = 13.4\n"
     "@240  ENTER\n";
 
@@ -392,7 +392,18 @@ int main(int argc, char **argv)
     if (monitor) {
         printf("ins-demo: insmon's word log: %s\n", mon_log);
     }
-    if (voyage) {
+    /* the user's own --params or --sea-state (after --) replaces the
+     * voyage's start; the script, trace and capture stay */
+    bool own_start = false;
+    for (int i = ins_extra; i < argc; i++) {
+        if (strcmp(argv[i], "--params") == 0 || strcmp(argv[i], "--sea-state") == 0) {
+            own_start = true;
+        }
+    }
+    if (voyage && own_start) {
+        printf("ins-demo: your start (--params / --sea-state); the script (%s) turns and "
+               "changes speed\n", v_script);
+    } else if (voyage) {
         printf("ins-demo: under way off Cape Henry, 36.93 N 75.95 W, course 080, 16 kt, sea "
                "state 5; the script (%s) turns and changes speed\n", v_script);
     }
@@ -412,7 +423,7 @@ int main(int argc, char **argv)
     if (voyage) {
         char *const vargs[] = {"--params", v_params, "--script", v_script, "--dx-dir", s_dir,
                                "--trace", v_trace, "--trace-every", "16", "--pcap", v_pcap};
-        for (size_t k = 0; k < sizeof vargs / sizeof vargs[0]; k++) {
+        for (size_t k = own_start ? 2u : 0u; k < sizeof vargs / sizeof vargs[0]; k++) {
             iargv[ia++] = vargs[k];
         }
     }
