@@ -60,6 +60,8 @@ def png_ok(data):
     off, idat, ihdr, end = 8, b"", None, False
     while off + 12 <= len(data):
         n, typ = struct.unpack(">I4s", data[off:off + 8])
+        if off + 12 + n > len(data):
+            return f"chunk {typ!r} cut off"
         body = data[off + 8:off + 8 + n]
         crc = struct.unpack(">I", data[off + 8 + n:off + 12 + n])[0]
         if zlib.crc32(typ + body) & 0xffffffff != crc:
@@ -78,7 +80,10 @@ def png_ok(data):
     chans = {0: 1, 2: 3, 3: 1, 4: 2, 6: 4}.get(ctype)
     if chans is None or depth != 8:
         return f"unexpected colour type {ctype} / depth {depth}"
-    raw = zlib.decompress(idat)
+    try:
+        raw = zlib.decompress(idat)
+    except zlib.error as e:
+        return f"IDAT does not inflate: {e}"
     if len(raw) != h * (1 + w * chans):
         return f"IDAT inflates to {len(raw)} bytes, want {h * (1 + w * chans)}"
     if any(raw[i * (1 + w * chans)] > 4 for i in range(h)):
@@ -163,6 +168,12 @@ def check_page(d, opts):
               f"image {name} decodes: {r}")
         disk = open(os.path.join(d, name + ".png"), "rb").read()
         check(disk == data, f"{name}.png in the directory is the embedded image")
+    if p.imgs:
+        # the PNG check itself: a flipped byte or a cut file is refused
+        data = bytearray(base64.b64decode(p.imgs[0][1].split(",", 1)[1]))
+        data[len(data) // 2] ^= 0x10
+        check(not isinstance(png_ok(bytes(data)), tuple), "a PNG with one byte flipped is refused")
+        check(not isinstance(png_ok(bytes(data[:len(data) // 3])), tuple), "a cut PNG is refused")
     outside = [u for u in p.links if re.match(r"[a-z]+://", u)]
     check(not outside, f"nothing fetched from outside the page ({outside[:3]})")
     for f in ("track.kml", "track.gpx"):
