@@ -145,7 +145,7 @@ def check_page(d, opts):
     text = open(os.path.join(d, "index.html"), encoding="utf-8").read()
     p = Page()
     p.feed(text)
-    want = ["fig-track", "fig-nav", "fig-motion", "fig-motion_zoom"]
+    want = ["fig-track", "fig-nav", "fig-motion", "fig-motion_zoom"] if opts.get("trace") else []
     if opts.get("pcap"):
         want += ["fig-resp", "fig-periods", "fig-events"]
     cases = []
@@ -176,13 +176,21 @@ def check_page(d, opts):
         check(not isinstance(png_ok(bytes(data[:len(data) // 3])), tuple), "a cut PNG is refused")
     outside = [u for u in p.links if re.match(r"[a-z]+://", u)]
     check(not outside, f"nothing fetched from outside the page ({outside[:3]})")
-    for f in ("track.kml", "track.gpx"):
+    for f in ("track.kml", "track.gpx") if opts.get("trace") else ():
         try:
             ET.parse(os.path.join(d, f))
             check(True, f"{f} is well-formed XML")
         except (OSError, ET.ParseError) as e:
             check(False, f"{f}: {e}")
 
+    if opts.get("trace"):
+        check_trace_tables(p, opts)
+    if opts.get("dx"):
+        check_dx_tables(p, opts)
+    check_link_tables(p, opts, root if cases else None, cases)
+
+
+def check_trace_tables(p, opts):
     # the trace's figures, from the CSV read here
     with open(opts["trace"], newline="") as f:
         rows = list(csv.DictReader(f))
@@ -204,7 +212,9 @@ def check_page(d, opts):
         check(s.get("turns / speed changes") == opts["turns"],
               f"turns / speed changes {s.get('turns / speed changes')} = {opts['turns']} (the script's)")
 
-    # the DX file
+
+
+def check_dx_tables(p, opts):
     with open(opts["dx"], newline="") as f:
         dxr = list(csv.reader(f))[1:]
     s = kv(p, "summary-dx")
@@ -213,6 +223,9 @@ def check_page(d, opts):
     check(s.get("ALERT records", "0") == str(al), f"ALERT records {s.get('ALERT records')} = {al}")
     check(len(p.tables.get("dx-table", [])) - 1 == len(dxr), "the DX table has every record")
 
+
+
+def check_link_tables(p, opts, root, cases):
     # the capture: the INS's own counters (its log) against the page
     if opts.get("pcap"):
         log = open(opts["ins_log"]).read()
@@ -222,7 +235,7 @@ def check_page(d, opts):
               f"packets {s.get('packets')} = the INS's {m and m.group(1)}")
         for key, ctr in (("NAKs from the EC", "NAK RX"), ("NAKs from the INS", "NAK TX"),
                          ("retransmissions", "RETRANSMISSIONS"),
-                         ("link errors (bad frames)", "LINK ERRORS")):
+                         ("bad frames from the EC", "LINK ERRORS")):
             m = re.search(ctr + r" (\d+)", log)
             check(m is not None and s.get(key) == m.group(1),
                   f"{key} {s.get(key)} = the INS's {ctr} {m and m.group(1)}")
