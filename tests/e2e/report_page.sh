@@ -94,6 +94,14 @@ printf 'not,a,trace\n1,2,3\n' > "$work/bad.csv"
 out=$("$REPORT" --trace "$work/bad.csv" -o "$work/bad" 2>&1); rc=$?
 [ "$rc" -eq 1 ] && echo "$out" | grep -q "bad.csv: line 1" && pass "a bad trace: exit 1, '$out'" \
     || fail "a bad trace: exit $rc, '$out'"
+# a trace torn inside the last number of a row (a stop): that row is left out
+n=$(head -101 "$work/trace.csv" | wc -c)
+head -c $((n - 4)) "$work/trace.csv" > "$work/torn.csv"
+out=$("$REPORT" --trace "$work/torn.csv" -o "$work/torn-t" 2>&1); rc=$?
+[ "$rc" -eq 0 ] && echo "$out" | grep -q "last row skipped" &&
+    grep -q '<td>trace rows</td><td>99</td>' "$work/torn-t/index.html" &&
+    pass "a torn trace: 99 whole rows ('$(echo "$out" | head -1)')" ||
+    fail "a torn trace: exit $rc, '$out'"
 head -c 1002 "$work/r.pcapng" > "$work/torn.pcapng"     # as a full disk leaves it
 out=$("$REPORT" --pcap "$work/torn.pcapng" -o "$work/torn" 2>&1); rc=$?
 [ "$rc" -eq 0 ] && echo "$out" | grep -q "torn last block" \
