@@ -152,7 +152,7 @@ def check_page(d, opts):
     if opts.get("junit"):
         root = ET.parse(opts["junit"]).getroot()
         cases = root.findall(".//testcase")
-        if opts.get("pcap"):
+        if opts.get("pcap") or opts.get("trace"):
             want += [f"fig-case_{c.get('name')}" for c in cases]
     for f in want:
         check(f in p.figures, f"figure {f} is on the page")

@@ -89,6 +89,12 @@ grep -q '<span class="FAIL">FAIL</span>' "$work/rep-ant/index.html" &&
     grep -q 'made to fail by the test' "$work/rep-ant/index.html" &&
     pass "the failed case: FAIL with its message" || fail "no FAIL row with its message"
 
+echo "--- verdicts with a trace and no capture: their windows in the trace"
+"$REPORT" --junit "$work/r.xml" --trace "$work/trace.csv" --dx "$work/demo.csv" \
+    -o "$work/rep-trace" > /dev/null 2>&1 || fail "ins-report: junit + trace"
+/usr/bin/python3 "$CHECK" page "$work/rep-trace" --trace "$work/trace.csv" --dx "$work/demo.csv" \
+    --junit "$work/r.xml" || fail "the page of junit + trace"
+
 echo "--- bad input: a clear error, exit 1"
 printf 'not,a,trace\n1,2,3\n' > "$work/bad.csv"
 out=$("$REPORT" --trace "$work/bad.csv" -o "$work/bad" 2>&1); rc=$?
