@@ -56,6 +56,9 @@ void con_screen_size(con_screen_t *s, int rows, int cols);
 /* Status display area (12 lines) from a snapshot. */
 void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s);
 /* SHOW ALL: every parameter and its value, in the status area. */
+/* The navigation state's row (nav.h): mode and one-sigma accuracies, at
+ * most 80 characters. */
+void con_fmt_nav(char *out, size_t cap, const param_set_t *db);
 void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s);
 /* SHOW LINK: every link counter (linkstat.h), in the status area. */
 void con_fmt_show_link(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s);

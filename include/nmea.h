@@ -27,6 +27,7 @@ typedef struct {
     uint32_t gmt_ms;            /* GMT of the frame, ms of day */
     int32_t day;                /* the UTC date of that GMT, days since 1970-01-01 */
     uint8_t rate;               /* NMEA_RATE_* */
+    uint8_t nav_mode;           /* nav_mode_t (nav.h): the mode table's row */
     double lat_deg, lon_deg;    /* + north, + east */
     double speed_kt;            /* the ship's speed: over ground and through water
                                  * (the motion model has no current) */
@@ -36,11 +37,28 @@ typedef struct {
     double roll_deg;            /* + starboard down */
     double pitch_deg;           /* + bow up */
     double heave_ft;            /* + up */
+    double roll_sigma_deg, pitch_sigma_deg, hdg_sigma_deg;  /* one sigma (nav.h) */
 } nmea_sample_t;
+
+/* The one table from the INS's navigation mode to every validity field
+ * (docs/nmea-pcap.md 3): RMC status, the FAA mode of RMC and VTG, GGA's
+ * quality, PASHR's GNSS and INS flags, ROT's status. */
+typedef struct {
+    char rmc_status;            /* 'A' valid only with mode A or D (NMEA 4.x) */
+    char faa_mode;              /* RMC field 12, VTG field 9 */
+    char gga_quality;           /* '0' invalid, '1' GPS, '6' estimated */
+    char pashr_gnss;            /* '0' no GNSS position, '1' non-RTK fix */
+    char pashr_ins;             /* '0' not aligned, '1' aligned */
+    char rot_status;            /* 'A' valid, 'V' not */
+} nmea_mode_row_t;
+
+/* The row of a nav_mode_t; a value that is no mode gets ALIGNING's (an
+ * INS that does not know its mode claims nothing). */
+const nmea_mode_row_t *nmea_mode_row(uint8_t nav_mode);
 
 typedef enum {
     NMEA_PASHR = 0,     /* attitude: time, heading, roll, pitch, heave */
-    NMEA_GGA,           /* fix: time, position, quality 6 (estimated) */
+    NMEA_GGA,           /* fix: time, position, quality (the mode table) */
     NMEA_RMC,           /* time, position, speed and course over ground, date */
     NMEA_VTG,           /* course and speed over ground */
     NMEA_ZDA,           /* time and date */

@@ -39,6 +39,15 @@ typedef enum {
     PARAM_LONGITUDE,
     PARAM_SPEED,
     PARAM_SEA_STATE,
+    /* the INS's navigation state (nav.h, docs/nmea-pcap.md 3): SET and the
+     * file, after Table 1's (not one of the spec's parameters) */
+    PARAM_NAV_MODE,
+    PARAM_NAV_POS_SIGMA,
+    PARAM_NAV_VEL_SIGMA,
+    PARAM_NAV_HDG_SIGMA,
+    PARAM_NAV_ROLL_SIGMA,
+    PARAM_NAV_PITCH_SIGMA,
+    PARAM_NAV_HEAVE_SIGMA,
     PARAM_COUNT
 } param_id_t;
 
@@ -47,6 +56,12 @@ typedef enum {
 #define PARAM_F_SET  0x1u   /* Table 1: SET-able by the operator */
 #define PARAM_F_FILE 0x2u   /* may appear in the parameter file */
 #define PARAM_F_INT  0x4u   /* whole numbers only */
+#define PARAM_F_ENUM 0x8u   /* also a word (param_enum_parse): NAV_MODE */
+
+/* NAV_MODE's values (nav.h names them nav_mode_t) */
+#define PARAM_NAV_ALIGNING 0
+#define PARAM_NAV_AIDED    1
+#define PARAM_NAV_UNAIDED  2
 
 typedef struct {
     const char *name;     /* upper case, as typed */
@@ -114,5 +129,12 @@ typedef struct {
 int param_parse_file(const char *text, size_t len, int default_sea_state,
                      param_set_t *out, param_file_error_t *err);
 const char *param_strerror(int code);
+
+/* Enumerated parameters (PARAM_F_ENUM): the word for a value ("AIDED"),
+ * or NULL when id is not enumerated or v names no word; and the value of
+ * an upper-case word. Returns 0, PARAM_E_NAME (not enumerated) or
+ * PARAM_E_NUMBER (no such word). */
+const char *param_enum_name(param_id_t id, double v);
+int param_enum_parse(param_id_t id, const char *word, double *v);
 
 #endif

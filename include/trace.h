@@ -10,6 +10,7 @@ typedef struct {
     uint64_t frame;
     double t_s;
     uint32_t gmt_ms;
+    uint8_t nav_mode;   /* nav_mode_t (nav.h): in gmt_ms's padding, no RAM */
     double roll_deg, pitch_deg, yaw_deg, heading_deg, course_deg;
     double roll_rate_dps, pitch_rate_dps, heading_rate_dps;
     double speed_kt, surge_ft, sway_ft, heave_ft;
@@ -17,7 +18,8 @@ typedef struct {
     double lat_deg, lon_deg;
 } trace_sample_t;
 
-/* The CSV header line, with a newline. */
+/* The CSV header line, with a newline. The last column, nav_mode, is the
+ * navigation mode's word (ALIGNING, AIDED, UNAIDED) in both forms. */
 const char *trace_header(void);
 /* Format one row (with newline) into buf; numbers with 12 significant
  * digits; when exact is set, t and every value as its IEEE-754 bits in 16

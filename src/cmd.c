@@ -299,12 +299,17 @@ static bool cmd_set(const char *s, why_t *w)
     }
     double v;
     int nr = whole_number(rhs, &v);
+    if (nr != 0 && (pi->flags & PARAM_F_ENUM) != 0u &&
+        param_enum_parse((param_id_t)id, rhs, &v) == 0) {
+        nr = 0;     /* SET NAV_MODE = UNAIDED: the word, or its number */
+    }
     if (nr == -ERANGE) {
         beyond_text(w, rhs, pi->min, pi->max, false, pi->unit);
         return reject(w, ALERT_INVALID_SET);
     }
     if (nr != 0) {
-        why_text(w, "value not a number");
+        why_text(w, (pi->flags & PARAM_F_ENUM) != 0u ? "expected ALIGNING, AIDED or UNAIDED"
+                                                      : "value not a number");
         return reject(w, ALERT_INVALID_SET);
     }
     if (param_stage(&s_pstage, (param_id_t)id, v) != 0) {
@@ -542,6 +547,13 @@ static double current_value(param_id_t id)
     return s_app->value(id);
 }
 
+/* SHOW's text: the unit, or an enumerated value's word ("AIDED") */
+static const char *show_unit(param_id_t id, double value)
+{
+    const char *word = param_enum_name(id, value);
+    return word != NULL ? word : param_info(id)->unit;
+}
+
 /* SHOW LINK: every link counter (linkstat.h), as replies (the line
  * consoles print them) and as the console's link page. Each counter is
  * read masked, one at a time: no copy of the counter sets on the frame's
@@ -569,7 +581,8 @@ static bool cmd_show(const char *s, why_t *w)
         (void)evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
         for (int i = 0; i < (int)PARAM_COUNT; i++) {
             const param_info_t *pi = param_info((param_id_t)i);
-            post_reply(CMD_REPLY_ALL, pi->name, pi->unit, true, current_value((param_id_t)i));
+            const double v = current_value((param_id_t)i);
+            post_reply(CMD_REPLY_ALL, pi->name, show_unit((param_id_t)i, v), true, v);
         }
         return true;
     }
@@ -587,13 +600,14 @@ static bool cmd_show(const char *s, why_t *w)
     char text[EVT_TEXT_LEN];
     sb_t b;
     sb_init(&b, text, sizeof text);
-    sb_str(&b, pi->unit);
+    const double now = current_value((param_id_t)id);
+    sb_str(&b, show_unit((param_id_t)id, now));
     if ((s_pstage.mask & ((uint64_t)1 << (unsigned)id)) != 0u) {
         sb_str(&b, pi->unit[0] != '\0' ? " (staged " : "(staged ");
         sb_num(&b, s_pstage.v[id]);
         sb_ch(&b, ')');
     }
-    post_reply(CMD_REPLY_SHOW, pi->name, text, true, current_value((param_id_t)id));
+    post_reply(CMD_REPLY_SHOW, pi->name, text, true, now);
     return true;
 }
 

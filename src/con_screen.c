@@ -10,6 +10,7 @@
 #include "linkstat.h"
 #include "motion.h"
 #include "msg.h"
+#include "nav.h"
 #include "proto.h"
 #include "simtime.h"
 #include "txt.h"
@@ -95,6 +96,20 @@ double con_param_value(const ins_snapshot_t *s, param_id_t id)
     }
 }
 
+/* ---- the navigation state (nav.h): its own row ---- */
+
+void con_fmt_nav(char *out, size_t cap, const param_set_t *db)
+{
+    nav_state_t n;
+    char line[160];
+    (void)nav_state(db, &n);
+    /* at most 80 characters at the ranges' ends (param.c) */
+    (void)snprintf(line, sizeof line, "NAV %-8s SIGMA POS %.4g m VEL %.3g m/s HDG %.4g R %.4g P %.4g deg HV %.3g m",
+                   nav_mode_name(n.mode), n.pos_m, n.vel_mps, n.hdg_deg, n.roll_deg,
+                   n.pitch_deg, n.heave_m);
+    (void)txt_copy(out, cap, line);
+}
+
 /* ---- status display area ---- */
 
 void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot_t *s)
@@ -156,9 +171,12 @@ void con_fmt_status(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapshot
     (void)snprintf(r[10], sizeof r[10], "STATUS 0x%04X  BIT_WORD 0x%04X  FAULTS %s  STAGED %s",
                    (unsigned)s->status, (unsigned)s->bit_word, faults, staged);
     if (s->staged_params != 0u || s->staged_faults != 0u) {
-        (void)snprintf(r[11], sizeof r[11], "staged changes wait for ENTER (CANCEL discards them)");
+        nav_state_t n;
+        (void)nav_state(&s->db, &n);
+        (void)snprintf(r[11], sizeof r[11], "staged changes wait for ENTER (CANCEL discards them)   NAV %s",
+                       nav_mode_name(n.mode));
     } else {
-        r[11][0] = '\0';
+        con_fmt_nav(r[11], sizeof r[11], &s->db);
     }
     for (int i = 0; i < CON_STATUS_ROWS; i++) {
         fill_row(rows[i], r[i]);
@@ -183,14 +201,15 @@ void con_fmt_show_all(char rows[CON_STATUS_ROWS][CON_COLS + 1], const ins_snapsh
     (void)snprintf(r[0], sizeof r[0], "ALL PARAMETERS (periodic display suspended: RESUME restores it)");
     /* 28 parameters in three columns of 26 characters, rows 1..10: the
      * longest name has 11 characters, the longest unit ("RAD/S") 5, and a
-     * blank stays between the columns */
-    for (int i = 0; i < (int)PARAM_COUNT; i++) {
+     * blank stays between the columns; the navigation state's on row 11 */
+    for (int i = 0; i < (int)PARAM_NAV_MODE; i++) {
         const param_info_t *pi = param_info((param_id_t)i);
         char cell[40];
         (void)snprintf(cell, sizeof cell, "%-11s%8.4g %-5s", pi->name,
                        con_param_value(s, (param_id_t)i), pi->unit);
         put_cell(r, 1 + i % 10, (i / 10) * 26, cell);
     }
+    con_fmt_nav(r[11], sizeof r[11], &s->db);
     for (int i = 0; i < CON_STATUS_ROWS; i++) {
         fill_row(rows[i], r[i]);
     }

@@ -11,6 +11,7 @@
 #include "evt.h"
 #include "ins_config.h"
 #include "ins_tasks.h"
+#include "nav.h"
 #include "nmea_feed.h"
 #include "pio.h"
 #include "port_clock.h"
@@ -489,6 +490,9 @@ void ins_task_trace(uint64_t frame)
             .vi_n_ft = m->vi_n_ft, .vi_e_ft = m->vi_e_ft,
             .lat_deg = motion_lat_deg(&g.motion), .lon_deg = motion_lon_deg(&g.motion),
         };
+        nav_state_t nav;
+        (void)nav_state(&g.db, &nav);   /* an impossible mode reads as ALIGNING */
+        t.nav_mode = (uint8_t)nav.mode;
         while (g.cfg.block_when_full && !ring_has_room(&s_trace)) {
             port_yield();   /* virtual time: wait for the writer, lose nothing */
         }
@@ -518,6 +522,13 @@ void ins_task_nmea(uint64_t frame)
     s.roll_deg = m->roll_deg;
     s.pitch_deg = m->pitch_deg;
     s.heave_ft = m->heave_ft;
+    /* the navigation state in force (nav.h): the validity of every sentence */
+    nav_state_t nav;
+    (void)nav_state(&g.db, &nav);   /* an impossible mode reads as ALIGNING */
+    s.nav_mode = (uint8_t)nav.mode;
+    s.roll_sigma_deg = nav.roll_deg;
+    s.pitch_sigma_deg = nav.pitch_deg;
+    s.hdg_sigma_deg = nav.hdg_deg;
     nmea_feed_push(&s, g.gmt0_ms, g.cfg.block_when_full);
 }
 

@@ -9,6 +9,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "nav.h"
+
 #define FT_TO_M 0.3048
 #define KT_TO_KMH 1.852
 
@@ -123,6 +125,42 @@ static void put_time(out_t *o, uint32_t ms)
     put_u(o, ms / 1000u % 60u, 2);
     put_c(o, '.');
     put_u(o, ms % 1000u, 3);
+}
+
+/* v with its sign always written ("+0.00" for a rounded zero: NovAtel's
+ * PASHR form), "" if not finite */
+static void put_signed(out_t *o, double v, int decimals)
+{
+    if (!isfinite(v) || fabs(v) > 1e12) {
+        return;
+    }
+    uint64_t u = counts(v, decimals);
+    put_c(o, (v < 0.0 && u != 0u) ? '-' : '+');
+    put_u(o, u / k_pow10[decimals], 1);
+    put_c(o, '.');
+    put_u(o, u % k_pow10[decimals], decimals);
+}
+
+/* a PASHR accuracy: 0.000 to 9.999 deg (the field's width: a larger
+ * sigma is written as 9.999, "at least") */
+static void put_sigma(out_t *o, double v)
+{
+    if (isfinite(v)) {
+        put_fixed(o, v < 0.0 ? 0.0 : (v > 9.999 ? 9.999 : v), 3, 1);
+    }
+}
+
+/* ---- the mode table (docs/nmea-pcap.md 3) ---- */
+
+static const nmea_mode_row_t k_mode_rows[NAV_MODE_COUNT] = {
+    [NAV_ALIGNING] = {'V', 'N', '0', '0', '0', 'V'},
+    [NAV_AIDED] = {'A', 'A', '1', '1', '1', 'A'},
+    [NAV_UNAIDED] = {'V', 'E', '6', '0', '1', 'A'},
+};
+
+const nmea_mode_row_t *nmea_mode_row(uint8_t nav_mode)
+{
+    return &k_mode_rows[nav_mode < (uint8_t)NAV_MODE_COUNT ? nav_mode : (uint8_t)NAV_ALIGNING];
 }
 
 /* ---- public helpers ---- */
@@ -253,23 +291,28 @@ int nmea_plan(const nmea_sample_t *s, nmea_id_t out[NMEA_COUNT])
 static void put_position(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 {
     int y, mo, d;
+    const nmea_mode_row_t *row = nmea_mode_row(s->nav_mode);
     switch (id) {
     case NMEA_GGA:
-        /* quality 6: estimated (dead reckoning); no satellites, no HDOP,
-         * no altitude (an INS at sea has none to offer) */
+        /* the quality from the mode table; no satellites, no HDOP, no
+         * altitude (an INS at sea has none to offer) */
         put_s(o, "INGGA,");
         put_time(o, s->gmt_ms);
         put_c(o, ',');
         put_latlon(o, s->lat_deg, 2, 'N', 'S');
         put_c(o, ',');
         put_latlon(o, s->lon_deg, 3, 'E', 'W');
-        put_s(o, ",6,00,,,M,,M,,");
+        put_c(o, ',');
+        put_c(o, row->gga_quality);
+        put_s(o, ",00,,,M,,M,,");
         break;
     case NMEA_RMC:
         nmea_civil_date(s->day, &y, &mo, &d);
         put_s(o, "INRMC,");
         put_time(o, s->gmt_ms);
-        put_s(o, ",A,");
+        put_c(o, ',');
+        put_c(o, row->rmc_status);
+        put_c(o, ',');
         put_latlon(o, s->lat_deg, 2, 'N', 'S');
         put_c(o, ',');
         put_latlon(o, s->lon_deg, 3, 'E', 'W');
@@ -282,7 +325,8 @@ static void put_position(out_t *o, nmea_id_t id, const nmea_sample_t *s)
         put_u(o, (uint64_t)mo, 2);
         const int yy = y % 100;
         put_u(o, (uint64_t)yy, 2);
-        put_s(o, ",,,E");      /* no magnetic variation; mode E: estimated */
+        put_s(o, ",,,");       /* no magnetic variation */
+        put_c(o, row->faa_mode);
         break;
     default:
         break;
@@ -301,7 +345,8 @@ static void put_course_time(out_t *o, nmea_id_t id, const nmea_sample_t *s)
         put_fixed(o, s->speed_kt, 2, 1);
         put_s(o, ",N,");
         put_fixed(o, s->speed_kt * KT_TO_KMH, 2, 1);
-        put_s(o, ",K,E");
+        put_s(o, ",K,");
+        put_c(o, nmea_mode_row(s->nav_mode)->faa_mode);
         break;
     case NMEA_ZDA:
         nmea_civil_date(s->day, &y, &mo, &d);
@@ -332,22 +377,33 @@ static void put_course_time(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 /* PASHR, HDT, ROT, PTNTHTM: heading, rate of turn, attitude. */
 static void put_attitude(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 {
+    const nmea_mode_row_t *row = nmea_mode_row(s->nav_mode);
     switch (id) {
     case NMEA_PASHR:
-        /* the OxTS / Applanix form: time, true heading, T, roll, pitch,
-         * heave (m), the three accuracies (null: not estimated), aiding 0
-         * (none: pure inertial), IMU status 0 (satisfactory) */
+        /* NovAtel's form (docs/nmea-pcap.md 3): time, true heading, T,
+         * roll, pitch, heave (m) each with its sign, the roll, pitch and
+         * heading accuracies (deg, one sigma), the GNSS quality flag and
+         * the INS status flag from the mode table */
         put_s(o, "PASHR,");
         put_time(o, s->gmt_ms);
         put_c(o, ',');
         put_angle(o, s->heading_deg);
         put_s(o, ",T,");
-        put_fixed(o, s->roll_deg, 2, 1);
+        put_signed(o, s->roll_deg, 2);
         put_c(o, ',');
-        put_fixed(o, s->pitch_deg, 2, 1);
+        put_signed(o, s->pitch_deg, 2);
         put_c(o, ',');
-        put_fixed(o, s->heave_ft * FT_TO_M, 2, 1);
-        put_s(o, ",,,,0,0");
+        put_signed(o, s->heave_ft * FT_TO_M, 2);
+        put_c(o, ',');
+        put_sigma(o, s->roll_sigma_deg);
+        put_c(o, ',');
+        put_sigma(o, s->pitch_sigma_deg);
+        put_c(o, ',');
+        put_sigma(o, s->hdg_sigma_deg);
+        put_c(o, ',');
+        put_c(o, row->pashr_gnss);
+        put_c(o, ',');
+        put_c(o, row->pashr_ins);
         break;
     case NMEA_HDT:
         put_s(o, "INHDT,");
@@ -357,7 +413,8 @@ static void put_attitude(out_t *o, nmea_id_t id, const nmea_sample_t *s)
     case NMEA_ROT:
         put_s(o, "INROT,");
         put_fixed(o, s->heading_rate_dps * 60.0, 2, 1);
-        put_s(o, ",A");
+        put_c(o, ',');
+        put_c(o, row->rot_status);
         break;
     case NMEA_PTNTHTM:
         /* True North Technologies' HTM: true heading, status N (normal),

@@ -39,6 +39,38 @@ static const param_info_t k_info[PARAM_COUNT] = {
     [PARAM_LONGITUDE]   = {"LONGITUDE", "DEG", -180.0, 180.0, F},
     [PARAM_SPEED]       = {"SPEED", "KT", 0.0, 40.0, F},
     [PARAM_SEA_STATE]   = {"SEA_STATE", "", 1.0, 7.0, F | PARAM_F_INT},
+    /* the navigation state (nav.h): one-sigma accuracies; the angles to
+     * 9.999 deg, the most PASHR's fields hold (docs/nmea-pcap.md 3) */
+    [PARAM_NAV_MODE]        = {"NAV_MODE", "", 0.0, 2.0, S | F | PARAM_F_INT | PARAM_F_ENUM},
+    [PARAM_NAV_POS_SIGMA]   = {"NAV_POS_SIGMA", "M", 0.0, 10000.0, S | F},
+    [PARAM_NAV_VEL_SIGMA]   = {"NAV_VEL_SIGMA", "M/S", 0.0, 100.0, S | F},
+    [PARAM_NAV_HDG_SIGMA]   = {"NAV_HDG_SIGMA", "DEG", 0.0, 9.999, S | F},
+    [PARAM_NAV_ROLL_SIGMA]  = {"NAV_ROLL_SIGMA", "DEG", 0.0, 9.999, S | F},
+    [PARAM_NAV_PITCH_SIGMA] = {"NAV_PITCH_SIGMA", "DEG", 0.0, 9.999, S | F},
+    [PARAM_NAV_HEAVE_SIGMA] = {"NAV_HEAVE_SIGMA", "M", 0.0, 10.0, S | F},
+};
+
+/* NAV_MODE's words, by value */
+static const char *const k_nav_words[] = {
+    [PARAM_NAV_ALIGNING] = "ALIGNING",
+    [PARAM_NAV_AIDED] = "AIDED",
+    [PARAM_NAV_UNAIDED] = "UNAIDED",
+};
+
+/* The default navigation state: a healthy INS, navigating, aided by GPS,
+ * with accuracies representative of a marine ring-laser-gyro INS of the
+ * AN/WSN-5 class (docs/nmea-pcap.md 3 says where they come from). */
+static const struct {
+    param_id_t id;
+    double v;
+} k_nav_defaults[] = {
+    {PARAM_NAV_MODE, (double)PARAM_NAV_AIDED},
+    {PARAM_NAV_POS_SIGMA, 10.0},
+    {PARAM_NAV_VEL_SIGMA, 0.05},
+    {PARAM_NAV_HDG_SIGMA, 0.05},
+    {PARAM_NAV_ROLL_SIGMA, 0.02},
+    {PARAM_NAV_PITCH_SIGMA, 0.02},
+    {PARAM_NAV_HEAVE_SIGMA, 0.05},
 };
 
 #undef S
@@ -127,6 +159,9 @@ int param_defaults(param_set_t *out, int sea_state)
     load_sine(out, PARAM_YAW_AMP, k_yaw, c);
     /* motion.md 8: list, trim, lever arm, course, position, speed all zero */
     out->v[PARAM_SEA_STATE] = (double)sea_state;
+    for (size_t i = 0; i < sizeof k_nav_defaults / sizeof k_nav_defaults[0]; i++) {
+        out->v[k_nav_defaults[i].id] = k_nav_defaults[i].v;
+    }
     return 0;
 }
 
@@ -192,6 +227,31 @@ const char *param_strerror(int code)
     }
 }
 
+const char *param_enum_name(param_id_t id, double v)
+{
+    const char *name = NULL;
+    const size_t n = sizeof k_nav_words / sizeof k_nav_words[0];
+    /* written so that NaN names nothing */
+    if (id == PARAM_NAV_MODE && v >= 0.0 && v < (double)n && v == (double)(long)v) {
+        name = k_nav_words[(size_t)v];
+    }
+    return name;
+}
+
+int param_enum_parse(param_id_t id, const char *word, double *v)
+{
+    if (id != PARAM_NAV_MODE) {
+        return PARAM_E_NAME;
+    }
+    for (size_t i = 0; i < sizeof k_nav_words / sizeof k_nav_words[0]; i++) {
+        if (strcmp(k_nav_words[i], word) == 0) {
+            *v = (double)i;
+            return 0;
+        }
+    }
+    return PARAM_E_NUMBER;
+}
+
 /* One line, normalized. Returns 0 with *id and *value, 1 for a blank line,
  * or a PARAM_E_ code with err->name filled. */
 static int parse_line(const char *line, size_t n, int *id, double *value,
@@ -226,6 +286,10 @@ static int parse_line(const char *line, size_t n, int *id, double *value,
     }
     const char *num = eq + 1;
     int nr = txt_parse_number(num, strlen(num), value);
+    if (nr != 0 && (k_info[pid].flags & PARAM_F_ENUM) != 0u &&
+        param_enum_parse((param_id_t)pid, num, value) == 0) {
+        nr = 0;     /* NAV_MODE = UNAIDED */
+    }
     if (nr == -ERANGE) {
         /* a number, but beyond what a double holds: out of every range */
         err->value = 0.0;

@@ -8,13 +8,14 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "nav.h"
 #include "simtime.h"
 
 const char *trace_header(void)
 {
     return "frame,t,gmt,roll,pitch,yaw,heading,course,roll_rate,pitch_rate,"
            "heading_rate,speed,surge,sway,heave,v_n,v_e,v_z,vi_n,vi_e,"
-           "latitude,longitude\n";
+           "latitude,longitude,nav_mode\n";
 }
 
 /* "," and the IEEE-754 bits of v as 16 hex digits: 17 bytes at p. */
@@ -34,8 +35,10 @@ static char *put_bits(char *p, double v)
 static int format_exact(const trace_sample_t *s, const double *v, size_t nv, char *buf,
                         size_t len)
 {
-    /* frame (<= 20 digits), t, gmt (12), the values, newline, NUL */
-    if (len < 20u + 17u + 13u + 17u * nv + 2u) {
+    /* frame (<= 20 digits), t, gmt (12), the values, the mode (",?" or
+     * ",UNAIDED": at most 9), newline, NUL */
+    const char *mode = nav_mode_name((nav_mode_t)s->nav_mode);
+    if (len < 20u + 17u + 13u + 17u * nv + 9u + 2u) {
         return -ENOSPC;
     }
     char digits[20];
@@ -56,6 +59,10 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     p += strlen(p);
     for (size_t i = 0; i < nv; i++) {
         p = put_bits(p, v[i]);
+    }
+    *p++ = ',';
+    while (*mode != '\0') {
+        *p++ = *mode++;
     }
     *p++ = '\n';
     *p = '\0';
@@ -79,6 +86,9 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
     int n = snprintf(buf, len, "%.0f,%.12g,%s", (double)s->frame, s->t_s, gmt);
     for (size_t i = 0; i < sizeof v / sizeof v[0] && n >= 0 && (size_t)n < len; i++) {
         n += snprintf(buf + n, len - (size_t)n, ",%.12g", v[i]);
+    }
+    if (n >= 0 && (size_t)n < len) {
+        n += snprintf(buf + n, len - (size_t)n, ",%s", nav_mode_name((nav_mode_t)s->nav_mode));
     }
     if (n < 0 || (size_t)n + 1u >= len) {
         return -ENOSPC;

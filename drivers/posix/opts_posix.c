@@ -5,11 +5,11 @@
 #include <getopt.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "ectest_posix.h"
 #include "out_posix.h"
 #include "param.h"
-#include "port_clock.h"
 #include "run.h"
 #include "simtime.h"
 
@@ -20,7 +20,7 @@ void opts_posix_usage(FILE *f)
         "usage: ins [options]\n"
         "  --sea-state N         sea state 1-7 of the defaults (default 3)\n"
         "  --params FILE         parameter file (operator.md 4)\n"
-        "  --gmt HH:MM:SS        GMT at frame 0 (default: the host clock)\n"
+        "  --gmt [YYYY-MM-DDT]HH:MM:SS  GMT (and date) of frame 0 (default: the host clock)\n"
         "  --virtual-time        release frames back to back, as fast as possible\n"
         "  --duration SECONDS    stop after this much simulation time\n"
         "  --trace FILE          CSV trace of the motion (see --trace-every)\n"
@@ -189,6 +189,116 @@ char *opts_posix_read_file(const char *path, size_t *len, size_t max)
     return buf;
 }
 
+/* ---- --gmt ---- */
+
+/* n decimal digits at s into *v. Returns 0 or -1. */
+static int gmt_digits(const char *s, int n, unsigned *v)
+{
+    unsigned x = 0;
+    for (int i = 0; i < n; i++) {
+        if (s[i] < '0' || s[i] > '9') {
+            return -1;
+        }
+        x = x * 10u + (unsigned)(s[i] - '0');
+    }
+    *v = x;
+    return 0;
+}
+
+/* days since 1970-01-01 of a civil date (H. Hinnant's algorithm) */
+static int32_t gmt_days(int y, unsigned m, unsigned d)
+{
+    y -= m <= 2u ? 1 : 0;
+    const int era = (y >= 0 ? y : y - 399) / 400;
+    const unsigned yoe = (unsigned)(y - era * 400);
+    const unsigned doy = (153u * (m > 2u ? m - 3u : m + 9u) + 2u) / 5u + d - 1u;
+    const unsigned doe = yoe * 365u + yoe / 4u - yoe / 100u + doy;
+    return (int32_t)(era * 146097 + (int)doe - 719468);
+}
+
+static unsigned gmt_month_days(unsigned y, unsigned m)
+{
+    static const unsigned k_days[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    bool leap = (y % 4u == 0u && y % 100u != 0u) || y % 400u == 0u;
+    return m == 2u && leap ? 29u : k_days[m - 1u];
+}
+
+/* "YYYY-MM-DDT" at s: the date into *day. Returns 0 or -1 with why set. */
+static int gmt_date(const char *s, int32_t *day, const char **why)
+{
+    unsigned y, m, d;
+    if (gmt_digits(s, 4, &y) != 0 || s[4] != '-' || gmt_digits(s + 5, 2, &m) != 0 ||
+        s[7] != '-' || gmt_digits(s + 8, 2, &d) != 0 || s[10] != 'T') {
+        *why = "not a date";
+        return -1;
+    }
+    if (y < 1970u) {
+        *why = "year 1970-9999";
+        return -1;
+    }
+    if (m < 1u || m > 12u) {
+        *why = "month 01-12";
+        return -1;
+    }
+    if (d < 1u || d > gmt_month_days(y, m)) {
+        *why = "no such day in that month";
+        return -1;
+    }
+    *day = gmt_days((int)y, m, d);
+    return 0;
+}
+
+/* --gmt HH:MM:SS[.mmm] or YYYY-MM-DDTHH:MM:SS[.mmm]: GMT (and, with a
+ * date, the date) of frame 0. Returns 0 or -1 with the reason printed. */
+static int gmt_arg(const char *arg, uint32_t *ms, int32_t *day, bool *dated)
+{
+    const char *why = NULL;
+    const char *t = arg;
+    *dated = strlen(arg) > 10u && arg[10] == 'T';
+    if (*dated && gmt_date(arg, day, &why) == 0) {
+        t = arg + 11;
+    }
+    unsigned h, m, sec;
+    if (why == NULL && (gmt_digits(t, 2, &h) != 0 || t[2] != ':' ||
+                        gmt_digits(t + 3, 2, &m) != 0 || t[5] != ':' ||
+                        gmt_digits(t + 6, 2, &sec) != 0)) {
+        why = "not a time";
+    } else if (why == NULL && h > 23u) {
+        why = "hours 0-23";
+    } else if (why == NULL && m > 59u) {
+        why = "minutes 0-59";
+    } else if (why == NULL && sec > 59u) {
+        why = "seconds 0-59";
+    } else if (why == NULL && simtime_parse_gmt(t, ms) != 0) {
+        why = "after the seconds only .mmm (milliseconds)";
+    } else { /* good */ }
+    if (why != NULL) {
+        fprintf(stderr, "ins: --gmt %s: %s; want HH:MM:SS or YYYY-MM-DDTHH:MM:SS\n", arg, why);
+        return -1;
+    }
+    return 0;
+}
+
+/* GMT and date of frame 0: --gmt, else one reading of the host clock (so
+ * that a start at midnight cannot take the time of one day and the date
+ * of the next). Returns 0 or an exit status. */
+static int start_time(const opts_t *o, uint32_t *ms, int32_t *day)
+{
+    struct timespec now;
+    if (clock_gettime(CLOCK_REALTIME, &now) != 0) {
+        now.tv_sec = 0;
+        now.tv_nsec = 0;
+    }
+    const uint64_t now_ms = (uint64_t)now.tv_sec * 1000u + (uint64_t)now.tv_nsec / 1000000u;
+    *ms = (uint32_t)(now_ms % SIMTIME_DAY_MS);
+    *day = (int32_t)(now_ms / SIMTIME_DAY_MS);
+    bool dated = false;
+    if (o->gmt != NULL && gmt_arg(o->gmt, ms, day, &dated) != 0) {
+        return RUN_EXIT_USAGE;
+    }
+    return 0;
+}
+
 /* The options into the run's configuration. Returns 0 or an exit status;
  * *ptext is the parameter file's text (the caller frees it). */
 int opts_posix_configure(const opts_t *o, run_opts_t *r, char **ptext)
@@ -208,14 +318,12 @@ int opts_posix_configure(const opts_t *o, run_opts_t *r, char **ptext)
         cfg->params_text = *ptext;
         cfg->params_name = o->params;
     }
-    if (o->gmt != NULL) {
-        if (simtime_parse_gmt(o->gmt, &cfg->gmt0_ms) != 0) {
-            fprintf(stderr, "ins: --gmt wants HH:MM:SS\n");
-            return RUN_EXIT_USAGE;
-        }
-    } else if (port_gmt_ms_now(&cfg->gmt0_ms) != 0) {
-        cfg->gmt0_ms = 0;
+    int32_t day0 = 0;
+    int st = start_time(o, &cfg->gmt0_ms, &day0);
+    if (st != 0) {
+        return st;
     }
+    out_posix_set_day0(day0);   /* the NMEA output's date (the INS keeps GMT only) */
     r->mode = o->virtual_time ? PORT_TIMER_VIRTUAL : PORT_TIMER_REAL;
     r->duration_s = o->duration_s;
     r->max_catchup = 8;

@@ -181,12 +181,13 @@ static void unlink_ptys(void)
     }
 }
 
-/* the UTC date of today: the date of frame 0 (the INS keeps GMT only) */
-static int32_t today(void)
+/* the UTC date of frame 0 (the INS keeps GMT only): opts_posix.c sets it
+ * from the same reading of the host clock as GMT, or from --gmt */
+static int32_t s_day0;
+
+void out_posix_set_day0(int32_t day)
 {
-    struct timespec r;
-    clock_gettime(CLOCK_REALTIME, &r);
-    return (int32_t)(r.tv_sec / 86400);
+    s_day0 = day;
 }
 
 int out_posix_open(char *err, size_t errlen)
@@ -222,7 +223,7 @@ int out_posix_open(char *err, size_t errlen)
         printf("ins: pcap %s\n", s_pcap_path);
     }
     if (s_nout > 0) {
-        (void)nmea_feed_init(s_sample_store, SAMPLE_QUEUE, today());
+        (void)nmea_feed_init(s_sample_store, SAMPLE_QUEUE, s_day0);
         for (int i = 0; i < s_nout; i++) {
             printf("ins: nmea %s\n", s_out[i].desc);
         }

@@ -26,6 +26,8 @@ void out_posix_set_pcap(const char *path);
  * sample queue and the tap get their storage here). Prints one line per
  * output on stdout. Returns 0, or a negative errno with err naming the
  * output and the cause (nothing is left open). */
+/* The UTC date of frame 0, days since 1970-01-01 (before out_posix_open). */
+void out_posix_set_day0(int32_t day);
 int out_posix_open(char *err, size_t errlen);
 /* Background, every pass: returns 0, or a negative errno the first time
  * the capture file fails, with msg (an alert's detail) filled; the run

@@ -109,7 +109,8 @@ static void test_status(void)
     s.fault_active = 0;
     con_fmt_status(rows, &s);
     CHECK(row_has(rows[10], "FAULTS none  STAGED none"));
-    CHECK_EQ(rows[11][0], ' ');
+    /* nothing staged: row 11 is the navigation state's (nav.h) */
+    CHECK(row_has(rows[11], "NAV "));
 
     /* parameters: the database's value, the live ones from the motion, and
      * nothing for an id beyond the table */

@@ -155,8 +155,16 @@ static void test_show_all(void)
     snap_fill(&s);
     char r[CON_STATUS_ROWS][CON_COLS + 1];
     con_fmt_show_all(r, &s);
+    s.db.v[PARAM_NAV_MODE] = PARAM_NAV_UNAIDED;
+    s.db.v[PARAM_NAV_POS_SIGMA] = 1852.0;
+    s.db.v[PARAM_NAV_VEL_SIGMA] = 0.5;
+    s.db.v[PARAM_NAV_HDG_SIGMA] = 0.25;
+    s.db.v[PARAM_NAV_ROLL_SIGMA] = 0.1;
+    s.db.v[PARAM_NAV_PITCH_SIGMA] = 0.125;
+    s.db.v[PARAM_NAV_HEAVE_SIGMA] = 0.3;
+    con_fmt_show_all(r, &s);
     has(r[0], "ALL PARAMETERS");
-    for (int i = 0; i < PARAM_COUNT; i++) {
+    for (int i = 0; i < PARAM_NAV_MODE; i++) {
         const char *name = param_info((param_id_t)i)->name;
         bool found = false;
         for (int k = 1; k < CON_STATUS_ROWS; k++) {
@@ -178,7 +186,7 @@ static void test_show_all(void)
     has(r[1 + PARAM_ROLL_AMP % 10], "13.4 DEG");
     /* three columns of 26: a unit of five characters ("RAD/S") ends before
      * the next column starts (issue 9 item 8) */
-    for (int i = 0; i < PARAM_COUNT; i++) {
+    for (int i = 0; i < PARAM_NAV_MODE; i++) {
         const param_info_t *pi = param_info((param_id_t)i);
         const char *row = r[1 + i % 10];
         int col = (i / 10) * 26;
@@ -191,6 +199,24 @@ static void test_show_all(void)
             CHECK_EQ(row[col - 1], ' ');
         }
     }
+    /* the navigation state (NAV_*) on row 11, its own row: the mode's word
+     * and every accuracy with its unit */
+    has(r[11], "NAV UNAIDED  SIGMA POS 1852 m VEL 0.5 m/s HDG 0.25 R 0.1 P 0.125 deg HV 0.3 m");
+    /* the widest values of the ranges still fit in 80 columns */
+    s.db.v[PARAM_NAV_MODE] = PARAM_NAV_ALIGNING;
+    s.db.v[PARAM_NAV_POS_SIGMA] = 10000.0;
+    s.db.v[PARAM_NAV_VEL_SIGMA] = 100.0;
+    s.db.v[PARAM_NAV_HDG_SIGMA] = 9.999;
+    s.db.v[PARAM_NAV_ROLL_SIGMA] = 9.999;
+    s.db.v[PARAM_NAV_PITCH_SIGMA] = 9.999;
+    s.db.v[PARAM_NAV_HEAVE_SIGMA] = 10.0;
+    char line[CON_COLS + 1];
+    con_fmt_nav(line, sizeof line, &s.db);
+    CHECK_STR(line, "NAV ALIGNING SIGMA POS 1e+04 m VEL 100 m/s HDG 9.999 R 9.999 P 9.999 deg HV 10 m");
+    /* a mode that is none: "?", and nothing claimed */
+    s.db.v[PARAM_NAV_MODE] = 7.0;
+    con_fmt_nav(line, sizeof line, &s.db);
+    CHECK(strncmp(line, "NAV ALIGNING ", 13) == 0);
 }
 
 static void test_show_link(void)

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "nav.h"
 #include "nmea.h"
 #include "nmea_feed.h"
 #include "tcheck.h"
@@ -68,6 +69,10 @@ static nmea_sample_t sample(void)
     s.roll_deg = -2.34;
     s.pitch_deg = 1.23;
     s.heave_ft = 1.5;               /* 0.4572 m */
+    s.nav_mode = (uint8_t)NAV_AIDED;
+    s.roll_sigma_deg = 0.02;
+    s.pitch_sigma_deg = 0.02;
+    s.hdg_sigma_deg = 0.05;
     return s;
 }
 
@@ -75,10 +80,10 @@ static void test_sentences(void)
 {
     /* the checksums computed independently (bash) */
     static const char *const k_want[NMEA_COUNT] = {
-        [NMEA_PASHR] = "$PASHR,123456.789,46.12,T,-2.34,1.23,0.46,,,,0,0*24\r\n",
-        [NMEA_GGA] = "$INGGA,123456.789,3352.128456,S,15112.345678,E,6,00,,,M,,M,,*4F\r\n",
-        [NMEA_RMC] = "$INRMC,123456.789,A,3352.128456,S,15112.345678,E,12.34,45.67,150624,,,E*60\r\n",
-        [NMEA_VTG] = "$INVTG,45.67,T,,M,12.34,N,22.85,K,E*10\r\n",
+        [NMEA_PASHR] = "$PASHR,123456.789,46.12,T,-2.34,+1.23,+0.46,0.020,0.020,0.050,1,1*0F\r\n",
+        [NMEA_GGA] = "$INGGA,123456.789,3352.128456,S,15112.345678,E,1,00,,,M,,M,,*48\r\n",
+        [NMEA_RMC] = "$INRMC,123456.789,A,3352.128456,S,15112.345678,E,12.34,45.67,150624,,,A*64\r\n",
+        [NMEA_VTG] = "$INVTG,45.67,T,,M,12.34,N,22.85,K,A*14\r\n",
         [NMEA_ZDA] = "$INZDA,123456.789,15,06,2024,00,00*41\r\n",
         [NMEA_VHW] = "$INVHW,46.12,T,,M,12.34,N,22.85,K*74\r\n",
         [NMEA_HDT] = "$INHDT,46.12,T*24\r\n",
@@ -253,10 +258,13 @@ static void test_nulls_and_extremes(void)
     s.heading_deg = INFINITY;
     s.lat_deg = NAN;
     CHECK(nmea_format(NMEA_PASHR, &s, buf, sizeof buf) > 0);
-    CHECK(strncmp(buf, "$PASHR,123456.789,,T,,1.23,0.46,,,,0,0*", 39) == 0);
+    s.hdg_sigma_deg = NAN;
+    CHECK(strncmp(buf, "$PASHR,123456.789,,T,,+1.23,+0.46,0.020,0.020,0.050,1,1*", 56) == 0);
+    CHECK(nmea_format(NMEA_PASHR, &s, buf, sizeof buf) > 0);
+    CHECK(strncmp(buf, "$PASHR,123456.789,,T,,+1.23,+0.46,0.020,0.020,,1,1*", 51) == 0);
     CHECK(sentence_ok(buf));
     CHECK(nmea_format(NMEA_GGA, &s, buf, sizeof buf) > 0);
-    CHECK(strncmp(buf, "$INGGA,123456.789,,,15112.345678,E,6,", 37) == 0);
+    CHECK(strncmp(buf, "$INGGA,123456.789,,,15112.345678,E,1,", 37) == 0);
     CHECK(sentence_ok(buf));
 
     /* the longest values: every sentence within 82 characters */
@@ -274,6 +282,10 @@ static void test_nulls_and_extremes(void)
     x.roll_deg = -31.0;
     x.pitch_deg = -6.0;
     x.heave_ft = -99.0;
+    x.nav_mode = (uint8_t)NAV_UNAIDED;
+    x.roll_sigma_deg = 9.999;
+    x.pitch_sigma_deg = 12.0;       /* beyond the field: written as 9.999 */
+    x.hdg_sigma_deg = -1.0;         /* no sigma is negative: 0.000 */
     size_t longest = 0;
     for (int id = 0; id < NMEA_COUNT; id++) {
         int n = nmea_format((nmea_id_t)id, &x, buf, sizeof buf);
@@ -287,7 +299,50 @@ static void test_nulls_and_extremes(void)
     CHECK(strstr(buf, ",8959.400000,S,17959.999940,W,40.00,359.99,280200,,,E*") != NULL);
     CHECK(nmea_format(NMEA_ROT, &x, buf, sizeof buf) > 0);
     CHECK(strncmp(buf, "$INROT,-300.00,A*", 17) == 0);
+    CHECK(nmea_format(NMEA_PASHR, &x, buf, sizeof buf) > 0);
+    CHECK(strstr(buf, "$PASHR,235959.999,359.99,T,-31.00,-6.00,-30.18,9.999,9.999,0.000,0,1*") ==
+          buf);
     printf("longest sentence: %zu characters\n", longest);
+}
+
+/* The mode table (docs/nmea-pcap.md 3): every validity field of every
+ * sentence follows the mode, and NMEA 4.x's rule holds in every row:
+ * RMC status A only with FAA mode A or D. */
+static void test_mode_table(void)
+{
+    static const struct {
+        nav_mode_t mode;
+        const char *gga, *rmc, *vtg, *pashr, *rot;
+    } k[] = {
+        {NAV_ALIGNING, ",E,0,00,", ",V,3352", ",K,N*", ",0.050,0,0*", ",1.50,V*"},
+        {NAV_AIDED, ",E,1,00,", ",A,3352", ",K,A*", ",0.050,1,1*", ",1.50,A*"},
+        {NAV_UNAIDED, ",E,6,00,", ",V,3352", ",K,E*", ",0.050,0,1*", ",1.50,A*"},
+    };
+    char buf[NMEA_BUF_LEN];
+    for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
+        nmea_sample_t s = sample();
+        s.nav_mode = (uint8_t)k[i].mode;
+        const nmea_mode_row_t *row = nmea_mode_row(s.nav_mode);
+        CHECK(row->rmc_status != 'A' || row->faa_mode == 'A' || row->faa_mode == 'D');
+        CHECK(nmea_format(NMEA_GGA, &s, buf, sizeof buf) > 0 && strstr(buf, k[i].gga) != NULL);
+        CHECK(nmea_format(NMEA_RMC, &s, buf, sizeof buf) > 0 && strstr(buf, k[i].rmc) != NULL);
+        CHECK(buf[strlen(buf) - 6] == row->faa_mode);     /* "...,M*hh\r\n" */
+        CHECK(nmea_format(NMEA_VTG, &s, buf, sizeof buf) > 0 && strstr(buf, k[i].vtg) != NULL);
+        CHECK(nmea_format(NMEA_PASHR, &s, buf, sizeof buf) > 0 &&
+              strstr(buf, k[i].pashr) != NULL);
+        CHECK(nmea_format(NMEA_ROT, &s, buf, sizeof buf) > 0 && strstr(buf, k[i].rot) != NULL);
+        CHECK(sentence_ok(buf));
+    }
+    /* a value that is no mode: ALIGNING's row (claims nothing) */
+    CHECK(nmea_mode_row(3) == nmea_mode_row((uint8_t)NAV_ALIGNING));
+    CHECK(nmea_mode_row(255) == nmea_mode_row((uint8_t)NAV_ALIGNING));
+    /* a rounded zero keeps its sign written: +0.00 */
+    nmea_sample_t z = sample();
+    z.roll_deg = -0.004;
+    z.pitch_deg = 0.0;
+    z.heave_ft = -0.0;
+    CHECK(nmea_format(NMEA_PASHR, &z, buf, sizeof buf) > 0);
+    CHECK(strstr(buf, ",T,+0.00,+0.00,+0.00,") != NULL);
 }
 
 static void date_is(int32_t day, int y, int m, int d)
@@ -386,6 +441,7 @@ int main(void)
 {
     test_checksum();
     test_sentences();
+    test_mode_table();
     test_plan();
     test_hemispheres();
     test_resolution();

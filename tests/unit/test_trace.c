@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "nav.h"
 #include "simtime.h"
 #include "tcheck.h"
 #include "trace.h"
@@ -23,6 +24,7 @@ static trace_sample_t sample(void)
         .heading_rate_dps = 0, .speed_kt = 12.345678901234, .surge_ft = -0.0,
         .sway_ft = 3, .heave_ft = 4, .vel_n_fps = 5, .vel_e_fps = 6, .vel_z_fps = 7,
         .vi_n_ft = 8, .vi_e_ft = 9, .lat_deg = 45.123456789012, .lon_deg = -122.5,
+        .nav_mode = (uint8_t)NAV_UNAIDED,
     };
     return s;
 }
@@ -36,9 +38,9 @@ static void test_header(void)
     for (size_t i = 0; i < n; i++) {
         commas += h[i] == ',';
     }
-    CHECK_EQ(commas, 3 + NVAL - 1);     /* frame, t, gmt and 19 values */
+    CHECK_EQ(commas, 3 + NVAL);         /* frame, t, gmt, 19 values and the mode */
     CHECK(strncmp(h, "frame,t,gmt,roll,", 17) == 0);
-    CHECK(strstr(h, ",latitude,longitude\n") != NULL);
+    CHECK(strstr(h, ",latitude,longitude,nav_mode\n") != NULL);
 }
 
 static void test_decimal(void)
@@ -47,7 +49,7 @@ static void test_decimal(void)
     char buf[640];
     int n = trace_format(&s, 0, buf, sizeof buf);
     const char *want = "390625,1000,12:16:40.005,1.5,-2.25,0.1,359.999999999,90,1e-09,-1e+20,"
-                       "0,12.3456789012,-0,3,4,5,6,7,8,9,45.123456789,-122.5\n";
+                       "0,12.3456789012,-0,3,4,5,6,7,8,9,45.123456789,-122.5,UNAIDED\n";
     CHECK_STR(buf, want);
     CHECK_EQ(n, (int)strlen(want));
     /* the smallest buffer that holds it: the row with its newline, and the NUL */
@@ -63,6 +65,11 @@ static void test_decimal(void)
     CHECK_EQ(small[8], 'x');
     CHECK_EQ(trace_format(&s, 0, small, 40), -ENOSPC);
     CHECK_EQ(small[40], 'x');
+    /* the mode's word in the last column; a value that is no mode: "?" */
+    s.nav_mode = (uint8_t)NAV_AIDED;
+    CHECK(trace_format(&s, 0, buf, sizeof buf) > 0 && strstr(buf, ",-122.5,AIDED\n") != NULL);
+    s.nav_mode = 7;
+    CHECK(trace_format(&s, 0, buf, sizeof buf) > 0 && strstr(buf, ",-122.5,?\n") != NULL);
 }
 
 static uint64_t bits(double v)
@@ -118,7 +125,7 @@ static void test_exact(void)
         same &= hex_field(&p, &b) && b == bits(want[i]);
     }
     CHECK(same);
-    CHECK_STR(p, "\n");
+    CHECK_STR(p, ",UNAIDED\n");
     /* -0.0 keeps its sign bit, which %.12g also shows but a parse loses */
     CHECK(strstr(buf, ",8000000000000000,") != NULL);
 
@@ -129,7 +136,7 @@ static void test_exact(void)
     n = trace_format(&s, 1, buf, sizeof buf);
     CHECK(n > 0 && strncmp(buf, "18446744073709551615,", 21) == 0);
     /* the exact form needs room for its longest row before it starts */
-    const size_t need = 20u + 17u + 13u + 17u * NVAL + 2u;
+    const size_t need = 20u + 17u + 13u + 17u * NVAL + 9u + 2u;
     CHECK((size_t)n + 1 <= need);
     memset(buf, 'x', sizeof buf);
     CHECK_EQ(trace_format(&s, 1, buf, need - 1), -ENOSPC);

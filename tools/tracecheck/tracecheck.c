@@ -107,7 +107,8 @@ static int read_params(const char *path, int sea_default, double *p)
             }
         }
         buf[k] = '\0';
-        if (k == 0) {
+        /* blank, or the navigation state (NAV_*): nothing the motion uses */
+        if (k == 0 || strncmp(buf, "NAV_", 4) == 0) {
             continue;
         }
         char *eq = strchr(buf, '=');
@@ -326,7 +327,7 @@ static void model_row(model_t *m, uint64_t n, row_t *r)
 
 static const char k_header[] =
     "frame,t,gmt,roll,pitch,yaw,heading,course,roll_rate,pitch_rate,heading_rate,speed,"
-    "surge,sway,heave,v_n,v_e,v_z,vi_n,vi_e,latitude,longitude";
+    "surge,sway,heave,v_n,v_e,v_z,vi_n,vi_e,latitude,longitude,nav_mode";
 
 #define NCOL 19
 static const char *k_col[NCOL] = {"roll", "pitch", "yaw", "heading", "course",
@@ -445,14 +446,22 @@ int main(int argc, char **argv)
         line[strcspn(line, "\r\n")] = '\0';
         char *save = NULL;
         char *tok = strtok_r(line, ",", &save);
-        char *fields[22];
+        char *fields[23];
         int nf = 0;
-        while (tok != NULL && nf < 22) {
+        while (tok != NULL && nf < 23) {
             fields[nf++] = tok;
             tok = strtok_r(NULL, ",", &save);
         }
-        if (nf != 22 || tok != NULL) {
-            fprintf(stderr, "tracecheck: line %d: %d fields, not 22\n", lineno, nf);
+        if (nf != 23 || tok != NULL) {
+            fprintf(stderr, "tracecheck: line %d: %d fields, not 23\n", lineno, nf);
+            failures++;
+            continue;
+        }
+        /* the navigation mode: one of its words (the model has no mode to
+         * compare it with: the operator sets it) */
+        if (strcmp(fields[22], "ALIGNING") != 0 && strcmp(fields[22], "AIDED") != 0 &&
+            strcmp(fields[22], "UNAIDED") != 0) {
+            fprintf(stderr, "tracecheck: line %d: nav_mode %s\n", lineno, fields[22]);
             failures++;
             continue;
         }
