@@ -166,6 +166,67 @@ awk -F, 'NR > 1 { if ($21 < 0) s = 1; else n = 1; if ($22 < 0) w = 1; else e = 1
          END { exit !(s && n && w && e) }' t.csv && pass "the trace crosses the equator and 180" \
     || fail "the trace does not cross the equator and 180"
 
+# ---- gpsd's reading of the navigation mode (docs/nmea-pcap.md 3) ----
+# TPV.mode and TPV.status of every TPV ("-": gpsd 3.22 writes "status"
+# only above a plain GPS fix). The healthy (AIDED) INS of the run above:
+# mode 2 (no altitude: 2D), no status (a GPS fix), a position in every TPV.
+tpv_modes() {   # pipe file -> "mode status haslat" per TPV
+    grep '^{"class":"TPV"' "$1" | awk '{
+        m = "-"; st = "-"; lat = 0
+        if (match($0, /"mode":[0-9]+/)) m = substr($0, RSTART + 7, RLENGTH - 7)
+        if (match($0, /"status":[0-9]+/)) st = substr($0, RSTART + 9, RLENGTH - 9)
+        if ($0 ~ /"lat":/) lat = 1
+        print m, st, lat }'
+}
+judge_tpv() {   # label pipe want-mode want-status want-lat
+    local got
+    got=$(tpv_modes "$2" | awk -v m="$3" -v s="$4" -v l="$5" '
+        { n++; if ($1 == m && $2 == s && $3 == l) ok++; else bad = bad " " $1 "/" $2 "/" $3 }
+        END { printf "%d %d%s", n, ok, bad }')
+    read -r n ok rest <<<"$got"
+    if [ "${n:-0}" -ge 3 ] && [ "$n" -eq "$ok" ]; then
+        pass "gpsd, $1: all $n TPV mode $3 status $4 (position: $5)"
+    else
+        fail "gpsd, $1: $ok of ${n:-0} TPV mode $3 status $4 (position: $5); others:$rest"
+    fi
+}
+judge_tpv "AIDED (the default)" pipe.txt 2 - 1
+# UNAIDED and ALIGNING, set by the script at 0 s: gpsd takes no position
+# (RMC status V: mode 1), and says dead reckoning (GGA quality 6: status 5)
+# or nothing (quality 0)
+mode_run() {    # MODE -> pipe_MODE.txt
+    printf '@0 SET NAV_MODE = %s\n@0 ENTER\n' "$1" >"mode_$1.txt"
+    "$INS_BIN" --quiet --headless --duration 9 --gmt 12:00:00 --params ship.par \
+        --script "mode_$1.txt" --nmea "pty:$WORK/mode.pty" </dev/null >"mode_$1.out" 2>&1 &
+    local ins=$! port gp k
+    PIDS+=("$ins")
+    for k in $(seq 1 100); do
+        [ -e "$WORK/mode.pty" ] && break
+        sleep 0.05
+    done
+    port=$(free_port)
+    gpsd -N -n -S "$port" "$WORK/mode.pty" >"gpsd_$1.out" 2>&1 &
+    gp=$!
+    PIDS+=("$gp")
+    for k in $(seq 1 40); do
+        (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null && break
+        sleep 0.05
+    done
+    gpspipe -w -r "127.0.0.1:$port" >"pipe_$1.txt" 2>/dev/null &
+    local pp=$!
+    PIDS+=("$pp")
+    wait "$ins"
+    sleep 0.3
+    kill "$pp" "$gp" 2>/dev/null
+    wait "$pp" "$gp" 2>/dev/null
+}
+mode_run UNAIDED
+judge_tpv "UNAIDED (by script)" pipe_UNAIDED.txt 1 5 0
+grep -q ',V,.*,E\*' pipe_UNAIDED.txt && pass "UNAIDED: the RMC gpsd read is status V, mode E" \
+    || fail "UNAIDED: no RMC with status V and mode E"
+mode_run ALIGNING
+judge_tpv "ALIGNING (by script)" pipe_ALIGNING.txt 1 - 0
+
 # ---- the UDP copy ----
 awk -f "$LIB" -v mode=udp udp.log udp.txt >udp.res
 grep '^FAIL' udp.res | head -10
