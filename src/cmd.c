@@ -603,8 +603,13 @@ static bool cmd_show(const char *s, why_t *w)
     const double now = current_value((param_id_t)id);
     sb_str(&b, show_unit((param_id_t)id, now));
     if ((s_pstage.mask & ((uint64_t)1 << (unsigned)id)) != 0u) {
-        sb_str(&b, pi->unit[0] != '\0' ? " (staged " : "(staged ");
-        sb_num(&b, s_pstage.v[id]);
+        sb_str(&b, b.n > 0u ? " (staged " : "(staged ");
+        const char *word = param_enum_name((param_id_t)id, s_pstage.v[id]);
+        if (word != NULL) {
+            sb_str(&b, word);
+        } else {
+            sb_num(&b, s_pstage.v[id]);
+        }
         sb_ch(&b, ')');
     }
     post_reply(CMD_REPLY_SHOW, pi->name, text, true, now);
