@@ -1,5 +1,6 @@
 /* nav.h - the INS's navigation state: what a ship's INS reports about
- * itself, its mode and its one-sigma accuracies (docs/nmea-pcap.md 3).
+ * itself, its mode and its one-sigma accuracies (docs/nmea-pcap.md, the
+ * navigation state).
  * The state is the parameter database's NAV_* parameters (param.h): the
  * frame context owns it with the database, the operator and the script
  * change it with SET / ENTER, and every output (NMEA, console, trace)

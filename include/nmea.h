@@ -41,7 +41,8 @@ typedef struct {
 } nmea_sample_t;
 
 /* The one table from the INS's navigation mode to every validity field
- * (docs/nmea-pcap.md 3): RMC status, the FAA mode of RMC and VTG, GGA's
+ * (docs/nmea-pcap.md, the navigation state): RMC status, the FAA mode of
+ * RMC and VTG, GGA's
  * quality, PASHR's GNSS and INS flags, ROT's status. */
 typedef struct {
     char rmc_status;            /* 'A' valid only with mode A or D (NMEA 4.x) */

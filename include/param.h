@@ -39,7 +39,7 @@ typedef enum {
     PARAM_LONGITUDE,
     PARAM_SPEED,
     PARAM_SEA_STATE,
-    /* the INS's navigation state (nav.h, docs/nmea-pcap.md 3): SET and the
+    /* the INS's navigation state (nav.h; docs/nmea-pcap.md): SET and the
      * file, after Table 1's (not one of the spec's parameters) */
     PARAM_NAV_MODE,
     PARAM_NAV_POS_SIGMA,

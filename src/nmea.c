@@ -145,12 +145,12 @@ static void put_signed(out_t *o, double v, int decimals)
  * sigma is written as 9.999, "at least") */
 static void put_sigma(out_t *o, double v)
 {
-    if (isfinite(v)) {
+    if (isfinite(v) != 0) {
         put_fixed(o, v < 0.0 ? 0.0 : (v > 9.999 ? 9.999 : v), 3, 1);
     }
 }
 
-/* ---- the mode table (docs/nmea-pcap.md 3) ---- */
+/* ---- the mode table (docs/nmea-pcap.md, "The navigation state") ---- */
 
 static const nmea_mode_row_t k_mode_rows[NAV_MODE_COUNT] = {
     [NAV_ALIGNING] = {'V', 'N', '0', '0', '0', 'V'},
@@ -380,7 +380,8 @@ static void put_attitude(out_t *o, nmea_id_t id, const nmea_sample_t *s)
     const nmea_mode_row_t *row = nmea_mode_row(s->nav_mode);
     switch (id) {
     case NMEA_PASHR:
-        /* NovAtel's form (docs/nmea-pcap.md 3): time, true heading, T,
+        /* NovAtel's form (docs/nmea-pcap.md, the navigation state):
+         * time, true heading, T,
          * roll, pitch, heave (m) each with its sign, the roll, pitch and
          * heading accuracies (deg, one sigma), the GNSS quality flag and
          * the INS status flag from the mode table */

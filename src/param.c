@@ -40,7 +40,7 @@ static const param_info_t k_info[PARAM_COUNT] = {
     [PARAM_SPEED]       = {"SPEED", "KT", 0.0, 40.0, F},
     [PARAM_SEA_STATE]   = {"SEA_STATE", "", 1.0, 7.0, F | PARAM_F_INT},
     /* the navigation state (nav.h): one-sigma accuracies; the angles to
-     * 9.999 deg, the most PASHR's fields hold (docs/nmea-pcap.md 3) */
+     * 9.999 deg, the most PASHR's fields hold (docs/nmea-pcap.md) */
     [PARAM_NAV_MODE]        = {"NAV_MODE", "", 0.0, 2.0, S | F | PARAM_F_INT | PARAM_F_ENUM},
     [PARAM_NAV_POS_SIGMA]   = {"NAV_POS_SIGMA", "M", 0.0, 10000.0, S | F},
     [PARAM_NAV_VEL_SIGMA]   = {"NAV_VEL_SIGMA", "M/S", 0.0, 100.0, S | F},
@@ -51,7 +51,7 @@ static const param_info_t k_info[PARAM_COUNT] = {
 };
 
 /* NAV_MODE's words, by value */
-static const char *const k_nav_words[] = {
+static const char *const k_nav_words[PARAM_NAV_UNAIDED + 1] = {
     [PARAM_NAV_ALIGNING] = "ALIGNING",
     [PARAM_NAV_AIDED] = "AIDED",
     [PARAM_NAV_UNAIDED] = "UNAIDED",
@@ -59,7 +59,8 @@ static const char *const k_nav_words[] = {
 
 /* The default navigation state: a healthy INS, navigating, aided by GPS,
  * with accuracies representative of a marine ring-laser-gyro INS of the
- * AN/WSN-5 class (docs/nmea-pcap.md 3 says where they come from). */
+ * AN/WSN-5 class (docs/nmea-pcap.md, the navigation state, says where
+ * they come from). */
 static const struct {
     param_id_t id;
     double v;

@@ -166,7 +166,7 @@ awk -F, 'NR > 1 { if ($21 < 0) s = 1; else n = 1; if ($22 < 0) w = 1; else e = 1
          END { exit !(s && n && w && e) }' t.csv && pass "the trace crosses the equator and 180" \
     || fail "the trace does not cross the equator and 180"
 
-# ---- gpsd's reading of the navigation mode (docs/nmea-pcap.md 3) ----
+# ---- gpsd's reading of the navigation mode (docs/nmea-pcap.md) ----
 # TPV.mode and TPV.status of every TPV ("-": gpsd 3.22 writes "status"
 # only above a plain GPS fix). The healthy (AIDED) INS of the run above:
 # mode 2 (no altitude: 2D), no status (a GPS fix), a position in every TPV.

@@ -10,7 +10,8 @@ length, printable characters, field count, the form of every field - and
 in its context: the time never goes back (midnight wraps to the next day,
 and the dates of RMC and ZDA move on by exactly one day there), and the
 validity fields follow the navigation mode the run was given by ONE table,
-the INS's (docs/nmea-pcap.md 3), checked against the NMEA 0183 4.x rules:
+the INS's (docs/nmea-pcap.md, the navigation state), checked against the
+NMEA 0183 4.x rules:
 
   - RMC status A only with FAA mode A or D; mode N or E with status V
   - GGA quality agrees with RMC's mode of the same second (A 1, D 2, E 6,
@@ -31,7 +32,7 @@ Python 3 standard library only.
 import re
 import sys
 
-# the mode table of docs/nmea-pcap.md 3: RMC status, FAA mode (RMC, VTG),
+# the mode table of docs/nmea-pcap.md, "The navigation state": RMC status, FAA mode (RMC, VTG),
 # GGA quality, PASHR GNSS flag, PASHR INS flag, ROT status
 TABLE = {
     "ALIGNING": ("V", "N", "0", "0", "0", "V"),

@@ -115,6 +115,26 @@ for k in rmc_AA rmc_VE rmc_VN; do
     [ "${n:-0}" -ge 9 ] && pass "scripted: $k in $n RMC" || fail "scripted: $k in ${n:-0} RMC"
 done
 
+# ---- --gmt: a bad one is refused with the reason and what it accepts ----
+for bad in "25:00:00|hours 0-23" "12:60:00|minutes 0-59" "12:00:60|seconds 0-59" \
+    "noon|not a time" "2026-02-29T00:00:00|no such day in that month" \
+    "2026-13-01T00:00:00|month 01-12" "1969-12-31T23:59:59|year 1970-9999" \
+    "2026-12-31T24:00:00|hours 0-23"; do
+    arg=${bad%%|*}
+    why=${bad#*|}
+    "$INS_BIN" --virtual-time --duration 0.1 --quiet --gmt "$arg" </dev/null >gmt.out 2>gmt.err
+    rc=$?
+    if [ "$rc" -eq 2 ] && grep -qF -- "--gmt $arg: $why; want HH:MM:SS or YYYY-MM-DDTHH:MM:SS" gmt.err \
+        && ! grep -q '^executive' gmt.err; then
+        pass "--gmt $arg: exit 2, '$why'"
+    else
+        fail "--gmt $arg: exit $rc, $(head -1 gmt.err)"
+    fi
+done
+# a leap day is a day
+"$INS_BIN" --virtual-time --duration 0.1 --quiet --gmt 2028-02-29T12:00:00 </dev/null >gmt.out 2>gmt.err \
+    && pass "--gmt 2028-02-29T12:00:00 accepted" || fail "--gmt 2028-02-29T12:00:00: $(head -1 gmt.err)"
+
 if [ "$FAILS" -ne 0 ]; then
     echo "$FAILS check(s) failed"
     exit 1

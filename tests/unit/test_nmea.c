@@ -305,7 +305,8 @@ static void test_nulls_and_extremes(void)
     printf("longest sentence: %zu characters\n", longest);
 }
 
-/* The mode table (docs/nmea-pcap.md 3): every validity field of every
+/* The mode table (docs/nmea-pcap.md, the navigation state): every
+ * validity field of every
  * sentence follows the mode, and NMEA 4.x's rule holds in every row:
  * RMC status A only with FAA mode A or D. */
 static void test_mode_table(void)
