@@ -28,7 +28,7 @@ typedef struct {
     double heave_m;
 } nav_state_t;
 
-#define NAV_E_MODE (-2101)  /* NAV_MODE holds no mode (never after param_check) */
+#define NAV_E_MODE (-8001)  /* NAV_MODE holds no mode (never after param_check) */
 
 /* The state in db. Returns 0, or NAV_E_MODE with out as ALIGNING (an
  * INS that does not know its mode claims nothing). */
