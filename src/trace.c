@@ -35,8 +35,8 @@ static char *put_bits(char *p, double v)
 static int format_exact(const trace_sample_t *s, const double *v, size_t nv, char *buf,
                         size_t len)
 {
-    /* frame (<= 20 digits), t, gmt (12), the values, the mode (",?" or
-     * ",UNAIDED": at most 9), newline, NUL */
+    /* frame (<= 20 digits), t, gmt (12), the values, the mode (",?" to
+     * ",ALIGNING": at most 9), newline, NUL */
     const char *mode = nav_mode_name((nav_mode_t)s->nav_mode);
     if (len < 20u + 17u + 13u + 17u * nv + 9u + 2u) {
         return -ENOSPC;

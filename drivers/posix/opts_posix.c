@@ -250,12 +250,12 @@ static int gmt_date(const char *s, int32_t *day, const char **why)
 
 /* --gmt HH:MM:SS[.mmm] or YYYY-MM-DDTHH:MM:SS[.mmm]: GMT (and, with a
  * date, the date) of frame 0. Returns 0 or -1 with the reason printed. */
-static int gmt_arg(const char *arg, uint32_t *ms, int32_t *day, bool *dated)
+static int gmt_arg(const char *arg, uint32_t *ms, int32_t *day)
 {
     const char *why = NULL;
     const char *t = arg;
-    *dated = strlen(arg) > 10u && arg[10] == 'T';
-    if (*dated && gmt_date(arg, day, &why) == 0) {
+    const bool dated = strlen(arg) > 10u && arg[10] == 'T';
+    if (dated && gmt_date(arg, day, &why) == 0) {
         t = arg + 11;
     }
     unsigned h, m, sec;
@@ -292,8 +292,7 @@ static int start_time(const opts_t *o, uint32_t *ms, int32_t *day)
     const uint64_t now_ms = (uint64_t)now.tv_sec * 1000u + (uint64_t)now.tv_nsec / 1000000u;
     *ms = (uint32_t)(now_ms % SIMTIME_DAY_MS);
     *day = (int32_t)(now_ms / SIMTIME_DAY_MS);
-    bool dated = false;
-    if (o->gmt != NULL && gmt_arg(o->gmt, ms, day, &dated) != 0) {
+    if (o->gmt != NULL && gmt_arg(o->gmt, ms, day) != 0) {
         return RUN_EXIT_USAGE;
     }
     return 0;
