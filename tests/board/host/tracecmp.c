@@ -7,7 +7,8 @@
  * HOST.csv: ins --trace FILE --trace-exact. BOARD.txt: the board's console
  * output; its rows are the lines "TRACE <row>" (a trailing CR is ignored).
  * The header, the number of rows, and frame, t and gmt of every row must
- * be equal. Each value must be equal within N units in the last place
+ * be equal, and so must the last column when it is a word (the navigation
+ * mode). Each value must be equal within N units in the last place
  * (default 4): the host uses glibc's libm and the board newlib's, whose
  * sin/cos/log/tan may differ in the last bit. A value that crosses zero
  * has tiny ulps, so a difference within N ulps of the largest magnitude of
@@ -29,6 +30,7 @@
 typedef struct {
     char *fixed;             /* frame,t,gmt */
     uint64_t v[MAX_COLS];
+    char tail[16];           /* the last column when it is a word: nav_mode */
 } row_t;
 
 typedef struct {
@@ -56,8 +58,18 @@ static int parse_row(char *line, row_t *r, int *ncols)
     memcpy(r->fixed, line, fixed_len);
     r->fixed[fixed_len] = '\0';
     int n = 0;
+    r->tail[0] = '\0';
     while (*p != '\0' && n < MAX_COLS) {
         char *end;
+        /* the last field may be a word (trace.h: the navigation mode),
+         * compared as text */
+        if (strchr(p, ',') == NULL && strlen(p) != 16u) {
+            if (strlen(p) >= sizeof r->tail) {
+                return -1;
+            }
+            memcpy(r->tail, p, strlen(p) + 1u);
+            break;
+        }
         errno = 0;
         unsigned long long b = strtoull(p, &end, 16);
         if (end != p + 16 || errno != 0 || (*end != ',' && *end != '\0')) {
@@ -186,10 +198,12 @@ int main(int argc, char **argv)
     long values = 0, identical = 0, within_ulps = 0, within_scale = 0, failing = 0;
     uint64_t col_max[MAX_COLS] = {0};
     for (int r = 0; r < h.nrows; r++) {
-        if (strcmp(h.rows[r].fixed, b.rows[r].fixed) != 0) {
+        if (strcmp(h.rows[r].fixed, b.rows[r].fixed) != 0 ||
+            strcmp(h.rows[r].tail, b.rows[r].tail) != 0) {
             if (bad < 10) {
-                printf("row %d: frame/t/gmt differ: host %s board %s\n", r + 1,
-                       h.rows[r].fixed, b.rows[r].fixed);
+                printf("row %d: frame/t/gmt or the mode differ: host %s%s board %s%s\n",
+                       r + 1, h.rows[r].fixed, h.rows[r].tail, b.rows[r].fixed,
+                       b.rows[r].tail);
             }
             bad++;
             continue;
