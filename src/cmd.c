@@ -577,9 +577,17 @@ static bool cmd_show(const char *s, why_t *w)
         show_link();
         return true;
     }
-    if (strcmp(s, "ALL") == 0) {
+    /* SHOW ALL: the specification's parameters (Table 1 and the initial
+     * conditions); SHOW NAV: the navigation state's. Apart, so that each
+     * burst of replies fits the board's event queue (32 events: 29 and 8).
+     * The full screen draws either as the parameter page (con_screen.c),
+     * whose last row is the navigation state. */
+    const bool all = strcmp(s, "ALL") == 0, nav = strcmp(s, "NAV") == 0;
+    if (all || nav) {
         (void)evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
-        for (int i = 0; i < (int)PARAM_COUNT; i++) {
+        const int first = all ? 0 : (int)PARAM_NAV_MODE;
+        const int end = all ? (int)PARAM_NAV_MODE : (int)PARAM_COUNT;
+        for (int i = first; i < end; i++) {
             const param_info_t *pi = param_info((param_id_t)i);
             const double v = current_value((param_id_t)i);
             post_reply(CMD_REPLY_ALL, pi->name, show_unit((param_id_t)i, v), true, v);
@@ -588,7 +596,7 @@ static bool cmd_show(const char *s, why_t *w)
     }
     why_name(w, s, strlen(s));
     if (s[0] == '\0') {
-        why_text(w, "expected SHOW NAME, SHOW ALL or SHOW LINK");
+        why_text(w, "expected SHOW NAME, SHOW ALL, SHOW NAV or SHOW LINK");
         return reject(w, ALERT_INVALID_SHOW);
     }
     int id = param_lookup(s);

@@ -3,7 +3,8 @@
  * the mode's words both ways, a mode that is none (ALIGNING, claims
  * nothing), the parameter file with a word, SET by word and by number,
  * a word that is none refused with the words it takes, SHOW with the word
- * (also of a staged value), and the state reaching the outputs: the NMEA
+ * (also of a staged value), SHOW NAV beside SHOW ALL (each burst within
+ * the board's event queue), and the state reaching the outputs: the NMEA
  * sample and the trace sample of the frames after ENTER. */
 #include <math.h>
 #include <stdio.h>
@@ -149,6 +150,24 @@ static void show_is(const char *name, const char *want)
     CHECK_EQ(n, 1);
 }
 
+/* SHOW ALL / SHOW NAV: the replies (names) and every event of the burst:
+ * each must fit the board's event queue (32) */
+static void show_burst(const char *line, int *replies, int *navs, int *events)
+{
+    evt_t e;
+    while (evt_pop(&e)) {
+    }
+    CHECK_EQ(cmd_execute(line, s_frame++, NULL), 0);
+    *replies = *navs = *events = 0;
+    while (evt_pop(&e)) {
+        (*events)++;
+        if (e.kind == EVT_REPLY) {
+            (*replies)++;
+            *navs += strncmp(e.name, "NAV_", 4) == 0;
+        }
+    }
+}
+
 static nmea_sample_t s_store[64];
 
 static void test_commands_and_outputs(void)
@@ -161,6 +180,15 @@ static void test_commands_and_outputs(void)
     CHECK_EQ(nmea_feed_init(s_store, 64, 20000), 0);
     show_is("NAV_MODE", "AIDED");
     show_is("NAV_HDG_SIGMA", "DEG");
+    int replies, navs, events;
+    show_burst("SHOW ALL", &replies, &navs, &events);
+    CHECK_EQ(replies, (int)PARAM_NAV_MODE);     /* the specification's 28 */
+    CHECK_EQ(navs, 0);
+    CHECK(events <= 32);
+    show_burst("SHOW NAV", &replies, &navs, &events);
+    CHECK_EQ(replies, 7);
+    CHECK_EQ(navs, 7);
+    CHECK(events <= 32);
     char why[EVT_TEXT_LEN];
     CHECK_EQ(run("SET NAV_MODE = SIDEWAYS", why, sizeof why), ALERT_INVALID_SET);
     CHECK_STR(why, "expected ALIGNING, AIDED or UNAIDED");
