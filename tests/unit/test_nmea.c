@@ -337,6 +337,11 @@ static void test_mode_table(void)
     /* a value that is no mode: ALIGNING's row (claims nothing) */
     CHECK(nmea_mode_row(3) == nmea_mode_row((uint8_t)NAV_ALIGNING));
     CHECK(nmea_mode_row(255) == nmea_mode_row((uint8_t)NAV_ALIGNING));
+    /* a value too large for any field: null, as put_fixed's */
+    nmea_sample_t h = sample();
+    h.pitch_deg = 1e13;
+    CHECK(nmea_format(NMEA_PASHR, &h, buf, sizeof buf) > 0);
+    CHECK(strstr(buf, ",T,-2.34,,+0.46,") != NULL);
     /* a rounded zero keeps its sign written: +0.00 */
     nmea_sample_t z = sample();
     z.roll_deg = -0.004;
