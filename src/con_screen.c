@@ -399,12 +399,15 @@ void con_fmt_status_line(char *out, size_t cap, const ins_snapshot_t *s,
     const motion_state_t *m = &s->motion;
     const char *dxs = dx != NULL ? dx_state_name(dx->state)
                                  : (s->dx == CMD_DX_ON ? "ON" : "OFF");
+    /* the navigation mode last: a line console shows it too (nav.h) */
+    const char *nav = param_enum_name(PARAM_NAV_MODE, s->db.v[PARAM_NAV_MODE]);
     (void)snprintf(out, cap,
                    "%s t=%.2f hdg %.2f crs %.2f spd %.2f roll %.2f pitch %.2f "
-                   "lat %.5f lon %.5f link %s dx %s status 0x%04X",
+                   "lat %.5f lon %.5f link %s dx %s status 0x%04X nav %s",
                    gmt, s->t_s, m->heading_deg, m->course_deg, m->speed_kt, m->roll_deg,
                    m->pitch_deg, m->lat_rad * RAD2DEG, m->lon_rad * RAD2DEG,
-                   proto_link_name(s->link), dxs, (unsigned)s->status);
+                   proto_link_name(s->link), dxs, (unsigned)s->status,
+                   nav != NULL ? nav : "?");
 }
 
 void con_fmt_link_counters(char *out, size_t cap, const proto_counters_t *p,

@@ -38,8 +38,8 @@ check "ESC shows the next alert" \
     "$tmp/turn"
 check "DX ON acknowledged" grep -Eq "^12:00:00\.[0-9]{3} DX ON run1\.csv$" "$tmp/turn"
 grep " t=" "$tmp/turn"
-check "the status lines are the host's (link, dx, status)" \
-    grep -Eq " t=1\.0[0-9] .* link DOWN dx ON status 0x[0-9A-F]{4}$" "$tmp/turn"
+check "the status lines are the host's (link, dx, status, navigation mode)" \
+    grep -Eq " t=1\.0[0-9] .* link DOWN dx ON status 0x[0-9A-F]{4} nav AIDED$" "$tmp/turn"
 check "the ship turned from 45 to 50 degrees" \
     bash -c "grep ' t=' '$tmp/turn' | head -1 | grep -q ' crs 45.0[0-9] ' &&
              grep ' t=' '$tmp/turn' | tail -1 | grep -q ' crs 50.00 '"

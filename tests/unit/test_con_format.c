@@ -230,6 +230,15 @@ static void test_lines(void)
     s.dx = CMD_DX_ERROR;
     con_fmt_status_line(out, sizeof out, &s, NULL);
     CHECK(strstr(out, " dx OFF status 0x0000") != NULL);
+    /* the navigation mode last: ALIGNING for the zeroed database, then the
+     * word of each mode, "?" for a value that is none */
+    CHECK(strstr(out, " status 0x0000 nav ALIGNING") != NULL);
+    s.db.v[PARAM_NAV_MODE] = PARAM_NAV_UNAIDED;
+    con_fmt_status_line(out, sizeof out, &s, NULL);
+    CHECK(strstr(out, " status 0x0000 nav UNAIDED") != NULL);
+    s.db.v[PARAM_NAV_MODE] = 9.0;
+    con_fmt_status_line(out, sizeof out, &s, NULL);
+    CHECK(strstr(out, " nav ?") != NULL);
 
     /* the link counters on one line, in linkstat's order */
     proto_counters_t p;
