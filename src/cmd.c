@@ -299,12 +299,17 @@ static bool cmd_set(const char *s, why_t *w)
     }
     double v;
     int nr = whole_number(rhs, &v);
+    if (nr != 0 && (pi->flags & PARAM_F_ENUM) != 0u &&
+        param_enum_parse((param_id_t)id, rhs, &v) == 0) {
+        nr = 0;     /* SET NAV_MODE = UNAIDED: the word, or its number */
+    }
     if (nr == -ERANGE) {
         beyond_text(w, rhs, pi->min, pi->max, false, pi->unit);
         return reject(w, ALERT_INVALID_SET);
     }
     if (nr != 0) {
-        why_text(w, "value not a number");
+        why_text(w, (pi->flags & PARAM_F_ENUM) != 0u ? "expected ALIGNING, AIDED or UNAIDED"
+                                                      : "value not a number");
         return reject(w, ALERT_INVALID_SET);
     }
     if (param_stage(&s_pstage, (param_id_t)id, v) != 0) {
@@ -542,6 +547,13 @@ static double current_value(param_id_t id)
     return s_app->value(id);
 }
 
+/* SHOW's text: the unit, or an enumerated value's word ("AIDED") */
+static const char *show_unit(param_id_t id, double value)
+{
+    const char *word = param_enum_name(id, value);
+    return word != NULL ? word : param_info(id)->unit;
+}
+
 /* SHOW LINK: every link counter (linkstat.h), as replies (the line
  * consoles print them) and as the console's link page. Each counter is
  * read masked, one at a time: no copy of the counter sets on the frame's
@@ -565,17 +577,26 @@ static bool cmd_show(const char *s, why_t *w)
         show_link();
         return true;
     }
-    if (strcmp(s, "ALL") == 0) {
+    /* SHOW ALL: the specification's parameters (Table 1 and the initial
+     * conditions); SHOW NAV: the navigation state's. Apart, so that each
+     * burst of replies fits the board's event queue (32 events: 29 and 8).
+     * The full screen draws either as the parameter page (con_screen.c),
+     * whose last row is the navigation state. */
+    const bool all = strcmp(s, "ALL") == 0, nav = strcmp(s, "NAV") == 0;
+    if (all || nav) {
         (void)evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
-        for (int i = 0; i < (int)PARAM_COUNT; i++) {
+        const int first = all ? 0 : (int)PARAM_NAV_MODE;
+        const int end = all ? (int)PARAM_NAV_MODE : (int)PARAM_COUNT;
+        for (int i = first; i < end; i++) {
             const param_info_t *pi = param_info((param_id_t)i);
-            post_reply(CMD_REPLY_ALL, pi->name, pi->unit, true, current_value((param_id_t)i));
+            const double v = current_value((param_id_t)i);
+            post_reply(CMD_REPLY_ALL, pi->name, show_unit((param_id_t)i, v), true, v);
         }
         return true;
     }
     why_name(w, s, strlen(s));
     if (s[0] == '\0') {
-        why_text(w, "expected SHOW NAME, SHOW ALL or SHOW LINK");
+        why_text(w, "expected SHOW NAME, SHOW ALL, SHOW NAV or SHOW LINK");
         return reject(w, ALERT_INVALID_SHOW);
     }
     int id = param_lookup(s);
@@ -587,13 +608,19 @@ static bool cmd_show(const char *s, why_t *w)
     char text[EVT_TEXT_LEN];
     sb_t b;
     sb_init(&b, text, sizeof text);
-    sb_str(&b, pi->unit);
+    const double now = current_value((param_id_t)id);
+    sb_str(&b, show_unit((param_id_t)id, now));
     if ((s_pstage.mask & ((uint64_t)1 << (unsigned)id)) != 0u) {
-        sb_str(&b, pi->unit[0] != '\0' ? " (staged " : "(staged ");
-        sb_num(&b, s_pstage.v[id]);
+        sb_str(&b, b.n > 0u ? " (staged " : "(staged ");
+        const char *word = param_enum_name((param_id_t)id, s_pstage.v[id]);
+        if (word != NULL) {
+            sb_str(&b, word);
+        } else {
+            sb_num(&b, s_pstage.v[id]);
+        }
         sb_ch(&b, ')');
     }
-    post_reply(CMD_REPLY_SHOW, pi->name, text, true, current_value((param_id_t)id));
+    post_reply(CMD_REPLY_SHOW, pi->name, text, true, now);
     return true;
 }
 

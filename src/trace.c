@@ -8,13 +8,14 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "nav.h"
 #include "simtime.h"
 
 const char *trace_header(void)
 {
     return "frame,t,gmt,roll,pitch,yaw,heading,course,roll_rate,pitch_rate,"
            "heading_rate,speed,surge,sway,heave,v_n,v_e,v_z,vi_n,vi_e,"
-           "latitude,longitude\n";
+           "latitude,longitude,nav_mode\n";
 }
 
 /* "," and the IEEE-754 bits of v as 16 hex digits: 17 bytes at p. */
@@ -34,8 +35,10 @@ static char *put_bits(char *p, double v)
 static int format_exact(const trace_sample_t *s, const double *v, size_t nv, char *buf,
                         size_t len)
 {
-    /* frame (<= 20 digits), t, gmt (12), the values, newline, NUL */
-    if (len < 20u + 17u + 13u + 17u * nv + 2u) {
+    /* frame (<= 20 digits), t, gmt (12), the values, the mode (",?" to
+     * ",ALIGNING": at most 9), newline, NUL */
+    const char *mode = nav_mode_name((nav_mode_t)s->nav_mode);
+    if (len < 20u + 17u + 13u + 17u * nv + 9u + 2u) {
         return -ENOSPC;
     }
     char digits[20];
@@ -57,6 +60,10 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     for (size_t i = 0; i < nv; i++) {
         p = put_bits(p, v[i]);
     }
+    *p++ = ',';
+    while (*mode != '\0') {
+        *p++ = *mode++;
+    }
     *p++ = '\n';
     *p = '\0';
     const ptrdiff_t used = p - buf;   /* below the buffer's size */
@@ -77,8 +84,12 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
     (void)simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     /* the frame as %.0f: exact below 2^53; newlib-nano has no %llu */
     int n = snprintf(buf, len, "%.0f,%.12g,%s", (double)s->frame, s->t_s, gmt);
-    for (size_t i = 0; i < sizeof v / sizeof v[0] && n >= 0 && (size_t)n < len; i++) {
-        n += snprintf(buf + n, len - (size_t)n, ",%.12g", v[i]);
+    /* the values, then the mode's word */
+    const size_t nv = sizeof v / sizeof v[0];
+    for (size_t i = 0; i <= nv && n >= 0 && (size_t)n < len; i++) {
+        n += i < nv ? snprintf(buf + n, len - (size_t)n, ",%.12g", v[i])
+                    : snprintf(buf + n, len - (size_t)n, ",%s",
+                               nav_mode_name((nav_mode_t)s->nav_mode));
     }
     if (n < 0 || (size_t)n + 1u >= len) {
         return -ENOSPC;

@@ -109,7 +109,8 @@ static void test_status(void)
     s.fault_active = 0;
     con_fmt_status(rows, &s);
     CHECK(row_has(rows[10], "FAULTS none  STAGED none"));
-    CHECK_EQ(rows[11][0], ' ');
+    /* nothing staged: row 11 is the navigation state's (nav.h) */
+    CHECK(row_has(rows[11], "NAV "));
 
     /* parameters: the database's value, the live ones from the motion, and
      * nothing for an id beyond the table */
@@ -229,6 +230,15 @@ static void test_lines(void)
     s.dx = CMD_DX_ERROR;
     con_fmt_status_line(out, sizeof out, &s, NULL);
     CHECK(strstr(out, " dx OFF status 0x0000") != NULL);
+    /* the navigation mode last: ALIGNING for the zeroed database, then the
+     * word of each mode, "?" for a value that is none */
+    CHECK(strstr(out, " status 0x0000 nav ALIGNING") != NULL);
+    s.db.v[PARAM_NAV_MODE] = PARAM_NAV_UNAIDED;
+    con_fmt_status_line(out, sizeof out, &s, NULL);
+    CHECK(strstr(out, " status 0x0000 nav UNAIDED") != NULL);
+    s.db.v[PARAM_NAV_MODE] = 9.0;
+    con_fmt_status_line(out, sizeof out, &s, NULL);
+    CHECK(strstr(out, " nav ?") != NULL);
 
     /* the link counters on one line, in linkstat's order */
     proto_counters_t p;
