@@ -23,6 +23,19 @@ endfunction()
 ins_add_c_tests(unit)
 ins_add_c_tests(conformance)
 
+# The preload beside libfiu's POSIX wrappers that fault_syscalls.sh uses
+# (openat, arming after start-up). Built without sanitizers: it is loaded
+# into the INS ahead of the executable (docs/reliability.md).
+find_library(INS_FIU_LIB fiu)
+find_path(INS_FIU_INC fiu-control.h)
+if(INS_FIU_LIB AND INS_FIU_INC)
+  add_library(fault_shim MODULE e2e/fault_shim.c)
+  target_include_directories(fault_shim PRIVATE ${INS_FIU_INC})
+  target_compile_options(fault_shim PRIVATE -fno-sanitize=all)
+  target_link_options(fault_shim PRIVATE -fno-sanitize=all)
+  target_link_libraries(fault_shim PRIVATE ${INS_FIU_LIB} ${CMAKE_DL_LIBS})
+endif()
+
 # End-to-end: scripts get the build's programs as environment variables.
 file(GLOB e2e_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
 foreach(script ${e2e_scripts})
