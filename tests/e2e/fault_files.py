@@ -120,7 +120,7 @@ def check_nmea(lines):
             continue
         n += 1
         f = m.group(1).split(",")
-        if f[0][2:] in ("GGA", "RMC", "ZDA") and len(f) > 1 and len(f[1]) >= 6:
+        if f[0][2:] in ("GGA", "RMC", "ZDA") or f[0] == "PASHR" and len(f) > 1 and len(f[1]) >= 6:
             t = f[1]
             ms = ((int(t[0:2]) * 60 + int(t[2:4])) * 60) * 1000 + round(float(t[4:]) * 1000)
             if prev is not None and not not_before(prev, ms):
