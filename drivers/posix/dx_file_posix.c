@@ -14,6 +14,7 @@
 
 static int s_dirfd = -1;
 static int s_fd = -1;
+static off_t s_good;            /* the file's length after the last whole buffer */
 static char s_dir[PATH_MAX];
 
 int dx_posix_open_dir(const char *dir)
@@ -85,6 +86,7 @@ static int px_open(void *ctx, const char *name)
         return e;
     }
     s_fd = fd;
+    s_good = 0;
     return 0;
 }
 
@@ -94,20 +96,24 @@ static int px_write(void *ctx, const char *buf, size_t len)
     if (s_fd < 0) {
         return -EBADF;
     }
-    while (len > 0) {
-        ssize_t n = write(s_fd, buf, len);
-        if (n < 0) {
-            if (errno == EINTR) {
-                continue;
+    size_t done = 0;
+    while (done < len) {
+        ssize_t n = write(s_fd, buf + done, len - done);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n <= 0) {
+            int e = n < 0 ? -errno : -EIO;
+            /* the buffer's records are counted lost: none of them stays
+             * torn at the end of the file (a full disk writes what fits) */
+            if (done > 0 && ftruncate(s_fd, s_good) == 0) {
+                (void)lseek(s_fd, s_good, SEEK_SET);
             }
-            return -errno;
+            return e;
         }
-        if (n == 0) {
-            return -EIO;
-        }
-        buf += n;
-        len -= (size_t)n;
+        done += (size_t)n;
     }
+    s_good += (off_t)len;
     return 0;
 }
 
