@@ -25,6 +25,7 @@
 # trace's rows accepted by tools/tracecheck), the documented exit status
 # (1 exactly when the trace or the capture is incomplete, else 0), and no
 # sanitizer report (run it against the debug build: ctest --preset debug).
+# FAULT_CASES="NAME ..." runs only those cases.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source=link_lib.bash
@@ -70,6 +71,8 @@ num() { sed -n "s/.*$1 \([0-9][0-9]*\).*/\1/p" <<<"$2" | head -1; }
 # run_case NAME 'FIU COMMANDS' [open]
 run_case() {
     local name=$1 cmds=$2 port rc sp1 sp2
+    # FAULT_CASES="write_eio open_dx": only those (by hand)
+    [ -z "${FAULT_CASES:-}" ] || [[ " $FAULT_CASES " == *" $name "* ]] || return 0
     WORK="$BASE/$name"
     mkdir -p "$WORK"
     FAILS=0
