@@ -8,7 +8,9 @@
 #                             the host build, the console tests (tmux), the
 #                             board (arm-none-eabi-gcc, newlib, QEMU), the
 #                             judges of the NMEA and link-capture tests
-#                             (gpsd, gpspipe, tshark, socat), the coding
+#                             (gpsd, gpspipe, tshark, socat), the faults
+#                             of the machine (fiu-utils, libfiu-dev,
+#                             faketime), the coding
 #                             standard's checkers (cppcheck, clang-tidy)
 #   tools/prereq.sh build     the run command's needs: the host build only
 #   tools/prereq.sh --check [all|build]   report, install nothing
@@ -84,6 +86,10 @@ check() {
     prog tshark tshark                          # the link-capture judge
     prog python3 python3                        # stopped-terminal and bell cases (pty)
     prog unshare util-linux                     # a real full disk (private tmpfs)
+    # the faults of the machine (tests/e2e/fault_*.sh, docs/reliability.md)
+    prog fiu-run fiu-utils                      # libfiu's POSIX wrappers (fiu_posix_preload.so)
+    [ -e /usr/include/fiu-control.h ] || need libfiu-dev "fiu-control.h (the fault shim)"
+    prog faketime faketime                      # libfaketime: the real-time clock stepped
     prog clang clang                            # the fuzzers (libFuzzer)
     prog gcovr gcovr                            # the coverage report (tools/coverage-report.sh)
     prog cppcheck cppcheck                      # MISRA C:2012 (tools/misra.sh)
