@@ -100,6 +100,10 @@ static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
 
 void con_raise(con_t *c, alert_id_t id, const char *detail, uint64_t now_ns)
 {
+    /* The events the frames queued before this alert go first, and its
+     * time is taken after them: the DX file stays in time order (a
+     * capture's write error once preceded records 2 ms older). */
+    (void)con_drain(c, now_ns);
     alert_t a;
     (void)memset(&a, 0, sizeof a);
     a.id = id;

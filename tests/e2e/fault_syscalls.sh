@@ -78,6 +78,10 @@ run_case() {
     FAILS=0
     echo "---- $name: $cmds"
     make_script "${3:-}"
+    # gcc makes fprintf(stderr, "constant") an fwrite: where the case fails
+    # fwrite, the INS's own diagnostic lines may be lost with it
+    DIAG_FWRITE=0
+    [[ $cmds == *posix/stdio/rw/fwrite* ]] && DIAG_FWRITE=1
     port=$((20000 + RANDOM % 20000))
     socat -u "UDP-RECV:$port,bind=127.0.0.1" "OPEN:$WORK/nmea_udp.txt,creat,trunc" &
     sp1=$!
@@ -191,7 +195,8 @@ check_pcap() {
         PCAP_FAILED=1
         [ "$alerts" -eq 1 ] && pass "capture failed: one alert, $lost packets counted lost" ||
             fail "capture failed ($lost lost) with $alerts alerts, want 1"
-        grep -q "^ins: pcap file incomplete" "$WORK/ins.err" || fail "no 'pcap file incomplete'"
+        grep -q "^ins: pcap file incomplete" "$WORK/ins.err" || [ "$DIAG_FWRITE" -eq 1 ] ||
+            fail "no 'pcap file incomplete'"
     else
         [ "$alerts" -eq 0 ] || fail "a capture alert with nothing lost"
     fi
@@ -227,9 +232,11 @@ check_trace() {
     local j recs torn
     j=$("${JUDGE[@]}" trace "$WORK/tr.csv" --complete "$WORK/tr_whole.csv") || fail "trace damaged: $j"
     recs=$(sed -n 's/^records=//p' <<<"$j")
-    if grep -q "trace write error" "$WORK/ins.err"; then
+    if grep -q "trace write error\|^ins: trace file incomplete" "$WORK/ins.err" ||
+            [ "$recs" -lt $(( (FRAMES_WANT - 1) / 39 + 1 )) ]; then
         TRACE_FAILED=1
-        grep -q "^ins: trace file incomplete" "$WORK/ins.err" || fail "no 'trace file incomplete'"
+        grep -q "^ins: trace file incomplete" "$WORK/ins.err" || [ "$DIAG_FWRITE" -eq 1 ] ||
+            fail "no 'trace file incomplete'"
         echo "note: the trace stopped at its write error after $recs rows"
     else
         [ "$recs" -eq $(( (FRAMES_WANT - 1) / 39 + 1 )) ] && pass "trace: all $recs rows" ||

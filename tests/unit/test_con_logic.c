@@ -12,7 +12,9 @@
  *  - events of unknown kinds or codes ignored; script echoes;
  *  - every DX failure the console meets (a record, an alert record, the
  *    ESC removal record, the lost-events record, DX OFF's final write)
- *    raises "DX Disk File Write Error" and leaves the writer in ERROR. */
+ *    raises "DX Disk File Write Error" and leaves the writer in ERROR;
+ *  - an alert the background raises itself (con_raise) comes after the
+ *    events the frames queued before it: the DX file stays in time order. */
 #include "con_testkit.h"
 
 #include "alert.h"
@@ -557,6 +559,25 @@ static void test_dx_failures(void)
     con_close(&kit_con);
 }
 
+/* con_raise: the frames' queued events first, then the alert, stamped
+ * after them (the DX file's time tags never go backwards) */
+static void test_raise_order(void)
+{
+    kit_boot(&kit_lines_port, 0);
+    kit_run(1);
+    dx_on("order.csv");
+    simtime_set_now(40, 102);                 /* a frame posts a record at 102 ms */
+    CHECK(evt_dx(DX_EV_FAULT, "ROLL", "held at 5"));
+    simtime_set_now(43, 110);                 /* the background raises at 110 ms */
+    con_raise(&kit_con, ALERT_DX_WRITE_ERROR, "pcap: Input/output error", kit_now_ns);
+    CHECK_EQ(dx_flush(&kit_con.dx), 0);
+    const char *fault = strstr(kit_file, ",FAULT,ROLL,");
+    const char *alert = strstr(kit_file, ",ALERT,DX Disk File Write Error,pcap");
+    CHECK(fault != NULL && alert != NULL && fault < alert);
+    CHECK(strstr(kit_file, "00:00:00.110,0.110,ALERT,DX Disk File Write Error") != NULL);
+    con_close(&kit_con);
+}
+
 int main(void)
 {
     test_back_ends();
@@ -569,5 +590,6 @@ int main(void)
     test_events();
     test_alert_not_listed();
     test_dx_failures();
+    test_raise_order();
     return tcheck_done();
 }
