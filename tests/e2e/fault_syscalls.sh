@@ -11,8 +11,7 @@
 #   write_short: write returns less than asked (libfiu's .../reduce);
 #   read_eintr, read_eagain, read_eio: read (the link) fails at 2 %;
 #   open_dx: openat fails (EMFILE): two DX ON, two alerts, the run goes on;
-#   (malloc: malloc, calloc, realloc failing at 5 % after start-up, only
-#   with FAULT_CASES=malloc: see below.)
+#   malloc: malloc, calloc, realloc fail at 5 % after start-up.
 # P is drawn from 1-5 % by the seed (printed; FAULT_SEED=N repeats it). For
 # each case: the frames all ran (frames run + skipped = the QUIT frame + 1,
 # a skip only after a hold-up the statistics show), the link served the EC
@@ -293,13 +292,7 @@ for c in eintr:4 eagain:11 eio:5; do
     run_case "read_${c%%:*}" "enable_random name=posix/io/rw/read,probability=0.02,failinfo=${c##*:}"
 done
 run_case open_dx "enable name=posix/io/oc/openat,failinfo=24" open
-# malloc after start-up: not in the default set. libfiu's malloc wrapper is
-# bound in the INS and fails its calls at start-up, but none after it, and
-# an unchecked malloc planted in the background was not caught: the case
-# would assert nothing (docs/reliability.md, "Open"). FAULT_CASES=malloc
-# runs it.
-[[ " ${FAULT_CASES:-} " == *" malloc "* ]] &&
-    run_case malloc "enable_random name=libc/mm/*,probability=0.05"
+run_case malloc "enable_random name=libc/mm/*,probability=0.05"
 echo "---- summary (seed $SEED)"
 printf '%s\n' "${SUMMARY[@]}"
 FAILS=$TOTAL_FAILS
