@@ -8,7 +8,9 @@
 #                             the host build, the console tests (tmux), the
 #                             board (arm-none-eabi-gcc, newlib, QEMU), the
 #                             judges of the NMEA and link-capture tests
-#                             (gpsd, gpspipe, tshark, socat), the coding
+#                             (gpsd, gpspipe, tshark, socat), the faults
+#                             of the machine (fiu-utils, libfiu-dev,
+#                             faketime), the coding
 #                             standard's checkers (cppcheck, clang-tidy),
 #                             the run report's (matplotlib for
 #                             /usr/bin/python3) and its browser (chromium)
@@ -87,6 +89,10 @@ check() {
     prog xmllint libxml2-utils                  # the JUnit report against the Ant schema
     prog python3 python3                        # stopped-terminal and bell cases (pty)
     prog unshare util-linux                     # a real full disk (private tmpfs)
+    # the faults of the machine (tests/e2e/fault_*.sh, docs/reliability.md)
+    prog fiu-run fiu-utils                      # libfiu's POSIX wrappers (fiu_posix_preload.so)
+    [ -e /usr/include/fiu-control.h ] || need libfiu-dev "fiu-control.h (the fault shim)"
+    prog faketime faketime                      # libfaketime: the real-time clock stepped
     prog clang clang                            # the fuzzers (libFuzzer)
     prog gcovr gcovr                            # the coverage report (tools/coverage-report.sh)
     prog cppcheck cppcheck                      # MISRA C:2012 (tools/misra.sh)
