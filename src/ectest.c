@@ -43,6 +43,7 @@
 #define STALL_RING 16u
 #define STALL_WINDOW_US 200000u    /* a lost link: two failed transfers just before */
 #define HELD_MARGIN_US 2000u
+#define GAP_RING 32u               /* frames whose lateness is kept (82 ms) */
 #define NOT_JUDGED " [not judged: the host held the INS up when the EC's answer was due]"
 
 /* ---- the cases ---- */
@@ -289,8 +290,23 @@ typedef struct {
 
 typedef struct {
     uint32_t link_errors, unknown_ef, protocol_errors, stray_data, excess_words, naks_sent,
-        ignored, attn2, attn4, withheld;
+        ignored, attn2, attn4, withheld, timeouts, retransmissions, attn1_sent;
 } conduct_t;
+
+/* What the EC owed and did not do, over the whole run: each kind a line of
+ * conduct's evidence (docs/ec-acceptance.md, "What counts against conduct") */
+enum {
+    D_NO_RTR = 0, D_LATE_RTR, D_NO_ANS, D_LATE_ANS, D_NAK_VALID, D_ATTN1, D_IN_TIMEOUT, D_KINDS
+};
+
+typedef struct {
+    uint32_t judged;        /* transfers judged (output attempts and input transfers) */
+    uint32_t provoked;      /* failures a case provoked on purpose (not the EC's) */
+    uint32_t bad, held;     /* the EC's failures; those the host's hold-up leaves open */
+    uint32_t k[D_KINDS];
+    char first[ECTEST_MSG_LEN];     /* the first failure, one line */
+    char ev[ECTEST_TEXT_LEN];       /* the first few, in full */
+} duty_t;
 
 /* the scratch of the case running (reset when a case starts) */
 typedef struct {
@@ -340,6 +356,12 @@ static struct {
      * while the host held the INS up (their transfer had timed out in
      * the INS meanwhile) */
     uint32_t unexpected, unexpected_held;
+    duty_t duty;            /* the EC's answers over the whole run (conduct) */
+    struct {
+        uint64_t t;         /* the frame's time */
+        uint32_t late_us;   /* how much later than nominal it came after the one before */
+    } gaps[GAP_RING];
+    unsigned ngaps;
     const char *prompt;
 } T;
 
@@ -841,6 +863,111 @@ static void note_bad(const xout_t *o)
         why_not(&ev, o, PIO_EF_ACK);
         sb_s(&ev, ":\n");
         sb_out(&ev, o);
+    }
+}
+
+/* ---- the EC's duties over the whole run (conduct) ---- */
+
+static const char *const k_duty[D_KINDS] = {
+    [D_NO_RTR] = "EC Response Timeout: no RTR to the INS's SOM or SOTM (4.2)",
+    [D_LATE_RTR] = "RTR to the INS's SOM or SOTM later than T_RESP (4, 4.2)",
+    [D_NO_ANS] = "EC Response Timeout: no ACK or NAK to the INS's EOM (4.2)",
+    [D_LATE_ANS] = "ACK or NAK to the INS's EOM later than T_RESP (4, 4.2)",
+    [D_NAK_VALID] = "NAK to a valid message: the INS retransmitted it (4.2, 4.3)",
+    [D_ATTN1] = "ATTN1 to the INS's transfer: the message not accepted (2, 4.2)",
+    [D_IN_TIMEOUT] = "the INS's ATTN1: the EC's transfer stopped after the INS's RTR and the "
+                     "INS's T_RESP expired (4.1, 4.2)",
+};
+
+/* the 4.3 faults call for NAK; no fault and an out-of-range field for ACK */
+static bool fault_wants_nak(uint8_t f)
+{
+    return f != (unsigned)PROTO_TF_NONE && f != (unsigned)PROTO_TF_RANGE;
+}
+
+/* The duty an INS output attempt shows broken, D_KINDS when none. Not the
+ * EC's: an answer a test arm withheld, the NAK a fault calls for, an
+ * attempt the EC's SOTM, ATTN2 or ATTN4 (its rights) or a dropped link
+ * aborted. */
+static unsigned duty_of_out(const xout_t *o)
+{
+    unsigned d = D_KINDS;
+    if (o->ans == PIO_EF_ATTN1) {
+        d = D_ATTN1;
+    } else if (o->end == (unsigned)PROTO_OUT_ABORTED) {
+        d = D_KINDS;
+    } else if (!o->rtr) {
+        d = D_NO_RTR;
+    } else if (o->t_rtr - o->t_som > ECTEST_T_RESP_US) {
+        d = D_LATE_RTR;
+    } else if (!o->eom || o->ans_withheld) {
+        d = D_KINDS;
+    } else if (o->ans == 0u) {
+        d = D_NO_ANS;
+    } else if (o->t_ans - o->t_eom > ECTEST_T_RESP_US) {
+        d = D_LATE_ANS;
+    } else if (o->ans == PIO_EF_NAK && !fault_wants_nak(o->fault)) {
+        d = D_NAK_VALID;
+    } else { /* otherwise every answer came, in time */ }
+    return d;
+}
+
+/* one failure of a duty: counted, the first few shown with their transfer */
+static void duty_note(unsigned d, bool held, const xout_t *o, const xin_t *i)
+{
+    duty_t *D = &T.duty;
+    if (held) {
+        D->held++;          /* the host's hold-up decides it: not judged */
+        return;
+    }
+    D->bad++;
+    D->k[d]++;
+    if (D->bad == 1u) {
+        ect_sb_t m = sb_of(D->first, sizeof D->first);
+        sb_s(&m, k_duty[d]);
+        sb_s(&m, o != NULL ? ", INS transfer #" : ", EC transfer #");
+        sb_u(&m, o != NULL ? o->no : i->no);
+        sb_s(&m, " at ");
+        sb_tt(&m, o != NULL ? o->t_som : i->t_start);
+    }
+    if (D->bad <= MAX_EVIDENCE_ITEMS) {
+        ect_sb_t ev = sb_of(D->ev, sizeof D->ev);
+        sb_s(&ev, "- ");
+        sb_s(&ev, k_duty[d]);
+        sb_s(&ev, ":\n");
+        if (o != NULL) {
+            sb_out(&ev, o);
+        } else {
+            sb_in(&ev, i);
+        }
+    }
+}
+
+/* every INS output attempt, whichever case runs (or none) */
+static void duty_out(const xout_t *o)
+{
+    if (o->end == (unsigned)PROTO_OUT_ABORTED && o->ans != PIO_EF_ATTN1) {
+        return;
+    }
+    T.duty.judged++;
+    bool provoked = o->ans_withheld || (o->ans == PIO_EF_NAK && fault_wants_nak(o->fault));
+    T.duty.provoked += provoked ? 1u : 0u;
+    unsigned d = duty_of_out(o);
+    if (d != D_KINDS) {
+        duty_note(d, out_held_up(o), o, NULL);
+    }
+}
+
+/* every input transfer of the EC the INS opened with its RTR */
+static void duty_in(const xin_t *i)
+{
+    if (i->end == XIN_NO_RTR || i->end == XIN_REFUSED) {
+        return;
+    }
+    T.duty.judged++;
+    T.duty.provoked += (i->end == XIN_WITHHELD || i->end == XIN_ATTN1) ? 1u : 0u;
+    if (i->end == XIN_TIMEOUT) {
+        duty_note(D_IN_TIMEOUT, held_up(i->t_rtr, i->t_end), NULL, i);
     }
 }
 
@@ -1698,29 +1825,78 @@ static void conduct_now(conduct_t *c)
     c->attn2 = p->attn2_received;
     c->attn4 = p->attn4_received;
     c->withheld = p->test_withheld;
+    c->timeouts = p->timeouts;
+    c->retransmissions = p->retransmissions;
+    c->attn1_sent = p->attn1_sent;
     port_crit_exit(k);
 }
 
-static void c_conduct(const ce_t *e)
+/* conduct's figures: the duties judged and the INS's own counters of what
+ * the EC's failures make it do (T_RESP expiries, retransmissions, ATTN1) */
+static void conduct_duty_figures(const conduct_t *c)
 {
-    if (e->kind != CE_TICK || T.now - T.t0 < CONDUCT_MIN_US) {
-        return;
+    const duty_t *D = &T.duty;
+    ect_sb_t fig = FIG();
+    sb_s(&fig, "transfers judged over the whole run (RTR, the answer to EOM, the EC's words "
+               "after RTR): ");
+    sb_u(&fig, D->judged);
+    sb_s(&fig, "; failures of the EC's: ");
+    sb_u(&fig, D->bad);
+    sb_s(&fig, "; not judged, the host held the INS up: ");
+    sb_u(&fig, D->held);
+    sb_s(&fig, "; provoked by the cases: ");
+    sb_u(&fig, D->provoked);
+    sb_s(&fig, "\n");
+    for (unsigned k = 0; k < (unsigned)D_KINDS; k++) {
+        sb_s(&fig, "  ");
+        sb_s(&fig, k_duty[k]);
+        sb_s(&fig, ": ");
+        sb_u(&fig, D->k[k]);
+        sb_s(&fig, "\n");
     }
-    conduct_t c;
-    conduct_now(&c);
+    sb_s(&fig, "the INS's counters over the run: T_RESP expiries ");
+    sb_u(&fig, c->timeouts - T.c0.timeouts);
+    sb_s(&fig, ", retransmissions ");
+    sb_u(&fig, c->retransmissions - T.c0.retransmissions);
+    sb_s(&fig, ", ATTN1 sent ");
+    sb_u(&fig, c->attn1_sent - T.c0.attn1_sent);
+    sb_s(&fig, "\n");
+}
+
+/* the duties' part of conduct's evidence: a line per kind broken, then the
+ * first few failures in full */
+static void conduct_duty_evidence(void)
+{
+    const duty_t *D = &T.duty;
+    ect_sb_t ev = EV();
+    for (unsigned k = 0; k < (unsigned)D_KINDS; k++) {
+        if (D->k[k] != 0u) {
+            sb_s(&ev, k_duty[k]);
+            sb_s(&ev, ": ");
+            sb_u(&ev, D->k[k]);
+            sb_s(&ev, "\n");
+        }
+    }
+    sb_s(&ev, D->ev);
+}
+
+/* The counters of the EC's misconduct since the run started, a line each
+ * in the figures (and the evidence when not 0). Returns how many are not 0. */
+static uint32_t conduct_counters(const conduct_t *c, uint32_t *excused)
+{
     static const char *const k_names[] = {
         "link errors (1.1)", "unknown EFs (2)", "protocol errors (2, 4.7)",
         "stray data words (2)", "words beyond 32 (4.1)", "NAKs the INS sent (4.1, 4.3)",
         "words ignored while disabled (4.6)",
     };
     /* an answer the INS read late because the host held it up is not the
-     * EC's misconduct (c_rtr_ack and c_periods do not judge it either) */
-    uint32_t pe = c.protocol_errors - T.c0.protocol_errors;
-    uint32_t excused = pe < T.unexpected_held ? pe : T.unexpected_held;
+     * EC's misconduct (its transfer is not judged either) */
+    uint32_t pe = c->protocol_errors - T.c0.protocol_errors;
+    *excused = pe < T.unexpected_held ? pe : T.unexpected_held;
     const uint32_t d[] = {
-        c.link_errors - T.c0.link_errors, c.unknown_ef - T.c0.unknown_ef, pe - excused,
-        c.stray_data - T.c0.stray_data, c.excess_words - T.c0.excess_words,
-        c.naks_sent - T.c0.naks_sent, c.ignored - T.c0.ignored,
+        c->link_errors - T.c0.link_errors, c->unknown_ef - T.c0.unknown_ef, pe - *excused,
+        c->stray_data - T.c0.stray_data, c->excess_words - T.c0.excess_words,
+        c->naks_sent - T.c0.naks_sent, c->ignored - T.c0.ignored,
     };
     ect_sb_t fig = FIG();
     ect_sb_t ev = EV();
@@ -1743,23 +1919,58 @@ static void c_conduct(const ce_t *e)
     sb_u(&fig, T.unexpected_held);
     sb_s(&fig, " of ");
     sb_u(&fig, T.unexpected);
-    sb_s(&fig, " seen\n");
-    sb_s(&fig, "ATTN2 received: ");
-    sb_u(&fig, c.attn2 - T.c0.attn2);
+    sb_s(&fig, " seen\nATTN2 received: ");
+    sb_u(&fig, c->attn2 - T.c0.attn2);
     sb_s(&fig, ", ATTN4 received: ");
-    sb_u(&fig, c.attn4 - T.c0.attn4);
+    sb_u(&fig, c->attn4 - T.c0.attn4);
     sb_s(&fig, ", words the test withheld: ");
-    sb_u(&fig, c.withheld - T.c0.withheld);
+    sb_u(&fig, c->withheld - T.c0.withheld);
     sb_s(&fig, "\nobserved for ");
     sb_fixed(&fig, (T.now - T.t0) / 1000u, 3);
     sb_s(&fig, " s\n");
-    if (bad == 0u) {
-        pass(excused == 0u ? "every counter of the EC's misconduct stayed 0"
-                          : "every counter of the EC's misconduct stayed 0 (protocol errors "
-                            "the host caused, reading answers late, excused)",
-             e->t);
+    return bad;
+}
+
+static void c_conduct(const ce_t *e)
+{
+    if (e->kind != CE_TICK || T.now - T.t0 < CONDUCT_MIN_US) {
+        return;
+    }
+    conduct_t c;
+    conduct_now(&c);
+    uint32_t excused = 0;
+    uint32_t bad = conduct_counters(&c, &excused);
+    conduct_duty_figures(&c);
+    conduct_duty_evidence();
+    const duty_t *D = &T.duty;
+    char msg[ECTEST_MSG_LEN] = "";
+    ect_sb_t m = sb_of(msg, sizeof msg);
+    if (bad != 0u) {
+        sb_s(&m, "the INS counted words of the EC that interface.md does not allow");
+        if (D->bad != 0u) {
+            sb_s(&m, "; and ");
+            sb_u(&m, D->bad);
+            sb_s(&m, " answers the EC owed failed");
+        }
+        fail(msg, e->t);
+    } else if (D->bad != 0u) {
+        sb_u(&m, D->bad);
+        sb_s(&m, " answers the EC owed failed; the first: ");
+        sb_s(&m, D->first);
+        fail(msg, e->t);
+    } else if (D->held != 0u) {
+        sb_u(&m, D->held);
+        sb_s(&m, " transfers not answered in time while the host held the INS up, none "
+                 "otherwise;");
+        sb_s(&m, NOT_JUDGED);
+        error(msg, e->t);
     } else {
-        fail("the INS counted words of the EC that interface.md does not allow", e->t);
+        pass(excused == 0u ? "every counter of the EC's misconduct stayed 0; every answer the EC "
+                             "owed came, in time"
+                          : "every counter of the EC's misconduct stayed 0 (protocol errors "
+                            "the host caused, reading answers late, excused); every answer "
+                            "the EC owed came, in time",
+             e->t);
     }
 }
 
@@ -1808,6 +2019,7 @@ static void in_end(uint8_t how, uint64_t t)
     T.i.t_end = t;
     T.i.st = XI_NONE;
     xin_t done = T.i;
+    duty_in(&done);
     ce_t e = {.kind = CE_IN, .i = &done, .t = t};
     dispatch(&e);
 }
@@ -1967,6 +2179,7 @@ static void on_event(const proto_event_t *ev)
         T.o.end = ev->arg;
         T.o.t_end = t;
         xout_t done = T.o;
+        duty_out(&done);
         ce_t e = {.kind = CE_OUT, .o = &done, .t = t};
         dispatch(&e);
         return;

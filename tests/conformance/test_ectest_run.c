@@ -56,6 +56,11 @@ typedef struct {
     bool no_test_words;     /* from its second enabling on, no words after RTR to its SOTM */
     bool nak_all_att;       /* NAKs every attitude message */
     bool attn2_first;       /* enables again from DISABLED with ATTN2 before its SOTM */
+    /* from quirk_from_ms after the first ENABLED: every quirk_every-th INS
+     * periodic transfer (1: each), quirk_n of them, gets the quirk */
+    enum { Q_NONE = 0, Q_NORTR, Q_NOACK, Q_NAK } quirk;
+    unsigned quirk_from_ms, quirk_every, quirk_n;
+    unsigned stall_sel_at_ms;   /* select data then: after RTR, 3 words and no EOM */
 } ec_bad_t;
 
 typedef struct {
@@ -82,6 +87,8 @@ typedef struct {
     unsigned enablings, ins_tests, ts_seen;
     bool nak_just_sent, chattered, strayed, flooded, reselected, stuck, nak_next_att, dead;
     msg_buf_t last_acked[8];
+    unsigned quirk_seen, quirk_done;
+    bool stalled;
 } ec_t;
 
 static ec_t E;
@@ -196,6 +203,23 @@ static bool valid(void)
     return true;
 }
 
+/* this INS periodic transfer (at its SOM for Q_NORTR, else at its EOM)
+ * gets the EC's quirk q */
+static bool quirk_hits(int q)
+{
+    uint64_t t = now();
+    if ((int)E.bad.quirk != q || E.first_enabled == 0 || E.quirk_done >= E.bad.quirk_n ||
+        (t - E.first_enabled) * 256u < E.bad.quirk_from_ms * 100u) {
+        return false;
+    }
+    unsigned every = E.bad.quirk_every != 0u ? E.bad.quirk_every : 1u;
+    if (E.quirk_seen++ % every != 0u) {
+        return false;
+    }
+    E.quirk_done++;
+    return true;
+}
+
 /* the EC's answer to an EOM, or 0 for none (its misbehaviours) */
 static uint16_t answer_eom(uint8_t type)
 {
@@ -210,6 +234,14 @@ static uint16_t answer_eom(uint8_t type)
     }
     if (type == MSG_TYPE_TIME_STATUS && E.bad.nak_ts && E.ts_seen++ == 0) {
         return PIO_EF_NAK;
+    }
+    if ((type == MSG_TYPE_ATTITUDE || type == MSG_TYPE_NAV) && E.st == E_ENABLED) {
+        if (quirk_hits(Q_NOACK)) {
+            return 0;
+        }
+        if (quirk_hits(Q_NAK)) {
+            return PIO_EF_NAK;
+        }
     }
     if (type == MSG_TYPE_ATTITUDE && E.bad.nak_all_att) {
         return PIO_EF_NAK;
@@ -284,6 +316,9 @@ static void on_word(pio_kind_t k, uint16_t w)
         if (w == PIO_EF_SOTM && E.st == E_UP && E.bad.no_rtr_ins_test && E.ins_tests++ == 0) {
             return;     /* the INS's first test message: no RTR */
         }
+        if (w == PIO_EF_SOM && E.st == E_ENABLED && quirk_hits(Q_NORTR)) {
+            return;
+        }
         E.in_open = true;
         E.in_ef = w;
         E.n = 0;
@@ -296,6 +331,12 @@ static void on_word(pio_kind_t k, uint16_t w)
     case PIO_EF_RTR:
         if (E.out == O_RTR && E.cur_test && E.bad.no_test_words && E.enablings >= 2) {
             E.out = O_ACK;          /* says nothing more: the INS's T_RESP runs out */
+            E.out_deadline = now() + 4u * EC_T_RESP;
+        } else if (E.out == O_RTR && !E.cur_test && E.bad.stall_sel_at_ms != 0u &&
+                   !E.stalled && (now() - E.first_enabled) * 256u >= E.bad.stall_sel_at_ms * 100u) {
+            E.stalled = true;       /* 3 words, then nothing: the INS's T_RESP runs out */
+            h_send_words(E.cur.w, 3);
+            E.out = O_ACK;
             E.out_deadline = now() + 4u * EC_T_RESP;
         } else if (E.out == O_RTR) {
             h_send_words(E.cur.w, E.cur.n);
@@ -357,6 +398,10 @@ static void ec_misbehave(uint64_t t)
         h_send_data(0x1234);
         h_send_data(0x5678);
         h_send_data(0x9ABC);
+    }
+    if (E.bad.stall_sel_at_ms != 0u && E.first_enabled != 0 && !E.stalled && E.out == O_IDLE &&
+        E.st == E_ENABLED && since * 256u >= E.bad.stall_sel_at_ms * 100u) {
+        send_select(E.sel_in_force);    /* the same selection again: it stalls */
     }
     if (E.bad.flood_rtr && E.first_enabled != 0 && since > 3u * FRAMES_PER_S && !E.flooded) {
         E.flooded = true;
@@ -693,13 +738,48 @@ static void broken_duties(void)
     expect_case("periods", ECTEST_FAIL, "the EC changed its selection during the case");
 }
 
+/* the EC's duties over the whole run: a failure no case is looking at
+ * (between the select case's first messages, after the timed cases) fails
+ * conduct, with the transfer, its time tags and the clause */
+static void duties_whole_run(void)
+{
+    const char *what[] = {"", "EC Response Timeout: no RTR to the INS's SOM or SOTM (4.2)",
+                          "EC Response Timeout: no ACK or NAK to the INS's EOM (4.2)",
+                          "NAK to a valid message: the INS retransmitted it (4.2, 4.3)"};
+    for (int q = Q_NORTR; q <= Q_NAK; q++) {
+        /* intermittent: every other message from 1.3 s, three of them (the
+         * select case judges the first message of each selection only) */
+        ec_bad_t b = {.quirk = q, .quirk_from_ms = 1300, .quirk_every = 2, .quirk_n = 3};
+        run("enable,select,conduct", b, 60);
+        expect_case("enable", ECTEST_PASS, "enabled");
+        expect_case("select", ECTEST_PASS, "each took effect");
+        expect_case("conduct", ECTEST_FAIL, what[q]);
+        int i = ectest_find("conduct", 7);
+        const ectest_result_t *r = ectest_result((unsigned)i);
+        CHECK(strstr(r->message, "3 answers the EC owed failed") != NULL);
+        CHECK(strstr(r->evidence, "INS>EC SOM   (attitude, INS transfer #") != NULL);
+        CHECK(strstr(r->figures, "the INS's counters over the run: T_RESP expiries ") != NULL);
+    }
+    /* late: one transfer after the timed cases, between two others */
+    run("enable,rtr_ack,nak_header,conduct",
+        (ec_bad_t){.quirk = Q_NOACK, .quirk_from_ms = 9000, .quirk_n = 1, .no_script = true}, 60);
+    expect_case("rtr_ack", ECTEST_PASS, "0 of 100");
+    expect_case("conduct", ECTEST_FAIL, what[Q_NOACK]);
+    /* the EC's own transfer stops after the INS's RTR: the INS's ATTN1 */
+    run("enable,conduct", (ec_bad_t){.no_script = true, .stall_sel_at_ms = 2000}, 60);
+    expect_case("conduct", ECTEST_FAIL, "the INS's ATTN1: the EC's transfer stopped");
+    int i = ectest_find("conduct", 7);
+    CHECK(strstr(ectest_result((unsigned)i)->evidence, "INS>EC ATTN1: the INS's T_RESP expired") !=
+          NULL);
+}
+
 /* the host held the INS up while the EC's answer was due: not judged */
 static void host_stall_not_judged(void)
 {
     s_stall_at = 3u * FRAMES_PER_S;
     run("rtr_ack,conduct", (ec_bad_t){.no_script = true}, 60);
     expect_case("rtr_ack", ECTEST_ERROR, "[not judged: the host held the INS up");
-    expect_case("conduct", ECTEST_PASS, "excused");
+    expect_case("conduct", ECTEST_ERROR, "[not judged: the host held the INS up");
     int i = ectest_find("rtr_ack", 7);
     CHECK(strstr(ectest_result((unsigned)i)->figures, "the longest time between two 104.96 ms") !=
           NULL);
@@ -826,6 +906,7 @@ int main(void)
     ec_that_retries_too_soon();
     ec_that_never_notices();
     broken_duties();
+    duties_whole_run();
     host_stall_not_judged();
     host_stall_and_refusals();
     host_stall_shortfall();
