@@ -18,9 +18,6 @@
 #include <stdint.h>
 
 #define ECTEST_T_RESP_US 10240u      /* interface.md 4: T_RESP */
-/* An EC's own timer runs on its clock; the INS sees its words with the
- * host's delivery jitter: "not sooner than T_RESP" allows this much. */
-#define ECTEST_TIMER_TOL_US 1000u
 #define ECTEST_MAX_CASES 32u
 #define ECTEST_MSG_LEN 240u
 #define ECTEST_TEXT_LEN 3072u

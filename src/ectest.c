@@ -116,7 +116,8 @@ static const ectest_case_t k_cases[C_COUNT] = {
         "the INS withholds RTR to the EC's SOTM, then ACK to the EC's select data: each time the "
         "EC waits at least T_RESP and tries again within 5 s (SOTM; SOM + the select data), and "
         "the transfer then completes",
-        "the EC's T_RESP is the INS's (10.24 ms, less 1 ms for the host's delivery jitter); the "
+        "the EC's T_RESP is the INS's, 10.24 ms, with no allowance (a retry the INS's own late "
+        "reading could explain is not judged); the "
         "EC retransmits its select data once as 4.2 has the INS do, and starts enabling over "
         "for its test message as 4.4 does for the INS's"},
     [C_ATTN1] = {"attn1", "interface.md 2, 4.1, 4.4",
@@ -745,6 +746,22 @@ static bool held_up(uint64_t t0, uint64_t t1)
     return false;
 }
 
+/* How late, at most, the INS's frames came around time t (the frames
+ * released in the 2.56 ms either side of it): as late, at most, may the INS
+ * have read a word it tagged t. */
+static uint32_t late_near(uint64_t t)
+{
+    unsigned n = T.ngaps < GAP_RING ? T.ngaps : GAP_RING;
+    uint32_t late = 0;
+    for (unsigned k = 0; k < n; k++) {
+        if (T.gaps[k].t + PROTO_FRAME_US >= t && T.gaps[k].t <= t + 2u * PROTO_FRAME_US &&
+            T.gaps[k].late_us > late) {
+            late = T.gaps[k].late_us;
+        }
+    }
+    return late;
+}
+
 static bool out_held_up(const xout_t *o)
 {
     return held_up(o->t_som, o->t_end);
@@ -1027,7 +1044,7 @@ static bool ready(const ce_t *e, uint16_t need)
         sb_s(&m, ", selection ");
         sb_hex(&m, T.sel);
         sb_s(&m, ")");
-        fail(msg, e->t);
+        error(msg, e->t);       /* the case never began: nothing of its clause judged */
     }
     return false;
 }
@@ -1566,12 +1583,25 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *wh
             fail_in(msg, e->i, e->t);
             return -1;
         }
-        if (dt + ECTEST_TIMER_TOL_US < ECTEST_T_RESP_US) {
+        if (dt < ECTEST_T_RESP_US) {
             sb_s(&m, what);
             sb_s(&m, ": the EC tried again after only ");
             sb_dus(&m, dt);
             sb_s(&m, " (T_RESP 10240 us)");
-            fail_in(msg, e->i, e->t);
+            /* the INS tags a word when it reads it: held up as it read the
+             * first, the interval it measures is that much short */
+            uint32_t late = late_near(t0);
+            if (dt + late >= ECTEST_T_RESP_US) {
+                sb_s(&m, "; the INS read the first ");
+                sb_dus(&m, late);
+                sb_s(&m, " late at most, which could make up the difference:");
+                sb_s(&m, NOT_JUDGED);
+                ect_sb_t ev = EV();
+                sb_in(&ev, e->i);
+                error(msg, e->t);
+            } else {
+                fail_in(msg, e->i, e->t);
+            }
             return -1;
         }
         sb_s(&fig, "  the EC tried again ");
@@ -2232,6 +2262,9 @@ void ectest_frame(uint64_t frame)
         if (gap > T.run_max_gap_us) {
             T.run_max_gap_us = gap;
         }
+        unsigned g = T.ngaps++ % GAP_RING;
+        T.gaps[g].t = T.now;
+        T.gaps[g].late_us = gap > PROTO_FRAME_US ? (uint32_t)(gap - PROTO_FRAME_US) : 0u;
         if (gap > STALL_US) {
             unsigned k = T.nstall++ % STALL_RING;
             T.stall[k].from = T.last_now;

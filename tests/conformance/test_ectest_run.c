@@ -613,8 +613,9 @@ static void ec_that_never_notices(void)
     CHECK_EQ(verdict("link_drop"), ECTEST_FAIL);
     int i = ectest_find("link_drop", 9);
     CHECK(strstr(ectest_result((unsigned)i)->message, "did not start enabling over") != NULL);
-    /* and what follows cannot start: its precondition fails, said so */
-    CHECK_EQ(verdict("periods"), ECTEST_FAIL);
+    /* and what follows cannot start: its precondition fails, said so, and
+     * the case is an error (nothing of its clause was judged) */
+    CHECK_EQ(verdict("periods"), ECTEST_ERROR);
     i = ectest_find("periods", 7);
     CHECK(strstr(ectest_result((unsigned)i)->message, "precondition") != NULL);
 }
@@ -641,7 +642,7 @@ static void broken_duties(void)
 {
     run("enable,rtr_ack", (ec_bad_t){.never_starts = true}, 60);
     expect_case("enable", ECTEST_FAIL, "no SOTM + test message from the EC");
-    expect_case("rtr_ack", ECTEST_FAIL, "precondition: the EC never enabled the link");
+    expect_case("rtr_ack", ECTEST_ERROR, "precondition: the EC never enabled the link");
     run("enable", (ec_bad_t){.bad_test_at = 1}, 20);
     expect_case("enable", ECTEST_FAIL, "the INS did not accept the EC's test message");
     run("enable", (ec_bad_t){.no_rtr_ins_test = true}, 20);
