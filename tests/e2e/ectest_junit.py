@@ -33,6 +33,10 @@ STALL_MARK = "[the host held the INS up"
 STALL_MS_RE = re.compile(r"\[the host held the INS up ([0-9.]+) ms")
 STALL_OK_MS = 2 * 10.24     # two T_RESP
 NOT_JUDGED = "not judged: the host held the INS up"
+# conduct's lines of the EC's answers that came late or not at all: what a
+# deadline missed in transit makes of a good EC
+TIMING_DUTIES = ("EC Response Timeout: ", "RTR to the INS's SOM or SOTM later than T_RESP",
+                 "ACK or NAK to the INS's EOM later than T_RESP")
 
 
 def transit_explains(name, text, misses):
@@ -46,14 +50,25 @@ def transit_explains(name, text, misses):
         if m and int(m.group(1)) * 20 <= int(m.group(2)):
             return f"{m.group(1)} of {m.group(2)} transfers (at most 5%)"
     if name == "conduct":
-        lines = [l for l in text.split("\n")[1:] if l.strip()]
-        if lines and all(l.startswith("protocol errors (2, 4.7): ") for l in lines):
-            k = int(lines[0].split(": ")[1])
-            # check_recovered: a late answer or two a miss (three here: RTR,
-            # the words' answer and the retransmission's)
-            if k <= 3 * misses + 2:
-                return (f"{k} protocol errors only, at most 3 for each of the {misses} "
-                        "transfers missed (answers the INS read after its T_RESP)")
+        # the counts (not the transfers shown in full under them, "- " and
+        # indented lines): protocol errors, and the EC's answers that did not
+        # come in time (the duties judged over the whole run)
+        lines = [l for l in text.split("\n")[1:]
+                 if l.strip() and not l.startswith(("- ", "  "))]
+        pe = late = 0
+        for l in lines:
+            if l.startswith("protocol errors (2, 4.7): "):
+                pe += int(l.rsplit(": ", 1)[1])
+            elif l.startswith(TIMING_DUTIES):
+                late += int(l.rsplit(": ", 1)[1])
+            else:
+                return None
+        # check_recovered: a late answer or two a miss (three here: RTR,
+        # the words' answer and the retransmission's)
+        if lines and pe <= 3 * misses + 2 and late <= misses:
+            return (f"{pe} protocol errors and {late} answers not in time only, at most 3 "
+                    f"and 1 for each of the {misses} transfers missed (answers the INS read "
+                    "after its T_RESP)")
     return None
 
 

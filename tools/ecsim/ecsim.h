@@ -38,6 +38,8 @@ typedef enum {
     ECF_SELECT0,     /* @T: select data 0x0000; :T re-enable later */
     ECF_SELECT,      /* @T: select data :SEL */
     ECF_SOTM,        /* @T: restart enabling (SOTM while enabled) */
+    ECF_STALL,       /* @T: select data (the selection in force) that stops after the
+                      * INS's RTR: 3 words, no EOM (the INS's T_RESP runs out: ATTN1) */
     ECF_COUNT
 } ecsim_fault_kind_t;
 
@@ -124,6 +126,7 @@ typedef struct {
     msg_buf_t m;
     uint16_t sel;           /* OT_SELECT: the identification */
     bool expect_nak;        /* a scripted defect: the INS must NAK it */
+    bool stall;             /* ECF_STALL: after RTR, 3 words and nothing more */
     const char *what;
 } ecsim_xfer_t;
 

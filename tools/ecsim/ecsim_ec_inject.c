@@ -126,6 +126,17 @@ void ec_fire(ecsim_t *ec, ecsim_fault_t *f, uint64_t now)
     case ECF_SOTM:
         ec_enable_start(ec, now, false, false);
         break;
+    case ECF_STALL: {
+        ecsim_xfer_t x;
+        memset(&x, 0, sizeof x);
+        x.purpose = OT_BAD;     /* no selection of ours: the INS never takes it */
+        x.ef = PIO_EF_SOM;
+        x.stall = true;
+        x.what = "select data (stalled after 3 words)";
+        msg_build_select(&x.m, ec->sel_in_force);
+        ec_out_submit(ec, &x, now);
+        break;
+    }
     default:
         break;
     }

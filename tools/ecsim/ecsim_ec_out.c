@@ -136,6 +136,17 @@ void ec_on_rtr(ecsim_t *ec, uint64_t now)
         return;
     }
     resp_time(ec, now);
+    if (ec->cur.stall) {
+        /* the scripted stall: the words stop; our own timer waits long
+         * enough for the INS's T_RESP to run out first (its ATTN1) */
+        for (unsigned i = 0; i < 3u && i < ec->cur.m.n; i++) {
+            ec_send_word(ec, PIO_DATA, ec->cur.m.w[i]);
+        }
+        ec->out = O_WAIT_ACK;
+        ec->out_t_ef_ns = now;
+        ec->out_deadline_ns = now + 10u * ec->t_resp_ns;
+        return;
+    }
     for (unsigned i = 0; i < ec->cur.m.n; i++) {
         ec_send_word(ec, PIO_DATA, ec->cur.m.w[i]);
     }

@@ -34,6 +34,7 @@ static const char *const k_names[ECF_COUNT] = {
     [ECF_SELECT0] = "select0",
     [ECF_SELECT] = "select",
     [ECF_SOTM] = "sotm",
+    [ECF_STALL] = "stall",
 };
 
 const char *ecsim_fault_name(ecsim_fault_kind_t k)
