@@ -19,6 +19,8 @@
 
 #define ECTEST_T_RESP_US 10240u      /* interface.md 4: T_RESP */
 #define ECTEST_MAX_CASES 32u
+#define ECTEST_REPEAT_DEFAULT 10u    /* an EC that validates half the time passes 1 in 1024 */
+#define ECTEST_REPEAT_MAX 1000u
 #define ECTEST_MSG_LEN 240u
 #define ECTEST_TEXT_LEN 3072u
 
@@ -50,6 +52,7 @@ typedef struct {
     uint32_t cases;         /* bit i: case i runs (ectest_parse) */
     uint32_t ec_wait_s;     /* how long to wait for the EC to enable the link */
     uint32_t period_s;      /* length of the `periods` case (interface.md 4.5: 60) */
+    uint32_t repeat;        /* probes of each 4.3 case (--ec-repeat; 0: ECTEST_REPEAT_DEFAULT) */
     /* real time in microseconds, or NULL: frame time (virtual time, tests) */
     uint64_t (*now_us)(void *ctx);
     void *ctx;

@@ -325,6 +325,8 @@ typedef struct {
     uint32_t first_no, last_no;     /* INS transfer numbers judged */
     uint32_t bad_held;      /* bad transfers during which the host held the INS up */
     uint32_t max_rtr, max_ack;  /* the slowest answers, us */
+    uint32_t rep;           /* probes done (the 4.3 cases: --ec-repeat) */
+    char first[ECTEST_MSG_LEN];     /* the first probe that failed, one line */
 } scratch_t;
 
 static struct {
@@ -378,8 +380,9 @@ bool ectest_active(void)
 
 int ectest_start(const ectest_cfg_t *cfg)
 {
-    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << (unsigned)C_COUNT) - 1u)) == 0u || cfg->period_s == 0u) {
-        return -EINVAL;     /* no case of the table, or no period */
+    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << (unsigned)C_COUNT) - 1u)) == 0u ||
+        cfg->period_s == 0u || cfg->repeat > ECTEST_REPEAT_MAX) {
+        return -EINVAL;     /* no case of the table, no period, or too many probes */
     }
     (void)memset(&T, 0, sizeof T);
     T.cfg = *cfg;
@@ -1312,21 +1315,60 @@ static void c_rtr_ack(const ce_t *e)
     }
 }
 
-/* nak_header ... range_field, and the first half of resend: one attitude
- * transfer carrying fault f; want NAK (then the retransmission ACKed) or
- * ACK. Returns true when the faulted transfer and its retransmission are
- * judged good (the case decides what follows). */
+/* A probe's failure: counted (or, when the host held the INS up while the
+ * answer was due, left open), the first one's line kept for the verdict,
+ * the first few shown in full. */
+static void probe_bad(const char *what, const xout_t *o, uint16_t want)
+{
+    scratch_t *S = &T.S;
+    if (out_held_up(o)) {
+        S->bad_held++;
+    } else {
+        S->bad++;
+    }
+    char line[ECTEST_MSG_LEN] = "";
+    ect_sb_t m = sb_of(line, sizeof line);
+    sb_s(&m, what);
+    sb_s(&m, ": ");
+    why_not(&m, o, want);
+    if (S->bad + S->bad_held == 1u) {
+        (void)txt_copy(S->first, sizeof S->first, line);
+    }
+    if (S->bad + S->bad_held <= MAX_EVIDENCE_ITEMS) {
+        ect_sb_t ev = EV();
+        sb_s(&ev, "- probe ");
+        sb_u(&ev, S->rep + 1u);
+        sb_s(&ev, ": ");
+        sb_s(&ev, line);
+        sb_s(&ev, out_held_up(o) ? " (the host held the INS up: not judged)\n" : "\n");
+        sb_out(&ev, o);
+    }
+}
+
+static void arm_fault(uint8_t f)
+{
+    proto_test_t a;
+    (void)memset(&a, 0, sizeof a);
+    a.fault = f;
+    arm(&a);
+}
+
+/* nak_header ... range_field, and the first half of resend: one probe, an
+ * attitude transfer carrying fault f; want NAK (then the retransmission
+ * ACKed) or ACK. Returns true when the probe is over, its failure counted
+ * (probe_bad); a probe that could not be made ends the case as an ERROR.
+ * Each probe after the first waits a few frames more than the one before
+ * (0 to 21), so that the probes fall on different messages and at
+ * different times after the EC's last answer. */
 static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
 {
     scratch_t *S = &T.S;
     if (S->phase == 0) {
-        if (!ready(e, MSG_SEL_ATTITUDE)) {
+        if (!ready(e, MSG_SEL_ATTITUDE) ||
+            T.now - S->t_phase < (uint64_t)((S->rep * 3u) % 22u) * PROTO_FRAME_US) {
             return false;
         }
-        proto_test_t a;
-        (void)memset(&a, 0, sizeof a);
-        a.fault = f;
-        arm(&a);
+        arm_fault(f);
         phase(1, e->t);
         return false;
     }
@@ -1334,25 +1376,24 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
         if (out_ended(e, MSG_TYPE_ATTITUDE, 0) && e->o->fault_armed == f) {
             if (e->o->fault != f) {
                 /* BAD_CHECK: no word of this one let the frame be lost alone */
-                if (++S->tries >= 8) {
+                if (++S->tries >= 8u) {
                     error("no attitude message let the INS corrupt one frame alone", e->t);
                     return false;
                 }
-                proto_test_t a;
-                (void)memset(&a, 0, sizeof a);
-                a.fault = f;
-                arm(&a);
+                arm_fault(f);
                 return false;
             }
             S->keep = *e->o;
             ect_sb_t fig = FIG();
-            sb_out(&fig, e->o);
+            if (S->rep == 0u) {
+                sb_out(&fig, e->o);
+            }
             char what[ECTEST_MSG_LEN] = "the attitude message carrying ";
             ect_sb_t w = sb_of(what, sizeof what);
             sb_s(&w, fault_name(f));
             if (!rtr_ok(e->o) || !ans_ok(e->o, want)) {
-                fail_out(what, e->o, want, e->t);
-                return false;
+                probe_bad(what, e->o, want);
+                return true;
             }
             if (want == PIO_EF_ACK) {
                 return true;
@@ -1366,10 +1407,11 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
     if (S->phase == 2) {
         if (out_ended(e, MSG_TYPE_ATTITUDE, 1) && e->o->t_som >= S->keep.t_som) {
             ect_sb_t fig = FIG();
-            sb_out(&fig, e->o);
+            if (S->rep == 0u) {
+                sb_out(&fig, e->o);
+            }
             if (!answered(e->o)) {
-                fail_out("the INS's retransmission after the NAK", e->o, PIO_EF_ACK, e->t);
-                return false;
+                probe_bad("the INS's retransmission after the NAK", e->o, PIO_EF_ACK);
             }
             return true;
         }
@@ -1378,6 +1420,40 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
         }
     }
     return false;
+}
+
+/* the verdict of K probes: each failure the EC's, or left open by the host */
+static void probes_verdict(unsigned k, const char *good, uint64_t t)
+{
+    scratch_t *S = &T.S;
+    char msg[ECTEST_MSG_LEN] = "";
+    ect_sb_t m = sb_of(msg, sizeof msg);
+    sb_u(&m, k - S->bad - S->bad_held);
+    sb_s(&m, "/");
+    sb_u(&m, k);
+    sb_s(&m, " probes passed");
+    ect_sb_t fig = FIG();
+    sb_s(&fig, "probes: ");
+    sb_s(&fig, msg);
+    sb_s(&fig, " (failed ");
+    sb_u(&fig, S->bad);
+    sb_s(&fig, ", not judged ");
+    sb_u(&fig, S->bad_held);
+    sb_s(&fig, ")\n");
+    if (S->bad + S->bad_held == 0u) {
+        sb_s(&m, ": ");
+        sb_s(&m, good);
+        pass(msg, t);
+        return;
+    }
+    sb_s(&m, "; the first failure: ");
+    sb_s(&m, S->first);
+    fail_or_held(msg, S->bad == 0u, t);
+}
+
+static unsigned repeats(void)
+{
+    return T.cfg.repeat != 0u ? T.cfg.repeat : ECTEST_REPEAT_DEFAULT;
 }
 
 static void c_fault(const ce_t *e)
@@ -1389,11 +1465,19 @@ static void c_fault(const ce_t *e)
     };
     uint8_t f = k_fault[T.cur];
     uint16_t want = f == (unsigned)PROTO_TF_RANGE ? PIO_EF_ACK : PIO_EF_NAK;
-    if (faulted(e, f, want)) {
-        pass(want == PIO_EF_ACK ? "ACK within T_RESP"
-                                : "NAK within T_RESP; the retransmission ACKed within T_RESP",
-             e->t);
+    if (!faulted(e, f, want)) {
+        return;
     }
+    T.S.rep++;
+    if (T.S.rep < repeats()) {
+        T.S.tries = 0;
+        phase(0, e->t);
+        return;
+    }
+    probes_verdict(T.S.rep, want == PIO_EF_ACK ? "ACK within T_RESP each time"
+                            : "NAK within T_RESP, the retransmission ACKed within T_RESP, "
+                              "each time",
+                   e->t);
 }
 
 static void c_resend(const ce_t *e)
@@ -1401,6 +1485,12 @@ static void c_resend(const ce_t *e)
     scratch_t *S = &T.S;
     if (S->phase < 10) {
         if (faulted(e, PROTO_TF_BAD_LAST, PIO_EF_NAK)) {
+            if (S->bad + S->bad_held != 0u) {
+                char msg[ECTEST_MSG_LEN] = "";
+                (void)txt_copy(msg, sizeof msg, S->first);
+                fail_or_held(msg, S->bad == 0u, e->t);
+                return;
+            }
             proto_test_t a;
             (void)memset(&a, 0, sizeof a);
             a.deaf = PIO_EF_ACK;

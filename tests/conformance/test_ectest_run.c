@@ -61,6 +61,7 @@ typedef struct {
     enum { Q_NONE = 0, Q_NORTR, Q_NOACK, Q_NAK } quirk;
     unsigned quirk_from_ms, quirk_every, quirk_n;
     unsigned stall_sel_at_ms;   /* select data then: after RTR, 3 words and no EOM */
+    bool validate_half;     /* ACKs every other invalid message (validates half the time) */
 } ec_bad_t;
 
 typedef struct {
@@ -87,7 +88,7 @@ typedef struct {
     unsigned enablings, ins_tests, ts_seen;
     bool nak_just_sent, chattered, strayed, flooded, reselected, stuck, nak_next_att, dead;
     msg_buf_t last_acked[8];
-    unsigned quirk_seen, quirk_done;
+    unsigned quirk_seen, quirk_done, invalid_seen;
     bool stalled;
 } ec_t;
 
@@ -263,7 +264,8 @@ static void on_eom(void)
         return;
     }
     E.in_open = false;
-    if (!E.bad.ack_everything && !valid()) {
+    bool skip = E.bad.validate_half && !valid() && E.invalid_seen++ % 2u == 1u;
+    if (!E.bad.ack_everything && !skip && !valid()) {
         h_send_ef(PIO_EF_NAK);
         E.nak_just_sent = true;
         if (E.bad.stuck_after_nak && E.in_ef == PIO_EF_SOTM) {
@@ -637,6 +639,26 @@ static void expect_case(const char *name, unsigned want, const char *what)
     }
 }
 
+/* an EC that validates one message in two: each 4.3 case fails with k/K
+ * (--ec-repeat), whichever probe it missed first; with one probe (K = 1)
+ * it would pass half the time */
+static void ec_that_validates_half(void)
+{
+    run("nak_header,nak_last,conduct", (ec_bad_t){.validate_half = true, .no_script = true}, 90);
+    expect_case("nak_header", ECTEST_FAIL, "5/10 probes passed; the first failure: the attitude "
+                                           "message carrying header type 0x07: ACK to EOM, "
+                                           "want NAK");
+    expect_case("nak_last", ECTEST_FAIL, "5/10 probes passed");
+    int i = ectest_find("nak_header", 10);
+    CHECK(strstr(ectest_result((unsigned)i)->figures, "probes: 5/10 probes passed (failed 5") !=
+          NULL);
+    CHECK(strstr(ectest_result((unsigned)i)->evidence, "- probe 2: the attitude message") != NULL);
+    /* the repeat count from the configuration */
+    h_init();
+    ectest_cfg_t cfg = {.cases = 1u, .period_s = 5, .repeat = ECTEST_REPEAT_MAX + 1u};
+    CHECK_EQ(ectest_start(&cfg), -EINVAL);
+}
+
 /* each duty broken alone fails the case that judges it, saying why */
 static void broken_duties(void)
 {
@@ -908,6 +930,7 @@ int main(void)
     ec_that_never_notices();
     broken_duties();
     duties_whole_run();
+    ec_that_validates_half();
     host_stall_not_judged();
     host_stall_and_refusals();
     host_stall_shortfall();
