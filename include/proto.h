@@ -113,23 +113,36 @@ const char *proto_link_name(proto_link_t s);
  * transfer it names consumes it, and it clears itself (proto_test_get()
  * shows what is still armed). */
 
-/* A fault carried by the first attempt of the next attitude transfer (its
- * retransmission is the message as built), or by the next INS test message
- * of enabling step 2 (PROTO_TF_BAD_TEST). */
+/* A fault carried by the first attempt of the next periodic transfer of
+ * type fault_type (0: attitude; its retransmission is the message as
+ * built), or by the next INS test message of enabling step 2
+ * (PROTO_TF_BAD_TEST). N is the message's word count. */
 typedef enum {
     PROTO_TF_NONE = 0,
     PROTO_TF_BAD_TYPE,    /* header type 0x07 (no such type) */
-    PROTO_TF_BAD_COUNT,   /* header word count 15 with the 14 words */
-    PROTO_TF_BAD_FIRST,   /* word 2 0xAAAB instead of 0xAAAA */
-    PROTO_TF_BAD_LAST,    /* word N 0x5554 instead of 0x5555 */
+    PROTO_TF_BAD_COUNT,   /* header word count N + 1 with the N words */
+    PROTO_TF_BAD_FIRST,   /* word 2 0xAAAB instead of 0xAAAA (its last bit) */
+    PROTO_TF_BAD_LAST,    /* word N 0x5554 instead of 0x5555 (its last bit) */
     PROTO_TF_BAD_CHECK,   /* a frame in the middle with a bad check byte: the EC loses that word */
     PROTO_TF_RANGE,       /* ROLL = 90 deg, outside its valid range (3.2); valid as a message */
     PROTO_TF_BAD_TEST,    /* the INS test message with word 6 0xFF01 (3.5) */
+    PROTO_TF_TYPE_0,      /* header type 0x00 */
+    PROTO_TF_TYPE_5,      /* header type 0x05 (select data: the EC's, never the INS's) */
+    PROTO_TF_TYPE_6,      /* header type 0x06 */
+    PROTO_TF_OTHER_TYPE,  /* header type of another INS message (attitude <-> navigation)
+                           * with this one's count: a defined type, the wrong count */
+    PROTO_TF_COUNT_LESS,  /* header word count N - 1 with the N words */
+    PROTO_TF_FIRST_HI,    /* word 2 0x2AAA (its first bit) */
+    PROTO_TF_LAST_HI,     /* word N 0xD555 (its first bit) */
+    PROTO_TF_CHECK_FIRST, /* the first frame (the header) with a bad check byte */
+    PROTO_TF_CHECK_LAST,  /* the last data frame (word N) with a bad check byte */
     PROTO_TF_COUNT
 } proto_tfault_t;
 
 typedef struct {
     uint8_t fault;      /* proto_tfault_t, for the transfer named above */
+    uint8_t fault_type; /* the message type it goes with: 0 attitude, or MSG_TYPE_NAV or
+                         * MSG_TYPE_TIME_STATUS (not during enabling) */
     uint16_t deaf;      /* PIO_EF_RTR or PIO_EF_ACK: the EC's next one, answering the
                          * first attempt of a periodic message, is ignored (T_RESP
                          * runs out: the retransmission of 4.2) */

@@ -326,6 +326,7 @@ typedef struct {
     uint32_t bad_held;      /* bad transfers during which the host held the INS up */
     uint32_t max_rtr, max_ack;  /* the slowest answers, us */
     uint32_t rep;           /* probes done (the 4.3 cases: --ec-repeat) */
+    uint16_t kbad[2][5];    /* probes failed (or not judged), by message type and kind */
     char first[ECTEST_MSG_LEN];     /* the first probe that failed, one line */
 } scratch_t;
 
@@ -467,12 +468,21 @@ static const char *fault_name(uint8_t f)
     static const char *const k_name[PROTO_TF_COUNT] = {
         [PROTO_TF_NONE] = "",
         [PROTO_TF_BAD_TYPE] = "header type 0x07",
-        [PROTO_TF_BAD_COUNT] = "header count 15 (14 words sent)",
+        [PROTO_TF_BAD_COUNT] = "header count N + 1 (N words sent)",
         [PROTO_TF_BAD_FIRST] = "word 2 = 0xAAAB",
-        [PROTO_TF_BAD_LAST] = "word 14 = 0x5554",
-        [PROTO_TF_BAD_CHECK] = "one frame with a bad check byte",
+        [PROTO_TF_BAD_LAST] = "word N = 0x5554",
+        [PROTO_TF_BAD_CHECK] = "one frame in the middle with a bad check byte",
         [PROTO_TF_RANGE] = "ROLL = 90 deg",
         [PROTO_TF_BAD_TEST] = "test word 6 = 0xFF01",
+        [PROTO_TF_TYPE_0] = "header type 0x00",
+        [PROTO_TF_TYPE_5] = "header type 0x05",
+        [PROTO_TF_TYPE_6] = "header type 0x06",
+        [PROTO_TF_OTHER_TYPE] = "the header type of another message with this one's count",
+        [PROTO_TF_COUNT_LESS] = "header count N - 1 (N words sent)",
+        [PROTO_TF_FIRST_HI] = "word 2 = 0x2AAA",
+        [PROTO_TF_LAST_HI] = "word N = 0xD555",
+        [PROTO_TF_CHECK_FIRST] = "the first frame (the header) with a bad check byte",
+        [PROTO_TF_CHECK_LAST] = "the last frame (word N) with a bad check byte",
     };
     return k_name[f % (unsigned)PROTO_TF_COUNT];
 }
@@ -1345,12 +1355,18 @@ static void probe_bad(const char *what, const xout_t *o, uint16_t want)
     }
 }
 
-static void arm_fault(uint8_t f)
+/* the fault on the next message of this type (the time and status
+ * message: one more, asked for now, as RESET GYRO does) */
+static void arm_fault(uint8_t f, uint8_t type)
 {
     proto_test_t a;
     (void)memset(&a, 0, sizeof a);
     a.fault = f;
+    a.fault_type = type;
     arm(&a);
+    if (type == (unsigned)MSG_TYPE_TIME_STATUS) {
+        proto_request_time_status();
+    }
 }
 
 /* nak_header ... range_field, and the first half of resend: one probe, an
@@ -1360,7 +1376,7 @@ static void arm_fault(uint8_t f)
  * Each probe after the first waits a few frames more than the one before
  * (0 to 21), so that the probes fall on different messages and at
  * different times after the EC's last answer. */
-static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
+static bool faulted(const ce_t *e, uint8_t f, uint8_t type, uint16_t want)
 {
     scratch_t *S = &T.S;
     if (S->phase == 0) {
@@ -1368,19 +1384,19 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
             T.now - S->t_phase < (uint64_t)((S->rep * 3u) % 22u) * PROTO_FRAME_US) {
             return false;
         }
-        arm_fault(f);
+        arm_fault(f, type);
         phase(1, e->t);
         return false;
     }
     if (S->phase == 1) {
-        if (out_ended(e, MSG_TYPE_ATTITUDE, 0) && e->o->fault_armed == f) {
+        if (out_ended(e, type, 0) && e->o->fault_armed == f) {
             if (e->o->fault != f) {
-                /* BAD_CHECK: no word of this one let the frame be lost alone */
+                /* a bad check byte: no word of this one let the frame be lost alone */
                 if (++S->tries >= 8u) {
-                    error("no attitude message let the INS corrupt one frame alone", e->t);
+                    error("no message let the INS corrupt that frame alone", e->t);
                     return false;
                 }
-                arm_fault(f);
+                arm_fault(f, type);
                 return false;
             }
             S->keep = *e->o;
@@ -1388,8 +1404,10 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
             if (S->rep == 0u) {
                 sb_out(&fig, e->o);
             }
-            char what[ECTEST_MSG_LEN] = "the attitude message carrying ";
+            char what[ECTEST_MSG_LEN] = "the ";
             ect_sb_t w = sb_of(what, sizeof what);
+            sb_s(&w, type_name(type));
+            sb_s(&w, " message carrying ");
             sb_s(&w, fault_name(f));
             if (!rtr_ok(e->o) || !ans_ok(e->o, want)) {
                 probe_bad(what, e->o, want);
@@ -1400,12 +1418,12 @@ static bool faulted(const ce_t *e, uint8_t f, uint16_t want)
             }
             phase(2, e->t);
         } else if (waited(e, 2u * US_PER_S)) {
-            error("the INS sent no attitude message with the fault within 2 s", e->t);
+            error("the INS sent no message with the fault within 2 s", e->t);
         } else { /* otherwise nothing to do */ }
         return false;
     }
     if (S->phase == 2) {
-        if (out_ended(e, MSG_TYPE_ATTITUDE, 1) && e->o->t_som >= S->keep.t_som) {
+        if (out_ended(e, type, 1) && e->o->t_som >= S->keep.t_som) {
             ect_sb_t fig = FIG();
             if (S->rep == 0u) {
                 sb_out(&fig, e->o);
@@ -1456,23 +1474,63 @@ static unsigned repeats(void)
     return T.cfg.repeat != 0u ? T.cfg.repeat : ECTEST_REPEAT_DEFAULT;
 }
 
+/* The probes of each 4.3 case (docs/ec-acceptance.md), each made on every
+ * message type the case covers, --ec-repeat times. */
+#define MAX_KINDS 5u
+static const struct {
+    uint8_t kinds[MAX_KINDS];
+    uint8_t nkinds, ntypes;     /* ntypes 2: attitude, then time and status */
+} k_probes[C_COUNT] = {
+    [C_NAK_HEADER] = {{PROTO_TF_TYPE_0, PROTO_TF_TYPE_5, PROTO_TF_TYPE_6, PROTO_TF_BAD_TYPE,
+                       PROTO_TF_OTHER_TYPE}, 5, 2},
+    [C_NAK_COUNT] = {{PROTO_TF_BAD_COUNT, PROTO_TF_COUNT_LESS}, 2, 2},
+    [C_NAK_FIRST] = {{PROTO_TF_FIRST_HI, PROTO_TF_BAD_FIRST}, 2, 2},
+    [C_NAK_LAST] = {{PROTO_TF_LAST_HI, PROTO_TF_BAD_LAST}, 2, 2},
+    [C_NAK_CHECK] = {{PROTO_TF_CHECK_FIRST, PROTO_TF_BAD_CHECK, PROTO_TF_CHECK_LAST}, 3, 2},
+    [C_RANGE] = {{PROTO_TF_RANGE}, 1, 1},   /* (ROLL is the attitude message's) */
+};
+
 static void c_fault(const ce_t *e)
 {
-    static const uint8_t k_fault[C_COUNT] = {
-        [C_NAK_HEADER] = PROTO_TF_BAD_TYPE, [C_NAK_COUNT] = PROTO_TF_BAD_COUNT,
-        [C_NAK_FIRST] = PROTO_TF_BAD_FIRST, [C_NAK_LAST] = PROTO_TF_BAD_LAST,
-        [C_NAK_CHECK] = PROTO_TF_BAD_CHECK, [C_RANGE] = PROTO_TF_RANGE,
-    };
-    uint8_t f = k_fault[T.cur];
+    static const uint8_t k_type[2] = {MSG_TYPE_ATTITUDE, MSG_TYPE_TIME_STATUS};
+    unsigned nk = k_probes[T.cur].nkinds, nt = k_probes[T.cur].ntypes;
+    /* probe r: its kind, then its message type, then the repeat */
+    uint8_t f = k_probes[T.cur].kinds[T.S.rep % nk];
+    uint8_t type = k_type[(T.S.rep / nk) % nt];
     uint16_t want = f == (unsigned)PROTO_TF_RANGE ? PIO_EF_ACK : PIO_EF_NAK;
-    if (!faulted(e, f, want)) {
+    uint32_t bad0 = T.S.bad + T.S.bad_held;
+    if (!faulted(e, f, type, want)) {
         return;
     }
+    if (T.S.bad + T.S.bad_held != bad0) {
+        T.S.kbad[(T.S.rep / nk) % nt][T.S.rep % nk]++;
+    }
     T.S.rep++;
-    if (T.S.rep < repeats()) {
+    if (T.S.rep < repeats() * nk * nt) {
         T.S.tries = 0;
         phase(0, e->t);
         return;
+    }
+    ect_sb_t fig = FIG();
+    sb_s(&fig, "probes: ");
+    sb_u(&fig, nk);
+    sb_s(&fig, nk == 1u ? " kind" : " kinds");
+    sb_s(&fig, nt == 2u ? " on the attitude and the time and status message" : " on the attitude message");
+    sb_s(&fig, ", each ");
+    sb_u(&fig, repeats());
+    sb_s(&fig, " times (--ec-repeat)\n");
+    for (unsigned ti = 0; ti < nt; ti++) {
+        for (unsigned ki = 0; ki < nk; ki++) {
+            sb_s(&fig, "  ");
+            sb_s(&fig, type_name(k_type[ti]));
+            sb_s(&fig, ", ");
+            sb_s(&fig, fault_name(k_probes[T.cur].kinds[ki]));
+            sb_s(&fig, ": ");
+            sb_u(&fig, repeats() - T.S.kbad[ti][ki]);
+            sb_s(&fig, "/");
+            sb_u(&fig, repeats());
+            sb_s(&fig, "\n");
+        }
     }
     probes_verdict(T.S.rep, want == PIO_EF_ACK ? "ACK within T_RESP each time"
                             : "NAK within T_RESP, the retransmission ACKed within T_RESP, "
@@ -1484,7 +1542,7 @@ static void c_resend(const ce_t *e)
 {
     scratch_t *S = &T.S;
     if (S->phase < 10) {
-        if (faulted(e, PROTO_TF_BAD_LAST, PIO_EF_NAK)) {
+        if (faulted(e, PROTO_TF_BAD_LAST, MSG_TYPE_ATTITUDE, PIO_EF_NAK)) {
             if (S->bad + S->bad_held != 0u) {
                 char msg[ECTEST_MSG_LEN] = "";
                 (void)txt_copy(msg, sizeof msg, S->first);

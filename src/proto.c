@@ -320,9 +320,10 @@ static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
     /* an armed fault goes with the first attempt of the transfer it names */
     P.out_fault = PROTO_TF_NONE;
     uint8_t type = out_type();
+    uint8_t ftype = P.t.fault_type != 0u ? P.t.fault_type : (uint8_t)MSG_TYPE_ATTITUDE;
     if (P.t.fault == (unsigned)PROTO_TF_BAD_TEST ? test
                                        : (P.t.fault != (unsigned)PROTO_TF_NONE && !test &&
-                                          type == (unsigned)MSG_TYPE_ATTITUDE && P.en == EN_NONE)) {
+                                          type == ftype && P.en == EN_NONE)) {
         P.out_fault = P.t.fault;
         P.t.fault = PROTO_TF_NONE;
     }
@@ -425,18 +426,39 @@ static void output_failed(uint64_t frame, bool in_timers)
     }
 }
 
+/* The header (word 1) as the acceptance test's fault f has it (proto.h). */
+static uint16_t faulted_header(uint8_t f, uint16_t w)
+{
+    uint16_t count = (uint16_t)(w & 0x00FFu);
+    uint16_t other = (w >> 8) == (unsigned)MSG_TYPE_ATTITUDE ? (uint16_t)MSG_TYPE_NAV
+                                                              : (uint16_t)MSG_TYPE_ATTITUDE;
+    switch (f) {
+    case PROTO_TF_BAD_TYPE: return (uint16_t)(0x0700u | count);
+    case PROTO_TF_TYPE_0: return count;
+    case PROTO_TF_TYPE_5: return (uint16_t)(0x0500u | count);
+    case PROTO_TF_TYPE_6: return (uint16_t)(0x0600u | count);
+    case PROTO_TF_OTHER_TYPE: return (uint16_t)((uint16_t)(other << 8) | count);
+    case PROTO_TF_BAD_COUNT: return (uint16_t)((w & 0xFF00u) | ((count + 1u) & 0x00FFu));
+    case PROTO_TF_COUNT_LESS: return (uint16_t)((w & 0xFF00u) | ((count - 1u) & 0x00FFu));
+    default: return w;
+    }
+}
+
 /* The i-th of n words as the acceptance test's fault f has it (proto.h). */
 static uint16_t faulted_word(uint8_t f, unsigned i, unsigned n, uint16_t w)
 {
+    if (i == 0u) {
+        return faulted_header(f, w);
+    }
     switch (f) {
-    case PROTO_TF_BAD_TYPE:
-        return i == 0u ? (uint16_t)(0x0700u | (w & 0x00FFu)) : w;
-    case PROTO_TF_BAD_COUNT:
-        return i == 0u ? (uint16_t)((w & 0xFF00u) | ((w + 1u) & 0x00FFu)) : w;
     case PROTO_TF_BAD_FIRST:
         return i == 1u ? (uint16_t)(w ^ 0x0001u) : w;
+    case PROTO_TF_FIRST_HI:
+        return i == 1u ? (uint16_t)(w ^ 0x8000u) : w;
     case PROTO_TF_BAD_LAST:
         return i + 1u == n ? (uint16_t)(w ^ 0x0001u) : w;
+    case PROTO_TF_LAST_HI:
+        return i + 1u == n ? (uint16_t)(w ^ 0x8000u) : w;
     case PROTO_TF_RANGE:
         return i + 1u == msg_field(MSG_F_ROLL)->word ? (uint16_t)msg_encode(MSG_ENC_BAM16S, 90.0)
                                                       : w;
@@ -455,16 +477,22 @@ static void on_rtr(uint64_t frame)
     }
     uint8_t f = P.out_attempt == 0 ? P.out_fault : (uint8_t)PROTO_TF_NONE;
     unsigned n = P.out_msg.n;
-    /* a bad check byte: on the first word from the middle on whose bytes
-     * the peer's resynchronisation loses that frame alone */
-    bool spoil = f == (unsigned)PROTO_TF_BAD_CHECK && P.h.send_bad_check != NULL;
+    /* a bad check byte: on the first (last) word, or the first word from
+     * the middle on, whose bytes let the peer's resynchronisation lose that
+     * frame alone */
+    bool check = f == (unsigned)PROTO_TF_BAD_CHECK || f == (unsigned)PROTO_TF_CHECK_FIRST ||
+                 f == (unsigned)PROTO_TF_CHECK_LAST;
+    bool spoil = check && P.h.send_bad_check != NULL;
     uint8_t carried = f;
-    if (f == (unsigned)PROTO_TF_BAD_CHECK && !spoil) {
-        carried = PROTO_TF_NONE;
-    }
+    unsigned from = f == (unsigned)PROTO_TF_CHECK_FIRST ? 0u
+                    : f == (unsigned)PROTO_TF_CHECK_LAST ? n - 1u
+                                                         : n / 2u;
+    unsigned to = f == (unsigned)PROTO_TF_CHECK_FIRST ? 1u
+                  : f == (unsigned)PROTO_TF_CHECK_LAST ? n
+                                                       : n - 1u;
     for (unsigned i = 0; i < n; i++) {
         uint16_t w = faulted_word(f, i, n, P.out_msg.w[i]);
-        if (spoil && i >= n / 2u && i + 1u < n) {
+        if (spoil && i >= from && i < to) {
             int rc = P.h.send_bad_check(P.h.ctx, PIO_DATA, w);
             if (rc == 0) {
                 P.c.words_sent++;
@@ -479,7 +507,7 @@ static void on_rtr(uint64_t frame)
         }
         send(PIO_DATA, w);
     }
-    if (spoil) {
+    if (spoil || (check && P.h.send_bad_check == NULL)) {
         carried = PROTO_TF_NONE;    /* no word of this message could carry it */
     }
     send_ef_ev(PIO_EF_EOM, out_type(), carried, (uint8_t)P.out_attempt);
@@ -889,6 +917,9 @@ void proto_test_set(const proto_test_t *t)
     P.t = *t;
     if (P.t.fault >= (unsigned)PROTO_TF_COUNT) {
         P.t.fault = PROTO_TF_NONE;
+    }
+    if (P.t.fault_type > (unsigned)MSG_TYPE_TIME_STATUS) {
+        P.t.fault_type = 0;     /* (the test message: PROTO_TF_BAD_TEST) */
     }
     if (drop) {
         P.in = IN_IDLE;

@@ -645,14 +645,19 @@ static void expect_case(const char *name, unsigned want, const char *what)
 static void ec_that_validates_half(void)
 {
     run("nak_header,nak_last,conduct", (ec_bad_t){.validate_half = true, .no_script = true}, 90);
-    expect_case("nak_header", ECTEST_FAIL, "5/10 probes passed; the first failure: the attitude "
-                                           "message carrying header type 0x07: ACK to EOM, "
+    /* 5 kinds of header on 2 messages, 10 times each */
+    expect_case("nak_header", ECTEST_FAIL, "50/100 probes passed; the first failure: the attitude "
+                                           "message carrying header type 0x05: ACK to EOM, "
                                            "want NAK");
-    expect_case("nak_last", ECTEST_FAIL, "5/10 probes passed");
+    expect_case("nak_last", ECTEST_FAIL, "20/40 probes passed");
     int i = ectest_find("nak_header", 10);
-    CHECK(strstr(ectest_result((unsigned)i)->figures, "probes: 5/10 probes passed (failed 5") !=
-          NULL);
-    CHECK(strstr(ectest_result((unsigned)i)->evidence, "- probe 2: the attitude message") != NULL);
+    const ectest_result_t *r = ectest_result((unsigned)i);
+    CHECK(strstr(r->figures, "probes: 50/100 probes passed (failed 50") != NULL);
+    CHECK(strstr(r->figures, "  time and status, header type 0x06: ") != NULL);
+    CHECK(strstr(r->evidence, "- probe 2: the attitude message") != NULL);
+    CHECK(strstr(r->figures, "  attitude, header type 0x05: 0/10\n") != NULL);
+    CHECK(strstr(r->figures, "  time and status, header type 0x00: 0/10\n") != NULL);
+    CHECK(strstr(r->figures, "  time and status, header type 0x05: 10/10\n") != NULL);
     /* the repeat count from the configuration */
     h_init();
     ectest_cfg_t cfg = {.cases = 1u, .period_s = 5, .repeat = ECTEST_REPEAT_MAX + 1u};
