@@ -155,7 +155,18 @@ typedef struct {
     bool mute;          /* the link dropped: DOWN at once, and every word ignored
                          * (nothing sent) until a SOTM the INS takes, which ends it */
     bool observe;       /* record events for proto_test_take() */
+    uint8_t in_fault;   /* proto_tin_t: what the INS does with the EOM of the EC's next
+                         * select data (SOM transfer) */
 } proto_test_t;
+
+/* The INS's refusals of the EC's select data (proto_test_t.in_fault). */
+typedef enum {
+    PROTO_TI_NONE = 0,
+    PROTO_TI_NAK,       /* NAK it as if invalid (no alert; PROTO_IN_TEST_NAK) */
+    PROTO_TI_NO_EOM,    /* ignore its EOM (an RX event marked withheld): the INS's T_RESP
+                         * runs out and it sends ATTN1, as when the words stop */
+    PROTO_TI_COUNT
+} proto_tin_t;
 
 /* What the protocol did, time-tagged (the acceptance test's evidence). */
 typedef enum {
@@ -170,7 +181,9 @@ typedef enum {
     PROTO_EV_LINK,      /* the link state changed to `word` (proto_link_t) */
 } proto_ev_t;
 
-typedef enum { PROTO_IN_ACK = 0, PROTO_IN_NAK, PROTO_IN_WITHHELD, PROTO_IN_ATTN1 } proto_in_end_t;
+typedef enum {
+    PROTO_IN_ACK = 0, PROTO_IN_NAK, PROTO_IN_WITHHELD, PROTO_IN_ATTN1, PROTO_IN_TEST_NAK
+} proto_in_end_t;
 typedef enum {
     PROTO_OUT_ACK = 0, PROTO_OUT_NAK, PROTO_OUT_NO_RTR, PROTO_OUT_NO_ACK, PROTO_OUT_ABORTED
 } proto_out_end_t;

@@ -51,7 +51,7 @@
 enum {
     C_ENABLE = 0, C_SELECT, C_RTR_ACK, C_NAK_HEADER, C_NAK_COUNT, C_NAK_FIRST, C_NAK_LAST,
     C_NAK_CHECK, C_RANGE, C_RESEND, C_NAK_TEST, C_LINK_DROP, C_INS_SILENT, C_ATTN1,
-    C_PERIODS, C_CONDUCT, C_COUNT
+    C_INS_REFUSES, C_PERIODS, C_CONDUCT, C_COUNT
 };
 
 static const ectest_case_t k_cases[C_COUNT] = {
@@ -126,8 +126,16 @@ static const ectest_case_t k_cases[C_COUNT] = {
         "enabling completes",
         "ATTN1 from the receiver ends the sender's transfer unaccepted (2): the EC takes its "
         "test message as not delivered"},
+    [C_INS_REFUSES] = {"ins_refuses", "interface.md 4.2 (mirrored), 2, 4.1",
+        "the INS NAKs the EC's select data (as if invalid): the EC sends it again within 5 s and "
+        "the INS takes it; later the INS ignores the EOM of the EC's select data, its T_RESP "
+        "runs out and it sends ATTN1: the EC starts the transfer over within 5 s and the INS "
+        "takes it",
+        "the EC retransmits its select data once after a NAK, as 4.2 has the INS do; an ATTN1 "
+        "from the receiver ends the sender's transfer unaccepted (2), so the EC sends it again; "
+        "the link is dropped before each, so that the EC selects again"},
     [C_PERIODS] = {"periods", "interface.md 4.5, 4.2",
-        "with attitude and navigation selected, for 60 s (--ec-period): every attitude message "
+        "with attitude and navigation selected, for --ec-period (60 s): every attitude message "
         "(61.44 ms) and navigation message (983.04 ms) answered with RTR and ACK within T_RESP; "
         "no NAK, no timeout, no ATTN1",
         NULL},
@@ -260,7 +268,7 @@ typedef struct {
 /* how an input transfer of the EC ended, as ectest sees it */
 enum {
     XIN_ACK = PROTO_IN_ACK, XIN_NAK = PROTO_IN_NAK, XIN_WITHHELD = PROTO_IN_WITHHELD,
-    XIN_ATTN1 = PROTO_IN_ATTN1,
+    XIN_ATTN1 = PROTO_IN_ATTN1, XIN_TEST_NAK = PROTO_IN_TEST_NAK,
     XIN_NO_RTR = 10,        /* the test did not answer its SOM/SOTM */
     XIN_REFUSED,            /* NAK at once: not ENABLED (4.1) */
     XIN_TIMEOUT,            /* the INS's T_RESP ran out: ATTN1 */
@@ -275,6 +283,7 @@ typedef struct {
     uint8_t alert, type, n;
     uint16_t id;            /* word 3 (select data: the identification) */
     bool eom;
+    bool eom_withheld;      /* the INS ignored the EOM (the test: its T_RESP runs out) */
     uint64_t t_start, t_rtr, t_eom, t_end;
 } xin_t;
 
@@ -304,6 +313,7 @@ typedef struct {
     uint32_t judged;        /* transfers judged (output attempts and input transfers) */
     uint32_t provoked;      /* failures a case provoked on purpose (not the EC's) */
     uint32_t bad, held;     /* the EC's failures; those the host's hold-up leaves open */
+    uint32_t test_naks;     /* NAKs the INS sent on purpose (PROTO_TI_NAK) */
     uint32_t k[D_KINDS];
     char first[ECTEST_MSG_LEN];     /* the first failure, one line */
     char ev[ECTEST_TEXT_LEN];       /* the first few, in full */
@@ -589,8 +599,13 @@ static void sb_in(ect_sb_t *b, const xin_t *i)
         sb_s(b, "\n");
         break;
     case XIN_WITHHELD: sb_s(b, "  (the INS did not answer the EOM: the test)\n"); break;
+    case XIN_TEST_NAK: sb_s(b, "  INS>EC NAK (the test: as if invalid)\n"); break;
     case XIN_ATTN1: sb_s(b, "  INS>EC ATTN1 (the test)\n"); break;
-    case XIN_TIMEOUT: sb_s(b, "  INS>EC ATTN1: the INS's T_RESP expired (no EOM)\n"); break;
+    case XIN_TIMEOUT:
+        sb_s(b, i->eom_withheld ? "  INS>EC ATTN1: the INS's T_RESP expired (it ignored the EOM: "
+                                  "the test)\n"
+                                : "  INS>EC ATTN1: the INS's T_RESP expired (no EOM)\n");
+        break;
     default: sb_s(b, "  the transfer was abandoned\n"); break;
     }
 }
@@ -767,7 +782,7 @@ static uint32_t late_near(uint64_t t)
     unsigned n = T.ngaps < GAP_RING ? T.ngaps : GAP_RING;
     uint32_t late = 0;
     for (unsigned k = 0; k < n; k++) {
-        if (T.gaps[k].t + PROTO_FRAME_US >= t && T.gaps[k].t <= t + 2u * PROTO_FRAME_US &&
+        if (T.gaps[k].t + PROTO_FRAME_US >= t && T.gaps[k].t <= t + (uint64_t)2u * PROTO_FRAME_US &&
             T.gaps[k].late_us > late) {
             late = T.gaps[k].late_us;
         }
@@ -905,8 +920,7 @@ static const char *const k_duty[D_KINDS] = {
     [D_LATE_ANS] = "ACK or NAK to the INS's EOM later than T_RESP (4, 4.2)",
     [D_NAK_VALID] = "NAK to a valid message: the INS retransmitted it (4.2, 4.3)",
     [D_ATTN1] = "ATTN1 to the INS's transfer: the message not accepted (2, 4.2)",
-    [D_IN_TIMEOUT] = "the INS's ATTN1: the EC's transfer stopped after the INS's RTR and the "
-                     "INS's T_RESP expired (4.1, 4.2)",
+    [D_IN_TIMEOUT] = "the INS's ATTN1: the EC's transfer stopped after RTR, T_RESP ran out (4.1)",
 };
 
 /* the 4.3 faults call for NAK; no fault and an out-of-range field for ACK */
@@ -915,30 +929,39 @@ static bool fault_wants_nak(uint8_t f)
     return f != (unsigned)PROTO_TF_NONE && f != (unsigned)PROTO_TF_RANGE;
 }
 
-/* The duty an INS output attempt shows broken, D_KINDS when none. Not the
- * EC's: an answer a test arm withheld, the NAK a fault calls for, an
+/* The duty the answers to an INS output attempt show broken, D_KINDS when
+ * none: an answer a test arm withheld, or the NAK a fault calls for, is
+ * not the EC's failing. */
+static unsigned duty_of_answers(const xout_t *o)
+{
+    unsigned d = D_KINDS;
+    if (!o->rtr) {
+        d = D_NO_RTR;
+    } else if (o->t_rtr - o->t_som > ECTEST_T_RESP_US) {
+        d = D_LATE_RTR;
+    } else if (o->eom && !o->ans_withheld) {
+        if (o->ans == 0u) {
+            d = D_NO_ANS;
+        } else if (o->t_ans - o->t_eom > ECTEST_T_RESP_US) {
+            d = D_LATE_ANS;
+        } else if (o->ans == PIO_EF_NAK && !fault_wants_nak(o->fault)) {
+            d = D_NAK_VALID;
+        } else { /* otherwise every answer came, in time */ }
+    } else { /* the words were never sent, or the answer was withheld: nothing owed */ }
+    return d;
+}
+
+/* The duty an INS output attempt shows broken, D_KINDS when none. An
  * attempt the EC's SOTM, ATTN2 or ATTN4 (its rights) or a dropped link
- * aborted. */
+ * aborted is not judged. */
 static unsigned duty_of_out(const xout_t *o)
 {
     unsigned d = D_KINDS;
     if (o->ans == PIO_EF_ATTN1) {
         d = D_ATTN1;
-    } else if (o->end == (unsigned)PROTO_OUT_ABORTED) {
-        d = D_KINDS;
-    } else if (!o->rtr) {
-        d = D_NO_RTR;
-    } else if (o->t_rtr - o->t_som > ECTEST_T_RESP_US) {
-        d = D_LATE_RTR;
-    } else if (!o->eom || o->ans_withheld) {
-        d = D_KINDS;
-    } else if (o->ans == 0u) {
-        d = D_NO_ANS;
-    } else if (o->t_ans - o->t_eom > ECTEST_T_RESP_US) {
-        d = D_LATE_ANS;
-    } else if (o->ans == PIO_EF_NAK && !fault_wants_nak(o->fault)) {
-        d = D_NAK_VALID;
-    } else { /* otherwise every answer came, in time */ }
+    } else if (o->end != (unsigned)PROTO_OUT_ABORTED) {
+        d = duty_of_answers(o);
+    } else { /* aborted: not judged */ }
     return d;
 }
 
@@ -995,8 +1018,11 @@ static void duty_in(const xin_t *i)
         return;
     }
     T.duty.judged++;
-    T.duty.provoked += (i->end == XIN_WITHHELD || i->end == XIN_ATTN1) ? 1u : 0u;
-    if (i->end == XIN_TIMEOUT) {
+    bool provoked = i->end == XIN_WITHHELD || i->end == XIN_ATTN1 || i->end == XIN_TEST_NAK ||
+                    (i->end == XIN_TIMEOUT && i->eom_withheld);
+    T.duty.provoked += provoked ? 1u : 0u;
+    T.duty.test_naks += i->end == XIN_TEST_NAK ? 1u : 0u;
+    if (i->end == XIN_TIMEOUT && !provoked) {
         duty_note(D_IN_TIMEOUT, held_up(i->t_rtr, i->t_end), NULL, i);
     }
 }
@@ -1189,6 +1215,28 @@ static void select_out(const ce_t *e)
     if (!answered(e->o)) {
         fail_out("the first message the selection asked for was not accepted", e->o,
                  PIO_EF_ACK, e->t);
+        return;
+    }
+    /* docs/ec-acceptance.md promises the first message accepted within
+     * 0.5 s of the selection's ACK (1.5 s for navigation, once a second) */
+    uint64_t dt = e->o->t_end - S->pend_t;
+    uint64_t lim = bit == MSG_SEL_NAV ? (uint64_t)1500000u : (uint64_t)500000u;
+    ect_sb_t fig = FIG();
+    sb_s(&fig, "  the first ");
+    sb_s(&fig, type_name(e->o->type));
+    sb_s(&fig, " message accepted ");
+    sb_fixed(&fig, dt / 10u, 2);
+    sb_s(&fig, " ms after the selection's ACK\n");
+    if (dt > lim) {
+        char msg[ECTEST_MSG_LEN] = "the first ";
+        ect_sb_t m = sb_of(msg, sizeof msg);
+        sb_s(&m, type_name(e->o->type));
+        sb_s(&m, " message was accepted ");
+        sb_fixed(&m, dt / 10u, 2);
+        sb_s(&m, " ms after the selection was (within ");
+        sb_u(&m, lim / 1000u);
+        sb_s(&m, " ms promised)");
+        fail_or_held(msg, held_up(S->pend_t, e->o->t_end), e->t);
         return;
     }
     S->pend_types &= ~(uint32_t)bit;
@@ -1483,11 +1531,11 @@ static const struct {
 } k_probes[C_COUNT] = {
     [C_NAK_HEADER] = {{PROTO_TF_TYPE_0, PROTO_TF_TYPE_5, PROTO_TF_TYPE_6, PROTO_TF_BAD_TYPE,
                        PROTO_TF_OTHER_TYPE}, 5, 2},
-    [C_NAK_COUNT] = {{PROTO_TF_BAD_COUNT, PROTO_TF_COUNT_LESS}, 2, 2},
-    [C_NAK_FIRST] = {{PROTO_TF_FIRST_HI, PROTO_TF_BAD_FIRST}, 2, 2},
-    [C_NAK_LAST] = {{PROTO_TF_LAST_HI, PROTO_TF_BAD_LAST}, 2, 2},
-    [C_NAK_CHECK] = {{PROTO_TF_CHECK_FIRST, PROTO_TF_BAD_CHECK, PROTO_TF_CHECK_LAST}, 3, 2},
-    [C_RANGE] = {{PROTO_TF_RANGE}, 1, 1},   /* (ROLL is the attitude message's) */
+    [C_NAK_COUNT] = {{PROTO_TF_BAD_COUNT, PROTO_TF_COUNT_LESS, 0, 0, 0}, 2, 2},
+    [C_NAK_FIRST] = {{PROTO_TF_FIRST_HI, PROTO_TF_BAD_FIRST, 0, 0, 0}, 2, 2},
+    [C_NAK_LAST] = {{PROTO_TF_LAST_HI, PROTO_TF_BAD_LAST, 0, 0, 0}, 2, 2},
+    [C_NAK_CHECK] = {{PROTO_TF_CHECK_FIRST, PROTO_TF_BAD_CHECK, PROTO_TF_CHECK_LAST, 0, 0}, 3, 2},
+    [C_RANGE] = {{PROTO_TF_RANGE, 0, 0, 0, 0}, 1, 1},   /* (ROLL is the attitude message's) */
 };
 
 static void c_fault(const ce_t *e)
@@ -1711,10 +1759,12 @@ static void c_link_drop(const ce_t *e)
     }
 }
 
-/* the EC's next transfer after one the INS did not answer (at t0): not
- * sooner than T_RESP, within 5 s, of the kind expected. Returns 1 ok, 0 wait,
- * -1 failed (verdict given). */
-static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *what)
+/* the EC's next transfer after one the INS did not answer or refused (at
+ * t0): not sooner than min_us (T_RESP after no answer, 0 after a NAK or
+ * ATTN1), within 5 s, of the kind expected. Returns 1 ok, 0 wait, -1 failed
+ * (verdict given). */
+static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, uint64_t min_us,
+                    const char *what)
 {
     if (e->kind == CE_IN) {
         ect_sb_t fig = FIG();
@@ -1731,7 +1781,7 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *wh
             fail_in(msg, e->i, e->t);
             return -1;
         }
-        if (dt < ECTEST_T_RESP_US) {
+        if (dt < min_us) {
             sb_s(&m, what);
             sb_s(&m, ": the EC tried again after only ");
             sb_dus(&m, dt);
@@ -1739,7 +1789,7 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, const char *wh
             /* the INS tags a word when it reads it: held up as it read the
              * first, the interval it measures is that much short */
             uint32_t late = late_near(t0);
-            if (dt + late >= ECTEST_T_RESP_US) {
+            if (dt + late >= min_us) {
                 sb_s(&m, "; the INS read the first ");
                 sb_dus(&m, late);
                 sb_s(&m, " late at most, which could make up the difference:");
@@ -1797,7 +1847,7 @@ static void c_ins_silent(const ce_t *e)
         } else { /* otherwise nothing to do */ }
         return;
     case 2: {
-        int r = retry_ok(e, PIO_EF_SOTM, S->t_mark2, "no RTR to its SOTM");
+        int r = retry_ok(e, PIO_EF_SOTM, S->t_mark2, ECTEST_T_RESP_US, "no RTR to its SOTM");
         if (r > 0) {
             phase(3, e->t);
         }
@@ -1822,7 +1872,7 @@ static void c_ins_silent(const ce_t *e)
         } else { /* otherwise nothing to do */ }
         return;
     case 5: {
-        int r = retry_ok(e, PIO_EF_SOM, S->t_mark2, "no ACK to its select data");
+        int r = retry_ok(e, PIO_EF_SOM, S->t_mark2, ECTEST_T_RESP_US, "no ACK to its select data");
         if (r > 0) {
             if (e->i->id != S->pend_sel) {
                 fail_in("the retransmitted select data differ from the first", e->i, e->t);
@@ -1891,6 +1941,84 @@ static void c_attn1(const ce_t *e)
     }
 }
 
+/* ins_refuses, after each drop: the EC enables again (phases p, p + 1),
+ * then its select data meets the INS's refusal (p + 2): true when it has */
+static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
+{
+    scratch_t *S = &T.S;
+    ect_sb_t fig = FIG();
+    if (S->phase == p) {
+        if (sotm_taken(e)) {
+            phase(p + 1, e->t);
+        } else if (waited(e, RESTART_WAIT_US)) {
+            fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
+        } else { /* otherwise nothing to do */ }
+    } else if (S->phase == p + 1) {
+        if (enabled_now(e)) {
+            phase(p + 2, e->t);
+        } else if (waited(e, STEP_WAIT_US)) {
+            fail("enabling did not complete within 3 s", e->t);
+        } else { /* otherwise nothing to do */ }
+    } else if (in_ended(e, PIO_EF_SOM)) {
+        sb_in(&fig, e->i);
+        if (e->i->end != end || e->i->eom_withheld != eom_withheld) {
+            error("the INS's refusal did not take the EC's select data", e->t);
+            return false;
+        }
+        S->t_mark2 = e->i->t_end;
+        S->pend_sel = e->i->id;
+        S->pend_types = eom_withheld ? (uint32_t)0u : (uint32_t)1u; /* the INS read the words */
+        return true;
+    } else if (waited(e, STEP_WAIT_US)) {
+        fail("the EC sent no select data within 3 s of enabling", e->t);
+    } else { /* otherwise nothing to do */ }
+    return false;
+}
+
+/* ins_refuses: the EC's select data again after the refusal; true when it
+ * came, the same, and the INS took it */
+static bool sent_again(const ce_t *e, const char *what)
+{
+    int r = retry_ok(e, PIO_EF_SOM, T.S.t_mark2, 0u, what);
+    if (r > 0 && T.S.pend_types != 0u && e->i->id != T.S.pend_sel) {
+        fail_in("the select data sent again differ from the first", e->i, e->t);
+        return false;
+    }
+    return r > 0;
+}
+
+static void c_ins_refuses(const ce_t *e)
+{
+    scratch_t *S = &T.S;
+    proto_test_t a;
+    (void)memset(&a, 0, sizeof a);
+    if (S->phase == 0) {
+        if (ready(e, MSG_SEL_ATTITUDE)) {
+            a.in_fault = PROTO_TI_NAK;
+            drop_link(&a, e->t);
+        }
+    } else if (S->phase <= 3) {
+        if (refused(e, 1, XIN_TEST_NAK, false)) {
+            phase(4, e->t);
+        }
+    } else if (S->phase == 4) {
+        if (sent_again(e, "after the INS's NAK of its select data")) {
+            a.in_fault = PROTO_TI_NO_EOM;
+            drop_link(&a, e->t);
+            phase(5, e->t);
+        }
+    } else if (S->phase <= 7) {
+        if (refused(e, 5, XIN_TIMEOUT, true)) {
+            phase(8, e->t);
+        }
+    } else if (sent_again(e, "after the INS's ATTN1 (its T_RESP ran out on the EC's select "
+                             "data)")) {
+        pass("after the INS's NAK and after its ATTN1 the EC sent its select data again, and "
+             "the INS took it",
+             e->t);
+    } else { /* otherwise nothing to do */ }
+}
+
 static void periods_tick(const ce_t *e)
 {
     scratch_t *S = &T.S;
@@ -1902,8 +2030,10 @@ static void periods_tick(const ce_t *e)
     uint32_t want_nav = (uint32_t)(len / 983040u);
     ect_sb_t fig = FIG();
     sb_s(&fig, "over ");
+    sb_fixed(&fig, (T.now - S->t_mark) / 1000u, 3);     /* as measured, not as asked */
+    sb_s(&fig, " s (--ec-period ");
     sb_u(&fig, T.cfg.period_s);
-    sb_s(&fig, " s: attitude messages ");
+    sb_s(&fig, "): attitude messages ");
     sb_u(&fig, S->count_att);
     sb_s(&fig, " (expected ");
     sb_u(&fig, want_att);
@@ -2074,7 +2204,7 @@ static uint32_t conduct_counters(const conduct_t *c, uint32_t *excused)
     const uint32_t d[] = {
         c->link_errors - T.c0.link_errors, c->unknown_ef - T.c0.unknown_ef, pe - *excused,
         c->stray_data - T.c0.stray_data, c->excess_words - T.c0.excess_words,
-        c->naks_sent - T.c0.naks_sent, c->ignored - T.c0.ignored,
+        c->naks_sent - T.c0.naks_sent - T.duty.test_naks, c->ignored - T.c0.ignored,
     };
     ect_sb_t fig = FIG();
     ect_sb_t ev = EV();
@@ -2159,7 +2289,8 @@ static const case_fn_t k_fn[C_COUNT] = {
     [C_NAK_HEADER] = c_fault, [C_NAK_COUNT] = c_fault, [C_NAK_FIRST] = c_fault,
     [C_NAK_LAST] = c_fault, [C_NAK_CHECK] = c_fault, [C_RANGE] = c_fault,
     [C_RESEND] = c_resend, [C_NAK_TEST] = c_nak_test, [C_LINK_DROP] = c_link_drop,
-    [C_INS_SILENT] = c_ins_silent, [C_ATTN1] = c_attn1, [C_PERIODS] = c_periods,
+    [C_INS_SILENT] = c_ins_silent, [C_ATTN1] = c_attn1, [C_INS_REFUSES] = c_ins_refuses,
+    [C_PERIODS] = c_periods,
     [C_CONDUCT] = c_conduct,
 };
 
@@ -2311,6 +2442,7 @@ static void on_rx(const proto_event_t *ev, uint64_t t)
         if (T.i.st == XI_OPEN) {
             T.i.eom = true;
             T.i.t_eom = t;
+            T.i.eom_withheld = withheld;
         }
         break;
     case PIO_EF_ATTN2:

@@ -613,6 +613,14 @@ static void on_eom(uint64_t frame)
         tev_in_end(PROTO_IN_WITHHELD, 0);
         return;
     }
+    if (P.t.in_fault == (unsigned)PROTO_TI_NAK && P.in_ef == PIO_EF_SOM) {
+        /* the acceptance test: refused as if invalid */
+        P.t.in_fault = PROTO_TI_NONE;
+        P.c.test_withheld++;
+        tev_in_end(PROTO_IN_TEST_NAK, 0);
+        send_ef(PIO_EF_NAK);
+        return;
+    }
     if (P.t.attn1 != 0u && P.t.attn1 == P.in_ef) {
         /* the acceptance test: the transfer abandoned, as on a T_RESP expiry */
         P.t.attn1 = 0;
@@ -683,6 +691,11 @@ static bool test_withholds(pio_kind_t kind, uint16_t word)
         P.t.no_rtr = 0;
         return true;
     }
+    if (word == PIO_EF_EOM && P.t.in_fault == (unsigned)PROTO_TI_NO_EOM && P.in == IN_RECEIVING &&
+        P.in_ef == PIO_EF_SOM) {
+        P.t.in_fault = PROTO_TI_NONE;
+        return true;
+    }
     if (P.t.mute) {
         if (word != PIO_EF_SOTM) {
             return true;
@@ -728,7 +741,8 @@ static void on_data(uint16_t word, uint64_t frame)
  * an arm keeps the word from the protocol (counted). */
 static bool test_took(pio_kind_t kind, uint16_t word)
 {
-    bool withheld = (P.t.mute || P.t.no_rtr != 0u || P.t.deaf != 0u) && test_withholds(kind, word);
+    bool withheld = (P.t.mute || P.t.no_rtr != 0u || P.t.deaf != 0u || P.t.in_fault != 0u) &&
+                    test_withholds(kind, word);
     if (kind == PIO_EF && known_ef(word)) {
         tev(PROTO_EV_RX, word, 0, withheld ? 1u : 0u, 0);
     }
@@ -917,6 +931,9 @@ void proto_test_set(const proto_test_t *t)
     P.t = *t;
     if (P.t.fault >= (unsigned)PROTO_TF_COUNT) {
         P.t.fault = PROTO_TF_NONE;
+    }
+    if (P.t.in_fault >= (unsigned)PROTO_TI_COUNT) {
+        P.t.in_fault = PROTO_TI_NONE;
     }
     if (P.t.fault_type > (unsigned)MSG_TYPE_TIME_STATUS) {
         P.t.fault_type = 0;     /* (the test message: PROTO_TF_BAD_TEST) */

@@ -388,6 +388,56 @@ static void no_ack_to_select(void)
     CHECK_EQ(proto_data_id(), MSG_SEL_NAV);
 }
 
+/* in_fault: the EC's next select data NAKed as if invalid, then (a new
+ * arm) its EOM ignored: the INS's T_RESP runs out, ATTN1 */
+static void refusals_of_select(void)
+{
+    h_init();
+    ENABLE(MSG_SEL_ATTITUDE);
+    proto_test_t a;
+    memset(&a, 0, sizeof a);
+    a.in_fault = PROTO_TI_NAK;
+    arm(a);
+    uint32_t naks = proto_counters()->naks_sent, withheld = proto_counters()->test_withheld;
+    CHECK_EQ(h_select(MSG_SEL_NAV), PIO_EF_NAK);
+    CHECK_EQ(proto_counters()->naks_sent, naks + 1u);
+    CHECK_EQ(proto_counters()->test_withheld, withheld + 1u);
+    take();
+    bool test_nak = false;
+    for (unsigned i = 0; i < s_nev; i++) {
+        test_nak = test_nak || (s_ev[i].ev == PROTO_EV_IN_END && s_ev[i].arg == PROTO_IN_TEST_NAK &&
+                                s_ev[i].word == MSG_SEL_NAV);
+    }
+    CHECK(test_nak);
+    a.in_fault = PROTO_TI_NO_EOM;
+    arm(a);
+    uint32_t attn1s = proto_counters()->attn1_sent;
+    CHECK_EQ(h_select(MSG_SEL_NAV), 0);     /* RTR, words, EOM ignored: no answer yet */
+    h_frames(10);
+    h_word_t w;
+    bool attn1 = false;
+    while (h_next(&w)) {
+        attn1 = attn1 || (w.kind == PIO_EF && w.word == PIO_EF_ATTN1);
+    }
+    CHECK(attn1);                           /* timed out, as when the words stop */
+    CHECK_EQ(proto_counters()->attn1_sent, attn1s + 1u);
+    take();
+    bool eom_withheld = false;
+    for (unsigned i = 0; i < s_nev; i++) {
+        eom_withheld = eom_withheld || (s_ev[i].ev == PROTO_EV_RX && s_ev[i].word == PIO_EF_EOM &&
+                                        s_ev[i].arg == 1u);
+    }
+    CHECK(eom_withheld);
+    proto_test_get(&a);
+    CHECK_EQ(a.in_fault, PROTO_TI_NONE);    /* one-shot */
+    CHECK_EQ(proto_data_id(), MSG_SEL_ATTITUDE);    /* neither was taken */
+    CHECK_EQ(h_select(MSG_SEL_NAV), PIO_EF_ACK);    /* the next is */
+    a.in_fault = 200;                       /* no such arm: ignored */
+    arm(a);
+    proto_test_get(&a);
+    CHECK_EQ(a.in_fault, PROTO_TI_NONE);
+}
+
 static void attn1_to_test_message(void)
 {
     h_init();
@@ -452,6 +502,7 @@ int main(void)
     deaf_spares_enabling();
     no_rtr_to_sotm();
     no_ack_to_select();
+    refusals_of_select();
     attn1_to_test_message();
     mute_drops_the_link();
     return tcheck_done();

@@ -62,6 +62,7 @@ typedef struct {
     unsigned quirk_from_ms, quirk_every, quirk_n;
     unsigned stall_sel_at_ms;   /* select data then: after RTR, 3 words and no EOM */
     bool validate_half;     /* ACKs every other invalid message (validates half the time) */
+    bool drop_after_attn1;  /* takes an ATTN1 to its select data as the end of it */
 } ec_bad_t;
 
 typedef struct {
@@ -376,8 +377,10 @@ static void on_word(pio_kind_t k, uint16_t w)
         if (E.out == O_ACK) {
             if (E.cur_test) {
                 retry_later();
-            } else {
+            } else if (E.bad.drop_after_attn1) {
                 E.out = O_IDLE;
+            } else {
+                out_failed();       /* not delivered: sent again once */
             }
         }
         break;
@@ -697,6 +700,15 @@ static void broken_duties(void)
     expect_case("select", ECTEST_FAIL, "did not enable again within 10 s after disabling");
     run("attn1", (ec_bad_t){.som_first = true}, 60);
     expect_case("attn1", ECTEST_FAIL, "after ATTN1 the EC's next transfer was not a SOTM");
+    run("ins_refuses", (ec_bad_t){.no_retry = true, .no_script = true}, 60);
+    expect_case("ins_refuses", ECTEST_FAIL, "after the INS's NAK of its select data: the EC did "
+                                            "not try again within 5 s");
+    run("ins_refuses,conduct", (ec_bad_t){.drop_after_attn1 = true, .no_script = true}, 60);
+    expect_case("ins_refuses", ECTEST_FAIL, "after the INS's ATTN1 (its T_RESP ran out on the "
+                                            "EC's select data): the EC did not try again");
+    expect_case("conduct", ECTEST_PASS, "every answer the EC owed came");
+    CHECK(strstr(ectest_result((unsigned)ectest_find("conduct", 7))->figures,
+                 "NAKs the INS sent (4.1, 4.3): 0\n") != NULL);
     run("ins_silent", (ec_bad_t){.no_retry = true}, 60);
     expect_case("ins_silent", ECTEST_FAIL, "no RTR to its SOTM: the EC did not try again");
     run("link_drop", (ec_bad_t){.quiet_after_first = true}, 60);

@@ -94,6 +94,7 @@ void ec_out_failed(ecsim_t *ec, uint64_t now, const char *why)
     }
     if (ec->attempt == 0) {
         ec->attempt = 1;
+        ec->cur.stall = false;      /* a scripted stall is the first attempt's only */
         ec->ec_retransmissions++;
         ec_warn(ec, now, "%s: %s retransmitted", why, ec->cur.what);
         out_start(ec, now);
@@ -207,13 +208,10 @@ void ec_on_attn1(ecsim_t *ec, uint64_t now)
     ec_warn(ec, now, "ATTN1 from the INS: it timed out on our transfer");
     /* it abandoned its input, our output; a transfer of its own toward us
      * goes on (the INS keeps it open) */
-    {
-        if (ec->cur.purpose == OT_TEST) {
-            ec_enable_retry_later(ec, now);
-        } else {
-            ec->out = O_IDLE;
-            ec->drops++;
-            ec_out_next(ec, now);
-        }
+    if (ec->cur.purpose == OT_TEST) {
+        ec_enable_retry_later(ec, now);
+    } else {
+        /* not delivered (2): sent again once, as after a NAK (4.2 mirrored) */
+        ec_out_failed(ec, now, "ATTN1 from the INS");
     }
 }
