@@ -370,6 +370,9 @@ static struct {
      * while the host held the INS up (their transfer had timed out in
      * the INS meanwhile) */
     uint32_t unexpected, unexpected_held;
+    /* SOMs that restarted a transfer whose EOM the test withheld (the EC's
+     * own T_RESP ran out first): protocol errors the run provoked */
+    uint32_t restarts_provoked;
     duty_t duty;            /* the EC's answers over the whole run (conduct) */
     struct {
         uint64_t t;         /* the frame's time */
@@ -1961,11 +1964,15 @@ static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
         } else { /* otherwise nothing to do */ }
     } else if (in_ended(e, PIO_EF_SOM)) {
         sb_in(&fig, e->i);
-        if (e->i->end != end || e->i->eom_withheld != eom_withheld) {
+        /* the EOM ignored: the INS's ATTN1 ends it, or the EC's own T_RESP
+         * first, and it starts over (not sooner than T_RESP after its EOM) */
+        bool restarted = eom_withheld && e->i->end == XIN_ABANDONED && e->i->eom_withheld;
+        if ((e->i->end != end || e->i->eom_withheld != eom_withheld) && !restarted) {
             error("the INS's refusal did not take the EC's select data", e->t);
             return false;
         }
-        S->t_mark2 = e->i->t_end;
+        S->n = restarted ? ECTEST_T_RESP_US : 0u;
+        S->t_mark2 = restarted ? e->i->t_eom : e->i->t_end;
         S->pend_sel = e->i->id;
         S->pend_types = eom_withheld ? (uint32_t)0u : (uint32_t)1u; /* the INS read the words */
         return true;
@@ -1979,7 +1986,7 @@ static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
  * came, the same, and the INS took it */
 static bool sent_again(const ce_t *e, const char *what)
 {
-    int r = retry_ok(e, PIO_EF_SOM, T.S.t_mark2, 0u, what);
+    int r = retry_ok(e, PIO_EF_SOM, T.S.t_mark2, T.S.n, what);
     if (r > 0 && T.S.pend_types != 0u && e->i->id != T.S.pend_sel) {
         fail_in("the select data sent again differ from the first", e->i, e->t);
         return false;
@@ -2011,10 +2018,10 @@ static void c_ins_refuses(const ce_t *e)
         if (refused(e, 5, XIN_TIMEOUT, true)) {
             phase(8, e->t);
         }
-    } else if (sent_again(e, "after the INS's ATTN1 (its T_RESP ran out on the EC's select "
-                             "data)")) {
-        pass("after the INS's NAK and after its ATTN1 the EC sent its select data again, and "
-             "the INS took it",
+    } else if (sent_again(e, "after the INS's ATTN1 or its own T_RESP (the INS ignored the "
+                             "EOM of its select data)")) {
+        pass("after the INS's NAK, and after its silence to the EOM, the EC sent its select data "
+             "again, and the INS took it",
              e->t);
     } else { /* otherwise nothing to do */ }
 }
@@ -2200,6 +2207,7 @@ static uint32_t conduct_counters(const conduct_t *c, uint32_t *excused)
     /* an answer the INS read late because the host held it up is not the
      * EC's misconduct (its transfer is not judged either) */
     uint32_t pe = c->protocol_errors - T.c0.protocol_errors;
+    pe -= pe < T.restarts_provoked ? pe : T.restarts_provoked;
     *excused = pe < T.unexpected_held ? pe : T.unexpected_held;
     const uint32_t d[] = {
         c->link_errors - T.c0.link_errors, c->unknown_ef - T.c0.unknown_ef, pe - *excused,
@@ -2380,6 +2388,9 @@ static void rx_start(uint16_t ef, bool withheld, uint64_t t)
         /* a SOM to a dropped or disabled link: the INS takes no transfer
          * from it, it is only a word said */
         return;
+    }
+    if (T.i.st == XI_OPEN && T.i.eom_withheld) {
+        T.restarts_provoked++;
     }
     in_end(XIN_ABANDONED, t);
     (void)memset(&T.i, 0, sizeof T.i);

@@ -704,8 +704,9 @@ static void broken_duties(void)
     expect_case("ins_refuses", ECTEST_FAIL, "after the INS's NAK of its select data: the EC did "
                                             "not try again within 5 s");
     run("ins_refuses,conduct", (ec_bad_t){.drop_after_attn1 = true, .no_script = true}, 60);
-    expect_case("ins_refuses", ECTEST_FAIL, "after the INS's ATTN1 (its T_RESP ran out on the "
-                                            "EC's select data): the EC did not try again");
+    expect_case("ins_refuses", ECTEST_FAIL, "after the INS's ATTN1 or its own T_RESP (the INS "
+                                            "ignored the EOM of its select data): the EC did not "
+                                            "try again");
     expect_case("conduct", ECTEST_PASS, "every answer the EC owed came");
     CHECK(strstr(ectest_result((unsigned)ectest_find("conduct", 7))->figures,
                  "NAKs the INS sent (4.1, 4.3): 0\n") != NULL);
