@@ -71,34 +71,39 @@ static const ectest_case_t k_cases[C_COUNT] = {
         "T_RESP binds the EC's answers as it binds the INS's (4); measured by the INS from its "
         "word written to the answer read"},
     [C_NAK_HEADER] = {"nak_header", "interface.md 4.3 (check 1), 3",
-        "an attitude message with header type 0x07: the EC answers NAK within T_RESP, then ACKs "
-        "the INS's retransmission (the message as built)",
+        "attitude and time and status messages with header type 0x00, 0x05, 0x06, 0x07, and "
+        "another message's type with this one's count, each --ec-repeat times (default 10): "
+        "NAK within T_RESP, then ACK of the INS's retransmission (the message as built); k/K "
+        "per kind and message",
         "the EC validates what it receives as 4.3 has the INS validate; that it does not use a "
         "rejected message cannot be seen on the link"},
     [C_NAK_COUNT] = {"nak_count", "interface.md 4.3 (check 2), 3",
-        "an attitude message whose header counts 15 words, with 14 sent: NAK within T_RESP, "
-        "then ACK of the retransmission",
+        "attitude and time and status messages whose header counts one word more, and one "
+        "fewer, than the N sent, each --ec-repeat times: NAK within T_RESP, then ACK of the "
+        "retransmission",
         "as nak_header"},
     [C_NAK_FIRST] = {"nak_first", "interface.md 4.3 (check 3), 3",
-        "an attitude message with word 2 = 0xAAAB: NAK within T_RESP, then ACK of the "
+        "attitude and time and status messages with word 2 wrong in its first bit (0x2AAA) and "
+        "in its last (0xAAAB), each --ec-repeat times: NAK within T_RESP, then ACK of the "
         "retransmission",
         "as nak_header"},
     [C_NAK_LAST] = {"nak_last", "interface.md 4.3 (check 3), 3",
-        "an attitude message with word 14 = 0x5554: NAK within T_RESP, then ACK of the "
+        "attitude and time and status messages with word N wrong in its first bit (0xD555) and "
+        "in its last (0x5554), each --ec-repeat times: NAK within T_RESP, then ACK of the "
         "retransmission",
         "as nak_header"},
     [C_NAK_CHECK] = {"nak_check", "interface.md 1.1, 4.3 (check 2)",
-        "an attitude message with one frame in the middle carrying a bad check byte: the EC's "
-        "resynchronisation discards it, the message is a word short: NAK within T_RESP, then "
-        "ACK of the retransmission",
+        "attitude and time and status messages with a bad check byte on the first frame, one in "
+        "the middle, the last, each --ec-repeat times: the EC's resynchronisation discards that "
+        "frame, the message is a word short: NAK within T_RESP, then ACK of the retransmission",
         "as nak_header"},
     [C_RANGE] = {"range_field", "interface.md 3.2, 4.3, 6",
-        "an attitude message with ROLL = 90 deg (valid range [-31, 31]), valid by 4.3: the EC "
-        "answers ACK within T_RESP",
+        "an attitude message with ROLL = 90 deg (valid range [-31, 31]), valid by 4.3, "
+        "--ec-repeat times: the EC answers ACK within T_RESP",
         "4.3 lists the only grounds for NAK; a field's valid range is what the INS's runtime "
         "BIT checks (6): the EC accepts the message and may flag the value itself"},
     [C_RESEND] = {"resend", "interface.md 4.2",
-        "the INS retransmits once after the EC's NAK (word 14 = 0x5554) and once after a T_RESP "
+        "the INS retransmits once after the EC's NAK (word N = 0x5554) and once after a T_RESP "
         "expiry (the INS ignores the EC's ACK): the EC answers both retransmissions with RTR "
         "and ACK within T_RESP",
         "a retransmission carries the same words and the EC takes it again; whether the EC "
@@ -139,13 +144,16 @@ static const ectest_case_t k_cases[C_COUNT] = {
         "(61.44 ms) and navigation message (983.04 ms) answered with RTR and ACK within T_RESP; "
         "no NAK, no timeout, no ATTN1",
         NULL},
-    [C_CONDUCT] = {"conduct", "interface.md 1.1, 2, 4.1, 4.3, 4.6",
-        "through the whole run the EC sends only valid frames, only EFs of section 2 that its "
-        "state calls for, no data words outside its transfers, only messages the INS accepts, "
-        "no SOM before enabling completed and nothing but SOTM or ATTN2 while disabled",
-        "the INS's counters judge it: link errors, unknown EFs, protocol errors, stray data, "
-        "words beyond 32, NAKs sent, words ignored while disabled all stay 0 (at least 10 s "
-        "observed)"},
+    [C_CONDUCT] = {"conduct", "interface.md 1.1, 2, 4.1, 4.2, 4.3, 4.6",
+        "through the whole run, in every case and between cases, every answer the EC owes came "
+        "in time (RTR to each SOM/SOTM, ACK or NAK to each EOM, its words after the INS's RTR: no "
+        "INS response timeout, ATTN1 or retransmission it caused); it sends only valid frames, "
+        "only EFs of section 2 that its state calls for, no data words outside its transfers, "
+        "only messages the INS accepts, no SOM before enabling completed and nothing but SOTM "
+        "or ATTN2 while disabled",
+        "what a case provokes on purpose is not the EC's; the INS's counters judge the rest: "
+        "link errors, unknown EFs, protocol errors, stray data, words beyond 32, NAKs sent, "
+        "words ignored while disabled all stay 0 (at least 10 s observed)"},
 };
 
 unsigned ectest_count(void)
@@ -1566,7 +1574,8 @@ static void c_fault(const ce_t *e)
     sb_s(&fig, "probes: ");
     sb_u(&fig, nk);
     sb_s(&fig, nk == 1u ? " kind" : " kinds");
-    sb_s(&fig, nt == 2u ? " on the attitude and the time and status message" : " on the attitude message");
+    sb_s(&fig, nt == 2u ? " on the attitude and the time and status message"
+                        : " on the attitude message");
     sb_s(&fig, ", each ");
     sb_u(&fig, repeats());
     sb_s(&fig, " times (--ec-repeat)\n");

@@ -41,7 +41,7 @@ void opts_posix_usage(FILE *f)
         "  --junit FILE          its JUnit XML report\n"
         "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
         "  --ec-period S         length of the periods case (default 60)\n"
-        "  --ec-repeat K         probes of each validation case (default 10)\n"
+        "  --ec-repeat K         each probe of the validation cases K times (default 10)\n"
         "  --help                this text\n"
         "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
         "1 other errors (with --ec-test: 1 also when a case did not pass)\n");

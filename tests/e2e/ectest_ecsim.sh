@@ -12,13 +12,14 @@ usage_cases() {
     out=$("$INS_BIN" --ec-test list)
     rc=$?
     [ "$rc" -eq 0 ] && pass "--ec-test list exits 0" || fail "--ec-test list exit $rc"
-    [ "$N_CASES" -ge 16 ] && pass "$N_CASES cases listed" || fail "$N_CASES cases listed, want >= 16"
+    [ "$N_CASES" -ge 17 ] && pass "$N_CASES cases listed" || fail "$N_CASES cases listed, want >= 17"
     [ "$(echo "$out" | grep '^[a-z]' | grep -vc 'interface\.md')" -eq 0 ] \
         && pass "every case cites its clause of interface.md" \
         || fail "a case without its interface.md clause"
     for bad in "--ec-test nosuch --link pty:$BASE/u.pty" "--ec-test all" \
                "--ec-test all --link pty:$BASE/u.pty --virtual-time --duration 1" \
-               "--junit $BASE/u.xml" "--ec-test all --link pty:$BASE/u.pty --ec-wait 0"; do
+               "--junit $BASE/u.xml" "--ec-test all --link pty:$BASE/u.pty --ec-wait 0" \
+               "--ec-test all --link pty:$BASE/u.pty --ec-repeat 0"; do
         # shellcheck disable=SC2086
         "$INS_BIN" $bad </dev/null >"$BASE/u.out" 2>"$BASE/u.err"
         rc=$?
@@ -42,7 +43,11 @@ clean_pty() {
     fi
     grep -q "JUnit report: $WORK/all.xml" "$WORK/all.out" && pass "the report is named" \
         || fail "no 'JUnit report:' line"
-    echo "note: the whole acceptance run took $RUN_S s (docs/ec-acceptance.md: under 3 minutes)"
+    # the whole run with the defaults (--ec-period 60, --ec-repeat 10) under
+    # 4 minutes (docs/ec-acceptance.md; about 90 s)
+    awk -v s="$RUN_S" 'BEGIN { exit !(s < 240) }' \
+        && pass "the whole acceptance run took $RUN_S s (under 4 minutes)" \
+        || fail "the whole acceptance run took $RUN_S s, want under 4 minutes"
 }
 
 fifo_subset() {

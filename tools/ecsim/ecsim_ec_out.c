@@ -6,12 +6,19 @@
 
 #include "ecsim_ec.h"
 
+/* ecsim waits this much beyond its T_RESP for the INS's answer before it
+ * tries again: "not sooner than T_RESP" as the INS measures it, from the
+ * moment it read our word to the moment it reads the next, whatever the
+ * link's delivery jitter (tens of us on a pty; the INS's acceptance run
+ * allows nothing, docs/ec-acceptance.md, ins_silent) */
+#define RETRY_MARGIN_NS 500000u
+
 static void out_start(ecsim_t *ec, uint64_t now)
 {
     ec_send_ef(ec, ec->cur.ef);
     ec->out = O_WAIT_RTR;
     ec->out_t_ef_ns = now;
-    ec->out_deadline_ns = now + ec->t_resp_ns;
+    ec->out_deadline_ns = now + ec->t_resp_ns + RETRY_MARGIN_NS;
 }
 
 void ec_out_next(ecsim_t *ec, uint64_t now)
@@ -154,7 +161,7 @@ void ec_on_rtr(ecsim_t *ec, uint64_t now)
     ec_send_ef(ec, PIO_EF_EOM);
     ec->out = O_WAIT_ACK;
     ec->out_t_ef_ns = now;
-    ec->out_deadline_ns = now + ec->t_resp_ns;
+    ec->out_deadline_ns = now + ec->t_resp_ns + RETRY_MARGIN_NS;
 }
 
 void ec_on_ack(ecsim_t *ec, uint64_t now)
