@@ -1980,7 +1980,7 @@ static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
             error("the INS's refusal did not take the EC's select data", e->t);
             return false;
         }
-        S->n = restarted ? ECTEST_T_RESP_US : 0u;
+        S->n = restarted ? (uint32_t)ECTEST_T_RESP_US : (uint32_t)0u;
         S->t_mark2 = restarted ? e->i->t_eom : e->i->t_end;
         S->pend_sel = e->i->id;
         S->pend_types = eom_withheld ? (uint32_t)0u : (uint32_t)1u; /* the INS read the words */
