@@ -806,6 +806,10 @@ static void duties_whole_run(void)
         (ec_bad_t){.quirk = Q_NOACK, .quirk_from_ms = 9000, .quirk_n = 1, .no_script = true}, 60);
     expect_case("rtr_ack", ECTEST_PASS, "0 of 100");
     expect_case("conduct", ECTEST_FAIL, what[Q_NOACK]);
+    /* an ATTN1 to the INS's test message: enable fails, and conduct with it */
+    run("enable,conduct", (ec_bad_t){.attn1_ins_test = true}, 60);
+    expect_case("enable", ECTEST_FAIL, "ATTN1 to EOM, want ACK");
+    expect_case("conduct", ECTEST_FAIL, "ATTN1 to the INS's transfer: the message not accepted");
     /* the EC's own transfer stops after the INS's RTR: the INS's ATTN1 */
     run("enable,conduct", (ec_bad_t){.no_script = true, .stall_sel_at_ms = 2000}, 60);
     expect_case("conduct", ECTEST_FAIL, "the INS's ATTN1: the EC's transfer stopped");
