@@ -282,6 +282,16 @@ static bool waited(const ce_t *e, uint64_t us)
     return e->kind == CE_TICK && ect_T.now - ect_T.S.t_phase >= us;
 }
 
+/* One step of a case: true when what it waits for came (done); the case
+ * fails with `why` once wait_us have passed without it. */
+static bool step(const ce_t *e, bool done, uint64_t wait_us, const char *why)
+{
+    if (!done && waited(e, wait_us)) {
+        ect_fail(why, e->t);
+    }
+    return done;
+}
+
 static void arm(const proto_test_t *a)
 {
     proto_test_t t = *a;
@@ -368,13 +378,12 @@ static void enable_steps(const ce_t *e)
             return;
         }
         phase(S->phase + 1, e->t);
-    } else if (enabled_now(e)) {
+    } else if (step(e, enabled_now(e), STEP_WAIT_US,
+                    "enabling did not complete within 3 s of the step before")) {
         ect_sb_s(&fig, "enabled ");
         ect_sb_fixed(&fig, (e->t - S->t_mark) / 10u, 2);
         ect_sb_s(&fig, " ms after the EC's SOTM\n");
         ect_pass("enabled; every answer within T_RESP", e->t);
-    } else if (waited(e, STEP_WAIT_US)) {
-        ect_fail("enabling did not complete within 3 s of the step before", e->t);
     } else { /* otherwise nothing to do */ }
 }
 
@@ -894,20 +903,18 @@ static void c_nak_test(const ce_t *e)
         } else { /* otherwise nothing to do */ }
         return;
     case 3:
-        if (in_ended(e, PIO_EF_SOTM)) {
+        if (step(e, in_ended(e, PIO_EF_SOTM), RESTART_WAIT_US,
+                 "the EC did not start enabling over within 10 s of its NAK")) {
             ect_sb_t fig = ect_figures();
             ect_sb_in(&fig, e->i);
             phase(4, e->t);
-        } else if (waited(e, RESTART_WAIT_US)) {
-            ect_fail("the EC did not start enabling over within 10 s of its NAK", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     case 4:
-        if (enabled_now(e)) {
+        if (step(e, enabled_now(e), STEP_WAIT_US,
+                 "enabling after the NAK did not complete within 3 s")) {
             ect_pass("NAK within T_RESP; the EC started over and the link is ENABLED", e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            ect_fail("enabling after the NAK did not complete within 3 s", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     default:
         return;
@@ -944,19 +951,17 @@ static void c_link_drop(const ce_t *e)
         } else { /* otherwise nothing to do */ }
         return;
     case 2:
-        if (enabled_now(e)) {
+        if (step(e, enabled_now(e), STEP_WAIT_US,
+                 "enabling did not complete within 3 s of the EC's SOTM")) {
             phase(3, e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            ect_fail("enabling did not complete within 3 s of the EC's SOTM", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     case 3:
-        if (in_ended_as(e, PIO_EF_SOM, XIN_ACK) && e->i->id != 0u) {
+        if (step(e, in_ended_as(e, PIO_EF_SOM, XIN_ACK) && e->i->id != 0u, STEP_WAIT_US,
+                 "no selection within 3 s of enabling again")) {
             ect_sb_in(&fig, e->i);
             ect_pass("the EC started over, enabled the link and selected again", e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            ect_fail("no selection within 3 s of enabling again", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     default:
         return;
@@ -1041,14 +1046,14 @@ static void c_ins_silent(const ce_t *e)
         }
         return;
     case 1:     /* the EC's SOTM, left without RTR */
-        if (in_ended_as(e, PIO_EF_SOTM, XIN_NO_RTR)) {
+        /* (a SOM to the dropped link is no transfer) */
+        if (step(e, in_ended_as(e, PIO_EF_SOTM, XIN_NO_RTR), RESTART_WAIT_US,
+                 "the EC did not start enabling over within 10 s of the link dropping")) {
             ect_sb_s(&fig, "no RTR to the EC's SOTM:\n");
             ect_sb_in(&fig, e->i);
             S->t_mark2 = e->i->t_start;
             phase(2, e->t);
-        } else if (waited(e, RESTART_WAIT_US)) {    /* (a SOM to the dropped link is no transfer) */
-            ect_fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     case 2: {
         int r = retry_ok(e, PIO_EF_SOTM, S->t_mark2, ECTEST_T_RESP_US, "no RTR to its SOTM");
@@ -1058,22 +1063,20 @@ static void c_ins_silent(const ce_t *e)
         return;
     }
     case 3:
-        if (enabled_now(e)) {
+        if (step(e, enabled_now(e), STEP_WAIT_US,
+                 "enabling did not complete within 3 s")) {
             phase(4, e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            ect_fail("enabling did not complete within 3 s", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     case 4:     /* the EC's select data, its EOM left without ACK */
-        if (in_ended_as(e, PIO_EF_SOM, XIN_WITHHELD)) {
+        if (step(e, in_ended_as(e, PIO_EF_SOM, XIN_WITHHELD), STEP_WAIT_US,
+                 "the EC sent no select data within 3 s of enabling")) {
             ect_sb_s(&fig, "no ACK to the EC's select data:\n");
             ect_sb_in(&fig, e->i);
             S->t_mark2 = e->i->t_end;
             S->pend_sel = e->i->id;
             phase(5, e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            ect_fail("the EC sent no select data within 3 s of enabling", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     case 5: {
         int r = retry_ok(e, PIO_EF_SOM, S->t_mark2, ECTEST_T_RESP_US, "no ACK to its select data");
@@ -1111,10 +1114,9 @@ static void c_attn1(const ce_t *e)
             ect_sb_in(&fig, e->i);
             S->t_mark2 = e->i->t_end;
             phase(2, e->t);
-        } else if (in_ended(e, PIO_EF_SOTM)) {
+        } else if (step(e, in_ended(e, PIO_EF_SOTM), RESTART_WAIT_US,
+                        "the EC did not start enabling over within 10 s of the link dropping")) {
             ect_fail_in("the EC's test message transfer did not reach its EOM", e->i, e->t);
-        } else if (waited(e, RESTART_WAIT_US)) {
-            ect_fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
         } else { /* otherwise nothing to do */ }
         return;
     case 2:
@@ -1134,11 +1136,10 @@ static void c_attn1(const ce_t *e)
         } else { /* otherwise nothing to do */ }
         return;
     case 3:
-        if (enabled_now(e)) {
+        if (step(e, enabled_now(e), STEP_WAIT_US,
+                 "enabling after the ATTN1 did not complete within 3 s")) {
             ect_pass("after ATTN1 the EC started over with SOTM and the link is ENABLED", e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            ect_fail("enabling after the ATTN1 did not complete within 3 s", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
         return;
     default:
         return;
@@ -1152,17 +1153,15 @@ static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
     scratch_t *S = &ect_T.S;
     ect_sb_t fig = ect_figures();
     if (S->phase == p) {
-        if (sotm_taken(e)) {
+        if (step(e, sotm_taken(e), RESTART_WAIT_US,
+                 "the EC did not start enabling over within 10 s of the link dropping")) {
             phase(p + 1, e->t);
-        } else if (waited(e, RESTART_WAIT_US)) {
-            ect_fail("the EC did not start enabling over within 10 s of the link dropping", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
     } else if (S->phase == p + 1) {
-        if (enabled_now(e)) {
+        if (step(e, enabled_now(e), STEP_WAIT_US,
+                 "enabling did not complete within 3 s")) {
             phase(p + 2, e->t);
-        } else if (waited(e, STEP_WAIT_US)) {
-            ect_fail("enabling did not complete within 3 s", e->t);
-        } else { /* otherwise nothing to do */ }
+        }
     } else if (in_ended(e, PIO_EF_SOM)) {
         ect_sb_in(&fig, e->i);
         /* the EOM ignored: the INS's ATTN1 ends it, or the EC's own T_RESP
