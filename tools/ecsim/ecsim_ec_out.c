@@ -6,12 +6,19 @@
 
 #include "ecsim_ec.h"
 
+/* ecsim waits this much beyond its T_RESP for the INS's answer before it
+ * tries again: "not sooner than T_RESP" as the INS measures it, from the
+ * moment it read our word to the moment it reads the next, whatever the
+ * link's delivery jitter (tens of us on a pty; the INS's acceptance run
+ * allows nothing, docs/ec-acceptance.md, ins_silent) */
+#define RETRY_MARGIN_NS 500000u
+
 static void out_start(ecsim_t *ec, uint64_t now)
 {
     ec_send_ef(ec, ec->cur.ef);
     ec->out = O_WAIT_RTR;
     ec->out_t_ef_ns = now;
-    ec->out_deadline_ns = now + ec->t_resp_ns;
+    ec->out_deadline_ns = now + ec->t_resp_ns + RETRY_MARGIN_NS;
 }
 
 void ec_out_next(ecsim_t *ec, uint64_t now)
@@ -94,6 +101,7 @@ void ec_out_failed(ecsim_t *ec, uint64_t now, const char *why)
     }
     if (ec->attempt == 0) {
         ec->attempt = 1;
+        ec->cur.stall = false;      /* a scripted stall is the first attempt's only */
         ec->ec_retransmissions++;
         ec_warn(ec, now, "%s: %s retransmitted", why, ec->cur.what);
         out_start(ec, now);
@@ -136,13 +144,24 @@ void ec_on_rtr(ecsim_t *ec, uint64_t now)
         return;
     }
     resp_time(ec, now);
+    if (ec->cur.stall) {
+        /* the scripted stall: the words stop; our own timer waits long
+         * enough for the INS's T_RESP to run out first (its ATTN1) */
+        for (unsigned i = 0; i < 3u && i < ec->cur.m.n; i++) {
+            ec_send_word(ec, PIO_DATA, ec->cur.m.w[i]);
+        }
+        ec->out = O_WAIT_ACK;
+        ec->out_t_ef_ns = now;
+        ec->out_deadline_ns = now + 10u * ec->t_resp_ns;
+        return;
+    }
     for (unsigned i = 0; i < ec->cur.m.n; i++) {
         ec_send_word(ec, PIO_DATA, ec->cur.m.w[i]);
     }
     ec_send_ef(ec, PIO_EF_EOM);
     ec->out = O_WAIT_ACK;
     ec->out_t_ef_ns = now;
-    ec->out_deadline_ns = now + ec->t_resp_ns;
+    ec->out_deadline_ns = now + ec->t_resp_ns + RETRY_MARGIN_NS;
 }
 
 void ec_on_ack(ecsim_t *ec, uint64_t now)
@@ -196,13 +215,10 @@ void ec_on_attn1(ecsim_t *ec, uint64_t now)
     ec_warn(ec, now, "ATTN1 from the INS: it timed out on our transfer");
     /* it abandoned its input, our output; a transfer of its own toward us
      * goes on (the INS keeps it open) */
-    {
-        if (ec->cur.purpose == OT_TEST) {
-            ec_enable_retry_later(ec, now);
-        } else {
-            ec->out = O_IDLE;
-            ec->drops++;
-            ec_out_next(ec, now);
-        }
+    if (ec->cur.purpose == OT_TEST) {
+        ec_enable_retry_later(ec, now);
+    } else {
+        /* not delivered (2): sent again once, as after a NAK (4.2 mirrored) */
+        ec_out_failed(ec, now, "ATTN1 from the INS");
     }
 }
