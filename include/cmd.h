@@ -65,6 +65,14 @@ cmd_dx_state_t cmd_dx_state(void);
  * then in *rejected (may be NULL). An alert is never a return value. */
 #define CMD_E_REJECTED (-5010)
 int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected);
+/* The dry run of one line (a script is checked with it at load): every
+ * check cmd_execute makes that does not depend on the state the lines
+ * before leave (what is staged, DX on or off, the ship's speed for
+ * INCREASE / DECREASE), and no effect at all: no event, no staging, no
+ * motion. Returns 0 if the line would be taken, else CMD_E_REJECTED with
+ * "<alert>: <detail>" in reason (cap bytes, may be NULL; "" when
+ * accepted). Not while frames run: background, before the start. */
+int cmd_check(const char *line, char *reason, size_t cap);
 /* Start of the commands task: follow the DX writer's reports (a failed
  * session puts the frame-side state to CMD_DX_ERROR) and run the script
  * lines due at this frame. */
@@ -98,6 +106,7 @@ bool cmd_quit_requested(void);
 #define CMD_E_SCRIPT_TIME   (-5002)  /* time not a number >= 0 */
 #define CMD_E_SCRIPT_LONG   (-5003)  /* command longer than CMD_LINE_MAX */
 #define CMD_E_SCRIPT_FULL   (-5004)  /* more than CMD_SCRIPT_MAX_LINES lines */
+#define CMD_E_SCRIPT_COMMAND (-5005) /* a command the INS would refuse (cmd_check) */
 
 typedef struct {
     int line;                      /* 1-based line of the first error */
@@ -109,10 +118,23 @@ typedef struct {
  * *err filled; on error the table is left empty. */
 int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err);
 const char *cmd_script_strerror(int code);
+/* The whole script checked, nothing loaded: the grammar of
+ * cmd_script_load and each command's dry run (cmd_check). Returns 0 or
+ * the first error's CMD_E_SCRIPT_* with *err filled and its reason in
+ * reason (cap bytes; cmd_check's "<alert>: <detail>" for
+ * CMD_E_SCRIPT_COMMAND, else cmd_script_strerror's). Background, before
+ * the frames start (ins --script calls it, then cmd_script_load). */
+int cmd_script_check(const char *text, size_t len, cmd_script_error_t *err,
+                     char *reason, size_t cap);
 /* Frame context: execute the lines due at this frame. */
 void cmd_script_run(uint64_t frame);
 uint32_t cmd_script_lines(void);       /* lines loaded */
 uint32_t cmd_script_done(void);        /* lines executed so far */
+/* Lines the INS refused as they ran (a state the check cannot know: ENTER
+ * with nothing staged, DX ON twice, INCREASE below the current speed) and
+ * the text of the first ("" when none). */
+uint32_t cmd_script_refused(void);
+const char *cmd_script_first_refused(void);
 /* Frame of line i (sorted order), for tests. */
 uint64_t cmd_script_frame(uint32_t i);
 

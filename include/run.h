@@ -34,6 +34,8 @@
 #define RUN_EXIT_USAGE 2
 #define RUN_EXIT_PARAMS 3
 #define RUN_EXIT_BIT 4
+/* 5: the board's HardFault (drivers/board/startup_board.c) */
+#define RUN_EXIT_SCRIPT 6        /* the INS refused a --script line as it ran */
 
 /* What the run is asked to do (the platform's options). */
 typedef struct {

@@ -33,6 +33,10 @@ static bool s_quit;
 static const cmd_app_t *s_app;   /* the application's data the commands change */
 static msg_faults_t s_faults;    /* the holds in force (ENTER applies the stage) */
 static cmd_dx_state_t s_dx;      /* STATUS bit 6 follows it */
+/* cmd_check's dry run: every check, no effect (no event, no staging, no
+ * motion, no DX request). Set only around cmd_check, before the frames
+ * start or in a test, so the frame context never sees it set. */
+static bool s_dry;
 
 /* the reason of a rejection, posted with the alert */
 /* Why a command was rejected: its alert (errors and alerts are different
@@ -154,6 +158,9 @@ static void why_value(why_t *w, double v)
 
 static void post_alert(alert_id_t id, const why_t *w)
 {
+    if (s_dry) {
+        return;
+    }
     evt_t e;
     (void)memset(&e, 0, sizeof e);
     e.kind = EVT_ALERT;
@@ -170,6 +177,9 @@ static void post_alert(alert_id_t id, const why_t *w)
 static void post_reply(uint16_t code, const char *name, const char *text,
                        bool has_value, double value)
 {
+    if (s_dry) {
+        return;
+    }
     evt_t e;
     (void)memset(&e, 0, sizeof e);
     e.kind = EVT_REPLY;
@@ -307,7 +317,8 @@ static bool cmd_set(const char *s, why_t *w)
         why_text(w, "value not a number");
         return reject(w, ALERT_INVALID_SET);
     }
-    if (param_stage(&s_pstage, (param_id_t)id, v) != 0) {
+    int sr2 = s_dry ? param_check((param_id_t)id, v) : param_stage(&s_pstage, (param_id_t)id, v);
+    if (sr2 != 0) {
         why_value(w, v);
         range_text(w, "out of range", pi->min, pi->max, false, pi->unit);
         return reject(w, ALERT_INVALID_SET);
@@ -350,9 +361,11 @@ static bool cmd_fault(const char *s, why_t *w)
             why_text(w, "FAULT ALL takes only OFF");
             return reject(w, ALERT_INVALID_FAULT);
         }
-        s_fstage.all_off = 1;
-        s_fstage.set_mask = 0;
-        s_fstage.off_mask = 0;
+        if (!s_dry) {
+            s_fstage.all_off = 1;
+            s_fstage.set_mask = 0;
+            s_fstage.off_mask = 0;
+        }
         post_reply(CMD_REPLY_SHOW, "ALL", "OFF staged (ENTER applies)", false, 0.0);
         return true;
     }
@@ -364,8 +377,10 @@ static bool cmd_fault(const char *s, why_t *w)
     }
     uint32_t bits = field_bits(ids, k);
     if (off) {
-        s_fstage.off_mask |= bits;
-        s_fstage.set_mask &= ~bits;
+        if (!s_dry) {
+            s_fstage.off_mask |= bits;
+            s_fstage.set_mask &= ~bits;
+        }
         post_reply(CMD_REPLY_SHOW, name, "OFF staged (ENTER applies)", false, 0.0);
         return true;
     }
@@ -399,11 +414,13 @@ static bool cmd_fault(const char *s, why_t *w)
             return reject(w, ALERT_INVALID_FAULT);
         }
     }
-    for (int i = 0; i < k; i++) {
-        s_fstage.value[ids[i]] = v;
+    if (!s_dry) {
+        for (int i = 0; i < k; i++) {
+            s_fstage.value[ids[i]] = v;
+        }
+        s_fstage.set_mask |= bits;
+        s_fstage.off_mask &= ~bits;
     }
-    s_fstage.set_mask |= bits;
-    s_fstage.off_mask &= ~bits;
     post_reply(CMD_REPLY_SHOW, name, "fault staged (ENTER applies)", true, v);
     return true;
 }
@@ -562,7 +579,12 @@ __attribute__((noinline)) static void show_link(void)
 static bool cmd_show(const char *s, why_t *w)
 {
     if (strcmp(s, "LINK") == 0) {
-        show_link();
+        if (!s_dry) {
+            show_link();
+        }
+        return true;
+    }
+    if (s_dry && strcmp(s, "ALL") == 0) {
         return true;
     }
     if (strcmp(s, "ALL") == 0) {
@@ -598,6 +620,30 @@ static bool cmd_show(const char *s, why_t *w)
 }
 
 /* ---- TURN, INCREASE / DECREASE SPEED, RESET GYRO ---- */
+
+/* The dry run's checks of motion_turn and motion_speed_change (motion.c),
+ * in their order: what does not depend on the ship's state at the time. */
+static int dry_turn(double rate_dps, double course_deg)
+{
+    int rc = 0;
+    if (!(rate_dps > 0.0 && rate_dps <= MOTION_TURN_RATE_MAX_DPS)) {
+        rc = MOTION_E_RATE;
+    } else if (!(course_deg >= 0.0 && course_deg <= 360.0)) {
+        rc = MOTION_E_COURSE;
+    } else { /* valid */ }
+    return rc;
+}
+
+static int dry_speed(double kt, double minutes)
+{
+    int rc = 0;
+    if (!(kt >= 0.0 && kt <= MOTION_SPEED_MAX_KT)) {
+        rc = MOTION_E_SPEED;
+    } else if (!(minutes >= 0.0 && minutes <= MOTION_SPEED_MINUTES_MAX)) {
+        rc = MOTION_E_TIME;
+    } else { /* valid */ }
+    return rc;
+}
 
 static bool cmd_turn(const char *s, uint64_t frame, why_t *w)
 {
@@ -636,7 +682,7 @@ static bool cmd_turn(const char *s, uint64_t frame, why_t *w)
         why_text(w, "course not a number");
         return reject(w, ALERT_INVALID_COURSE_CHANGE);
     }
-    int rc = s_app->turn(dir, rate, course, frame);
+    int rc = s_dry ? dry_turn(rate, course) : s_app->turn(dir, rate, course, frame);
     if (rc == MOTION_E_RATE) {
         (void)txt_copy(w->name, sizeof w->name, "RATE");
         why_value(w, rate);
@@ -670,7 +716,7 @@ static bool cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why
         why_text(w, "minutes not a number");
         return reject(w, ALERT_INVALID_SPEED_CHANGE);
     }
-    int rc = s_app->speed_change(dir, kt, minutes, frame);
+    int rc = s_dry ? dry_speed(kt, minutes) : s_app->speed_change(dir, kt, minutes, frame);
     if (rc == 0) {
         return true;
     }
@@ -712,6 +758,9 @@ static void post_dx_ctrl(evt_dx_ctrl_t what, const char *name)
 
 static bool cmd_dx(const char *s, why_t *w)
 {
+    if (s_dry && strcmp(s, "OFF") == 0) {
+        return true;        /* on or off depends on the lines before */
+    }
     if (strcmp(s, "OFF") == 0) {
         if (s_dx == CMD_DX_OFF) {
             why_text(w, "already off");
@@ -726,7 +775,7 @@ static bool cmd_dx(const char *s, why_t *w)
         why_text(w, "expected DX ON <file> or DX OFF");
         return reject(w, ALERT_INVALID_DX_REQUEST);
     }
-    if (s_dx == CMD_DX_ON) {
+    if (!s_dry && s_dx == CMD_DX_ON) {
         why_text(w, "already on");
         return reject(w, ALERT_INVALID_DX_REQUEST);
     }
@@ -736,6 +785,9 @@ static bool cmd_dx(const char *s, why_t *w)
         why_text(w, "1-32 of A-Z 0-9 _ - . (no path)");
         return reject(w, ALERT_INVALID_DX_FILE);
     }
+    if (s_dry) {
+        return true;
+    }
     s_dx_session++;
     s_dx = CMD_DX_ON;
     post_dx_ctrl(EVT_DX_ON, name);
@@ -744,21 +796,32 @@ static bool cmd_dx(const char *s, why_t *w)
 
 /* ---- dispatch ---- */
 
-int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
+/* The commands without an argument that change state or post events:
+ * the dry run accepts them as they are (ENTER's "nothing staged" depends
+ * on the lines before). */
+static bool dry_word(const char *buf)
+{
+    return s_dry && (strcmp(buf, "ENTER") == 0 || strcmp(buf, "CANCEL") == 0 ||
+                     strcmp(buf, "RESUME") == 0 || strcmp(buf, "QUIT") == 0 ||
+                     strcmp(buf, "RESETGYRO") == 0);
+}
+
+/* One line: true if accepted (an empty line too), else false with the
+ * reason in *w. always_inline: one frame with cmd_execute's on the
+ * board's stack, as before the dry run shared it (stack_usage.py). */
+__attribute__((always_inline)) static inline bool cmd_execute_line(const char *line, uint64_t frame, why_t *w)
 {
     char buf[CMD_LINE_MAX + 2u];
-    why_t w;
-    (void)memset(&w, 0, sizeof w);
-    int n = txt_normalize(line, strlen(line), buf, sizeof buf);
+    const int n = txt_normalize(line, strlen(line), buf, sizeof buf);
     bool ok = true;
     const char *s = buf;
     if (n < 0) {
-        why_text(&w, "line too long");
-        ok = reject(&w, ALERT_INVALID_ENTRY);
-    } else if (n == 0) {
-        return 0;      /* an empty line is no command */
+        why_text(w, "line too long");
+        ok = reject(w, ALERT_INVALID_ENTRY);
+    } else if (n == 0 || dry_word(buf)) {
+        /* an empty line is no command; the dry run's words are checked */
     } else if (strcmp(buf, "ENTER") == 0) {
-        ok = cmd_enter(&w);
+        ok = cmd_enter(w);
     } else if (strcmp(buf, "CANCEL") == 0) {
         cmd_cancel();
     } else if (strcmp(buf, "RESUME") == 0) {
@@ -769,32 +832,78 @@ int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
     } else if (strcmp(buf, "RESETGYRO") == 0) {
         reset_gyro(frame);
     } else if (take(&s, "SET") == 0) {
-        ok = cmd_set(s, &w);
+        ok = cmd_set(s, w);
     } else if (take(&s, "FAULT") == 0) {
-        ok = cmd_fault(s, &w);
+        ok = cmd_fault(s, w);
     } else if (take(&s, "SHOW") == 0) {
-        ok = cmd_show(s, &w);
+        ok = cmd_show(s, w);
     } else if (take(&s, "TURN") == 0) {
-        ok = cmd_turn(s, frame, &w);
+        ok = cmd_turn(s, frame, w);
     } else if (take(&s, "INCREASE") == 0) {
-        ok = cmd_speed(s, MOTION_INCREASE, frame, &w);
+        ok = cmd_speed(s, MOTION_INCREASE, frame, w);
     } else if (take(&s, "DECREASE") == 0) {
-        ok = cmd_speed(s, MOTION_DECREASE, frame, &w);
+        ok = cmd_speed(s, MOTION_DECREASE, frame, w);
     } else if (take(&s, "DX") == 0) {
-        ok = cmd_dx(s, &w);
+        ok = cmd_dx(s, w);
     } else {
         /* the line as typed is the best description of what is wrong */
-        (void)txt_copy(w.text, sizeof w.text, line);
-        ok = reject(&w, ALERT_INVALID_ENTRY);
+        (void)txt_copy(w->text, sizeof w->text, line);
+        ok = reject(w, ALERT_INVALID_ENTRY);
     }
-    if (ok) {
-        return 0;
+    return ok;
+}
+
+int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
+{
+    why_t w;
+    (void)memset(&w, 0, sizeof w);
+    int rc = 0;
+    if (!cmd_execute_line(line, frame, &w)) {
+        post_alert(w.alert, &w);
+        if (rejected != NULL) {
+            *rejected = w.alert;
+        }
+        rc = CMD_E_REJECTED;
     }
-    post_alert(w.alert, &w);
-    if (rejected != NULL) {
-        *rejected = w.alert;
+    return rc;
+}
+
+/* "<alert>: <name> = <value> (<reason>)", as the console shows it; ""
+ * when accepted. */
+static void why_format(const why_t *w, bool ok, char *out, size_t cap)
+{
+    const char *name = w->name;
+    const char *text = w->text;
+    const bool named = name[0] != '\0' || w->has_value;
+    sb_t b;
+    sb_init(&b, out, cap);
+    if (!ok) {
+        sb_str(&b, alert_text(w->alert));
+        sb_str(&b, named || text[0] != '\0' ? ": " : "");
+        sb_str(&b, name);
+        if (w->has_value) {
+            sb_str(&b, name[0] != '\0' ? " = " : "");
+            sb_num(&b, w->value);
+        }
+        if (text[0] != '\0') {
+            sb_str(&b, named ? " (" : "");
+            sb_str(&b, text);
+            sb_str(&b, named ? ")" : "");
+        }
     }
-    return CMD_E_REJECTED;
+}
+
+int cmd_check(const char *line, char *reason, size_t cap)
+{
+    why_t w;
+    (void)memset(&w, 0, sizeof w);
+    s_dry = true;
+    bool ok = cmd_execute_line(line, 0u, &w);
+    s_dry = false;
+    if (reason != NULL && cap > 0u) {
+        why_format(&w, ok, reason, cap);
+    }
+    return ok ? 0 : CMD_E_REJECTED;
 }
 
 void cmd_init(const cmd_app_t *app)

@@ -21,6 +21,8 @@ typedef struct {
 static script_line_t s_lines[CMD_SCRIPT_MAX_LINES];
 static uint32_t s_n;
 static uint32_t s_next;
+static uint32_t s_refused;     /* lines the INS refused as they ran */
+static uint32_t s_first_refused;   /* index of the first of them */
 
 static bool is_blank(char c)
 {
@@ -90,6 +92,8 @@ int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
     (void)memset(err, 0, sizeof *err);
     s_n = 0;
     s_next = 0;
+    s_refused = 0;
+    s_first_refused = 0;
     size_t pos = 0, n;
     const char *line;
     int lineno = 0;
@@ -120,6 +124,48 @@ int cmd_script_load(const char *text, size_t len, cmd_script_error_t *err)
     return 0;
 }
 
+int cmd_script_check(const char *text, size_t len, cmd_script_error_t *err,
+                     char *reason, size_t cap)
+{
+    cmd_script_error_t local;
+    if (err == NULL) {
+        err = &local;
+    }
+    (void)memset(err, 0, sizeof *err);
+    if (reason != NULL && cap > 0u) {
+        reason[0] = '\0';
+    }
+    size_t pos = 0, n;
+    const char *line;
+    int lineno = 0;
+    uint32_t lines = 0;
+    int rc = 0;
+    while (rc == 0 && txt_next_line(text, len, &pos, &line, &n)) {
+        lineno++;
+        script_line_t l;
+        rc = parse_line(line, n, &l);
+        if (rc == 0 && lines >= CMD_SCRIPT_MAX_LINES) {
+            rc = CMD_E_SCRIPT_FULL;
+        }
+        if (rc == 0) {
+            lines++;
+            if (cmd_check(l.text, reason, cap) != 0) {
+                rc = CMD_E_SCRIPT_COMMAND;
+            }
+        }
+        if (rc < 0) {
+            err->line = lineno;
+            err->code = rc;
+        } else {
+            rc = 0;     /* a blank or comment line */
+        }
+    }
+    if (rc < 0 && rc != CMD_E_SCRIPT_COMMAND && reason != NULL && cap > 0u) {
+        (void)txt_copy(reason, cap, cmd_script_strerror(rc));
+    }
+    return rc;
+}
+
 const char *cmd_script_strerror(int code)
 {
     switch (code) {
@@ -128,6 +174,7 @@ const char *cmd_script_strerror(int code)
     case CMD_E_SCRIPT_TIME: return "time must be a number of seconds >= 0";
     case CMD_E_SCRIPT_LONG: return "command longer than 127 characters";
     case CMD_E_SCRIPT_FULL: return "more than 256 command lines";
+    case CMD_E_SCRIPT_COMMAND: return "the INS would refuse the command";
     default: return "script error";
     }
 }
@@ -153,7 +200,12 @@ void cmd_script_run(uint64_t frame)
     for (uint32_t k = 0; k < CMD_SCRIPT_PER_FRAME && s_next < s_n &&
                          s_lines[s_next].frame <= frame; k++) {
         post_echo(s_lines[s_next].text);
-        (void)cmd_execute(s_lines[s_next].text, frame, NULL);
+        if (cmd_execute(s_lines[s_next].text, frame, NULL) != 0) {
+            if (s_refused == 0u) {
+                s_first_refused = s_next;
+            }
+            s_refused++;
+        }
         s_next++;
     }
 }
@@ -166,6 +218,16 @@ uint32_t cmd_script_lines(void)
 uint32_t cmd_script_done(void)
 {
     return s_next;
+}
+
+uint32_t cmd_script_refused(void)
+{
+    return s_refused;
+}
+
+const char *cmd_script_first_refused(void)
+{
+    return s_refused != 0u ? s_lines[s_first_refused].text : "";
 }
 
 uint64_t cmd_script_frame(uint32_t i)

@@ -56,21 +56,11 @@ static int h_open(void *ctx)
 {
     host_t *h = ctx;
     const opts_t *o = h->o;
-    if (o->script != NULL) {
-        size_t slen = 0;
-        char *stext = opts_posix_read_file(o->script, &slen, MAX_SCRIPT_FILE);
-        if (stext == NULL) {
-            return RUN_EXIT_USAGE;
-        }
-        cmd_script_error_t serr;
-        int rc = cmd_script_load(stext, slen, &serr);
-        free(stext);
-        if (rc != 0) {
-            fprintf(stderr, "ins: %s:%d: %s\n", o->script, serr.line, cmd_script_strerror(rc));
-            return RUN_EXIT_USAGE;
-        }
+    int rc = opts_posix_load_script(o);       /* checked, then loaded */
+    if (rc != 0) {
+        return rc;
     }
-    int rc = dx_posix_open_dir(o->dx_dir);
+    rc = dx_posix_open_dir(o->dx_dir);
     if (rc != 0) {
         fprintf(stderr, "ins: --dx-dir %s: %s\n", o->dx_dir, strerror(-rc));
         return RUN_EXIT_USAGE;
@@ -152,6 +142,9 @@ static int h_close(void *ctx)
     if (out_posix_close() != 0) {
         fprintf(stderr, "ins: pcap file incomplete\n");
         st = RUN_EXIT_ERROR;
+    }
+    if (st == 0) {
+        st = opts_posix_script_status(h->o);    /* a refused script line */
     }
     /* --ec-test: the report, and exit status 1 unless every case passed */
     return ectest_posix_finish(stdout, port_link_describe()) != 0 ? RUN_EXIT_ERROR : st;

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cmd.h"
 #include "ectest_posix.h"
 #include "out_posix.h"
 #include "param.h"
@@ -35,15 +36,19 @@ void opts_posix_usage(FILE *f)
         "  --headless            no curses screen: commands from stdin, alerts and\n"
         "                        status as lines on stdout (the default when stdin\n"
         "                        or stdout is not a terminal)\n"
-        "  --script FILE         timed commands, one '@<sim seconds> <command>' a line\n"
+        "  --script FILE         timed commands, one '@<sim seconds> <command>' a line,\n"
+        "                        each checked at start (a bad line: exit status 2)\n"
+        "  --script-lenient      a script line the INS refuses as it runs is only an\n"
+        "                        alert (default: exit status 6 at the end)\n"
         "  --dx-dir DIR          directory of DX files (default: the working directory)\n"
         "  --ec-test list|all|NAME,NAME  acceptance run of the EC (docs/ec-acceptance.md)\n"
         "  --junit FILE          its JUnit XML report\n"
         "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
         "  --ec-period S         length of the periods case (default 60)\n"
         "  --help                this text\n"
-        "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
-        "1 other errors (with --ec-test: 1 also when a case did not pass)\n");
+        "exit status: 0 ok, 2 usage or bad script, 3 bad parameter file, 4 initial\n"
+        "BIT failed, 6 a script line refused, 1 other errors (with --ec-test: 1 also\n"
+        "when a case did not pass)\n");
 }
 
 /* "N" in [lo, hi] for option name. Returns 0 or -1 (said on stderr). */
@@ -103,6 +108,7 @@ static int apply_opt(opts_t *o, int c, const char *arg)
     case 'q': o->quiet = 1; return 0;
     case 'H': o->headless = 1; return 0;
     case 'S': o->script = arg; return 0;
+    case 'L': o->script_lenient = 1; return 0;
     case 'D': o->dx_dir = arg; return 0;
     case 'h': opts_posix_usage(stdout); exit(0);
     default: return -1;
@@ -128,6 +134,7 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         {"quiet", no_argument, NULL, 'q'},
         {"headless", no_argument, NULL, 'H'},
         {"script", required_argument, NULL, 'S'},
+        {"script-lenient", no_argument, NULL, 'L'},
         {"dx-dir", required_argument, NULL, 'D'},
         {"ec-test", required_argument, NULL, 'E'},
         {"junit", required_argument, NULL, 'E'},
@@ -187,6 +194,44 @@ char *opts_posix_read_file(const char *path, size_t *len, size_t max)
     buf[n] = '\0';
     *len = n;
     return buf;
+}
+
+int opts_posix_load_script(const opts_t *o)
+{
+    if (o->script == NULL) {
+        return 0;
+    }
+    size_t slen = 0;
+    char *stext = opts_posix_read_file(o->script, &slen, MAX_SCRIPT_FILE);
+    if (stext == NULL) {
+        return RUN_EXIT_USAGE;
+    }
+    cmd_script_error_t serr;
+    char why[160];
+    int rc = cmd_script_check(stext, slen, &serr, why, sizeof why);
+    if (rc == 0) {
+        rc = cmd_script_load(stext, slen, &serr);
+        (void)snprintf(why, sizeof why, "%s", cmd_script_strerror(rc));
+    }
+    free(stext);
+    if (rc != 0) {
+        fprintf(stderr, "ins: %s:%d: %s\n", o->script, serr.line, why);
+        return RUN_EXIT_USAGE;
+    }
+    return 0;
+}
+
+int opts_posix_script_status(const opts_t *o)
+{
+    uint32_t n = cmd_script_refused();
+    if (o->script == NULL || n == 0u) {
+        return 0;
+    }
+    fprintf(stderr, "ins: %s: the INS refused %lu line%s as %s ran (the first: %s)%s\n",
+            o->script, (unsigned long)n, n == 1u ? "" : "s", n == 1u ? "it" : "they",
+            cmd_script_first_refused(),
+            o->script_lenient ? "" : "; exit status 6 (--script-lenient: 0)");
+    return o->script_lenient ? 0 : RUN_EXIT_SCRIPT;
 }
 
 /* The options into the run's configuration. Returns 0 or an exit status;

@@ -27,6 +27,7 @@ typedef struct {
     int quiet;
     int headless;
     const char *script;
+    int script_lenient;
     const char *dx_dir;
 } opts_t;
 
@@ -38,6 +39,13 @@ void opts_posix_usage(FILE *f);
  * file into *ptext (the caller frees it) and sets GMT at frame 0 (--gmt,
  * else the host clock). Returns 0 or an exit status (RUN_EXIT_*). */
 int opts_posix_configure(const opts_t *o, run_opts_t *r, char **ptext);
+/* --script: read and check the whole file (cmd_script_check: a bad line
+ * is said on stderr as FILE:LINE: reason), then load it. After ins_init.
+ * Returns 0 or RUN_EXIT_USAGE. */
+int opts_posix_load_script(const opts_t *o);
+/* At the end of the run: RUN_EXIT_SCRIPT (said on stderr) when the INS
+ * refused a script line as it ran, unless --script-lenient; else 0. */
+int opts_posix_script_status(const opts_t *o);
 /* A whole file of at most max bytes, NUL terminated, malloc'ed (the
  * caller frees it); NULL after saying why on stderr. */
 char *opts_posix_read_file(const char *path, size_t *len, size_t max);

@@ -54,11 +54,15 @@ cat >"$tmp/s.txt" <<'SCRIPT'
 @30     DX OFF
 @40     QUIT
 SCRIPT
+# the refused second DX ON makes the exit status 6 (console.md 8)
 for k in 1 2; do
     mkdir -p "$tmp/r$k"
+    st=0
     "$INS_BIN" --virtual-time --duration 60 --gmt 08:00:00 --script "$tmp/s.txt" \
-        --dx-dir "$tmp/r$k" </dev/null >"$tmp/v$k.out" 2>"$tmp/v$k.err" || fail "virtual run $k"
+        --dx-dir "$tmp/r$k" </dev/null >"$tmp/v$k.out" 2>"$tmp/v$k.err" || st=$?
+    [[ $st == 6 ]] || fail "virtual run $k: exit status $st, want 6"
 done
+need 'the INS refused 1 line as it ran \(the first: DX ON again.csv\)' "$tmp/v1.err"
 cmp "$tmp/v1.out" "$tmp/v2.out" || fail "two virtual-time runs printed different lines"
 cmp "$tmp/r1/repeat.csv" "$tmp/r2/repeat.csv" || fail "two runs wrote different DX files"
 need '^08:00:00\.502 > SET PITCH_AMP = 2$' "$tmp/v1.out"

@@ -7,7 +7,10 @@
  *  - execution by the frame, at most CMD_SCRIPT_PER_FRAME lines a frame,
  *    each echoed (EVT_REPLY, CMD_REPLY_ECHO) with the frame it ran in and
  *    its text split over the event's name and text; a scripted QUIT is
- *    requested in the frame it runs in. */
+ *    requested in the frame it runs in;
+ *  - the check at load (cmd_check, cmd_script_check): every command's dry
+ *    run with the reason the INS would give, no effect at all, the first
+ *    bad line named; the lines refused as they run counted. */
 #include <stdio.h>
 #include <string.h>
 
@@ -190,8 +193,147 @@ static void test_execution(void)
     CHECK_EQ(quit_frame, 40u);                  /* 0.1 s: frame 40 (102.4 ms) */
 }
 
+/* cmd_check: accepted lines, no effect */
+static void test_check_accepts(void)
+{
+    static const char *const k_ok[] = {
+        "", "SET ROLL_AMP = 5", "set roll_amp=5", "ENTER", "CANCEL", "RESUME", "QUIT",
+        "RESET GYRO", "FAULT ALL = OFF", "FAULT ROLL = OFF", "FAULT ROLL = 10", "SHOW ALL",
+        "SHOW LINK", "SHOW ROLL_AMP", "DX ON RUN1.DX", "DX OFF",
+        "TURN TO PORT AT 1 UNTIL COURSE 270", "INCREASE SPEED TO 20 IN 1",
+        "DECREASE SPEED TO 0 IN 0",
+    };
+    ins_config_t cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sea_state = 3;
+    CHECK_EQ(ins_init(&cfg, 0, NULL), 0);
+    evt_t e;
+    while (evt_pop(&e)) {
+    }
+    int ok = 1;
+    char why[128];
+    for (size_t i = 0; i < sizeof k_ok / sizeof k_ok[0]; i++) {
+        strcpy(why, "x");
+        if (cmd_check(k_ok[i], why, sizeof why) != 0 || why[0] != '\0') {
+            printf("  refused: \"%s\": %s\n", k_ok[i], why);
+            ok = 0;
+        }
+    }
+    CHECK(ok);
+    CHECK(!evt_pop(&e));                       /* no event */
+    uint16_t p = 9, f = 9;
+    cmd_staged(&p, &f);
+    CHECK_EQ(p, 0);                            /* nothing staged */
+    CHECK_EQ(f, 0);
+    CHECK(!cmd_quit_requested());
+    CHECK_EQ(cmd_dx_state(), CMD_DX_OFF);
+    CHECK_EQ(cmd_dx_session(), 0u);
+    CHECK_EQ(cmd_check("SHOW ALL", NULL, 0), 0);   /* no place for the reason */
+}
+
+static void expect_refused(const char *line, const char *reason)
+{
+    char why[128];
+    int rc = cmd_check(line, why, sizeof why);
+    if (rc != CMD_E_REJECTED || strcmp(why, reason) != 0) {
+        tcheck_fail(__FILE__, __LINE__, "\"%s\": rc %d \"%s\", want \"%s\"", line, rc, why,
+                    reason);
+    } else {
+        tcheck_pass();
+    }
+}
+
+static void test_check_refuses(void)
+{
+    expect_refused("SETT ROLL_AMP = 5",
+                   "Invalid Set Parameter Change Request: TROLL_AMP (unknown parameter)");
+    expect_refused("SET ROLL_AMP = 500",
+                   "Invalid Set Parameter Change Request: ROLL_AMP = 500 "
+                   "(out of range [0, 28.6] DEG)");
+    expect_refused("SET ROLL_AMP = x",
+                   "Invalid Set Parameter Change Request: ROLL_AMP (value not a number)");
+    expect_refused("FAULT NOPE = 1", "Invalid Fault Request: NOPE (unknown message field)");
+    expect_refused("FAULT ALL = 1", "Invalid Fault Request: ALL (FAULT ALL takes only OFF)");
+    expect_refused("SHOW NOPE", "Invalid Show Parameter Request: NOPE (unknown parameter)");
+    expect_refused("TURN TO PORT AT 3 UNTIL COURSE 10",
+                   "Invalid Turn Command: RATE = 3 (not in (0, 2] deg/s)");
+    expect_refused("TURN TO PORT AT 1 UNTIL COURSE 400",
+                   "Invalid Course Change: COURSE = 400 (not in [0, 360] deg)");
+    expect_refused("TURN TO AFT", "Invalid Turn Command: expected PORT or STARBOARD");
+    expect_refused("INCREASE SPEED TO 50 IN 1",
+                   "Invalid Speed Change: SPEED = 50 (not in [0, 40] kt)");
+    expect_refused("INCREASE SPEED TO 10 IN 200",
+                   "Invalid Speed Change: MINUTES = 200 (not in [0, 120])");
+    expect_refused("DX ON ../X", "Invalid DX File Specified: ../X (1-32 of A-Z 0-9 _ - . (no path))");
+    expect_refused("DX", "Invalid Data Extract Request: expected DX ON <file> or DX OFF");
+    expect_refused("HELLO", "Invalid Entry: HELLO");
+    evt_t e;
+    CHECK(!evt_pop(&e));                       /* a refusal raises no alert either */
+    char small[8];
+    CHECK_EQ(cmd_check("HELLO", small, sizeof small), CMD_E_REJECTED);
+    CHECK_STR(small, "Invalid");               /* cut to the room given */
+}
+
+static void test_script_check(void)
+{
+    char why[128];
+    cmd_script_error_t err;
+    const char *good = "# ok\n\n@1 SET ROLL_AMP = 5\n@1 ENTER\n@2 DX ON A.DX\n";
+    CHECK_EQ(cmd_script_check(good, strlen(good), &err, why, sizeof why), 0);
+    CHECK_STR(why, "");
+    CHECK_EQ(err.line, 0);
+    CHECK_EQ(cmd_script_lines(), 0u);          /* checked, not loaded */
+    const char *bad = "# c\n@1 SET ROLL_AMP = 5\n\n@1 SETT ROLL_AMP = 5\n@2 HELLO\n";
+    CHECK_EQ(cmd_script_check(bad, strlen(bad), &err, why, sizeof why), CMD_E_SCRIPT_COMMAND);
+    CHECK_EQ(err.line, 4);
+    CHECK_EQ(err.code, CMD_E_SCRIPT_COMMAND);
+    CHECK_STR(why, "Invalid Set Parameter Change Request: TROLL_AMP (unknown parameter)");
+    const char *badtime = "@1 ENTER\n@x ENTER\n";
+    CHECK_EQ(cmd_script_check(badtime, strlen(badtime), &err, why, sizeof why), CMD_E_SCRIPT_TIME);
+    CHECK_EQ(err.line, 2);
+    CHECK_STR(why, "time must be a number of seconds >= 0");
+    CHECK_EQ(cmd_script_check("@1 X\n", 5, NULL, NULL, 0), CMD_E_SCRIPT_COMMAND);
+    CHECK_STR(cmd_script_strerror(CMD_E_SCRIPT_COMMAND), "the INS would refuse the command");
+    static char full[300 * 12];
+    size_t n = 0;
+    for (unsigned i = 0; i <= CMD_SCRIPT_MAX_LINES; i++) {
+        n += (size_t)snprintf(full + n, sizeof full - n, "@%u ENTER\n", i);
+    }
+    CHECK_EQ(cmd_script_check(full, n, &err, why, sizeof why), CMD_E_SCRIPT_FULL);
+    CHECK_EQ(err.line, (int)CMD_SCRIPT_MAX_LINES + 1);
+}
+
+/* lines the INS refuses as they run (what no check can know before) */
+static void test_refused_at_run(void)
+{
+    ins_config_t cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sea_state = 3;
+    CHECK_EQ(ins_init(&cfg, 0, NULL), 0);
+    const char *s = "@0.01 SHOW ALL\n@0.02 ENTER\n@0.03 DX OFF\n@0.04 SET ROLL_AMP = 5\n"
+                    "@0.05 ENTER\n";
+    CHECK_EQ(load(s, NULL), 0);
+    CHECK_EQ(cmd_script_refused(), 0u);
+    CHECK_STR(cmd_script_first_refused(), "");
+    for (uint64_t f = 0; f < 30; f++) {
+        ins_frame(NULL, f);
+    }
+    evt_t e;
+    while (evt_pop(&e)) {
+    }
+    CHECK_EQ(cmd_script_done(), 5u);
+    CHECK_EQ(cmd_script_refused(), 2u);        /* ENTER with nothing staged, DX OFF when off */
+    CHECK_STR(cmd_script_first_refused(), "ENTER");
+    CHECK_EQ(load("", NULL), 0);               /* a new load forgets them */
+    CHECK_EQ(cmd_script_refused(), 0u);
+}
+
 int main(void)
 {
+    test_check_accepts();
+    test_check_refuses();
+    test_script_check();
+    test_refused_at_run();
     test_errors();
     test_full();
     test_strerror();
