@@ -6,7 +6,8 @@
  * O_NONBLOCK, which would change the file description the shell shares.
  * Keys: '\n' or '\r' ends a line ("\r\n" counts once), BS/DEL erase, ESC
  * (0x1b) shows the next alert, a tab is a blank; other control bytes are
- * ignored. End of input stops the reading, not the program.
+ * ignored. End of input stops the reading, not the program. A background
+ * job's read of its terminal (EIO, SIGTTIN being ignored) is tried again.
  * The bell (an alert rings for 2 s, about four times a second; a refused
  * key once) is BEL (0x07) on stdout when stdout is a terminal; a file or a
  * pipe gets none, so that logs stay plain lines. */
@@ -61,7 +62,9 @@ static int fill(void)
         s_pos = 0;
         return 0;
     }
-    if (n < 0 && (errno == EINTR || errno == EAGAIN)) {
+    /* EIO from a terminal: a background job reads (SIGTTIN is ignored):
+     * try again, after fg the lines come */
+    if (n < 0 && (errno == EINTR || errno == EAGAIN || (errno == EIO && isatty(STDIN_FILENO)))) {
         return CON_KEY_NONE;
     }
     s_eof = 1;             /* end of input, or an error reading it */

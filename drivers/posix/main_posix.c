@@ -7,8 +7,8 @@
  * frames run on the frame thread (timer_posix.c); this thread is the
  * background and never holds them up.
  *
- * Console: the curses screen when stdin and stdout are a terminal, else
- * (or with --headless) plain lines: commands from stdin, alerts, replies
+ * Console: the curses screen when stdin and stdout are a terminal and ins
+ * is its foreground job, else (or with --headless) plain lines: commands from stdin, alerts, replies
  * and the status on stdout. Scripts (--script) are executed by the frame
  * context at their frames (cmd.h), so virtual-time runs repeat exactly. */
 #include <errno.h>
@@ -157,15 +157,13 @@ static void h_stats(void *ctx, con_t *con)
     out_posix_print_stats(stderr);
 }
 
-int main(int argc, char **argv)
+static void signals_setup(host_t *h)
 {
     /* Before any thread exists: no thread but the frame thread takes the
      * frame and link signals; SIGINT/SIGTERM go to the stop thread
      * (stop_posix.h) and SIGWINCH (the curses screen) is taken
      * synchronously (h_wait), so no handler ever runs in the frame thread
      * but the frame's own. */
-    host_t h;
-    memset(&h, 0, sizeof h);
     sigset_t irq, term;
     posix_irq_sigset(&irq);
     pthread_sigmask(SIG_BLOCK, &irq, NULL);
@@ -173,10 +171,21 @@ int main(int argc, char **argv)
     sigaddset(&term, SIGINT);
     sigaddset(&term, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &term, NULL);
-    sigemptyset(&h.winch);
-    sigaddset(&h.winch, SIGWINCH);
-    pthread_sigmask(SIG_BLOCK, &h.winch, NULL);
+    sigemptyset(&h->winch);
+    sigaddset(&h->winch, SIGWINCH);
+    pthread_sigmask(SIG_BLOCK, &h->winch, NULL);
     signal(SIGPIPE, SIG_IGN);
+    /* never stopped by the terminal: a background job's reads give EIO
+     * (the line console tries again) and its writes go through */
+    signal(SIGTTOU, SIG_IGN);
+    signal(SIGTTIN, SIG_IGN);
+}
+
+int main(int argc, char **argv)
+{
+    host_t h;
+    memset(&h, 0, sizeof h);
+    signals_setup(&h);
     setvbuf(stdout, NULL, _IOLBF, 0);
 
     opts_t o;
@@ -207,8 +216,8 @@ int main(int argc, char **argv)
     run_platform_t pf = {
         .ctx = &h,
         .print = h_print,
-        /* the curses screen on a terminal, else plain lines */
-        .screen = !o.headless && tty_in && tty_out ? port_con_screen() : NULL,
+        /* the curses screen on a terminal we have in the foreground, else lines */
+        .screen = opts_posix_screen_ok(&o) ? port_con_screen() : NULL,
         .lines = port_con_lines(),
         .dx_sink = dx_posix_sink(),
         .dx_dir = o.dx_dir,

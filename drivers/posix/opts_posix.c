@@ -5,6 +5,7 @@
 #include <getopt.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cmd.h"
 #include "ectest_posix.h"
@@ -194,6 +195,21 @@ char *opts_posix_read_file(const char *path, size_t *len, size_t max)
     buf[n] = '\0';
     *len = n;
     return buf;
+}
+
+bool opts_posix_screen_ok(const opts_t *o)
+{
+    if (o->headless || isatty(STDIN_FILENO) == 0 || isatty(STDOUT_FILENO) == 0) {
+        return false;
+    }
+    /* -1 (ENOTTY): stdin is not our controlling terminal, or there is none */
+    pid_t fg = tcgetpgrp(STDIN_FILENO);
+    if (fg == getpgrp()) {
+        return true;
+    }
+    fprintf(stderr, "ins: %s: the line console (as --headless)\n",
+            fg < 0 ? "no controlling terminal" : "not the terminal's foreground job");
+    return false;
 }
 
 int opts_posix_load_script(const opts_t *o)

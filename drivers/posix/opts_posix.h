@@ -4,6 +4,7 @@
 #ifndef OPTS_POSIX_H
 #define OPTS_POSIX_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -39,6 +40,11 @@ void opts_posix_usage(FILE *f);
  * file into *ptext (the caller frees it) and sets GMT at frame 0 (--gmt,
  * else the host clock). Returns 0 or an exit status (RUN_EXIT_*). */
 int opts_posix_configure(const opts_t *o, run_opts_t *r, char **ptext);
+/* The curses screen can be had: no --headless, stdin and stdout are a
+ * terminal and ins is in its foreground process group. Started in the
+ * background (`ins ... &`) or without a controlling terminal it is the line
+ * console, said once on stderr. */
+bool opts_posix_screen_ok(const opts_t *o);
 /* --script: read and check the whole file (cmd_script_check: a bad line
  * is said on stderr as FILE:LINE: reason), then load it. After ins_init.
  * Returns 0 or RUN_EXIT_USAGE. */
