@@ -9,7 +9,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "ins_config.h"      /* ALERT_LIST_CAP, ALERT_LIST_MIN */
+#include "ins_config.h"      /* ALERT_LIST_CAP, ALERT_LIST_MIN, ALERT_DETAIL_LEN */
 
 typedef enum {
     ALERT_RUNTIME_BIT_FAILURE = 0,     /* highest priority */
@@ -46,8 +46,6 @@ typedef enum {
     ALERT_INVALID_ENTRY,               /* lowest priority */
     ALERT_COUNT
 } alert_id_t;
-
-#define ALERT_DETAIL_LEN 48
 
 typedef struct {
     alert_id_t id;

@@ -37,6 +37,16 @@
 #ifndef ALERT_LIST_CAP
 #define ALERT_LIST_CAP 64u
 #endif
+/* The longest detail an alert event carries (a name of EVT_NAME_LEN - 1,
+ * " = ", a value as %.10g in 17 characters, " (", a reason of EVT_TEXT_LEN
+ * - 1, ")"), with its NUL: con.c checks it against evt.h. Each listed
+ * alert keeps ALERT_DETAIL_LEN of it (50 to 64 alerts: the list costs
+ * ALERT_LIST_CAP x ALERT_DETAIL_LEN bytes); a board short of RAM may keep
+ * less, DX always records the whole detail. */
+#define ALERT_DETAIL_FULL 88u
+#ifndef ALERT_DETAIL_LEN
+#define ALERT_DETAIL_LEN ALERT_DETAIL_FULL
+#endif
 #ifndef CON_HISTORY
 #define CON_HISTORY 16u             /* lines kept for Up / Down */
 #endif
@@ -75,6 +85,8 @@ _Static_assert(INS_CONFIG_POW2(INS_CMD_QUEUE_LEN), "INS_CMD_QUEUE_LEN: a power o
 _Static_assert(INS_CONFIG_POW2(PIO_TX_QUEUE_BYTES) && PIO_TX_QUEUE_BYTES >= 4u,
                "PIO_TX_QUEUE_BYTES: a power of two, at least one word frame");
 _Static_assert(INS_CONFIG_POW2(PROTO_TEST_EVENTS), "PROTO_TEST_EVENTS: a power of two");
+_Static_assert(ALERT_DETAIL_LEN >= 48u && ALERT_DETAIL_LEN <= ALERT_DETAIL_FULL,
+               "ALERT_DETAIL_LEN: 48 to ALERT_DETAIL_FULL");
 _Static_assert(ALERT_LIST_CAP >= ALERT_LIST_MIN, "ALERT_LIST_CAP: spec 3.4 wants 50 at least");
 _Static_assert(CON_HISTORY >= 1u, "CON_HISTORY: at least one line");
 _Static_assert(DX_BUF_LEN >= DX_LINE_MAX, "DX_BUF_LEN: a DX record must fit the buffer");

@@ -9,6 +9,10 @@
 #include "simtime.h"
 #include "txt.h"
 
+/* a detail formatted from an event (con_fmt_alert_detail) is never cut */
+_Static_assert((int)ALERT_DETAIL_FULL >= (EVT_NAME_LEN - 1) + 3 + 17 + 2 + (EVT_TEXT_LEN - 1) + 2,
+               "ALERT_DETAIL_FULL: the longest detail of an event");
+
 #define DRAIN_MAX 4096u     /* events per con_drain call: the loop stays responsive */
 
 static bool screen_mode(const con_t *c)
@@ -66,7 +70,10 @@ void con_notice(con_t *c, const char *text)
 static void dx_failed(con_t *c, int rc, uint64_t now_ns);
 static void raise_dx_failures(con_t *c);
 
-static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
+/* e: the event the alert came from (NULL for the console's own): DX
+ * records its whole detail, which the list may keep only in part
+ * (ALERT_DETAIL_LEN). */
+static void add_alert(con_t *c, const alert_t *a, const evt_t *e, uint64_t now_ns)
 {
     alert_t removed;
     int r = alert_list_add(&c->alerts, a, &removed);
@@ -74,10 +81,17 @@ static void add_alert(con_t *c, const alert_t *a, uint64_t now_ns)
     {
         /* in a block of its own: its bytes and line's below share the
          * stack (the console's deepest chain on the board, stack_usage.py) */
-        char value[ALERT_DETAIL_LEN + 40];
-        (void)snprintf(value, sizeof value, "%s%s", a->detail,
-                       r == ALERT_DROPPED ? (a->detail[0] ? " [not listed: list full]"
-                                                          : "[not listed: list full]") : "");
+        char value[ALERT_DETAIL_LEN + 40u];
+        if (e != NULL) {
+            con_fmt_alert_detail(value, sizeof value, e);
+        } else {
+            (void)txt_copy(value, sizeof value, a->detail);
+        }
+        if (r == ALERT_DROPPED) {
+            size_t k = strlen(value);
+            (void)snprintf(value + k, sizeof value - k, "%s[not listed: list full]",
+                           k > 0u ? " " : "");
+        }
         rc = dx_record(&c->dx, DX_EV_ALERT, a->gmt_ms, a->frame, alert_text(a->id), value);
     }
     if (rc == 0 && r == ALERT_REPLACED) {
@@ -105,7 +119,7 @@ void con_raise(con_t *c, alert_id_t id, const char *detail, uint64_t now_ns)
     a.id = id;
     simtime_now(&a.frame, &a.gmt_ms);
     (void)txt_copy(a.detail, sizeof a.detail, detail);
-    add_alert(c, &a, now_ns);
+    add_alert(c, &a, NULL, now_ns);
     raise_dx_failures(c);
 }
 
@@ -158,7 +172,7 @@ static void raise_dx_failures(con_t *c)
     while (c->dx_alert_pending) {
         alert_t a = c->dx_alert;
         c->dx_alert_pending = false;
-        add_alert(c, &a, c->dx_alert_ns);
+        add_alert(c, &a, NULL, c->dx_alert_ns);
     }
 }
 
@@ -244,7 +258,7 @@ void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
         a.gmt_ms = e->gmt_ms;
         a.frame = e->frame;
         con_fmt_alert_detail(a.detail, sizeof a.detail, e);
-        add_alert(c, &a, now_ns);
+        add_alert(c, &a, e, now_ns);
         break;
     }
     case EVT_DX: {

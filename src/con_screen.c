@@ -232,7 +232,7 @@ void con_fmt_dx_label(char *out, size_t cap, const char *link_desc)
 void con_fmt_alert(char rows[2][CON_COLS + 1], const alert_list_t *l)
 {
     const alert_t *a = alert_list_displayed(l);
-    char r0[128], r1[128];
+    char r0[128], r1[ALERT_DETAIL_LEN + 4u];
     uint32_t pending = alert_list_pending(l);
     if (a == NULL) {
         (void)snprintf(r0, sizeof r0, "no alert");
@@ -243,7 +243,11 @@ void con_fmt_alert(char rows[2][CON_COLS + 1], const alert_list_t *l)
         char pend[24];
         (void)snprintf(pend, sizeof pend, "%u PENDING", (unsigned)pending);
         (void)snprintf(r0, sizeof r0, "%s  %-50.50s %13s", gmt, alert_text(a->id), pend);
-        (void)snprintf(r1, sizeof r1, "  %s", a->detail);
+        /* a detail the indented row cannot hold takes the whole row (at
+         * most 75 characters come from the longest names: test_con_screen) */
+        const size_t dl = strlen(a->detail);
+        (void)snprintf(r1, sizeof r1, "%s%s", dl + 2u <= (size_t)CON_COLS ? "  " : "",
+                       a->detail);
     }
     fill_row(rows[0], r0);
     fill_row(rows[1], r1);

@@ -26,6 +26,10 @@
 #define DX_BUF_LEN 384u
 #define CON_HISTORY 1u
 #define ALERT_LIST_CAP 50u
+/* a listed alert keeps 47 characters of its detail, as before: the whole
+ * 87 would cost 50 x 40 = 2000 bytes more of RAM, and about 240 are left;
+ * DX records the whole detail (con.c formats it from the event) */
+#define ALERT_DETAIL_LEN 48u
 /* soft double precision on a 25 MHz M3: task budgets ten times the host's */
 #define INS_BUDGET_SCALE 10
 /* the acceptance run of the EC is not in the image: its protocol event

@@ -1,7 +1,8 @@
 /* test_con_screen - the screen model (operator.md 1) without a terminal:
  * the four areas on 80 x 24 and what each shows, formatted from a snapshot;
  * SHOW ALL / RESUME; the once-per-second refresh; a smaller terminal; and
- * the console driven by keys: a SET / ENTER round trip. */
+ * the console driven by keys: a SET / ENTER round trip; whole alert
+ * details in the alert area. */
 #include <math.h>
 #include <stdlib.h>
 #include <stdio.h>
@@ -407,8 +408,69 @@ static void test_console_lines(void)
     con_close(&kit_con);
 }
 
+/* An alert's detail is never cut: the list keeps what an event carries and
+ * the alert area's detail row shows it whole, also for the longest one the
+ * names can give (longest parameter or field name, a 17-character value,
+ * a reason of EVT_TEXT_LEN - 1). */
+static void test_alert_detail_whole(void)
+{
+    evt_t e;
+    memset(&e, 0, sizeof e);
+    strcpy(e.name, "VEL_INT_NORTH");
+    e.has_value = 1;
+    e.value = 300000000.0;
+    strcpy(e.text, "DIST32 holds [-268435456, 268435456)");
+    const char *want = "VEL_INT_NORTH = 300000000 (DIST32 holds [-268435456, 268435456))";
+    alert_list_t l;
+    alert_list_init(&l, 50);
+    alert_t a;
+    memset(&a, 0, sizeof a);
+    a.id = ALERT_INVALID_FAULT;
+    con_fmt_alert_detail(a.detail, sizeof a.detail, &e);
+    CHECK_STR(a.detail, want);                       /* 66 characters, once cut at 47 */
+    CHECK_EQ(alert_list_add(&l, &a, NULL), ALERT_ADDED);
+    char rows[2][CON_COLS + 1];
+    con_fmt_alert(rows, &l);
+    char row[CON_COLS + 1];
+    snprintf(row, sizeof row, "  %-78s", want);
+    CHECK_STR(rows[1], row);
+    /* the longest: every name of the tables */
+    size_t longest = 0;
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
+        size_t n = strlen(param_info((param_id_t)i)->name);
+        longest = n > longest ? n : longest;
+    }
+    for (int i = 0; i < (int)MSG_F_COUNT; i++) {
+        size_t n = strlen(msg_field((msg_field_id_t)i)->name);
+        longest = n > longest ? n : longest;
+    }
+    memset(&e, 0, sizeof e);
+    memset(e.name, 'N', longest);
+    e.has_value = 1;
+    e.value = -1.234567891e-100;                    /* 17 characters as %.10g */
+    memset(e.text, 'T', EVT_TEXT_LEN - 1);
+    memset(&a, 0, sizeof a);
+    con_fmt_alert_detail(a.detail, sizeof a.detail, &e);
+    size_t full = longest + 3 + 17 + 2 + (EVT_TEXT_LEN - 1) + 1;
+    CHECK_EQ(strlen(a.detail), full);
+    CHECK(full + 2 <= CON_COLS);                     /* the indented row holds it */
+    alert_list_init(&l, 50);
+    CHECK_EQ(alert_list_add(&l, &a, NULL), ALERT_ADDED);
+    con_fmt_alert(rows, &l);
+    CHECK(strncmp(rows[1] + 2, a.detail, full) == 0);
+    /* a detail of a full name and reason, without the indent it would lose */
+    memset(&a, 0, sizeof a);
+    memset(a.detail, 'D', CON_COLS - 1);
+    alert_list_init(&l, 50);
+    CHECK_EQ(alert_list_add(&l, &a, NULL), ALERT_ADDED);
+    con_fmt_alert(rows, &l);
+    CHECK(strncmp(rows[1], a.detail, CON_COLS - 1) == 0);
+    CHECK_EQ(ALERT_DETAIL_LEN, ALERT_DETAIL_FULL);   /* the host keeps all */
+}
+
 int main(void)
 {
+    test_alert_detail_whole();
     test_status_area();
     test_latlon();
     test_show_all();
