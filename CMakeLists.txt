@@ -101,7 +101,17 @@ target_link_libraries(ins_posix_base PUBLIC ins_iface)
 file(GLOB INS_POSIX_SOURCES CONFIGURE_DEPENDS drivers/posix/*.c)
 list(FILTER INS_POSIX_SOURCES EXCLUDE REGEX
      ".*/(main_posix|cycles_[a-z0-9_]+|clock_posix|pty_posix|pcap_posix)\\.c$")
+# --version of ins, ecsim, insmon: git describe at every build
+# (cmake/version.cmake), into generated/ins_version.h
+set(INS_VERSION_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(ins_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${INS_VERSION_DIR}/ins_version.h
+          -DFALLBACK=${PROJECT_VERSION}-nogit -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${INS_VERSION_DIR}/ins_version.h
+  COMMENT "version: git describe")
 add_library(ins_posix STATIC ${INS_POSIX_SOURCES})
+add_dependencies(ins_posix ins_version)
+target_include_directories(ins_posix PRIVATE ${INS_VERSION_DIR})
 target_compile_definitions(ins_posix PRIVATE ${INS_POSIX_DEFS})
 target_include_directories(ins_posix PUBLIC include drivers/posix)
 target_link_libraries(ins_posix PUBLIC ins_posix_base pthread rt)

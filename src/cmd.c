@@ -235,6 +235,95 @@ static int take(const char **s, const char *word)
     return 0;
 }
 
+/* ---- "did you mean": names within two edits ----
+ * An edit is a letter changed, dropped, added, or two neighbours swapped
+ * (TRUN -> TURN). Three levels without recursion, a few bytes of stack
+ * each: it runs in the frame context, on the error path only. */
+
+static size_t common_prefix(const char *a, const char *b)
+{
+    size_t i = 0;
+    while (a[i] != '\0' && a[i] == b[i]) {
+        i++;
+    }
+    return i;
+}
+
+static bool near0(const char *a, const char *b)
+{
+    return strcmp(a, b) == 0;
+}
+
+static bool near1(const char *a0, const char *b0)
+{
+    const size_t i = common_prefix(a0, b0);
+    const char *a = &a0[i];
+    const char *b = &b0[i];
+    bool ok = near0(a, b);
+    if (!ok && a[0] != '\0' && b[0] != '\0') {
+        ok = near0(a + 1, b + 1) ||
+             (a[0] == b[1] && a[1] == b[0] && a[1] != '\0' && near0(a + 2, b + 2));
+    }
+    if (!ok && a[0] != '\0') {
+        ok = near0(a + 1, b);
+    }
+    if (!ok && b[0] != '\0') {
+        ok = near0(a, b + 1);
+    }
+    return ok;
+}
+
+static bool near2(const char *a0, const char *b0)
+{
+    const size_t i = common_prefix(a0, b0);
+    const char *a = &a0[i];
+    const char *b = &b0[i];
+    bool ok = near1(a, b);
+    if (!ok && a[0] != '\0' && b[0] != '\0') {
+        ok = near1(a + 1, b + 1) ||
+             (a[0] == b[1] && a[1] == b[0] && a[1] != '\0' && near1(a + 2, b + 2));
+    }
+    if (!ok && a[0] != '\0') {
+        ok = near1(a + 1, b);
+    }
+    if (!ok && b[0] != '\0') {
+        ok = near1(a, b + 1);
+    }
+    return ok;
+}
+
+/* name is close to a known one: one edit for names up to 4 letters (DX,
+ * SET), two for longer ones */
+static bool near_name(const char *typed, const char *known)
+{
+    return strlen(known) <= 4u ? near1(typed, known) : near2(typed, known);
+}
+
+/* "unknown, did you mean <name>?" into the reason when typed is near one
+ * of the parameters (fields: false) or message fields (the longest name,
+ * 13 characters, fits in it); else lead alone. */
+static void suggest_text(why_t *w, const char *lead, const char *typed, bool fields)
+{
+    const char *best = NULL;
+    const int n = fields ? (int)MSG_F_COUNT : (int)PARAM_COUNT;
+    for (int i = 0; i < n && best == NULL; i++) {
+        const char *name = fields ? msg_field((msg_field_id_t)i)->name
+                                  : param_info((param_id_t)i)->name;
+        if (near_name(typed, name)) {
+            best = name;
+        }
+    }
+    sb_t b;
+    sb_init(&b, w->text, sizeof w->text);
+    if (best != NULL) {
+        sb_str(&b, "unknown, did you mean ");
+        sb_str(&b, best);
+        sb_ch(&b, '?');
+    } else {
+        sb_str(&b, lead);
+    }
+}
+
 /* ---- SET ---- */
 
 static void range_text(why_t *w, const char *lead, double lo, double hi,
@@ -299,7 +388,7 @@ static bool cmd_set(const char *s, why_t *w)
     }
     int id = param_lookup(name);
     if (id < 0) {
-        why_text(w, "unknown parameter");
+        suggest_text(w, "unknown parameter", name, false);
         return reject(w, ALERT_INVALID_SET);
     }
     const param_info_t *pi = param_info((param_id_t)id);
@@ -372,7 +461,7 @@ static bool cmd_fault(const char *s, why_t *w)
     msg_field_id_t ids[4];
     int k = msg_field_lookup(name, ids, 4);
     if (k <= 0 || k > 4) {
-        why_text(w, "unknown message field");
+        suggest_text(w, "unknown message field", name, true);
         return reject(w, ALERT_INVALID_FAULT);
     }
     uint32_t bits = field_bits(ids, k);
@@ -602,7 +691,7 @@ static bool cmd_show(const char *s, why_t *w)
     }
     int id = param_lookup(s);
     if (id < 0) {
-        why_text(w, "unknown parameter");
+        suggest_text(w, "unknown parameter", s, false);
         return reject(w, ALERT_INVALID_SHOW);
     }
     const param_info_t *pi = param_info((param_id_t)id);
@@ -796,6 +885,88 @@ static bool cmd_dx(const char *s, why_t *w)
 
 /* ---- dispatch ---- */
 
+/* ---- HELP ---- */
+
+/* Each command: its word and its form (a reply: name and text, 23 and 39
+ * characters at most). */
+typedef struct {
+    const char *word;
+    const char *form;
+    const char *more;
+} cmd_help_t;
+
+static const cmd_help_t k_help[] = {
+    {"SET", "SET <NAME> = <value>", "stages; ENTER applies"},
+    {"FAULT", "FAULT <FIELD> = <value>", "or = OFF, FAULT ALL = OFF; ENTER"},
+    {"SHOW", "SHOW <NAME>", "or SHOW ALL, SHOW LINK; RESUME"},
+    {"ENTER", "ENTER", "applies what SET and FAULT staged"},
+    {"CANCEL", "CANCEL", "discards what is staged"},
+    {"TURN", "TURN TO PORT|STARBOARD", "AT <deg/s> UNTIL COURSE <deg>"},
+    {"INCREASE", "INCREASE SPEED TO <kt>", "IN <minutes>"},
+    {"DECREASE", "DECREASE SPEED TO <kt>", "IN <minutes>"},
+    {"RESET", "RESET GYRO", "TGR, velocity integrals to 0"},
+    {"DX", "DX ON <file>", "or DX OFF: data extraction"},
+    {"RESUME", "RESUME", "the status page after SHOW ALL"},
+    {"QUIT", "QUIT", "ends the program"},
+    {"HELP", "HELP <command>", "its form; HELP: the commands"},
+};
+
+#define CMD_HELP_N (sizeof k_help / sizeof k_help[0])
+
+/* buf is the normalized line after HELP: "" or a command word */
+static bool cmd_help(const char *s, why_t *w)
+{
+    if (s[0] == '\0') {
+        post_reply(CMD_REPLY_SHOW, "commands:", "SET FAULT SHOW ENTER CANCEL DX TURN", false, 0.0);
+        post_reply(CMD_REPLY_SHOW, "INCREASE DECREASE", "RESET GYRO RESUME QUIT; HELP <word>",
+                   false, 0.0);
+        return true;
+    }
+    for (size_t i = 0; i < CMD_HELP_N; i++) {
+        if (strcmp(s, k_help[i].word) == 0 ||
+            (strcmp(k_help[i].word, "RESET") == 0 && strcmp(s, "RESETGYRO") == 0)) {
+            post_reply(CMD_REPLY_SHOW, k_help[i].form, k_help[i].more, false, 0.0);
+            return true;
+        }
+    }
+    why_name(w, s, strlen(s));
+    why_text(w, "no such command; HELP lists them");
+    return reject(w, ALERT_INVALID_ENTRY);
+}
+
+/* An Invalid Entry: the line as typed, and the command word its first word
+ * is close to, if any (TRUN TO PORT: did you mean TURN?). */
+static void entry_text(why_t *w, const char *line)
+{
+    char first[16];
+    size_t i = 0;
+    while (line[i] == ' ' || line[i] == '\t') {
+        i++;
+    }
+    size_t end = i;
+    while (line[end] != '\0' && line[end] != ' ' && line[end] != '\t') {
+        end++;
+    }
+    /* upper case; a word too long for any command is near none */
+    const int k = txt_normalize(&line[i], end - i, first, sizeof first);
+    const char *best = NULL;
+    for (size_t j = 0; j < CMD_HELP_N && best == NULL && k > 0; j++) {
+        if (near_name(first, k_help[j].word)) {
+            best = k_help[j].word;
+        }
+    }
+    if (best == NULL) {
+        why_text(w, line);
+    } else {
+        why_name(w, line, strlen(line));
+        sb_t b;
+        sb_init(&b, w->text, sizeof w->text);
+        sb_str(&b, "did you mean ");
+        sb_str(&b, best);
+        sb_ch(&b, '?');
+    }
+}
+
 /* The commands without an argument that change state or post events:
  * the dry run accepts them as they are (ENTER's "nothing staged" depends
  * on the lines before). */
@@ -845,9 +1016,11 @@ __attribute__((always_inline)) static inline bool cmd_execute_line(const char *l
         ok = cmd_speed(s, MOTION_DECREASE, frame, w);
     } else if (take(&s, "DX") == 0) {
         ok = cmd_dx(s, w);
+    } else if (take(&s, "HELP") == 0) {
+        ok = cmd_help(s, w);
     } else {
         /* the line as typed is the best description of what is wrong */
-        (void)txt_copy(w->text, sizeof w->text, line);
+        entry_text(w, line);
         ok = reject(w, ALERT_INVALID_ENTRY);
     }
     return ok;

@@ -41,6 +41,10 @@ function(ins_tool name)
   add_executable(${name} ${srcs})
   target_compile_definitions(${name} PRIVATE ${INS_POSIX_DEFS})
   target_link_libraries(${name} PRIVATE ${ARGN})
+  if(TARGET ins_version)          # --version (cmake/version.cmake)
+    add_dependencies(${name} ins_version)
+    target_include_directories(${name} PRIVATE ${INS_VERSION_DIR})
+  endif()
 endfunction()
 
 # INS_BUILD_TOOLS

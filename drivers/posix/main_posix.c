@@ -189,8 +189,7 @@ int main(int argc, char **argv)
     setvbuf(stdout, NULL, _IOLBF, 0);
 
     opts_t o;
-    if (opts_posix_parse(argc, argv, &o) != 0) {
-        opts_posix_usage(stderr);
+    if (opts_posix_parse(argc, argv, &o) != 0) {     /* said in one line */
         return RUN_EXIT_USAGE;
     }
     h.o = &o;

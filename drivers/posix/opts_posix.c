@@ -9,6 +9,7 @@
 
 #include "cmd.h"
 #include "ectest_posix.h"
+#include "ins_version.h"
 #include "out_posix.h"
 #include "param.h"
 #include "port_clock.h"
@@ -19,7 +20,7 @@
 void opts_posix_usage(FILE *f)
 {
     fprintf(f,
-        "usage: ins [options]\n"
+        "usage: ins [options]   (ins %s)\n"
         "  --sea-state N         sea state 1-7 of the defaults (default 3)\n"
         "  --params FILE         parameter file (operator.md 4)\n"
         "  --gmt HH:MM:SS        GMT at frame 0 (default: the host clock)\n"
@@ -46,10 +47,11 @@ void opts_posix_usage(FILE *f)
         "  --junit FILE          its JUnit XML report\n"
         "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
         "  --ec-period S         length of the periods case (default 60)\n"
-        "  --help                this text\n"
+        "  -h, --help            this text\n"
+        "  --version             the version (git describe of the build)\n"
         "exit status: 0 ok, 2 usage or bad script, 3 bad parameter file, 4 initial\n"
         "BIT failed, 6 a script line refused, 1 other errors (with --ec-test: 1 also\n"
-        "when a case did not pass)\n");
+        "when a case did not pass)\n", INS_VERSION);
 }
 
 /* "N" in [lo, hi] for option name. Returns 0 or -1 (said on stderr). */
@@ -90,7 +92,14 @@ static int apply_opt(opts_t *o, int c, const char *arg)
     case 't': o->trace = arg; return 0;
     case 'e': return int_opt("trace-every", arg, 1, 100000000, &o->trace_every);
     case 'x': o->trace_exact = 1; return 0;
-    case 'l': o->link = arg; return 0;
+    case 'l':
+        if (!((strncmp(arg, "pty:", 4) == 0 && arg[4] != '\0') ||
+              (strncmp(arg, "fifo:", 5) == 0 && arg[5] != '\0') || strcmp(arg, "none") == 0)) {
+            fprintf(stderr, "ins: --link %s: wants pty:PATH, fifo:DIR or none\n", arg);
+            return -1;
+        }
+        o->link = arg;
+        return 0;
     case 'N':
         if (out_posix_add_nmea(arg) != 0) {
             fprintf(stderr, "ins: --nmea wants pty:PATH or udp:HOST:PORT, at most %d\n",
@@ -112,6 +121,7 @@ static int apply_opt(opts_t *o, int c, const char *arg)
     case 'L': o->script_lenient = 1; return 0;
     case 'D': o->dx_dir = arg; return 0;
     case 'h': opts_posix_usage(stdout); exit(0);
+    case 'V': printf("ins %s\n", INS_VERSION); exit(0);
     default: return -1;
     }
 }
@@ -142,6 +152,7 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         {"ec-wait", required_argument, NULL, 'E'},
         {"ec-period", required_argument, NULL, 'E'},
         {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
@@ -150,7 +161,13 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
     o->link = "none";
     o->dx_dir = ".";
     int c, li = 0;
-    while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+    opterr = 0;         /* one line of our own, not getopt's and the usage */
+    while ((c = getopt_long(argc, argv, ":h", lo, &li)) != -1) {
+        if (c == '?' || c == ':') {
+            fprintf(stderr, "ins: %s '%s'; try --help\n",
+                    c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
+            return -1;
+        }
         int rc = c == 'E' ? ectest_posix_option(lo[li].name, optarg) : apply_opt(o, c, optarg);
         if (rc != 0) {
             return -1;

@@ -17,7 +17,7 @@ run() { # expected status, then the options
 }
 printf '# the issue'"'"'s typo\n@0.5 SET ROLL_AMP = 5\n@1 SETT ROLL_AMP = 5\n' >typo.txt
 run 2 --script typo.txt
-grep -qx 'ins: typo.txt:3: Invalid Set Parameter Change Request: TROLL_AMP (unknown parameter)' err \
+grep -qx 'ins: typo.txt:3: Invalid Set Parameter Change Request: TROLL_AMP (unknown, did you mean ROLL_AMP?)' err \
     || { cat err; fail "typo: the reason"; }
 [[ ! -s out ]] || { cat out; fail "typo: the INS started"; }
 printf '@1 TURN TO PORT AT 3 UNTIL COURSE 10\n' >rate.txt

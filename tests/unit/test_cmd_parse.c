@@ -174,7 +174,9 @@ static const case_t k_cases[] = {
     {"FOO", ALERT_INVALID_ENTRY},
     {"42", ALERT_INVALID_ENTRY},
     {"=", ALERT_INVALID_ENTRY},
-    {"HELP", ALERT_INVALID_ENTRY},
+    {"HELP", OK},                   /* the commands (replies), nothing changed */
+    {"HELP TURN", OK},
+    {"HELP NOPE", ALERT_INVALID_ENTRY},
 };
 
 static ins_t s_before;

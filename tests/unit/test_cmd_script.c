@@ -246,7 +246,7 @@ static void expect_refused(const char *line, const char *reason)
 static void test_check_refuses(void)
 {
     expect_refused("SETT ROLL_AMP = 5",
-                   "Invalid Set Parameter Change Request: TROLL_AMP (unknown parameter)");
+                   "Invalid Set Parameter Change Request: TROLL_AMP (unknown, did you mean ROLL_AMP?)");
     expect_refused("SET ROLL_AMP = 500",
                    "Invalid Set Parameter Change Request: ROLL_AMP = 500 "
                    "(out of range [0, 28.6] DEG)");
@@ -287,7 +287,7 @@ static void test_script_check(void)
     CHECK_EQ(cmd_script_check(bad, strlen(bad), &err, why, sizeof why), CMD_E_SCRIPT_COMMAND);
     CHECK_EQ(err.line, 4);
     CHECK_EQ(err.code, CMD_E_SCRIPT_COMMAND);
-    CHECK_STR(why, "Invalid Set Parameter Change Request: TROLL_AMP (unknown parameter)");
+    CHECK_STR(why, "Invalid Set Parameter Change Request: TROLL_AMP (unknown, did you mean ROLL_AMP?)");
     const char *badtime = "@1 ENTER\n@x ENTER\n";
     CHECK_EQ(cmd_script_check(badtime, strlen(badtime), &err, why, sizeof why), CMD_E_SCRIPT_TIME);
     CHECK_EQ(err.line, 2);

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ins_version.h"
 #include "ecsim.h"
 #include "port_clock.h"
 
@@ -18,7 +19,7 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: ecsim --link pty:PATH|fifo:DIR [options]\n"
+        "usage: ecsim --link pty:PATH|fifo:DIR [options]   (ecsim %s)\n"
         "  --link pty:PATH          the INS's pty slave (or the symlink to it), raw mode\n"
         "  --link fifo:DIR          DIR/ec2ins (ecsim writes) and DIR/ins2ec (reads)\n"
         "  --select att|nav|both|none|0xNNNN  selection to send once enabled (default both)\n"
@@ -28,9 +29,10 @@ static void usage(FILE *f)
         "  --summary FILE           also write the summary as key=value lines\n"
         "  --fault SPEC             scripted fault (repeatable), see docs/ecsim.md\n"
         "  --t-resp MS              the EC's response timeout T_RESP (default 10.24)\n"
-        "  --help                   this text\n"
+        "  -h, --help               this text\n"
+        "  --version                the version (git describe of the build)\n"
         "exit status: 0 the link was enabled and everything ecsim saw was clean,\n"
-        "1 otherwise, 2 usage\n");
+        "1 otherwise, 2 usage\n", INS_VERSION);
 }
 
 static int parse_seconds(const char *s, double *out)
@@ -64,6 +66,7 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
         {"fault", required_argument, NULL, 'f'},
         {"t-resp", required_argument, NULL, 't'},
         {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
@@ -71,9 +74,17 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
     ec->select = MSG_SEL_ATTITUDE | MSG_SEL_NAV;
     ec->t_resp_ns = 10240000u;
     int c;
-    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+    opterr = 0;         /* one line of our own, not getopt's and the usage */
+    while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
-        case 'l': o->link = optarg; break;
+        case 'l':
+            if (!((strncmp(optarg, "pty:", 4) == 0 && optarg[4] != '\0') ||
+                  (strncmp(optarg, "fifo:", 5) == 0 && optarg[5] != '\0'))) {
+                fprintf(stderr, "ecsim: --link %s: wants pty:PATH or fifo:DIR\n", optarg);
+                return -1;
+            }
+            o->link = optarg;
+            break;
         case 's': {
             int v = ecsim_parse_select(optarg);
             if (v == -2) {
@@ -120,15 +131,19 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
             break;
         }
         case 'h': usage(stdout); exit(0);
-        default: return -1;
+        case 'V': printf("ecsim %s\n", INS_VERSION); exit(0);
+        default:
+            fprintf(stderr, "ecsim: %s '%s'; try --help\n",
+                    c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
+            return -1;
         }
     }
     if (optind != argc) {
-        fprintf(stderr, "ecsim: unexpected argument '%s'\n", argv[optind]);
+        fprintf(stderr, "ecsim: unexpected argument '%s'; try --help\n", argv[optind]);
         return -1;
     }
     if (o->link == NULL) {
-        fprintf(stderr, "ecsim: --link is required\n");
+        fprintf(stderr, "ecsim: --link pty:PATH or --link fifo:DIR is required; try --help\n");
         return -1;
     }
     return 0;
@@ -153,13 +168,11 @@ int main(int argc, char **argv)
     static ecsim_link_t link;
     opts_t o;
     setvbuf(stdout, NULL, _IOLBF, 0);
-    if (parse_opts(argc, argv, &o, &ec) != 0) {
-        usage(stderr);
+    if (parse_opts(argc, argv, &o, &ec) != 0) {      /* said in one line */
         return EXIT_USAGE;
     }
     if (link_from_spec(o.link, &link) != 0) {
-        fprintf(stderr, "ecsim: --link wants pty:PATH or fifo:DIR\n");
-        usage(stderr);
+        fprintf(stderr, "ecsim: --link %s: wants pty:PATH or fifo:DIR\n", o.link);
         return EXIT_USAGE;
     }
     ec.link = &link;

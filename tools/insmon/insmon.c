@@ -36,6 +36,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ins_version.h"
 #include "msg.h"
 #include "pcap_posix.h"
 #include "pio_frame.h"
@@ -258,7 +259,7 @@ static int open_ins(const char *path)
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: insmon --ins PATH --ec PATH [options]\n"
+        "usage: insmon --ins PATH --ec PATH [options]   (insmon %s)\n"
         "  --ins PATH              the INS's pty (the symlink of ins --link pty:PATH)\n"
         "  --ec PATH               create a pty for the EC; PATH becomes a symlink to it\n"
         "  --log FILE              the word log (default: standard output)\n"
@@ -266,9 +267,10 @@ static void usage(FILE *f)
         "                          tools/wireshark/inslink.lua)\n"
         "  --duration SECONDS      stop after this long (default: until SIGINT)\n"
         "  --connect-timeout SECONDS  wait this long for the INS's pty (default 10)\n"
-        "  --help                  this text\n"
+        "  -h, --help              this text\n"
+        "  --version               the version (git describe of the build)\n"
         "log: <t_us CLOCK_MONOTONIC> <I>E|E>I> <EF|D> 0x<word> <decode>;\n"
-        "     <t_us> <dir> BAD <n> for bytes the resynchronisation discarded\n");
+        "     <t_us> <dir> BAD <n> for bytes the resynchronisation discarded\n", INS_VERSION);
 }
 
 int main(int argc, char **argv)
@@ -281,13 +283,15 @@ int main(int argc, char **argv)
         {"duration", required_argument, NULL, 'd'},
         {"connect-timeout", required_argument, NULL, 'c'},
         {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     const char *ins_path = NULL, *ec_path = NULL, *log_path = NULL, *pcap_path = NULL;
     double duration_s = 0, connect_s = 10;
     int c;
     char *end;
-    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+    opterr = 0;         /* one line of our own, not getopt's and the usage */
+    while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
         case 'i': ins_path = optarg; break;
         case 'e': ec_path = optarg; break;
@@ -308,11 +312,16 @@ int main(int argc, char **argv)
             }
             break;
         case 'h': usage(stdout); return 0;
-        default: usage(stderr); return EXIT_USAGE;
+        case 'V': printf("insmon %s\n", INS_VERSION); return 0;
+        default:
+            fprintf(stderr, "insmon: %s '%s'; try --help\n",
+                    c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
+            return EXIT_USAGE;
         }
     }
     if (ins_path == NULL || ec_path == NULL || optind != argc) {
-        usage(stderr);
+        fprintf(stderr, "insmon: %s; try --help\n", optind != argc ? "unexpected argument"
+                                                     : "--ins PATH and --ec PATH are required");
         return EXIT_USAGE;
     }
 

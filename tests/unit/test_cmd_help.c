@@ -1,0 +1,113 @@
+/* test_cmd_help - HELP and "did you mean" (cmd.h, issue 26):
+ *  - HELP replies with the command words (two replies), HELP <word> with
+ *    that command's form; an unknown word is an Invalid Entry; nothing
+ *    else happens (no stage, no alert);
+ *  - a parameter, field or command word within one edit (two for words
+ *    longer than 4 letters: a letter changed, dropped, added or two
+ *    swapped) is named in the reason; a far one is not. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "evt.h"
+#include "ins.h"
+#include "tcheck.h"
+
+static char s_reply[16][80];
+static int s_nreply;
+static int s_nalert;
+
+static void collect(void)
+{
+    evt_t e;
+    s_nreply = 0;
+    s_nalert = 0;
+    while (evt_pop(&e)) {
+        if (e.kind == EVT_REPLY && s_nreply < 16) {
+            snprintf(s_reply[s_nreply++], sizeof s_reply[0], "%s %s", e.name, e.text);
+        } else if (e.kind == EVT_ALERT) {
+            s_nalert++;
+        }
+    }
+}
+
+static void test_help(void)
+{
+    ins_config_t cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sea_state = 3;
+    CHECK_EQ(ins_init(&cfg, 0, NULL), 0);
+    collect();
+    CHECK_EQ(cmd_execute("HELP", 1, NULL), 0);
+    collect();
+    CHECK_EQ(s_nreply, 2);
+    CHECK_EQ(s_nalert, 0);
+    CHECK_STR(s_reply[0], "commands: SET FAULT SHOW ENTER CANCEL DX TURN");
+    CHECK_STR(s_reply[1], "INCREASE DECREASE RESET GYRO RESUME QUIT; HELP <word>");
+    CHECK_EQ(cmd_execute("help turn", 1, NULL), 0);
+    collect();
+    CHECK_EQ(s_nreply, 1);
+    CHECK_STR(s_reply[0], "TURN TO PORT|STARBOARD AT <deg/s> UNTIL COURSE <deg>");
+    CHECK_EQ(cmd_execute("HELP RESET GYRO", 1, NULL), 0);
+    collect();
+    CHECK_STR(s_reply[0], "RESET GYRO TGR, velocity integrals to 0");
+    CHECK_EQ(cmd_execute("HELP SET", 1, NULL), 0);
+    collect();
+    CHECK_STR(s_reply[0], "SET <NAME> = <value> stages; ENTER applies");
+    alert_id_t a = ALERT_COUNT;
+    CHECK_EQ(cmd_execute("HELP NOPE", 1, &a), CMD_E_REJECTED);
+    CHECK_EQ(a, ALERT_INVALID_ENTRY);
+    collect();
+    CHECK_EQ(s_nalert, 1);
+    uint16_t p = 9, f = 9;
+    cmd_staged(&p, &f);
+    CHECK_EQ(p, 0);
+    CHECK_EQ(f, 0);
+    char why[128];
+    CHECK_EQ(cmd_check("HELP", why, sizeof why), 0);        /* a script may hold it */
+    collect();
+    CHECK_EQ(s_nreply, 0);                                  /* the dry run posts nothing */
+}
+
+static void expect(const char *line, const char *reason)
+{
+    char why[128];
+    int rc = cmd_check(line, why, sizeof why);
+    if (rc != CMD_E_REJECTED || strcmp(why, reason) != 0) {
+        tcheck_fail(__FILE__, __LINE__, "\"%s\": rc %d \"%s\", want \"%s\"", line, rc, why, reason);
+    } else {
+        tcheck_pass();
+    }
+}
+
+static void test_did_you_mean(void)
+{
+    expect("TRUN TO PORT AT 1 UNTIL COURSE 10",
+           "Invalid Entry: TRUN TO PORT AT 1 UNTIL (did you mean TURN?)");   /* swapped */
+    expect("SET ROL_AMP = 3",
+           "Invalid Set Parameter Change Request: ROL_AMP (unknown, did you mean ROLL_AMP?)");
+    expect("SHOW ROLLAMP",
+           "Invalid Show Parameter Request: ROLLAMP (unknown, did you mean ROLL_AMP?)");
+    expect("SHOW ROLL_AMPXX",                                               /* two added */
+           "Invalid Show Parameter Request: ROLL_AMPXX (unknown, did you mean ROLL_AMP?)");
+    expect("SHOW ROLL_AMPXXX", "Invalid Show Parameter Request: ROLL_AMPXXX (unknown parameter)");
+    expect("FAULT HEADNG = 1", "Invalid Fault Request: HEADNG (unknown, did you mean HEADING?)");
+    expect("FAULT VEL_INT_NORHT = 1",
+           "Invalid Fault Request: VEL_INT_NORHT (unknown, did you mean VEL_INT_NORTH?)");
+    expect("FAULT NOPE = 1", "Invalid Fault Request: NOPE (unknown message field)");
+    expect("DC ON A", "Invalid Entry: DC ON A (did you mean DX?)");        /* one for DX */
+    expect("AB ON A", "Invalid Entry: AB ON A");                          /* two: too far */
+    expect("enterr", "Invalid Entry: enterr (did you mean ENTER?)");
+    expect("QUITE", "Invalid Entry: QUITE (did you mean QUIT?)");
+    expect("XYZZY", "Invalid Entry: XYZZY");
+    char why[8] = "x";
+    CHECK_EQ(cmd_check("   ", why, sizeof why), 0);        /* blank: no command */
+    CHECK_STR(why, "");
+}
+
+int main(void)
+{
+    test_help();
+    test_did_you_mean();
+    return tcheck_done();
+}
