@@ -23,7 +23,9 @@ static void usage(FILE *f)
         "  --link pty:PATH          the INS's pty slave (or the symlink to it), raw mode\n"
         "  --link fifo:DIR          DIR/ec2ins (ecsim writes) and DIR/ins2ec (reads)\n"
         "  --select att|nav|both|none|0xNNNN  selection to send once enabled (default both)\n"
-        "  --duration SECONDS       stop after this long (default: until SIGINT)\n"
+        "  --duration SECONDS       stop after this long (default: when the INS goes\n"
+        "                           away after the link was up, or at SIGINT)\n"
+        "  --stay                   when the INS goes away, wait for it to come back\n"
         "  --connect-timeout SECONDS  wait this long for PATH/DIR to appear (default 10)\n"
         "  --quiet                  no line per message, only the summary\n"
         "  --summary FILE           also write the summary as key=value lines\n"
@@ -32,7 +34,8 @@ static void usage(FILE *f)
         "  -h, --help               this text\n"
         "  --version                the version (git describe of the build)\n"
         "exit status: 0 the link was enabled and everything ecsim saw was clean,\n"
-        "1 otherwise, 2 usage\n", INS_VERSION);
+        "1 otherwise, 2 usage; the last line says it: 'ecsim: ok' or\n"
+        "'ecsim: FAILED: <why>'\n", INS_VERSION);
 }
 
 static int parse_seconds(const char *s, double *out)
@@ -52,6 +55,7 @@ typedef struct {
     double duration_s;
     double connect_timeout_s;
     const char *summary;
+    bool stay;          /* --stay: the INS may go away and come back */
 } opts_t;
 
 static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
@@ -67,6 +71,7 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
         {"t-resp", required_argument, NULL, 't'},
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, 'V'},
+        {"stay", no_argument, NULL, 'y'},
         {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
@@ -132,6 +137,7 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
         }
         case 'h': usage(stdout); exit(0);
         case 'V': printf("ecsim %s\n", INS_VERSION); exit(0);
+        case 'y': o->stay = true; break;
         default:
             fprintf(stderr, "ecsim: %s '%s'; try --help\n",
                     c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
@@ -186,6 +192,7 @@ int main(int argc, char **argv)
     bool ever_connected = false;
     uint64_t next_open_ns = 0;
     int rc = 0;
+    bool ins_gone = false;
 
     while (!tl_stopped()) {
         uint64_t now = port_clock_ns();
@@ -272,6 +279,12 @@ int main(int argc, char **argv)
         if (npf > 1 && (pf[1].revents & (POLLERR | POLLHUP))) {
             gone = true;
         }
+        if (gone && !o.stay && ec.enabled_count > 0) {
+            /* the INS ended its run: the session is over, not broken */
+            ecsim_link_close(&link);
+            ins_gone = true;
+            break;
+        }
         if (gone) {
             ecsim_link_close(&link);
             ecsim_ec_disconnected(&ec, port_clock_ns());
@@ -308,7 +321,21 @@ int main(int argc, char **argv)
             }
         }
     }
-    int status = rc != 0 ? 1 : ecsim_ec_exit_status(&ec);
+    char why[80];
+    int status = ecsim_ec_verdict(&ec, why, sizeof why);
+    if (rc != 0) {
+        status = 1;
+        snprintf(why, sizeof why, "%s", "an error (above)");
+    }
+    if (ins_gone) {
+        printf("ecsim: the INS went away: the session ended\n");
+    }
+    /* the last line: the verdict scripts read */
+    if (status == 0) {
+        printf("ecsim: ok\n");
+    } else {
+        printf("ecsim: FAILED: %s\n", why);
+    }
     ecsim_link_close(&link);
     tl_bq_free(&link.q);
     ecsim_ec_free(&ec);

@@ -183,6 +183,9 @@ typedef struct {
     uint32_t retransmissions_seen, ec_retransmissions, drops, silences, disconnects;
     uint32_t unexpected_acks, words_while_disabled, ignored_words, faults_injected;
     uint32_t out_queue_full, enable_failures;
+    /* T_RESP expiries of the enabling before the link was first enabled: the
+     * INS may not run its frames yet (its pty comes first); no failure */
+    uint32_t startup_timeouts;
     uint64_t words_rx, words_tx, garbage_bytes, flood_words, rawgarbage_bytes;
     uint64_t last_anomaly_ns, last_msg_rx_ns;
     double resp_max_ms;
@@ -206,6 +209,9 @@ uint64_t ecsim_ec_next_event(const ecsim_t *ec, uint64_t now);
 void ecsim_ec_shutdown(ecsim_t *ec, uint64_t now);
 void ecsim_ec_summary(const ecsim_t *ec, FILE *f, uint64_t now);
 int ecsim_ec_exit_status(const ecsim_t *ec);
+/* The exit status with the reason of a 1 (the first that applies, e.g.
+ * "the link was never enabled"; "" for 0) in why (cap bytes). */
+int ecsim_ec_verdict(const ecsim_t *ec, char *why, size_t cap);
 void ecsim_ec_free(ecsim_t *ec);
 
 #endif

@@ -147,6 +147,9 @@ void ecsim_ec_tick(ecsim_t *ec, uint64_t now)
     }
     if (ec->out != O_IDLE && now >= ec->out_deadline_ns) {
         ec->ec_timeouts++;
+        if (ec->cur.purpose == OT_TEST && ec->t_enabled_first_ns == 0) {
+            ec->startup_timeouts++;
+        }
         ec_out_failed(ec, now, ec->out == O_WAIT_RTR ? "T_RESP expired awaiting RTR"
                                                   : "T_RESP expired awaiting ACK");
     }

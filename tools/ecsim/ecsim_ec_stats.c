@@ -75,22 +75,59 @@ static double mean_ms(const ecsim_period_t *p)
     return p->n ? p->sum_ms / (double)p->n : 0.0;
 }
 
-int ecsim_ec_exit_status(const ecsim_t *ec)
+typedef struct {
+    bool bad;
+    const char *why;
+} ec_check_t;
+
+int ecsim_ec_verdict(const ecsim_t *ec, char *why, size_t cap)
 {
-    bool bad = ec->enabled_count == 0 || ec->invalid_msgs || ec->range_errors ||
-               ec->dec.discarded || ec->protocol_errors || ec->words_while_disabled ||
-               ec->unexpected_acks;
     bool scripted = false;
     for (int i = 0; i < ec->nfaults; i++) {
         scripted = scripted || ec->fault[i].kind != ECF_SELECT;
     }
-    if (!scripted) {
-        bad = bad || ec->naks_sent || ec->naks_received || ec->ec_timeouts ||
-              ec->attn1_received || ec->retransmissions_seen || ec->att.gaps || ec->nav.gaps ||
-              ec->drops || ec->silences || ec->disconnects || ec->enable_attempts > 1 ||
-              ec->out_queue_full;
+    /* the enabling attempts that timed out before the first success do
+     * not count: the INS was starting */
+    const uint32_t timeouts = ec->ec_timeouts - ec->startup_timeouts;
+    const uint32_t attempts = ec->enable_attempts - ec->startup_timeouts;
+    const ec_check_t always[] = {
+        {ec->enabled_count == 0, "the link was never enabled"},
+        {ec->invalid_msgs != 0, "invalid messages received"},
+        {ec->range_errors != 0, "values out of range"},
+        {ec->dec.discarded != 0, "link errors (bytes discarded)"},
+        {ec->protocol_errors != 0, "protocol errors"},
+        {ec->words_while_disabled != 0, "words while disabled"},
+        {ec->unexpected_acks != 0, "unexpected ACKs"},
+    };
+    const ec_check_t clean[] = {
+        {ec->naks_sent != 0, "NAKs sent"},
+        {ec->naks_received != 0, "NAKs received"},
+        {timeouts != 0, "T_RESP timeouts"},
+        {ec->attn1_received != 0, "ATTN1 received"},
+        {ec->retransmissions_seen != 0, "retransmissions"},
+        {ec->att.gaps + ec->nav.gaps != 0, "gaps in the message periods"},
+        {ec->drops != 0, "messages dropped"},
+        {ec->silences != 0, "the INS fell silent"},
+        {ec->disconnects != 0, "the INS went away and came back"},
+        {attempts > 1, "enabled more than once"},
+        {ec->out_queue_full != 0, "the output queue was full"},
+    };
+    const char *r = NULL;
+    for (size_t i = 0; r == NULL && i < sizeof always / sizeof always[0]; i++) {
+        r = always[i].bad ? always[i].why : NULL;
     }
-    return bad ? 1 : 0;
+    for (size_t i = 0; !scripted && r == NULL && i < sizeof clean / sizeof clean[0]; i++) {
+        r = clean[i].bad ? clean[i].why : NULL;
+    }
+    if (why != NULL && cap > 0) {
+        snprintf(why, cap, "%s", r != NULL ? r : "");
+    }
+    return r != NULL ? 1 : 0;
+}
+
+int ecsim_ec_exit_status(const ecsim_t *ec)
+{
+    return ecsim_ec_verdict(ec, NULL, 0);
 }
 
 void ecsim_ec_summary(const ecsim_t *ec, FILE *f, uint64_t now)
@@ -127,6 +164,7 @@ void ecsim_ec_summary(const ecsim_t *ec, FILE *f, uint64_t now)
     fprintf(f, "enable_attempts=%u\n", ec->enable_attempts);
     fprintf(f, "enabled_count=%u\n", ec->enabled_count);
     fprintf(f, "enable_failures=%u\n", ec->enable_failures);
+    fprintf(f, "startup_timeouts=%u\n", ec->startup_timeouts);
     fprintf(f, "gaps=%u\n", ec->att.gaps + ec->nav.gaps);
     fprintf(f, "retransmissions_seen=%u\n", ec->retransmissions_seen);
     fprintf(f, "ec_timeouts=%u\n", ec->ec_timeouts);

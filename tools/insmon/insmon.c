@@ -265,12 +265,16 @@ static void usage(FILE *f)
         "  --log FILE              the word log (default: standard output)\n"
         "  --pcap FILE             also a pcapng capture of every word (Wireshark:\n"
         "                          tools/wireshark/inslink.lua)\n"
-        "  --duration SECONDS      stop after this long (default: until SIGINT)\n"
+        "  --duration SECONDS      stop after this long (default: when the INS goes\n"
+        "                          away, or at SIGINT)\n"
+        "  --stay                  when the INS goes away, wait for it on the same path\n"
         "  --connect-timeout SECONDS  wait this long for the INS's pty (default 10)\n"
         "  -h, --help              this text\n"
         "  --version               the version (git describe of the build)\n"
         "log: <t_us CLOCK_MONOTONIC> <I>E|E>I> <EF|D> 0x<word> <decode>;\n"
-        "     <t_us> <dir> BAD <n> for bytes the resynchronisation discarded\n", INS_VERSION);
+        "     <t_us> <dir> BAD <n> for bytes the resynchronisation discarded\n"
+        "exit status: 0 ok, 1 an error, 2 usage; the last line on stderr says it:\n"
+        "'insmon: ok' or 'insmon: FAILED: <why>'\n", INS_VERSION);
 }
 
 int main(int argc, char **argv)
@@ -284,8 +288,11 @@ int main(int argc, char **argv)
         {"connect-timeout", required_argument, NULL, 'c'},
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, 'V'},
+        {"stay", no_argument, NULL, 'y'},
         {NULL, 0, NULL, 0},
     };
+    bool stay = false;
+    const char *why = "";
     const char *ins_path = NULL, *ec_path = NULL, *log_path = NULL, *pcap_path = NULL;
     double duration_s = 0, connect_s = 10;
     int c;
@@ -313,6 +320,7 @@ int main(int argc, char **argv)
             break;
         case 'h': usage(stdout); return 0;
         case 'V': printf("insmon %s\n", INS_VERSION); return 0;
+        case 'y': stay = true; break;
         default:
             fprintf(stderr, "insmon: %s '%s'; try --help\n",
                     c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
@@ -423,6 +431,7 @@ int main(int argc, char **argv)
             }
             fprintf(stderr, "insmon: poll: %s\n", strerror(errno));
             exit_code = 1;
+            why = "poll failed";
             break;
         }
         uint8_t buf[8192];
@@ -481,6 +490,13 @@ int main(int argc, char **argv)
         if (to_ec.len) {
             tl_bq_flush(&to_ec, ec.master);
         }
+        if (ins_gone && !stay) {
+            fprintf(stderr, "insmon: the INS side closed: the session ended\n");
+            fprintf(log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
+            close(ins_fd);
+            ins_fd = -1;
+            break;
+        }
         if (ins_gone) {
             fprintf(stderr, "insmon: the INS side closed; waiting for it to come back\n");
             fprintf(log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
@@ -500,6 +516,7 @@ int main(int argc, char **argv)
     if (fflush(log) != 0 || (log != stdout && fclose(log) != 0)) {
         fprintf(stderr, "insmon: log write error\n");
         exit_code = 1;
+        why = "log write error";
     }
     fprintf(stderr, "insmon: I>E %llu words (%llu bytes discarded), E>I %llu words (%llu "
             "discarded), INS side reopened %llu times, %llu bytes for an absent EC dropped\n",
@@ -512,6 +529,7 @@ int main(int argc, char **argv)
         if (pcap_posix_close(s_pcap) != 0) {
             fprintf(stderr, "insmon: pcap file incomplete\n");
             exit_code = 1;
+            why = "pcap file incomplete";
         }
     }
     if (ins_fd >= 0) {
@@ -522,5 +540,11 @@ int main(int argc, char **argv)
     close(ec.master);
     tl_bq_free(&to_ec);
     tl_bq_free(&to_ins);
+    /* the last line: the verdict scripts read */
+    if (exit_code == 0) {
+        fprintf(stderr, "insmon: ok\n");
+    } else {
+        fprintf(stderr, "insmon: FAILED: %s\n", why);
+    }
     return exit_code;
 }
