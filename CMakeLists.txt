@@ -130,6 +130,7 @@ ins_link_port(ins ins_posix)
 include(cmake/ins_postlink.cmake OPTIONAL)
 
 add_subdirectory(tools)
+include(cmake/ins_install.cmake)       # cmake --install, cpack -G DEB
 if(INS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
