@@ -203,6 +203,20 @@ static size_t number_len(const char *s)
     while ((s[i] >= '0' && s[i] <= '9') || s[i] == '.') {
         i++;
     }
+    /* an exponent, as at the end of a line (operator.md 2): E[+|-]digits;
+     * no keyword that follows a number starts with E (UNTIL, IN) */
+    if (i > 0u && s[i] == 'E') {
+        size_t j = i + 1u;
+        if (s[j] == '+' || s[j] == '-') {
+            j++;
+        }
+        if (s[j] >= '0' && s[j] <= '9') {
+            while (s[j] >= '0' && s[j] <= '9') {
+                j++;
+            }
+            i = j;
+        }
+    }
     return i;
 }
 

@@ -202,6 +202,8 @@ static void test_check_accepts(void)
         "SHOW LINK", "SHOW ROLL_AMP", "DX ON RUN1.DX", "DX OFF",
         "TURN TO PORT AT 1 UNTIL COURSE 270", "INCREASE SPEED TO 20 IN 1",
         "DECREASE SPEED TO 0 IN 0",
+        "TURN TO PORT AT 1e0 UNTIL COURSE 1e1", "INCREASE SPEED TO 2E1 IN 1",  /* exponents */
+        "TURN TO PORT AT 5E-1 UNTIL COURSE 2.7e+2",
     };
     ins_config_t cfg;
     memset(&cfg, 0, sizeof cfg);
@@ -267,6 +269,10 @@ static void test_check_refuses(void)
     expect_refused("DX ON ../X", "Invalid DX File Specified: ../X (1-32 of A-Z 0-9 _ - . (no path))");
     expect_refused("DX", "Invalid Data Extract Request: expected DX ON <file> or DX OFF");
     expect_refused("HELLO", "Invalid Entry: HELLO");
+    expect_refused("TURN TO PORT AT 1e UNTIL COURSE 1",          /* E without digits */
+                   "Invalid Turn Command: expected UNTIL COURSE <course>");
+    expect_refused("TURN TO PORT AT 3e0 UNTIL COURSE 1",
+                   "Invalid Turn Command: RATE = 3 (not in (0, 2] deg/s)");
     evt_t e;
     CHECK(!evt_pop(&e));                       /* a refusal raises no alert either */
     char small[8];
