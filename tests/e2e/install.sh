@@ -5,6 +5,8 @@
 # (ins --version, a short ins run with initial BIT, ecsim --help, insmon
 # --version); `cpack -G DEB` makes a package whose files (dpkg -x) run the
 # same way and whose control names its dependencies.
+# It installs what was built, so it needs the tools too (cmake/ins_groups.cmake
+# reads these): $INS_BUILD_DIR/tools/ecsim $INS_BUILD_DIR/tools/insmon
 set -euo pipefail
 : "${INS_BUILD_DIR:?}"
 tmp=$(mktemp -d)
