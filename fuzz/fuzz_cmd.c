@@ -5,7 +5,9 @@
  * in between. Besides the sanitizers, it checks the language's promises:
  * a rejected command changes nothing and raises exactly one alert, an
  * accepted one raises none (ENTER's own "Completed" and database-update
- * alerts aside); the parameters in force stay within their ranges. */
+ * alerts aside); the parameters in force stay within their ranges. The
+ * dry run (cmd_check, the script check at load) changes nothing and posts
+ * nothing, and what it refuses the INS refuses too. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,6 +79,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     (void)con_init(&s_con, &cc);
     /* the whole input as a script too (its own parser) */
     cmd_script_error_t serr;
+    char why[160];
+    (void)cmd_script_check((const char *)data, size, &serr, why, sizeof why);
+    check(strlen(why) < sizeof why);
     (void)cmd_script_load((const char *)data, size, &serr);
     (void)cmd_script_load("", 0, NULL);
 
@@ -104,8 +109,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         while (evt_pop(&e)) {
             con_event(&s_con, &e, 0);
         }
+        /* the dry run first: no effect, no event */
+        const bool quit_before = cmd_quit_requested();
+        const int crc = cmd_check(line, why, sizeof why);
+        check(!evt_pop(&e));
+        check(memcmp(&ins_state()->db, &before.db, sizeof before.db) == 0);
+        check(memcmp(&ins_state()->motion.s, &before.motion.s, sizeof before.motion.s) == 0);
+        check(memcmp(cmd_param_stage(), &ps, sizeof ps) == 0);
+        check(memcmp(cmd_fault_stage(), &fs, sizeof fs) == 0);
+        check(cmd_dx_state() == dx_before && cmd_quit_requested() == quit_before);
+        check((crc == 0) == (why[0] == '\0'));
         alert_id_t rejected = ALERT_COUNT;
         int rc = cmd_execute(line, frame, &rejected);
+        check(crc == 0 || rc != 0);       /* refused by the check: refused by the INS */
         int alerts = 0, first = -1;
         while (evt_pop(&e)) {
             if (e.kind == EVT_ALERT) {

@@ -192,6 +192,7 @@ int main(int argc, char **argv)
     bool ever_connected = false;
     uint64_t next_open_ns = 0;
     int rc = 0;
+    const char *rc_why = "";    /* why rc is 1 */
     bool ins_gone = false;
 
     while (!tl_stopped()) {
@@ -211,12 +212,14 @@ int main(int argc, char **argv)
                 if (r != -EAGAIN) {
                     fprintf(stderr, "ecsim: %s\n", err);
                     rc = 1;
+                    rc_why = "the link could not be opened";
                     break;
                 }
                 if (!ever_connected && now >= connect_deadline) {
                     fprintf(stderr, "ecsim: %s did not appear within %.1f s\n", o.link,
                             o.connect_timeout_s);
                     rc = 1;
+                    rc_why = "the link never appeared";
                     break;
                 }
                 next_open_ns = now + RECONNECT_NS;
@@ -259,6 +262,7 @@ int main(int argc, char **argv)
             }
             fprintf(stderr, "ecsim: poll: %s\n", strerror(errno));
             rc = 1;
+            rc_why = "poll failed";
             break;
         }
         bool gone = false;
@@ -313,11 +317,13 @@ int main(int argc, char **argv)
         if (f == NULL) {
             fprintf(stderr, "ecsim: --summary %s: %s\n", o.summary, strerror(errno));
             rc = 1;
+            rc_why = "the summary file could not be written";
         } else {
             ecsim_ec_summary(&ec, f, now);
             if (fclose(f) != 0) {
                 fprintf(stderr, "ecsim: --summary %s: write error\n", o.summary);
                 rc = 1;
+                rc_why = "the summary file could not be written";
             }
         }
     }
@@ -325,7 +331,7 @@ int main(int argc, char **argv)
     int status = ecsim_ec_verdict(&ec, why, sizeof why);
     if (rc != 0) {
         status = 1;
-        snprintf(why, sizeof why, "%s", "an error (above)");
+        snprintf(why, sizeof why, "%s", rc_why);
     }
     if (ins_gone) {
         printf("ecsim: the INS went away: the session ended\n");
