@@ -32,7 +32,8 @@ def until(marker, limit):
     return marker in out
 for i, c in enumerate(cmds):
     # the marker split in the typed line: the terminal's echo of it differs
-    os.write(fd, (c + "; echo D''ONE%d\n" % i).encode())
+    sep = " " if c.rstrip().endswith("&") else "; "     # "cmd &; x" is a syntax error
+    os.write(fd, (c + sep + "echo D''ONE%d\n" % i).encode())
     if not until(b"DONE%d\r\n" % i, 60):
         break
 os.write(fd, b"exit\n")
@@ -57,4 +58,27 @@ grep -q 'ins: no controlling terminal: the line console (as --headless)' "$tmp/n
     || { cat "$tmp/ns.err"; fail "setsid: not said"; }
 # the line console's end line, on the terminal
 grep -q 't=2\.00 .*(end)$' "$tmp/session" || { cat "$tmp/session"; fail "background: no end line"; }
+
+# the README's Wireshark block as written (build/host/ and /tmp/ins.pty moved
+# into this build and this directory; the GUI line left out), typed into
+# the interactive shell: ins in the background, ecsim, wait
+: "${INS_SOURCE_DIR:?}" "${INS_BUILD_DIR:?}"
+awk '/^### The link in Wireshark/ { s = 1; next } s && /^    / { print substr($0, 5); b = 1; next }
+     s && b { exit }' "$INS_SOURCE_DIR/README.md" >"$tmp/block"
+grep -q ' &' "$tmp/block" && grep -q 'ecsim' "$tmp/block" || { cat "$tmp/block"; fail "README block not found"; }
+args=("cd $tmp")
+while IFS= read -r line; do
+    line=${line%%#*}                               # the comments
+    [[ $line =~ ^[[:space:]]*wireshark ]] && continue
+    [[ $line =~ [^[:space:]] ]] || continue
+    line=${line//build\/host\//$INS_BUILD_DIR/}
+    line=${line//\/tmp\/ins.pty/$tmp/ins.pty}
+    args+=("$line")
+done <"$tmp/block"
+args+=("echo readme_rc=\$?; ls -l ins.pcapng")
+python3 "$tmp/drive.py" "${args[@]}" >"$tmp/readme" 2>&1
+grep -q 'Stopped' "$tmp/readme" && { cat "$tmp/readme"; fail "README block: the shell stopped a job"; }
+grep -q '^ecsim: ok' "$tmp/readme" || { cat "$tmp/readme"; fail "README block: ecsim not ok"; }
+grep -q 'readme_rc=0' "$tmp/readme" || { cat "$tmp/readme"; fail "README block: ins exit status"; }
+[[ -s $tmp/ins.pcapng ]] || fail "README block: no capture"
 echo "PASS shell_pty"
