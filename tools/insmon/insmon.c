@@ -256,6 +256,13 @@ static int open_ins(const char *path)
     return fd;
 }
 
+/* The verdict line of a run that ends early (1). */
+static int failed(const char *why)
+{
+    fprintf(stderr, "insmon: FAILED: %s\n", why);
+    return 1;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -340,7 +347,7 @@ int main(int argc, char **argv)
         log = fopen(log_path, "w");
         if (log == NULL) {
             fprintf(stderr, "insmon: %s: %s\n", log_path, strerror(errno));
-            return 1;
+            return failed("the log could not be opened");
         }
     }
     static char logbuf[1 << 16];
@@ -350,7 +357,7 @@ int main(int argc, char **argv)
         int prc = pcap_posix_open(&pcap, pcap_path, "insmon (INS simulator's monitor)");
         if (prc != 0 && pcap.fd < 0) {
             fprintf(stderr, "insmon: --pcap %s: %s\n", pcap_path, strerror(-prc));
-            return 1;
+            return failed("the capture could not be opened");
         }
         s_pcap = &pcap;
         if (prc != 0) {
@@ -376,7 +383,7 @@ int main(int argc, char **argv)
     if (ins_fd < 0) {
         fprintf(stderr, "insmon: %s: %s\n", ins_path,
                 ins_fd == -EAGAIN ? "did not appear" : strerror(-ins_fd));
-        return 1;
+        return failed("the INS's pty could not be opened");
     }
     pty_posix_t ec;
     /* "" would mean no link at all: there is no such path */
@@ -384,7 +391,7 @@ int main(int argc, char **argv)
     if (rc != 0) {
         fprintf(stderr, "insmon: --ec %s: %s\n", ec_path, strerror(-rc));
         close(ins_fd);
-        return 1;
+        return failed("the EC's pty could not be made");
     }
     fprintf(stderr, "insmon: INS side %s, EC side pty %s <- %s\n", ins_path, ec.slave_name,
             ec_path);
@@ -451,7 +458,7 @@ int main(int argc, char **argv)
                     }
                     if (tl_bq_put(&to_ec, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
-                        return 1;
+                        return failed("out of memory");
                     }
                     /* relay first, log after: the log never delays a word */
                     tl_bq_flush(&to_ec, ec.master);
@@ -473,7 +480,7 @@ int main(int argc, char **argv)
                     bytes_ei += (uint64_t)n;
                     if (tl_bq_put(&to_ins, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
-                        return 1;
+                        return failed("out of memory");
                     }
                     if (ins_fd >= 0 && tl_bq_flush(&to_ins, ins_fd) != 0) {
                         ins_gone = true;
