@@ -11,6 +11,7 @@
 #include "cmd.h"
 #include "evt.h"
 #include "ins.h"
+#include "param.h"
 #include "tcheck.h"
 
 static char s_reply[16][80];
@@ -105,9 +106,85 @@ static void test_did_you_mean(void)
     CHECK_STR(why, "");
 }
 
+/* every one- and two-edit misspelling of every parameter finds a name;
+ * a name far from all finds none */
+static void test_misspellings(void)
+{
+    int missed = 0, tried = 0;
+    char v[40], line[64], why[128];
+    for (int i = 0; i < (int)PARAM_COUNT; i++) {
+        const char *n = param_info((param_id_t)i)->name;
+        size_t len = strlen(n);
+        if (len <= 4) {
+            continue;
+        }
+        for (size_t k = 0; k < len; k++) {
+            for (int kind = 0; kind < 5; kind++) {
+                strcpy(v, n);
+                if (kind == 0 && k + 1 < len) {            /* swap neighbours */
+                    v[k] = n[k + 1];
+                    v[k + 1] = n[k];
+                } else if (kind == 1) {                    /* drop */
+                    memmove(v + k, v + k + 1, len - k);
+                } else if (kind == 2) {                    /* add */
+                    memmove(v + k + 1, v + k, len - k + 1);
+                    v[k] = 'Q';
+                } else if (kind == 3) {                    /* change */
+                    v[k] = v[k] == 'Q' ? 'Z' : 'Q';
+                } else if (kind == 4 && k + 2 < len) {     /* two: change and drop */
+                    v[k] = v[k] == 'Q' ? 'Z' : 'Q';
+                    memmove(v + k + 1, v + k + 2, len - k - 1);
+                } else {
+                    continue;
+                }
+                if (strcmp(v, n) == 0 || param_lookup(v) >= 0) {
+                    continue;
+                }
+                snprintf(line, sizeof line, "SHOW %s", v);
+                tried++;
+                if (cmd_check(line, why, sizeof why) != CMD_E_REJECTED ||
+                    strstr(why, "did you mean") == NULL) {
+                    printf("  no suggestion for %s: %s\n", v, why);
+                    missed++;
+                }
+            }
+        }
+    }
+    CHECK(tried > 200);
+    CHECK_EQ(missed, 0);
+    expect("SHOW QQQQQQQQ", "Invalid Show Parameter Request: QQQQQQQQ (unknown parameter)");
+    expect("SHOW RLLO_AMP",  /* two edits: O dropped, O added */
+           "Invalid Show Parameter Request: RLLO_AMP (unknown, did you mean ROLL_AMP?)");
+    expect("SHOW RXLXO_AMP", "Invalid Show Parameter Request: RXLXO_AMP (unknown parameter)");
+    expect("  \tTRUN TO PORT", "Invalid Entry:   \tTRUN TO PORT (did you mean TURN?)");
+    expect("TURNINGPOINTX", "Invalid Turn Command: expected TURN TO PORT|STARBOARD");
+    expect("ABCDEFGHIJKLMNOPQRSTUVWXYZ", "Invalid Entry: ABCDEFGHIJKLMNOPQRSTUVWXYZ");
+}
+
+/* numbers inside a line, and the dry run's ranges */
+static void test_dry_ranges(void)
+{
+    char why[128];
+    CHECK_EQ(cmd_check("TURN TO PORT AT 1E+0 UNTIL COURSE 10", why, sizeof why), 0);
+    expect("TURN TO PORT AT 1E.5 UNTIL COURSE 10",
+           "Invalid Turn Command: expected UNTIL COURSE <course>");
+    expect("TURN TO PORT AT 0 UNTIL COURSE 10", "Invalid Turn Command: RATE = 0 (not in (0, 2] deg/s)");
+    expect("TURN TO PORT AT 1 UNTIL COURSE -5",
+           "Invalid Course Change: COURSE = -5 (not in [0, 360] deg)");
+    expect("INCREASE SPEED TO -1 IN 1", "Invalid Speed Change: SPEED = -1 (not in [0, 40] kt)");
+    expect("INCREASE SPEED TO 10 IN -1", "Invalid Speed Change: MINUTES = -1 (not in [0, 120])");
+    char longline[200];
+    memset(longline, 'A', sizeof longline - 1);
+    longline[sizeof longline - 1] = '\0';
+    expect(longline, "Invalid Entry: line too long");
+    CHECK_EQ(cmd_check("HELLO", why, 0), CMD_E_REJECTED);      /* no room: nothing written */
+}
+
 int main(void)
 {
     test_help();
     test_did_you_mean();
+    test_misspellings();
+    test_dry_ranges();
     return tcheck_done();
 }
