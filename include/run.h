@@ -34,8 +34,9 @@
 #define RUN_EXIT_USAGE 2
 #define RUN_EXIT_PARAMS 3
 #define RUN_EXIT_BIT 4
-/* (5 is the board's HardFault stop, drivers/board/startup_board.c)
- * --ec-test: no case failed, but at least one could not judge (an ERROR:
+/* 5: the board's HardFault (drivers/board/startup_board.c) */
+#define RUN_EXIT_SCRIPT 6        /* the INS refused a --script line as it ran */
+/* --ec-test: no case failed, but at least one could not judge (an ERROR:
  * the host held the INS up, a precondition never came, the run stopped), or
  * none ran; 1 is an EC failure (docs/ec-acceptance.md, "Exit status") */
 #define RUN_EXIT_INCONCLUSIVE 7

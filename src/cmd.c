@@ -33,6 +33,10 @@ static bool s_quit;
 static const cmd_app_t *s_app;   /* the application's data the commands change */
 static msg_faults_t s_faults;    /* the holds in force (ENTER applies the stage) */
 static cmd_dx_state_t s_dx;      /* STATUS bit 6 follows it */
+/* cmd_check's dry run: every check, no effect (no event, no staging, no
+ * motion, no DX request). Set only around cmd_check, before the frames
+ * start or in a test, so the frame context never sees it set. */
+static bool s_dry;
 
 /* the reason of a rejection, posted with the alert */
 /* Why a command was rejected: its alert (errors and alerts are different
@@ -154,6 +158,9 @@ static void why_value(why_t *w, double v)
 
 static void post_alert(alert_id_t id, const why_t *w)
 {
+    if (s_dry) {
+        return;
+    }
     evt_t e;
     (void)memset(&e, 0, sizeof e);
     e.kind = EVT_ALERT;
@@ -170,6 +177,9 @@ static void post_alert(alert_id_t id, const why_t *w)
 static void post_reply(uint16_t code, const char *name, const char *text,
                        bool has_value, double value)
 {
+    if (s_dry) {
+        return;
+    }
     evt_t e;
     (void)memset(&e, 0, sizeof e);
     e.kind = EVT_REPLY;
@@ -192,6 +202,20 @@ static size_t number_len(const char *s)
     }
     while ((s[i] >= '0' && s[i] <= '9') || s[i] == '.') {
         i++;
+    }
+    /* an exponent, as at the end of a line (operator.md 2): E[+|-]digits;
+     * no keyword that follows a number starts with E (UNTIL, IN) */
+    if (i > 0u && s[i] == 'E') {
+        size_t j = i + 1u;
+        if (s[j] == '+' || s[j] == '-') {
+            j++;
+        }
+        if (s[j] >= '0' && s[j] <= '9') {
+            while (s[j] >= '0' && s[j] <= '9') {
+                j++;
+            }
+            i = j;
+        }
     }
     return i;
 }
@@ -223,6 +247,95 @@ static int take(const char **s, const char *word)
     }
     *s += strlen(word);
     return 0;
+}
+
+/* ---- "did you mean": names within two edits ----
+ * An edit is a letter changed, dropped, added, or two neighbours swapped
+ * (TRUN -> TURN). Three levels without recursion, a few bytes of stack
+ * each: it runs in the frame context, on the error path only. */
+
+static size_t common_prefix(const char *a, const char *b)
+{
+    size_t i = 0;
+    while (a[i] != '\0' && a[i] == b[i]) {
+        i++;
+    }
+    return i;
+}
+
+static bool near0(const char *a, const char *b)
+{
+    return strcmp(a, b) == 0;
+}
+
+static bool near1(const char *a0, const char *b0)
+{
+    const size_t i = common_prefix(a0, b0);
+    const char *a = &a0[i];
+    const char *b = &b0[i];
+    bool ok = near0(a, b);
+    if (!ok && a[0] != '\0' && b[0] != '\0') {
+        ok = near0(a + 1, b + 1) ||
+             (a[0] == b[1] && a[1] == b[0] && a[1] != '\0' && near0(a + 2, b + 2));
+    }
+    if (!ok && a[0] != '\0') {
+        ok = near0(a + 1, b);
+    }
+    if (!ok && b[0] != '\0') {
+        ok = near0(a, b + 1);
+    }
+    return ok;
+}
+
+static bool near2(const char *a0, const char *b0)
+{
+    const size_t i = common_prefix(a0, b0);
+    const char *a = &a0[i];
+    const char *b = &b0[i];
+    bool ok = near1(a, b);
+    if (!ok && a[0] != '\0' && b[0] != '\0') {
+        ok = near1(a + 1, b + 1) ||
+             (a[0] == b[1] && a[1] == b[0] && a[1] != '\0' && near1(a + 2, b + 2));
+    }
+    if (!ok && a[0] != '\0') {
+        ok = near1(a + 1, b);
+    }
+    if (!ok && b[0] != '\0') {
+        ok = near1(a, b + 1);
+    }
+    return ok;
+}
+
+/* name is close to a known one: one edit for names up to 4 letters (DX,
+ * SET), two for longer ones */
+static bool near_name(const char *typed, const char *known)
+{
+    return strlen(known) <= 4u ? near1(typed, known) : near2(typed, known);
+}
+
+/* "unknown, did you mean <name>?" into the reason when typed is near one
+ * of the parameters (fields: false) or message fields (the longest name,
+ * 13 characters, fits in it); else lead alone. */
+static void suggest_text(why_t *w, const char *lead, const char *typed, bool fields)
+{
+    const char *best = NULL;
+    const int n = fields ? (int)MSG_F_COUNT : (int)PARAM_COUNT;
+    for (int i = 0; i < n && best == NULL; i++) {
+        const char *name = fields ? msg_field((msg_field_id_t)i)->name
+                                  : param_info((param_id_t)i)->name;
+        if (near_name(typed, name)) {
+            best = name;
+        }
+    }
+    sb_t b;
+    sb_init(&b, w->text, sizeof w->text);
+    if (best != NULL) {
+        sb_str(&b, "unknown, did you mean ");
+        sb_str(&b, best);
+        sb_ch(&b, '?');
+    } else {
+        sb_str(&b, lead);
+    }
 }
 
 /* ---- SET ---- */
@@ -289,7 +402,7 @@ static bool cmd_set(const char *s, why_t *w)
     }
     int id = param_lookup(name);
     if (id < 0) {
-        why_text(w, "unknown parameter");
+        suggest_text(w, "unknown parameter", name, false);
         return reject(w, ALERT_INVALID_SET);
     }
     const param_info_t *pi = param_info((param_id_t)id);
@@ -312,7 +425,8 @@ static bool cmd_set(const char *s, why_t *w)
                                                       : "value not a number");
         return reject(w, ALERT_INVALID_SET);
     }
-    if (param_stage(&s_pstage, (param_id_t)id, v) != 0) {
+    int sr2 = s_dry ? param_check((param_id_t)id, v) : param_stage(&s_pstage, (param_id_t)id, v);
+    if (sr2 != 0) {
         why_value(w, v);
         range_text(w, "out of range", pi->min, pi->max, false, pi->unit);
         return reject(w, ALERT_INVALID_SET);
@@ -355,22 +469,26 @@ static bool cmd_fault(const char *s, why_t *w)
             why_text(w, "FAULT ALL takes only OFF");
             return reject(w, ALERT_INVALID_FAULT);
         }
-        s_fstage.all_off = 1;
-        s_fstage.set_mask = 0;
-        s_fstage.off_mask = 0;
+        if (!s_dry) {
+            s_fstage.all_off = 1;
+            s_fstage.set_mask = 0;
+            s_fstage.off_mask = 0;
+        }
         post_reply(CMD_REPLY_SHOW, "ALL", "OFF staged (ENTER applies)", false, 0.0);
         return true;
     }
     msg_field_id_t ids[4];
     int k = msg_field_lookup(name, ids, 4);
     if (k <= 0 || k > 4) {
-        why_text(w, "unknown message field");
+        suggest_text(w, "unknown message field", name, true);
         return reject(w, ALERT_INVALID_FAULT);
     }
     uint32_t bits = field_bits(ids, k);
     if (off) {
-        s_fstage.off_mask |= bits;
-        s_fstage.set_mask &= ~bits;
+        if (!s_dry) {
+            s_fstage.off_mask |= bits;
+            s_fstage.set_mask &= ~bits;
+        }
         post_reply(CMD_REPLY_SHOW, name, "OFF staged (ENTER applies)", false, 0.0);
         return true;
     }
@@ -404,11 +522,13 @@ static bool cmd_fault(const char *s, why_t *w)
             return reject(w, ALERT_INVALID_FAULT);
         }
     }
-    for (int i = 0; i < k; i++) {
-        s_fstage.value[ids[i]] = v;
+    if (!s_dry) {
+        for (int i = 0; i < k; i++) {
+            s_fstage.value[ids[i]] = v;
+        }
+        s_fstage.set_mask |= bits;
+        s_fstage.off_mask &= ~bits;
     }
-    s_fstage.set_mask |= bits;
-    s_fstage.off_mask &= ~bits;
     post_reply(CMD_REPLY_SHOW, name, "fault staged (ENTER applies)", true, v);
     return true;
 }
@@ -574,7 +694,12 @@ __attribute__((noinline)) static void show_link(void)
 static bool cmd_show(const char *s, why_t *w)
 {
     if (strcmp(s, "LINK") == 0) {
-        show_link();
+        if (!s_dry) {
+            show_link();
+        }
+        return true;
+    }
+    if (s_dry && strcmp(s, "ALL") == 0) {
         return true;
     }
     /* SHOW ALL: the specification's parameters (Table 1 and the initial
@@ -601,7 +726,7 @@ static bool cmd_show(const char *s, why_t *w)
     }
     int id = param_lookup(s);
     if (id < 0) {
-        why_text(w, "unknown parameter");
+        suggest_text(w, "unknown parameter", s, false);
         return reject(w, ALERT_INVALID_SHOW);
     }
     const param_info_t *pi = param_info((param_id_t)id);
@@ -625,6 +750,30 @@ static bool cmd_show(const char *s, why_t *w)
 }
 
 /* ---- TURN, INCREASE / DECREASE SPEED, RESET GYRO ---- */
+
+/* The dry run's checks of motion_turn and motion_speed_change (motion.c),
+ * in their order: what does not depend on the ship's state at the time. */
+static int dry_turn(double rate_dps, double course_deg)
+{
+    int rc = 0;
+    if (!(rate_dps > 0.0 && rate_dps <= MOTION_TURN_RATE_MAX_DPS)) {
+        rc = MOTION_E_RATE;
+    } else if (!(course_deg >= 0.0 && course_deg <= 360.0)) {
+        rc = MOTION_E_COURSE;
+    } else { /* valid */ }
+    return rc;
+}
+
+static int dry_speed(double kt, double minutes)
+{
+    int rc = 0;
+    if (!(kt >= 0.0 && kt <= MOTION_SPEED_MAX_KT)) {
+        rc = MOTION_E_SPEED;
+    } else if (!(minutes >= 0.0 && minutes <= MOTION_SPEED_MINUTES_MAX)) {
+        rc = MOTION_E_TIME;
+    } else { /* valid */ }
+    return rc;
+}
 
 static bool cmd_turn(const char *s, uint64_t frame, why_t *w)
 {
@@ -663,7 +812,7 @@ static bool cmd_turn(const char *s, uint64_t frame, why_t *w)
         why_text(w, "course not a number");
         return reject(w, ALERT_INVALID_COURSE_CHANGE);
     }
-    int rc = s_app->turn(dir, rate, course, frame);
+    int rc = s_dry ? dry_turn(rate, course) : s_app->turn(dir, rate, course, frame);
     if (rc == MOTION_E_RATE) {
         (void)txt_copy(w->name, sizeof w->name, "RATE");
         why_value(w, rate);
@@ -697,7 +846,7 @@ static bool cmd_speed(const char *s, motion_speed_dir_t dir, uint64_t frame, why
         why_text(w, "minutes not a number");
         return reject(w, ALERT_INVALID_SPEED_CHANGE);
     }
-    int rc = s_app->speed_change(dir, kt, minutes, frame);
+    int rc = s_dry ? dry_speed(kt, minutes) : s_app->speed_change(dir, kt, minutes, frame);
     if (rc == 0) {
         return true;
     }
@@ -739,6 +888,9 @@ static void post_dx_ctrl(evt_dx_ctrl_t what, const char *name)
 
 static bool cmd_dx(const char *s, why_t *w)
 {
+    if (s_dry && strcmp(s, "OFF") == 0) {
+        return true;        /* on or off depends on the lines before */
+    }
     if (strcmp(s, "OFF") == 0) {
         if (s_dx == CMD_DX_OFF) {
             why_text(w, "already off");
@@ -753,7 +905,7 @@ static bool cmd_dx(const char *s, why_t *w)
         why_text(w, "expected DX ON <file> or DX OFF");
         return reject(w, ALERT_INVALID_DX_REQUEST);
     }
-    if (s_dx == CMD_DX_ON) {
+    if (!s_dry && s_dx == CMD_DX_ON) {
         why_text(w, "already on");
         return reject(w, ALERT_INVALID_DX_REQUEST);
     }
@@ -763,6 +915,9 @@ static bool cmd_dx(const char *s, why_t *w)
         why_text(w, "1-32 of A-Z 0-9 _ - . (no path)");
         return reject(w, ALERT_INVALID_DX_FILE);
     }
+    if (s_dry) {
+        return true;
+    }
     s_dx_session++;
     s_dx = CMD_DX_ON;
     post_dx_ctrl(EVT_DX_ON, name);
@@ -771,21 +926,114 @@ static bool cmd_dx(const char *s, why_t *w)
 
 /* ---- dispatch ---- */
 
-int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
+/* ---- HELP ---- */
+
+/* Each command: its word and its form (a reply: name and text, 23 and 39
+ * characters at most). */
+typedef struct {
+    const char *word;
+    const char *form;
+    const char *more;
+} cmd_help_t;
+
+static const cmd_help_t k_help[] = {
+    {"SET", "SET <NAME> = <value>", "stages; ENTER applies"},
+    {"FAULT", "FAULT <FIELD> = <value>", "or = OFF, FAULT ALL = OFF; ENTER"},
+    {"SHOW", "SHOW <NAME>", "or SHOW ALL, SHOW LINK; RESUME"},
+    {"ENTER", "ENTER", "applies what SET and FAULT staged"},
+    {"CANCEL", "CANCEL", "discards what is staged"},
+    {"TURN", "TURN TO PORT|STARBOARD", "AT <deg/s> UNTIL COURSE <deg>"},
+    {"INCREASE", "INCREASE SPEED TO <kt>", "IN <minutes>"},
+    {"DECREASE", "DECREASE SPEED TO <kt>", "IN <minutes>"},
+    {"RESET", "RESET GYRO", "TGR, velocity integrals to 0"},
+    {"DX", "DX ON <file>", "or DX OFF: data extraction"},
+    {"RESUME", "RESUME", "the status page after SHOW ALL"},
+    {"QUIT", "QUIT", "ends the program"},
+    {"HELP", "HELP <command>", "its form; HELP: the commands"},
+};
+
+#define CMD_HELP_N (sizeof k_help / sizeof k_help[0])
+
+/* buf is the normalized line after HELP: "" or a command word */
+static bool cmd_help(const char *s, why_t *w)
+{
+    if (s[0] == '\0') {
+        post_reply(CMD_REPLY_SHOW, "commands:", "SET FAULT SHOW ENTER CANCEL DX TURN", false, 0.0);
+        post_reply(CMD_REPLY_SHOW, "INCREASE DECREASE", "RESET GYRO RESUME QUIT; HELP <word>",
+                   false, 0.0);
+        return true;
+    }
+    for (size_t i = 0; i < CMD_HELP_N; i++) {
+        if (strcmp(s, k_help[i].word) == 0 ||
+            (strcmp(k_help[i].word, "RESET") == 0 && strcmp(s, "RESETGYRO") == 0)) {
+            post_reply(CMD_REPLY_SHOW, k_help[i].form, k_help[i].more, false, 0.0);
+            return true;
+        }
+    }
+    why_name(w, s, strlen(s));
+    why_text(w, "no such command; HELP lists them");
+    return reject(w, ALERT_INVALID_ENTRY);
+}
+
+/* An Invalid Entry: the line as typed, and the command word its first word
+ * is close to, if any (TRUN TO PORT: did you mean TURN?). */
+static void entry_text(why_t *w, const char *line)
+{
+    char first[16];
+    size_t i = 0;
+    while (line[i] == ' ' || line[i] == '\t') {
+        i++;
+    }
+    size_t end = i;
+    while (line[end] != '\0' && line[end] != ' ' && line[end] != '\t') {
+        end++;
+    }
+    /* upper case; a word too long for any command is near none */
+    const int k = txt_normalize(&line[i], end - i, first, sizeof first);
+    const char *best = NULL;
+    for (size_t j = 0; j < CMD_HELP_N && best == NULL && k > 0; j++) {
+        if (near_name(first, k_help[j].word)) {
+            best = k_help[j].word;
+        }
+    }
+    if (best == NULL) {
+        why_text(w, line);
+    } else {
+        why_name(w, line, strlen(line));
+        sb_t b;
+        sb_init(&b, w->text, sizeof w->text);
+        sb_str(&b, "did you mean ");
+        sb_str(&b, best);
+        sb_ch(&b, '?');
+    }
+}
+
+/* The commands without an argument that change state or post events:
+ * the dry run accepts them as they are (ENTER's "nothing staged" depends
+ * on the lines before). */
+static bool dry_word(const char *buf)
+{
+    return s_dry && (strcmp(buf, "ENTER") == 0 || strcmp(buf, "CANCEL") == 0 ||
+                     strcmp(buf, "RESUME") == 0 || strcmp(buf, "QUIT") == 0 ||
+                     strcmp(buf, "RESETGYRO") == 0);
+}
+
+/* One line: true if accepted (an empty line too), else false with the
+ * reason in *w. always_inline: one frame with cmd_execute's on the
+ * board's stack, as before the dry run shared it (stack_usage.py). */
+__attribute__((always_inline)) static inline bool cmd_execute_line(const char *line, uint64_t frame, why_t *w)
 {
     char buf[CMD_LINE_MAX + 2u];
-    why_t w;
-    (void)memset(&w, 0, sizeof w);
-    int n = txt_normalize(line, strlen(line), buf, sizeof buf);
+    const int n = txt_normalize(line, strlen(line), buf, sizeof buf);
     bool ok = true;
     const char *s = buf;
     if (n < 0) {
-        why_text(&w, "line too long");
-        ok = reject(&w, ALERT_INVALID_ENTRY);
-    } else if (n == 0) {
-        return 0;      /* an empty line is no command */
+        why_text(w, "line too long");
+        ok = reject(w, ALERT_INVALID_ENTRY);
+    } else if (n == 0 || dry_word(buf)) {
+        /* an empty line is no command; the dry run's words are checked */
     } else if (strcmp(buf, "ENTER") == 0) {
-        ok = cmd_enter(&w);
+        ok = cmd_enter(w);
     } else if (strcmp(buf, "CANCEL") == 0) {
         cmd_cancel();
     } else if (strcmp(buf, "RESUME") == 0) {
@@ -796,32 +1044,80 @@ int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
     } else if (strcmp(buf, "RESETGYRO") == 0) {
         reset_gyro(frame);
     } else if (take(&s, "SET") == 0) {
-        ok = cmd_set(s, &w);
+        ok = cmd_set(s, w);
     } else if (take(&s, "FAULT") == 0) {
-        ok = cmd_fault(s, &w);
+        ok = cmd_fault(s, w);
     } else if (take(&s, "SHOW") == 0) {
-        ok = cmd_show(s, &w);
+        ok = cmd_show(s, w);
     } else if (take(&s, "TURN") == 0) {
-        ok = cmd_turn(s, frame, &w);
+        ok = cmd_turn(s, frame, w);
     } else if (take(&s, "INCREASE") == 0) {
-        ok = cmd_speed(s, MOTION_INCREASE, frame, &w);
+        ok = cmd_speed(s, MOTION_INCREASE, frame, w);
     } else if (take(&s, "DECREASE") == 0) {
-        ok = cmd_speed(s, MOTION_DECREASE, frame, &w);
+        ok = cmd_speed(s, MOTION_DECREASE, frame, w);
     } else if (take(&s, "DX") == 0) {
-        ok = cmd_dx(s, &w);
+        ok = cmd_dx(s, w);
+    } else if (take(&s, "HELP") == 0) {
+        ok = cmd_help(s, w);
     } else {
         /* the line as typed is the best description of what is wrong */
-        (void)txt_copy(w.text, sizeof w.text, line);
-        ok = reject(&w, ALERT_INVALID_ENTRY);
+        entry_text(w, line);
+        ok = reject(w, ALERT_INVALID_ENTRY);
     }
-    if (ok) {
-        return 0;
+    return ok;
+}
+
+int cmd_execute(const char *line, uint64_t frame, alert_id_t *rejected)
+{
+    why_t w;
+    (void)memset(&w, 0, sizeof w);
+    int rc = 0;
+    if (!cmd_execute_line(line, frame, &w)) {
+        post_alert(w.alert, &w);
+        if (rejected != NULL) {
+            *rejected = w.alert;
+        }
+        rc = CMD_E_REJECTED;
     }
-    post_alert(w.alert, &w);
-    if (rejected != NULL) {
-        *rejected = w.alert;
+    return rc;
+}
+
+/* "<alert>: <name> = <value> (<reason>)", as the console shows it; ""
+ * when accepted. */
+static void why_format(const why_t *w, bool ok, char *out, size_t cap)
+{
+    const char *name = w->name;
+    const char *text = w->text;
+    const bool named = name[0] != '\0' || w->has_value;
+    sb_t b;
+    sb_init(&b, out, cap);
+    if (!ok) {
+        sb_str(&b, alert_text(w->alert));
+        sb_str(&b, named || text[0] != '\0' ? ": " : "");
+        sb_str(&b, name);
+        if (w->has_value) {
+            sb_str(&b, name[0] != '\0' ? " = " : "");
+            sb_num(&b, w->value);
+        }
+        if (text[0] != '\0') {
+            sb_str(&b, named ? " (" : "");
+            sb_str(&b, text);
+            sb_str(&b, named ? ")" : "");
+        }
     }
-    return CMD_E_REJECTED;
+}
+
+int cmd_check(const char *line, char *reason, size_t cap)
+{
+    why_t w;
+    (void)memset(&w, 0, sizeof w);
+    s_dry = true;
+    bool ok = cmd_execute_line(line, 0u, &w);
+    s_dry = false;
+    if (reason != NULL && cap > 0u) {
+        why_format(&w, ok, reason, cap);
+    }
+    return ok ? 0 : CMD_E_REJECTED;
 }
 
 void cmd_init(const cmd_app_t *app)

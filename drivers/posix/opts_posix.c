@@ -6,8 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
+#include "cmd.h"
 #include "ectest_posix.h"
+#include "ins_version.h"
 #include "out_posix.h"
 #include "param.h"
 #include "run.h"
@@ -17,7 +20,7 @@
 void opts_posix_usage(FILE *f)
 {
     fprintf(f,
-        "usage: ins [options]\n"
+        "usage: ins [options]   (ins %s)\n"
         "  --sea-state N         sea state 1-7 of the defaults (default 3)\n"
         "  --params FILE         parameter file (operator.md 4)\n"
         "  --gmt [YYYY-MM-DDT]HH:MM:SS  GMT (and date) of frame 0 (default: the host clock)\n"
@@ -35,16 +38,21 @@ void opts_posix_usage(FILE *f)
         "  --headless            no curses screen: commands from stdin, alerts and\n"
         "                        status as lines on stdout (the default when stdin\n"
         "                        or stdout is not a terminal)\n"
-        "  --script FILE         timed commands, one '@<sim seconds> <command>' a line\n"
+        "  --script FILE         timed commands, one '@<sim seconds> <command>' a line,\n"
+        "                        each checked at start (a bad line: exit status 2)\n"
+        "  --script-lenient      a script line the INS refuses as it runs is only an\n"
+        "                        alert (default: exit status 6 at the end)\n"
         "  --dx-dir DIR          directory of DX files (default: the working directory)\n"
         "  --ec-test list|all|NAME,NAME  acceptance run of the EC (docs/ec-acceptance.md)\n"
         "  --junit FILE          its JUnit XML report\n"
         "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
         "  --ec-period S         length of the periods case (default 60)\n"
         "  --ec-repeat K         each probe of the validation cases K times (default 10)\n"
-        "  --help                this text\n"
-        "exit status: 0 ok, 2 usage, 3 bad parameter file, 4 initial BIT failed,\n"
-        "1 other errors (with --ec-test: 1 also when a case did not pass)\n");
+        "  -h, --help            this text\n"
+        "  --version             the version (git describe of the build)\n"
+        "exit status: 0 ok, 2 usage or bad script, 3 bad parameter file, 4 initial\n"
+        "BIT failed, 6 a script line refused, 1 other errors (with --ec-test: 1 a\n"
+        "case failed, 7 inconclusive: none failed but one could not judge)\n", INS_VERSION);
 }
 
 /* "N" in [lo, hi] for option name. Returns 0 or -1 (said on stderr). */
@@ -85,7 +93,14 @@ static int apply_opt(opts_t *o, int c, const char *arg)
     case 't': o->trace = arg; return 0;
     case 'e': return int_opt("trace-every", arg, 1, 100000000, &o->trace_every);
     case 'x': o->trace_exact = 1; return 0;
-    case 'l': o->link = arg; return 0;
+    case 'l':
+        if (!((strncmp(arg, "pty:", 4) == 0 && arg[4] != '\0') ||
+              (strncmp(arg, "fifo:", 5) == 0 && arg[5] != '\0') || strcmp(arg, "none") == 0)) {
+            fprintf(stderr, "ins: --link %s: wants pty:PATH, fifo:DIR or none\n", arg);
+            return -1;
+        }
+        o->link = arg;
+        return 0;
     case 'N':
         if (out_posix_add_nmea(arg) != 0) {
             fprintf(stderr, "ins: --nmea wants pty:PATH or udp:HOST:PORT, at most %d\n",
@@ -104,8 +119,10 @@ static int apply_opt(opts_t *o, int c, const char *arg)
     case 'q': o->quiet = 1; return 0;
     case 'H': o->headless = 1; return 0;
     case 'S': o->script = arg; return 0;
+    case 'L': o->script_lenient = 1; return 0;
     case 'D': o->dx_dir = arg; return 0;
     case 'h': opts_posix_usage(stdout); exit(0);
+    case 'V': printf("ins %s\n", INS_VERSION); exit(0);
     default: return -1;
     }
 }
@@ -129,6 +146,7 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         {"quiet", no_argument, NULL, 'q'},
         {"headless", no_argument, NULL, 'H'},
         {"script", required_argument, NULL, 'S'},
+        {"script-lenient", no_argument, NULL, 'L'},
         {"dx-dir", required_argument, NULL, 'D'},
         {"ec-test", required_argument, NULL, 'E'},
         {"junit", required_argument, NULL, 'E'},
@@ -136,6 +154,7 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         {"ec-period", required_argument, NULL, 'E'},
         {"ec-repeat", required_argument, NULL, 'E'},
         {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
@@ -144,7 +163,13 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
     o->link = "none";
     o->dx_dir = ".";
     int c, li = 0;
-    while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+    opterr = 0;         /* one line of our own, not getopt's and the usage */
+    while ((c = getopt_long(argc, argv, ":h", lo, &li)) != -1) {
+        if (c == '?' || c == ':') {
+            fprintf(stderr, "ins: %s '%s'; try --help\n",
+                    c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
+            return -1;
+        }
         int rc = c == 'E' ? ectest_posix_option(lo[li].name, optarg) : apply_opt(o, c, optarg);
         if (rc != 0) {
             return -1;
@@ -298,6 +323,59 @@ static int start_time(const opts_t *o, uint32_t *ms, int32_t *day)
         return RUN_EXIT_USAGE;
     }
     return 0;
+}
+
+bool opts_posix_screen_ok(const opts_t *o)
+{
+    if (o->headless || isatty(STDIN_FILENO) == 0 || isatty(STDOUT_FILENO) == 0) {
+        return false;
+    }
+    /* -1 (ENOTTY): stdin is not our controlling terminal, or there is none */
+    pid_t fg = tcgetpgrp(STDIN_FILENO);
+    if (fg == getpgrp()) {
+        return true;
+    }
+    fprintf(stderr, "ins: %s: the line console (as --headless)\n",
+            fg < 0 ? "no controlling terminal" : "not the terminal's foreground job");
+    return false;
+}
+
+int opts_posix_load_script(const opts_t *o)
+{
+    if (o->script == NULL) {
+        return 0;
+    }
+    size_t slen = 0;
+    char *stext = opts_posix_read_file(o->script, &slen, MAX_SCRIPT_FILE);
+    if (stext == NULL) {
+        return RUN_EXIT_USAGE;
+    }
+    cmd_script_error_t serr;
+    char why[160];
+    int rc = cmd_script_check(stext, slen, &serr, why, sizeof why);
+    if (rc == 0) {
+        rc = cmd_script_load(stext, slen, &serr);
+        (void)snprintf(why, sizeof why, "%s", cmd_script_strerror(rc));
+    }
+    free(stext);
+    if (rc != 0) {
+        fprintf(stderr, "ins: %s:%d: %s\n", o->script, serr.line, why);
+        return RUN_EXIT_USAGE;
+    }
+    return 0;
+}
+
+int opts_posix_script_status(const opts_t *o)
+{
+    uint32_t n = cmd_script_refused();
+    if (o->script == NULL || n == 0u) {
+        return 0;
+    }
+    fprintf(stderr, "ins: %s: the INS refused %lu line%s as %s ran (the first: %s)%s\n",
+            o->script, (unsigned long)n, n == 1u ? "" : "s", n == 1u ? "it" : "they",
+            cmd_script_first_refused(),
+            o->script_lenient ? "" : "; exit status 6 (--script-lenient: 0)");
+    return o->script_lenient ? 0 : RUN_EXIT_SCRIPT;
 }
 
 /* The options into the run's configuration. Returns 0 or an exit status;

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ins_version.h"
 #include "ecsim.h"
 #include "port_clock.h"
 
@@ -18,19 +19,23 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: ecsim --link pty:PATH|fifo:DIR [options]\n"
+        "usage: ecsim --link pty:PATH|fifo:DIR [options]   (ecsim %s)\n"
         "  --link pty:PATH          the INS's pty slave (or the symlink to it), raw mode\n"
         "  --link fifo:DIR          DIR/ec2ins (ecsim writes) and DIR/ins2ec (reads)\n"
         "  --select att|nav|both|none|0xNNNN  selection to send once enabled (default both)\n"
-        "  --duration SECONDS       stop after this long (default: until SIGINT)\n"
+        "  --duration SECONDS       stop after this long (default: when the INS goes\n"
+        "                           away after the link was up, or at SIGINT)\n"
+        "  --stay                   when the INS goes away, wait for it to come back\n"
         "  --connect-timeout SECONDS  wait this long for PATH/DIR to appear (default 10)\n"
         "  --quiet                  no line per message, only the summary\n"
         "  --summary FILE           also write the summary as key=value lines\n"
         "  --fault SPEC             scripted fault (repeatable), see docs/ecsim.md\n"
         "  --t-resp MS              the EC's response timeout T_RESP (default 10.24)\n"
-        "  --help                   this text\n"
+        "  -h, --help               this text\n"
+        "  --version                the version (git describe of the build)\n"
         "exit status: 0 the link was enabled and everything ecsim saw was clean,\n"
-        "1 otherwise, 2 usage\n");
+        "1 otherwise, 2 usage; the last line says it: 'ecsim: ok' or\n"
+        "'ecsim: FAILED: <why>'\n", INS_VERSION);
 }
 
 static int parse_seconds(const char *s, double *out)
@@ -50,6 +55,7 @@ typedef struct {
     double duration_s;
     double connect_timeout_s;
     const char *summary;
+    bool stay;          /* --stay: the INS may go away and come back */
 } opts_t;
 
 static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
@@ -64,6 +70,8 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
         {"fault", required_argument, NULL, 'f'},
         {"t-resp", required_argument, NULL, 't'},
         {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {"stay", no_argument, NULL, 'y'},
         {NULL, 0, NULL, 0},
     };
     memset(o, 0, sizeof *o);
@@ -71,9 +79,17 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
     ec->select = MSG_SEL_ATTITUDE | MSG_SEL_NAV;
     ec->t_resp_ns = 10240000u;
     int c;
-    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+    opterr = 0;         /* one line of our own, not getopt's and the usage */
+    while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
-        case 'l': o->link = optarg; break;
+        case 'l':
+            if (!((strncmp(optarg, "pty:", 4) == 0 && optarg[4] != '\0') ||
+                  (strncmp(optarg, "fifo:", 5) == 0 && optarg[5] != '\0'))) {
+                fprintf(stderr, "ecsim: --link %s: wants pty:PATH or fifo:DIR\n", optarg);
+                return -1;
+            }
+            o->link = optarg;
+            break;
         case 's': {
             int v = ecsim_parse_select(optarg);
             if (v == -2) {
@@ -120,15 +136,20 @@ static int parse_opts(int argc, char **argv, opts_t *o, ecsim_t *ec)
             break;
         }
         case 'h': usage(stdout); exit(0);
-        default: return -1;
+        case 'V': printf("ecsim %s\n", INS_VERSION); exit(0);
+        case 'y': o->stay = true; break;
+        default:
+            fprintf(stderr, "ecsim: %s '%s'; try --help\n",
+                    c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
+            return -1;
         }
     }
     if (optind != argc) {
-        fprintf(stderr, "ecsim: unexpected argument '%s'\n", argv[optind]);
+        fprintf(stderr, "ecsim: unexpected argument '%s'; try --help\n", argv[optind]);
         return -1;
     }
     if (o->link == NULL) {
-        fprintf(stderr, "ecsim: --link is required\n");
+        fprintf(stderr, "ecsim: --link pty:PATH or --link fifo:DIR is required; try --help\n");
         return -1;
     }
     return 0;
@@ -153,13 +174,11 @@ int main(int argc, char **argv)
     static ecsim_link_t link;
     opts_t o;
     setvbuf(stdout, NULL, _IOLBF, 0);
-    if (parse_opts(argc, argv, &o, &ec) != 0) {
-        usage(stderr);
+    if (parse_opts(argc, argv, &o, &ec) != 0) {      /* said in one line */
         return EXIT_USAGE;
     }
     if (link_from_spec(o.link, &link) != 0) {
-        fprintf(stderr, "ecsim: --link wants pty:PATH or fifo:DIR\n");
-        usage(stderr);
+        fprintf(stderr, "ecsim: --link %s: wants pty:PATH or fifo:DIR\n", o.link);
         return EXIT_USAGE;
     }
     ec.link = &link;
@@ -173,6 +192,8 @@ int main(int argc, char **argv)
     bool ever_connected = false;
     uint64_t next_open_ns = 0;
     int rc = 0;
+    const char *rc_why = "";    /* why rc is 1 */
+    bool ins_gone = false;
 
     while (!tl_stopped()) {
         uint64_t now = port_clock_ns();
@@ -191,12 +212,14 @@ int main(int argc, char **argv)
                 if (r != -EAGAIN) {
                     fprintf(stderr, "ecsim: %s\n", err);
                     rc = 1;
+                    rc_why = "the link could not be opened";
                     break;
                 }
                 if (!ever_connected && now >= connect_deadline) {
                     fprintf(stderr, "ecsim: %s did not appear within %.1f s\n", o.link,
                             o.connect_timeout_s);
                     rc = 1;
+                    rc_why = "the link never appeared";
                     break;
                 }
                 next_open_ns = now + RECONNECT_NS;
@@ -239,6 +262,7 @@ int main(int argc, char **argv)
             }
             fprintf(stderr, "ecsim: poll: %s\n", strerror(errno));
             rc = 1;
+            rc_why = "poll failed";
             break;
         }
         bool gone = false;
@@ -258,6 +282,12 @@ int main(int argc, char **argv)
         }
         if (npf > 1 && (pf[1].revents & (POLLERR | POLLHUP))) {
             gone = true;
+        }
+        if (gone && !o.stay && ec.enabled_count > 0) {
+            /* the INS ended its run: the session is over, not broken */
+            ecsim_link_close(&link);
+            ins_gone = true;
+            break;
         }
         if (gone) {
             ecsim_link_close(&link);
@@ -287,15 +317,31 @@ int main(int argc, char **argv)
         if (f == NULL) {
             fprintf(stderr, "ecsim: --summary %s: %s\n", o.summary, strerror(errno));
             rc = 1;
+            rc_why = "the summary file could not be written";
         } else {
             ecsim_ec_summary(&ec, f, now);
             if (fclose(f) != 0) {
                 fprintf(stderr, "ecsim: --summary %s: write error\n", o.summary);
                 rc = 1;
+                rc_why = "the summary file could not be written";
             }
         }
     }
-    int status = rc != 0 ? 1 : ecsim_ec_exit_status(&ec);
+    char why[80];
+    int status = ecsim_ec_verdict(&ec, why, sizeof why);
+    if (rc != 0) {
+        status = 1;
+        snprintf(why, sizeof why, "%s", rc_why);
+    }
+    if (ins_gone) {
+        printf("ecsim: the INS went away: the session ended\n");
+    }
+    /* the last line: the verdict scripts read */
+    if (status == 0) {
+        printf("ecsim: ok\n");
+    } else {
+        printf("ecsim: FAILED: %s\n", why);
+    }
     ecsim_link_close(&link);
     tl_bq_free(&link.q);
     ecsim_ec_free(&ec);

@@ -36,6 +36,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ins_version.h"
 #include "msg.h"
 #include "pcap_posix.h"
 #include "pio_frame.h"
@@ -255,20 +256,32 @@ static int open_ins(const char *path)
     return fd;
 }
 
+/* The verdict line of a run that ends early (1). */
+static int failed(const char *why)
+{
+    fprintf(stderr, "insmon: FAILED: %s\n", why);
+    return 1;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
-        "usage: insmon --ins PATH --ec PATH [options]\n"
+        "usage: insmon --ins PATH --ec PATH [options]   (insmon %s)\n"
         "  --ins PATH              the INS's pty (the symlink of ins --link pty:PATH)\n"
         "  --ec PATH               create a pty for the EC; PATH becomes a symlink to it\n"
         "  --log FILE              the word log (default: standard output)\n"
         "  --pcap FILE             also a pcapng capture of every word (Wireshark:\n"
         "                          tools/wireshark/inslink.lua)\n"
-        "  --duration SECONDS      stop after this long (default: until SIGINT)\n"
+        "  --duration SECONDS      stop after this long (default: when the INS goes\n"
+        "                          away, or at SIGINT)\n"
+        "  --stay                  when the INS goes away, wait for it on the same path\n"
         "  --connect-timeout SECONDS  wait this long for the INS's pty (default 10)\n"
-        "  --help                  this text\n"
+        "  -h, --help              this text\n"
+        "  --version               the version (git describe of the build)\n"
         "log: <t_us CLOCK_MONOTONIC> <I>E|E>I> <EF|D> 0x<word> <decode>;\n"
-        "     <t_us> <dir> BAD <n> for bytes the resynchronisation discarded\n");
+        "     <t_us> <dir> BAD <n> for bytes the resynchronisation discarded\n"
+        "exit status: 0 ok, 1 an error, 2 usage; the last line on stderr says it:\n"
+        "'insmon: ok' or 'insmon: FAILED: <why>'\n", INS_VERSION);
 }
 
 int main(int argc, char **argv)
@@ -281,13 +294,18 @@ int main(int argc, char **argv)
         {"duration", required_argument, NULL, 'd'},
         {"connect-timeout", required_argument, NULL, 'c'},
         {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {"stay", no_argument, NULL, 'y'},
         {NULL, 0, NULL, 0},
     };
+    bool stay = false;
+    const char *why = "";
     const char *ins_path = NULL, *ec_path = NULL, *log_path = NULL, *pcap_path = NULL;
     double duration_s = 0, connect_s = 10;
     int c;
     char *end;
-    while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+    opterr = 0;         /* one line of our own, not getopt's and the usage */
+    while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
         case 'i': ins_path = optarg; break;
         case 'e': ec_path = optarg; break;
@@ -308,11 +326,17 @@ int main(int argc, char **argv)
             }
             break;
         case 'h': usage(stdout); return 0;
-        default: usage(stderr); return EXIT_USAGE;
+        case 'V': printf("insmon %s\n", INS_VERSION); return 0;
+        case 'y': stay = true; break;
+        default:
+            fprintf(stderr, "insmon: %s '%s'; try --help\n",
+                    c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
+            return EXIT_USAGE;
         }
     }
     if (ins_path == NULL || ec_path == NULL || optind != argc) {
-        usage(stderr);
+        fprintf(stderr, "insmon: %s; try --help\n", optind != argc ? "unexpected argument"
+                                                     : "--ins PATH and --ec PATH are required");
         return EXIT_USAGE;
     }
 
@@ -323,7 +347,7 @@ int main(int argc, char **argv)
         log = fopen(log_path, "w");
         if (log == NULL) {
             fprintf(stderr, "insmon: %s: %s\n", log_path, strerror(errno));
-            return 1;
+            return failed("the log could not be opened");
         }
     }
     static char logbuf[1 << 16];
@@ -333,7 +357,7 @@ int main(int argc, char **argv)
         int prc = pcap_posix_open(&pcap, pcap_path, "insmon (INS simulator's monitor)");
         if (prc != 0 && pcap.fd < 0) {
             fprintf(stderr, "insmon: --pcap %s: %s\n", pcap_path, strerror(-prc));
-            return 1;
+            return failed("the capture could not be opened");
         }
         s_pcap = &pcap;
         if (prc != 0) {
@@ -359,7 +383,7 @@ int main(int argc, char **argv)
     if (ins_fd < 0) {
         fprintf(stderr, "insmon: %s: %s\n", ins_path,
                 ins_fd == -EAGAIN ? "did not appear" : strerror(-ins_fd));
-        return 1;
+        return failed("the INS's pty could not be opened");
     }
     pty_posix_t ec;
     /* "" would mean no link at all: there is no such path */
@@ -367,7 +391,7 @@ int main(int argc, char **argv)
     if (rc != 0) {
         fprintf(stderr, "insmon: --ec %s: %s\n", ec_path, strerror(-rc));
         close(ins_fd);
-        return 1;
+        return failed("the EC's pty could not be made");
     }
     fprintf(stderr, "insmon: INS side %s, EC side pty %s <- %s\n", ins_path, ec.slave_name,
             ec_path);
@@ -414,6 +438,7 @@ int main(int argc, char **argv)
             }
             fprintf(stderr, "insmon: poll: %s\n", strerror(errno));
             exit_code = 1;
+            why = "poll failed";
             break;
         }
         uint8_t buf[8192];
@@ -433,7 +458,7 @@ int main(int argc, char **argv)
                     }
                     if (tl_bq_put(&to_ec, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
-                        return 1;
+                        return failed("out of memory");
                     }
                     /* relay first, log after: the log never delays a word */
                     tl_bq_flush(&to_ec, ec.master);
@@ -455,7 +480,7 @@ int main(int argc, char **argv)
                     bytes_ei += (uint64_t)n;
                     if (tl_bq_put(&to_ins, buf, (size_t)n) != 0) {
                         fprintf(stderr, "insmon: out of memory\n");
-                        return 1;
+                        return failed("out of memory");
                     }
                     if (ins_fd >= 0 && tl_bq_flush(&to_ins, ins_fd) != 0) {
                         ins_gone = true;
@@ -471,6 +496,13 @@ int main(int argc, char **argv)
         }
         if (to_ec.len) {
             tl_bq_flush(&to_ec, ec.master);
+        }
+        if (ins_gone && !stay) {
+            fprintf(stderr, "insmon: the INS side closed: the session ended\n");
+            fprintf(log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
+            close(ins_fd);
+            ins_fd = -1;
+            break;
         }
         if (ins_gone) {
             fprintf(stderr, "insmon: the INS side closed; waiting for it to come back\n");
@@ -491,6 +523,7 @@ int main(int argc, char **argv)
     if (fflush(log) != 0 || (log != stdout && fclose(log) != 0)) {
         fprintf(stderr, "insmon: log write error\n");
         exit_code = 1;
+        why = "log write error";
     }
     fprintf(stderr, "insmon: I>E %llu words (%llu bytes discarded), E>I %llu words (%llu "
             "discarded), INS side reopened %llu times, %llu bytes for an absent EC dropped\n",
@@ -503,6 +536,7 @@ int main(int argc, char **argv)
         if (pcap_posix_close(s_pcap) != 0) {
             fprintf(stderr, "insmon: pcap file incomplete\n");
             exit_code = 1;
+            why = "pcap file incomplete";
         }
     }
     if (ins_fd >= 0) {
@@ -513,5 +547,11 @@ int main(int argc, char **argv)
     close(ec.master);
     tl_bq_free(&to_ec);
     tl_bq_free(&to_ins);
+    /* the last line: the verdict scripts read */
+    if (exit_code == 0) {
+        fprintf(stderr, "insmon: ok\n");
+    } else {
+        fprintf(stderr, "insmon: FAILED: %s\n", why);
+    }
     return exit_code;
 }
