@@ -405,7 +405,13 @@ static void c_enable(const ce_t *e)
         }
         phase(2, e->t);
     } else if (waited(e, (uint64_t)ect_T.cfg.ec_wait_s * US_PER_S)) {
-        ect_fail("no SOTM + test message from the EC within --ec-wait (step 1)", e->t);
+        if (ect_heard_nothing()) {
+            /* not an EC that failed to enable: none there (a precondition) */
+            ect_error("precondition: not one byte came on the link within --ec-wait (no EC "
+                      "attached, or it never started); nothing to judge", e->t);
+        } else {
+            ect_fail("no SOTM + test message from the EC within --ec-wait (step 1)", e->t);
+        }
     } else { /* otherwise nothing to do */ }
 }
 
@@ -1328,6 +1334,11 @@ static void c_periods(const ce_t *e)
 static void c_conduct(const ce_t *e)
 {
     if (e->kind != CE_TICK || ect_T.now - ect_T.t0 < CONDUCT_MIN_US) {
+        return;
+    }
+    if (ect_heard_nothing()) {
+        ect_error("precondition: not one byte came on the link during the run (no EC "
+                  "attached); nothing to judge", e->t);
         return;
     }
     conduct_t c;

@@ -98,6 +98,7 @@ typedef struct {
 typedef struct {
     uint32_t link_errors, unknown_ef, protocol_errors, stray_data, excess_words, naks_sent,
         ignored, attn2, attn4, withheld, timeouts, retransmissions, attn1_sent;
+    uint32_t rx_bytes;      /* every byte the link brought: 0 since the start, no EC at all */
 } conduct_t;
 
 /* What the EC owed and did not do, over the whole run: each kind a line of
@@ -223,6 +224,8 @@ void ect_duty_out(const xout_t *o);
 void ect_duty_in(const xin_t *i);
 void ect_probe_bad(const char *what, const xout_t *o, uint16_t want);
 void ect_probes_verdict(unsigned k, const char *good, uint64_t t);
+/* Not one byte came on the link since the run started: no EC to judge. */
+bool ect_heard_nothing(void);
 void ect_conduct_now(conduct_t *c);
 void ect_conduct_duty_figures(const conduct_t *c);
 void ect_conduct_duty_evidence(void);

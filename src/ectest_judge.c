@@ -660,6 +660,13 @@ void ect_probes_verdict(unsigned k, const char *good, uint64_t t)
     ect_fail_or_held(msg, S->bad == 0u, t);
 }
 
+bool ect_heard_nothing(void)
+{
+    conduct_t c;
+    ect_conduct_now(&c);
+    return c.rx_bytes == ect_T.c0.rx_bytes;
+}
+
 void ect_conduct_now(conduct_t *c)
 {
     port_crit_t k = port_crit_enter();
@@ -678,6 +685,7 @@ void ect_conduct_now(conduct_t *c)
     c->timeouts = p->timeouts;
     c->retransmissions = p->retransmissions;
     c->attn1_sent = p->attn1_sent;
+    c->rx_bytes = io->rx_bytes;
     port_crit_exit(k);
 }
 

@@ -50,6 +50,7 @@ typedef struct {
     unsigned die_up_at;     /* stops doing anything when UP in this enabling (0: never) */
     bool stuck_after_nak;   /* after NAKing the INS's test message, never starts over */
     bool stray_words;       /* three data words outside any transfer, once */
+    bool babble_only;       /* (with never_starts) one stray data word, and nothing else */
     bool flood_rtr;         /* 600 RTRs at once, 3 s after the first ENABLED */
     bool attn4_off;         /* disables with ATTN4 rather than select data 0x0000 */
     bool nak_after_select;  /* NAKs the first attitude message after its first new selection */
@@ -393,6 +394,10 @@ static void on_word(pio_kind_t k, uint16_t w)
 static void ec_misbehave(uint64_t t)
 {
     uint64_t since = E.first_enabled != 0 ? t - E.first_enabled : 0;
+    if (E.bad.babble_only && !E.strayed) {
+        E.strayed = true;
+        h_send_data(0x0BAD);
+    }
     if (E.bad.chatter_disabled && E.st == E_DISABLED && !E.chattered) {
         E.chattered = true;
         h_send_ef(PIO_EF_SOM);
@@ -672,9 +677,16 @@ static void ec_that_validates_half(void)
 /* each duty broken alone fails the case that judges it, saying why */
 static void broken_duties(void)
 {
-    run("enable,rtr_ack", (ec_bad_t){.never_starts = true}, 60);
-    expect_case("enable", ECTEST_FAIL, "no SOTM + test message from the EC");
+    /* no EC at all (not one byte on the link): nothing to judge, an ERROR
+     * of every case, never a FAIL (the run is inconclusive) */
+    run("enable,rtr_ack,conduct", (ec_bad_t){.never_starts = true}, 60);
+    expect_case("enable", ECTEST_ERROR, "precondition: not one byte came on the link within --ec-wait");
     expect_case("rtr_ack", ECTEST_ERROR, "precondition: the EC never enabled the link");
+    expect_case("conduct", ECTEST_ERROR, "precondition: not one byte came on the link during the run");
+    /* an EC that is there (a word came) but never enables: its failure */
+    run("enable,conduct", (ec_bad_t){.never_starts = true, .babble_only = true}, 60);
+    expect_case("enable", ECTEST_FAIL, "no SOTM + test message from the EC");
+    expect_case("conduct", ECTEST_FAIL, "the INS counted words of the EC");
     run("enable", (ec_bad_t){.bad_test_at = 1}, 20);
     expect_case("enable", ECTEST_FAIL, "the INS did not accept the EC's test message");
     run("enable", (ec_bad_t){.no_rtr_ins_test = true}, 20);

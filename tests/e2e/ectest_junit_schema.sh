@@ -74,7 +74,8 @@ clean_ec() {
 
 failing_ec() {
     ectest_run nortr pty 5 enable,conduct nortr@1
-    junit_check nortr --cases 2 --fail enable --evidence "enable: no RTR to the SOM"
+    junit_check nortr --cases 2 --fail enable,conduct --evidence "enable: no RTR to the SOM" \
+        --evidence "conduct: EC Response Timeout: no RTR"
     ins_rc_ok 1 "an EC that leaves the INS's first SOM unanswered"
     valid "$WORK/nortr.xml" "a failing EC"
     grep -q '^ectest: FAILED' "$WORK/nortr.out" && pass "the verdict line says FAILED" \
