@@ -21,6 +21,7 @@
 #define ECTEST_MAX_CASES 32u
 #define ECTEST_REPEAT_DEFAULT 10u    /* an EC that validates half the time passes 1 in 1024 */
 #define ECTEST_REPEAT_MAX 1000u
+#define ECTEST_REPEAT_NAV_DEFAULT 3u  /* nak_nav: 14 kinds x 3, about 45 s */
 #define ECTEST_MSG_LEN 240u
 #define ECTEST_TEXT_LEN 3072u
 
@@ -53,6 +54,9 @@ typedef struct {
     uint32_t ec_wait_s;     /* how long to wait for the EC to enable the link */
     uint32_t period_s;      /* length of the `periods` case (interface.md 4.5: 60) */
     uint32_t repeat;        /* probes of each 4.3 case (--ec-repeat; 0: ECTEST_REPEAT_DEFAULT) */
+    uint32_t repeat_nav;    /* probes of each kind in nak_nav (--ec-repeat-nav; 0:
+                             * ECTEST_REPEAT_NAV_DEFAULT): the navigation message comes
+                             * once a second, so each probe costs a second */
     /* real time in microseconds, or NULL: frame time (virtual time, tests) */
     uint64_t (*now_us)(void *ctx);
     void *ctx;

@@ -157,6 +157,8 @@ typedef struct {
     bool observe;       /* record events for proto_test_take() */
     uint8_t in_fault;   /* proto_tin_t: what the INS does with the EOM of the EC's next
                          * select data (SOM transfer) */
+    uint8_t in_fault_n; /* PROTO_TI_NAK: so many of the EC's select data in a row are
+                         * NAKed (0 or 1: the next one); in the struct's padding */
 } proto_test_t;
 
 /* The INS's refusals of the EC's select data (proto_test_t.in_fault). */

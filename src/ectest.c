@@ -121,6 +121,17 @@ static const ectest_case_t k_cases[C_COUNT] = {
         "(61.44 ms) and navigation message (983.04 ms) answered with RTR and ACK within T_RESP; "
         "no NAK, no timeout, no ATTN1",
         NULL},
+    [C_NAK_NAV] = {"nak_nav", "interface.md 4.3 (checks 1, 2, 3), 1.1, 3",
+        "the navigation message faulted in each of the 14 ways of nak_header ... nak_check "
+        "(header types, counts, test words, bad check bytes), --ec-repeat-nav times each: NAK "
+        "within T_RESP, and the retransmission ACKed within T_RESP",
+        "as nak_header; the EC has navigation selected (as periods needs); after periods, so "
+        "that its second-long probes delay no timed case"},
+    [C_RETRY_BOUND] = {"retry_bound", "interface.md 4.2 (mirrored), 4",
+        "the INS NAKs the EC's select data and its retransmission: the EC retransmits once, "
+        "then stops (no third attempt within 3 s)",
+        "the EC retransmits its select data once, as 4.2 has the INS retransmit a message once; "
+        "last before conduct: the EC is left with nothing selected"},
     [C_CONDUCT] = {"conduct", "interface.md 1.1, 2, 4.1, 4.2, 4.3, 4.6",
         "through the whole run, in every case and between cases, every answer the EC owes came "
         "in time (RTR to each SOM/SOTM, ACK or NAK to each EOM, its words after the INS's RTR: no "
@@ -675,7 +686,11 @@ static bool faulted(const ce_t *e, uint8_t f, uint8_t type, uint16_t want)
 {
     scratch_t *S = &ect_T.S;
     if (S->phase == 0) {
-        if (!ready(e, MSG_SEL_ATTITUDE) ||
+        uint16_t need = MSG_SEL_ATTITUDE;
+        if (type == (unsigned)MSG_TYPE_NAV) {
+            need = MSG_SEL_NAV;
+        }
+        if (!ready(e, need) ||
             ect_T.now - S->t_phase < (uint64_t)((S->rep * 3u) % 22u) * PROTO_FRAME_US) {
             return false;
         }
@@ -735,30 +750,81 @@ static bool faulted(const ce_t *e, uint8_t f, uint8_t type, uint16_t want)
     return false;
 }
 
+/* The probes of each 4.3 case (docs/ec-acceptance.md), each made on every
+ * message type the case covers, --ec-repeat times (nak_nav: the navigation
+ * message, every kind of the others, --ec-repeat-nav times). */
+#define MAX_KINDS 14u
+static const struct {
+    uint8_t kinds[MAX_KINDS];
+    uint8_t nkinds, ntypes;
+    uint8_t types[2];           /* the messages probed, in this order */
+} k_probes[C_COUNT] = {
+    [C_NAK_HEADER] = {{PROTO_TF_TYPE_0, PROTO_TF_TYPE_5, PROTO_TF_TYPE_6, PROTO_TF_BAD_TYPE,
+                       PROTO_TF_OTHER_TYPE, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                      5, 2, {MSG_TYPE_ATTITUDE, MSG_TYPE_TIME_STATUS}},
+    [C_NAK_COUNT] = {{PROTO_TF_BAD_COUNT, PROTO_TF_COUNT_LESS, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                     2, 2, {MSG_TYPE_ATTITUDE, MSG_TYPE_TIME_STATUS}},
+    [C_NAK_FIRST] = {{PROTO_TF_FIRST_HI, PROTO_TF_BAD_FIRST, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                     2, 2, {MSG_TYPE_ATTITUDE, MSG_TYPE_TIME_STATUS}},
+    [C_NAK_LAST] = {{PROTO_TF_LAST_HI, PROTO_TF_BAD_LAST, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                    2, 2, {MSG_TYPE_ATTITUDE, MSG_TYPE_TIME_STATUS}},
+    [C_NAK_CHECK] = {{PROTO_TF_CHECK_FIRST, PROTO_TF_BAD_CHECK, PROTO_TF_CHECK_LAST,
+                      0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                     3, 2, {MSG_TYPE_ATTITUDE, MSG_TYPE_TIME_STATUS}},
+    /* (ROLL is the attitude message's) */
+    [C_RANGE] = {{PROTO_TF_RANGE, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0},
+                 1, 1, {MSG_TYPE_ATTITUDE, 0}},
+    [C_NAK_NAV] = {{PROTO_TF_TYPE_0, PROTO_TF_TYPE_5, PROTO_TF_TYPE_6, PROTO_TF_BAD_TYPE,
+                    PROTO_TF_OTHER_TYPE, PROTO_TF_BAD_COUNT, PROTO_TF_COUNT_LESS,
+                    PROTO_TF_FIRST_HI, PROTO_TF_BAD_FIRST, PROTO_TF_LAST_HI, PROTO_TF_BAD_LAST,
+                    PROTO_TF_CHECK_FIRST, PROTO_TF_BAD_CHECK, PROTO_TF_CHECK_LAST},
+                   14, 1, {MSG_TYPE_NAV, 0}},
+};
+
 static unsigned repeats(void)
 {
+    if (ect_T.cur == (unsigned)C_NAK_NAV) {
+        return ect_T.cfg.repeat_nav != 0u ? ect_T.cfg.repeat_nav : ECTEST_REPEAT_NAV_DEFAULT;
+    }
     return ect_T.cfg.repeat != 0u ? ect_T.cfg.repeat : ECTEST_REPEAT_DEFAULT;
 }
 
-/* The probes of each 4.3 case (docs/ec-acceptance.md), each made on every
- * message type the case covers, --ec-repeat times. */
-#define MAX_KINDS 5u
-static const struct {
-    uint8_t kinds[MAX_KINDS];
-    uint8_t nkinds, ntypes;     /* ntypes 2: attitude, then time and status */
-} k_probes[C_COUNT] = {
-    [C_NAK_HEADER] = {{PROTO_TF_TYPE_0, PROTO_TF_TYPE_5, PROTO_TF_TYPE_6, PROTO_TF_BAD_TYPE,
-                       PROTO_TF_OTHER_TYPE}, 5, 2},
-    [C_NAK_COUNT] = {{PROTO_TF_BAD_COUNT, PROTO_TF_COUNT_LESS, 0, 0, 0}, 2, 2},
-    [C_NAK_FIRST] = {{PROTO_TF_FIRST_HI, PROTO_TF_BAD_FIRST, 0, 0, 0}, 2, 2},
-    [C_NAK_LAST] = {{PROTO_TF_LAST_HI, PROTO_TF_BAD_LAST, 0, 0, 0}, 2, 2},
-    [C_NAK_CHECK] = {{PROTO_TF_CHECK_FIRST, PROTO_TF_BAD_CHECK, PROTO_TF_CHECK_LAST, 0, 0}, 3, 2},
-    [C_RANGE] = {{PROTO_TF_RANGE, 0, 0, 0, 0}, 1, 1},   /* (ROLL is the attitude message's) */
-};
+/* "probes: N kinds on the attitude and the time and status message, each
+ * K times (--ec-repeat)", then k/K by message and kind */
+static void probe_figures(unsigned nk, unsigned nt)
+{
+    const uint8_t *types = k_probes[ect_T.cur].types;
+    ect_sb_t fig = ect_figures();
+    ect_sb_s(&fig, "probes: ");
+    ect_sb_u(&fig, nk);
+    ect_sb_s(&fig, nk == 1u ? " kind on the " : " kinds on the ");
+    ect_sb_s(&fig, ect_type_name(types[0]));
+    if (nt == 2u) {
+        ect_sb_s(&fig, " and the ");
+        ect_sb_s(&fig, ect_type_name(types[1]));
+    }
+    ect_sb_s(&fig, nt == 2u ? " messages, each " : " message, each ");
+    ect_sb_u(&fig, repeats());
+    ect_sb_s(&fig, ect_T.cur == (unsigned)C_NAK_NAV ? " times (--ec-repeat-nav)\n"
+                                                    : " times (--ec-repeat)\n");
+    for (unsigned ti = 0; ti < nt; ti++) {
+        for (unsigned ki = 0; ki < nk; ki++) {
+            ect_sb_s(&fig, "  ");
+            ect_sb_s(&fig, ect_type_name(types[ti]));
+            ect_sb_s(&fig, ", ");
+            ect_sb_s(&fig, ect_fault_name(k_probes[ect_T.cur].kinds[ki]));
+            ect_sb_s(&fig, ": ");
+            ect_sb_u(&fig, repeats() - ect_T.S.kbad[ti][ki]);
+            ect_sb_s(&fig, "/");
+            ect_sb_u(&fig, repeats());
+            ect_sb_s(&fig, "\n");
+        }
+    }
+}
 
 static void c_fault(const ce_t *e)
 {
-    static const uint8_t k_type[2] = {MSG_TYPE_ATTITUDE, MSG_TYPE_TIME_STATUS};
+    const uint8_t *k_type = k_probes[ect_T.cur].types;
     unsigned nk = k_probes[ect_T.cur].nkinds, nt = k_probes[ect_T.cur].ntypes;
     /* probe r: its kind, then its message type, then the repeat */
     uint8_t f = k_probes[ect_T.cur].kinds[ect_T.S.rep % nk];
@@ -777,28 +843,7 @@ static void c_fault(const ce_t *e)
         phase(0, e->t);
         return;
     }
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "probes: ");
-    ect_sb_u(&fig, nk);
-    ect_sb_s(&fig, nk == 1u ? " kind" : " kinds");
-    ect_sb_s(&fig, nt == 2u ? " on the attitude and the time and status message"
-                        : " on the attitude message");
-    ect_sb_s(&fig, ", each ");
-    ect_sb_u(&fig, repeats());
-    ect_sb_s(&fig, " times (--ec-repeat)\n");
-    for (unsigned ti = 0; ti < nt; ti++) {
-        for (unsigned ki = 0; ki < nk; ki++) {
-            ect_sb_s(&fig, "  ");
-            ect_sb_s(&fig, ect_type_name(k_type[ti]));
-            ect_sb_s(&fig, ", ");
-            ect_sb_s(&fig, ect_fault_name(k_probes[ect_T.cur].kinds[ki]));
-            ect_sb_s(&fig, ": ");
-            ect_sb_u(&fig, repeats() - ect_T.S.kbad[ti][ki]);
-            ect_sb_s(&fig, "/");
-            ect_sb_u(&fig, repeats());
-            ect_sb_s(&fig, "\n");
-        }
-    }
+    probe_figures(nk, nt);
     ect_probes_verdict(ect_T.S.rep, want == PIO_EF_ACK ? "ACK within T_RESP each time"
                             : "NAK within T_RESP, the retransmission ACKed within T_RESP, "
                               "each time",
@@ -1232,6 +1277,55 @@ static void c_ins_refuses(const ce_t *e)
     } else { /* otherwise nothing to do */ }
 }
 
+/* retry_bound: the select data refused twice; the EC must not try a third
+ * time (4.2 mirrored: one retransmission) */
+static void c_retry_bound(const ce_t *e)
+{
+    scratch_t *S = &ect_T.S;
+    if (S->phase == 0) {
+        if (ready(e, MSG_SEL_ATTITUDE)) {
+            proto_test_t a;
+            (void)memset(&a, 0, sizeof a);
+            a.in_fault = PROTO_TI_NAK;
+            a.in_fault_n = 2;
+            drop_link(&a, e->t);
+        }
+    } else if (S->phase <= 3) {
+        if (refused(e, 1, XIN_TEST_NAK, false)) {
+            phase(4, e->t);
+        }
+    } else if (S->phase == 4) {     /* its retransmission, refused too */
+        if (in_ended(e, PIO_EF_SOTM)) {
+            ect_fail_in("the EC started enabling over instead of sending its refused select "
+                        "data again once (4.2 mirrored)",
+                        e->i, e->t);
+        } else if (in_ended(e, PIO_EF_SOM)) {
+            ect_sb_t fig = ect_figures();
+            ect_sb_in(&fig, e->i);
+            if (e->i->end != XIN_TEST_NAK) {
+                ect_error("the INS's second refusal did not take the EC's retransmission", e->t);
+                return;
+            }
+            phase(5, e->t);
+        } else if (waited(e, RETRY_WAIT_US)) {
+            ect_fail("the EC did not send its select data again within 5 s of the INS's NAK", e->t);
+        } else { /* otherwise nothing to do */ }
+    } else if (in_ended(e, PIO_EF_SOTM)) {
+        /* a new session: its select data are a new transfer, not a retry */
+        ect_pass("after the INS refused its select data twice, the EC retransmitted once and "
+                 "stopped (then started enabling over)",
+                 e->t);
+    } else if (in_ended(e, PIO_EF_SOM)) {
+        ect_fail_in("the EC sent its select data a third time after the INS refused it twice, "
+                    "without enabling over: more than the one retransmission of 4.2",
+                    e->i, e->t);
+    } else if (waited(e, STEP_WAIT_US)) {
+        ect_pass("after the INS refused its select data twice, the EC retransmitted once and "
+                 "stopped",
+                 e->t);
+    } else { /* otherwise nothing to do */ }
+}
+
 static void periods_tick(const ce_t *e)
 {
     scratch_t *S = &ect_T.S;
@@ -1388,6 +1482,8 @@ static const case_fn_t k_fn[C_COUNT] = {
     [C_RESEND] = c_resend, [C_NAK_TEST] = c_nak_test, [C_LINK_DROP] = c_link_drop,
     [C_INS_SILENT] = c_ins_silent, [C_ATTN1] = c_attn1, [C_INS_REFUSES] = c_ins_refuses,
     [C_PERIODS] = c_periods,
+    [C_NAK_NAV] = c_fault,
+    [C_RETRY_BOUND] = c_retry_bound,
     [C_CONDUCT] = c_conduct,
 };
 

@@ -38,7 +38,7 @@
 enum {
     C_ENABLE = 0, C_SELECT, C_RTR_ACK, C_NAK_HEADER, C_NAK_COUNT, C_NAK_FIRST, C_NAK_LAST,
     C_NAK_CHECK, C_RANGE, C_RESEND, C_NAK_TEST, C_LINK_DROP, C_INS_SILENT, C_ATTN1,
-    C_INS_REFUSES, C_PERIODS, C_CONDUCT, C_COUNT
+    C_INS_REFUSES, C_PERIODS, C_NAK_NAV, C_RETRY_BOUND, C_CONDUCT, C_COUNT
 };
 
 /* text without stdio (ectest_judge.c, ect_sb_*): txt_copy truncates, len
@@ -134,7 +134,7 @@ typedef struct {
     uint32_t bad_held;      /* bad transfers during which the host held the INS up */
     uint32_t max_rtr, max_ack;  /* the slowest answers, us */
     uint32_t rep;           /* probes done (the 4.3 cases: --ec-repeat) */
-    uint16_t kbad[2][5];    /* probes failed (or not judged), by message type and kind */
+    uint16_t kbad[2][14];   /* probes failed (or not judged), by message type and kind */
     char first[ECTEST_MSG_LEN];     /* the first probe that failed, one line */
 } scratch_t;
 

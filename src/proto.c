@@ -614,8 +614,12 @@ static void on_eom(uint64_t frame)
         return;
     }
     if (P.t.in_fault == (unsigned)PROTO_TI_NAK && P.in_ef == PIO_EF_SOM) {
-        /* the acceptance test: refused as if invalid */
-        P.t.in_fault = PROTO_TI_NONE;
+        /* the acceptance test: refused as if invalid (in_fault_n times) */
+        if (P.t.in_fault_n > 1u) {
+            P.t.in_fault_n--;
+        } else {
+            P.t.in_fault = PROTO_TI_NONE;
+        }
         P.c.test_withheld++;
         tev_in_end(PROTO_IN_TEST_NAK, 0);
         send_ef(PIO_EF_NAK);

@@ -20,12 +20,14 @@ static struct {
     const char *junit;
     uint32_t wait_s, period_s;
     uint32_t repeat;        /* --ec-repeat */
+    uint32_t repeat_nav;    /* --ec-repeat-nav */
     uint32_t mask;
     bool list;
     unsigned reported;      /* cases whose progress line was printed */
     uint32_t prompt_seq;
     char started[24];       /* the run's start, UTC, for the JUnit timestamp */
-} E = {NULL, NULL, EC_WAIT_DEFAULT_S, EC_PERIOD_DEFAULT_S, ECTEST_REPEAT_DEFAULT, 0, false, 0, 0, ""};
+} E = {NULL, NULL, EC_WAIT_DEFAULT_S, EC_PERIOD_DEFAULT_S, ECTEST_REPEAT_DEFAULT,
+     ECTEST_REPEAT_NAV_DEFAULT, 0, false, 0, 0, ""};
 
 static int seconds(const char *opt, const char *arg, uint32_t lo, uint32_t hi, uint32_t *out)
 {
@@ -66,17 +68,17 @@ int ectest_posix_option(const char *name, const char *arg)
     if (strcmp(name, "ec-period") == 0) {
         return seconds(name, arg, 1, 3600, &E.period_s);
     }
-    if (strcmp(name, "ec-repeat") == 0) {
+    if (strcmp(name, "ec-repeat") == 0 || strcmp(name, "ec-repeat-nav") == 0) {
         char *end;
         errno = 0;
         unsigned long v = strtoul(arg, &end, 10);
         if (arg[0] == '\0' || arg[0] == '-' || *end != '\0' || errno != 0 || v < 1u ||
             v > ECTEST_REPEAT_MAX) {
-            fprintf(stderr, "ins: --ec-repeat wants a whole number, 1 to %u\n",
+            fprintf(stderr, "ins: --%s wants a whole number, 1 to %u\n", name,
                     ECTEST_REPEAT_MAX);
             return -1;
         }
-        E.repeat = (uint32_t)v;
+        *(strcmp(name, "ec-repeat") == 0 ? &E.repeat : &E.repeat_nav) = (uint32_t)v;
         return 0;
     }
     fprintf(stderr, "ins: unknown option --%s\n", name);
@@ -140,6 +142,7 @@ int ectest_posix_begin(void)
         .ec_wait_s = E.wait_s,
         .period_s = E.period_s,
         .repeat = E.repeat,
+        .repeat_nav = E.repeat_nav,
         .now_us = clock_us,
         .ctx = NULL,
     };

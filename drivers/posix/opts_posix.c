@@ -48,6 +48,7 @@ void opts_posix_usage(FILE *f)
         "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
         "  --ec-period S         length of the periods case (default 60)\n"
         "  --ec-repeat K         each probe of the validation cases K times (default 10)\n"
+        "  --ec-repeat-nav K     each probe of nak_nav K times (default 3, a second each)\n"
         "  -h, --help            this text\n"
         "  --version             the version (git describe of the build)\n"
         "exit status: 0 ok, 2 usage or bad script, 3 bad parameter file, 4 initial\n"
@@ -153,6 +154,7 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         {"ec-wait", required_argument, NULL, 'E'},
         {"ec-period", required_argument, NULL, 'E'},
         {"ec-repeat", required_argument, NULL, 'E'},
+        {"ec-repeat-nav", required_argument, NULL, 'E'},
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},

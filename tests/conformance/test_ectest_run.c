@@ -63,6 +63,8 @@ typedef struct {
     unsigned quirk_from_ms, quirk_every, quirk_n;
     unsigned stall_sel_at_ms;   /* select data then: after RTR, 3 words and no EOM */
     bool validate_half;     /* ACKs every other invalid message (validates half the time) */
+    bool nav_unchecked;     /* validates every message but those headed as navigation */
+    bool retry_forever;     /* sends its select data again after every NAK, without end */
     bool drop_after_attn1;  /* takes an ATTN1 to its select data as the end of it */
 } ec_bad_t;
 
@@ -165,7 +167,7 @@ static void out_failed(void)
         E.out = O_IDLE;
         return;
     }
-    if (E.attempt == 0) {
+    if (E.attempt == 0 || E.bad.retry_forever) {
         E.attempt = 1;
         out_start();
         return;
@@ -267,6 +269,7 @@ static void on_eom(void)
     }
     E.in_open = false;
     bool skip = E.bad.validate_half && !valid() && E.invalid_seen++ % 2u == 1u;
+    skip = skip || (E.bad.nav_unchecked && E.n >= 1 && (E.w[0] >> 8) == MSG_TYPE_NAV);
     if (!E.bad.ack_everything && !skip && !valid()) {
         h_send_ef(PIO_EF_NAK);
         E.nak_just_sent = true;
@@ -597,7 +600,7 @@ static void ec_that_acks_everything(void)
 {
     ec_bad_t b = {.ack_everything = true};
     run("all", b, 200);
-    expect("nak_header,nak_count,nak_first,nak_last,nak_check,resend,nak_test", ECTEST_FAIL);
+    expect("nak_header,nak_count,nak_first,nak_last,nak_check,resend,nak_test,nak_nav", ECTEST_FAIL);
     int i = ectest_find("nak_header", 10);
     CHECK(strstr(ectest_result((unsigned)i)->message, "ACK to EOM, want NAK") != NULL);
     junit_len = 0;          /* the report of failures */
@@ -647,6 +650,42 @@ static void expect_case(const char *name, unsigned want, const char *what)
         tcheck_fail(__FILE__, __LINE__, "case %s: verdict %u, want %u with '%s': %s\n%s", name,
                     (unsigned)r->verdict, want, what, r->message, r->evidence);
     }
+}
+
+/* retry_bound: the good EC retransmits its refused select data once and
+ * stops; one that retries without end fails, and so does one that never
+ * retries */
+static void ec_retries_bounded(void)
+{
+    run("retry_bound,conduct", (ec_bad_t){.no_script = true}, 60);
+    expect_case("retry_bound", ECTEST_PASS, "retransmitted once and stopped");
+    expect_case("conduct", ECTEST_PASS, "every counter");
+    run("retry_bound", (ec_bad_t){.retry_forever = true, .no_script = true}, 60);
+    expect_case("retry_bound", ECTEST_FAIL, "the EC sent its select data a third time");
+    run("retry_bound", (ec_bad_t){.no_retry = true, .no_script = true}, 60);
+    expect_case("retry_bound", ECTEST_FAIL, "did not send its select data again within 5 s");
+}
+
+/* an EC that validates every message but those headed as navigation: the
+ * probes whose header still says navigation fail, the others pass. nak_nav
+ * fails on 8 kinds of 14 (counts, test words, two of the check bytes; each
+ * --ec-repeat-nav times); the header type, the other message's type and a
+ * lost header frame show it another header, which it checks. Of the
+ * attitude probes only the navigation type with the attitude's count gets
+ * through (nak_header); the counts are checked (nak_count passes). */
+static void ec_that_skips_navigation(void)
+{
+    run("nak_header,nak_count,nak_nav,conduct", (ec_bad_t){.nav_unchecked = true}, 200);
+    expect_case("nak_header", ECTEST_FAIL, "90/100 probes passed; the first failure: the attitude "
+                                           "message carrying the header type of another message");
+    expect_case("nak_count", ECTEST_PASS, "40/40 probes passed");
+    expect_case("nak_nav", ECTEST_FAIL, "18/42 probes passed; the first failure: the navigation "
+                                        "message carrying header count N + 1");
+    int i = ectest_find("nak_nav", 7);
+    const ectest_result_t *r = ectest_result((unsigned)i);
+    CHECK(strstr(r->figures, "navigation, header type 0x00: 3/3") != NULL);
+    CHECK(strstr(r->figures, "navigation, word N = 0x5554: 0/3") != NULL);
+    CHECK(strstr(r->figures, "(--ec-repeat-nav)") != NULL);
 }
 
 /* an EC that validates one message in two: each 4.3 case fails with k/K
@@ -967,6 +1006,8 @@ int main(void)
     broken_duties();
     duties_whole_run();
     ec_that_validates_half();
+    ec_that_skips_navigation();
+    ec_retries_bounded();
     host_stall_not_judged();
     host_stall_and_refusals();
     host_stall_shortfall();

@@ -9,6 +9,9 @@
 
 DOC="${INS_SOURCE_DIR:?INS_SOURCE_DIR is not set (run through ctest)}/docs/ec-acceptance.md"
 N_CASES=$("$INS_BIN" --ec-test list | grep -c '^[a-z]')
+# nak_nav's probes a second each: one of each kind here (its K = 3 is
+# ectest_ecsim's); no row of the table aims at it
+EC_TEST_OPTS=(--ec-repeat-nav 1)
 
 # run|fault|fails|evidence, one line per row of the table
 ROWS=$(python3 - "$DOC" <<'PY'

@@ -41,6 +41,9 @@ ins_rc_ok() {
     fi
 }
 
+# More options of the INS's acceptance run (a test sets them before ectest_run).
+EC_TEST_OPTS=()
+
 # ectest_run NAME pty|fifo PERIOD_S SPEC [ecsim faults...]: the INS with
 # --ec-test SPEC and ecsim (with the selection script) until the INS ends;
 # its exit status in INS_RC, the report in $WORK/NAME.xml, the wall time in
@@ -55,7 +58,7 @@ ectest_run() {
     local faults=()
     for f in "$@"; do faults+=(--fault "$f"); done
     t0=$(date +%s.%N)
-    "${PIN[@]}" "$INS_BIN" --link "$lspec" --quiet "${INS_RT[@]}" --ec-test "$spec" \
+    "${PIN[@]}" "$INS_BIN" --link "$lspec" --quiet "${INS_RT[@]}" "${EC_TEST_OPTS[@]}" --ec-test "$spec" \
         --junit "$WORK/$name.xml" --ec-period "$period" --ec-wait 20 </dev/null \
         >"$WORK/$name.out" 2>"$WORK/$name.err" &
     INS_PID=$!
