@@ -37,7 +37,7 @@ jump_case() {
     {
         echo "@0 DX ON dx.csv"
         for t in $(seq 0.05 0.05 4.50); do
-            echo "@$t SET NOSUCH = 1"
+            echo "@$t ENTER"
         done
         echo "@4.8 QUIT"
     } >"$WORK/s.txt"
@@ -50,7 +50,7 @@ jump_case() {
     start_s=$(date -u +%s)
     LD_PRELOAD="${ASAN_LIB:+$ASAN_LIB }$FT" \
         "$INS_BIN" --link "pty:$WORK/ins.pty" --quiet "${INS_RT[@]}" --headless \
-        --script "$WORK/s.txt" --dx-dir "$WORK" --pcap "$WORK/cap.pcapng" \
+        --script "$WORK/s.txt" --script-lenient --dx-dir "$WORK" --pcap "$WORK/cap.pcapng" \
         --nmea "udp:127.0.0.1:$port" </dev/null >"$WORK/ins.out" 2>"$WORK/ins.err" &
     INS_PID=$!
     PIDS+=("$INS_PID")

@@ -33,7 +33,7 @@ full_case() {
     {
         echo "@0 DX ON dx.csv"
         for t in $(seq 0.05 0.05 3.95); do
-            echo "@$t SET NOSUCH = 1"
+            echo "@$t ENTER"
         done
         echo "@2.5 DX ON spare.csv"
         echo "@4.5 QUIT"
@@ -54,7 +54,7 @@ full_case() {
         df -k "$w/small" >"$w/df.txt"
         cp "$w/small/dx.csv" "$w/small/tr.csv" "$w/small/cap.pcapng" "$w/spare/spare.csv" "$w/out/"
         exit $rc' _ "$WORK" "$INS_BIN" --link "pty:$WORK/ins.pty" --quiet "${INS_RT[@]}" --headless \
-        --gmt 06:00:00 --script "$WORK/s.txt" --trace-every 1 --nmea "udp:127.0.0.1:$port" &
+        --gmt 06:00:00 --script "$WORK/s.txt" --script-lenient --trace-every 1 --nmea "udp:127.0.0.1:$port" &
     INS_PID=$!
     PIDS+=("$INS_PID")
     wait_path "$WORK/ins.pty" || return
@@ -114,7 +114,7 @@ check_full() {
         pass "DX ON spare.csv: $(sed -n 's/^dx: .*spare\.csv, state OFF, //p' "$WORK/ins.err")" ||
         fail "DX on the spare disk: $(grep '^dx:' "$WORK/ins.err")"
     j=$("${JUDGE[@]}" dx "$WORK/out/spare.csv") && j=${j//$'\n'/ } && [[ $j == *"torn_bytes=0" ]] &&
-        grep -q ',ALERT,DX Disk File Write Error,pcap: No space left on device$\|,ALERT,Invalid Set' "$WORK/out/spare.csv" &&
+        grep -q ',ALERT,DX Disk File Write Error,pcap: No space left on device$\|,ALERT,Invalid Enter' "$WORK/out/spare.csv" &&
         pass "spare.csv whole ($j)" || fail "spare.csv: $j"
 }
 

@@ -35,7 +35,7 @@ RANDOM=$SEED
 {
     echo "@0 DX ON dx.csv"
     for t in $(seq 0.05 0.05 12); do
-        echo "@$t SET NOSUCH = 1"
+        echo "@$t ENTER"
     done
 } >"$BASE/s.txt"
 
@@ -57,7 +57,7 @@ for run in $(seq 1 "$RUNS"); do
     socat -u "UDP-RECV:$port,bind=127.0.0.1" "OPEN:$WORK/nmea.txt,creat,trunc" &
     sp=$!
     PIDS+=("$sp")
-    "$INS_BIN" --link "pty:$WORK/ins.pty" --quiet "${INS_RT[@]}" --headless --script "$BASE/s.txt" \
+    "$INS_BIN" --link "pty:$WORK/ins.pty" --quiet "${INS_RT[@]}" --headless --script "$BASE/s.txt" --script-lenient \
         --dx-dir "$WORK" --trace "$WORK/tr.csv" --trace-every 39 --pcap "$WORK/cap.pcapng" \
         --nmea "udp:127.0.0.1:$port" </dev/null >"$WORK/ins.out" 2>"$WORK/ins.err" &
     INS_PID=$!

@@ -51,7 +51,8 @@ QUIT_S=4
 # the INS's frames: 0 .. the one QUIT runs in
 FRAMES_WANT=$(awk -v q=$QUIT_S 'BEGIN { f = q / 0.00256; n = int(f); if (n < f) n++; print n + 1 }')
 
-# the script: DX on, then an invalid SET every 50 ms (an ALERT record each,
+# the script: DX on, then an ENTER with nothing staged every 50 ms (refused:
+# --script-lenient; an ALERT record each,
 # the motion untouched: the trace stays checkable), QUIT at QUIT_S
 make_script() {
     local t
@@ -59,7 +60,7 @@ make_script() {
         echo "@0 DX ON dx.csv"
         [ "${1:-}" = open ] && echo "@2 DX ON dx2.csv"
         for t in $(seq 0.20 0.05 3.60); do
-            echo "@$t SET NOSUCH = 1"
+            echo "@$t ENTER"
         done
         echo "@$QUIT_S QUIT"
     } >"$WORK/s.txt"
@@ -89,13 +90,14 @@ run_case() {
     LD_PRELOAD="${ASAN_LIB:+$ASAN_LIB }$FIU_DIR/fiu_run_preload.so $FIU_DIR/fiu_posix_preload.so $SHIM" \
     FIU_ENABLE="" FIU_CTRL_FIFO="" INS_FIU_SEED=$SEED INS_FIU_AFTER_START="$cmds" \
         "$INS_BIN" --link "pty:$WORK/ins.pty" --quiet "${INS_RT[@]}" --headless --gmt 06:00:00 \
-        --script "$WORK/s.txt" --dx-dir "$WORK" --trace "$WORK/tr.csv" --trace-every 39 \
+        --script "$WORK/s.txt" --script-lenient --dx-dir "$WORK" --trace "$WORK/tr.csv" --trace-every 39 \
         --pcap "$WORK/cap.pcapng" --nmea "udp:127.0.0.1:$port" --nmea "pty:$WORK/nmea.pty" \
         </dev/null >"$WORK/ins.out" 2>"$WORK/ins.err" &
     INS_PID=$!
     PIDS+=("$INS_PID")
-    wait_path "$WORK/ins.pty" || return
-    wait_path "$WORK/nmea.pty" || return
+    # (a start that fails is this case's failure: counted before returning)
+    wait_path "$WORK/ins.pty" || { TOTAL_FAILS=$((TOTAL_FAILS + FAILS)); return; }
+    wait_path "$WORK/nmea.pty" || { TOTAL_FAILS=$((TOTAL_FAILS + FAILS)); return; }
     socat -u "FILE:$WORK/nmea.pty,raw,echo=0" "OPEN:$WORK/nmea_pty.txt,creat,trunc" 2>/dev/null &
     sp2=$!
     PIDS+=("$sp2")

@@ -313,6 +313,13 @@ def check_spike(trace):
 
 def to_ant(src, dst):
     root = ET.parse(src).getroot()
+    if root.find("system-out") is not None:
+        # the INS's own report is in the Ant form already: only make its
+        # last case a failure (its section of the suite's system-out says so)
+        fail_last_ant(root)
+        ET.ElementTree(root).write(dst, encoding="UTF-8", xml_declaration=True)
+        print(f"ok: {dst}: {len(root.findall('testcase'))} cases, the Ant form as the INS wrote it")
+        return
     props = root.find("properties")
     if props is None:
         props = ET.SubElement(root, "properties")
@@ -349,6 +356,25 @@ def to_ant(src, dst):
     so.text = "\n".join(out) + "\n"
     ET.ElementTree(root).write(dst, encoding="UTF-8", xml_declaration=True)
     print(f"ok: {dst}: {len(cases)} cases in the Ant form")
+
+
+def fail_last_ant(root):
+    cases = root.findall("testcase")
+    c = cases[-1]
+    if c.find("failure") is not None or c.find("error") is not None:
+        return
+    so = root.find("system-out")
+    lines = (so.text or "").split("\n")
+    head = f"[{c.get('name')}] PASS: "
+    msg = ""
+    for i, line in enumerate(lines):
+        if line.startswith(head):
+            msg = line[len(head):]
+            lines[i] = f"[{c.get('name')}] FAIL: made to fail by the test: {msg}"
+    f = ET.SubElement(c, "failure", message="made to fail by the test: " + msg, type="interface.md")
+    f.text = "made to fail by the test: " + msg + "\n"
+    root.set("failures", str(int(root.get("failures", "0")) + 1))
+    so.text = "\n".join(lines)
 
 
 def check_shot(path):

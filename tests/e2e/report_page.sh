@@ -78,7 +78,7 @@ cat "$work/rep.out"
     --pcap "$work/r.pcapng" --ins-log "$work/ins.log" --junit "$work/r.xml" --turns "3 / 2" \
     || fail "the page's checks"
 
-echo "--- the JUnit report in the Ant schema's form (suite-level properties and system-out)"
+echo "--- the JUnit report as the INS writes it (the Ant schema's form), its last case made a failure"
 /usr/bin/python3 "$CHECK" ant "$work/r.xml" "$work/ant.xml" || fail "the Ant form"
 "$REPORT" --junit "$work/ant.xml" --pcap "$work/r.pcapng" --trace "$work/trace.csv" \
     --dx "$work/demo.csv" -o "$work/rep-ant" > /dev/null 2>&1 || fail "ins-report on the Ant form"
