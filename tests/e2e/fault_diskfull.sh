@@ -35,7 +35,7 @@ full_case() {
         for t in $(seq 0.05 0.05 3.95); do
             echo "@$t ENTER"
         done
-        echo "@2.5 DX ON spare.csv"
+        echo "@3.3 DX ON spare.csv"     # the small disk is full by about 2.6 s
         echo "@4.5 QUIT"
     } >"$WORK/s.txt"
     port=$((20000 + RANDOM % 20000))

@@ -7,7 +7,7 @@
 Reads FILE up to its last complete record (a line ended by its newline);
 a torn last line is allowed (and counted), damage before it is not: every
 complete record must parse (dx: the CSV header, then 5 RFC 4180 fields with
-a GMT and a simulation time; trace: the header, then 22 numeric fields;
+a GMT and a simulation time; trace: the header, then its fields: numbers, the GMT and the navigation mode's word;
 nmea: "$...*HH\\r" with the right checksum). The time tags must never go
 backwards (dx: sim_time_s, and the GMT modulo the day; trace: frame; nmea:
 the UTC of GGA/RMC/ZDA, modulo the day). --complete OUT writes the complete
@@ -84,14 +84,19 @@ def check_trace(lines):
         fail("trace: first line is not the header")
     prev = None
     n = 0
+    # the columns the header names (22 numeric and gmt; nav_mode a word)
+    head = lines[0].split(",")
+    words = {k for k, name in enumerate(head) if name in ("gmt", "nav_mode")}
     for i, line in enumerate(lines[1:], 2):
         f = line.split(",")
-        ok = len(f) == 22 and gmt_ms(f[2]) is not None
+        ok = len(f) == len(head) and gmt_ms(f[2]) is not None
         if ok:
             try:
                 frame = int(f[0])
-                [float(x) for x in f[1:2] + f[3:]]
+                [float(x) for k, x in enumerate(f) if k not in words]
             except ValueError:
+                ok = False
+            if "nav_mode" in head and f[head.index("nav_mode")] not in ("ALIGNING", "AIDED", "UNAIDED"):
                 ok = False
         if not ok:
             fail("trace: line %d does not parse: %r" % (i, line[:100]))
