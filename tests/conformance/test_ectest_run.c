@@ -65,6 +65,7 @@ typedef struct {
     bool validate_half;     /* ACKs every other invalid message (validates half the time) */
     bool nav_unchecked;     /* validates every message but those headed as navigation */
     bool retry_forever;     /* sends its select data again after every NAK, without end */
+    bool stray_eom;         /* one EOM with no transfer of its own open, once */
     bool drop_after_attn1;  /* takes an ATTN1 to its select data as the end of it */
 } ec_bad_t;
 
@@ -91,6 +92,7 @@ typedef struct {
     unsigned script;        /* selection script steps done */
     unsigned enablings, ins_tests, ts_seen;
     bool nak_just_sent, chattered, strayed, flooded, reselected, stuck, nak_next_att, dead;
+    bool eom_strayed;
     msg_buf_t last_acked[8];
     unsigned quirk_seen, quirk_done, invalid_seen;
     bool stalled;
@@ -411,6 +413,11 @@ static void ec_misbehave(uint64_t t)
         h_send_data(0x1234);
         h_send_data(0x5678);
         h_send_data(0x9ABC);
+    }
+    if (E.bad.stray_eom && E.first_enabled != 0 && since > 2u * FRAMES_PER_S && !E.eom_strayed &&
+        E.out == O_IDLE) {
+        E.eom_strayed = true;
+        h_send_ef(PIO_EF_EOM);
     }
     if (E.bad.stall_sel_at_ms != 0u && E.first_enabled != 0 && !E.stalled && E.out == O_IDLE &&
         E.st == E_ENABLED && since * 256u >= E.bad.stall_sel_at_ms * 100u) {
@@ -773,6 +780,11 @@ static void broken_duties(void)
     expect_case("conduct", ECTEST_FAIL, "the INS counted words of the EC");
     int i = ectest_find("conduct", 7);
     CHECK(strstr(ectest_result((unsigned)i)->evidence, "stray data words (2): 3") != NULL);
+    /* an EOM of no transfer: a protocol error of the EC's (2) */
+    run("conduct", (ec_bad_t){.stray_eom = true}, 30);
+    expect_case("conduct", ECTEST_FAIL, "the INS counted words of the EC");
+    i = ectest_find("conduct", 7);
+    CHECK(strstr(ectest_result((unsigned)i)->evidence, "protocol errors (2, 4.7): 1") != NULL);
     run("rtr_ack,conduct", (ec_bad_t){.flood_rtr = true}, 60);
     expect_case("rtr_ack", ECTEST_ERROR, "protocol events lost");
     expect_case("conduct", ECTEST_FAIL, "the INS counted words of the EC");
