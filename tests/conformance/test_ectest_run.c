@@ -515,6 +515,8 @@ static uint64_t frame_clock(void *ctx)
     return h_now() * PROTO_FRAME_US;
 }
 
+static uint32_t s_period_s = 5;     /* the periods case's length */
+
 /* One acceptance run of these cases against the EC, in virtual time, to
  * its end (or max_s). */
 static void run(const char *spec, ec_bad_t bad, unsigned max_s)
@@ -526,7 +528,7 @@ static void run(const char *spec, ec_bad_t bad, unsigned max_s)
     uint32_t mask = 0;
     char bad_name[16];
     CHECK_EQ(ectest_parse(spec, &mask, bad_name, sizeof bad_name), 0);
-    ectest_cfg_t cfg = {.cases = mask, .ec_wait_s = 5, .period_s = 5,
+    ectest_cfg_t cfg = {.cases = mask, .ec_wait_s = 5, .period_s = s_period_s,
                         .now_us = s_stall_at != 0 ? frame_clock : NULL};
     CHECK_EQ(ectest_start(&cfg), 0);
     for (uint64_t f = 0; f < (uint64_t)max_s * FRAMES_PER_S && !ectest_done(); f++) {
@@ -895,6 +897,20 @@ static void host_stall_not_judged(void)
           NULL);
 }
 
+/* a periods case longer than the response times kept (MAX_SAMPLES, 1200):
+ * the percentiles are of the first 1200, every transfer is still judged */
+static void long_periods(void)
+{
+    s_period_s = 80;
+    run("periods", (ec_bad_t){.no_script = true}, 120);
+    s_period_s = 5;
+    expect_case("periods", ECTEST_PASS, "0 of ");
+    int i = ectest_find("periods", 7);
+    const char *fig = ectest_result((unsigned)i)->figures;
+    CHECK(strstr(fig, "RTR after SOM: n 1200") != NULL);
+    CHECK(strstr(fig, "ACK after EOM: n 1200") != NULL);
+}
+
 /* a hold-up and, later, refusals of the EC's own: the latter are judged */
 static void host_stall_and_refusals(void)
 {
@@ -1021,6 +1037,7 @@ int main(void)
     ec_that_skips_navigation();
     ec_retries_bounded();
     host_stall_not_judged();
+    long_periods();
     host_stall_and_refusals();
     host_stall_shortfall();
     stopped_run_and_report();
