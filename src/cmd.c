@@ -699,8 +699,8 @@ static bool cmd_show(const char *s, why_t *w)
         }
         return true;
     }
-    if (s_dry && strcmp(s, "ALL") == 0) {
-        return true;
+    if (s_dry && (strcmp(s, "ALL") == 0 || strcmp(s, "NAV") == 0)) {
+        return true;    /* the dry run: valid, and nothing shown */
     }
     /* SHOW ALL: the specification's parameters (Table 1 and the initial
      * conditions); SHOW NAV: the navigation state's. Apart, so that each

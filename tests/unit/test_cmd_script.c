@@ -231,6 +231,11 @@ static void test_check_accepts(void)
     CHECK_EQ(cmd_dx_state(), CMD_DX_OFF);
     CHECK_EQ(cmd_dx_session(), 0u);
     CHECK_EQ(cmd_check("SHOW ALL", NULL, 0), 0);   /* no place for the reason */
+    /* SHOW NAV too: valid, and nothing shown (fuzz_cmd found it posting) */
+    CHECK_EQ(cmd_check("SHOW NAV", NULL, 0), 0);
+    CHECK(!evt_pop(&e));
+    CHECK_EQ(cmd_check("SHOW ALL", NULL, 0), 0);
+    CHECK(!evt_pop(&e));
 }
 
 static void expect_refused(const char *line, const char *reason)
