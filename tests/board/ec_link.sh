@@ -36,7 +36,6 @@ near() { awk -v v="$1" -v w="$2" -v t="$3" 'BEGIN { exit !(v != "" && v - w <= t
 at_most() { awk -v v="$1" -v m="$2" 'BEGIN { exit !(v != "" && v <= m) }'; }
 
 run_once() {
-    board_fails=0
     rm -f "$tmp/summary" "$tmp/console"*
     check "QEMU gave UART1 a pty" qemu_start_pty "$INS_ELF" "$tmp/console" \
         "--duration 20 --gmt 12:00:00 --quiet"
@@ -51,19 +50,29 @@ run_once() {
     ecsim_rc=$?
     exec 3<&-
     cat "$tmp/ecsim.out"
-    check "ecsim exit status 0 (got $ecsim_rc)" test "$ecsim_rc" -eq 0
+    # ecsim's status 1 is "anomalies": the untimed ones fail below as
+    # functional checks, the rest are late answers
+    if [ "$ecsim_rc" -eq 1 ]; then
+        tcheck "ecsim exit status 0 (got 1: anomalies)" false
+    else
+        check "ecsim exit status 0 (got $ecsim_rc)" test "$ecsim_rc" -eq 0
+    fi
     check "enabled=1" test "$(val enabled)" = 1
-    check "attitude messages received ($(val att_msgs), want >= 150 in 12 s)" \
+    tcheck "attitude messages received ($(val att_msgs), want >= 150 in 12 s)" \
         at_most 150 "$(val att_msgs)"
-    check "navigation messages received ($(val nav_msgs), want >= 9)" at_most 9 "$(val nav_msgs)"
-    check "attitude period mean $(val att_period_mean_ms) ms (61.44 +- 1)" \
+    tcheck "navigation messages received ($(val nav_msgs), want >= 9)" at_most 9 "$(val nav_msgs)"
+    tcheck "attitude period mean $(val att_period_mean_ms) ms (61.44 +- 1)" \
         near "$(val att_period_mean_ms)" 61.44 1.0
-    check "navigation period mean $(val nav_period_mean_ms) ms (983.04 +- 10)" \
+    tcheck "navigation period mean $(val nav_period_mean_ms) ms (983.04 +- 10)" \
         near "$(val nav_period_mean_ms)" 983.04 10
-    check "attitude period deviation $(val att_period_max_dev_ms) ms (<= 20)" \
+    tcheck "attitude period deviation $(val att_period_max_dev_ms) ms (<= 20)" \
         at_most "$(val att_period_max_dev_ms)" 20
-    for k in naks_sent naks_received timeouts link_errors protocol_errors invalid_msgs; do
+    for k in naks_sent naks_received link_errors invalid_msgs; do
         check "$k = 0 ($(val $k))" test "$(val $k)" = 0
+    done
+    # what a deadline missed in transit raises by itself
+    for k in timeouts protocol_errors; do
+        tcheck "$k = 0 ($(val $k))" test "$(val $k)" = 0
     done
     qemu_wait 30 "$tmp/console"
     check "the board ran to the end (exit $qemu_rc)" test "$qemu_rc" -eq 0
@@ -72,15 +81,7 @@ run_once() {
     sed -n '/^executive:/,/^board:/p' "$tmp/console"
 }
 
-for attempt in 1 2 3; do
-    run_once
-    [ "$board_fails" -eq 0 ] && break
-    slips=$(sed -n 's/^timer: .* slips \([0-9]*\),.*/\1/p' "$tmp/console" | head -1)
-    if [ "$attempt" -lt 3 ] && [ "${slips:-0}" -gt 0 ]; then
-        echo "RETRY: $board_fails check(s) failed while the host held the board up" \
-             "($slips timer slips); running again"
-        continue
-    fi
-    break
-done
+BOARD_CONSOLE="$tmp/console"
+STALL_CHECK=board_slipped
+attempt --tag ec_link run_once
 finish

@@ -13,14 +13,29 @@ set -u
 # frames takes the same instructions however fast the host is.
 BOARD_ICOUNT=${BOARD_ICOUNT:-shift=6,sleep=off}
 
-board_fails=0
-check() {   # check DESCRIPTION COMMAND...
+# fail / tfail and attempt(): the one retry rule of the real-time tests
+# (functional checks never retried; timing checks only on a measured stall)
+. "$INS_SOURCE_DIR/tests/common/retry.bash"
+check() {   # check DESCRIPTION COMMAND...: a functional check
     local what=$1; shift
-    if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; board_fails=$((board_fails + 1)); fi
+    if "$@"; then echo "ok: $what"; else fail "$what"; fi
+}
+tcheck() {  # tcheck DESCRIPTION COMMAND...: a timing check (retry.bash)
+    local what=$1; shift
+    if "$@"; then echo "ok: $what"; else tfail "$what"; fi
 }
 finish() {
-    echo "$board_fails failure(s)"
-    test "$board_fails" -eq 0
+    echo "$FAILS failure(s)"
+    test "$FAILS" -eq 0
+}
+# board_slipped: the board's timer counted slips in this attempt (a SysTick
+# handled more than a frame late: the host held QEMU up); reads the
+# console file the case named in BOARD_CONSOLE
+board_slipped() {
+    local slips
+    slips=$(sed -n 's/^timer: .* slips \([0-9]*\),.*/\1/p' "$BOARD_CONSOLE" 2>/dev/null | head -1)
+    echo "(the board's timer slips in this attempt: ${slips:-?})"
+    [ "${slips:-0}" -gt 0 ]
 }
 
 if ! command -v "$QEMU" >/dev/null 2>&1; then

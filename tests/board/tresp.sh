@@ -19,7 +19,6 @@ trap '[ -n "$qemu_pid" ] && kill "$qemu_pid" 2>/dev/null; rm -rf "$tmp"' EXIT
 val() { sed -n "s/^$1=//p" "$tmp/summary" | head -1; }
 
 run_once() {
-    board_fails=0
     rm -f "$tmp/summary" "$tmp/console"*
     check "QEMU gave UART1 a pty" qemu_start_pty "$INS_ELF" "$tmp/console" \
         "--duration 22 --gmt 12:00:00 --quiet"
@@ -41,20 +40,14 @@ run_once() {
     slips=$(sed -n 's/^timer: .* slips \([0-9]*\),.*/\1/p' "$tmp/console" | head -1)
     limit=$(awk -v l="${lat:-0}" -v f="${fmax:-0}" 'BEGIN { printf "%d", 12800 + l + f + 0.5 }')
     echo "noise: release latency max $lat us, frame max $fmax us, slips $slips"
-    check "$n transfers measured (>= 200)" test "${n:-0}" -ge 200
-    check "min ${min:-?} us >= 10240" test "${min:-0}" -ge 10240
-    check "max ${max:-?} us <= 12800 + noise = $limit" test "${max:-999999}" -le "$limit"
+    tcheck "$n transfers measured (>= 200)" test "${n:-0}" -ge 200
+    tcheck "min ${min:-?} us >= 10240" test "${min:-0}" -ge 10240
+    tcheck "max ${max:-?} us <= 12800 + noise = $limit" test "${max:-999999}" -le "$limit"
     check "ecsim withheld RTR 210 times ($(val faults_injected))" test "$(val faults_injected)" = 210
     check "ecsim: no invalid message" test "$(val invalid_msgs)" = 0
 }
 
-for attempt in 1 2 3; do
-    run_once
-    [ "$board_fails" -eq 0 ] && break
-    if [ "$attempt" -lt 3 ] && [ "${slips:-0}" -gt 0 ]; then
-        echo "RETRY: $board_fails check(s) failed while the host held the board up ($slips slips)"
-        continue
-    fi
-    break
-done
+BOARD_CONSOLE="$tmp/console"
+STALL_CHECK=board_slipped
+attempt --tag tresp run_once
 finish

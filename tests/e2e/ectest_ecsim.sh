@@ -39,7 +39,7 @@ clean_pty() {
     if [ "$HELD" -eq 0 ]; then
         grep -q "^$N_CASES cases: $N_CASES passed, 0 failed, 0 errors" "$WORK/all.out" \
             && pass "the summary table: all passed" \
-            || fail "the summary table does not say all passed"
+            || rfail "the summary table does not say all passed"
     fi
     grep -q "JUnit report: $WORK/all.xml" "$WORK/all.out" && pass "the report is named" \
         || fail "no 'JUnit report:' line"
@@ -47,7 +47,7 @@ clean_pty() {
     # 4 minutes (docs/ec-acceptance.md; about 90 s)
     awk -v s="$RUN_S" 'BEGIN { exit !(s < 240) }' \
         && pass "the whole acceptance run took $RUN_S s (under 4 minutes)" \
-        || fail "the whole acceptance run took $RUN_S s, want under 4 minutes"
+        || tfail "the whole acceptance run took $RUN_S s, want under 4 minutes"
 }
 
 fifo_subset() {
@@ -59,7 +59,7 @@ fifo_subset() {
 
 usage_cases
 FINAL=$FAILS
-ectest_attempt pty clean_pty || FINAL=$((FINAL + 1))
-ectest_attempt fifo fifo_subset || FINAL=$((FINAL + 1))
+attempt --tag pty clean_pty || FINAL=$((FINAL + 1))
+attempt --tag fifo fifo_subset || FINAL=$((FINAL + 1))
 FAILS=$FINAL
 finish

@@ -49,7 +49,7 @@ one_run() {
 
 FINAL=0
 for run in $RUNS; do
-    ectest_attempt "$run" one_run "$run" || FINAL=$((FINAL + 1))
+    attempt --tag "$run" one_run "$run" || FINAL=$((FINAL + 1))
 done
 FAILS=$FINAL
 finish

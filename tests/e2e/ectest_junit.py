@@ -21,8 +21,12 @@ misses account for is noted instead. With --stalled-ok N, up to N failures
 up for at least two T_RESP (20.48 ms: no response time of the EC can be
 judged then) are noted instead. The "held:" line counts the cases so let
 pass.
-Prints one line per check ("ok: ..." or "FAIL: ...") and, last, the line
-"stalled: N" - how many non-passing cases the INS marked as run while the
+Prints one line per check ("ok: ..." or "FAIL: ...", "FAIL (timing): ..."
+for a failure that only time explains: cases that failed on a deadline or
+a period, or that the INS marked as run while the host held it up, or
+could not judge for it) and, last, the lines "timing: N" and "functional:
+N" (how many checks failed of each kind: tests/common/retry.bash retries
+only the first, and only on a measured stall) and "stalled: N" - how many non-passing cases the INS marked as run while the
 host held it up (the caller's reason to retry). Exit 0 when every check
 passed, 1 otherwise.
 """
@@ -78,6 +82,24 @@ def transit_explains(name, text, misses):
     return None
 
 
+def timing_only(name, text, msg):
+    """The failure of a case that time alone explains: the INS marked the
+    case as run while the host held it up, or it is a deadline-bound case
+    whose failure counts only answers that came late or not at all (no
+    count of words, NAKs or validity)."""
+    if STALL_MARK in msg:
+        return True
+    first = text.split("\n")[0]
+    if name in ("rtr_ack", "periods"):
+        return re.match(r"\d+ of \d+ transfers not answered", first) is not None
+    if name == "conduct":
+        lines = [l for l in text.split("\n")[1:]
+                 if l.strip() and not l.startswith(("- ", "  "))]
+        return bool(lines) and all(l.startswith(("protocol errors (2, 4.7): ",) + TIMING_DUTIES)
+                                   for l in lines)
+    return False
+
+
 def main(argv):
     path = argv[1]
     want_cases = None
@@ -111,12 +133,14 @@ def main(argv):
             print(f"usage error: {a}")
             return 2
     fails = 0
+    tfails = 0
 
-    def check(ok, what):
-        nonlocal fails
-        print(("ok: " if ok else "FAIL: ") + what)
+    def check(ok, what, timing=False):
+        nonlocal fails, tfails
+        print(("ok: " if ok else ("FAIL (timing): " if timing else "FAIL: ")) + what)
         if not ok:
             fails += 1
+            tfails += 1 if timing else 0
 
     try:
         root = ET.parse(path).getroot()
@@ -205,10 +229,15 @@ def main(argv):
                       f"(>= {STALL_OK_MS:.2f} ms, two T_RESP): not judged")
                 failed = failed - {n}
                 let_pass += 1
+    # a case the EC should have failed and passed is never a matter of time;
+    # an extra failure is when only time explains it
+    extra = failed - want_fail
     check(failed == want_fail, "failed cases: {" + ",".join(sorted(failed)) + "}, want {" +
-          ",".join(sorted(want_fail)) + "}")
+          ",".join(sorted(want_fail)) + "}",
+          timing=not (want_fail - failed) and all(
+              timing_only(n, texts.get(n, ""), msgs.get(n, "")) for n in extra))
     check(not errored, "cases that could not judge (errors): {" + ",".join(sorted(errored)) +
-          "}")
+          "}", timing=all(NOT_JUDGED in texts.get(n, "") for n in errored))
     for ev in evidence:
         # "CASE: TEXT" looks in that case's failure only, else in any
         case, sep, text = ev.partition(": ")
@@ -223,6 +252,8 @@ def main(argv):
     for n in sorted(failed | errored):
         first = texts.get(n, "").split("\n")[0]
         print(f"  {n}: {first}")
+    print(f"timing: {tfails}")
+    print(f"functional: {fails - tfails}")
     print(f"stalled: {stalled}")
     print(f"held: {let_pass}")
     return 1 if fails else 0

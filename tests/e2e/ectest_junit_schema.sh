@@ -69,7 +69,7 @@ clean_ec() {
     ins_rc_ok 0 "the reference EC"
     valid "$WORK/clean.xml" "the reference EC"
     grep -q '^ectest: PASSED' "$WORK/clean.out" && pass "the verdict line says PASSED" \
-        || [ "${HELD:-0}" -gt 0 ] || fail "no 'ectest: PASSED' line"
+        || [ "${HELD:-0}" -gt 0 ] || rfail "no 'ectest: PASSED' line"
 }
 
 failing_ec() {
@@ -84,7 +84,7 @@ failing_ec() {
 
 no_ec
 FINAL=$FAILS
-ectest_attempt clean clean_ec || FINAL=$((FINAL + 1))
-ectest_attempt nortr failing_ec || FINAL=$((FINAL + 1))
+attempt --tag clean clean_ec || FINAL=$((FINAL + 1))
+attempt --tag nortr failing_ec || FINAL=$((FINAL + 1))
 FAILS=$FINAL
 finish

@@ -37,7 +37,18 @@ ins_rc_ok() {
     if [ "$INS_RC" -eq "$1" ] || { [ "${HELD:-0}" -gt 0 ] && { [ "$INS_RC" -eq 1 ] || [ "$INS_RC" -eq 7 ]; }; }; then
         pass "$2: ins exit $INS_RC"
     else
-        fail "$2: ins exit $INS_RC, want $1"
+        rfail "$2: ins exit $INS_RC, want $1"
+    fi
+}
+
+# rfail TEXT: a check that follows the verdicts of the last report read
+# (junit_check): timing when every failure of that report was (JUNIT_TIMING
+# 1), else functional.
+rfail() {
+    if [ "${JUNIT_TIMING:-0}" -eq 1 ]; then
+        tfail "$*"
+    else
+        fail "$*"
     fi
 }
 
@@ -97,11 +108,20 @@ junit_check() {
     out=$(python3 "$JUNIT_PY" "$WORK/$name.xml" "$@" "${held[@]}")
     local rc=$?
     echo "$out" | sed 's/^/  /'
+    local tf ff
+    tf=$(echo "$out" | sed -n 's/^timing: //p')
+    ff=$(echo "$out" | sed -n 's/^functional: //p')
+    JUNIT_TIMING=0
+    [ "${tf:-0}" -gt 0 ] && [ "${ff:-1}" -eq 0 ] && JUNIT_TIMING=1
     STALLED=$(echo "$out" | sed -n 's/^stalled: //p')
     STALLED=${STALLED:-0}
     HELD=$(echo "$out" | sed -n 's/^held: //p')
     HELD=${HELD:-0}
-    [ "$rc" -eq 0 ] && pass "JUnit report $name.xml" || fail "JUnit report $name.xml"
+    if [ "$rc" -eq 0 ]; then
+        pass "JUnit report $name.xml"
+    else
+        rfail "JUnit report $name.xml"
+    fi
 }
 
 # host_stalled: signs that the real-time premise did not hold in this
@@ -117,29 +137,13 @@ host_stalled() {
         awk -v s="${stall:-0}" 'BEGIN { exit !(s > 5000) }'
 }
 
-# ectest_attempt TAG FUNCTION: run it in $BASE/TAG.N; when it fails on a host
-# that stalled (host_stalled), once more, three attempts in all.
-ectest_attempt() {
-    local tag=$1 n
-    shift
-    for n in 1 2 3; do
-        ATTEMPT_N=$n
-        WORK="$BASE/$tag.$n"
-        mkdir -p "$WORK"
-        FAILS=0
-        STALLED=0
-        "$@"
-        for p in "${PIDS[@]}"; do
-            kill "$p" 2>/dev/null
-        done
-        [ "$FAILS" -eq 0 ] && return 0
-        if [ "$n" -lt 3 ] && host_stalled; then
-            echo "RETRY: $FAILS check(s) of $tag failed on a host that missed real-time" \
-                 "deadlines; running it once more"
-            TOTAL_FAILS=$((TOTAL_FAILS + FAILS))
-            continue
-        fi
-        TOTAL_FAILS=$((TOTAL_FAILS + FAILS))
-        return 1
-    done
+# The retries are link_lib.bash's attempt() (tests/common/retry.bash): a
+# case runs again only when every failed check was a timing one and the
+# attempt measured a stall (host_stalled); each attempt starts with no case
+# marked held up.
+ectest_setup() {
+    STALLED=0
+    JUNIT_TIMING=0
 }
+STALL_CHECK=host_stalled
+ATTEMPT_SETUP=ectest_setup

@@ -24,13 +24,32 @@ case_body() {
     new_alerts() {
         echo "$NEW" | grep -c "ALERT $1"
     }
+    # an alert or a count that a deadline missed in transit changes by
+    # itself (a retransmission, a drop, a re-enabling, a timeout) is a
+    # timing check (tests/common/retry.bash); every other is functional
+    timed_alert() {
+        case $1 in
+        "Message Retransmission Failed"|"EC Communications Down"|"EC Communications Enabled"|\
+        "EC Response Timeout") return 0 ;;
+        esac
+        return 1
+    }
+    timed_key() {
+        case $1 in
+        retransmissions_seen|enabled_count|silences|enable_attempts|protocol_errors|state) return 0 ;;
+        esac
+        return 1
+    }
     want_alerts() {
-        local n
+        local n f=fail
+        timed_alert "$1" && f=tfail
         n=$(new_alerts "$1")
-        [ "$n" -eq "$2" ] && pass "INS raised '$1' ${2}x" || fail "INS raised '$1' ${n}x, want $2"
+        [ "$n" -eq "$2" ] && pass "INS raised '$1' ${2}x" || $f "INS raised '$1' ${n}x, want $2"
     }
     want_key() {
-        [ "$(key "$S" "$1")" = "$2" ] && pass "ecsim $1 = $2" || fail "ecsim $1 = $(key "$S" "$1"), want $2"
+        local f=fail
+        timed_key "$1" && f=tfail
+        [ "$(key "$S" "$1")" = "$2" ] && pass "ecsim $1 = $2" || $f "ecsim $1 = $(key "$S" "$1"), want $2"
     }
 
     phase nak 2.5 nak@5
@@ -85,7 +104,9 @@ case_body() {
     stop_ins ins
     for ph in nak drop down nortr invalid badtest attn select; do
         for k in link_errors protocol_errors invalid_msgs range_errors words_while_disabled; do
-            [ "$(key "$WORK/$ph.sum" $k)" = "0" ] || fail "$ph: ecsim $k = $(key "$WORK/$ph.sum" $k)"
+            f=fail
+            timed_key "$k" && f=tfail
+            [ "$(key "$WORK/$ph.sum" $k)" = "0" ] || $f "$ph: ecsim $k = $(key "$WORK/$ph.sum" $k)"
         done
     done
 }

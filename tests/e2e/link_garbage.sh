@@ -34,9 +34,13 @@ case_body() {
         check_periods "$WORK/ec.sum"
         pe=$(ins_counter ins "protocol errors")
         [ "$pe" = "50" ] && pass "INS protocol errors = 50 unknown EFs" || fail "INS protocol errors = $pe, want 50"
-        for c in timeouts retransmissions drops "NAK rx" "tx overflow"; do
+        for c in "NAK rx" "tx overflow"; do
             v=$(ins_counter ins "$c")
             [ "$v" = "0" ] && pass "INS $c = 0" || fail "INS $c = $v, want 0"
+        done
+        for c in timeouts retransmissions drops; do
+            v=$(ins_counter ins "$c")
+            [ "$v" = "0" ] && pass "INS $c = 0" || tfail "INS $c = $v, want 0"
         done
     else
         check_recovered "$WORK/ec.sum" ins 50 6 "$(max_stall_us)"
@@ -44,7 +48,7 @@ case_body() {
     fi
     [ "$(alert_count ins "EC Communications Down")" -eq 1 ] \
         && pass "the link stayed up through the flood (one 'Down': the closing ATTN4)" \
-        || fail "'EC Communications Down' raised $(alert_count ins "EC Communications Down") times, want 1"
+        || tfail "'EC Communications Down' raised $(alert_count ins "EC Communications Down") times, want 1"
 
     echo "--- raw random bytes"
     start_ins ins2 "pty:$WORK/ins2.pty" --duration 60
@@ -55,7 +59,7 @@ case_body() {
     stop_ins ins2
     num_check "raw garbage bytes sent" "$(key "$WORK/ec2.sum" rawgarbage_bytes)" ">" 150000
     [ "$(key "$WORK/ec2.sum" state)" = "ENABLED" ] && pass "enabled at the end" \
-        || fail "state at the end $(key "$WORK/ec2.sum" state), want ENABLED"
+        || tfail "state at the end $(key "$WORK/ec2.sum" state), want ENABLED"
     la=$(key "$WORK/ec2.sum" last_anomaly_s)
     if awk -v t="$la" 'BEGIN { exit !(t < 5.5) }'; then
         pass "last anomaly seen by ecsim (s) = $la (< 5.5)"
@@ -64,9 +68,9 @@ case_body() {
         echo "note: ecsim saw an anomaly at $la s, after the flood"
         num_check "ecsim anomalies after 5.5 s but deadline misses" \
             "$(anomalies_after "$WORK/ec2.err" 5.5 untimed)" "==" 0
-        num_check "ecsim deadline misses after 5.5 s" "$(anomalies_after "$WORK/ec2.err" 5.5 timed)" "<=" 2
+        num_tcheck "ecsim deadline misses after 5.5 s" "$(anomalies_after "$WORK/ec2.err" 5.5 timed)" "<=" 2
     fi
-    num_check "last message received (s)" "$(key "$WORK/ec2.sum" last_msg_s)" ">" 7.8
+    num_tcheck "last message received (s)" "$(key "$WORK/ec2.sum" last_msg_s)" ">" 7.8
     le=$(ins_counter ins2 "link errors")
     num_check "INS link errors" "$le" ">" 100000
 }

@@ -17,8 +17,11 @@ ECSIM="$INS_BUILD_DIR/tools/ecsim"
 BASE=$(mktemp -d "${TMPDIR:-/tmp}/ins-e2e.XXXXXX")
 WORK=$BASE
 PIDS=()
-FAILS=0
-TOTAL_FAILS=0
+# fail / tfail / pass and attempt(): the one retry rule (functional checks
+# never retried; timing checks only when a stall was measured)
+. "$(dirname "${BASH_SOURCE[0]}")/../common/retry.bash"
+STALL_CHECK=link_stalled
+ATTEMPT_CLEANUP=kill_pids
 
 # Real-time priority, where the host grants it (root, CAP_SYS_NICE): the
 # link's deadlines are 10 ms, and a shared CI host can hold an ordinary
@@ -51,13 +54,13 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 1' INT TERM
 
-fail() {
-    echo "FAIL: $*"
-    FAILS=$((FAILS + 1))
-}
-
-pass() {
-    echo "ok: $*"
+# kill_pids: what an attempt left running
+kill_pids() {
+    local p
+    for p in "${PIDS[@]}"; do
+        kill "$p" 2>/dev/null
+    done
+    return 0
 }
 
 # start_ins NAME LINKSPEC [ins options...]: the INS in the background, its
@@ -114,21 +117,36 @@ check_ins_clean() {
         fail "ins ($name): no link statistics line on stderr"
         return
     fi
-    for c in "link errors" "protocol errors" "NAK rx" "timeouts" "retransmissions" "drops" \
-             "tx overflow"; do
+    # the words' counts: functional
+    for c in "link errors" "NAK rx" "tx overflow"; do
         v=$(ins_counter "$name" "$c")
         [ "$v" = "0" ] || fail "ins ($name): $c = $v, want 0"
+    done
+    # what a deadline missed in transit raises by itself: timing
+    for c in "protocol errors" "timeouts" "retransmissions" "drops"; do
+        v=$(ins_counter "$name" "$c")
+        [ "$v" = "0" ] || tfail "ins ($name): $c = $v, want 0"
     done
     v=$(grep '^link:' "$WORK/$name.err" | tail -1 | sed -n 's/.*NAK rx [0-9]* tx \([0-9]*\).*/\1/p')
     [ "$v" = "0" ] || fail "ins ($name): NAKs sent = ${v:-missing}, want 0"
 }
 
-# num_check DESC VALUE OP LIMIT: awk comparison of floats.
+# num_check DESC VALUE OP LIMIT: awk comparison of floats (functional).
 num_check() {
     if awk -v v="$2" -v l="$4" "BEGIN { exit !(v $3 l) }"; then
         pass "$1 = $2 ($3 $4)"
     else
         fail "$1 = $2, want $3 $4"
+    fi
+}
+
+# num_tcheck DESC VALUE OP LIMIT: the same for a timing check (a period, a
+# deadline, or a count that a missed deadline changes: retry.bash).
+num_tcheck() {
+    if awk -v v="$2" -v l="$4" "BEGIN { exit !(v $3 l) }"; then
+        pass "$1 = $2 ($3 $4)"
+    else
+        tfail "$1 = $2, want $3 $4"
     fi
 }
 
@@ -142,8 +160,11 @@ EC_TIMED_KEYS="timeouts protocol_errors gaps retransmissions_seen"
 check_ec_clean() {
     local s=$1 k
     [ "$(key "$s" enabled)" = "1" ] || fail "ecsim: the link was not enabled"
-    for k in $EC_UNTIMED_KEYS $EC_TIMED_KEYS; do
+    for k in $EC_UNTIMED_KEYS; do
         [ "$(key "$s" $k)" = "0" ] || fail "ecsim: $k = $(key "$s" $k), want 0"
+    done
+    for k in $EC_TIMED_KEYS; do
+        [ "$(key "$s" $k)" = "0" ] || tfail "ecsim: $k = $(key "$s" $k), want 0"
     done
 }
 
@@ -191,13 +212,13 @@ check_recovered() {
     for k in $EC_UNTIMED_KEYS; do
         [ "$(key "$s" $k)" = "0" ] || fail "ecsim: $k = $(key "$s" $k), want 0"
     done
-    num_check "deadlines missed (INS and ecsim timeouts)" "$m" "<=" "$max"
+    num_tcheck "deadlines missed (INS and ecsim timeouts)" "$m" "<=" "$max"
     v=$(ins_counter "$name" retransmissions)
-    num_check "INS retransmissions beyond the $rt0 the case provokes (at most one a miss)" \
+    num_tcheck "INS retransmissions beyond the $rt0 the case provokes (at most one a miss)" \
         "$((v - rt0))" "<=" "$m"
     # a drop takes two misses in a row (the message and its retransmission)
     v=$(ins_counter "$name" drops)
-    num_check "INS drops beyond the $dr0 the case provokes (one per two misses)" \
+    num_tcheck "INS drops beyond the $dr0 the case provokes (one per two misses)" \
         "$((v - dr0))" "<=" "$((m / 2))"
     num_check "INS drops" "$v" ">=" "$dr0"
     for k in "NAK rx" "tx overflow"; do
@@ -206,10 +227,10 @@ check_recovered() {
     done
     v=$(ins_counter "$name" "protocol errors")
     num_check "INS protocol errors" "$v" ">=" "$pe_want"
-    num_check "INS protocol errors beyond the $pe_want expected" "$((v - pe_want))" "<=" "$((2 * m))"
-    num_check "ecsim protocol errors" "$(key "$s" protocol_errors)" "<=" "$((33 * m))"
-    num_check "ecsim gaps in the periods" "$(key "$s" gaps)" "<=" "$m"
-    num_check "ecsim retransmissions seen" "$(key "$s" retransmissions_seen)" "<=" "$m"
+    num_tcheck "INS protocol errors beyond the $pe_want expected" "$((v - pe_want))" "<=" "$((2 * m))"
+    num_tcheck "ecsim protocol errors" "$(key "$s" protocol_errors)" "<=" "$((33 * m))"
+    num_tcheck "ecsim gaps in the periods" "$(key "$s" gaps)" "<=" "$m"
+    num_tcheck "ecsim retransmissions seen" "$(key "$s" retransmissions_seen)" "<=" "$m"
 }
 
 # check_periods SUMMARY [late]: both messages, counts and periods. One
@@ -233,16 +254,16 @@ check_periods() {
     att=$(key "$s" att_msgs)
     nav=$(key "$s" nav_msgs)
     # selected for t seconds: floor(t / period) + 1 messages, +-1 for the ends
-    num_check "attitude messages vs expected $(awk -v t="$t" 'BEGIN{printf "%d", t/0.06144+1}')" \
+    num_tcheck "attitude messages vs expected $(awk -v t="$t" 'BEGIN{printf "%d", t/0.06144+1}')" \
         "$(awk -v t="$t" -v n="$att" 'BEGIN{d=n-(int(t/0.06144)+1); print d<0?-d:d}')" "<=" 1
-    num_check "navigation messages vs expected $(awk -v t="$t" 'BEGIN{printf "%d", t/0.98304+1}')" \
+    num_tcheck "navigation messages vs expected $(awk -v t="$t" 'BEGIN{printf "%d", t/0.98304+1}')" \
         "$(awk -v t="$t" -v n="$nav" 'BEGIN{d=n-(int(t/0.98304)+1); print d<0?-d:d}')" "<=" 1
-    num_check "attitude period mean error (ms)" \
+    num_tcheck "attitude period mean error (ms)" \
         "$(awk -v m="$(key "$s" att_period_mean_ms)" 'BEGIN{d=m-61.44; print d<0?-d:d}')" "<" "$am"
-    num_check "navigation period mean error (ms)" \
+    num_tcheck "navigation period mean error (ms)" \
         "$(awk -v m="$(key "$s" nav_period_mean_ms)" 'BEGIN{d=m-983.04; print d<0?-d:d}')" "<" "$nm"
-    num_check "attitude period max deviation (ms)" "$(key "$s" att_period_max_dev_ms)" "<" "$dev"
-    num_check "navigation period max deviation (ms)" "$(key "$s" nav_period_max_dev_ms)" "<" "$dev"
+    num_tcheck "attitude period max deviation (ms)" "$(key "$s" att_period_max_dev_ms)" "<" "$dev"
+    num_tcheck "navigation period max deviation (ms)" "$(key "$s" nav_period_max_dev_ms)" "<" "$dev"
 }
 
 # run_ecsim NAME LINKSPEC [ecsim options...]: in the foreground; summary in
@@ -275,36 +296,18 @@ deadline_misses() {
     cat "$WORK"/*.err 2>/dev/null | grep -c "${DEADLINE_MISS_RE[@]}"
 }
 
-# attempt FUNCTION: run the case; if it failed while the host held the INS's
-# frames up for more than 5 ms (two minor frames), or with deadline misses in
-# transit (above) - the real-time premise of the 10 ms deadlines did not
-# hold - say so and run it again, in a fresh directory, up to three attempts
-# in all (this VM stalls whole processes for ~20 ms now and then, SCHED_FIFO
-# or not). A failure without such a sign, or a third failure, fails.
-attempt() {
-    local _attempt_n stall misses
-    for _attempt_n in 1 2 3; do
-        WORK="$BASE/attempt$_attempt_n"
-        mkdir -p "$WORK"
-        FAILS=0
-        "$@"
-        for p in "${PIDS[@]}"; do
-            kill "$p" 2>/dev/null
-        done
-        [ "$FAILS" -eq 0 ] && return 0
-        stall=$(max_stall_us)
-        misses=$(deadline_misses)
-        echo "(attempt $_attempt_n: longest hold-up of the INS's frames ${stall:-?} us," \
-             "deadline misses in transit seen by ecsim: $misses)"
-        if [ "$_attempt_n" -lt 3 ] && { [ "$misses" -gt 0 ] ||
-                awk -v s="${stall:-0}" 'BEGIN { exit !(s > 5000) }'; }; then
-            echo "RETRY: $FAILS check(s) failed on a host that missed real-time deadlines;" \
-                 "running the case once more"
-            TOTAL_FAILS=$((TOTAL_FAILS + FAILS))
-            continue
-        fi
-        return 1
-    done
+# link_stalled: this attempt measured a stall - the host held the INS's
+# frames up for more than 5 ms (two minor frames), or ecsim saw deadlines
+# missed in transit (above): the real-time premise of the 10 ms deadlines
+# did not hold (this VM stalls whole processes for ~20 ms now and then,
+# SCHED_FIFO or not). Says what it measured.
+link_stalled() {
+    local stall misses
+    stall=$(max_stall_us)
+    misses=$(deadline_misses)
+    echo "(attempt $ATTEMPT_N: longest hold-up of the INS's frames ${stall:-?} us," \
+         "deadline misses in transit seen by ecsim: $misses)"
+    [ "$misses" -gt 0 ] || awk -v s="${stall:-0}" 'BEGIN { exit !(s > 5000) }'
 }
 
 finish() {
@@ -354,10 +357,18 @@ clean_link_case() {
     wait_alert ins "EC Communications Down" 1
     stop_ins ins
 
-    num_check "time to enable (s)" "$(key "$WORK/ec.sum" enable_time_s)" "<" 0.5
-    num_check "selection in force (s)" "$(key "$WORK/ec.sum" select_time_s)" ">" 10
+    num_tcheck "time to enable (s)" "$(key "$WORK/ec.sum" enable_time_s)" "<" 0.5
+    num_tcheck "selection in force (s)" "$(key "$WORK/ec.sum" select_time_s)" ">" 10
     if [ "$(missed_deadlines "$WORK/ec.sum" ins)" -eq 0 ]; then
-        [ "$EC_RC" -eq 0 ] && pass "ecsim exit status 0" || fail "ecsim exit status $EC_RC"
+        # status 1 is "anomalies seen": the timed ones (gaps) are timing,
+        # the untimed ones fail check_ec_clean as functional below
+        if [ "$EC_RC" -eq 0 ]; then
+            pass "ecsim exit status 0"
+        elif [ "$EC_RC" -eq 1 ]; then
+            tfail "ecsim exit status 1 (anomalies)"
+        else
+            fail "ecsim exit status $EC_RC"
+        fi
         check_ec_clean "$WORK/ec.sum"
         check_periods "$WORK/ec.sum"
         check_ins_clean ins
@@ -369,7 +380,7 @@ clean_link_case() {
         [ "$v" = "0" ] && pass "INS link errors = 0" || fail "INS link errors = $v, want 0"
         [ "$(alert_count ins "EC Communications Down")" -le 1 ] \
             && pass "the link stayed up (at most one 'Down': the closing ATTN4)" \
-            || fail "'EC Communications Down' raised $(alert_count ins "EC Communications Down") times"
+            || tfail "'EC Communications Down' raised $(alert_count ins "EC Communications Down") times"
     fi
     grep -q "ALERT EC Communications Enabled" "$WORK/ins.out" && pass "INS alert: EC Communications Enabled" \
         || fail "no 'EC Communications Enabled' alert from the INS"

@@ -22,14 +22,19 @@ reconnect_case() {
     wait_alert "ins_$kind" "EC Communications Down" 1 && pass "$kind: link DOWN after the EC vanished"
     [ "$(alert_count "ins_$kind" "Message Retransmission Failed")" -eq 2 ] \
         && pass "$kind: two messages dropped" \
-        || fail "$kind: 'Message Retransmission Failed' raised $(alert_count "ins_$kind" "Message Retransmission Failed") times, want 2"
+        || tfail "$kind: 'Message Retransmission Failed' raised $(alert_count "ins_$kind" "Message Retransmission Failed") times, want 2"
     sleep 0.5
     run_ecsim "b_$kind" "$spec" --select both --duration 4
     stop_ins "ins_$kind"
     # the vanished EC cost 4 timeouts: two messages, each sent twice
     if [ "$(missed_deadlines "$WORK/b_$kind.sum" "ins_$kind" 4)" -eq 0 ]; then
-        [ "$EC_RC" -eq 0 ] && pass "$kind: second ecsim exit status 0" \
-            || fail "$kind: second ecsim exit status $EC_RC"
+        if [ "$EC_RC" -eq 0 ]; then
+            pass "$kind: second ecsim exit status 0"
+        elif [ "$EC_RC" -eq 1 ]; then
+            tfail "$kind: second ecsim exit status 1 (anomalies)"
+        else
+            fail "$kind: second ecsim exit status $EC_RC"
+        fi
         check_ec_clean "$WORK/b_$kind.sum"
         check_periods "$WORK/b_$kind.sum"
     else
@@ -39,10 +44,10 @@ reconnect_case() {
     fi
     [ "$(alert_count "ins_$kind" "EC Communications Enabled")" -eq 2 ] \
         && pass "$kind: enabled again without restarting the INS" \
-        || fail "$kind: 'EC Communications Enabled' raised $(alert_count "ins_$kind" "EC Communications Enabled") times, want 2"
+        || tfail "$kind: 'EC Communications Enabled' raised $(alert_count "ins_$kind" "EC Communications Enabled") times, want 2"
     local d
     d=$(ins_counter "ins_$kind" drops)
-    [ "$d" = "2" ] && pass "$kind: INS drops = 2" || fail "$kind: INS drops = $d, want 2"
+    [ "$d" = "2" ] && pass "$kind: INS drops = 2" || tfail "$kind: INS drops = $d, want 2"
     d=$(ins_counter "ins_$kind" "link errors")
     [ "$d" = "0" ] && pass "$kind: INS link errors = 0" || fail "$kind: INS link errors = $d, want 0"
 }

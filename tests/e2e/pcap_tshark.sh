@@ -45,14 +45,14 @@ check_capture() {
                      for (k = i; k < i + 16 && k <= NR; k++) printf "%s ", e[k] }' "$WORK/$name.ef")
     want="1:SOTM 2:RTR 1:EOM 2:ACK 2:SOTM 1:RTR 2:EOM 1:ACK 2:SOM 1:RTR 2:EOM 1:ACK 1:SOM 2:RTR 1:EOM 2:ACK "
     [ "$got" = "$want" ] && pass "$name: the EF sequence of the enabling" \
-        || fail "$name: EF sequence '$got', want '$want'"
+        || tfail "$name: EF sequence '$got', want '$want'"
     got=$(ts "$f" -Y 'inslink.msg.type && inslink.msg.valid' -T fields -e inslink.dir -e inslink.msg.tag \
         | awk '{ m[NR] = $1 ":" $2 } $1 ":" $2 == "1:SELECT" && !sel { sel = NR }
                END { for (i = sel; i > 0; i--) if (m[i] == "1:TEST") break
                      for (k = i; k < i + 5 && k <= NR; k++) printf "%s ", m[k] }')
     want="1:TEST 2:TEST 2:TS 1:SELECT 2:ATT "
     [ "$got" = "$want" ] && pass "$name: the messages of the enabling, in order" \
-        || fail "$name: the enabling's messages '$got', want '$want'"
+        || tfail "$name: the enabling's messages '$got', want '$want'"
     got=$(ts "$f" -Y 'inslink.msg.valid == 0' -T fields -e frame.number | wc -l)
     num_check "$name: invalid messages" "$got" "==" 0
 

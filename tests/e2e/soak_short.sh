@@ -12,7 +12,7 @@
 # the only failure was the periods, in windows where the host visibly held
 # an end up (the 10 ms deadlines of the link do not survive a stalled
 # host): the case is then run once more with a new seed, up to three
-# attempts, as link_lib.bash's attempt() does.
+# attempts (tests/common/retry.bash's attempt()).
 set -u
 
 : "${INS_BIN:?INS_BIN is not set (run through ctest)}"
@@ -31,25 +31,40 @@ if [ -z "${INS_E2E_NO_RT:-}" ] && chrt -f 20 true 2>/dev/null; then
     INS_RT=(--ins-arg --rt-priority --ins-arg 30)
 fi
 
+# fail / tfail and attempt(): the one retry rule (tests/common/retry.bash).
+# soak's status 3 is a timing failure on a measured stall (soak measured it
+# itself, in the windows it judged); every other status is functional.
+. "$(dirname "$0")/../common/retry.bash"
+soak_measured_stall() {
+    [ "$rc" -eq 3 ]
+}
+STALL_CHECK=soak_measured_stall
 rc=1
-for n in 1 2 3; do
+soak_once() {
+    local seed
     seed=${SOAK_SEED:-$(( $(date +%s%N) % 4294967296 ))}
-    echo "--- attempt $n, seed $seed"
+    echo "--- attempt $ATTEMPT_N, seed $seed"
     "${RT[@]}" "$SOAK" --ins "$INS_BIN" --seconds 30 --check-seconds 3 --scenario-seconds 1.5 \
-        --seed "$seed" --log "$BASE/soak$n.log" --workdir "$BASE/run$n" "${INS_RT[@]}"
+        --seed "$seed" --log "$SOAK_BASE/soak$ATTEMPT_N.log" --workdir "$SOAK_BASE/run$ATTEMPT_N" "${INS_RT[@]}"
     rc=$?
     if [ "$rc" -ne 0 ]; then
         echo "--- the INS's stderr (last lines):"
-        tail -n 30 "$BASE/run$n/ins.err" | sed 's/^/  ins: /'
+        tail -n 30 "$SOAK_BASE/run$ATTEMPT_N/ins.err" | sed 's/^/  ins: /'
         echo "--- the soak log's failures and retries (last ones):"
-        grep -E "FAIL|RETRY" "$BASE/soak$n.log" | tail -n 10 | cut -c1-400 | sed 's/^/  /'
+        grep -E "FAIL|RETRY" "$SOAK_BASE/soak$ATTEMPT_N.log" | tail -n 10 | cut -c1-400 | sed 's/^/  /'
     fi
-    if [ "$rc" -ne 3 ] || [ "$n" -ge 3 ]; then
-        break
-    fi
-    echo "RETRY: only the periods failed, on a host that held an end up; once more"
-done
-if [ "$rc" -eq 0 ]; then
+    case $rc in
+    0) ;;
+    3) tfail "soak: only the periods failed, on a host that held an end up (status 3)" ;;
+    *) fail "soak exit status $rc" ;;
+    esac
+}
+# attempt() makes $BASE/TAG.N for each attempt; soak keeps its own files
+SOAK_BASE=$BASE
+BASE=
+attempt --tag soak soak_once
+BASE=$SOAK_BASE
+if [ "$FAILS" -eq 0 ]; then
     rm -rf "$BASE"
     echo "all checks passed"
     exit 0

@@ -15,19 +15,23 @@ set -uo pipefail
 ECSIM="$INS_BUILD_DIR/tools/ecsim"
 tmp=$(mktemp -d)
 trap 'pkill -P $$ 2>/dev/null; rm -rf "$tmp"' EXIT
-fails=0
-ok() { echo "ok: $*"; }
-bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# fail / tfail / pass and attempt(): the one retry rule (timing checks are
+# retried only when the frames slipped; functional ones never)
+. "$(dirname "$0")/../common/retry.bash"
+frames_slipped() {
+    echo "(timer slips in this attempt: ${slips:-?})"
+    (( ${slips:-0} > 0 ))
+}
+STALL_CHECK=frames_slipped
 
 run_once() {
-    fails=0
     rm -f "$tmp"/*
     "$INS_BIN" --headless --quiet --gmt 09:00:00 --link "pty:$tmp/ins.pty" --duration 17 \
         </dev/null >"$tmp/ins.out" 2>"$tmp/ins.err" &
     local ins=$!
     "$ECSIM" --link "pty:$tmp/ins.pty" --select att --quiet --fault nortr@3/2:210 \
         --duration 15 --summary "$tmp/ec.sum" >"$tmp/ec.out" 2>&1
-    wait "$ins" || bad "ins exit status $?"
+    wait "$ins" || fail "ins exit status $?"
     # per transfer: the alert's measured time, in us
     sed -n 's/.* ALERT EC Response Timeout: no RTR (\([0-9]*\) us)$/\1/p' "$tmp/ins.out" \
         >"$tmp/us"
@@ -42,33 +46,25 @@ run_once() {
     echo "per-transfer T_RESP: $n transfers, min $min us, max $max us (noise: release" \
          "latency max $lat us, frame max $fmax us, slips $slips)"
     echo "$sum_line"
-    (( n >= 200 )) && ok "$n transfers measured (>= 200)" || bad "$n transfers measured, want >= 200"
-    [[ -n $min ]] && (( min >= 10240 )) && ok "min $min us >= 10240" ||
-        bad "min ${min:-?} us < 10240: an EC got less than T_RESP"
+    (( n >= 200 )) && pass "$n transfers measured (>= 200)" || tfail "$n transfers measured, want >= 200"
+    [[ -n $min ]] && (( min >= 10240 )) && pass "min $min us >= 10240" ||
+        tfail "min ${min:-?} us < 10240: an EC got less than T_RESP"
     local limit
     limit=$(awk -v l="${lat:-0}" -v f="${fmax:-0}" 'BEGIN { printf "%d", 12800 + l + f + 0.5 }')
-    [[ -n $max ]] && (( max <= limit )) && ok "max $max us <= 12800 + noise = $limit" ||
-        bad "max ${max:-?} us > $limit"
+    [[ -n $max ]] && (( max <= limit )) && pass "max $max us <= 12800 + noise = $limit" ||
+        tfail "max ${max:-?} us > $limit"
     # the summary agrees with the per-transfer log
     [[ $sum_line == *" $n expiries, min $min us,"*"max $max us" ]] &&
-        ok "the summary's T_RESP line agrees" || bad "summary: $sum_line"
+        pass "the summary's T_RESP line agrees" || fail "summary: $sum_line"
     # each message arrived once, by its retransmission, and was valid
     local att inj
     att=$(sed -n 's/^att_msgs=//p' "$tmp/ec.sum")
     inj=$(sed -n 's/^faults_injected=//p' "$tmp/ec.sum")
-    (( ${inj:-0} == 210 )) && ok "ecsim withheld RTR 210 times" || bad "ecsim faults_injected=$inj"
-    (( ${att:-0} >= 200 )) && ok "ecsim received $att attitude messages" ||
-        bad "ecsim received ${att:-0} attitude messages"
-    grep -q '^invalid_msgs=0$' "$tmp/ec.sum" && ok "no invalid message" || bad "invalid messages"
+    (( ${inj:-0} == 210 )) && pass "ecsim withheld RTR 210 times" || fail "ecsim faults_injected=$inj"
+    (( ${att:-0} >= 200 )) && pass "ecsim received $att attitude messages" ||
+        tfail "ecsim received ${att:-0} attitude messages"
+    grep -q '^invalid_msgs=0$' "$tmp/ec.sum" && pass "no invalid message" || fail "invalid messages"
 }
 
-for attempt in 1 2 3; do
-    run_once
-    (( fails == 0 )) && break
-    if (( attempt < 3 )) && (( ${slips:-0} > 0 )); then
-        echo "RETRY: $fails check(s) failed on a host that stalled the frames ($slips slips)"
-        continue
-    fi
-    break
-done
-(( fails == 0 )) && echo "tresp_timing: ok" || { echo "$fails failure(s)"; exit 1; }
+attempt --tag tresp_timing run_once
+(( FAILS == 0 )) && echo "tresp_timing: ok" || { echo "$FAILS failure(s)"; exit 1; }
