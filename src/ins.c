@@ -22,7 +22,7 @@
 #include "simtime.h"
 #include "txt.h"
 
-static ins_t g;
+static ins_t ins_mod;
 
 static trace_sample_t s_trace_store[INS_TRACE_QUEUE_LEN];
 static ring_t s_trace;
@@ -42,17 +42,17 @@ static unsigned s_snap_seen;
 
 ins_t *ins_state(void)
 {
-    return &g;
+    return &ins_mod;
 }
 
 uint16_t ins_bit_word(void)
 {
-    return (uint16_t)(g.bit_word | (rtbit_latched() ? MSG_BW_RTBIT : 0u));
+    return (uint16_t)(ins_mod.bit_word | (rtbit_latched() ? MSG_BW_RTBIT : 0u));
 }
 
 const exec_t *ins_exec(void)
 {
-    return &g.exec;
+    return &ins_mod.exec;
 }
 
 /* ---- status ---- */
@@ -63,16 +63,16 @@ uint16_t ins_status_word(void)
     if (proto_link_state() == PROTO_ENABLED) {
         st |= MSG_ST_COMMS_ENABLED;
     }
-    if (g.ibit_passed) {
+    if (ins_mod.ibit_passed) {
         st |= MSG_ST_IBIT_PASSED;
     }
     if (rtbit_latched()) {
         st |= MSG_ST_RTBIT_FAIL;
     }
-    if (g.motion.s.turning) {
+    if (ins_mod.motion.s.turning) {
         st |= MSG_ST_TURN;
     }
-    if (g.motion.s.speed_changing) {
+    if (ins_mod.motion.s.speed_changing) {
         st |= MSG_ST_SPEED_CHANGE;
     }
     if (cmd_faults()->active != 0u) {
@@ -81,7 +81,7 @@ uint16_t ins_status_word(void)
     if (cmd_dx_state() == CMD_DX_ON) {
         st |= MSG_ST_DX_ON;
     }
-    st |= (uint16_t)(((unsigned)g.sea_state << MSG_ST_SEA_SHIFT) & MSG_ST_SEA_MASK);
+    st |= (uint16_t)(((unsigned)ins_mod.sea_state << MSG_ST_SEA_SHIFT) & MSG_ST_SEA_MASK);
     return st;
 }
 
@@ -92,9 +92,9 @@ uint16_t ins_status_word(void)
 static int sample_message(void *ctx, uint8_t type)
 {
     (void)ctx;
-    const motion_state_t *m = &g.motion.s;
-    double *v = g.sample;
-    uint32_t gmt = simtime_gmt_ms(g.gmt0_ms, g.frame);
+    const motion_state_t *m = &ins_mod.motion.s;
+    double *v = ins_mod.sample;
+    uint32_t gmt = simtime_gmt_ms(ins_mod.gmt0_ms, ins_mod.frame);
     uint16_t status = ins_status_word();
     switch (type) {
     case MSG_TYPE_ATTITUDE:
@@ -111,8 +111,8 @@ static int sample_message(void *ctx, uint8_t type)
         break;
     case MSG_TYPE_NAV:
         v[MSG_F_NAV_TIME_TAG] = gmt;
-        v[MSG_F_LATITUDE] = motion_lat_deg(&g.motion);
-        v[MSG_F_LONGITUDE] = motion_lon_deg(&g.motion);
+        v[MSG_F_LATITUDE] = motion_lat_deg(&ins_mod.motion);
+        v[MSG_F_LONGITUDE] = motion_lon_deg(&ins_mod.motion);
         v[MSG_F_VEL_INT_NORTH] = m->vi_n_ft;
         v[MSG_F_VEL_INT_EAST] = m->vi_e_ft;
         v[MSG_F_SPEED] = m->speed_kt;
@@ -120,7 +120,7 @@ static int sample_message(void *ctx, uint8_t type)
         break;
     case MSG_TYPE_TIME_STATUS:
         v[MSG_F_GMT] = gmt;
-        v[MSG_F_TGR] = g.tgr_ms;
+        v[MSG_F_TGR] = ins_mod.tgr_ms;
         v[MSG_F_TS_STATUS] = status;
         v[MSG_F_BIT_WORD] = ins_bit_word();
         v[MSG_F_DATA_ID] = proto_data_id();
@@ -138,20 +138,20 @@ static int sample_message(void *ctx, uint8_t type)
 static int build_message(void *ctx, uint8_t type, msg_buf_t *out)
 {
     (void)ctx;
-    int rc = msg_build(out, type, g.sample, NULL);
+    int rc = msg_build(out, type, ins_mod.sample, NULL);
     if (rc != 0) {
         return rc;
     }
     /* these are the output buffers that runtime BIT checks */
     if (type == MSG_TYPE_ATTITUDE) {
-        g.out_att = *out;
-        g.out_att_valid = true;
+        ins_mod.out_att = *out;
+        ins_mod.out_att_valid = true;
     } else if (type == MSG_TYPE_NAV) {
-        g.out_nav = *out;
-        g.out_nav_valid = true;
+        ins_mod.out_nav = *out;
+        ins_mod.out_nav_valid = true;
     } else { /* otherwise nothing to do */ }
     if (type == MSG_TYPE_ATTITUDE || type == MSG_TYPE_NAV) {
-        g.built_frame = g.frame;
+        ins_mod.built_frame = ins_mod.frame;
     } else { /* time and status: not a buffer runtime BIT checks */ }
     return 0;
 }
@@ -178,41 +178,41 @@ static int send_word_bad_check(void *ctx, pio_kind_t kind, uint16_t word)
 
 static int app_turn(motion_turn_dir_t dir, double rate_dps, double course_deg, uint64_t frame)
 {
-    return motion_turn(&g.motion, dir, rate_dps, course_deg, simtime_s(frame));
+    return motion_turn(&ins_mod.motion, dir, rate_dps, course_deg, simtime_s(frame));
 }
 
 static int app_speed_change(motion_speed_dir_t dir, double kt, double minutes, uint64_t frame)
 {
-    return motion_speed_change(&g.motion, dir, kt, minutes, simtime_s(frame));
+    return motion_speed_change(&ins_mod.motion, dir, kt, minutes, simtime_s(frame));
 }
 
 static int app_commit(param_stage_t *stage, param_cb_t on_change, param_cb_t on_reject,
                       void *ctx)
 {
-    return param_commit(&g.db, stage, on_change, on_reject, ctx);
+    return param_commit(&ins_mod.db, stage, on_change, on_reject, ctx);
 }
 
 static void app_set_course(double course_deg)
 {
-    motion_set_course(&g.motion, course_deg);
+    motion_set_course(&ins_mod.motion, course_deg);
 }
 
 static void app_reset_gyro(uint64_t frame)
 {
-    g.tgr_ms = simtime_gmt_ms(g.gmt0_ms, frame);
-    motion_reset_gyro(&g.motion);
+    ins_mod.tgr_ms = simtime_gmt_ms(ins_mod.gmt0_ms, frame);
+    motion_reset_gyro(&ins_mod.motion);
     proto_request_time_status();
 }
 
 static double app_value(param_id_t id)
 {
     switch (id) {
-    case PARAM_SHIP_COURSE: return g.motion.s.course_deg;
-    case PARAM_LATITUDE: return motion_lat_deg(&g.motion);
-    case PARAM_LONGITUDE: return motion_lon_deg(&g.motion);
-    case PARAM_SPEED: return g.motion.s.speed_kt;
-    case PARAM_SEA_STATE: return (double)g.sea_state;
-    default: return g.db.v[id];
+    case PARAM_SHIP_COURSE: return ins_mod.motion.s.course_deg;
+    case PARAM_LATITUDE: return motion_lat_deg(&ins_mod.motion);
+    case PARAM_LONGITUDE: return motion_lon_deg(&ins_mod.motion);
+    case PARAM_SPEED: return ins_mod.motion.s.speed_kt;
+    case PARAM_SEA_STATE: return (double)ins_mod.sea_state;
+    default: return ins_mod.db.v[id];
     }
 }
 
@@ -242,11 +242,11 @@ static const struct {
  * not claim a pass. Returns true if a test failed. */
 static bool report_bit(uint16_t bit_word)
 {
-    g.bit_word = bit_word;
+    ins_mod.bit_word = bit_word;
     bool bit_ran = (bit_word & MSG_BW_IBIT_RUN) != 0u;
     bool bit_failed = false;
     for (size_t i = 0; i < sizeof k_bit_alerts / sizeof k_bit_alerts[0]; i++) {
-        if ((g.bit_word & k_bit_alerts[i].bit) != 0u) {
+        if ((ins_mod.bit_word & k_bit_alerts[i].bit) != 0u) {
             (void)evt_alert(k_bit_alerts[i].alert, NULL, NULL);
             bit_failed = true;
         }
@@ -254,7 +254,7 @@ static bool report_bit(uint16_t bit_word)
     if (bit_ran && !bit_failed) {
         (void)evt_alert(ALERT_IBIT_OK, NULL, NULL);
     }
-    g.ibit_passed = bit_ran && !bit_failed;
+    ins_mod.ibit_passed = bit_ran && !bit_failed;
     return bit_failed;
 }
 
@@ -265,9 +265,9 @@ static int init_params(const ins_config_t *cfg, param_file_error_t *perr)
     (void)memset(perr, 0, sizeof *perr);
     int rc;
     if (cfg->params_text != NULL) {
-        rc = param_parse_file(cfg->params_text, cfg->params_len, cfg->sea_state, &g.db, perr);
+        rc = param_parse_file(cfg->params_text, cfg->params_len, cfg->sea_state, &ins_mod.db, perr);
     } else {
-        rc = param_defaults(&g.db, cfg->sea_state);
+        rc = param_defaults(&ins_mod.db, cfg->sea_state);
         if (rc != 0) {
             perr->code = rc;
             (void)txt_copy(perr->name, sizeof perr->name, "SEA_STATE");
@@ -291,16 +291,16 @@ static int ahead_init(void);
 
 int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *perr)
 {
-    (void)memset(&g, 0, sizeof g);
-    g.cfg = *cfg;
+    (void)memset(&ins_mod, 0, sizeof ins_mod);
+    ins_mod.cfg = *cfg;
     evt_init(cfg->block_when_full);
     (void)ring_init(&s_trace, s_trace_store, sizeof s_trace_store[0], INS_TRACE_QUEUE_LEN);
     (void)ring_init(&s_cmd, s_cmd_store, sizeof s_cmd_store[0], INS_CMD_QUEUE_LEN);
     atomic_store(&s_snap_req, 0);
     atomic_store(&s_snap_seq, 0);
     s_snap_seen = 0;
-    g.gmt0_ms = cfg->gmt0_ms % SIMTIME_DAY_MS;
-    simtime_set_now(0, g.gmt0_ms);
+    ins_mod.gmt0_ms = cfg->gmt0_ms % SIMTIME_DAY_MS;
+    simtime_set_now(0, ins_mod.gmt0_ms);
     if (report_bit(bit_word) && !cfg->ignore_bit) {
         return INS_E_BIT;
     }
@@ -308,11 +308,11 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     if (init_params(cfg, perr != NULL ? perr : &local) != 0) {
         return INS_E_PARAM;
     }
-    g.sea_state = (int)g.db.v[PARAM_SEA_STATE];
-    motion_init(&g.motion, &g.db);
+    ins_mod.sea_state = (int)ins_mod.db.v[PARAM_SEA_STATE];
+    motion_init(&ins_mod.motion, &ins_mod.db);
     /* spec 3.1: the time of gyro reset is the clock time at initialization */
-    g.tgr_ms = g.gmt0_ms;
-    if (exec_init(&g.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
+    ins_mod.tgr_ms = ins_mod.gmt0_ms;
+    if (exec_init(&ins_mod.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
                   ins_required_rate_count, port_cycles_per_us()) != 0) {
         return INS_E_SCHED;
     }
@@ -328,7 +328,7 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     cmd_init(&k_cmd_app);
     (void)evt_alert(ALERT_PARAM_INIT_COMPLETE, cfg->params_name, NULL);
     (void)evt_dx_value(DX_EV_DATASET, cfg->params_name != NULL ? cfg->params_name : "defaults",
-                       (double)g.sea_state);
+                       (double)ins_mod.sea_state);
     (void)evt_dx(DX_EV_COMMS, NULL, proto_link_name(proto_link_state()));
     return 0;
 }
@@ -338,9 +338,9 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
 void ins_frame(void *ctx, uint64_t frame)
 {
     (void)ctx;
-    g.frame = frame;
-    simtime_set_now(frame, simtime_gmt_ms(g.gmt0_ms, frame));
-    exec_frame(&g.exec, frame);
+    ins_mod.frame = frame;
+    simtime_set_now(frame, simtime_gmt_ms(ins_mod.gmt0_ms, frame));
+    exec_frame(&ins_mod.exec, frame);
 }
 
 void ins_task_commands(uint64_t frame)
@@ -355,32 +355,32 @@ void ins_task_commands(uint64_t frame)
 
 void ins_task_attitude(uint64_t frame)
 {
-    motion_attitude_frame(&g.motion, frame);
+    motion_attitude_frame(&ins_mod.motion, frame);
 }
 
 void ins_task_heading(uint64_t frame)
 {
-    motion_heading_frame(&g.motion, frame);
+    motion_heading_frame(&ins_mod.motion, frame);
 }
 
 void ins_task_speed(uint64_t frame)
 {
-    motion_speed_frame(&g.motion, frame);
+    motion_speed_frame(&ins_mod.motion, frame);
 }
 
 void ins_task_displacement(uint64_t frame)
 {
-    motion_displacement_frame(&g.motion, frame);
+    motion_displacement_frame(&ins_mod.motion, frame);
 }
 
 void ins_task_velocity(uint64_t frame)
 {
-    motion_velocity_frame(&g.motion, frame);
+    motion_velocity_frame(&ins_mod.motion, frame);
 }
 
 void ins_task_position(uint64_t frame)
 {
-    motion_position_frame(&g.motion, frame);
+    motion_position_frame(&ins_mod.motion, frame);
 }
 
 /* First in the frame: input already arrived is taken before any deadline
@@ -398,7 +398,7 @@ void ins_task_msg_output(uint64_t frame)
     port_crit_t c = port_crit_enter();
     port_link_service();
     /* runtime BIT's moved pass has this frame to itself (ins_task_rtbit) */
-    proto_frame(frame, !g.rtbit_deferred);
+    proto_frame(frame, !ins_mod.rtbit_deferred);
     port_crit_exit(c);
 }
 
@@ -408,12 +408,12 @@ int ins_rtbit_pass(void)
 {
     uint16_t sel = proto_data_id();
     if ((sel & MSG_SEL_ATTITUDE) == 0u) {
-        g.out_att_valid = false;
+        ins_mod.out_att_valid = false;
     }
     if ((sel & MSG_SEL_NAV) == 0u) {
-        g.out_nav_valid = false;
+        ins_mod.out_nav_valid = false;
     }
-    return rtbit_pass(g.out_att_valid ? &g.out_att : NULL, g.out_nav_valid ? &g.out_nav : NULL);
+    return rtbit_pass(ins_mod.out_att_valid ? &ins_mod.out_att : NULL, ins_mod.out_nav_valid ? &ins_mod.out_nav : NULL);
 }
 
 /* Runtime BIT's pass never shares a frame with the building of a periodic
@@ -423,8 +423,8 @@ int ins_rtbit_pass(void)
  * (a message sampled then is built in the frame after). */
 void ins_task_rtbit(uint64_t frame)
 {
-    if (g.built_frame == frame && (g.out_att_valid || g.out_nav_valid)) {
-        g.rtbit_deferred = true;
+    if (ins_mod.built_frame == frame && (ins_mod.out_att_valid || ins_mod.out_nav_valid)) {
+        ins_mod.rtbit_deferred = true;
         return;
     }
     if (proto_link_state() == PROTO_ENABLED) {
@@ -435,10 +435,10 @@ void ins_task_rtbit(uint64_t frame)
 void ins_task_rtbit_late(uint64_t frame)
 {
     (void)frame;
-    if (!g.rtbit_deferred) {
+    if (!ins_mod.rtbit_deferred) {
         return;
     }
-    g.rtbit_deferred = false;
+    ins_mod.rtbit_deferred = false;
     if (proto_link_state() == PROTO_ENABLED) {
         (void)ins_rtbit_pass();
     }
@@ -446,12 +446,12 @@ void ins_task_rtbit_late(uint64_t frame)
 
 static void fill_snapshot(ins_snapshot_t *s)
 {
-    s->frame = g.frame;
-    s->t_s = simtime_s(g.frame);
-    s->gmt_ms = simtime_gmt_ms(g.gmt0_ms, g.frame);
-    s->tgr_ms = g.tgr_ms;
-    s->motion = g.motion.s;
-    s->sea_state = g.sea_state;
+    s->frame = ins_mod.frame;
+    s->t_s = simtime_s(ins_mod.frame);
+    s->gmt_ms = simtime_gmt_ms(ins_mod.gmt0_ms, ins_mod.frame);
+    s->tgr_ms = ins_mod.tgr_ms;
+    s->motion = ins_mod.motion.s;
+    s->sea_state = ins_mod.sea_state;
     port_crit_t c = port_crit_enter();
     s->link = proto_link_state();
     s->data_id = proto_data_id();
@@ -465,7 +465,7 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->events_dropped = evt_dropped();
     s->trace_dropped = ring_dropped(&s_trace);
     s->cmd_dropped = ring_dropped(&s_cmd);
-    s->db = g.db;
+    s->db = ins_mod.db;
     cmd_staged(&s->staged_params, &s->staged_faults);
 }
 
@@ -476,11 +476,11 @@ void ins_snapshot_take(ins_snapshot_t *out)
 
 void ins_task_trace(uint64_t frame)
 {
-    if (g.cfg.trace_every != 0u && frame % g.cfg.trace_every == 0u) {
-        const motion_state_t *m = &g.motion.s;
+    if (ins_mod.cfg.trace_every != 0u && frame % ins_mod.cfg.trace_every == 0u) {
+        const motion_state_t *m = &ins_mod.motion.s;
         trace_sample_t t = {
             .frame = frame, .t_s = simtime_s(frame),
-            .gmt_ms = simtime_gmt_ms(g.gmt0_ms, frame),
+            .gmt_ms = simtime_gmt_ms(ins_mod.gmt0_ms, frame),
             .roll_deg = m->roll_deg, .pitch_deg = m->pitch_deg, .yaw_deg = m->yaw_deg,
             .heading_deg = m->heading_deg, .course_deg = m->course_deg,
             .roll_rate_dps = m->roll_rate_dps, .pitch_rate_dps = m->pitch_rate_dps,
@@ -488,12 +488,12 @@ void ins_task_trace(uint64_t frame)
             .surge_ft = m->surge_ft, .sway_ft = m->sway_ft, .heave_ft = m->heave_ft,
             .vel_n_fps = m->vel_n_fps, .vel_e_fps = m->vel_e_fps, .vel_z_fps = m->vel_z_fps,
             .vi_n_ft = m->vi_n_ft, .vi_e_ft = m->vi_e_ft,
-            .lat_deg = motion_lat_deg(&g.motion), .lon_deg = motion_lon_deg(&g.motion),
+            .lat_deg = motion_lat_deg(&ins_mod.motion), .lon_deg = motion_lon_deg(&ins_mod.motion),
         };
         nav_state_t nav;
-        (void)nav_state(&g.db, &nav);   /* an impossible mode reads as ALIGNING */
+        (void)nav_state(&ins_mod.db, &nav);   /* an impossible mode reads as ALIGNING */
         t.nav_mode = (uint8_t)nav.mode;
-        while (g.cfg.block_when_full && !ring_has_room(&s_trace)) {
+        while (ins_mod.cfg.block_when_full && !ring_has_room(&s_trace)) {
             port_yield();   /* virtual time: wait for the writer, lose nothing */
         }
         (void)ring_push(&s_trace, &t);   /* real time: a full queue counts a drop */
@@ -504,17 +504,17 @@ void ins_task_trace(uint64_t frame)
  * every 100 ms of GMT. */
 void ins_task_nmea(uint64_t frame)
 {
-    uint8_t rate = nmea_feed_take_due(g.gmt0_ms, frame);
+    uint8_t rate = nmea_feed_take_due(ins_mod.gmt0_ms, frame);
     if (rate == 0u) {
         return;
     }
-    const motion_state_t *m = &g.motion.s;
+    const motion_state_t *m = &ins_mod.motion.s;
     nmea_sample_t s;
     (void)memset(&s, 0, sizeof s);
     s.frame = frame;
     s.rate = rate;
-    s.lat_deg = motion_lat_deg(&g.motion);
-    s.lon_deg = motion_lon_deg(&g.motion);
+    s.lat_deg = motion_lat_deg(&ins_mod.motion);
+    s.lon_deg = motion_lon_deg(&ins_mod.motion);
     s.speed_kt = m->speed_kt;
     s.course_deg = m->course_deg;
     s.heading_deg = m->heading_deg;
@@ -524,12 +524,12 @@ void ins_task_nmea(uint64_t frame)
     s.heave_ft = m->heave_ft;
     /* the navigation state in force (nav.h): the validity of every sentence */
     nav_state_t nav;
-    (void)nav_state(&g.db, &nav);   /* an impossible mode reads as ALIGNING */
+    (void)nav_state(&ins_mod.db, &nav);   /* an impossible mode reads as ALIGNING */
     s.nav_mode = (uint8_t)nav.mode;
     s.roll_sigma_deg = nav.roll_deg;
     s.pitch_sigma_deg = nav.pitch_deg;
     s.hdg_sigma_deg = nav.hdg_deg;
-    nmea_feed_push(&s, g.gmt0_ms, g.cfg.block_when_full);
+    nmea_feed_push(&s, ins_mod.gmt0_ms, ins_mod.cfg.block_when_full);
 }
 
 /* After the frame's own work: a slice of the next 16-frame block start's
@@ -561,9 +561,9 @@ static int ahead_init(void)
     const double busy_cyc = (double)AHEAD_BUSY_US * port_cycles_per_us();
     s_ahead.busy_cyc = (uint64_t)busy_cyc;
     for (uint32_t k = 0; k < VARYING_ROWS; k++) {
-        for (uint32_t i = 0; i < g.exec.nrows; i++) {
-            if (strcmp(g.exec.rows[i].name, k_varying_rows[k]) == 0) {
-                s_ahead.total[s_ahead.n++] = &g.exec.task[i].total_cyc;
+        for (uint32_t i = 0; i < ins_mod.exec.nrows; i++) {
+            if (strcmp(ins_mod.exec.rows[i].name, k_varying_rows[k]) == 0) {
+                s_ahead.total[s_ahead.n++] = &ins_mod.exec.task[i].total_cyc;
             }
         }
     }
@@ -578,7 +578,7 @@ void ins_task_motion_ahead(uint64_t frame)
     }
     bool busy = sum - s_ahead.prev > s_ahead.busy_cyc;
     s_ahead.prev = sum;
-    motion_ahead_frame(&g.motion, frame, busy);
+    motion_ahead_frame(&ins_mod.motion, frame, busy);
 }
 
 /* The snapshot the background asked for, taken at the end of a frame (the
