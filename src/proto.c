@@ -77,7 +77,7 @@ typedef struct {
     uint64_t now_frame;
 } proto_t;
 
-static proto_t P;
+static proto_t proto_mod;
 
 /* the acceptance test's event log: written by the handler and the frame
  * (both masked), taken by the frame under port_crit */
@@ -97,9 +97,9 @@ const char *proto_link_name(proto_link_t s)
 
 void proto_init(const proto_hooks_t *hooks)
 {
-    (void)memset(&P, 0, sizeof P);
-    P.h = *hooks;
-    P.link = PROTO_DOWN;
+    (void)memset(&proto_mod, 0, sizeof proto_mod);
+    proto_mod.h = *hooks;
+    proto_mod.link = PROTO_DOWN;
     s_ev_head = s_ev_tail = s_ev_lost = 0;
 }
 
@@ -108,7 +108,7 @@ void proto_init(const proto_hooks_t *hooks)
 proto_link_t proto_link_state(void)
 {
     port_crit_t c = port_crit_enter();
-    proto_link_t s = P.link;
+    proto_link_t s = proto_mod.link;
     port_crit_exit(c);
     return s;
 }
@@ -116,26 +116,26 @@ proto_link_t proto_link_state(void)
 uint16_t proto_data_id(void)
 {
     port_crit_t c = port_crit_enter();
-    uint16_t id = P.data_id;
+    uint16_t id = proto_mod.data_id;
     port_crit_exit(c);
     return id;
 }
 
 const proto_counters_t *proto_counters(void)
 {
-    return &P.c;
+    return &proto_mod.c;
 }
 
 /* ---- the acceptance test's events ---- */
 
 static uint64_t now_us(void)
 {
-    return P.h.now_us != NULL ? P.h.now_us(P.h.ctx) : 0u;
+    return proto_mod.h.now_us != NULL ? proto_mod.h.now_us(proto_mod.h.ctx) : 0u;
 }
 
 static void tev(uint8_t ev, uint16_t word, uint8_t type, uint8_t arg, uint8_t attempt)
 {
-    if (!P.t.observe) {
+    if (!proto_mod.t.observe) {
         return;
     }
     if (s_ev_head - s_ev_tail >= PROTO_TEST_EVENTS) {
@@ -143,8 +143,8 @@ static void tev(uint8_t ev, uint16_t word, uint8_t type, uint8_t arg, uint8_t at
         return;
     }
     proto_event_t *e = &s_ev[s_ev_head & (PROTO_TEST_EVENTS - 1u)];
-    e->t_us = P.h.now_us != NULL ? now_us() : P.now_frame * PROTO_FRAME_US;
-    e->frame = (uint32_t)P.now_frame;
+    e->t_us = proto_mod.h.now_us != NULL ? now_us() : proto_mod.now_frame * PROTO_FRAME_US;
+    e->frame = (uint32_t)proto_mod.now_frame;
     e->word = word;
     e->ev = ev;
     e->type = type;
@@ -158,7 +158,7 @@ static void tev(uint8_t ev, uint16_t word, uint8_t type, uint8_t arg, uint8_t at
 /* the last event recorded (to add the details of an IN_END), or NULL */
 static proto_event_t *tev_last(void)
 {
-    if (!P.t.observe || s_ev_head == s_ev_tail) {
+    if (!proto_mod.t.observe || s_ev_head == s_ev_tail) {
         return NULL;
     }
     return &s_ev[(s_ev_head - 1u) & (PROTO_TEST_EVENTS - 1u)];
@@ -166,22 +166,22 @@ static proto_event_t *tev_last(void)
 
 static uint8_t out_type(void)
 {
-    return (uint8_t)(P.out_msg.w[0] >> 8);
+    return (uint8_t)(proto_mod.out_msg.w[0] >> 8);
 }
 
 static void tev_out_end(proto_out_end_t how)
 {
-    tev(PROTO_EV_OUT_END, 0, out_type(), (uint8_t)how, (uint8_t)P.out_attempt);
+    tev(PROTO_EV_OUT_END, 0, out_type(), (uint8_t)how, (uint8_t)proto_mod.out_attempt);
 }
 
 /* ---- sending ---- */
 
 static void send(pio_kind_t kind, uint16_t word)
 {
-    if (P.h.send(P.h.ctx, kind, word) != 0) {
-        P.c.tx_overflow++;
+    if (proto_mod.h.send(proto_mod.h.ctx, kind, word) != 0) {
+        proto_mod.c.tx_overflow++;
     } else {
-        P.c.words_sent++;
+        proto_mod.c.words_sent++;
     }
 }
 
@@ -190,11 +190,11 @@ static void send_ef_ev(uint16_t ef, uint8_t type, uint8_t arg, uint8_t attempt)
     send(PIO_EF, ef);
     tev(PROTO_EV_TX, ef, type, arg, attempt);
     if (ef == PIO_EF_NAK) {
-        P.c.naks_sent++;
+        proto_mod.c.naks_sent++;
     } else if (ef == PIO_EF_ACK) {
-        P.c.acks_sent++;
+        proto_mod.c.acks_sent++;
     } else if (ef == PIO_EF_ATTN1) {
-        P.c.attn1_sent++;
+        proto_mod.c.attn1_sent++;
     } else { /* otherwise nothing to do */ }
 }
 
@@ -213,10 +213,10 @@ static uint64_t deadline(uint64_t frame)
 
 static void set_link(proto_link_t s)
 {
-    if (s == P.link) {
+    if (s == proto_mod.link) {
         return;
     }
-    P.link = s;
+    proto_mod.link = s;
     tev(PROTO_EV_LINK, (uint16_t)s, 0, 0, 0);
     (void)evt_dx(DX_EV_COMMS, NULL, proto_link_name(s));
 }
@@ -224,20 +224,20 @@ static void set_link(proto_link_t s)
 static void clear_output_queue(void)
 {
     for (int i = 0; i < SLOT_COUNT; i++) {
-        P.pend[i] = PEND_NONE;
+        proto_mod.pend[i] = PEND_NONE;
     }
-    P.ts_request = false;
-    P.sel_pending = false;
+    proto_mod.ts_request = false;
+    proto_mod.sel_pending = false;
 }
 
 static void abort_output(void)
 {
-    if (P.out != OUT_IDLE) {
+    if (proto_mod.out != OUT_IDLE) {
         tev_out_end(PROTO_OUT_ABORTED);
-        P.c.aborted++;
-        P.out = OUT_IDLE;
+        proto_mod.c.aborted++;
+        proto_mod.out = OUT_IDLE;
     }
-    P.en = EN_NONE;
+    proto_mod.en = EN_NONE;
 }
 
 /* Everything stops, the selection is forgotten; the link goes to `to`.
@@ -246,11 +246,11 @@ static void abort_output(void)
  * operator must know that the INS now ignores the EC's SOMs). */
 static void stop_link(proto_link_t to, const char *cause)
 {
-    bool was_up = P.link == PROTO_UP || P.link == PROTO_ENABLED;
+    bool was_up = proto_mod.link == PROTO_UP || proto_mod.link == PROTO_ENABLED;
     abort_output();
     clear_output_queue();
-    P.data_id = 0;
-    P.drops_in_row = 0;
+    proto_mod.data_id = 0;
+    proto_mod.drops_in_row = 0;
     set_link(to);
     if (was_up || to == PROTO_DISABLED) {
         (void)evt_alert(ALERT_EC_COMMS_DOWN, cause, NULL);
@@ -266,7 +266,7 @@ static void go_down(const char *cause)
 /* ATTN4 or select 0 (4.6) */
 static void disable(const char *cause)
 {
-    P.in = IN_IDLE;
+    proto_mod.in = IN_IDLE;
     stop_link(PROTO_DISABLED, cause);
 }
 
@@ -274,18 +274,18 @@ static void disable(const char *cause)
 
 static void start_transfer(uint64_t frame)
 {
-    send_ef_ev(P.out_test ? PIO_EF_SOTM : PIO_EF_SOM, out_type(),
-               P.out_attempt == 0 ? P.out_fault : 0u, (uint8_t)P.out_attempt);
-    P.out_t0_us = now_us();
-    P.out = OUT_WAIT_RTR;
-    P.out_deadline = deadline(frame);
+    send_ef_ev(proto_mod.out_test ? PIO_EF_SOTM : PIO_EF_SOM, out_type(),
+               proto_mod.out_attempt == 0 ? proto_mod.out_fault : 0u, (uint8_t)proto_mod.out_attempt);
+    proto_mod.out_t0_us = now_us();
+    proto_mod.out = OUT_WAIT_RTR;
+    proto_mod.out_deadline = deadline(frame);
 }
 
 /* In real time, PROTO_T_RESP_US have passed since t0 (always true without a
  * clock: virtual time and tests count frames only). */
 static bool real_time_up(uint64_t t0_us)
 {
-    return P.h.now_us == NULL || now_us() - t0_us >= PROTO_T_RESP_US;
+    return proto_mod.h.now_us == NULL || now_us() - t0_us >= PROTO_T_RESP_US;
 }
 
 /* How long the EC had, in us, for the alert's detail and the counters;
@@ -293,20 +293,20 @@ static bool real_time_up(uint64_t t0_us)
 static void measure_expiry(char *text, size_t cap)
 {
     text[0] = '\0';
-    if (P.h.now_us == NULL) {
+    if (proto_mod.h.now_us == NULL) {
         return;
     }
-    uint64_t dt = now_us() - P.out_t0_us;
+    uint64_t dt = now_us() - proto_mod.out_t0_us;
     uint32_t us = dt > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)dt;
-    if (P.out == OUT_WAIT_RTR) {
-        if (P.c.tresp_rtr_n == 0u || us < P.c.tresp_rtr_min_us) {
-            P.c.tresp_rtr_min_us = us;
+    if (proto_mod.out == OUT_WAIT_RTR) {
+        if (proto_mod.c.tresp_rtr_n == 0u || us < proto_mod.c.tresp_rtr_min_us) {
+            proto_mod.c.tresp_rtr_min_us = us;
         }
-        if (us > P.c.tresp_rtr_max_us) {
-            P.c.tresp_rtr_max_us = us;
+        if (us > proto_mod.c.tresp_rtr_max_us) {
+            proto_mod.c.tresp_rtr_max_us = us;
         }
-        P.c.tresp_rtr_n++;
-        P.c.tresp_rtr_sum_us += us;
+        proto_mod.c.tresp_rtr_n++;
+        proto_mod.c.tresp_rtr_sum_us += us;
     }
     size_t k = txt_fmt_uint(text, cap - 3u, us);
     (void)txt_copy(text + k, cap - k, " us");
@@ -314,34 +314,34 @@ static void measure_expiry(char *text, size_t cap)
 
 static void start_message(const msg_buf_t *m, bool test, uint64_t frame)
 {
-    P.out_msg = *m;
-    P.out_test = test;
-    P.out_attempt = 0;
+    proto_mod.out_msg = *m;
+    proto_mod.out_test = test;
+    proto_mod.out_attempt = 0;
     /* an armed fault goes with the first attempt of the transfer it names */
-    P.out_fault = PROTO_TF_NONE;
+    proto_mod.out_fault = PROTO_TF_NONE;
     uint8_t type = out_type();
-    uint8_t ftype = P.t.fault_type != 0u ? P.t.fault_type : (uint8_t)MSG_TYPE_ATTITUDE;
-    if (P.t.fault == (unsigned)PROTO_TF_BAD_TEST ? test
-                                       : (P.t.fault != (unsigned)PROTO_TF_NONE && !test &&
-                                          type == ftype && P.en == EN_NONE)) {
-        P.out_fault = P.t.fault;
-        P.t.fault = PROTO_TF_NONE;
+    uint8_t ftype = proto_mod.t.fault_type != 0u ? proto_mod.t.fault_type : (uint8_t)MSG_TYPE_ATTITUDE;
+    if (proto_mod.t.fault == (unsigned)PROTO_TF_BAD_TEST ? test
+                                       : (proto_mod.t.fault != (unsigned)PROTO_TF_NONE && !test &&
+                                          type == ftype && proto_mod.en == EN_NONE)) {
+        proto_mod.out_fault = proto_mod.t.fault;
+        proto_mod.t.fault = PROTO_TF_NONE;
     }
     start_transfer(frame);
 }
 
 static void start_next(uint64_t frame)
 {
-    if (P.out != OUT_IDLE || P.link != PROTO_ENABLED) {
+    if (proto_mod.out != OUT_IDLE || proto_mod.link != PROTO_ENABLED) {
         return;
     }
     for (int i = 0; i < SLOT_COUNT; i++) {
-        if (P.pend[i] == PEND_BUILT) {
-            P.pend[i] = PEND_NONE;
-            start_message(&P.pend_msg[i], false, frame);
+        if (proto_mod.pend[i] == PEND_BUILT) {
+            proto_mod.pend[i] = PEND_NONE;
+            start_message(&proto_mod.pend_msg[i], false, frame);
             return;
         }
-        if (P.pend[i] == PEND_SAMPLED) {
+        if (proto_mod.pend[i] == PEND_SAMPLED) {
             return;         /* the next frame's message task builds it first */
         }
     }
@@ -352,7 +352,7 @@ static void start_enabling_test(uint64_t frame)
 {
     msg_buf_t m;
     msg_build_test(&m);
-    P.en = EN_TEST;
+    proto_mod.en = EN_TEST;
     start_message(&m, true, frame);
 }
 
@@ -361,29 +361,29 @@ static void start_enabling_test(uint64_t frame)
 static void start_enabling_ts(uint64_t frame)
 {
     msg_buf_t m;
-    if (P.h.sample(P.h.ctx, MSG_TYPE_TIME_STATUS) != 0 ||
-        P.h.build(P.h.ctx, MSG_TYPE_TIME_STATUS, &m) != 0) {
+    if (proto_mod.h.sample(proto_mod.h.ctx, MSG_TYPE_TIME_STATUS) != 0 ||
+        proto_mod.h.build(proto_mod.h.ctx, MSG_TYPE_TIME_STATUS, &m) != 0) {
         go_down("time and status not built");
         return;
     }
-    P.en = EN_TIME_STATUS;
+    proto_mod.en = EN_TIME_STATUS;
     start_message(&m, false, frame);
 }
 
 static void output_done(uint64_t frame)
 {
-    uint8_t type = (uint8_t)(P.out_msg.w[0] >> 8);
+    uint8_t type = (uint8_t)(proto_mod.out_msg.w[0] >> 8);
     tev_out_end(PROTO_OUT_ACK);
-    P.c.acks_received++;
-    P.c.msgs_sent[type & 7u]++;
-    P.out = OUT_IDLE;
-    P.drops_in_row = 0;
-    if (P.en == EN_TEST) {
-        P.en = EN_TS_DUE;      /* the next frame sends it */
+    proto_mod.c.acks_received++;
+    proto_mod.c.msgs_sent[type & 7u]++;
+    proto_mod.out = OUT_IDLE;
+    proto_mod.drops_in_row = 0;
+    if (proto_mod.en == EN_TEST) {
+        proto_mod.en = EN_TS_DUE;      /* the next frame sends it */
         return;
     }
-    if (P.en == EN_TIME_STATUS) {
-        P.en = EN_NONE;
+    if (proto_mod.en == EN_TIME_STATUS) {
+        proto_mod.en = EN_NONE;
         set_link(PROTO_ENABLED);
         (void)evt_alert(ALERT_EC_COMMS_ENABLED, NULL, NULL);
     }
@@ -398,26 +398,26 @@ static void output_done(uint64_t frame)
  * be overtaken by an older one: found by fuzz_proto). */
 static void output_failed(uint64_t frame, bool in_timers)
 {
-    if (P.en == EN_TEST) {
+    if (proto_mod.en == EN_TEST) {
         /* 4.4 step 2: not retransmitted; the EC restarts from step 1 */
-        P.out = OUT_IDLE;
+        proto_mod.out = OUT_IDLE;
         go_down("INS test message failed");
         return;
     }
-    if (P.out_attempt == 0) {
-        P.out_attempt = 1;
-        P.c.retransmissions++;
+    if (proto_mod.out_attempt == 0) {
+        proto_mod.out_attempt = 1;
+        proto_mod.c.retransmissions++;
         start_transfer(frame);
         return;
     }
-    P.out = OUT_IDLE;
-    P.c.drops++;
+    proto_mod.out = OUT_IDLE;
+    proto_mod.c.drops++;
     (void)evt_alert(ALERT_RETRANSMISSION_FAILED, NULL, NULL);
-    if (P.en == EN_TIME_STATUS) {
+    if (proto_mod.en == EN_TIME_STATUS) {
         go_down("time and status failed");   /* enabling failed at step 3 */
         return;
     }
-    if (++P.drops_in_row >= 2) {
+    if (++proto_mod.drops_in_row >= 2) {
         go_down("two messages dropped");     /* in a row: link lost */
         return;
     }
@@ -471,18 +471,18 @@ static uint16_t faulted_word(uint8_t f, unsigned i, unsigned n, uint16_t w)
 
 static void on_rtr(uint64_t frame)
 {
-    if (P.out != OUT_WAIT_RTR) {
-        P.c.protocol_errors++;
+    if (proto_mod.out != OUT_WAIT_RTR) {
+        proto_mod.c.protocol_errors++;
         return;
     }
-    uint8_t f = P.out_attempt == 0 ? P.out_fault : (uint8_t)PROTO_TF_NONE;
-    unsigned n = P.out_msg.n;
+    uint8_t f = proto_mod.out_attempt == 0 ? proto_mod.out_fault : (uint8_t)PROTO_TF_NONE;
+    unsigned n = proto_mod.out_msg.n;
     /* a bad check byte: on the first (last) word, or the first word from
      * the middle on, whose bytes let the peer's resynchronisation lose that
      * frame alone */
     bool check = f == (unsigned)PROTO_TF_BAD_CHECK || f == (unsigned)PROTO_TF_CHECK_FIRST ||
                  f == (unsigned)PROTO_TF_CHECK_LAST;
-    bool spoil = check && P.h.send_bad_check != NULL;
+    bool spoil = check && proto_mod.h.send_bad_check != NULL;
     uint8_t carried = f;
     unsigned from = f == (unsigned)PROTO_TF_CHECK_FIRST ? 0u
                     : f == (unsigned)PROTO_TF_CHECK_LAST ? n - 1u
@@ -491,53 +491,53 @@ static void on_rtr(uint64_t frame)
                   : f == (unsigned)PROTO_TF_CHECK_LAST ? n
                                                        : n - 1u;
     for (unsigned i = 0; i < n; i++) {
-        uint16_t w = faulted_word(f, i, n, P.out_msg.w[i]);
+        uint16_t w = faulted_word(f, i, n, proto_mod.out_msg.w[i]);
         if (spoil && i >= from && i < to) {
-            int rc = P.h.send_bad_check(P.h.ctx, PIO_DATA, w);
+            int rc = proto_mod.h.send_bad_check(proto_mod.h.ctx, PIO_DATA, w);
             if (rc == 0) {
-                P.c.words_sent++;
+                proto_mod.c.words_sent++;
                 spoil = false;
                 continue;
             }
             if (rc != -EINVAL) {
-                P.c.tx_overflow++;
+                proto_mod.c.tx_overflow++;
                 spoil = false;
                 continue;
             }
         }
         send(PIO_DATA, w);
     }
-    if (spoil || (check && P.h.send_bad_check == NULL)) {
+    if (spoil || (check && proto_mod.h.send_bad_check == NULL)) {
         carried = PROTO_TF_NONE;    /* no word of this message could carry it */
     }
-    send_ef_ev(PIO_EF_EOM, out_type(), carried, (uint8_t)P.out_attempt);
-    P.out_t0_us = now_us();
-    P.out = OUT_WAIT_ACK;
-    P.out_deadline = deadline(frame);
+    send_ef_ev(PIO_EF_EOM, out_type(), carried, (uint8_t)proto_mod.out_attempt);
+    proto_mod.out_t0_us = now_us();
+    proto_mod.out = OUT_WAIT_ACK;
+    proto_mod.out_deadline = deadline(frame);
 }
 
 /* ---- input machine ---- */
 
 static void start_input(uint16_t ef, uint64_t frame)
 {
-    if (P.in == IN_RECEIVING) {
-        P.c.protocol_errors++;      /* the open transfer is abandoned */
+    if (proto_mod.in == IN_RECEIVING) {
+        proto_mod.c.protocol_errors++;      /* the open transfer is abandoned */
     }
-    P.in = IN_RECEIVING;
-    P.in_ef = ef;
-    P.in_n = 0;
+    proto_mod.in = IN_RECEIVING;
+    proto_mod.in_ef = ef;
+    proto_mod.in_n = 0;
     send_ef(PIO_EF_RTR);
-    P.in_deadline = deadline(frame);
-    P.in_t0_us = now_us();
+    proto_mod.in_deadline = deadline(frame);
+    proto_mod.in_t0_us = now_us();
 }
 
 /* 4.3: true if the message passes; else false with the alert of the first
  * failed check in *bad */
 static bool validate(alert_id_t *bad)
 {
-    const uint16_t *w = P.in_w;
-    uint32_t n = P.in_n;
-    uint8_t want = P.in_ef == PIO_EF_SOTM ? MSG_TYPE_TEST : MSG_TYPE_SELECT;
+    const uint16_t *w = proto_mod.in_w;
+    uint32_t n = proto_mod.in_n;
+    uint8_t want = proto_mod.in_ef == PIO_EF_SOTM ? MSG_TYPE_TEST : MSG_TYPE_SELECT;
     unsigned N = msg_type_words(want);
     if (n < 1u || (w[0] >> 8) != want ||
         (want == (unsigned)MSG_TYPE_SELECT && n >= 3u && (w[2] & ~MSG_SEL_VALID_MASK) != 0u)) {
@@ -565,9 +565,9 @@ static bool validate(alert_id_t *bad)
 
 static void accept_select(uint16_t id)
 {
-    uint16_t current = P.sel_pending ? P.sel_new : P.data_id;
+    uint16_t current = proto_mod.sel_pending ? proto_mod.sel_new : proto_mod.data_id;
     send_ef(PIO_EF_ACK);
-    P.c.msgs_received[MSG_TYPE_SELECT]++;
+    proto_mod.c.msgs_received[MSG_TYPE_SELECT]++;
     if (id == 0u) {
         disable("select data 0x0000");  /* 3.5: always, even with none in force */
         return;
@@ -575,14 +575,14 @@ static void accept_select(uint16_t id)
     if (id == current) {
         return;                     /* same selection: ignored */
     }
-    P.sel_new = id;
-    P.sel_pending = true;
+    proto_mod.sel_new = id;
+    proto_mod.sel_pending = true;
     /* a type no longer selected is not sent */
     if (!(id & MSG_SEL_ATTITUDE)) {
-        P.pend[SLOT_ATT] = PEND_NONE;
+        proto_mod.pend[SLOT_ATT] = PEND_NONE;
     }
     if (!(id & MSG_SEL_NAV)) {
-        P.pend[SLOT_NAV] = PEND_NONE;
+        proto_mod.pend[SLOT_NAV] = PEND_NONE;
     }
     (void)evt_alert_value(ALERT_SELECT_RECEIVED, "DATA_ID", id);
 }
@@ -590,44 +590,44 @@ static void accept_select(uint16_t id)
 /* The acceptance test's record of an input transfer's end (proto.h). */
 static void tev_in_end(proto_in_end_t how, int alert)
 {
-    tev(PROTO_EV_IN_END, P.in_n >= 3u ? P.in_w[2] : 0u, P.in_n >= 1u ? (uint8_t)(P.in_w[0] >> 8) : 0u,
+    tev(PROTO_EV_IN_END, proto_mod.in_n >= 3u ? proto_mod.in_w[2] : 0u, proto_mod.in_n >= 1u ? (uint8_t)(proto_mod.in_w[0] >> 8) : 0u,
         (uint8_t)how, 0);
     proto_event_t *e = tev_last();
     if (e != NULL && e->ev == (unsigned)PROTO_EV_IN_END) {
         e->alert = (uint8_t)alert;
-        e->n = (uint8_t)(P.in_n > 255u ? 255u : P.in_n);
+        e->n = (uint8_t)(proto_mod.in_n > 255u ? 255u : proto_mod.in_n);
     }
 }
 
 static void on_eom(uint64_t frame)
 {
-    if (P.in != IN_RECEIVING) {
-        P.c.protocol_errors++;
+    if (proto_mod.in != IN_RECEIVING) {
+        proto_mod.c.protocol_errors++;
         return;
     }
-    P.in = IN_IDLE;
-    if (P.t.no_ack != 0u && P.t.no_ack == P.in_ef) {
+    proto_mod.in = IN_IDLE;
+    if (proto_mod.t.no_ack != 0u && proto_mod.t.no_ack == proto_mod.in_ef) {
         /* the acceptance test: the EOM goes unanswered, the transfer forgotten */
-        P.t.no_ack = 0;
-        P.c.test_withheld++;
+        proto_mod.t.no_ack = 0;
+        proto_mod.c.test_withheld++;
         tev_in_end(PROTO_IN_WITHHELD, 0);
         return;
     }
-    if (P.t.in_fault == (unsigned)PROTO_TI_NAK && P.in_ef == PIO_EF_SOM) {
+    if (proto_mod.t.in_fault == (unsigned)PROTO_TI_NAK && proto_mod.in_ef == PIO_EF_SOM) {
         /* the acceptance test: refused as if invalid (in_fault_n times) */
-        if (P.t.in_fault_n > 1u) {
-            P.t.in_fault_n--;
+        if (proto_mod.t.in_fault_n > 1u) {
+            proto_mod.t.in_fault_n--;
         } else {
-            P.t.in_fault = PROTO_TI_NONE;
+            proto_mod.t.in_fault = PROTO_TI_NONE;
         }
-        P.c.test_withheld++;
+        proto_mod.c.test_withheld++;
         tev_in_end(PROTO_IN_TEST_NAK, 0);
         send_ef(PIO_EF_NAK);
         return;
     }
-    if (P.t.attn1 != 0u && P.t.attn1 == P.in_ef) {
+    if (proto_mod.t.attn1 != 0u && proto_mod.t.attn1 == proto_mod.in_ef) {
         /* the acceptance test: the transfer abandoned, as on a T_RESP expiry */
-        P.t.attn1 = 0;
+        proto_mod.t.attn1 = 0;
         tev_in_end(PROTO_IN_ATTN1, 0);
         send_ef(PIO_EF_ATTN1);
         return;
@@ -636,25 +636,25 @@ static void on_eom(uint64_t frame)
     if (!validate(&bad)) {
         tev_in_end(PROTO_IN_NAK, (int)bad);
         send_ef(PIO_EF_NAK);
-        (void)evt_alert(bad, P.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
+        (void)evt_alert(bad, proto_mod.in_ef == PIO_EF_SOTM ? "test message" : "select data", NULL);
         return;
     }
     /* a select that comes too late is NAKed below: its record says so */
-    tev_in_end(P.in_ef != PIO_EF_SOTM && P.link != PROTO_ENABLED ? PROTO_IN_NAK : PROTO_IN_ACK, 0);
-    if (P.in_ef == PIO_EF_SOTM) {
+    tev_in_end(proto_mod.in_ef != PIO_EF_SOTM && proto_mod.link != PROTO_ENABLED ? PROTO_IN_NAK : PROTO_IN_ACK, 0);
+    if (proto_mod.in_ef == PIO_EF_SOTM) {
         send_ef(PIO_EF_ACK);
-        P.c.msgs_received[MSG_TYPE_TEST]++;
+        proto_mod.c.msgs_received[MSG_TYPE_TEST]++;
         set_link(PROTO_UP);
         (void)evt_alert(ALERT_EC_COMMS_UP, NULL, NULL);
         start_enabling_test(frame);
         return;
     }
-    if (P.link != PROTO_ENABLED) {
+    if (proto_mod.link != PROTO_ENABLED) {
         /* enabling was restarted during the transfer */
         send_ef(PIO_EF_NAK);
         return;
     }
-    accept_select(P.in_w[2]);
+    accept_select(proto_mod.in_w[2]);
 }
 
 /* SOTM in any state restarts enabling from step 1 (4.4) */
@@ -667,17 +667,17 @@ static void on_sotm(uint64_t frame)
 static void on_attn1(void)
 {
     /* step 3 due counts as open: the enabling sequence is in progress */
-    bool any = P.in == IN_RECEIVING || P.out != OUT_IDLE || P.en == EN_TS_DUE;
+    bool any = proto_mod.in == IN_RECEIVING || proto_mod.out != OUT_IDLE || proto_mod.en == EN_TS_DUE;
     if (!any) {
-        P.c.protocol_errors++;
+        proto_mod.c.protocol_errors++;
         return;
     }
-    P.in = IN_IDLE;
-    bool enabling = P.en != EN_NONE;
-    if (P.out != OUT_IDLE) {
+    proto_mod.in = IN_IDLE;
+    bool enabling = proto_mod.en != EN_NONE;
+    if (proto_mod.out != OUT_IDLE) {
         tev_out_end(PROTO_OUT_ABORTED);
-        P.c.aborted++;
-        P.out = OUT_IDLE;
+        proto_mod.c.aborted++;
+        proto_mod.out = OUT_IDLE;
     }
     (void)evt_alert(ALERT_ATTN1_RECEIVED, NULL, NULL);
     if (enabling) {
@@ -689,30 +689,30 @@ static void on_attn1(void)
 static bool test_withholds(pio_kind_t kind, uint16_t word)
 {
     if (kind == PIO_DATA) {
-        return P.t.mute;
+        return proto_mod.t.mute;
     }
-    if ((word == PIO_EF_SOM || word == PIO_EF_SOTM) && P.t.no_rtr == word) {
-        P.t.no_rtr = 0;
+    if ((word == PIO_EF_SOM || word == PIO_EF_SOTM) && proto_mod.t.no_rtr == word) {
+        proto_mod.t.no_rtr = 0;
         return true;
     }
-    if (word == PIO_EF_EOM && P.t.in_fault == (unsigned)PROTO_TI_NO_EOM && P.in == IN_RECEIVING &&
-        P.in_ef == PIO_EF_SOM) {
-        P.t.in_fault = PROTO_TI_NONE;
+    if (word == PIO_EF_EOM && proto_mod.t.in_fault == (unsigned)PROTO_TI_NO_EOM && proto_mod.in == IN_RECEIVING &&
+        proto_mod.in_ef == PIO_EF_SOM) {
+        proto_mod.t.in_fault = PROTO_TI_NONE;
         return true;
     }
-    if (P.t.mute) {
+    if (proto_mod.t.mute) {
         if (word != PIO_EF_SOTM) {
             return true;
         }
-        P.t.mute = false;       /* the EC starts over: the link is back */
+        proto_mod.t.mute = false;       /* the EC starts over: the link is back */
         return false;
     }
     /* the first attempt of a periodic message (not enabling) */
-    bool periodic = !P.out_test && P.en == EN_NONE && P.out_attempt == 0;
-    if (P.t.deaf != 0u && P.t.deaf == word && periodic &&
-        ((word == PIO_EF_RTR && P.out == OUT_WAIT_RTR) ||
-         (word == PIO_EF_ACK && P.out == OUT_WAIT_ACK))) {
-        P.t.deaf = 0;
+    bool periodic = !proto_mod.out_test && proto_mod.en == EN_NONE && proto_mod.out_attempt == 0;
+    if (proto_mod.t.deaf != 0u && proto_mod.t.deaf == word && periodic &&
+        ((word == PIO_EF_RTR && proto_mod.out == OUT_WAIT_RTR) ||
+         (word == PIO_EF_ACK && proto_mod.out == OUT_WAIT_ACK))) {
+        proto_mod.t.deaf = 0;
         return true;
     }
     return false;
@@ -725,19 +725,19 @@ static bool known_ef(uint16_t word)
 
 static void on_data(uint16_t word, uint64_t frame)
 {
-    if (P.link == PROTO_DISABLED) {
-        P.c.ignored++;
-    } else if (P.in == IN_RECEIVING) {
-        if (P.in_n < PROTO_MAX_IN_WORDS) {
-            P.in_w[P.in_n] = word;
+    if (proto_mod.link == PROTO_DISABLED) {
+        proto_mod.c.ignored++;
+    } else if (proto_mod.in == IN_RECEIVING) {
+        if (proto_mod.in_n < PROTO_MAX_IN_WORDS) {
+            proto_mod.in_w[proto_mod.in_n] = word;
         } else {
-            P.c.excess_words++;
+            proto_mod.c.excess_words++;
         }
-        P.in_n++;
-        P.in_deadline = deadline(frame);
-        P.in_t0_us = now_us();
+        proto_mod.in_n++;
+        proto_mod.in_deadline = deadline(frame);
+        proto_mod.in_t0_us = now_us();
     } else {
-        P.c.stray_data++;
+        proto_mod.c.stray_data++;
     }
 }
 
@@ -745,21 +745,21 @@ static void on_data(uint16_t word, uint64_t frame)
  * an arm keeps the word from the protocol (counted). */
 static bool test_took(pio_kind_t kind, uint16_t word)
 {
-    bool withheld = (P.t.mute || P.t.no_rtr != 0u || P.t.deaf != 0u || P.t.in_fault != 0u) &&
+    bool withheld = (proto_mod.t.mute || proto_mod.t.no_rtr != 0u || proto_mod.t.deaf != 0u || proto_mod.t.in_fault != 0u) &&
                     test_withholds(kind, word);
     if (kind == PIO_EF && known_ef(word)) {
         tev(PROTO_EV_RX, word, 0, withheld ? 1u : 0u, 0);
     }
     if (withheld) {
-        P.c.test_withheld++;
+        proto_mod.c.test_withheld++;
     }
     return withheld;
 }
 
 void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
 {
-    P.c.words_received++;
-    P.now_frame = frame;
+    proto_mod.c.words_received++;
+    proto_mod.now_frame = frame;
     if (test_took(kind, word)) {
         return;
     }
@@ -767,16 +767,16 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         on_data(word, frame);
         return;
     }
-    if (P.link == PROTO_DISABLED && word != PIO_EF_ATTN2 && word != PIO_EF_SOTM) {
-        P.c.ignored++;
+    if (proto_mod.link == PROTO_DISABLED && word != PIO_EF_ATTN2 && word != PIO_EF_SOTM) {
+        proto_mod.c.ignored++;
         return;
     }
     switch (word) {
     case PIO_EF_SOM:
-        if (P.link != PROTO_ENABLED) {
-            if (P.in == IN_RECEIVING) {
-                P.c.protocol_errors++;
-                P.in = IN_IDLE;
+        if (proto_mod.link != PROTO_ENABLED) {
+            if (proto_mod.in == IN_RECEIVING) {
+                proto_mod.c.protocol_errors++;
+                proto_mod.in = IN_IDLE;
             }
             send_ef(PIO_EF_NAK);
         } else {
@@ -793,38 +793,38 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
         on_rtr(frame);
         break;
     case PIO_EF_ACK:
-        if (P.out == OUT_WAIT_ACK) {
+        if (proto_mod.out == OUT_WAIT_ACK) {
             output_done(frame);
         } else {
-            P.c.protocol_errors++;
+            proto_mod.c.protocol_errors++;
         }
         break;
     case PIO_EF_NAK:
-        if (P.out != OUT_IDLE) {
+        if (proto_mod.out != OUT_IDLE) {
             tev_out_end(PROTO_OUT_NAK);
-            P.c.naks_received++;
+            proto_mod.c.naks_received++;
             (void)evt_alert(ALERT_NAK_RECEIVED, NULL, NULL);
             output_failed(frame, false);
         } else {
-            P.c.protocol_errors++;
+            proto_mod.c.protocol_errors++;
         }
         break;
     case PIO_EF_ATTN1:
-        P.c.attn1_received++;
+        proto_mod.c.attn1_received++;
         on_attn1();
         break;
     case PIO_EF_ATTN2:
-        P.c.attn2_received++;
-        P.in = IN_IDLE;
+        proto_mod.c.attn2_received++;
+        proto_mod.in = IN_IDLE;
         go_down("ATTN2");
         break;
     case PIO_EF_ATTN4:
-        P.c.attn4_received++;
+        proto_mod.c.attn4_received++;
         disable("ATTN4");
         break;
     default:
-        P.c.unknown_ef++;
-        P.c.protocol_errors++;
+        proto_mod.c.unknown_ef++;
+        proto_mod.c.protocol_errors++;
         break;
     }
 }
@@ -834,13 +834,13 @@ void proto_on_word(pio_kind_t kind, uint16_t word, uint64_t frame)
 /* The data is taken in the frame the message falls due (4.5) */
 static void make_due(int slot)
 {
-    if (P.h.sample(P.h.ctx, k_slot_type[slot]) != 0) {
+    if (proto_mod.h.sample(proto_mod.h.ctx, k_slot_type[slot]) != 0) {
         return;
     }
-    if (P.pend[slot] != PEND_NONE) {
-        P.c.replaced++;             /* the newest data wins */
+    if (proto_mod.pend[slot] != PEND_NONE) {
+        proto_mod.c.replaced++;             /* the newest data wins */
     }
-    P.pend[slot] = PEND_SAMPLED;
+    proto_mod.pend[slot] = PEND_SAMPLED;
 }
 
 /* Builds the first sampled message in priority order, once a frame: on the
@@ -849,14 +849,14 @@ static void make_due(int slot)
 static void build_one(void)
 {
     for (int i = 0; i < SLOT_COUNT; i++) {
-        if (P.pend[i] == PEND_SAMPLED) {
+        if (proto_mod.pend[i] == PEND_SAMPLED) {
             msg_buf_t m;
-            if (P.h.build(P.h.ctx, k_slot_type[i], &m) != 0) {
-                P.pend[i] = PEND_NONE;
+            if (proto_mod.h.build(proto_mod.h.ctx, k_slot_type[i], &m) != 0) {
+                proto_mod.pend[i] = PEND_NONE;
                 return;
             }
-            P.pend_msg[i] = m;
-            P.pend[i] = PEND_BUILT;
+            proto_mod.pend_msg[i] = m;
+            proto_mod.pend[i] = PEND_BUILT;
             return;
         }
     }
@@ -864,47 +864,47 @@ static void build_one(void)
 
 void proto_timers(uint64_t frame)
 {
-    P.now_frame = frame;
-    if (P.in == IN_RECEIVING && frame >= P.in_deadline && real_time_up(P.in_t0_us)) {
-        P.in = IN_IDLE;
-        P.c.timeouts++;
+    proto_mod.now_frame = frame;
+    if (proto_mod.in == IN_RECEIVING && frame >= proto_mod.in_deadline && real_time_up(proto_mod.in_t0_us)) {
+        proto_mod.in = IN_IDLE;
+        proto_mod.c.timeouts++;
         send_ef(PIO_EF_ATTN1);
         (void)evt_alert(ALERT_EC_RESPONSE_TIMEOUT, "no EOM", NULL);
     }
-    if (P.out != OUT_IDLE && frame >= P.out_deadline && real_time_up(P.out_t0_us)) {
-        P.c.timeouts++;
+    if (proto_mod.out != OUT_IDLE && frame >= proto_mod.out_deadline && real_time_up(proto_mod.out_t0_us)) {
+        proto_mod.c.timeouts++;
         char took[16];
         measure_expiry(took, sizeof took);
-        (void)evt_alert(ALERT_EC_RESPONSE_TIMEOUT, P.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
+        (void)evt_alert(ALERT_EC_RESPONSE_TIMEOUT, proto_mod.out == OUT_WAIT_RTR ? "no RTR" : "no ACK",
                         took[0] != '\0' ? took : NULL);
-        tev_out_end(P.out == OUT_WAIT_RTR ? PROTO_OUT_NO_RTR : PROTO_OUT_NO_ACK);
+        tev_out_end(proto_mod.out == OUT_WAIT_RTR ? PROTO_OUT_NO_RTR : PROTO_OUT_NO_ACK);
         output_failed(frame, true);
     }
 }
 
 void proto_frame(uint64_t frame, bool may_build)
 {
-    P.now_frame = frame;
+    proto_mod.now_frame = frame;
     bool build = may_build;
-    if (P.en == EN_TS_DUE && P.out == OUT_IDLE) {
+    if (proto_mod.en == EN_TS_DUE && proto_mod.out == OUT_IDLE) {
         start_enabling_ts(frame);   /* builds one: this frame's */
         build = false;
     }
-    if (P.link == PROTO_ENABLED) {
-        if (P.sel_pending) {
-            P.data_id = P.sel_new;
-            P.sel_frame = frame;
-            P.sel_pending = false;
+    if (proto_mod.link == PROTO_ENABLED) {
+        if (proto_mod.sel_pending) {
+            proto_mod.data_id = proto_mod.sel_new;
+            proto_mod.sel_frame = frame;
+            proto_mod.sel_pending = false;
         }
-        uint64_t k = frame - P.sel_frame;
-        if ((P.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0u) {
+        uint64_t k = frame - proto_mod.sel_frame;
+        if ((proto_mod.data_id & MSG_SEL_ATTITUDE) && k % PROTO_ATT_PERIOD == 0u) {
             make_due(SLOT_ATT);
         }
-        if ((P.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0u) {
+        if ((proto_mod.data_id & MSG_SEL_NAV) && k % PROTO_NAV_PERIOD == 0u) {
             make_due(SLOT_NAV);
         }
-        if (P.ts_request) {
-            P.ts_request = false;
+        if (proto_mod.ts_request) {
+            proto_mod.ts_request = false;
             make_due(SLOT_TS);
         }
         if (build) {
@@ -917,8 +917,8 @@ void proto_frame(uint64_t frame, bool may_build)
 void proto_request_time_status(void)
 {
     port_crit_t c = port_crit_enter();
-    if (P.link == PROTO_ENABLED) {
-        P.ts_request = true;
+    if (proto_mod.link == PROTO_ENABLED) {
+        proto_mod.ts_request = true;
     }
     port_crit_exit(c);
 }
@@ -928,22 +928,22 @@ void proto_request_time_status(void)
 void proto_test_set(const proto_test_t *t)
 {
     port_crit_t c = port_crit_enter();
-    bool drop = t->mute && !P.t.mute;
-    if (t->observe && !P.t.observe) {
+    bool drop = t->mute && !proto_mod.t.mute;
+    if (t->observe && !proto_mod.t.observe) {
         s_ev_head = s_ev_tail = s_ev_lost = 0;
     }
-    P.t = *t;
-    if (P.t.fault >= (unsigned)PROTO_TF_COUNT) {
-        P.t.fault = PROTO_TF_NONE;
+    proto_mod.t = *t;
+    if (proto_mod.t.fault >= (unsigned)PROTO_TF_COUNT) {
+        proto_mod.t.fault = PROTO_TF_NONE;
     }
-    if (P.t.in_fault >= (unsigned)PROTO_TI_COUNT) {
-        P.t.in_fault = PROTO_TI_NONE;
+    if (proto_mod.t.in_fault >= (unsigned)PROTO_TI_COUNT) {
+        proto_mod.t.in_fault = PROTO_TI_NONE;
     }
-    if (P.t.fault_type > (unsigned)MSG_TYPE_TIME_STATUS) {
-        P.t.fault_type = 0;     /* (the test message: PROTO_TF_BAD_TEST) */
+    if (proto_mod.t.fault_type > (unsigned)MSG_TYPE_TIME_STATUS) {
+        proto_mod.t.fault_type = 0;     /* (the test message: PROTO_TF_BAD_TEST) */
     }
     if (drop) {
-        P.in = IN_IDLE;
+        proto_mod.in = IN_IDLE;
         go_down("ectest: link dropped");
     }
     port_crit_exit(c);
@@ -952,7 +952,7 @@ void proto_test_set(const proto_test_t *t)
 void proto_test_get(proto_test_t *t)
 {
     port_crit_t c = port_crit_enter();
-    *t = P.t;
+    *t = proto_mod.t;
     port_crit_exit(c);
 }
 
