@@ -27,7 +27,7 @@
 
 #include "ectest_int.h"
 
-ect_run_t ect_T;
+ect_run_t ect_run;
 
 /* ---- the cases ---- */
 
@@ -200,7 +200,7 @@ static const char *_Atomic s_prompt;
 
 bool ectest_active(void)
 {
-    return ect_T.active;
+    return ect_run.active;
 }
 
 int ectest_start(const ectest_cfg_t *cfg)
@@ -209,11 +209,11 @@ int ectest_start(const ectest_cfg_t *cfg)
         cfg->period_s == 0u || cfg->repeat > ECTEST_REPEAT_MAX) {
         return -EINVAL;     /* no case of the table, no period, or too many probes */
     }
-    (void)memset(&ect_T, 0, sizeof ect_T);
-    ect_T.cfg = *cfg;
-    ect_T.cfg.cases &= ((uint32_t)1u << (unsigned)C_COUNT) - 1u;
-    ect_T.active = true;
-    ect_T.cur = 0;
+    (void)memset(&ect_run, 0, sizeof ect_run);
+    ect_run.cfg = *cfg;
+    ect_run.cfg.cases &= ((uint32_t)1u << (unsigned)C_COUNT) - 1u;
+    ect_run.active = true;
+    ect_run.cur = 0;
     atomic_store(&s_finished, 0);
     atomic_store(&s_done, false);
     atomic_store(&s_prompt_seq, 0);
@@ -233,7 +233,7 @@ unsigned ectest_finished(void)
 
 const ectest_result_t *ectest_result(unsigned i)
 {
-    return i < C_COUNT ? &ect_T.res[i] : NULL;
+    return i < C_COUNT ? &ect_run.res[i] : NULL;
 }
 
 const char *ectest_prompt(uint32_t *seq)
@@ -246,8 +246,8 @@ const char *ectest_prompt(uint32_t *seq)
 
 static void set_prompt(const char *p)
 {
-    if (p != ect_T.prompt) {
-        ect_T.prompt = p;
+    if (p != ect_run.prompt) {
+        ect_run.prompt = p;
         atomic_store_explicit(&s_prompt, p, memory_order_release);
         atomic_fetch_add_explicit(&s_prompt_seq, 1, memory_order_release);
     }
@@ -264,14 +264,14 @@ void ect_arms_off(void)
 
 void ect_next_case(uint64_t t)
 {
-    unsigned c = ect_T.cur + 1u;
-    while (c < C_COUNT && (ect_T.cfg.cases & ((uint32_t)1u << c)) == 0u) {
+    unsigned c = ect_run.cur + 1u;
+    while (c < C_COUNT && (ect_run.cfg.cases & ((uint32_t)1u << c)) == 0u) {
         c++;
     }
     atomic_store_explicit(&s_finished, c, memory_order_release);
     if (c >= C_COUNT) {
-        ect_T.cur = C_COUNT;
-        ect_T.finished_all = true;
+        ect_run.cur = C_COUNT;
+        ect_run.finished_all = true;
         proto_test_t off;
         (void)memset(&off, 0, sizeof off);
         proto_test_set(&off);
@@ -284,13 +284,13 @@ void ect_next_case(uint64_t t)
 
 static void phase(int p, uint64_t t)
 {
-    ect_T.S.phase = p;
-    ect_T.S.t_phase = t;
+    ect_run.scratch.phase = p;
+    ect_run.scratch.t_phase = t;
 }
 
 static bool waited(const ce_t *e, uint64_t us)
 {
-    return e->kind == CE_TICK && ect_T.now - ect_T.S.t_phase >= us;
+    return e->kind == CE_TICK && ect_run.now - ect_run.scratch.t_phase >= us;
 }
 
 /* One step of a case: true when what it waits for came (done); the case
@@ -348,23 +348,23 @@ static bool ready(const ce_t *e, uint16_t need)
     /* only at a tick: the events of this frame are taken, so what the case
      * arms next applies to what comes after; and with no transfer of the EC
      * open and its selection settled (an EC may act on its ACK) */
-    if (e->kind == CE_TICK && ect_T.link == PROTO_ENABLED && (ect_T.sel & need) == need &&
-        ect_T.i.st == XI_NONE && ect_T.now - ect_T.sel_t >= SETTLE_US) {
+    if (e->kind == CE_TICK && ect_run.link == PROTO_ENABLED && (ect_run.sel & need) == need &&
+        ect_run.i.st == XI_NONE && ect_run.now - ect_run.sel_t >= SETTLE_US) {
         return true;
     }
-    uint64_t wait = ect_T.ever_enabled ? PRECOND_WAIT_US : (uint64_t)ect_T.cfg.ec_wait_s * US_PER_S;
+    uint64_t wait = ect_run.ever_enabled ? PRECOND_WAIT_US : (uint64_t)ect_run.cfg.ec_wait_s * US_PER_S;
     if (waited(e, wait)) {
         char msg[ECTEST_MSG_LEN] = "";
         ect_sb_t m = ect_sb_of(msg, sizeof msg);
-        ect_sb_s(&m, ect_T.ever_enabled ? "precondition: the link is not back ENABLED with selection "
+        ect_sb_s(&m, ect_run.ever_enabled ? "precondition: the link is not back ENABLED with selection "
                                 : "precondition: the EC never enabled the link with selection ");
         ect_sb_hex(&m, need);
         ect_sb_s(&m, " within ");
         ect_sb_u(&m, wait / US_PER_S);
         ect_sb_s(&m, " s (state ");
-        ect_sb_s(&m, proto_link_name(ect_T.link));
+        ect_sb_s(&m, proto_link_name(ect_run.link));
         ect_sb_s(&m, ", selection ");
-        ect_sb_hex(&m, ect_T.sel);
+        ect_sb_hex(&m, ect_run.sel);
         ect_sb_s(&m, ")");
         ect_error(msg, e->t);       /* the case never began: nothing of its clause judged */
     }
@@ -378,21 +378,21 @@ static bool ready(const ce_t *e, uint16_t need)
  * is judged with it), then ENABLED. */
 static void enable_steps(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     ect_sb_t fig = ect_figures();
     if (e->kind == CE_OUT) {   /* (ENABLED comes before any other output) */
         ect_sb_out(&fig, e->o);
         if (!ect_answered(e->o)) {
-            ect_fail_out(S->phase == 2 ? "the INS's test message (step 2)"
+            ect_fail_out(scratch->phase == 2 ? "the INS's test message (step 2)"
                                    : "the time and status message (step 3)",
                      e->o, PIO_EF_ACK, e->t);
             return;
         }
-        phase(S->phase + 1, e->t);
+        phase(scratch->phase + 1, e->t);
     } else if (step(e, enabled_now(e), STEP_WAIT_US,
                     "enabling did not complete within 3 s of the step before")) {
         ect_sb_s(&fig, "enabled ");
-        ect_sb_fixed(&fig, (e->t - S->t_mark) / 10u, 2);
+        ect_sb_fixed(&fig, (e->t - scratch->t_mark) / 10u, 2);
         ect_sb_s(&fig, " ms after the EC's SOTM\n");
         ect_pass("enabled; every answer within T_RESP", e->t);
     } else { /* otherwise nothing to do */ }
@@ -400,14 +400,14 @@ static void enable_steps(const ce_t *e)
 
 static void c_enable(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    if (S->phase >= 2) {
+    scratch_t *scratch = &ect_run.scratch;
+    if (scratch->phase >= 2) {
         enable_steps(e);
         return;
     }
     /* step 1: the EC's SOTM + test message */
     if (sotm_taken(e)) {
-        S->t_mark = e->i->t_start;
+        scratch->t_mark = e->i->t_start;
         ect_sb_t fig = ect_figures();
         ect_sb_in(&fig, e->i);
         if (e->i->end != XIN_ACK) {
@@ -415,7 +415,7 @@ static void c_enable(const ce_t *e)
             return;
         }
         phase(2, e->t);
-    } else if (waited(e, (uint64_t)ect_T.cfg.ec_wait_s * US_PER_S)) {
+    } else if (waited(e, (uint64_t)ect_run.cfg.ec_wait_s * US_PER_S)) {
         if (ect_heard_nothing()) {
             /* not an EC that failed to enable: none there (a precondition) */
             ect_error("precondition: not one byte came on the link within --ec-wait (no EC "
@@ -444,18 +444,18 @@ static void select_log(const char *what, uint16_t id, uint64_t t)
 
 static void select_off(uint64_t t)
 {
-    ect_T.S.seen |= SEEN_OFF;
-    ect_T.S.off_state = 1;
-    ect_T.S.t_mark = t;
-    ect_T.S.pend_types = 0;
+    ect_run.scratch.seen |= SEEN_OFF;
+    ect_run.scratch.off_state = 1;
+    ect_run.scratch.t_mark = t;
+    ect_run.scratch.pend_types = 0;
 }
 
 static void select_in(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    if (e->i->ef == PIO_EF_SOTM && S->off_state == 1u) {
-        S->off_state = 2;
-        S->t_mark = e->t;
+    scratch_t *scratch = &ect_run.scratch;
+    if (e->i->ef == PIO_EF_SOTM && scratch->off_state == 1u) {
+        scratch->off_state = 2;
+        scratch->t_mark = e->t;
         select_log("SOTM: enabling again", 0xFFFFu, e->i->t_start);
     }
     if (e->i->ef != PIO_EF_SOM) {
@@ -470,9 +470,9 @@ static void select_in(const ce_t *e)
         select_off(e->t);
         return;
     }
-    S->pend_sel = e->i->id;
-    S->pend_types = e->i->id & MSG_SEL_VALID_MASK;
-    S->pend_t = e->i->t_end;
+    scratch->pend_sel = e->i->id;
+    scratch->pend_types = e->i->id & MSG_SEL_VALID_MASK;
+    scratch->pend_t = e->i->t_end;
 }
 
 static void select_rx(const ce_t *e)
@@ -480,7 +480,7 @@ static void select_rx(const ce_t *e)
     if (e->word == PIO_EF_ATTN4) {      /* (nothing is withheld in this case) */
         select_off(e->t);
         select_log("ATTN4", 0xFFFFu, e->t);
-    } else if (ect_T.link == PROTO_DISABLED && e->word != PIO_EF_SOTM && e->word != PIO_EF_ATTN2) {
+    } else if (ect_run.link == PROTO_DISABLED && e->word != PIO_EF_SOTM && e->word != PIO_EF_ATTN2) {
         char msg[ECTEST_MSG_LEN] = "";
         ect_sb_t m = ect_sb_of(msg, sizeof msg);
         ect_sb_s(&m, "the EC sent ");
@@ -493,11 +493,11 @@ static void select_rx(const ce_t *e)
 /* the first message of each type a selection asked for */
 static void select_out(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     uint8_t bit = e->o->type == MSG_TYPE_ATTITUDE ? MSG_SEL_ATTITUDE
                   : e->o->type == MSG_TYPE_NAV    ? MSG_SEL_NAV
                                                   : 0u;
-    if (bit == 0u || (S->pend_types & bit) == 0u || e->o->t_som < S->pend_t) {
+    if (bit == 0u || (scratch->pend_types & bit) == 0u || e->o->t_som < scratch->pend_t) {
         return;
     }
     if (!ect_answered(e->o)) {
@@ -507,7 +507,7 @@ static void select_out(const ce_t *e)
     }
     /* docs/ec-acceptance.md promises the first message accepted within
      * 0.5 s of the selection's ACK (1.5 s for navigation, once a second) */
-    uint64_t dt = e->o->t_end - S->pend_t;
+    uint64_t dt = e->o->t_end - scratch->pend_t;
     uint64_t lim = bit == MSG_SEL_NAV ? (uint64_t)1500000u : (uint64_t)500000u;
     ect_sb_t fig = ect_figures();
     ect_sb_s(&fig, "  the first ");
@@ -524,22 +524,22 @@ static void select_out(const ce_t *e)
         ect_sb_s(&m, " ms after the selection was (within ");
         ect_sb_u(&m, lim / 1000u);
         ect_sb_s(&m, " ms promised)");
-        ect_fail_or_held(msg, ect_held_up(S->pend_t, e->o->t_end), e->t);
+        ect_fail_or_held(msg, ect_held_up(scratch->pend_t, e->o->t_end), e->t);
         return;
     }
-    S->pend_types &= ~(uint32_t)bit;
-    if (S->pend_types != 0u) {
+    scratch->pend_types &= ~(uint32_t)bit;
+    if (scratch->pend_types != 0u) {
         return;
     }
-    S->seen |= S->pend_sel == MSG_SEL_ATTITUDE ? SEEN_ATT
-               : S->pend_sel == MSG_SEL_NAV    ? SEEN_NAV
+    scratch->seen |= scratch->pend_sel == MSG_SEL_ATTITUDE ? SEEN_ATT
+               : scratch->pend_sel == MSG_SEL_NAV    ? SEEN_NAV
                                                : SEEN_BOTH;
-    if (S->off_state == 3u) {
-        S->off_state = 0;
-        S->seen |= SEEN_AGAIN;
+    if (scratch->off_state == 3u) {
+        scratch->off_state = 0;
+        scratch->seen |= SEEN_AGAIN;
     }
-    select_log("took effect: its first messages accepted, selection", S->pend_sel, e->o->t_end);
-    if (S->seen == (SEEN_ATT | SEEN_NAV | SEEN_BOTH | SEEN_OFF | SEEN_AGAIN)) {
+    select_log("took effect: its first messages accepted, selection", scratch->pend_sel, e->o->t_end);
+    if (scratch->seen == (SEEN_ATT | SEEN_NAV | SEEN_BOTH | SEEN_OFF | SEEN_AGAIN)) {
         ect_pass("attitude only, navigation only, both, disabled and enabled again: each took effect",
              e->t);
     }
@@ -559,7 +559,7 @@ static void select_missing(uint64_t t)
     ect_sb_t m = ect_sb_of(msg, sizeof msg);
     ect_sb_s(&m, "not seen within 30 s:");
     for (unsigned k = 0; k < sizeof k_what / sizeof k_what[0]; k++) {
-        ect_sb_s(&m, (ect_T.S.seen & k_what[k].bit) ? "" : k_what[k].text);
+        ect_sb_s(&m, (ect_run.scratch.seen & k_what[k].bit) ? "" : k_what[k].text);
     }
     ect_fail(msg, t);
 }
@@ -568,22 +568,22 @@ static void select_tick(const ce_t *e)
 {
     /* (a selection the INS does not follow is the INS's failing, and the
      * window catches it) */
-    scratch_t *S = &ect_T.S;
-    if (S->off_state == 1u && ect_T.now - S->t_mark > RESTART_WAIT_US) {
+    scratch_t *scratch = &ect_run.scratch;
+    if (scratch->off_state == 1u && ect_run.now - scratch->t_mark > RESTART_WAIT_US) {
         ect_fail("the EC did not enable again within 10 s after disabling", e->t);
-    } else if ((S->off_state == 2u || S->off_state == 3u) && ect_T.now - S->t_mark > STEP_WAIT_US) {
-        ect_fail(S->off_state == 2u ? "enabling after disabling did not complete within 3 s"
+    } else if ((scratch->off_state == 2u || scratch->off_state == 3u) && ect_run.now - scratch->t_mark > STEP_WAIT_US) {
+        ect_fail(scratch->off_state == 2u ? "enabling after disabling did not complete within 3 s"
                                : "no selection took effect within 3 s of enabling again",
              e->t);
-    } else if (ect_T.now - S->t_begin > SELECT_WINDOW_US) {
+    } else if (ect_run.now - scratch->t_begin > SELECT_WINDOW_US) {
         select_missing(e->t);
     } else { /* otherwise nothing to do */ }
 }
 
 static void c_select(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    if (S->phase == 0) {
+    scratch_t *scratch = &ect_run.scratch;
+    if (scratch->phase == 0) {
         set_prompt("select: make the EC select attitude only, navigation only, both, then "
                    "disable (select 0 or ATTN4) and enable again");
         phase(1, e->t);
@@ -592,9 +592,9 @@ static void c_select(const ce_t *e)
     case CE_IN: select_in(e); break;
     case CE_RX: select_rx(e); break;
     case CE_LINK:
-        if (e->word == (unsigned)PROTO_ENABLED && S->off_state == 2u) {
-            S->off_state = 3;
-            S->t_mark = e->t;
+        if (e->word == (unsigned)PROTO_ENABLED && scratch->off_state == 2u) {
+            scratch->off_state = 3;
+            scratch->t_mark = e->t;
             select_log("ENABLED", 0xFFFFu, e->t);
         }
         break;
@@ -606,58 +606,58 @@ static void c_select(const ce_t *e)
 
 static void c_rtr_ack(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    if (S->phase == 0) {
+    scratch_t *scratch = &ect_run.scratch;
+    if (scratch->phase == 0) {
         if (!ready(e, MSG_SEL_ATTITUDE)) {
             return;
         }
         phase(1, e->t);
-        S->t_mark = e->t;
+        scratch->t_mark = e->t;
     }
-    if (e->kind == CE_OUT && e->o->t_som >= S->t_mark &&
+    if (e->kind == CE_OUT && e->o->t_som >= scratch->t_mark &&
         (e->o->type == MSG_TYPE_ATTITUDE || e->o->type == MSG_TYPE_NAV)) {
-        S->n++;
+        scratch->n++;
         ect_sample(e->o);
         if (!ect_answered(e->o)) {
             ect_note_bad(e->o);
         }
     }
-    bool full = S->n >= RTR_ACK_TRANSFERS;
+    bool full = scratch->n >= RTR_ACK_TRANSFERS;
     if (!full && !waited(e, RTR_ACK_WINDOW_US)) {
         return;
     }
     ect_sb_t fig = ect_figures();
     ect_sb_s(&fig, "transfers ");
-    ect_sb_u(&fig, S->n);
+    ect_sb_u(&fig, scratch->n);
     ect_sb_s(&fig, ", not answered within T_RESP ");
-    ect_sb_u(&fig, S->bad);
+    ect_sb_u(&fig, scratch->bad);
     ect_sb_s(&fig, "\n");
     ect_sb_range(&fig);
-    ect_sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
-    ect_sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
+    ect_sb_stats(&fig, "RTR after SOM", scratch->rtr_us, scratch->nrtr);
+    ect_sb_stats(&fig, "ACK after EOM", scratch->ack_us, scratch->nack);
     char msg[ECTEST_MSG_LEN] = "";
     ect_sb_t m = ect_sb_of(msg, sizeof msg);
     if (!full) {
         ect_sb_s(&m, "only ");
-        ect_sb_u(&m, S->n);
+        ect_sb_u(&m, scratch->n);
         ect_sb_s(&m, " INS transfers in 30 s (selection ");
-        ect_sb_hex(&m, ect_T.sel);
+        ect_sb_hex(&m, ect_run.sel);
         ect_sb_s(&m, ")");
         ect_fail(msg, e->t);
         return;
     }
-    ect_sb_u(&m, S->bad);
+    ect_sb_u(&m, scratch->bad);
     ect_sb_s(&m, " of ");
-    ect_sb_u(&m, S->n);
+    ect_sb_u(&m, scratch->n);
     ect_sb_s(&m, " transfers not answered with RTR and ACK within T_RESP; RTR max ");
-    ect_sb_u(&m, S->max_rtr);
+    ect_sb_u(&m, scratch->max_rtr);
     ect_sb_s(&m, " us, ACK max ");
-    ect_sb_u(&m, S->max_ack);
+    ect_sb_u(&m, scratch->max_ack);
     ect_sb_s(&m, " us");
-    if (S->bad == 0u) {
+    if (scratch->bad == 0u) {
         ect_pass(msg, e->t);
     } else {
-        ect_fail_or_held(msg, S->bad == S->bad_held, e->t);
+        ect_fail_or_held(msg, scratch->bad == scratch->bad_held, e->t);
     }
 }
 
@@ -684,34 +684,34 @@ static void arm_fault(uint8_t f, uint8_t type)
  * different times after the EC's last answer. */
 static bool faulted(const ce_t *e, uint8_t f, uint8_t type, uint16_t want)
 {
-    scratch_t *S = &ect_T.S;
-    if (S->phase == 0) {
+    scratch_t *scratch = &ect_run.scratch;
+    if (scratch->phase == 0) {
         uint16_t need = MSG_SEL_ATTITUDE;
         if (type == (unsigned)MSG_TYPE_NAV) {
             need = MSG_SEL_NAV;
         }
         if (!ready(e, need) ||
-            ect_T.now - S->t_phase < (uint64_t)((S->rep * 3u) % 22u) * PROTO_FRAME_US) {
+            ect_run.now - scratch->t_phase < (uint64_t)((scratch->rep * 3u) % 22u) * PROTO_FRAME_US) {
             return false;
         }
         arm_fault(f, type);
         phase(1, e->t);
         return false;
     }
-    if (S->phase == 1) {
+    if (scratch->phase == 1) {
         if (out_ended(e, type, 0) && e->o->fault_armed == f) {
             if (e->o->fault != f) {
                 /* a bad check byte: no word of this one let the frame be lost alone */
-                if (++S->tries >= 8u) {
+                if (++scratch->tries >= 8u) {
                     ect_error("no message let the INS corrupt that frame alone", e->t);
                     return false;
                 }
                 arm_fault(f, type);
                 return false;
             }
-            S->keep = *e->o;
+            scratch->keep = *e->o;
             ect_sb_t fig = ect_figures();
-            if (S->rep == 0u) {
+            if (scratch->rep == 0u) {
                 ect_sb_out(&fig, e->o);
             }
             char what[ECTEST_MSG_LEN] = "the ";
@@ -732,10 +732,10 @@ static bool faulted(const ce_t *e, uint8_t f, uint8_t type, uint16_t want)
         } else { /* otherwise nothing to do */ }
         return false;
     }
-    if (S->phase == 2) {
-        if (out_ended(e, type, 1) && e->o->t_som >= S->keep.t_som) {
+    if (scratch->phase == 2) {
+        if (out_ended(e, type, 1) && e->o->t_som >= scratch->keep.t_som) {
             ect_sb_t fig = ect_figures();
-            if (S->rep == 0u) {
+            if (scratch->rep == 0u) {
                 ect_sb_out(&fig, e->o);
             }
             if (!ect_answered(e->o)) {
@@ -783,17 +783,17 @@ static const struct {
 
 static unsigned repeats(void)
 {
-    if (ect_T.cur == (unsigned)C_NAK_NAV) {
-        return ect_T.cfg.repeat_nav != 0u ? ect_T.cfg.repeat_nav : ECTEST_REPEAT_NAV_DEFAULT;
+    if (ect_run.cur == (unsigned)C_NAK_NAV) {
+        return ect_run.cfg.repeat_nav != 0u ? ect_run.cfg.repeat_nav : ECTEST_REPEAT_NAV_DEFAULT;
     }
-    return ect_T.cfg.repeat != 0u ? ect_T.cfg.repeat : ECTEST_REPEAT_DEFAULT;
+    return ect_run.cfg.repeat != 0u ? ect_run.cfg.repeat : ECTEST_REPEAT_DEFAULT;
 }
 
 /* "probes: N kinds on the attitude and the time and status message, each
  * K times (--ec-repeat)", then k/K by message and kind */
 static void probe_figures(unsigned nk, unsigned nt)
 {
-    const uint8_t *types = k_probes[ect_T.cur].types;
+    const uint8_t *types = k_probes[ect_run.cur].types;
     ect_sb_t fig = ect_figures();
     ect_sb_s(&fig, "probes: ");
     ect_sb_u(&fig, nk);
@@ -805,16 +805,16 @@ static void probe_figures(unsigned nk, unsigned nt)
     }
     ect_sb_s(&fig, nt == 2u ? " messages, each " : " message, each ");
     ect_sb_u(&fig, repeats());
-    ect_sb_s(&fig, ect_T.cur == (unsigned)C_NAK_NAV ? " times (--ec-repeat-nav)\n"
+    ect_sb_s(&fig, ect_run.cur == (unsigned)C_NAK_NAV ? " times (--ec-repeat-nav)\n"
                                                     : " times (--ec-repeat)\n");
     for (unsigned ti = 0; ti < nt; ti++) {
         for (unsigned ki = 0; ki < nk; ki++) {
             ect_sb_s(&fig, "  ");
             ect_sb_s(&fig, ect_type_name(types[ti]));
             ect_sb_s(&fig, ", ");
-            ect_sb_s(&fig, ect_fault_name(k_probes[ect_T.cur].kinds[ki]));
+            ect_sb_s(&fig, ect_fault_name(k_probes[ect_run.cur].kinds[ki]));
             ect_sb_s(&fig, ": ");
-            ect_sb_u(&fig, repeats() - ect_T.S.kbad[ti][ki]);
+            ect_sb_u(&fig, repeats() - ect_run.scratch.kbad[ti][ki]);
             ect_sb_s(&fig, "/");
             ect_sb_u(&fig, repeats());
             ect_sb_s(&fig, "\n");
@@ -824,27 +824,27 @@ static void probe_figures(unsigned nk, unsigned nt)
 
 static void c_fault(const ce_t *e)
 {
-    const uint8_t *k_type = k_probes[ect_T.cur].types;
-    unsigned nk = k_probes[ect_T.cur].nkinds, nt = k_probes[ect_T.cur].ntypes;
+    const uint8_t *k_type = k_probes[ect_run.cur].types;
+    unsigned nk = k_probes[ect_run.cur].nkinds, nt = k_probes[ect_run.cur].ntypes;
     /* probe r: its kind, then its message type, then the repeat */
-    uint8_t f = k_probes[ect_T.cur].kinds[ect_T.S.rep % nk];
-    uint8_t type = k_type[(ect_T.S.rep / nk) % nt];
+    uint8_t f = k_probes[ect_run.cur].kinds[ect_run.scratch.rep % nk];
+    uint8_t type = k_type[(ect_run.scratch.rep / nk) % nt];
     uint16_t want = f == (unsigned)PROTO_TF_RANGE ? PIO_EF_ACK : PIO_EF_NAK;
-    uint32_t bad0 = ect_T.S.bad + ect_T.S.bad_held;
+    uint32_t bad0 = ect_run.scratch.bad + ect_run.scratch.bad_held;
     if (!faulted(e, f, type, want)) {
         return;
     }
-    if (ect_T.S.bad + ect_T.S.bad_held != bad0) {
-        ect_T.S.kbad[(ect_T.S.rep / nk) % nt][ect_T.S.rep % nk]++;
+    if (ect_run.scratch.bad + ect_run.scratch.bad_held != bad0) {
+        ect_run.scratch.kbad[(ect_run.scratch.rep / nk) % nt][ect_run.scratch.rep % nk]++;
     }
-    ect_T.S.rep++;
-    if (ect_T.S.rep < repeats() * nk * nt) {
-        ect_T.S.tries = 0;
+    ect_run.scratch.rep++;
+    if (ect_run.scratch.rep < repeats() * nk * nt) {
+        ect_run.scratch.tries = 0;
         phase(0, e->t);
         return;
     }
     probe_figures(nk, nt);
-    ect_probes_verdict(ect_T.S.rep, want == PIO_EF_ACK ? "ACK within T_RESP each time"
+    ect_probes_verdict(ect_run.scratch.rep, want == PIO_EF_ACK ? "ACK within T_RESP each time"
                             : "NAK within T_RESP, the retransmission ACKed within T_RESP, "
                               "each time",
                    e->t);
@@ -852,13 +852,13 @@ static void c_fault(const ce_t *e)
 
 static void c_resend(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    if (S->phase < 10) {
+    scratch_t *scratch = &ect_run.scratch;
+    if (scratch->phase < 10) {
         if (faulted(e, PROTO_TF_BAD_LAST, MSG_TYPE_ATTITUDE, PIO_EF_NAK)) {
-            if (S->bad + S->bad_held != 0u) {
+            if (scratch->bad + scratch->bad_held != 0u) {
                 char msg[ECTEST_MSG_LEN] = "";
-                (void)txt_copy(msg, sizeof msg, S->first);
-                ect_fail_or_held(msg, S->bad == 0u, e->t);
+                (void)txt_copy(msg, sizeof msg, scratch->first);
+                ect_fail_or_held(msg, scratch->bad == 0u, e->t);
                 return;
             }
             proto_test_t a;
@@ -869,9 +869,9 @@ static void c_resend(const ce_t *e)
         }
         return;
     }
-    if (S->phase == 10) {     /* the INS ignores the EC's ACK: T_RESP runs out */
+    if (scratch->phase == 10) {     /* the INS ignores the EC's ACK: T_RESP runs out */
         if (out_ended(e, 0, 0) && e->o->ans_withheld) {
-            S->keep = *e->o;
+            scratch->keep = *e->o;
             ect_sb_t fig = ect_figures();
             ect_sb_out(&fig, e->o);
             phase(11, e->t);
@@ -880,7 +880,7 @@ static void c_resend(const ce_t *e)
         } else { /* otherwise nothing to do */ }
         return;
     }
-    if (out_ended(e, S->keep.type, 1) && e->o->t_som >= S->keep.t_som) {
+    if (out_ended(e, scratch->keep.type, 1) && e->o->t_som >= scratch->keep.t_som) {
         ect_sb_t fig = ect_figures();
         ect_sb_out(&fig, e->o);
         if (!ect_answered(e->o)) {
@@ -907,16 +907,16 @@ static void drop_link(const proto_test_t *extra, uint64_t t)
     }
     a.mute = true;
     arm(&a);
-    ect_T.i.st = XI_NONE;       /* the INS forgot a transfer of the EC's that was open */
-    ect_T.S.t_mark = t;
+    ect_run.i.st = XI_NONE;       /* the INS forgot a transfer of the EC's that was open */
+    ect_run.scratch.t_mark = t;
     set_prompt("the INS has dropped the link: waiting for the EC to notice and enable again");
     phase(1, t);
 }
 
 static void c_nak_test(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    switch (S->phase) {
+    scratch_t *scratch = &ect_run.scratch;
+    switch (scratch->phase) {
     case 0: {
         if (!ready(e, MSG_SEL_ATTITUDE)) {
             return;
@@ -974,9 +974,9 @@ static void c_nak_test(const ce_t *e)
 
 static void c_link_drop(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     ect_sb_t fig = ect_figures();
-    switch (S->phase) {
+    switch (scratch->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
             drop_link(NULL, e->t);
@@ -984,12 +984,12 @@ static void c_link_drop(const ce_t *e)
         return;
     case 1:
         if (e->kind == CE_RX && e->withheld) {
-            S->n++;     /* what the EC said to a silent INS */
+            scratch->n++;     /* what the EC said to a silent INS */
         } else if (sotm_taken(e)) {
             ect_sb_s(&fig, "the EC started over ");
-            ect_sb_fixed(&fig, (e->i->t_start - S->t_mark) / 1000u, 3);
+            ect_sb_fixed(&fig, (e->i->t_start - scratch->t_mark) / 1000u, 3);
             ect_sb_s(&fig, " s after the link dropped (");
-            ect_sb_u(&fig, S->n);
+            ect_sb_u(&fig, scratch->n);
             ect_sb_s(&fig, " EFs from the EC went unanswered meanwhile)\n");
             ect_sb_in(&fig, e->i);
             if (e->i->end != XIN_ACK) {
@@ -1071,7 +1071,7 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, uint64_t min_u
         }
         return 1;
     }
-    if (e->kind == CE_TICK && ect_T.now - t0 > RETRY_WAIT_US) {
+    if (e->kind == CE_TICK && ect_run.now - t0 > RETRY_WAIT_US) {
         char msg[ECTEST_MSG_LEN] = "";
         ect_sb_t m = ect_sb_of(msg, sizeof msg);
         ect_sb_s(&m, what);
@@ -1084,9 +1084,9 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, uint64_t min_u
 
 static void c_ins_silent(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     ect_sb_t fig = ect_figures();
-    switch (S->phase) {
+    switch (scratch->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
             proto_test_t a;
@@ -1102,12 +1102,12 @@ static void c_ins_silent(const ce_t *e)
                  "the EC did not start enabling over within 10 s of the link dropping")) {
             ect_sb_s(&fig, "no RTR to the EC's SOTM:\n");
             ect_sb_in(&fig, e->i);
-            S->t_mark2 = e->i->t_start;
+            scratch->t_mark2 = e->i->t_start;
             phase(2, e->t);
         }
         return;
     case 2: {
-        int r = retry_ok(e, PIO_EF_SOTM, S->t_mark2, ECTEST_T_RESP_US, "no RTR to its SOTM");
+        int r = retry_ok(e, PIO_EF_SOTM, scratch->t_mark2, ECTEST_T_RESP_US, "no RTR to its SOTM");
         if (r > 0) {
             phase(3, e->t);
         }
@@ -1124,15 +1124,15 @@ static void c_ins_silent(const ce_t *e)
                  "the EC sent no select data within 3 s of enabling")) {
             ect_sb_s(&fig, "no ACK to the EC's select data:\n");
             ect_sb_in(&fig, e->i);
-            S->t_mark2 = e->i->t_end;
-            S->pend_sel = e->i->id;
+            scratch->t_mark2 = e->i->t_end;
+            scratch->pend_sel = e->i->id;
             phase(5, e->t);
         }
         return;
     case 5: {
-        int r = retry_ok(e, PIO_EF_SOM, S->t_mark2, ECTEST_T_RESP_US, "no ACK to its select data");
+        int r = retry_ok(e, PIO_EF_SOM, scratch->t_mark2, ECTEST_T_RESP_US, "no ACK to its select data");
         if (r > 0) {
-            if (e->i->id != S->pend_sel) {
+            if (e->i->id != scratch->pend_sel) {
                 ect_fail_in("the retransmitted select data differ from the first", e->i, e->t);
                 return;
             }
@@ -1148,9 +1148,9 @@ static void c_ins_silent(const ce_t *e)
 
 static void c_attn1(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     ect_sb_t fig = ect_figures();
-    switch (S->phase) {
+    switch (scratch->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
             proto_test_t a;
@@ -1163,7 +1163,7 @@ static void c_attn1(const ce_t *e)
         if (in_ended_as(e, PIO_EF_SOTM, XIN_ATTN1)) {
             ect_sb_s(&fig, "ATTN1 to the EOM of the EC's test message:\n");
             ect_sb_in(&fig, e->i);
-            S->t_mark2 = e->i->t_end;
+            scratch->t_mark2 = e->i->t_end;
             phase(2, e->t);
         } else if (step(e, in_ended(e, PIO_EF_SOTM), RESTART_WAIT_US,
                         "the EC did not start enabling over within 10 s of the link dropping")) {
@@ -1179,7 +1179,7 @@ static void c_attn1(const ce_t *e)
                 return;
             }
             ect_sb_s(&fig, "  the EC started over ");
-            ect_sb_dus(&fig, e->i->t_start - S->t_mark2);
+            ect_sb_dus(&fig, e->i->t_start - scratch->t_mark2);
             ect_sb_s(&fig, " after the ATTN1\n");
             phase(3, e->t);
         } else if (waited(e, RETRY_WAIT_US)) {
@@ -1201,14 +1201,14 @@ static void c_attn1(const ce_t *e)
  * then its select data meets the INS's refusal (p + 2): true when it has */
 static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     ect_sb_t fig = ect_figures();
-    if (S->phase == p) {
+    if (scratch->phase == p) {
         if (step(e, sotm_taken(e), RESTART_WAIT_US,
                  "the EC did not start enabling over within 10 s of the link dropping")) {
             phase(p + 1, e->t);
         }
-    } else if (S->phase == p + 1) {
+    } else if (scratch->phase == p + 1) {
         if (step(e, enabled_now(e), STEP_WAIT_US,
                  "enabling did not complete within 3 s")) {
             phase(p + 2, e->t);
@@ -1222,10 +1222,10 @@ static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
             ect_error("the INS's refusal did not take the EC's select data", e->t);
             return false;
         }
-        S->n = restarted ? (uint32_t)ECTEST_T_RESP_US : (uint32_t)0u;
-        S->t_mark2 = restarted ? e->i->t_eom : e->i->t_end;
-        S->pend_sel = e->i->id;
-        S->pend_types = eom_withheld ? (uint32_t)0u : (uint32_t)1u; /* the INS read the words */
+        scratch->n = restarted ? (uint32_t)ECTEST_T_RESP_US : (uint32_t)0u;
+        scratch->t_mark2 = restarted ? e->i->t_eom : e->i->t_end;
+        scratch->pend_sel = e->i->id;
+        scratch->pend_types = eom_withheld ? (uint32_t)0u : (uint32_t)1u; /* the INS read the words */
         return true;
     } else if (waited(e, STEP_WAIT_US)) {
         ect_fail("the EC sent no select data within 3 s of enabling", e->t);
@@ -1237,8 +1237,8 @@ static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
  * came, the same, and the INS took it */
 static bool sent_again(const ce_t *e, const char *what)
 {
-    int r = retry_ok(e, PIO_EF_SOM, ect_T.S.t_mark2, ect_T.S.n, what);
-    if (r > 0 && ect_T.S.pend_types != 0u && e->i->id != ect_T.S.pend_sel) {
+    int r = retry_ok(e, PIO_EF_SOM, ect_run.scratch.t_mark2, ect_run.scratch.n, what);
+    if (r > 0 && ect_run.scratch.pend_types != 0u && e->i->id != ect_run.scratch.pend_sel) {
         ect_fail_in("the select data sent again differ from the first", e->i, e->t);
         return false;
     }
@@ -1247,25 +1247,25 @@ static bool sent_again(const ce_t *e, const char *what)
 
 static void c_ins_refuses(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     proto_test_t a;
     (void)memset(&a, 0, sizeof a);
-    if (S->phase == 0) {
+    if (scratch->phase == 0) {
         if (ready(e, MSG_SEL_ATTITUDE)) {
             a.in_fault = PROTO_TI_NAK;
             drop_link(&a, e->t);
         }
-    } else if (S->phase <= 3) {
+    } else if (scratch->phase <= 3) {
         if (refused(e, 1, XIN_TEST_NAK, false)) {
             phase(4, e->t);
         }
-    } else if (S->phase == 4) {
+    } else if (scratch->phase == 4) {
         if (sent_again(e, "after the INS's NAK of its select data")) {
             a.in_fault = PROTO_TI_NO_EOM;
             drop_link(&a, e->t);
             phase(5, e->t);
         }
-    } else if (S->phase <= 7) {
+    } else if (scratch->phase <= 7) {
         if (refused(e, 5, XIN_TIMEOUT, true)) {
             phase(8, e->t);
         }
@@ -1281,8 +1281,8 @@ static void c_ins_refuses(const ce_t *e)
  * time (4.2 mirrored: one retransmission) */
 static void c_retry_bound(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    if (S->phase == 0) {
+    scratch_t *scratch = &ect_run.scratch;
+    if (scratch->phase == 0) {
         if (ready(e, MSG_SEL_ATTITUDE)) {
             proto_test_t a;
             (void)memset(&a, 0, sizeof a);
@@ -1290,11 +1290,11 @@ static void c_retry_bound(const ce_t *e)
             a.in_fault_n = 2;
             drop_link(&a, e->t);
         }
-    } else if (S->phase <= 3) {
+    } else if (scratch->phase <= 3) {
         if (refused(e, 1, XIN_TEST_NAK, false)) {
             phase(4, e->t);
         }
-    } else if (S->phase == 4) {     /* its retransmission, refused too */
+    } else if (scratch->phase == 4) {     /* its retransmission, refused too */
         if (in_ended(e, PIO_EF_SOTM)) {
             ect_fail_in("the EC started enabling over instead of sending its refused select "
                         "data again once (4.2 mirrored)",
@@ -1328,44 +1328,44 @@ static void c_retry_bound(const ce_t *e)
 
 static void periods_tick(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
-    uint64_t len = (uint64_t)ect_T.cfg.period_s * US_PER_S;
-    if (ect_T.now - S->t_mark < len) {
+    scratch_t *scratch = &ect_run.scratch;
+    uint64_t len = (uint64_t)ect_run.cfg.period_s * US_PER_S;
+    if (ect_run.now - scratch->t_mark < len) {
         return;
     }
     uint32_t want_att = (uint32_t)(len / 61440u);
     uint32_t want_nav = (uint32_t)(len / 983040u);
     ect_sb_t fig = ect_figures();
     ect_sb_s(&fig, "over ");
-    ect_sb_fixed(&fig, (ect_T.now - S->t_mark) / 1000u, 3);     /* as measured, not as asked */
+    ect_sb_fixed(&fig, (ect_run.now - scratch->t_mark) / 1000u, 3);     /* as measured, not as asked */
     ect_sb_s(&fig, " s (--ec-period ");
-    ect_sb_u(&fig, ect_T.cfg.period_s);
+    ect_sb_u(&fig, ect_run.cfg.period_s);
     ect_sb_s(&fig, "): attitude messages ");
-    ect_sb_u(&fig, S->count_att);
+    ect_sb_u(&fig, scratch->count_att);
     ect_sb_s(&fig, " (expected ");
     ect_sb_u(&fig, want_att);
     ect_sb_s(&fig, "), navigation messages ");
-    ect_sb_u(&fig, S->count_nav);
+    ect_sb_u(&fig, scratch->count_nav);
     ect_sb_s(&fig, " (expected ");
     ect_sb_u(&fig, want_nav);
     ect_sb_s(&fig, "), not answered within T_RESP ");
-    ect_sb_u(&fig, S->bad);
+    ect_sb_u(&fig, scratch->bad);
     ect_sb_s(&fig, "\n");
     ect_sb_range(&fig);
-    ect_sb_stats(&fig, "RTR after SOM", S->rtr_us, S->nrtr);
-    ect_sb_stats(&fig, "ACK after EOM", S->ack_us, S->nack);
+    ect_sb_stats(&fig, "RTR after SOM", scratch->rtr_us, scratch->nrtr);
+    ect_sb_stats(&fig, "ACK after EOM", scratch->ack_us, scratch->nack);
     char msg[ECTEST_MSG_LEN] = "";
     ect_sb_t m = ect_sb_of(msg, sizeof msg);
-    ect_sb_u(&m, S->bad);
+    ect_sb_u(&m, scratch->bad);
     ect_sb_s(&m, " of ");
-    ect_sb_u(&m, S->n);
+    ect_sb_u(&m, scratch->n);
     ect_sb_s(&m, " transfers not answered within T_RESP; attitude ");
-    ect_sb_u(&m, S->count_att);
+    ect_sb_u(&m, scratch->count_att);
     ect_sb_s(&m, ", navigation ");
-    ect_sb_u(&m, S->count_nav);
-    if (S->bad != 0u) {
-        ect_fail_or_held(msg, S->bad == S->bad_held, e->t);
-    } else if (S->count_att * 10u < want_att * 9u || S->count_nav * 10u < want_nav * 9u) {
+    ect_sb_u(&m, scratch->count_nav);
+    if (scratch->bad != 0u) {
+        ect_fail_or_held(msg, scratch->bad == scratch->bad_held, e->t);
+    } else if (scratch->count_att * 10u < want_att * 9u || scratch->count_nav * 10u < want_nav * 9u) {
         /* a tenth short: the INS's own shortfall (the link was not up, or
          * its frames were held up and skipped), not the EC's */
         ect_sb_s(&m, ": the INS sent fewer messages than the periods give");
@@ -1377,28 +1377,28 @@ static void periods_tick(const ce_t *e)
 
 static void c_periods(const ce_t *e)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     uint16_t both = MSG_SEL_ATTITUDE | MSG_SEL_NAV;
-    if (S->phase == 0) {
+    if (scratch->phase == 0) {
         if (!ready(e, both)) {
             return;
         }
-        S->t_mark = e->t;
+        scratch->t_mark = e->t;
         set_prompt(NULL);
         phase(1, e->t);
     }
     switch (e->kind) {
     case CE_OUT:
-        if (e->o->t_som < S->t_mark ||
+        if (e->o->t_som < scratch->t_mark ||
             (e->o->type != MSG_TYPE_ATTITUDE && e->o->type != MSG_TYPE_NAV)) {
             return;
         }
-        S->n++;
+        scratch->n++;
         if (e->o->attempt == 0u) {
             if (e->o->type == MSG_TYPE_ATTITUDE) {
-                S->count_att++;
+                scratch->count_att++;
             } else {
-                S->count_nav++;
+                scratch->count_nav++;
             }
         }
         ect_sample(e->o);
@@ -1427,7 +1427,7 @@ static void c_periods(const ce_t *e)
 
 static void c_conduct(const ce_t *e)
 {
-    if (e->kind != CE_TICK || ect_T.now - ect_T.t0 < CONDUCT_MIN_US) {
+    if (e->kind != CE_TICK || ect_run.now - ect_run.t0 < CONDUCT_MIN_US) {
         return;
     }
     if (ect_heard_nothing()) {
@@ -1441,7 +1441,7 @@ static void c_conduct(const ce_t *e)
     uint32_t bad = ect_conduct_counters(&c, &excused);
     ect_conduct_duty_figures(&c);
     ect_conduct_duty_evidence();
-    const duty_t *D = &ect_T.duty;
+    const duty_t *D = &ect_run.duty;
     char msg[ECTEST_MSG_LEN] = "";
     ect_sb_t m = ect_sb_of(msg, sizeof msg);
     if (bad != 0u) {
@@ -1489,15 +1489,15 @@ static const case_fn_t k_fn[C_COUNT] = {
 
 void ect_start_case(unsigned c, uint64_t t)
 {
-    ect_T.cur = c;
-    (void)memset(&ect_T.S, 0, sizeof ect_T.S);
-    ect_T.S.t_begin = t;
-    ect_T.S.t_phase = t;
-    ectest_result_t *r = &ect_T.res[c];
+    ect_run.cur = c;
+    (void)memset(&ect_run.scratch, 0, sizeof ect_run.scratch);
+    ect_run.scratch.t_begin = t;
+    ect_run.scratch.t_phase = t;
+    ectest_result_t *r = &ect_run.res[c];
     (void)memset(r, 0, sizeof *r);
     r->t_start_us = c == C_CONDUCT ? 0u : ect_rel(t);    /* conduct: the whole run */
     ect_arms_off();
-    if (c == C_ENABLE || !ect_T.ever_enabled) {
+    if (c == C_ENABLE || !ect_run.ever_enabled) {
         set_prompt("waiting for the EC to enable the link (SOTM + test message)");
     } else {
         set_prompt(NULL);
@@ -1507,58 +1507,58 @@ void ect_start_case(unsigned c, uint64_t t)
 /* to the case running (events are taken only while one runs) */
 void ect_dispatch(const ce_t *e)
 {
-    k_fn[ect_T.cur](e);
+    k_fn[ect_run.cur](e);
 }
 
 void ectest_frame(uint64_t frame)
 {
-    if (!ect_T.active || ect_T.finished_all) {
+    if (!ect_run.active || ect_run.finished_all) {
         return;
     }
     ect_frame_clock(frame);
-    if (!ect_T.started) {
-        ect_T.started = true;
-        ect_T.t0 = ect_T.now;
-        ect_T.link = proto_link_state();
-        ect_T.ever_enabled = ect_T.link == PROTO_ENABLED;
-        ect_conduct_now(&ect_T.c0);
+    if (!ect_run.started) {
+        ect_run.started = true;
+        ect_run.t0 = ect_run.now;
+        ect_run.link = proto_link_state();
+        ect_run.ever_enabled = ect_run.link == PROTO_ENABLED;
+        ect_conduct_now(&ect_run.c0);
         ect_arms_off();
         /* the first case selected (ectest_start wants one at least) */
-        ect_T.cur = 0;
-        while ((ect_T.cfg.cases & (1u << ect_T.cur)) == 0u) {
-            ect_T.cur++;
+        ect_run.cur = 0;
+        while ((ect_run.cfg.cases & (1u << ect_run.cur)) == 0u) {
+            ect_run.cur++;
         }
-        atomic_store_explicit(&s_finished, ect_T.cur, memory_order_release);
-        ect_start_case(ect_T.cur, ect_T.now);
+        atomic_store_explicit(&s_finished, ect_run.cur, memory_order_release);
+        ect_start_case(ect_run.cur, ect_run.now);
     }
     ect_take_events();
-    if (ect_T.finished_all) {
+    if (ect_run.finished_all) {
         return;
     }
-    ce_t tick = {.kind = CE_TICK, .t = ect_T.now};
+    ce_t tick = {.kind = CE_TICK, .t = ect_run.now};
     ect_dispatch(&tick);
 }
 
 void ectest_abandon(void)
 {
-    if (!ect_T.active || ect_T.finished_all) {
+    if (!ect_run.active || ect_run.finished_all) {
         return;
     }
-    for (unsigned c = ect_T.cur; c < C_COUNT; c++) {
-        if ((ect_T.cfg.cases & ((uint32_t)1u << c)) == 0u) {
+    for (unsigned c = ect_run.cur; c < C_COUNT; c++) {
+        if ((ect_run.cfg.cases & ((uint32_t)1u << c)) == 0u) {
             continue;
         }
-        ectest_result_t *r = &ect_T.res[c];
-        if (c != ect_T.cur) {
+        ectest_result_t *r = &ect_run.res[c];
+        if (c != ect_run.cur) {
             (void)memset(r, 0, sizeof *r);
         }
         r->verdict = ECTEST_ERROR;
-        r->t_end_us = ect_rel(ect_T.now);
+        r->t_end_us = ect_rel(ect_run.now);
         (void)txt_copy(r->message, sizeof r->message,
-                       c == ect_T.cur ? "the run stopped before the case ended"
+                       c == ect_run.cur ? "the run stopped before the case ended"
                                                    : "not run: the run stopped before its turn");
     }
-    ect_T.finished_all = true;
+    ect_run.finished_all = true;
     atomic_store_explicit(&s_finished, C_COUNT, memory_order_release);
     atomic_store_explicit(&s_done, true, memory_order_release);
 }

@@ -158,7 +158,7 @@ typedef struct {
     bool ever_enabled;
     conduct_t c0;
     ectest_result_t res[C_COUNT];
-    scratch_t S;
+    scratch_t scratch;
     struct {
         uint64_t from, to;
     } stall[STALL_RING];    /* the host's recent hold-ups of the INS */
@@ -181,7 +181,7 @@ typedef struct {
 } ect_run_t;
 
 /* the run (ectest.c): one, frame context only */
-extern ect_run_t ect_T;
+extern ect_run_t ect_run;
 
 /* ---- the cases (ectest.c) ---- */
 void ect_arms_off(void);

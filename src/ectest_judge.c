@@ -70,7 +70,7 @@ void ect_sb_fixed(ect_sb_t *b, uint64_t v, unsigned digits)
 /* since the run started (every event is recorded after its first frame) */
 uint64_t ect_rel(uint64_t t)
 {
-    return t - ect_T.t0;
+    return t - ect_run.t0;
 }
 
 /* a time tag: seconds since the run started, to the microsecond */
@@ -235,30 +235,30 @@ void ect_sb_in(ect_sb_t *b, const xin_t *i)
 
 /* ---- verdicts ---- */
 
-static ectest_result_t *R(void)
+static ectest_result_t *cur_result(void)
 {
-    return &ect_T.res[ect_T.cur];
+    return &ect_run.res[ect_run.cur];
 }
 
 ect_sb_t ect_evidence(void)
 {
-    return ect_sb_of(R()->evidence, sizeof R()->evidence);
+    return ect_sb_of(cur_result()->evidence, sizeof cur_result()->evidence);
 }
 
 ect_sb_t ect_figures(void)
 {
-    return ect_sb_of(R()->figures, sizeof R()->figures);
+    return ect_sb_of(cur_result()->figures, sizeof cur_result()->figures);
 }
 
 static void verdict(ectest_verdict_t v, const char *why, uint64_t t)
 {
-    ectest_result_t *r = R();
+    ectest_result_t *r = cur_result();
     r->verdict = (uint8_t)v;
     r->t_end_us = ect_rel(t);
     (void)txt_copy(r->message, sizeof r->message, why);
     /* the host's part: how long the INS itself was held up (conduct: in the
      * whole run) */
-    uint64_t gap = ect_T.cur == C_CONDUCT ? ect_T.run_max_gap_us : ect_T.S.max_gap_us;
+    uint64_t gap = ect_run.cur == C_CONDUCT ? ect_run.run_max_gap_us : ect_run.scratch.max_gap_us;
     ect_sb_t fig = ect_figures();
     ect_sb_s(&fig, "the INS's frames: the longest time between two ");
     ect_sb_fixed(&fig, gap / 10u, 2);
@@ -339,9 +339,9 @@ static void why_not(ect_sb_t *b, const xout_t *o, uint16_t want)
  * about the EC. */
 bool ect_held_up(uint64_t t0, uint64_t t1)
 {
-    unsigned n = ect_T.nstall < STALL_RING ? ect_T.nstall : STALL_RING;
+    unsigned n = ect_run.nstall < STALL_RING ? ect_run.nstall : STALL_RING;
     for (unsigned k = 0; k < n; k++) {
-        if (ect_T.stall[k].from <= t1 + HELD_MARGIN_US && ect_T.stall[k].to + HELD_MARGIN_US >= t0) {
+        if (ect_run.stall[k].from <= t1 + HELD_MARGIN_US && ect_run.stall[k].to + HELD_MARGIN_US >= t0) {
             return true;
         }
     }
@@ -353,12 +353,12 @@ bool ect_held_up(uint64_t t0, uint64_t t1)
  * have read a word it tagged t. */
 uint32_t ect_late_near(uint64_t t)
 {
-    unsigned n = ect_T.ngaps < GAP_RING ? ect_T.ngaps : GAP_RING;
+    unsigned n = ect_run.ngaps < GAP_RING ? ect_run.ngaps : GAP_RING;
     uint32_t late = 0;
     for (unsigned k = 0; k < n; k++) {
-        if (ect_T.gaps[k].t + PROTO_FRAME_US >= t && ect_T.gaps[k].t <= t + (uint64_t)2u * PROTO_FRAME_US &&
-            ect_T.gaps[k].late_us > late) {
-            late = ect_T.gaps[k].late_us;
+        if (ect_run.gaps[k].t + PROTO_FRAME_US >= t && ect_run.gaps[k].t <= t + (uint64_t)2u * PROTO_FRAME_US &&
+            ect_run.gaps[k].late_us > late) {
+            late = ect_run.gaps[k].late_us;
         }
     }
     return late;
@@ -427,27 +427,27 @@ static uint32_t pct(const uint32_t *v, uint32_t n, uint32_t p)
 
 void ect_sample(const xout_t *o)
 {
-    if (ect_T.S.first_no == 0u) {
-        ect_T.S.first_no = o->no;
+    if (ect_run.scratch.first_no == 0u) {
+        ect_run.scratch.first_no = o->no;
     }
-    ect_T.S.last_no = o->no;
+    ect_run.scratch.last_no = o->no;
     uint32_t rtr = (uint32_t)(o->t_rtr - o->t_som), ack = (uint32_t)(o->t_ans - o->t_eom);
-    if (o->rtr && ect_T.S.nrtr < MAX_SAMPLES) {
-        ect_T.S.rtr_us[ect_T.S.nrtr++] = rtr;
-        ect_T.S.max_rtr = rtr > ect_T.S.max_rtr ? rtr : ect_T.S.max_rtr;
+    if (o->rtr && ect_run.scratch.nrtr < MAX_SAMPLES) {
+        ect_run.scratch.rtr_us[ect_run.scratch.nrtr++] = rtr;
+        ect_run.scratch.max_rtr = rtr > ect_run.scratch.max_rtr ? rtr : ect_run.scratch.max_rtr;
     }
-    if (o->eom && o->ans != 0u && ect_T.S.nack < MAX_SAMPLES) {
-        ect_T.S.ack_us[ect_T.S.nack++] = ack;
-        ect_T.S.max_ack = ack > ect_T.S.max_ack ? ack : ect_T.S.max_ack;
+    if (o->eom && o->ans != 0u && ect_run.scratch.nack < MAX_SAMPLES) {
+        ect_run.scratch.ack_us[ect_run.scratch.nack++] = ack;
+        ect_run.scratch.max_ack = ack > ect_run.scratch.max_ack ? ack : ect_run.scratch.max_ack;
     }
 }
 
 void ect_sb_range(ect_sb_t *b)
 {
     ect_sb_s(b, "INS transfers #");
-    ect_sb_u(b, ect_T.S.first_no);
+    ect_sb_u(b, ect_run.scratch.first_no);
     ect_sb_s(b, " to #");
-    ect_sb_u(b, ect_T.S.last_no);
+    ect_sb_u(b, ect_run.scratch.last_no);
     ect_sb_s(b, " (numbered as ecsim numbers them when no word was lost)\n");
 }
 
@@ -474,9 +474,9 @@ void ect_sb_stats(ect_sb_t *b, const char *what, uint32_t *v, uint32_t n)
 /* A bad transfer among many: counted, the first few shown in full. */
 void ect_note_bad(const xout_t *o)
 {
-    ect_T.S.bad++;
-    ect_T.S.bad_held += out_held_up(o) ? 1u : 0u;
-    if (ect_T.S.bad <= MAX_EVIDENCE_ITEMS) {
+    ect_run.scratch.bad++;
+    ect_run.scratch.bad_held += out_held_up(o) ? 1u : 0u;
+    if (ect_run.scratch.bad <= MAX_EVIDENCE_ITEMS) {
         ect_sb_t ev = ect_evidence();
         ect_sb_s(&ev, "- ");
         why_not(&ev, o, PIO_EF_ACK);
@@ -542,7 +542,7 @@ static unsigned duty_of_out(const xout_t *o)
 /* one failure of a duty: counted, the first few shown with their transfer */
 static void duty_note(unsigned d, bool held, const xout_t *o, const xin_t *i)
 {
-    duty_t *D = &ect_T.duty;
+    duty_t *D = &ect_run.duty;
     if (held) {
         D->held++;          /* the host's hold-up decides it: not judged */
         return;
@@ -576,9 +576,9 @@ void ect_duty_out(const xout_t *o)
     if (o->end == (unsigned)PROTO_OUT_ABORTED && o->ans != PIO_EF_ATTN1) {
         return;
     }
-    ect_T.duty.judged++;
+    ect_run.duty.judged++;
     bool provoked = o->ans_withheld || (o->ans == PIO_EF_NAK && fault_wants_nak(o->fault));
-    ect_T.duty.provoked += provoked ? 1u : 0u;
+    ect_run.duty.provoked += provoked ? 1u : 0u;
     unsigned d = duty_of_out(o);
     if (d != D_KINDS) {
         duty_note(d, out_held_up(o), o, NULL);
@@ -591,11 +591,11 @@ void ect_duty_in(const xin_t *i)
     if (i->end == XIN_NO_RTR || i->end == XIN_REFUSED) {
         return;
     }
-    ect_T.duty.judged++;
+    ect_run.duty.judged++;
     bool provoked = i->end == XIN_WITHHELD || i->end == XIN_ATTN1 || i->end == XIN_TEST_NAK ||
                     (i->end == XIN_TIMEOUT && i->eom_withheld);
-    ect_T.duty.provoked += provoked ? 1u : 0u;
-    ect_T.duty.test_naks += i->end == XIN_TEST_NAK ? 1u : 0u;
+    ect_run.duty.provoked += provoked ? 1u : 0u;
+    ect_run.duty.test_naks += i->end == XIN_TEST_NAK ? 1u : 0u;
     if (i->end == XIN_TIMEOUT && !provoked) {
         duty_note(D_IN_TIMEOUT, ect_held_up(i->t_rtr, i->t_end), NULL, i);
     }
@@ -606,24 +606,24 @@ void ect_duty_in(const xin_t *i)
  * the first few shown in full. */
 void ect_probe_bad(const char *what, const xout_t *o, uint16_t want)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     if (out_held_up(o)) {
-        S->bad_held++;
+        scratch->bad_held++;
     } else {
-        S->bad++;
+        scratch->bad++;
     }
     char line[ECTEST_MSG_LEN] = "";
     ect_sb_t m = ect_sb_of(line, sizeof line);
     ect_sb_s(&m, what);
     ect_sb_s(&m, ": ");
     why_not(&m, o, want);
-    if (S->bad + S->bad_held == 1u) {
-        (void)txt_copy(S->first, sizeof S->first, line);
+    if (scratch->bad + scratch->bad_held == 1u) {
+        (void)txt_copy(scratch->first, sizeof scratch->first, line);
     }
-    if (S->bad + S->bad_held <= MAX_EVIDENCE_ITEMS) {
+    if (scratch->bad + scratch->bad_held <= MAX_EVIDENCE_ITEMS) {
         ect_sb_t ev = ect_evidence();
         ect_sb_s(&ev, "- probe ");
-        ect_sb_u(&ev, S->rep + 1u);
+        ect_sb_u(&ev, scratch->rep + 1u);
         ect_sb_s(&ev, ": ");
         ect_sb_s(&ev, line);
         ect_sb_s(&ev, out_held_up(o) ? " (the host held the INS up: not judged)\n" : "\n");
@@ -634,10 +634,10 @@ void ect_probe_bad(const char *what, const xout_t *o, uint16_t want)
 /* the verdict of K probes: each failure the EC's, or left open by the host */
 void ect_probes_verdict(unsigned k, const char *good, uint64_t t)
 {
-    scratch_t *S = &ect_T.S;
+    scratch_t *scratch = &ect_run.scratch;
     char msg[ECTEST_MSG_LEN] = "";
     ect_sb_t m = ect_sb_of(msg, sizeof msg);
-    ect_sb_u(&m, k - S->bad - S->bad_held);
+    ect_sb_u(&m, k - scratch->bad - scratch->bad_held);
     ect_sb_s(&m, "/");
     ect_sb_u(&m, k);
     ect_sb_s(&m, " probes passed");
@@ -645,26 +645,26 @@ void ect_probes_verdict(unsigned k, const char *good, uint64_t t)
     ect_sb_s(&fig, "probes: ");
     ect_sb_s(&fig, msg);
     ect_sb_s(&fig, " (failed ");
-    ect_sb_u(&fig, S->bad);
+    ect_sb_u(&fig, scratch->bad);
     ect_sb_s(&fig, ", not judged ");
-    ect_sb_u(&fig, S->bad_held);
+    ect_sb_u(&fig, scratch->bad_held);
     ect_sb_s(&fig, ")\n");
-    if (S->bad + S->bad_held == 0u) {
+    if (scratch->bad + scratch->bad_held == 0u) {
         ect_sb_s(&m, ": ");
         ect_sb_s(&m, good);
         ect_pass(msg, t);
         return;
     }
     ect_sb_s(&m, "; the first failure: ");
-    ect_sb_s(&m, S->first);
-    ect_fail_or_held(msg, S->bad == 0u, t);
+    ect_sb_s(&m, scratch->first);
+    ect_fail_or_held(msg, scratch->bad == 0u, t);
 }
 
 bool ect_heard_nothing(void)
 {
     conduct_t c;
     ect_conduct_now(&c);
-    return c.rx_bytes == ect_T.c0.rx_bytes;
+    return c.rx_bytes == ect_run.c0.rx_bytes;
 }
 
 void ect_conduct_now(conduct_t *c)
@@ -693,7 +693,7 @@ void ect_conduct_now(conduct_t *c)
  * the EC's failures make it do (T_RESP expiries, retransmissions, ATTN1) */
 void ect_conduct_duty_figures(const conduct_t *c)
 {
-    const duty_t *D = &ect_T.duty;
+    const duty_t *D = &ect_run.duty;
     ect_sb_t fig = ect_figures();
     ect_sb_s(&fig, "transfers judged over the whole run (RTR, the answer to EOM, the EC's words "
                "after RTR): ");
@@ -713,11 +713,11 @@ void ect_conduct_duty_figures(const conduct_t *c)
         ect_sb_s(&fig, "\n");
     }
     ect_sb_s(&fig, "the INS's counters over the run: T_RESP expiries ");
-    ect_sb_u(&fig, c->timeouts - ect_T.c0.timeouts);
+    ect_sb_u(&fig, c->timeouts - ect_run.c0.timeouts);
     ect_sb_s(&fig, ", retransmissions ");
-    ect_sb_u(&fig, c->retransmissions - ect_T.c0.retransmissions);
+    ect_sb_u(&fig, c->retransmissions - ect_run.c0.retransmissions);
     ect_sb_s(&fig, ", ATTN1 sent ");
-    ect_sb_u(&fig, c->attn1_sent - ect_T.c0.attn1_sent);
+    ect_sb_u(&fig, c->attn1_sent - ect_run.c0.attn1_sent);
     ect_sb_s(&fig, "\n");
 }
 
@@ -725,7 +725,7 @@ void ect_conduct_duty_figures(const conduct_t *c)
  * first few failures in full */
 void ect_conduct_duty_evidence(void)
 {
-    const duty_t *D = &ect_T.duty;
+    const duty_t *D = &ect_run.duty;
     ect_sb_t ev = ect_evidence();
     for (unsigned k = 0; k < (unsigned)D_KINDS; k++) {
         if (D->k[k] != 0u) {
@@ -749,13 +749,13 @@ uint32_t ect_conduct_counters(const conduct_t *c, uint32_t *excused)
     };
     /* an answer the INS read late because the host held it up is not the
      * EC's misconduct (its transfer is not judged either) */
-    uint32_t pe = c->protocol_errors - ect_T.c0.protocol_errors;
-    pe -= pe < ect_T.restarts_provoked ? pe : ect_T.restarts_provoked;
-    *excused = pe < ect_T.unexpected_held ? pe : ect_T.unexpected_held;
+    uint32_t pe = c->protocol_errors - ect_run.c0.protocol_errors;
+    pe -= pe < ect_run.restarts_provoked ? pe : ect_run.restarts_provoked;
+    *excused = pe < ect_run.unexpected_held ? pe : ect_run.unexpected_held;
     const uint32_t d[] = {
-        c->link_errors - ect_T.c0.link_errors, c->unknown_ef - ect_T.c0.unknown_ef, pe - *excused,
-        c->stray_data - ect_T.c0.stray_data, c->excess_words - ect_T.c0.excess_words,
-        c->naks_sent - ect_T.c0.naks_sent - ect_T.duty.test_naks, c->ignored - ect_T.c0.ignored,
+        c->link_errors - ect_run.c0.link_errors, c->unknown_ef - ect_run.c0.unknown_ef, pe - *excused,
+        c->stray_data - ect_run.c0.stray_data, c->excess_words - ect_run.c0.excess_words,
+        c->naks_sent - ect_run.c0.naks_sent - ect_run.duty.test_naks, c->ignored - ect_run.c0.ignored,
     };
     ect_sb_t fig = ect_figures();
     ect_sb_t ev = ect_evidence();
@@ -775,17 +775,17 @@ uint32_t ect_conduct_counters(const conduct_t *c, uint32_t *excused)
     }
     ect_sb_s(&fig, "protocol errors while the host held the INS up (answers it read after its "
                "T_RESP ran out): ");
-    ect_sb_u(&fig, ect_T.unexpected_held);
+    ect_sb_u(&fig, ect_run.unexpected_held);
     ect_sb_s(&fig, " of ");
-    ect_sb_u(&fig, ect_T.unexpected);
+    ect_sb_u(&fig, ect_run.unexpected);
     ect_sb_s(&fig, " seen\nATTN2 received: ");
-    ect_sb_u(&fig, c->attn2 - ect_T.c0.attn2);
+    ect_sb_u(&fig, c->attn2 - ect_run.c0.attn2);
     ect_sb_s(&fig, ", ATTN4 received: ");
-    ect_sb_u(&fig, c->attn4 - ect_T.c0.attn4);
+    ect_sb_u(&fig, c->attn4 - ect_run.c0.attn4);
     ect_sb_s(&fig, ", words the test withheld: ");
-    ect_sb_u(&fig, c->withheld - ect_T.c0.withheld);
+    ect_sb_u(&fig, c->withheld - ect_run.c0.withheld);
     ect_sb_s(&fig, "\nobserved for ");
-    ect_sb_fixed(&fig, (ect_T.now - ect_T.t0) / 1000u, 3);
+    ect_sb_fixed(&fig, (ect_run.now - ect_run.t0) / 1000u, 3);
     ect_sb_s(&fig, " s\n");
     return bad;
 }

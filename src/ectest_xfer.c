@@ -21,20 +21,20 @@
 
 static uint64_t clock_now(uint64_t frame)
 {
-    return ect_T.cfg.now_us != NULL ? ect_T.cfg.now_us(ect_T.cfg.ctx) : frame * PROTO_FRAME_US;
+    return ect_run.cfg.now_us != NULL ? ect_run.cfg.now_us(ect_run.cfg.ctx) : frame * PROTO_FRAME_US;
 }
 
 /* ---- the transfers, rebuilt from the events ---- */
 
 static void in_end(uint8_t how, uint64_t t)
 {
-    if (ect_T.i.st == XI_NONE) {
+    if (ect_run.i.st == XI_NONE) {
         return;
     }
-    ect_T.i.end = how;
-    ect_T.i.t_end = t;
-    ect_T.i.st = XI_NONE;
-    xin_t done = ect_T.i;
+    ect_run.i.end = how;
+    ect_run.i.t_end = t;
+    ect_run.i.st = XI_NONE;
+    xin_t done = ect_run.i;
     ect_duty_in(&done);
     ce_t e = {.kind = CE_IN, .i = &done, .t = t};
     ect_dispatch(&e);
@@ -45,32 +45,32 @@ static void on_tx(const proto_event_t *ev, uint64_t t)
     switch (ev->word) {
     case PIO_EF_SOM:
     case PIO_EF_SOTM:   /* the INS's output starts */
-        (void)memset(&ect_T.o, 0, sizeof ect_T.o);
-        ect_T.o.open = true;
-        ect_T.o.no = ++ect_T.out_no;
-        ect_T.o.type = ev->type;
-        ect_T.o.attempt = ev->attempt;
-        ect_T.o.fault_armed = ev->arg;
-        ect_T.o.t_som = t;
-        ect_T.o.t_ask = t;
+        (void)memset(&ect_run.o, 0, sizeof ect_run.o);
+        ect_run.o.open = true;
+        ect_run.o.no = ++ect_run.out_no;
+        ect_run.o.type = ev->type;
+        ect_run.o.attempt = ev->attempt;
+        ect_run.o.fault_armed = ev->arg;
+        ect_run.o.t_som = t;
+        ect_run.o.t_ask = t;
         break;
     case PIO_EF_EOM:        /* (after the RTR to the open attempt's SOM) */
-        ect_T.o.eom = true;
-        ect_T.o.t_eom = t;
-        ect_T.o.t_ask = t;
-        ect_T.o.fault = ev->arg;
+        ect_run.o.eom = true;
+        ect_run.o.t_eom = t;
+        ect_run.o.t_ask = t;
+        ect_run.o.fault = ev->arg;
         break;
     case PIO_EF_RTR:        /* (only to a SOM/SOTM the INS took: rx_start) */
-        ect_T.i.st = XI_OPEN;
-        ect_T.i.t_rtr = t;
+        ect_run.i.st = XI_OPEN;
+        ect_run.i.t_rtr = t;
         break;
     case PIO_EF_NAK:
-        if (ect_T.i.st == XI_WAIT_RTR) {
+        if (ect_run.i.st == XI_WAIT_RTR) {
             in_end(XIN_REFUSED, t);
         }
         break;
     case PIO_EF_ATTN1:
-        if (ect_T.i.st == XI_OPEN) {
+        if (ect_run.i.st == XI_OPEN) {
             in_end(XIN_TIMEOUT, t);
         }
         break;
@@ -83,20 +83,20 @@ static void on_tx(const proto_event_t *ev, uint64_t t)
 static void rx_start(uint16_t ef, bool withheld, uint64_t t)
 {
     if (ef == PIO_EF_SOM &&
-        ((withheld && ect_T.link != PROTO_ENABLED) || ect_T.link == PROTO_DISABLED)) {
+        ((withheld && ect_run.link != PROTO_ENABLED) || ect_run.link == PROTO_DISABLED)) {
         /* a SOM to a dropped or disabled link: the INS takes no transfer
          * from it, it is only a word said */
         return;
     }
-    if (ect_T.i.st == XI_OPEN && ect_T.i.eom_withheld) {
-        ect_T.restarts_provoked++;
+    if (ect_run.i.st == XI_OPEN && ect_run.i.eom_withheld) {
+        ect_run.restarts_provoked++;
     }
     in_end(XIN_ABANDONED, t);
-    (void)memset(&ect_T.i, 0, sizeof ect_T.i);
-    ect_T.i.st = XI_WAIT_RTR;
-    ect_T.i.no = ++ect_T.in_no;
-    ect_T.i.ef = ef;
-    ect_T.i.t_start = t;
+    (void)memset(&ect_run.i, 0, sizeof ect_run.i);
+    ect_run.i.st = XI_WAIT_RTR;
+    ect_run.i.no = ++ect_run.in_no;
+    ect_run.i.ef = ef;
+    ect_run.i.t_start = t;
     if (withheld) {
         in_end(XIN_NO_RTR, t);
     }
@@ -108,9 +108,9 @@ static void rx_start(uint16_t ef, bool withheld, uint64_t t)
 static bool unexpected(uint16_t ef)
 {
     switch (ef) {
-    case PIO_EF_RTR: return !(ect_T.o.open && !ect_T.o.rtr);
-    case PIO_EF_ACK: return !(ect_T.o.open && ect_T.o.eom);
-    case PIO_EF_NAK: return !ect_T.o.open;
+    case PIO_EF_RTR: return !(ect_run.o.open && !ect_run.o.rtr);
+    case PIO_EF_ACK: return !(ect_run.o.open && ect_run.o.eom);
+    case PIO_EF_NAK: return !ect_run.o.open;
     default: return false;
     }
 }
@@ -118,29 +118,29 @@ static bool unexpected(uint16_t ef)
 static void on_rx(const proto_event_t *ev, uint64_t t)
 {
     bool withheld = ev->arg != 0u;
-    if (!withheld && ect_T.link != PROTO_DISABLED && unexpected(ev->word)) {
-        ect_T.unexpected++;
-        ect_T.unexpected_held += ect_held_up(t - STALL_WINDOW_US, t) ? 1u : 0u;
+    if (!withheld && ect_run.link != PROTO_DISABLED && unexpected(ev->word)) {
+        ect_run.unexpected++;
+        ect_run.unexpected_held += ect_held_up(t - STALL_WINDOW_US, t) ? 1u : 0u;
     }
     switch (ev->word) {
     case PIO_EF_RTR:
-        if (ect_T.o.open && !ect_T.o.rtr) {
-            ect_T.o.rtr = true;
-            ect_T.o.t_rtr = t;
+        if (ect_run.o.open && !ect_run.o.rtr) {
+            ect_run.o.rtr = true;
+            ect_run.o.t_rtr = t;
         }
         break;
     case PIO_EF_ACK:
     case PIO_EF_NAK:
-        if (ect_T.o.open) {         /* (the first answer ends the transfer) */
-            ect_T.o.ans = ev->word;
-            ect_T.o.ans_withheld = withheld;
-            ect_T.o.t_ans = t;
+        if (ect_run.o.open) {         /* (the first answer ends the transfer) */
+            ect_run.o.ans = ev->word;
+            ect_run.o.ans_withheld = withheld;
+            ect_run.o.t_ans = t;
         }
         break;
     case PIO_EF_ATTN1:
-        if (ect_T.o.open) {
-            ect_T.o.ans = PIO_EF_ATTN1;
-            ect_T.o.t_ans = t;
+        if (ect_run.o.open) {
+            ect_run.o.ans = PIO_EF_ATTN1;
+            ect_run.o.t_ans = t;
         }
         in_end(XIN_ABANDONED, t);   /* (nothing open while the link is dropped) */
         break;
@@ -149,10 +149,10 @@ static void on_rx(const proto_event_t *ev, uint64_t t)
         rx_start(ev->word, withheld, t);
         break;
     case PIO_EF_EOM:
-        if (ect_T.i.st == XI_OPEN) {
-            ect_T.i.eom = true;
-            ect_T.i.t_eom = t;
-            ect_T.i.eom_withheld = withheld;
+        if (ect_run.i.st == XI_OPEN) {
+            ect_run.i.eom = true;
+            ect_run.i.t_eom = t;
+            ect_run.i.eom_withheld = withheld;
         }
         break;
     case PIO_EF_ATTN2:
@@ -166,17 +166,17 @@ static void on_rx(const proto_event_t *ev, uint64_t t)
     ect_dispatch(&e);
 }
 
-/* (an input the INS judged was opened by a SOM/SOTM it took: ect_T.i) */
+/* (an input the INS judged was opened by a SOM/SOTM it took: ect_run.i) */
 static void on_in_end(const proto_event_t *ev, uint64_t t)
 {
-    ect_T.i.eom = true;         /* its time: the RX EOM before */
-    ect_T.i.alert = ev->alert;
-    ect_T.i.type = ev->type;
-    ect_T.i.n = ev->n;
-    ect_T.i.id = ev->word;
+    ect_run.i.eom = true;         /* its time: the RX EOM before */
+    ect_run.i.alert = ev->alert;
+    ect_run.i.type = ev->type;
+    ect_run.i.n = ev->n;
+    ect_run.i.id = ev->word;
     if (ev->arg == (unsigned)PROTO_IN_ACK && ev->type == (unsigned)MSG_TYPE_SELECT) {
-        ect_T.sel = ev->word;
-        ect_T.sel_t = t;
+        ect_run.sel = ev->word;
+        ect_run.sel_t = t;
     }
     in_end(ev->arg, t);
 }
@@ -194,11 +194,11 @@ static void on_event(const proto_event_t *ev)
     case PROTO_EV_IN_END:
         on_in_end(ev, t);
         return;
-    case PROTO_EV_OUT_END: {  /* (of the attempt whose SOM opened ect_T.o) */
-        ect_T.o.open = false;
-        ect_T.o.end = ev->arg;
-        ect_T.o.t_end = t;
-        xout_t done = ect_T.o;
+    case PROTO_EV_OUT_END: {  /* (of the attempt whose SOM opened ect_run.o) */
+        ect_run.o.open = false;
+        ect_run.o.end = ev->arg;
+        ect_run.o.t_end = t;
+        xout_t done = ect_run.o;
         ect_duty_out(&done);
         ce_t e = {.kind = CE_OUT, .o = &done, .t = t};
         ect_dispatch(&e);
@@ -207,11 +207,11 @@ static void on_event(const proto_event_t *ev)
     case PROTO_EV_LINK: {
         /* an input transfer open goes on: the EC's SOTM itself takes the
          * link DOWN before its transfer opens */
-        ect_T.link = (proto_link_t)ev->word;
-        if (ect_T.link != PROTO_ENABLED) {
-            ect_T.sel = 0;
+        ect_run.link = (proto_link_t)ev->word;
+        if (ect_run.link != PROTO_ENABLED) {
+            ect_run.sel = 0;
         } else {
-            ect_T.ever_enabled = true;
+            ect_run.ever_enabled = true;
         }
         ce_t e = {.kind = CE_LINK, .word = ev->word, .t = t};
         ect_dispatch(&e);
@@ -226,26 +226,26 @@ static void on_event(const proto_event_t *ev)
  * the longest gap between frames, the recent lateness and hold-ups. */
 void ect_frame_clock(uint64_t frame)
 {
-    ect_T.frame = frame;
-    ect_T.last_now = ect_T.now;
-    ect_T.now = clock_now(frame);
-    if (!ect_T.started) {
+    ect_run.frame = frame;
+    ect_run.last_now = ect_run.now;
+    ect_run.now = clock_now(frame);
+    if (!ect_run.started) {
         return;
     }
-    uint64_t gap = ect_T.now - ect_T.last_now;
-    if (gap > ect_T.S.max_gap_us) {
-        ect_T.S.max_gap_us = gap;
+    uint64_t gap = ect_run.now - ect_run.last_now;
+    if (gap > ect_run.scratch.max_gap_us) {
+        ect_run.scratch.max_gap_us = gap;
     }
-    if (gap > ect_T.run_max_gap_us) {
-        ect_T.run_max_gap_us = gap;
+    if (gap > ect_run.run_max_gap_us) {
+        ect_run.run_max_gap_us = gap;
     }
-    unsigned g = ect_T.ngaps++ % GAP_RING;
-    ect_T.gaps[g].t = ect_T.now;
-    ect_T.gaps[g].late_us = gap > PROTO_FRAME_US ? (uint32_t)(gap - PROTO_FRAME_US) : 0u;
+    unsigned g = ect_run.ngaps++ % GAP_RING;
+    ect_run.gaps[g].t = ect_run.now;
+    ect_run.gaps[g].late_us = gap > PROTO_FRAME_US ? (uint32_t)(gap - PROTO_FRAME_US) : 0u;
     if (gap > STALL_US) {
-        unsigned k = ect_T.nstall++ % STALL_RING;
-        ect_T.stall[k].from = ect_T.last_now;
-        ect_T.stall[k].to = ect_T.now;
+        unsigned k = ect_run.nstall++ % STALL_RING;
+        ect_run.stall[k].from = ect_run.last_now;
+        ect_run.stall[k].to = ect_run.now;
     }
 }
 
@@ -261,15 +261,15 @@ void ect_take_events(void)
         uint32_t l = 0;
         n = proto_test_take(batch, EV_BATCH, &l);
         lost += l;
-        for (unsigned k = 0; k < n && !ect_T.finished_all; k++) {
+        for (unsigned k = 0; k < n && !ect_run.finished_all; k++) {
             on_event(&batch[k]);
         }
-    } while (n == EV_BATCH && !ect_T.finished_all);
-    if (lost != 0u && !ect_T.finished_all) {
+    } while (n == EV_BATCH && !ect_run.finished_all);
+    if (lost != 0u && !ect_run.finished_all) {
         char msg[ECTEST_MSG_LEN] = "";
         ect_sb_t m = ect_sb_of(msg, sizeof msg);
         ect_sb_u(&m, lost);
         ect_sb_s(&m, " protocol events lost (the log was full): the evidence is incomplete");
-        ect_error(msg, ect_T.now);
+        ect_error(msg, ect_run.now);
     }
 }
