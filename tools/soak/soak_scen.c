@@ -25,12 +25,12 @@ static const uint16_t k_efs[] = {PIO_EF_SOM, PIO_EF_SOTM, PIO_EF_RTR, PIO_EF_EOM
                                  PIO_EF_NAK, PIO_EF_ATTN1, PIO_EF_ATTN2, PIO_EF_ATTN4};
 #define NEFS (sizeof k_efs / sizeof k_efs[0])
 
-static uint32_t R(soak_ctx_t *c, uint32_t lo, uint32_t hi)
+static uint32_t rnd_in(soak_ctx_t *c, uint32_t lo, uint32_t hi)
 {
     return soak_rnd_range(&c->rng, lo, hi);
 }
 
-static bool P(soak_ctx_t *c, double p)
+static bool chance(soak_ctx_t *c, double p)
 {
     return soak_rnd_chance(&c->rng, p);
 }
@@ -52,9 +52,9 @@ static int open_ec(soak_ctx_t *c)
 /* The attack starts from an enabled link sometimes: more of the INS runs. */
 static void maybe_enabled(soak_ctx_t *c, double p)
 {
-    if (P(c, p)) {
+    if (chance(c, p)) {
         char err[200];
-        if (soak_ec_enable(&c->ec, (uint16_t)R(c, 1, 3), 1000 * NS_PER_MS, err, sizeof err) != 0) {
+        if (soak_ec_enable(&c->ec, (uint16_t)rnd_in(c, 1, 3), 1000 * NS_PER_MS, err, sizeof err) != 0) {
             soak_log(c, "  (enabling before the attack failed: %s)", err);
         } else {
             soak_log(c, "  from an enabled link");
@@ -72,7 +72,7 @@ static size_t put_frame(uint8_t *b, pio_kind_t k, uint16_t w)
 
 static uint16_t any_ef(soak_ctx_t *c)
 {
-    return P(c, 0.7) ? k_efs[R(c, 0, NEFS - 1)] : (uint16_t)soak_rnd(&c->rng);
+    return chance(c, 0.7) ? k_efs[rnd_in(c, 0, NEFS - 1)] : (uint16_t)soak_rnd(&c->rng);
 }
 
 static size_t gen_random(soak_ctx_t *c, uint8_t *b, size_t n, double bias)
@@ -92,7 +92,7 @@ static size_t gen_frames(soak_ctx_t *c, uint8_t *b, size_t nframes)
 {
     size_t o = 0;
     for (size_t i = 0; i < nframes; i++) {
-        if (P(c, 0.5)) {
+        if (chance(c, 0.5)) {
             o += put_frame(b + o, PIO_EF, any_ef(c));
         } else {
             o += put_frame(b + o, PIO_DATA, (uint16_t)soak_rnd(&c->rng));
@@ -107,18 +107,18 @@ static size_t gen_broken(soak_ctx_t *c, uint8_t *b, size_t units)
     size_t o = 0;
     for (size_t i = 0; i < units; i++) {
         uint8_t f[4];
-        pio_frame_encode(f, P(c, 0.5) ? PIO_EF : PIO_DATA,
-                         P(c, 0.5) ? any_ef(c) : (uint16_t)soak_rnd(&c->rng));
-        uint32_t kind = R(c, 0, 99);
+        pio_frame_encode(f, chance(c, 0.5) ? PIO_EF : PIO_DATA,
+                         chance(c, 0.5) ? any_ef(c) : (uint16_t)soak_rnd(&c->rng));
+        uint32_t kind = rnd_in(c, 0, 99);
         if (kind < 40) {                    /* valid */
             memcpy(b + o, f, 4);
             o += 4;
         } else if (kind < 55) {             /* truncated */
-            size_t k = R(c, 1, 3);
+            size_t k = rnd_in(c, 1, 3);
             memcpy(b + o, f, k);
             o += k;
         } else if (kind < 70) {             /* bad check */
-            f[3] ^= (uint8_t)R(c, 1, 255);
+            f[3] ^= (uint8_t)rnd_in(c, 1, 255);
             memcpy(b + o, f, 4);
             o += 4;
         } else if (kind < 85) {             /* bad line code */
@@ -146,7 +146,7 @@ static size_t send_all(soak_ctx_t *c, const uint8_t *b, size_t n, uint64_t end_n
     while (off < n) {
         size_t chunk = n - off;
         if (paced) {
-            chunk = R(c, 4, 256) & ~3u;
+            chunk = rnd_in(c, 4, 256) & ~3u;
             chunk = chunk > n - off ? n - off : chunk;
         }
         size_t k = soak_ec_raw(&c->ec, b + off, chunk, true);
@@ -155,7 +155,7 @@ static size_t send_all(soak_ctx_t *c, const uint8_t *b, size_t n, uint64_t end_n
             break;
         }
         if (paced) {
-            pump(c, R(c, 0, 3000) * 1000ull);
+            pump(c, rnd_in(c, 0, 3000) * 1000ull);
         } else if (k < chunk) {
             pump(c, 500000);        /* the pty is full: let the INS read */
         } else {
@@ -174,15 +174,15 @@ static void stream(soak_ctx_t *c, uint64_t dur, gen_t g, bool paced, double bias
     uint64_t end = soak_now_ns() + dur;
     while (soak_now_ns() < end && !tl_stopped()) {
         size_t n;
-        gen_t gg = g == G_MIX ? (gen_t)R(c, 0, 2) : g;
+        gen_t gg = g == G_MIX ? (gen_t)rnd_in(c, 0, 2) : g;
         switch (gg) {
-        case G_RANDOM: n = gen_random(c, s_buf, paced ? R(c, 1, 512) : 4096, bias); break;
-        case G_FRAMES: n = gen_frames(c, s_buf, paced ? R(c, 1, 64) : 1024); break;
-        default: n = gen_broken(c, s_buf, paced ? R(c, 1, 64) : 800); break;
+        case G_RANDOM: n = gen_random(c, s_buf, paced ? rnd_in(c, 1, 512) : 4096, bias); break;
+        case G_FRAMES: n = gen_frames(c, s_buf, paced ? rnd_in(c, 1, 64) : 1024); break;
+        default: n = gen_broken(c, s_buf, paced ? rnd_in(c, 1, 64) : 800); break;
         }
         size_t k = soak_ec_raw(&c->ec, s_buf, n, gg == G_FRAMES);
         if (paced) {
-            pump(c, R(c, 0, 5000) * 1000ull);
+            pump(c, rnd_in(c, 0, 5000) * 1000ull);
         } else {
             pump(c, k < n ? 500000 : 20000);
         }
@@ -197,10 +197,10 @@ static int sc_random_bytes(soak_ctx_t *c)
         return 0;
     }
     uint64_t dur = soak_scen_ns(c, 0.3, 3.0);
-    bool paced = P(c, 0.5);
+    bool paced = chance(c, 0.5);
     static const double bias[] = {0.0, 0.1, 0.5};
-    double b = bias[R(c, 0, 2)];
-    c->ec.answer = P(c, 0.5);
+    double b = bias[rnd_in(c, 0, 2)];
+    c->ec.answer = chance(c, 0.5);
     soak_log(c, "  %.2f s, %s, line-code bias %.1f, answering %d", (double)dur / 1e9,
              paced ? "paced" : "flat out", b, c->ec.answer);
     stream(c, dur, G_RANDOM, paced, b);
@@ -214,8 +214,8 @@ static int sc_valid_frames(soak_ctx_t *c)
     }
     maybe_enabled(c, 0.5);
     uint64_t dur = soak_scen_ns(c, 0.3, 3.0);
-    bool paced = P(c, 0.5);
-    c->ec.answer = P(c, 0.5);
+    bool paced = chance(c, 0.5);
+    c->ec.answer = chance(c, 0.5);
     soak_log(c, "  %.2f s, %s, answering %d", (double)dur / 1e9, paced ? "paced" : "flat out",
              c->ec.answer);
     stream(c, dur, G_FRAMES, paced, 0);
@@ -229,8 +229,8 @@ static int sc_broken_frames(soak_ctx_t *c)
     }
     maybe_enabled(c, 0.5);
     uint64_t dur = soak_scen_ns(c, 0.3, 3.0);
-    bool paced = P(c, 0.6);
-    c->ec.answer = P(c, 0.5);
+    bool paced = chance(c, 0.6);
+    c->ec.answer = chance(c, 0.5);
     soak_log(c, "  %.2f s, %s, answering %d", (double)dur / 1e9, paced ? "paced" : "flat out",
              c->ec.answer);
     stream(c, dur, G_BROKEN, paced, 0);
@@ -285,7 +285,7 @@ static uint16_t other_than(soak_ctx_t *c, uint16_t avoid)
 static void make_bad(soak_ctx_t *c, unsigned i, msg_buf_t *m, unsigned *extra)
 {
     *extra = 0;
-    uint16_t sel = (uint16_t)R(c, 1, 3);
+    uint16_t sel = (uint16_t)rnd_in(c, 1, 3);
     if (k_bad[i].sotm) {
         msg_build_test(m);
     } else {
@@ -304,7 +304,7 @@ static void make_bad(soak_ctx_t *c, unsigned i, msg_buf_t *m, unsigned *extra)
         break;
     }
     case 2: m->w[0] = (uint16_t)(MSG_TYPE_NAVSAT << 8 | 4); break;
-    case 3: m->w[2] = (uint16_t)(sel | (R(c, 1, 0x3FFF) << 2)); break;
+    case 3: m->w[2] = (uint16_t)(sel | (rnd_in(c, 1, 0x3FFF) << 2)); break;
     case 4:
     case 12: {
         uint8_t k;
@@ -315,10 +315,10 @@ static void make_bad(soak_ctx_t *c, unsigned i, msg_buf_t *m, unsigned *extra)
         break;
     }
     case 5:
-    case 13: m->n = (uint8_t)R(c, 1, N - 1); break;
+    case 13: m->n = (uint8_t)rnd_in(c, 1, N - 1); break;
     case 6:
     case 14: {
-        unsigned n = R(c, N + 1, MSG_MAX_WORDS);
+        unsigned n = rnd_in(c, N + 1, MSG_MAX_WORDS);
         for (unsigned j = N; j < n; j++) {
             m->w[j] = (uint16_t)soak_rnd(&c->rng);
         }
@@ -326,14 +326,14 @@ static void make_bad(soak_ctx_t *c, unsigned i, msg_buf_t *m, unsigned *extra)
         break;
     }
     case 7:
-    case 15: *extra = R(c, MSG_MAX_WORDS - N + 1, 3 * MSG_MAX_WORDS); break;
+    case 15: *extra = rnd_in(c, MSG_MAX_WORDS - N + 1, 3 * MSG_MAX_WORDS); break;
     case 8:
     case 16: m->w[1] = other_than(c, MSG_TEST_WORD_FIRST); break;
     case 9:
     case 17: m->w[N - 1] = other_than(c, MSG_TEST_WORD_LAST); break;
     case 11: {
         /* SOTM followed by select data, or another type with count 11 */
-        if (P(c, 0.5)) {
+        if (chance(c, 0.5)) {
             msg_build_select(m, sel);
         } else {
             uint8_t t;
@@ -345,7 +345,7 @@ static void make_bad(soak_ctx_t *c, unsigned i, msg_buf_t *m, unsigned *extra)
         break;
     }
     case 18: {
-        unsigned j = R(c, 2, N - 2);
+        unsigned j = rnd_in(c, 2, N - 2);
         m->w[j] = other_than(c, m->w[j]);
         break;
     }
@@ -378,7 +378,7 @@ static int sc_bad_messages(soak_ctx_t *c)
         }
     }
     for (unsigned i = nsel; i > 1; i--) {
-        unsigned j = R(c, 0, i - 1), t = order[i - 1];
+        unsigned j = rnd_in(c, 0, i - 1), t = order[i - 1];
         order[i - 1] = order[j];
         order[j] = t;
     }
@@ -454,19 +454,19 @@ static int sc_sotm_storm(soak_ctx_t *c)
         return 0;
     }
     maybe_enabled(c, 0.5);
-    unsigned n = R(c, 10, 3000);
-    bool paced = P(c, 0.3);
-    c->ec.answer = P(c, 0.5);
+    unsigned n = rnd_in(c, 10, 3000);
+    bool paced = chance(c, 0.3);
+    c->ec.answer = chance(c, 0.5);
     size_t o = 0;
     msg_buf_t t;
     msg_build_test(&t);
     for (unsigned i = 0; i < n && o + 4 * 16 < BUF_MAX; i++) {
         o += put_frame(s_buf + o, PIO_EF, PIO_EF_SOTM);
-        unsigned words = P(c, 0.7) ? 0 : R(c, 0, MSG_N_TEST);
+        unsigned words = chance(c, 0.7) ? 0 : rnd_in(c, 0, MSG_N_TEST);
         for (unsigned j = 0; j < words; j++) {
             o += put_frame(s_buf + o, PIO_DATA, t.w[j]);
         }
-        if (words == MSG_N_TEST && P(c, 0.5)) {
+        if (words == MSG_N_TEST && chance(c, 0.5)) {
             o += put_frame(s_buf + o, PIO_EF, PIO_EF_EOM);
         }
     }
@@ -487,13 +487,13 @@ static int sc_attn_flood(soak_ctx_t *c)
     maybe_enabled(c, 0.6);
     static const uint16_t attn[] = {PIO_EF_ATTN1, PIO_EF_ATTN2, PIO_EF_ATTN4};
     static const char *const name[] = {"ATTN1", "ATTN2", "ATTN4", "mixed ATTNs"};
-    unsigned v = R(c, 0, 3);
-    unsigned n = R(c, 100, 15000);
-    bool paced = P(c, 0.4);
-    c->ec.answer = P(c, 0.5);
+    unsigned v = rnd_in(c, 0, 3);
+    unsigned n = rnd_in(c, 100, 15000);
+    bool paced = chance(c, 0.4);
+    c->ec.answer = chance(c, 0.5);
     size_t o = 0;
     for (unsigned i = 0; i < n; i++) {
-        o += put_frame(s_buf + o, PIO_EF, attn[v == 3 ? R(c, 0, 2) : v]);
+        o += put_frame(s_buf + o, PIO_EF, attn[v == 3 ? rnd_in(c, 0, 2) : v]);
     }
     uint64_t dur = soak_scen_ns(c, 0.5, 3.0);
     soak_log(c, "  %u %s, %s, answering %d", n, name[v], paced ? "paced" : "flat out",
@@ -514,18 +514,18 @@ static int sc_ef_flood(soak_ctx_t *c)
     static const uint16_t efs[] = {PIO_EF_RTR, PIO_EF_ACK, PIO_EF_NAK, PIO_EF_EOM, PIO_EF_SOM,
                                    0x0000, 0x0007, 0xFFFF};
     uint64_t dur = soak_scen_ns(c, 0.5, 3.0);
-    unsigned burst = R(c, 1, 50);
+    unsigned burst = rnd_in(c, 1, 50);
     soak_log(c, "  %.2f s of RTR/ACK/NAK/EOM/SOM/unknown EFs, bursts up to %u, the EC answering",
              (double)dur / 1e9, burst);
     uint64_t end = soak_now_ns() + dur;
     while (soak_now_ns() < end) {
         size_t o = 0;
-        unsigned k = R(c, 1, burst);
+        unsigned k = rnd_in(c, 1, burst);
         for (unsigned i = 0; i < k; i++) {
-            o += put_frame(s_buf + o, PIO_EF, efs[R(c, 0, 7)]);
+            o += put_frame(s_buf + o, PIO_EF, efs[rnd_in(c, 0, 7)]);
         }
         soak_ec_raw(&c->ec, s_buf, o, true);
-        pump(c, R(c, 0, 5000) * 1000ull);
+        pump(c, rnd_in(c, 0, 5000) * 1000ull);
     }
     return 0;
 }
@@ -540,22 +540,22 @@ static int sc_select_toggle(soak_ctx_t *c)
         return -1;
     }
     uint64_t dur = soak_scen_ns(c, 0.5, 3.0);
-    double rude = (double)R(c, 0, 100) / 100.0;
-    unsigned gap_ms = R(c, 0, 100);
+    double rude = (double)rnd_in(c, 0, 100) / 100.0;
+    unsigned gap_ms = rnd_in(c, 0, 100);
     soak_log(c, "  %.2f s, %.0f%% without waiting for answers, gaps up to %u ms", (double)dur / 1e9,
              rude * 100, gap_ms);
     uint64_t end = soak_now_ns() + dur;
     unsigned n = 0, zeros = 0;
     while (soak_now_ns() < end) {
         static const uint16_t sels[] = {0x0000, 0x0001, 0x0002, 0x0003};
-        uint16_t sel = sels[R(c, 0, 3)];
+        uint16_t sel = sels[rnd_in(c, 0, 3)];
         msg_buf_t m;
         msg_build_select(&m, sel);
         n++;
         zeros += sel == 0;
-        if (P(c, rude)) {
+        if (chance(c, rude)) {
             soak_ec_word(ec, PIO_EF, PIO_EF_SOM);
-            if (P(c, 0.2)) {
+            if (chance(c, 0.2)) {
                 soak_ec_word(ec, PIO_EF, PIO_EF_SOM);   /* abandons the first */
             }
             soak_ec_msg_words(ec, &m);
@@ -564,12 +564,12 @@ static int sc_select_toggle(soak_ctx_t *c)
             soak_xf_t r = soak_ec_xfer(ec, PIO_EF_SOM, &m);
             if (sel == 0 || r == XF_NAK_EARLY || r == XF_TIMEOUT) {
                 char err[200];
-                if (soak_ec_enable(ec, (uint16_t)R(c, 1, 3), 800 * NS_PER_MS, err, sizeof err) != 0) {
+                if (soak_ec_enable(ec, (uint16_t)rnd_in(c, 1, 3), 800 * NS_PER_MS, err, sizeof err) != 0) {
                     soak_log(c, "  (enabling again failed: %s)", err);
                 }
             }
         }
-        pump(c, R(c, 0, gap_ms) * NS_PER_MS);
+        pump(c, rnd_in(c, 0, gap_ms) * NS_PER_MS);
     }
     soak_log(c, "  %u select data sent, %u of them 0x0000", n, zeros);
     return 0;
@@ -582,23 +582,23 @@ static int sc_long_burst(soak_ctx_t *c)
     }
     maybe_enabled(c, 0.5);
     double hi = c->scen_max_s * 2 > 3.0 ? c->scen_max_s * 2 : 3.0;
-    uint64_t dur = (uint64_t)R(c, 1500, (uint32_t)(hi * 1000)) * NS_PER_MS;
-    c->ec.answer = P(c, 0.5);
+    uint64_t dur = (uint64_t)rnd_in(c, 1500, (uint32_t)(hi * 1000)) * NS_PER_MS;
+    c->ec.answer = chance(c, 0.5);
     soak_log(c, "  %.2f s flat out: random bytes, frames, broken frames, whole messages; "
              "answering %d", (double)dur / 1e9, c->ec.answer);
     uint64_t end = soak_now_ns() + dur;
     msg_buf_t t, s;
     msg_build_test(&t);
     while (soak_now_ns() < end && !tl_stopped()) {
-        uint32_t k = R(c, 0, 9);
+        uint32_t k = rnd_in(c, 0, 9);
         if (k < 7) {
             stream(c, 5 * NS_PER_MS, k < 3 ? G_RANDOM : k < 5 ? G_FRAMES : G_BROKEN, false, 0.05);
         } else {
             /* whole transfers back to back, not waiting for answers */
             size_t o = 0;
             for (unsigned i = 0; i < 100; i++) {
-                bool test = P(c, 0.5);
-                msg_build_select(&s, (uint16_t)R(c, 0, 3));
+                bool test = chance(c, 0.5);
+                msg_build_select(&s, (uint16_t)rnd_in(c, 0, 3));
                 const msg_buf_t *m = test ? &t : &s;
                 o += put_frame(s_buf + o, PIO_EF, test ? PIO_EF_SOTM : PIO_EF_SOM);
                 for (unsigned j = 0; j < m->n; j++) {
@@ -618,22 +618,22 @@ static int sc_no_read(soak_ctx_t *c)
     if (open_ec(c) != 0) {
         return 0;
     }
-    if (soak_enable(c, (uint16_t)R(c, 1, 3)) != 0) {
+    if (soak_enable(c, (uint16_t)rnd_in(c, 1, 3)) != 0) {
         return -1;
     }
     double hi = c->scen_max_s * 1.7 > 1.5 ? c->scen_max_s * 1.7 : 1.5;
-    uint64_t dur = (uint64_t)R(c, 1000, (uint32_t)(hi * 1000)) * NS_PER_MS;
-    bool blind = P(c, 0.3);
-    bool flush = P(c, 0.5);
+    uint64_t dur = (uint64_t)rnd_in(c, 1000, (uint32_t)(hi * 1000)) * NS_PER_MS;
+    bool blind = chance(c, 0.3);
+    bool flush = chance(c, 0.5);
     soak_log(c, "  not reading for %.2f s%s; then %s", (double)dur / 1e9,
              blind ? " (writing blind RTR/ACKs meanwhile)" : "",
              flush ? "the backlog flushed" : "the backlog read and answered");
     uint64_t end = soak_now_ns() + dur;
     while (soak_now_ns() < end) {
         if (blind) {
-            soak_ec_word(ec, PIO_EF, P(c, 0.5) ? PIO_EF_RTR : PIO_EF_ACK);
+            soak_ec_word(ec, PIO_EF, chance(c, 0.5) ? PIO_EF_RTR : PIO_EF_ACK);
         }
-        soak_ec_poll(ec, soak_now_ns() + R(c, 5, 60) * NS_PER_MS, false);
+        soak_ec_poll(ec, soak_now_ns() + rnd_in(c, 5, 60) * NS_PER_MS, false);
     }
     if (flush) {
         tcflush(ec->fd, TCIFLUSH);
@@ -649,8 +649,8 @@ static int sc_no_read(soak_ctx_t *c)
 static int sc_reopen(soak_ctx_t *c)
 {
     soak_ec_t *ec = &c->ec;
-    unsigned cycles = R(c, 1, 8);
-    bool two = P(c, 0.3);
+    unsigned cycles = rnd_in(c, 1, 8);
+    bool two = chance(c, 0.3);
     soak_log(c, "  %u close/reopen cycles%s", cycles, two ? ", a second EC fd beside" : "");
     static soak_ec_t ec2;
     if (two) {
@@ -664,23 +664,23 @@ static int sc_reopen(soak_ctx_t *c)
             return 0;
         }
         uint8_t f[4];
-        unsigned what = R(c, 0, 4);
+        unsigned what = rnd_in(c, 0, 4);
         switch (what) {
         case 0: break;
         case 1:         /* close in the middle of a frame */
             pio_frame_encode(f, PIO_EF, any_ef(c));
-            soak_ec_raw(ec, f, R(c, 1, 3), false);
+            soak_ec_raw(ec, f, rnd_in(c, 1, 3), false);
             break;
         case 2: {
-            size_t n = gen_frames(c, s_buf, R(c, 1, 50));
+            size_t n = gen_frames(c, s_buf, rnd_in(c, 1, 50));
             soak_ec_raw(ec, s_buf, n, true);
             break;
         }
         case 3: {       /* close in the middle of a transfer */
             msg_buf_t m;
-            msg_build_select(&m, (uint16_t)R(c, 1, 3));
+            msg_build_select(&m, (uint16_t)rnd_in(c, 1, 3));
             soak_ec_word(ec, PIO_EF, PIO_EF_SOM);
-            m.n = (uint8_t)R(c, 0, 3);
+            m.n = (uint8_t)rnd_in(c, 0, 3);
             soak_ec_msg_words(ec, &m);
             break;
         }
@@ -689,19 +689,19 @@ static int sc_reopen(soak_ctx_t *c)
             msg_build_test(&m);
             soak_ec_word(ec, PIO_EF, PIO_EF_ATTN2);
             soak_ec_word(ec, PIO_EF, PIO_EF_SOTM);
-            m.n = (uint8_t)R(c, 0, MSG_N_TEST);
+            m.n = (uint8_t)rnd_in(c, 0, MSG_N_TEST);
             soak_ec_msg_words(ec, &m);
             break;
         }
         }
         if (two) {
-            size_t n = gen_frames(c, s_buf, R(c, 1, 20));
+            size_t n = gen_frames(c, s_buf, rnd_in(c, 1, 20));
             soak_ec_raw(&ec2, s_buf, n, true);
             soak_ec_drain_out(&ec2, 100 * NS_PER_MS);
         }
         soak_ec_drain_out(ec, 100 * NS_PER_MS);   /* what is left is dropped by close */
         soak_ec_close(ec);
-        soak_sleep_ns(R(c, 0, 300) * NS_PER_MS);
+        soak_sleep_ns(rnd_in(c, 0, 300) * NS_PER_MS);
     }
     if (two) {
         soak_ec_close(&ec2);
@@ -719,11 +719,11 @@ static int sc_stop_cont(soak_ctx_t *c)
         return 0;
     }
     maybe_enabled(c, 0.6);
-    unsigned cycles = R(c, 1, 4);
+    unsigned cycles = rnd_in(c, 1, 4);
     soak_log(c, "  %u SIGSTOP/SIGCONT cycles", cycles);
     for (unsigned i = 0; i < cycles; i++) {
-        uint64_t stop = (uint64_t)R(c, 30, (uint32_t)(c->scen_max_s * 800)) * NS_PER_MS;
-        unsigned what = R(c, 0, 3);
+        uint64_t stop = (uint64_t)rnd_in(c, 30, (uint32_t)(c->scen_max_s * 800)) * NS_PER_MS;
+        unsigned what = rnd_in(c, 0, 3);
         static const char *const wn[] = {"nothing", "garbage flat out (the pty fills)",
                                          "enabling attempts", "frames, paced"};
         soak_log(c, "  stopped %.0f ms, writing %s", (double)stop / 1e6, wn[what]);
@@ -742,13 +742,13 @@ static int sc_stop_cont(soak_ctx_t *c)
                 soak_ec_word(ec, PIO_EF, PIO_EF_SOTM);
                 soak_ec_msg_words(ec, &m);
                 soak_ec_word(ec, PIO_EF, PIO_EF_EOM);
-                pump(c, R(c, 5, 100) * NS_PER_MS);
+                pump(c, rnd_in(c, 5, 100) * NS_PER_MS);
             }
             break;
         default: stream(c, stop, G_FRAMES, true, 0); break;
         }
         soak_ins_signal(&c->ins, SIGCONT);
-        pump(c, R(c, 0, 300) * NS_PER_MS);
+        pump(c, rnd_in(c, 0, 300) * NS_PER_MS);
     }
     return 0;
 }
@@ -766,34 +766,34 @@ static void child_ec(soak_ctx_t *c, int report_fd, unsigned what)
         switch (what) {
         case 0: {       /* a whole enabling, messages received, then it dies */
             char err[200];
-            if (soak_ec_enable(&ce, (uint16_t)R(c, 1, 3), NS_PER_S, err, sizeof err) == 0) {
-                soak_ec_poll(&ce, soak_now_ns() + R(c, 50, 1000) * NS_PER_MS, true);
+            if (soak_ec_enable(&ce, (uint16_t)rnd_in(c, 1, 3), NS_PER_S, err, sizeof err) == 0) {
+                soak_ec_poll(&ce, soak_now_ns() + rnd_in(c, 50, 1000) * NS_PER_MS, true);
             }
             break;
         }
         case 1: {
-            size_t n = gen_random(c, s_buf, R(c, 1, 20000), 0.1);
+            size_t n = gen_random(c, s_buf, rnd_in(c, 1, 20000), 0.1);
             soak_ec_raw(&ce, s_buf, n, false);
             break;
         }
         case 2: {       /* a transfer started, never finished */
             msg_buf_t m;
-            bool test = P(c, 0.5);
+            bool test = chance(c, 0.5);
             if (test) {
                 msg_build_test(&m);
             } else {
-                msg_build_select(&m, (uint16_t)R(c, 1, 3));
+                msg_build_select(&m, (uint16_t)rnd_in(c, 1, 3));
             }
             soak_ec_word(&ce, PIO_EF, test ? PIO_EF_SOTM : PIO_EF_SOM);
             soak_ec_poll(&ce, soak_now_ns() + 5 * NS_PER_MS, true);
-            m.n = (uint8_t)R(c, 0, m.n - 1u);
+            m.n = (uint8_t)rnd_in(c, 0, m.n - 1u);
             soak_ec_msg_words(&ce, &m);
             break;
         }
         default: {      /* half a frame */
             uint8_t f[4];
             pio_frame_encode(f, PIO_EF, any_ef(c));
-            soak_ec_raw(&ce, f, R(c, 1, 3), false);
+            soak_ec_raw(&ce, f, rnd_in(c, 1, 3), false);
             break;
         }
         }
@@ -846,12 +846,12 @@ static int read_full(int fd, void *buf, size_t n, uint64_t end_ns)
 static int sc_kill_child(soak_ctx_t *c)
 {
     soak_ec_t *ec = &c->ec;
-    unsigned rounds = R(c, 1, 3);
+    unsigned rounds = rnd_in(c, 1, 3);
     static const char *const wn[] = {"enables and receives", "writes random bytes",
                                      "starts a transfer", "writes half a frame"};
     for (unsigned i = 0; i < rounds; i++) {
-        unsigned what = R(c, 0, 3);
-        bool keep = P(c, 0.5);
+        unsigned what = rnd_in(c, 0, 3);
+        bool keep = chance(c, 0.5);
         soak_log(c, "  child EC %s, then kill -9 (soak's fd %s)", wn[what], keep ? "kept" : "closed");
         soak_ec_drain_out(ec, 200 * NS_PER_MS);
         soak_ec_reset(ec);
@@ -902,7 +902,7 @@ static int sc_kill_child(soak_ctx_t *c)
         ec->tx_bytes += len;
         free(b);
         soak_log(c, "  child %d killed after %llu bytes", (int)pid, (unsigned long long)len);
-        pump(c, R(c, 0, 200) * NS_PER_MS);
+        pump(c, rnd_in(c, 0, 200) * NS_PER_MS);
     }
     (void)open_ec(c);
     return 0;
@@ -924,20 +924,20 @@ static int sc_console(soak_ctx_t *c)
     static const char *const junk[] = {"RESET", "FAULT", "SHOW SPEED", "FAULT NOPE = 1",
                                        "SET NOPE = 3", "DX OFF", "xyzzy"};
     uint64_t dur = soak_scen_ns(c, 0.5, 3.0);
-    unsigned gap = R(c, 20, 300);
+    unsigned gap = rnd_in(c, 20, 300);
     soak_log(c, "  %.2f s of RESET GYRO, FAULT, ENTER, CANCEL, DX ON/OFF on the console, every "
              "%u ms at most; the EC enabled and answering", (double)dur / 1e9, gap);
     soak_ec_clear_records(&c->ec);
     unsigned resets = 0, cmds = 0;
     uint64_t end = soak_now_ns() + dur;
     while (soak_now_ns() < end) {
-        uint32_t k = R(c, 0, 99);
+        uint32_t k = rnd_in(c, 0, 99);
         const char *cmd;
         if (k < 40) {
             cmd = "RESET GYRO";
             resets++;
         } else if (k < 60) {
-            cmd = faults[R(c, 0, 7)];
+            cmd = faults[rnd_in(c, 0, 7)];
         } else if (k < 75) {
             cmd = "ENTER";
         } else if (k < 85) {
@@ -949,12 +949,12 @@ static int sc_console(soak_ctx_t *c)
         } else if (k < 94) {
             cmd = "DX OFF";
         } else {
-            cmd = junk[R(c, 0, 6)];
+            cmd = junk[rnd_in(c, 0, 6)];
         }
         if (soak_ins_console(&c->ins, cmd) == 0) {
             cmds++;
         }
-        pump(c, R(c, 1, gap) * NS_PER_MS);
+        pump(c, rnd_in(c, 1, gap) * NS_PER_MS);
     }
     soak_ins_console(&c->ins, "FAULT ALL = OFF");
     soak_ins_console(&c->ins, "ENTER");
@@ -991,17 +991,17 @@ static int sc_mixed(soak_ctx_t *c)
         if (ec->fd < 0 && open_ec(c) != 0) {
             break;
         }
-        unsigned s = R(c, 0, 13);
+        unsigned s = rnd_in(c, 0, 13);
         steps[s]++;
-        ec->answer = P(c, 0.7);
+        ec->answer = chance(c, 0.7);
         msg_buf_t m;
         size_t n;
         switch (s) {
-        case 0: n = gen_random(c, s_buf, R(c, 1, 2000), 0.1); soak_ec_raw(ec, s_buf, n, false); break;
-        case 1: n = gen_frames(c, s_buf, R(c, 1, 200)); soak_ec_raw(ec, s_buf, n, true); break;
-        case 2: n = gen_broken(c, s_buf, R(c, 1, 100)); soak_ec_raw(ec, s_buf, n, false); break;
+        case 0: n = gen_random(c, s_buf, rnd_in(c, 1, 2000), 0.1); soak_ec_raw(ec, s_buf, n, false); break;
+        case 1: n = gen_frames(c, s_buf, rnd_in(c, 1, 200)); soak_ec_raw(ec, s_buf, n, true); break;
+        case 2: n = gen_broken(c, s_buf, rnd_in(c, 1, 100)); soak_ec_raw(ec, s_buf, n, false); break;
         case 3: {       /* a bad message, not waiting */
-            unsigned extra, i = R(c, 0, NBAD - 1);
+            unsigned extra, i = rnd_in(c, 0, NBAD - 1);
             make_bad(c, i, &m, &extra);
             soak_ec_word(ec, PIO_EF, k_bad[i].sotm ? PIO_EF_SOTM : PIO_EF_SOM);
             soak_ec_msg_words(ec, &m);
@@ -1009,50 +1009,50 @@ static int sc_mixed(soak_ctx_t *c)
             break;
         }
         case 4:         /* select data, not waiting */
-            msg_build_select(&m, (uint16_t)R(c, 0, 3));
+            msg_build_select(&m, (uint16_t)rnd_in(c, 0, 3));
             soak_ec_word(ec, PIO_EF, PIO_EF_SOM);
             soak_ec_msg_words(ec, &m);
             soak_ec_word(ec, PIO_EF, PIO_EF_EOM);
             break;
         case 5:
-            for (unsigned i = R(c, 1, 20); i > 0; i--) {
+            for (unsigned i = rnd_in(c, 1, 20); i > 0; i--) {
                 soak_ec_word(ec, PIO_EF, PIO_EF_SOTM);
             }
             break;
         case 6:
-            for (unsigned i = R(c, 1, 50); i > 0; i--) {
+            for (unsigned i = rnd_in(c, 1, 50); i > 0; i--) {
                 static const uint16_t a[] = {PIO_EF_ATTN1, PIO_EF_ATTN2, PIO_EF_ATTN4};
-                soak_ec_word(ec, PIO_EF, a[R(c, 0, 2)]);
+                soak_ec_word(ec, PIO_EF, a[rnd_in(c, 0, 2)]);
             }
             break;
         case 7:
-            for (unsigned i = R(c, 1, 50); i > 0; i--) {
+            for (unsigned i = rnd_in(c, 1, 50); i > 0; i--) {
                 static const uint16_t a[] = {PIO_EF_RTR, PIO_EF_ACK, PIO_EF_NAK, PIO_EF_EOM};
-                soak_ec_word(ec, PIO_EF, a[R(c, 0, 3)]);
+                soak_ec_word(ec, PIO_EF, a[rnd_in(c, 0, 3)]);
             }
             break;
-        case 8: soak_ec_poll(ec, soak_now_ns() + R(c, 0, 500) * NS_PER_MS, false); break;
+        case 8: soak_ec_poll(ec, soak_now_ns() + rnd_in(c, 0, 500) * NS_PER_MS, false); break;
         case 9:
             soak_ec_drain_out(ec, 50 * NS_PER_MS);
             soak_ec_close(ec);
-            soak_sleep_ns(R(c, 0, 50) * NS_PER_MS);
+            soak_sleep_ns(rnd_in(c, 0, 50) * NS_PER_MS);
             open_ec(c);
             break;
         case 10:
             if (soak_ins_signal(&c->ins, SIGSTOP) == 0) {
-                stream(c, R(c, 0, 300) * NS_PER_MS, G_MIX, P(c, 0.5), 0.1);
+                stream(c, rnd_in(c, 0, 300) * NS_PER_MS, G_MIX, chance(c, 0.5), 0.1);
                 soak_ins_signal(&c->ins, SIGCONT);
             }
             break;
         case 11: soak_ins_console(&c->ins, "RESET GYRO"); break;
         case 12: {
             char err[200];
-            (void)soak_ec_enable(ec, (uint16_t)R(c, 1, 3), 300 * NS_PER_MS, err, sizeof err);
+            (void)soak_ec_enable(ec, (uint16_t)rnd_in(c, 1, 3), 300 * NS_PER_MS, err, sizeof err);
             break;
         }
         default: break;
         }
-        pump(c, R(c, 0, 50) * NS_PER_MS);
+        pump(c, rnd_in(c, 0, 50) * NS_PER_MS);
     }
     soak_log(c, "  steps: garbage %u frames %u broken %u badmsg %u select %u sotm %u attn %u "
              "efs %u noread %u reopen %u stop %u reset %u enable %u pause %u", steps[0], steps[1],
