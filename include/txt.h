@@ -25,6 +25,30 @@ bool txt_starts(const char *s, const char *prefix);
  * sets *line and *n and moves *pos past the '\n'. False once *pos >= len.
  * A script and the parameter file walk their lines with it. */
 bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line, size_t *n);
+/* The one bounded text writer of the firmware (cmd replies, NMEA
+ * sentences, the acceptance run's evidence): appends to p[0..cap), keeps
+ * p NUL terminated and len below cap. What does not fit is dropped and
+ * `cut` set: a caller that may not send a truncated text (NMEA) checks it,
+ * the others keep what fits. No stdio: usable in frame context. */
+typedef struct {
+    char *p;
+    size_t cap;     /* bytes of p, the NUL included */
+    size_t len;     /* characters held: below cap (0 if cap is 0) */
+    bool cut;       /* something did not fit */
+} txt_buf_t;
+
+/* An empty writer over p: p[0] = '\0' (nothing is written if cap is 0:
+ * the writer is then full from the start). */
+void txt_buf_init(txt_buf_t *b, char *p, size_t cap);
+/* A writer that goes on after the text p already holds (its NUL within
+ * cap; if there is none, p[cap - 1] becomes the NUL). */
+void txt_buf_append(txt_buf_t *b, char *p, size_t cap);
+void txt_put_c(txt_buf_t *b, char c);
+/* s up to its NUL (NULL: nothing). */
+void txt_put_s(txt_buf_t *b, const char *s);
+/* v in decimal, at least min_digits digits (zero padded, at most 20). */
+void txt_put_u(txt_buf_t *b, uint64_t v, unsigned min_digits);
+
 /* Bounded copy, always NUL terminated (cap > 0). Returns the length. */
 size_t txt_copy(char *dst, size_t cap, const char *src);
 /* v in decimal, NUL terminated (cap > 0; truncated to what fits, most

@@ -56,50 +56,22 @@ static bool reject(why_t *w, alert_id_t alert)
     return false;
 }
 
-/* ---- bounded text building without stdio ---- */
-
-typedef struct {
-    char *p;
-    size_t cap, n;
-} sb_t;
-
-static void sb_init(sb_t *b, char *p, size_t cap)
-{
-    b->p = p;
-    b->cap = cap;
-    b->n = 0;
-    p[0] = '\0';
-}
-
-static void sb_ch(sb_t *b, char c)
-{
-    if (b->n + 1u < b->cap) {
-        b->p[b->n++] = c;
-        b->p[b->n] = '\0';
-    }
-}
-
-static void sb_str(sb_t *b, const char *s)
-{
-    while (s != NULL && *s != '\0') {
-        sb_ch(b, *s++);
-    }
-}
+/* ---- bounded text (txt_buf_t, txt.h) ---- */
 
 /* A plain decimal: up to 6 fraction digits, trailing zeros trimmed. Good
  * for the bounded values of ranges and replies (|v| < 1e15). */
-static void sb_num(sb_t *b, double v)
+static void put_decimal(txt_buf_t *b, double v)
 {
     if (v != v) {
-        sb_str(b, "nan");
+        txt_put_s(b, "nan");
         return;
     }
     if (v < 0.0) {
-        sb_ch(b, '-');
+        txt_put_c(b, '-');
         v = -v;
     }
     if (v >= 1e15) {
-        sb_str(b, "huge");
+        txt_put_s(b, "huge");
         return;
     }
     uint64_t ip, fp;
@@ -112,29 +84,15 @@ static void sb_num(sb_t *b, double v)
         ip = scaled / 1000000u;
         fp = scaled % 1000000u;
     }
-    char d[24];
-    int k = 0;
-    do {
-        d[k++] = (char)('0' + ip % 10u);
-        ip /= 10u;
-    } while (ip != 0u && k < (int)sizeof d);
-    while (k > 0) {
-        sb_ch(b, d[--k]);
-    }
+    txt_put_u(b, ip, 1u);
     if (fp != 0u) {
-        char f[7];
-        for (int i = 5; i >= 0; i--) {
-            f[i] = (char)('0' + fp % 10u);
+        unsigned digits = 6u;      /* the fraction's, trailing zeros trimmed */
+        while (fp % 10u == 0u) {
             fp /= 10u;
+            digits--;
         }
-        int last = 5;
-        while (last > 0 && f[last] == '0') {
-            last--;
-        }
-        sb_ch(b, '.');
-        for (int i = 0; i <= last; i++) {
-            sb_ch(b, f[i]);
-        }
+        txt_put_c(b, '.');
+        txt_put_u(b, fp, digits);
     }
 }
 
@@ -327,14 +285,14 @@ static void suggest_text(why_t *w, const char *lead, const char *typed, bool fie
             best = name;
         }
     }
-    sb_t b;
-    sb_init(&b, w->text, sizeof w->text);
+    txt_buf_t b;
+    txt_buf_init(&b, w->text, sizeof w->text);
     if (best != NULL) {
-        sb_str(&b, "unknown, did you mean ");
-        sb_str(&b, best);
-        sb_ch(&b, '?');
+        txt_put_s(&b, "unknown, did you mean ");
+        txt_put_s(&b, best);
+        txt_put_c(&b, '?');
     } else {
-        sb_str(&b, lead);
+        txt_put_s(&b, lead);
     }
 }
 
@@ -343,17 +301,17 @@ static void suggest_text(why_t *w, const char *lead, const char *typed, bool fie
 static void range_text(why_t *w, const char *lead, double lo, double hi,
                        bool hi_open, const char *unit)
 {
-    sb_t b;
-    sb_init(&b, w->text, sizeof w->text);
-    sb_str(&b, lead);
-    sb_str(&b, " [");
-    sb_num(&b, lo);
-    sb_str(&b, ", ");
-    sb_num(&b, hi);
-    sb_ch(&b, hi_open ? ')' : ']');
+    txt_buf_t b;
+    txt_buf_init(&b, w->text, sizeof w->text);
+    txt_put_s(&b, lead);
+    txt_put_s(&b, " [");
+    put_decimal(&b, lo);
+    txt_put_s(&b, ", ");
+    put_decimal(&b, hi);
+    txt_put_c(&b, hi_open ? ')' : ']');
     if (unit != NULL && unit[0] != '\0') {
-        sb_ch(&b, ' ');
-        sb_str(&b, unit);
+        txt_put_c(&b, ' ');
+        txt_put_s(&b, unit);
     }
 }
 
@@ -363,10 +321,10 @@ static void beyond_text(why_t *w, const char *literal, double lo, double hi, boo
                         const char *unit)
 {
     char lead[EVT_TEXT_LEN];
-    sb_t b;
-    sb_init(&b, lead, sizeof lead);
-    sb_str(&b, literal);
-    sb_str(&b, " out of range");
+    txt_buf_t b;
+    txt_buf_init(&b, lead, sizeof lead);
+    txt_put_s(&b, literal);
+    txt_put_s(&b, " out of range");
     range_text(w, lead, lo, hi, hi_open, unit);
 }
 
@@ -513,11 +471,11 @@ static bool cmd_fault(const char *s, why_t *w)
             msg_enc_range(enc, &lo, &hi, &open);
             why_value(w, v);
             bool whole = enc == MSG_ENC_TIME32 || enc == MSG_ENC_RAW16;
-            sb_t b;
+            txt_buf_t b;
             char lead[24];
-            sb_init(&b, lead, sizeof lead);
-            sb_str(&b, k_enc_name[enc]);
-            sb_str(&b, whole ? " holds whole" : " holds");
+            txt_buf_init(&b, lead, sizeof lead);
+            txt_put_s(&b, k_enc_name[enc]);
+            txt_put_s(&b, whole ? " holds whole" : " holds");
             range_text(w, lead, lo, hi, open, NULL);
             return reject(w, ALERT_INVALID_FAULT);
         }
@@ -582,11 +540,11 @@ static bool first_of_name(int i)
 
 static void count_text(char *out, size_t cap, int n, const char *what)
 {
-    sb_t b;
-    sb_init(&b, out, cap);
-    sb_num(&b, (double)n);
-    sb_ch(&b, ' ');
-    sb_str(&b, what);
+    txt_buf_t b;
+    txt_buf_init(&b, out, cap);
+    put_decimal(&b, (double)n);
+    txt_put_c(&b, ' ');
+    txt_put_s(&b, what);
 }
 
 static void apply_faults(void)
@@ -731,19 +689,19 @@ static bool cmd_show(const char *s, why_t *w)
     }
     const param_info_t *pi = param_info((param_id_t)id);
     char text[EVT_TEXT_LEN];
-    sb_t b;
-    sb_init(&b, text, sizeof text);
+    txt_buf_t b;
+    txt_buf_init(&b, text, sizeof text);
     const double now = current_value((param_id_t)id);
-    sb_str(&b, show_unit((param_id_t)id, now));
+    txt_put_s(&b, show_unit((param_id_t)id, now));
     if ((s_pstage.mask & ((uint64_t)1 << (unsigned)id)) != 0u) {
-        sb_str(&b, b.n > 0u ? " (staged " : "(staged ");
+        txt_put_s(&b, b.len > 0u ? " (staged " : "(staged ");
         const char *word = param_enum_name((param_id_t)id, s_pstage.v[id]);
         if (word != NULL) {
-            sb_str(&b, word);
+            txt_put_s(&b, word);
         } else {
-            sb_num(&b, s_pstage.v[id]);
+            put_decimal(&b, s_pstage.v[id]);
         }
-        sb_ch(&b, ')');
+        txt_put_c(&b, ')');
     }
     post_reply(CMD_REPLY_SHOW, pi->name, text, true, now);
     return true;
@@ -1000,11 +958,11 @@ static void entry_text(why_t *w, const char *line)
         why_text(w, line);
     } else {
         why_name(w, line, strlen(line));
-        sb_t b;
-        sb_init(&b, w->text, sizeof w->text);
-        sb_str(&b, "did you mean ");
-        sb_str(&b, best);
-        sb_ch(&b, '?');
+        txt_buf_t b;
+        txt_buf_init(&b, w->text, sizeof w->text);
+        txt_put_s(&b, "did you mean ");
+        txt_put_s(&b, best);
+        txt_put_c(&b, '?');
     }
 }
 
@@ -1089,20 +1047,20 @@ static void why_format(const why_t *w, bool ok, char *out, size_t cap)
     const char *name = w->name;
     const char *text = w->text;
     const bool named = name[0] != '\0' || w->has_value;
-    sb_t b;
-    sb_init(&b, out, cap);
+    txt_buf_t b;
+    txt_buf_init(&b, out, cap);
     if (!ok) {
-        sb_str(&b, alert_text(w->alert));
-        sb_str(&b, named || text[0] != '\0' ? ": " : "");
-        sb_str(&b, name);
+        txt_put_s(&b, alert_text(w->alert));
+        txt_put_s(&b, named || text[0] != '\0' ? ": " : "");
+        txt_put_s(&b, name);
         if (w->has_value) {
-            sb_str(&b, name[0] != '\0' ? " = " : "");
-            sb_num(&b, w->value);
+            txt_put_s(&b, name[0] != '\0' ? " = " : "");
+            put_decimal(&b, w->value);
         }
         if (text[0] != '\0') {
-            sb_str(&b, named ? " (" : "");
-            sb_str(&b, text);
-            sb_str(&b, named ? ")" : "");
+            txt_put_s(&b, named ? " (" : "");
+            txt_put_s(&b, text);
+            txt_put_s(&b, named ? ")" : "");
         }
     }
 }

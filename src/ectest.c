@@ -355,17 +355,17 @@ static bool ready(const ce_t *e, uint16_t need)
     uint64_t wait = ect_run.ever_enabled ? PRECOND_WAIT_US : (uint64_t)ect_run.cfg.ec_wait_s * US_PER_S;
     if (waited(e, wait)) {
         char msg[ECTEST_MSG_LEN] = "";
-        ect_sb_t m = ect_sb_of(msg, sizeof msg);
-        ect_sb_s(&m, ect_run.ever_enabled ? "precondition: the link is not back ENABLED with selection "
+        txt_buf_t m = ect_sb_of(msg, sizeof msg);
+        txt_put_s(&m, ect_run.ever_enabled ? "precondition: the link is not back ENABLED with selection "
                                 : "precondition: the EC never enabled the link with selection ");
         ect_sb_hex(&m, need);
-        ect_sb_s(&m, " within ");
-        ect_sb_u(&m, wait / US_PER_S);
-        ect_sb_s(&m, " s (state ");
-        ect_sb_s(&m, proto_link_name(ect_run.link));
-        ect_sb_s(&m, ", selection ");
+        txt_put_s(&m, " within ");
+        txt_put_u(&m, wait / US_PER_S, 1u);
+        txt_put_s(&m, " s (state ");
+        txt_put_s(&m, proto_link_name(ect_run.link));
+        txt_put_s(&m, ", selection ");
         ect_sb_hex(&m, ect_run.sel);
-        ect_sb_s(&m, ")");
+        txt_put_s(&m, ")");
         ect_error(msg, e->t);       /* the case never began: nothing of its clause judged */
     }
     return false;
@@ -379,7 +379,7 @@ static bool ready(const ce_t *e, uint16_t need)
 static void enable_steps(const ce_t *e)
 {
     scratch_t *scratch = &ect_run.scratch;
-    ect_sb_t fig = ect_figures();
+    txt_buf_t fig = ect_figures();
     if (e->kind == CE_OUT) {   /* (ENABLED comes before any other output) */
         ect_sb_out(&fig, e->o);
         if (!ect_answered(e->o)) {
@@ -391,9 +391,9 @@ static void enable_steps(const ce_t *e)
         phase(scratch->phase + 1, e->t);
     } else if (step(e, enabled_now(e), STEP_WAIT_US,
                     "enabling did not complete within 3 s of the step before")) {
-        ect_sb_s(&fig, "enabled ");
+        txt_put_s(&fig, "enabled ");
         ect_sb_fixed(&fig, (e->t - scratch->t_mark) / 10u, 2);
-        ect_sb_s(&fig, " ms after the EC's SOTM\n");
+        txt_put_s(&fig, " ms after the EC's SOTM\n");
         ect_pass("enabled; every answer within T_RESP", e->t);
     } else { /* otherwise nothing to do */ }
 }
@@ -408,7 +408,7 @@ static void c_enable(const ce_t *e)
     /* step 1: the EC's SOTM + test message */
     if (sotm_taken(e)) {
         scratch->t_mark = e->i->t_start;
-        ect_sb_t fig = ect_figures();
+        txt_buf_t fig = ect_figures();
         ect_sb_in(&fig, e->i);
         if (e->i->end != XIN_ACK) {
             ect_fail_in("the INS did not accept the EC's test message (step 1)", e->i, e->t);
@@ -430,16 +430,16 @@ enum { SEEN_ATT = 1u, SEEN_NAV = 2u, SEEN_BOTH = 4u, SEEN_OFF = 8u, SEEN_AGAIN =
 
 static void select_log(const char *what, uint16_t id, uint64_t t)
 {
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "  ");
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "  ");
     ect_sb_tt(&fig, t);
-    ect_sb_s(&fig, "  ");
-    ect_sb_s(&fig, what);
+    txt_put_s(&fig, "  ");
+    txt_put_s(&fig, what);
     if (id != 0xFFFFu) {
-        ect_sb_s(&fig, " ");
+        txt_put_s(&fig, " ");
         ect_sb_hex(&fig, id);
     }
-    ect_sb_s(&fig, "\n");
+    txt_put_s(&fig, "\n");
 }
 
 static void select_off(uint64_t t)
@@ -482,10 +482,10 @@ static void select_rx(const ce_t *e)
         select_log("ATTN4", 0xFFFFu, e->t);
     } else if (ect_run.link == PROTO_DISABLED && e->word != PIO_EF_SOTM && e->word != PIO_EF_ATTN2) {
         char msg[ECTEST_MSG_LEN] = "";
-        ect_sb_t m = ect_sb_of(msg, sizeof msg);
-        ect_sb_s(&m, "the EC sent ");
-        ect_sb_s(&m, ect_ef_name(e->word));
-        ect_sb_s(&m, " while communications were disabled (4.6)");
+        txt_buf_t m = ect_sb_of(msg, sizeof msg);
+        txt_put_s(&m, "the EC sent ");
+        txt_put_s(&m, ect_ef_name(e->word));
+        txt_put_s(&m, " while communications were disabled (4.6)");
         ect_fail(msg, e->t);
     } else { /* otherwise nothing to do */ }
 }
@@ -509,21 +509,21 @@ static void select_out(const ce_t *e)
      * 0.5 s of the selection's ACK (1.5 s for navigation, once a second) */
     uint64_t dt = e->o->t_end - scratch->pend_t;
     uint64_t lim = bit == MSG_SEL_NAV ? (uint64_t)1500000u : (uint64_t)500000u;
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "  the first ");
-    ect_sb_s(&fig, ect_type_name(e->o->type));
-    ect_sb_s(&fig, " message accepted ");
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "  the first ");
+    txt_put_s(&fig, ect_type_name(e->o->type));
+    txt_put_s(&fig, " message accepted ");
     ect_sb_fixed(&fig, dt / 10u, 2);
-    ect_sb_s(&fig, " ms after the selection's ACK\n");
+    txt_put_s(&fig, " ms after the selection's ACK\n");
     if (dt > lim) {
         char msg[ECTEST_MSG_LEN] = "the first ";
-        ect_sb_t m = ect_sb_of(msg, sizeof msg);
-        ect_sb_s(&m, ect_type_name(e->o->type));
-        ect_sb_s(&m, " message was accepted ");
+        txt_buf_t m = ect_sb_of(msg, sizeof msg);
+        txt_put_s(&m, ect_type_name(e->o->type));
+        txt_put_s(&m, " message was accepted ");
         ect_sb_fixed(&m, dt / 10u, 2);
-        ect_sb_s(&m, " ms after the selection was (within ");
-        ect_sb_u(&m, lim / 1000u);
-        ect_sb_s(&m, " ms promised)");
+        txt_put_s(&m, " ms after the selection was (within ");
+        txt_put_u(&m, lim / 1000u, 1u);
+        txt_put_s(&m, " ms promised)");
         ect_fail_or_held(msg, ect_held_up(scratch->pend_t, e->o->t_end), e->t);
         return;
     }
@@ -556,10 +556,10 @@ static void select_missing(uint64_t t)
         {SEEN_AGAIN, " enabling again and selecting after disabling;"},
     };
     char msg[ECTEST_MSG_LEN] = "";
-    ect_sb_t m = ect_sb_of(msg, sizeof msg);
-    ect_sb_s(&m, "not seen within 30 s:");
+    txt_buf_t m = ect_sb_of(msg, sizeof msg);
+    txt_put_s(&m, "not seen within 30 s:");
     for (unsigned k = 0; k < sizeof k_what / sizeof k_what[0]; k++) {
-        ect_sb_s(&m, (ect_run.scratch.seen & k_what[k].bit) ? "" : k_what[k].text);
+        txt_put_s(&m, (ect_run.scratch.seen & k_what[k].bit) ? "" : k_what[k].text);
     }
     ect_fail(msg, t);
 }
@@ -626,34 +626,34 @@ static void c_rtr_ack(const ce_t *e)
     if (!full && !waited(e, RTR_ACK_WINDOW_US)) {
         return;
     }
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "transfers ");
-    ect_sb_u(&fig, scratch->n);
-    ect_sb_s(&fig, ", not answered within T_RESP ");
-    ect_sb_u(&fig, scratch->bad);
-    ect_sb_s(&fig, "\n");
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "transfers ");
+    txt_put_u(&fig, scratch->n, 1u);
+    txt_put_s(&fig, ", not answered within T_RESP ");
+    txt_put_u(&fig, scratch->bad, 1u);
+    txt_put_s(&fig, "\n");
     ect_sb_range(&fig);
     ect_sb_stats(&fig, "RTR after SOM", scratch->rtr_us, scratch->nrtr);
     ect_sb_stats(&fig, "ACK after EOM", scratch->ack_us, scratch->nack);
     char msg[ECTEST_MSG_LEN] = "";
-    ect_sb_t m = ect_sb_of(msg, sizeof msg);
+    txt_buf_t m = ect_sb_of(msg, sizeof msg);
     if (!full) {
-        ect_sb_s(&m, "only ");
-        ect_sb_u(&m, scratch->n);
-        ect_sb_s(&m, " INS transfers in 30 s (selection ");
+        txt_put_s(&m, "only ");
+        txt_put_u(&m, scratch->n, 1u);
+        txt_put_s(&m, " INS transfers in 30 s (selection ");
         ect_sb_hex(&m, ect_run.sel);
-        ect_sb_s(&m, ")");
+        txt_put_s(&m, ")");
         ect_fail(msg, e->t);
         return;
     }
-    ect_sb_u(&m, scratch->bad);
-    ect_sb_s(&m, " of ");
-    ect_sb_u(&m, scratch->n);
-    ect_sb_s(&m, " transfers not answered with RTR and ACK within T_RESP; RTR max ");
-    ect_sb_u(&m, scratch->max_rtr);
-    ect_sb_s(&m, " us, ACK max ");
-    ect_sb_u(&m, scratch->max_ack);
-    ect_sb_s(&m, " us");
+    txt_put_u(&m, scratch->bad, 1u);
+    txt_put_s(&m, " of ");
+    txt_put_u(&m, scratch->n, 1u);
+    txt_put_s(&m, " transfers not answered with RTR and ACK within T_RESP; RTR max ");
+    txt_put_u(&m, scratch->max_rtr, 1u);
+    txt_put_s(&m, " us, ACK max ");
+    txt_put_u(&m, scratch->max_ack, 1u);
+    txt_put_s(&m, " us");
     if (scratch->bad == 0u) {
         ect_pass(msg, e->t);
     } else {
@@ -710,15 +710,15 @@ static bool faulted(const ce_t *e, uint8_t f, uint8_t type, uint16_t want)
                 return false;
             }
             scratch->keep = *e->o;
-            ect_sb_t fig = ect_figures();
+            txt_buf_t fig = ect_figures();
             if (scratch->rep == 0u) {
                 ect_sb_out(&fig, e->o);
             }
             char what[ECTEST_MSG_LEN] = "the ";
-            ect_sb_t w = ect_sb_of(what, sizeof what);
-            ect_sb_s(&w, ect_type_name(type));
-            ect_sb_s(&w, " message carrying ");
-            ect_sb_s(&w, ect_fault_name(f));
+            txt_buf_t w = ect_sb_of(what, sizeof what);
+            txt_put_s(&w, ect_type_name(type));
+            txt_put_s(&w, " message carrying ");
+            txt_put_s(&w, ect_fault_name(f));
             if (!ect_rtr_ok(e->o) || !ect_ans_ok(e->o, want)) {
                 ect_probe_bad(what, e->o, want);
                 return true;
@@ -734,7 +734,7 @@ static bool faulted(const ce_t *e, uint8_t f, uint8_t type, uint16_t want)
     }
     if (scratch->phase == 2) {
         if (out_ended(e, type, 1) && e->o->t_som >= scratch->keep.t_som) {
-            ect_sb_t fig = ect_figures();
+            txt_buf_t fig = ect_figures();
             if (scratch->rep == 0u) {
                 ect_sb_out(&fig, e->o);
             }
@@ -794,30 +794,30 @@ static unsigned repeats(void)
 static void probe_figures(unsigned nk, unsigned nt)
 {
     const uint8_t *types = k_probes[ect_run.cur].types;
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "probes: ");
-    ect_sb_u(&fig, nk);
-    ect_sb_s(&fig, nk == 1u ? " kind on the " : " kinds on the ");
-    ect_sb_s(&fig, ect_type_name(types[0]));
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "probes: ");
+    txt_put_u(&fig, nk, 1u);
+    txt_put_s(&fig, nk == 1u ? " kind on the " : " kinds on the ");
+    txt_put_s(&fig, ect_type_name(types[0]));
     if (nt == 2u) {
-        ect_sb_s(&fig, " and the ");
-        ect_sb_s(&fig, ect_type_name(types[1]));
+        txt_put_s(&fig, " and the ");
+        txt_put_s(&fig, ect_type_name(types[1]));
     }
-    ect_sb_s(&fig, nt == 2u ? " messages, each " : " message, each ");
-    ect_sb_u(&fig, repeats());
-    ect_sb_s(&fig, ect_run.cur == (unsigned)C_NAK_NAV ? " times (--ec-repeat-nav)\n"
+    txt_put_s(&fig, nt == 2u ? " messages, each " : " message, each ");
+    txt_put_u(&fig, repeats(), 1u);
+    txt_put_s(&fig, ect_run.cur == (unsigned)C_NAK_NAV ? " times (--ec-repeat-nav)\n"
                                                     : " times (--ec-repeat)\n");
     for (unsigned ti = 0; ti < nt; ti++) {
         for (unsigned ki = 0; ki < nk; ki++) {
-            ect_sb_s(&fig, "  ");
-            ect_sb_s(&fig, ect_type_name(types[ti]));
-            ect_sb_s(&fig, ", ");
-            ect_sb_s(&fig, ect_fault_name(k_probes[ect_run.cur].kinds[ki]));
-            ect_sb_s(&fig, ": ");
-            ect_sb_u(&fig, repeats() - ect_run.scratch.kbad[ti][ki]);
-            ect_sb_s(&fig, "/");
-            ect_sb_u(&fig, repeats());
-            ect_sb_s(&fig, "\n");
+            txt_put_s(&fig, "  ");
+            txt_put_s(&fig, ect_type_name(types[ti]));
+            txt_put_s(&fig, ", ");
+            txt_put_s(&fig, ect_fault_name(k_probes[ect_run.cur].kinds[ki]));
+            txt_put_s(&fig, ": ");
+            txt_put_u(&fig, repeats() - ect_run.scratch.kbad[ti][ki], 1u);
+            txt_put_s(&fig, "/");
+            txt_put_u(&fig, repeats(), 1u);
+            txt_put_s(&fig, "\n");
         }
     }
 }
@@ -872,7 +872,7 @@ static void c_resend(const ce_t *e)
     if (scratch->phase == 10) {     /* the INS ignores the EC's ACK: T_RESP runs out */
         if (out_ended(e, 0, 0) && e->o->ans_withheld) {
             scratch->keep = *e->o;
-            ect_sb_t fig = ect_figures();
+            txt_buf_t fig = ect_figures();
             ect_sb_out(&fig, e->o);
             phase(11, e->t);
         } else if (waited(e, 2u * US_PER_S)) {
@@ -881,7 +881,7 @@ static void c_resend(const ce_t *e)
         return;
     }
     if (out_ended(e, scratch->keep.type, 1) && e->o->t_som >= scratch->keep.t_som) {
-        ect_sb_t fig = ect_figures();
+        txt_buf_t fig = ect_figures();
         ect_sb_out(&fig, e->o);
         if (!ect_answered(e->o)) {
             ect_fail_out("the INS's retransmission after its T_RESP expired", e->o, PIO_EF_ACK,
@@ -940,7 +940,7 @@ static void c_nak_test(const ce_t *e)
         return;
     case 2:
         if (out_ended(e, MSG_TYPE_TEST, -1)) {
-            ect_sb_t fig = ect_figures();
+            txt_buf_t fig = ect_figures();
             ect_sb_out(&fig, e->o);
             if (e->o->fault != (unsigned)PROTO_TF_BAD_TEST) {
                 ect_error("the INS's test message did not carry the fault", e->t);
@@ -956,7 +956,7 @@ static void c_nak_test(const ce_t *e)
     case 3:
         if (step(e, in_ended(e, PIO_EF_SOTM), RESTART_WAIT_US,
                  "the EC did not start enabling over within 10 s of its NAK")) {
-            ect_sb_t fig = ect_figures();
+            txt_buf_t fig = ect_figures();
             ect_sb_in(&fig, e->i);
             phase(4, e->t);
         }
@@ -975,7 +975,7 @@ static void c_nak_test(const ce_t *e)
 static void c_link_drop(const ce_t *e)
 {
     scratch_t *scratch = &ect_run.scratch;
-    ect_sb_t fig = ect_figures();
+    txt_buf_t fig = ect_figures();
     switch (scratch->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
@@ -986,11 +986,11 @@ static void c_link_drop(const ce_t *e)
         if (e->kind == CE_RX && e->withheld) {
             scratch->n++;     /* what the EC said to a silent INS */
         } else if (sotm_taken(e)) {
-            ect_sb_s(&fig, "the EC started over ");
+            txt_put_s(&fig, "the EC started over ");
             ect_sb_fixed(&fig, (e->i->t_start - scratch->t_mark) / 1000u, 3);
-            ect_sb_s(&fig, " s after the link dropped (");
-            ect_sb_u(&fig, scratch->n);
-            ect_sb_s(&fig, " EFs from the EC went unanswered meanwhile)\n");
+            txt_put_s(&fig, " s after the link dropped (");
+            txt_put_u(&fig, scratch->n, 1u);
+            txt_put_s(&fig, " EFs from the EC went unanswered meanwhile)\n");
             ect_sb_in(&fig, e->i);
             if (e->i->end != XIN_ACK) {
                 ect_fail_in("the INS did not accept the EC's test message", e->i, e->t);
@@ -1027,34 +1027,34 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, uint64_t min_u
                     const char *what)
 {
     if (e->kind == CE_IN) {
-        ect_sb_t fig = ect_figures();
+        txt_buf_t fig = ect_figures();
         ect_sb_in(&fig, e->i);
         char msg[ECTEST_MSG_LEN] = "";
-        ect_sb_t m = ect_sb_of(msg, sizeof msg);
+        txt_buf_t m = ect_sb_of(msg, sizeof msg);
         uint64_t dt = e->i->t_start - t0;
         if (e->i->ef != want_ef) {
-            ect_sb_s(&m, what);
-            ect_sb_s(&m, ": the EC's next transfer began with ");
-            ect_sb_s(&m, ect_ef_name(e->i->ef));
-            ect_sb_s(&m, ", want ");
-            ect_sb_s(&m, ect_ef_name(want_ef));
+            txt_put_s(&m, what);
+            txt_put_s(&m, ": the EC's next transfer began with ");
+            txt_put_s(&m, ect_ef_name(e->i->ef));
+            txt_put_s(&m, ", want ");
+            txt_put_s(&m, ect_ef_name(want_ef));
             ect_fail_in(msg, e->i, e->t);
             return -1;
         }
         if (dt < min_us) {
-            ect_sb_s(&m, what);
-            ect_sb_s(&m, ": the EC tried again after only ");
+            txt_put_s(&m, what);
+            txt_put_s(&m, ": the EC tried again after only ");
             ect_sb_dus(&m, dt);
-            ect_sb_s(&m, " (T_RESP 10240 us)");
+            txt_put_s(&m, " (T_RESP 10240 us)");
             /* the INS tags a word when it reads it: held up as it read the
              * first, the interval it measures is that much short */
             uint32_t late = ect_late_near(t0);
             if (dt + late >= min_us) {
-                ect_sb_s(&m, "; the INS read the first ");
+                txt_put_s(&m, "; the INS read the first ");
                 ect_sb_dus(&m, late);
-                ect_sb_s(&m, " late at most, which could make up the difference:");
-                ect_sb_s(&m, NOT_JUDGED);
-                ect_sb_t ev = ect_evidence();
+                txt_put_s(&m, " late at most, which could make up the difference:");
+                txt_put_s(&m, NOT_JUDGED);
+                txt_buf_t ev = ect_evidence();
                 ect_sb_in(&ev, e->i);
                 ect_error(msg, e->t);
             } else {
@@ -1062,9 +1062,9 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, uint64_t min_u
             }
             return -1;
         }
-        ect_sb_s(&fig, "  the EC tried again ");
+        txt_put_s(&fig, "  the EC tried again ");
         ect_sb_dus(&fig, dt);
-        ect_sb_s(&fig, " later\n");
+        txt_put_s(&fig, " later\n");
         if (e->i->end != XIN_ACK) {
             ect_fail_in("the INS did not accept the EC's new attempt", e->i, e->t);
             return -1;
@@ -1073,9 +1073,9 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, uint64_t min_u
     }
     if (e->kind == CE_TICK && ect_run.now - t0 > RETRY_WAIT_US) {
         char msg[ECTEST_MSG_LEN] = "";
-        ect_sb_t m = ect_sb_of(msg, sizeof msg);
-        ect_sb_s(&m, what);
-        ect_sb_s(&m, ": the EC did not try again within 5 s");
+        txt_buf_t m = ect_sb_of(msg, sizeof msg);
+        txt_put_s(&m, what);
+        txt_put_s(&m, ": the EC did not try again within 5 s");
         ect_fail(msg, e->t);
         return -1;
     }
@@ -1085,7 +1085,7 @@ static int retry_ok(const ce_t *e, uint16_t want_ef, uint64_t t0, uint64_t min_u
 static void c_ins_silent(const ce_t *e)
 {
     scratch_t *scratch = &ect_run.scratch;
-    ect_sb_t fig = ect_figures();
+    txt_buf_t fig = ect_figures();
     switch (scratch->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
@@ -1100,7 +1100,7 @@ static void c_ins_silent(const ce_t *e)
         /* (a SOM to the dropped link is no transfer) */
         if (step(e, in_ended_as(e, PIO_EF_SOTM, XIN_NO_RTR), RESTART_WAIT_US,
                  "the EC did not start enabling over within 10 s of the link dropping")) {
-            ect_sb_s(&fig, "no RTR to the EC's SOTM:\n");
+            txt_put_s(&fig, "no RTR to the EC's SOTM:\n");
             ect_sb_in(&fig, e->i);
             scratch->t_mark2 = e->i->t_start;
             phase(2, e->t);
@@ -1122,7 +1122,7 @@ static void c_ins_silent(const ce_t *e)
     case 4:     /* the EC's select data, its EOM left without ACK */
         if (step(e, in_ended_as(e, PIO_EF_SOM, XIN_WITHHELD), STEP_WAIT_US,
                  "the EC sent no select data within 3 s of enabling")) {
-            ect_sb_s(&fig, "no ACK to the EC's select data:\n");
+            txt_put_s(&fig, "no ACK to the EC's select data:\n");
             ect_sb_in(&fig, e->i);
             scratch->t_mark2 = e->i->t_end;
             scratch->pend_sel = e->i->id;
@@ -1149,7 +1149,7 @@ static void c_ins_silent(const ce_t *e)
 static void c_attn1(const ce_t *e)
 {
     scratch_t *scratch = &ect_run.scratch;
-    ect_sb_t fig = ect_figures();
+    txt_buf_t fig = ect_figures();
     switch (scratch->phase) {
     case 0:
         if (ready(e, MSG_SEL_ATTITUDE)) {
@@ -1161,7 +1161,7 @@ static void c_attn1(const ce_t *e)
         return;
     case 1:
         if (in_ended_as(e, PIO_EF_SOTM, XIN_ATTN1)) {
-            ect_sb_s(&fig, "ATTN1 to the EOM of the EC's test message:\n");
+            txt_put_s(&fig, "ATTN1 to the EOM of the EC's test message:\n");
             ect_sb_in(&fig, e->i);
             scratch->t_mark2 = e->i->t_end;
             phase(2, e->t);
@@ -1178,9 +1178,9 @@ static void c_attn1(const ce_t *e)
                         e->i, e->t);
                 return;
             }
-            ect_sb_s(&fig, "  the EC started over ");
+            txt_put_s(&fig, "  the EC started over ");
             ect_sb_dus(&fig, e->i->t_start - scratch->t_mark2);
-            ect_sb_s(&fig, " after the ATTN1\n");
+            txt_put_s(&fig, " after the ATTN1\n");
             phase(3, e->t);
         } else if (waited(e, RETRY_WAIT_US)) {
             ect_fail("the EC did not start over within 5 s of the ATTN1", e->t);
@@ -1202,7 +1202,7 @@ static void c_attn1(const ce_t *e)
 static bool refused(const ce_t *e, int p, uint8_t end, bool eom_withheld)
 {
     scratch_t *scratch = &ect_run.scratch;
-    ect_sb_t fig = ect_figures();
+    txt_buf_t fig = ect_figures();
     if (scratch->phase == p) {
         if (step(e, sotm_taken(e), RESTART_WAIT_US,
                  "the EC did not start enabling over within 10 s of the link dropping")) {
@@ -1300,7 +1300,7 @@ static void c_retry_bound(const ce_t *e)
                         "data again once (4.2 mirrored)",
                         e->i, e->t);
         } else if (in_ended(e, PIO_EF_SOM)) {
-            ect_sb_t fig = ect_figures();
+            txt_buf_t fig = ect_figures();
             ect_sb_in(&fig, e->i);
             if (e->i->end != XIN_TEST_NAK) {
                 ect_error("the INS's second refusal did not take the EC's retransmission", e->t);
@@ -1335,40 +1335,40 @@ static void periods_tick(const ce_t *e)
     }
     uint32_t want_att = (uint32_t)(len / 61440u);
     uint32_t want_nav = (uint32_t)(len / 983040u);
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "over ");
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "over ");
     ect_sb_fixed(&fig, (ect_run.now - scratch->t_mark) / 1000u, 3);     /* as measured, not as asked */
-    ect_sb_s(&fig, " s (--ec-period ");
-    ect_sb_u(&fig, ect_run.cfg.period_s);
-    ect_sb_s(&fig, "): attitude messages ");
-    ect_sb_u(&fig, scratch->count_att);
-    ect_sb_s(&fig, " (expected ");
-    ect_sb_u(&fig, want_att);
-    ect_sb_s(&fig, "), navigation messages ");
-    ect_sb_u(&fig, scratch->count_nav);
-    ect_sb_s(&fig, " (expected ");
-    ect_sb_u(&fig, want_nav);
-    ect_sb_s(&fig, "), not answered within T_RESP ");
-    ect_sb_u(&fig, scratch->bad);
-    ect_sb_s(&fig, "\n");
+    txt_put_s(&fig, " s (--ec-period ");
+    txt_put_u(&fig, ect_run.cfg.period_s, 1u);
+    txt_put_s(&fig, "): attitude messages ");
+    txt_put_u(&fig, scratch->count_att, 1u);
+    txt_put_s(&fig, " (expected ");
+    txt_put_u(&fig, want_att, 1u);
+    txt_put_s(&fig, "), navigation messages ");
+    txt_put_u(&fig, scratch->count_nav, 1u);
+    txt_put_s(&fig, " (expected ");
+    txt_put_u(&fig, want_nav, 1u);
+    txt_put_s(&fig, "), not answered within T_RESP ");
+    txt_put_u(&fig, scratch->bad, 1u);
+    txt_put_s(&fig, "\n");
     ect_sb_range(&fig);
     ect_sb_stats(&fig, "RTR after SOM", scratch->rtr_us, scratch->nrtr);
     ect_sb_stats(&fig, "ACK after EOM", scratch->ack_us, scratch->nack);
     char msg[ECTEST_MSG_LEN] = "";
-    ect_sb_t m = ect_sb_of(msg, sizeof msg);
-    ect_sb_u(&m, scratch->bad);
-    ect_sb_s(&m, " of ");
-    ect_sb_u(&m, scratch->n);
-    ect_sb_s(&m, " transfers not answered within T_RESP; attitude ");
-    ect_sb_u(&m, scratch->count_att);
-    ect_sb_s(&m, ", navigation ");
-    ect_sb_u(&m, scratch->count_nav);
+    txt_buf_t m = ect_sb_of(msg, sizeof msg);
+    txt_put_u(&m, scratch->bad, 1u);
+    txt_put_s(&m, " of ");
+    txt_put_u(&m, scratch->n, 1u);
+    txt_put_s(&m, " transfers not answered within T_RESP; attitude ");
+    txt_put_u(&m, scratch->count_att, 1u);
+    txt_put_s(&m, ", navigation ");
+    txt_put_u(&m, scratch->count_nav, 1u);
     if (scratch->bad != 0u) {
         ect_fail_or_held(msg, scratch->bad == scratch->bad_held, e->t);
     } else if (scratch->count_att * 10u < want_att * 9u || scratch->count_nav * 10u < want_nav * 9u) {
         /* a tenth short: the INS's own shortfall (the link was not up, or
          * its frames were held up and skipped), not the EC's */
-        ect_sb_s(&m, ": the INS sent fewer messages than the periods give");
+        txt_put_s(&m, ": the INS sent fewer messages than the periods give");
         ect_error(msg, e->t);
     } else {
         ect_pass(msg, e->t);
@@ -1443,25 +1443,25 @@ static void c_conduct(const ce_t *e)
     ect_conduct_duty_evidence();
     const duty_t *D = &ect_run.duty;
     char msg[ECTEST_MSG_LEN] = "";
-    ect_sb_t m = ect_sb_of(msg, sizeof msg);
+    txt_buf_t m = ect_sb_of(msg, sizeof msg);
     if (bad != 0u) {
-        ect_sb_s(&m, "the INS counted words of the EC that interface.md does not allow");
+        txt_put_s(&m, "the INS counted words of the EC that interface.md does not allow");
         if (D->bad != 0u) {
-            ect_sb_s(&m, "; and ");
-            ect_sb_u(&m, D->bad);
-            ect_sb_s(&m, " answers the EC owed failed");
+            txt_put_s(&m, "; and ");
+            txt_put_u(&m, D->bad, 1u);
+            txt_put_s(&m, " answers the EC owed failed");
         }
         ect_fail(msg, e->t);
     } else if (D->bad != 0u) {
-        ect_sb_u(&m, D->bad);
-        ect_sb_s(&m, " answers the EC owed failed; the first: ");
-        ect_sb_s(&m, D->first);
+        txt_put_u(&m, D->bad, 1u);
+        txt_put_s(&m, " answers the EC owed failed; the first: ");
+        txt_put_s(&m, D->first);
         ect_fail(msg, e->t);
     } else if (D->held != 0u) {
-        ect_sb_u(&m, D->held);
-        ect_sb_s(&m, " transfers not answered in time while the host held the INS up, none "
+        txt_put_u(&m, D->held, 1u);
+        txt_put_s(&m, " transfers not answered in time while the host held the INS up, none "
                  "otherwise;");
-        ect_sb_s(&m, NOT_JUDGED);
+        txt_put_s(&m, NOT_JUDGED);
         ect_error(msg, e->t);
     } else {
         ect_pass(excused == 0u ? "every counter of the EC's misconduct stayed 0; every answer the EC "

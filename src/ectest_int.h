@@ -11,6 +11,7 @@
 
 #include "ectest.h"
 #include "proto.h"
+#include "txt.h"
 
 #define US_PER_S 1000000ULL
 #define PRECOND_WAIT_US (10u * US_PER_S)   /* the link back after a case */
@@ -41,12 +42,7 @@ enum {
     C_INS_REFUSES, C_PERIODS, C_NAK_NAV, C_RETRY_BOUND, C_CONDUCT, C_COUNT
 };
 
-/* text without stdio (ectest_judge.c, ect_sb_*): txt_copy truncates, len
- * stays below cap */
-typedef struct {
-    char *p;
-    size_t cap, len;
-} ect_sb_t;
+/* text without stdio: txt_buf_t (txt.h), ect_sb_* below for its forms */
 
 /* An output attempt of the INS, as seen on the link. */
 typedef struct {
@@ -190,21 +186,19 @@ void ect_start_case(unsigned c, uint64_t t);
 void ect_dispatch(const ce_t *e);
 
 /* ---- the verdicts and their text (ectest_judge.c) ---- */
-ect_sb_t ect_sb_of(char *p, size_t cap);
-void ect_sb_s(ect_sb_t *b, const char *s);
-void ect_sb_u(ect_sb_t *b, uint64_t v);
-void ect_sb_hex(ect_sb_t *b, uint16_t v);
-void ect_sb_fixed(ect_sb_t *b, uint64_t v, unsigned digits);
+txt_buf_t ect_sb_of(char *p, size_t cap);
+void ect_sb_hex(txt_buf_t *b, uint16_t v);
+void ect_sb_fixed(txt_buf_t *b, uint64_t v, unsigned digits);
 uint64_t ect_rel(uint64_t t);
-void ect_sb_tt(ect_sb_t *b, uint64_t t);
-void ect_sb_dus(ect_sb_t *b, uint64_t dt);
+void ect_sb_tt(txt_buf_t *b, uint64_t t);
+void ect_sb_dus(txt_buf_t *b, uint64_t dt);
 const char *ect_type_name(uint8_t type);
 const char *ect_fault_name(uint8_t f);
 const char *ect_ef_name(uint16_t ef);
-void ect_sb_out(ect_sb_t *b, const xout_t *o);
-void ect_sb_in(ect_sb_t *b, const xin_t *i);
-ect_sb_t ect_evidence(void);
-ect_sb_t ect_figures(void);
+void ect_sb_out(txt_buf_t *b, const xout_t *o);
+void ect_sb_in(txt_buf_t *b, const xin_t *i);
+txt_buf_t ect_evidence(void);
+txt_buf_t ect_figures(void);
 void ect_pass(const char *why, uint64_t t);
 void ect_fail(const char *why, uint64_t t);
 void ect_error(const char *why, uint64_t t);
@@ -217,8 +211,8 @@ void ect_fail_or_held(char *msg, bool held, uint64_t t);
 void ect_fail_out(const char *what, const xout_t *o, uint16_t want, uint64_t t);
 void ect_fail_in(const char *msg, const xin_t *i, uint64_t t);
 void ect_sample(const xout_t *o);
-void ect_sb_range(ect_sb_t *b);
-void ect_sb_stats(ect_sb_t *b, const char *what, uint32_t *v, uint32_t n);
+void ect_sb_range(txt_buf_t *b);
+void ect_sb_stats(txt_buf_t *b, const char *what, uint32_t *v, uint32_t n);
 void ect_note_bad(const xout_t *o);
 void ect_duty_out(const xout_t *o);
 void ect_duty_in(const xin_t *i);

@@ -20,51 +20,33 @@
 
 /* ---- text without stdio ---- */
 
-ect_sb_t ect_sb_of(char *p, size_t cap)
+/* a writer that goes on after what p holds (evidence, figures, messages) */
+txt_buf_t ect_sb_of(char *p, size_t cap)
 {
-    ect_sb_t b = {p, cap, strlen(p)};
+    txt_buf_t b;
+    txt_buf_append(&b, p, cap);
     return b;
 }
 
-/* txt_copy truncates: len stays below cap */
-void ect_sb_s(ect_sb_t *b, const char *s)
-{
-    b->len += txt_copy(b->p + b->len, b->cap - b->len, s);
-}
-
-void ect_sb_u(ect_sb_t *b, uint64_t v)
-{
-    char t[24];
-    (void)txt_fmt_uint(t, sizeof t, v);
-    ect_sb_s(b, t);
-}
-
-void ect_sb_hex(ect_sb_t *b, uint16_t v)
+void ect_sb_hex(txt_buf_t *b, uint16_t v)
 {
     static const char k_hex[] = "0123456789ABCDEF";
     char t[7] = {'0', 'x', k_hex[v >> 12], k_hex[(v >> 8) & 15u], k_hex[(v >> 4) & 15u],
                  k_hex[v & 15u], '\0'};
-    ect_sb_s(b, t);
+    txt_put_s(b, t);
 }
 
 /* v with `digits` (1 to 6) decimals of fraction, from an integer in
  * 10^-digits units */
-void ect_sb_fixed(ect_sb_t *b, uint64_t v, unsigned digits)
+void ect_sb_fixed(txt_buf_t *b, uint64_t v, unsigned digits)
 {
     uint64_t scale = 1;
     for (unsigned i = 0; i < digits; i++) {
         scale *= 10u;
     }
-    ect_sb_u(b, v / scale);
-    char t[24];
-    uint64_t f = v % scale;
-    t[digits] = '\0';
-    for (unsigned i = digits; i > 0u; i--) {
-        t[i - 1u] = (char)('0' + f % 10u);
-        f /= 10u;
-    }
-    ect_sb_s(b, ".");
-    ect_sb_s(b, t);
+    txt_put_u(b, v / scale, 1u);
+    txt_put_c(b, '.');
+    txt_put_u(b, v % scale, digits);
 }
 
 /* since the run started (every event is recorded after its first frame) */
@@ -74,16 +56,16 @@ uint64_t ect_rel(uint64_t t)
 }
 
 /* a time tag: seconds since the run started, to the microsecond */
-void ect_sb_tt(ect_sb_t *b, uint64_t t)
+void ect_sb_tt(txt_buf_t *b, uint64_t t)
 {
     ect_sb_fixed(b, ect_rel(t), 6);
-    ect_sb_s(b, " s");
+    txt_put_s(b, " s");
 }
 
-void ect_sb_dus(ect_sb_t *b, uint64_t dt)
+void ect_sb_dus(txt_buf_t *b, uint64_t dt)
 {
-    ect_sb_u(b, dt);
-    ect_sb_s(b, " us");
+    txt_put_u(b, dt, 1u);
+    txt_put_s(b, " us");
 }
 
 /* the INS's messages (types 1 to 4) */
@@ -127,109 +109,109 @@ const char *ect_ef_name(uint16_t ef)
 }
 
 /* the lines of an output attempt: what the INS sent, what came back */
-void ect_sb_out(ect_sb_t *b, const xout_t *o)
+void ect_sb_out(txt_buf_t *b, const xout_t *o)
 {
-    ect_sb_s(b, "  ");
+    txt_put_s(b, "  ");
     ect_sb_tt(b, o->t_som);
-    ect_sb_s(b, o->type == MSG_TYPE_TEST ? "  INS>EC SOTM  (" : "  INS>EC SOM   (");
-    ect_sb_s(b, ect_type_name(o->type));
-    ect_sb_s(b, ", INS transfer #");
-    ect_sb_u(b, o->no);
-    ect_sb_s(b, o->attempt ? ", retransmission)\n" : ")\n");
+    txt_put_s(b, o->type == MSG_TYPE_TEST ? "  INS>EC SOTM  (" : "  INS>EC SOM   (");
+    txt_put_s(b, ect_type_name(o->type));
+    txt_put_s(b, ", INS transfer #");
+    txt_put_u(b, o->no, 1u);
+    txt_put_s(b, o->attempt ? ", retransmission)\n" : ")\n");
     if (o->rtr) {
-        ect_sb_s(b, "  ");
+        txt_put_s(b, "  ");
         ect_sb_tt(b, o->t_rtr);
-        ect_sb_s(b, "  EC>INS RTR   after ");
+        txt_put_s(b, "  EC>INS RTR   after ");
         ect_sb_dus(b, o->t_rtr - o->t_som);
-        ect_sb_s(b, "\n");
+        txt_put_s(b, "\n");
     } else {
-        ect_sb_s(b, "  (no RTR)\n");
+        txt_put_s(b, "  (no RTR)\n");
     }
     if (o->eom) {
-        ect_sb_s(b, "  ");
+        txt_put_s(b, "  ");
         ect_sb_tt(b, o->t_eom);
-        ect_sb_s(b, "  INS>EC the words and EOM");
+        txt_put_s(b, "  INS>EC the words and EOM");
         if (o->fault != (unsigned)PROTO_TF_NONE) {
-            ect_sb_s(b, ", carrying ");
-            ect_sb_s(b, ect_fault_name(o->fault));
+            txt_put_s(b, ", carrying ");
+            txt_put_s(b, ect_fault_name(o->fault));
         }
-        ect_sb_s(b, "\n");
+        txt_put_s(b, "\n");
     }
     if (o->ans != 0u) {
-        ect_sb_s(b, "  ");
+        txt_put_s(b, "  ");
         ect_sb_tt(b, o->t_ans);
-        ect_sb_s(b, "  EC>INS ");
-        ect_sb_s(b, ect_ef_name(o->ans));
-        ect_sb_s(b, o->ans == PIO_EF_ATTN1 ? " " : "   ");
-        ect_sb_s(b, "after ");
+        txt_put_s(b, "  EC>INS ");
+        txt_put_s(b, ect_ef_name(o->ans));
+        txt_put_s(b, o->ans == PIO_EF_ATTN1 ? " " : "   ");
+        txt_put_s(b, "after ");
         ect_sb_dus(b, o->t_ans - o->t_ask);
-        ect_sb_s(b, o->ans_withheld ? " (the INS ignored it: the test)\n" : "\n");
+        txt_put_s(b, o->ans_withheld ? " (the INS ignored it: the test)\n" : "\n");
     } else if (o->eom) {
-        ect_sb_s(b, "  (no answer to EOM)\n");
+        txt_put_s(b, "  (no answer to EOM)\n");
     } else { /* otherwise nothing to do */ }
-    ect_sb_s(b, "  ");
+    txt_put_s(b, "  ");
     ect_sb_tt(b, o->t_end);
     switch (o->end) {
-    case PROTO_OUT_ACK: ect_sb_s(b, "  the transfer is complete\n"); break;
-    case PROTO_OUT_NAK: ect_sb_s(b, "  the INS takes the NAK\n"); break;
-    case PROTO_OUT_NO_RTR: ect_sb_s(b, "  the INS's T_RESP expired waiting for RTR\n"); break;
-    case PROTO_OUT_NO_ACK: ect_sb_s(b, "  the INS's T_RESP expired waiting for ACK\n"); break;
-    default: ect_sb_s(b, "  the transfer was abandoned\n"); break;
+    case PROTO_OUT_ACK: txt_put_s(b, "  the transfer is complete\n"); break;
+    case PROTO_OUT_NAK: txt_put_s(b, "  the INS takes the NAK\n"); break;
+    case PROTO_OUT_NO_RTR: txt_put_s(b, "  the INS's T_RESP expired waiting for RTR\n"); break;
+    case PROTO_OUT_NO_ACK: txt_put_s(b, "  the INS's T_RESP expired waiting for ACK\n"); break;
+    default: txt_put_s(b, "  the transfer was abandoned\n"); break;
     }
 }
 
-void ect_sb_in(ect_sb_t *b, const xin_t *i)
+void ect_sb_in(txt_buf_t *b, const xin_t *i)
 {
-    ect_sb_s(b, "  ");
+    txt_put_s(b, "  ");
     ect_sb_tt(b, i->t_start);
-    ect_sb_s(b, "  EC>INS ");
-    ect_sb_s(b, ect_ef_name(i->ef));
-    ect_sb_s(b, i->ef == PIO_EF_SOTM ? "  (EC transfer #" : "   (EC transfer #");
-    ect_sb_u(b, i->no);
-    ect_sb_s(b, ")\n");
+    txt_put_s(b, "  EC>INS ");
+    txt_put_s(b, ect_ef_name(i->ef));
+    txt_put_s(b, i->ef == PIO_EF_SOTM ? "  (EC transfer #" : "   (EC transfer #");
+    txt_put_u(b, i->no, 1u);
+    txt_put_s(b, ")\n");
     if (i->end == XIN_NO_RTR) {
-        ect_sb_s(b, "  (the INS did not answer it: the test)\n");
+        txt_put_s(b, "  (the INS did not answer it: the test)\n");
         return;
     }
     if (i->end == XIN_REFUSED) {
-        ect_sb_s(b, "  INS>EC NAK at once: communications not ENABLED (4.1)\n");
+        txt_put_s(b, "  INS>EC NAK at once: communications not ENABLED (4.1)\n");
         return;
     }
-    ect_sb_s(b, "  ");          /* (the INS answers a SOM/SOTM it takes at once) */
+    txt_put_s(b, "  ");          /* (the INS answers a SOM/SOTM it takes at once) */
     ect_sb_tt(b, i->t_rtr);
-    ect_sb_s(b, "  INS>EC RTR\n");
+    txt_put_s(b, "  INS>EC RTR\n");
     if (i->eom) {
-        ect_sb_s(b, "  ");
+        txt_put_s(b, "  ");
         ect_sb_tt(b, i->t_eom);
-        ect_sb_s(b, "  EC>INS ");
-        ect_sb_u(b, i->n);
-        ect_sb_s(b, " words (header type ");
+        txt_put_s(b, "  EC>INS ");
+        txt_put_u(b, i->n, 1u);
+        txt_put_s(b, " words (header type ");
         ect_sb_hex(b, i->type);
         if (i->type == MSG_TYPE_SELECT) {
-            ect_sb_s(b, ", identification ");
+            txt_put_s(b, ", identification ");
             ect_sb_hex(b, i->id);
         }
-        ect_sb_s(b, "), EOM\n");
+        txt_put_s(b, "), EOM\n");
     }
-    ect_sb_s(b, "  ");
+    txt_put_s(b, "  ");
     ect_sb_tt(b, i->t_end);
     switch (i->end) {
-    case XIN_ACK: ect_sb_s(b, "  INS>EC ACK\n"); break;
+    case XIN_ACK: txt_put_s(b, "  INS>EC ACK\n"); break;
     case XIN_NAK:
-        ect_sb_s(b, "  INS>EC NAK: ");
-        ect_sb_s(b, i->alert != 0u ? alert_text((alert_id_t)i->alert)
+        txt_put_s(b, "  INS>EC NAK: ");
+        txt_put_s(b, i->alert != 0u ? alert_text((alert_id_t)i->alert)
                               : "the link was no longer ENABLED");
-        ect_sb_s(b, "\n");
+        txt_put_s(b, "\n");
         break;
-    case XIN_WITHHELD: ect_sb_s(b, "  (the INS did not answer the EOM: the test)\n"); break;
-    case XIN_TEST_NAK: ect_sb_s(b, "  INS>EC NAK (the test: as if invalid)\n"); break;
-    case XIN_ATTN1: ect_sb_s(b, "  INS>EC ATTN1 (the test)\n"); break;
+    case XIN_WITHHELD: txt_put_s(b, "  (the INS did not answer the EOM: the test)\n"); break;
+    case XIN_TEST_NAK: txt_put_s(b, "  INS>EC NAK (the test: as if invalid)\n"); break;
+    case XIN_ATTN1: txt_put_s(b, "  INS>EC ATTN1 (the test)\n"); break;
     case XIN_TIMEOUT:
-        ect_sb_s(b, i->eom_withheld ? "  INS>EC ATTN1: the INS's T_RESP expired (it ignored the EOM: "
+        txt_put_s(b, i->eom_withheld ? "  INS>EC ATTN1: the INS's T_RESP expired (it ignored the EOM: "
                                   "the test)\n"
                                 : "  INS>EC ATTN1: the INS's T_RESP expired (no EOM)\n");
         break;
-    default: ect_sb_s(b, "  the transfer was abandoned\n"); break;
+    default: txt_put_s(b, "  the transfer was abandoned\n"); break;
     }
 }
 
@@ -240,12 +222,12 @@ static ectest_result_t *cur_result(void)
     return &ect_run.res[ect_run.cur];
 }
 
-ect_sb_t ect_evidence(void)
+txt_buf_t ect_evidence(void)
 {
     return ect_sb_of(cur_result()->evidence, sizeof cur_result()->evidence);
 }
 
-ect_sb_t ect_figures(void)
+txt_buf_t ect_figures(void)
 {
     return ect_sb_of(cur_result()->figures, sizeof cur_result()->figures);
 }
@@ -259,15 +241,15 @@ static void verdict(ectest_verdict_t v, const char *why, uint64_t t)
     /* the host's part: how long the INS itself was held up (conduct: in the
      * whole run) */
     uint64_t gap = ect_run.cur == C_CONDUCT ? ect_run.run_max_gap_us : ect_run.scratch.max_gap_us;
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "the INS's frames: the longest time between two ");
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "the INS's frames: the longest time between two ");
     ect_sb_fixed(&fig, gap / 10u, 2);
-    ect_sb_s(&fig, " ms (nominal 2.56 ms)\n");
+    txt_put_s(&fig, " ms (nominal 2.56 ms)\n");
     if (v != ECTEST_PASS && gap > STALL_US) {
-        ect_sb_t m = ect_sb_of(r->message, sizeof r->message);
-        ect_sb_s(&m, " [the host held the INS up ");
+        txt_buf_t m = ect_sb_of(r->message, sizeof r->message);
+        txt_put_s(&m, " [the host held the INS up ");
         ect_sb_fixed(&m, gap / 10u, 2);
-        ect_sb_s(&m, " ms during the case]");
+        txt_put_s(&m, " ms during the case]");
     }
     ect_arms_off();
     ect_next_case(t);
@@ -307,29 +289,29 @@ bool ect_answered(const xout_t *o)
 }
 
 /* one line saying what went wrong with a transfer that was not answered */
-static void why_not(ect_sb_t *b, const xout_t *o, uint16_t want)
+static void why_not(txt_buf_t *b, const xout_t *o, uint16_t want)
 {
     if (!o->rtr) {
-        ect_sb_s(b, "no RTR to the SOM");
+        txt_put_s(b, "no RTR to the SOM");
     } else if (!ect_rtr_ok(o)) {
-        ect_sb_s(b, "RTR after ");
+        txt_put_s(b, "RTR after ");
         ect_sb_dus(b, o->t_rtr - o->t_som);
-        ect_sb_s(b, " (T_RESP 10240 us)");
+        txt_put_s(b, " (T_RESP 10240 us)");
     } else if (!o->eom) {
-        ect_sb_s(b, "the transfer ended before the words were sent");
+        txt_put_s(b, "the transfer ended before the words were sent");
     } else if (o->ans == 0u) {
-        ect_sb_s(b, "no answer to EOM (want ");
-        ect_sb_s(b, ect_ef_name(want));
-        ect_sb_s(b, ")");
+        txt_put_s(b, "no answer to EOM (want ");
+        txt_put_s(b, ect_ef_name(want));
+        txt_put_s(b, ")");
     } else if (o->ans != want) {
-        ect_sb_s(b, ect_ef_name(o->ans));
-        ect_sb_s(b, " to EOM, want ");
-        ect_sb_s(b, ect_ef_name(want));
+        txt_put_s(b, ect_ef_name(o->ans));
+        txt_put_s(b, " to EOM, want ");
+        txt_put_s(b, ect_ef_name(want));
     } else {
-        ect_sb_s(b, ect_ef_name(o->ans));
-        ect_sb_s(b, " after ");
+        txt_put_s(b, ect_ef_name(o->ans));
+        txt_put_s(b, " after ");
         ect_sb_dus(b, o->t_ans - o->t_eom);
-        ect_sb_s(b, " (T_RESP 10240 us)");
+        txt_put_s(b, " (T_RESP 10240 us)");
     }
 }
 
@@ -373,8 +355,8 @@ static bool out_held_up(const xout_t *o)
 void ect_fail_or_held(char *msg, bool held, uint64_t t)
 {
     if (held) {
-        ect_sb_t m = ect_sb_of(msg, ECTEST_MSG_LEN);
-        ect_sb_s(&m, NOT_JUDGED);
+        txt_buf_t m = ect_sb_of(msg, ECTEST_MSG_LEN);
+        txt_put_s(&m, NOT_JUDGED);
         ect_error(msg, t);
     } else {
         ect_fail(msg, t);
@@ -385,18 +367,18 @@ void ect_fail_or_held(char *msg, bool held, uint64_t t)
 void ect_fail_out(const char *what, const xout_t *o, uint16_t want, uint64_t t)
 {
     char msg[ECTEST_MSG_LEN] = "";
-    ect_sb_t m = ect_sb_of(msg, sizeof msg);
-    ect_sb_s(&m, what);
-    ect_sb_s(&m, ": ");
+    txt_buf_t m = ect_sb_of(msg, sizeof msg);
+    txt_put_s(&m, what);
+    txt_put_s(&m, ": ");
     why_not(&m, o, want);
-    ect_sb_t ev = ect_evidence();
+    txt_buf_t ev = ect_evidence();
     ect_sb_out(&ev, o);
     ect_fail_or_held(msg, out_held_up(o), t);
 }
 
 void ect_fail_in(const char *msg, const xin_t *i, uint64_t t)
 {
-    ect_sb_t ev = ect_evidence();
+    txt_buf_t ev = ect_evidence();
     ect_sb_in(&ev, i);
     ect_fail(msg, t);
 }
@@ -442,33 +424,33 @@ void ect_sample(const xout_t *o)
     }
 }
 
-void ect_sb_range(ect_sb_t *b)
+void ect_sb_range(txt_buf_t *b)
 {
-    ect_sb_s(b, "INS transfers #");
-    ect_sb_u(b, ect_run.scratch.first_no);
-    ect_sb_s(b, " to #");
-    ect_sb_u(b, ect_run.scratch.last_no);
-    ect_sb_s(b, " (numbered as ecsim numbers them when no word was lost)\n");
+    txt_put_s(b, "INS transfers #");
+    txt_put_u(b, ect_run.scratch.first_no, 1u);
+    txt_put_s(b, " to #");
+    txt_put_u(b, ect_run.scratch.last_no, 1u);
+    txt_put_s(b, " (numbered as ecsim numbers them when no word was lost)\n");
 }
 
-void ect_sb_stats(ect_sb_t *b, const char *what, uint32_t *v, uint32_t n)
+void ect_sb_stats(txt_buf_t *b, const char *what, uint32_t *v, uint32_t n)
 {
     sort_u32(v, n);
-    ect_sb_s(b, what);
-    ect_sb_s(b, ": n ");
-    ect_sb_u(b, n);
+    txt_put_s(b, what);
+    txt_put_s(b, ": n ");
+    txt_put_u(b, n, 1u);
     if (n > 0u) {
-        ect_sb_s(b, ", min ");
-        ect_sb_u(b, v[0]);
-        ect_sb_s(b, " us, p50 ");
-        ect_sb_u(b, pct(v, n, 50));
-        ect_sb_s(b, " us, p99 ");
-        ect_sb_u(b, pct(v, n, 99));
-        ect_sb_s(b, " us, max ");
-        ect_sb_u(b, v[n - 1u]);
-        ect_sb_s(b, " us");
+        txt_put_s(b, ", min ");
+        txt_put_u(b, v[0], 1u);
+        txt_put_s(b, " us, p50 ");
+        txt_put_u(b, pct(v, n, 50), 1u);
+        txt_put_s(b, " us, p99 ");
+        txt_put_u(b, pct(v, n, 99), 1u);
+        txt_put_s(b, " us, max ");
+        txt_put_u(b, v[n - 1u], 1u);
+        txt_put_s(b, " us");
     }
-    ect_sb_s(b, "\n");
+    txt_put_s(b, "\n");
 }
 
 /* A bad transfer among many: counted, the first few shown in full. */
@@ -477,10 +459,10 @@ void ect_note_bad(const xout_t *o)
     ect_run.scratch.bad++;
     ect_run.scratch.bad_held += out_held_up(o) ? 1u : 0u;
     if (ect_run.scratch.bad <= MAX_EVIDENCE_ITEMS) {
-        ect_sb_t ev = ect_evidence();
-        ect_sb_s(&ev, "- ");
+        txt_buf_t ev = ect_evidence();
+        txt_put_s(&ev, "- ");
         why_not(&ev, o, PIO_EF_ACK);
-        ect_sb_s(&ev, ":\n");
+        txt_put_s(&ev, ":\n");
         ect_sb_out(&ev, o);
     }
 }
@@ -550,18 +532,18 @@ static void duty_note(unsigned d, bool held, const xout_t *o, const xin_t *i)
     D->bad++;
     D->k[d]++;
     if (D->bad == 1u) {
-        ect_sb_t m = ect_sb_of(D->first, sizeof D->first);
-        ect_sb_s(&m, k_duty[d]);
-        ect_sb_s(&m, o != NULL ? ", INS transfer #" : ", EC transfer #");
-        ect_sb_u(&m, o != NULL ? o->no : i->no);
-        ect_sb_s(&m, " at ");
+        txt_buf_t m = ect_sb_of(D->first, sizeof D->first);
+        txt_put_s(&m, k_duty[d]);
+        txt_put_s(&m, o != NULL ? ", INS transfer #" : ", EC transfer #");
+        txt_put_u(&m, o != NULL ? o->no : i->no, 1u);
+        txt_put_s(&m, " at ");
         ect_sb_tt(&m, o != NULL ? o->t_som : i->t_start);
     }
     if (D->bad <= MAX_EVIDENCE_ITEMS) {
-        ect_sb_t ev = ect_sb_of(D->ev, sizeof D->ev);
-        ect_sb_s(&ev, "- ");
-        ect_sb_s(&ev, k_duty[d]);
-        ect_sb_s(&ev, ":\n");
+        txt_buf_t ev = ect_sb_of(D->ev, sizeof D->ev);
+        txt_put_s(&ev, "- ");
+        txt_put_s(&ev, k_duty[d]);
+        txt_put_s(&ev, ":\n");
         if (o != NULL) {
             ect_sb_out(&ev, o);
         } else {
@@ -613,20 +595,20 @@ void ect_probe_bad(const char *what, const xout_t *o, uint16_t want)
         scratch->bad++;
     }
     char line[ECTEST_MSG_LEN] = "";
-    ect_sb_t m = ect_sb_of(line, sizeof line);
-    ect_sb_s(&m, what);
-    ect_sb_s(&m, ": ");
+    txt_buf_t m = ect_sb_of(line, sizeof line);
+    txt_put_s(&m, what);
+    txt_put_s(&m, ": ");
     why_not(&m, o, want);
     if (scratch->bad + scratch->bad_held == 1u) {
         (void)txt_copy(scratch->first, sizeof scratch->first, line);
     }
     if (scratch->bad + scratch->bad_held <= MAX_EVIDENCE_ITEMS) {
-        ect_sb_t ev = ect_evidence();
-        ect_sb_s(&ev, "- probe ");
-        ect_sb_u(&ev, scratch->rep + 1u);
-        ect_sb_s(&ev, ": ");
-        ect_sb_s(&ev, line);
-        ect_sb_s(&ev, out_held_up(o) ? " (the host held the INS up: not judged)\n" : "\n");
+        txt_buf_t ev = ect_evidence();
+        txt_put_s(&ev, "- probe ");
+        txt_put_u(&ev, scratch->rep + 1u, 1u);
+        txt_put_s(&ev, ": ");
+        txt_put_s(&ev, line);
+        txt_put_s(&ev, out_held_up(o) ? " (the host held the INS up: not judged)\n" : "\n");
         ect_sb_out(&ev, o);
     }
 }
@@ -636,27 +618,27 @@ void ect_probes_verdict(unsigned k, const char *good, uint64_t t)
 {
     scratch_t *scratch = &ect_run.scratch;
     char msg[ECTEST_MSG_LEN] = "";
-    ect_sb_t m = ect_sb_of(msg, sizeof msg);
-    ect_sb_u(&m, k - scratch->bad - scratch->bad_held);
-    ect_sb_s(&m, "/");
-    ect_sb_u(&m, k);
-    ect_sb_s(&m, " probes passed");
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "probes: ");
-    ect_sb_s(&fig, msg);
-    ect_sb_s(&fig, " (failed ");
-    ect_sb_u(&fig, scratch->bad);
-    ect_sb_s(&fig, ", not judged ");
-    ect_sb_u(&fig, scratch->bad_held);
-    ect_sb_s(&fig, ")\n");
+    txt_buf_t m = ect_sb_of(msg, sizeof msg);
+    txt_put_u(&m, k - scratch->bad - scratch->bad_held, 1u);
+    txt_put_s(&m, "/");
+    txt_put_u(&m, k, 1u);
+    txt_put_s(&m, " probes passed");
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "probes: ");
+    txt_put_s(&fig, msg);
+    txt_put_s(&fig, " (failed ");
+    txt_put_u(&fig, scratch->bad, 1u);
+    txt_put_s(&fig, ", not judged ");
+    txt_put_u(&fig, scratch->bad_held, 1u);
+    txt_put_s(&fig, ")\n");
     if (scratch->bad + scratch->bad_held == 0u) {
-        ect_sb_s(&m, ": ");
-        ect_sb_s(&m, good);
+        txt_put_s(&m, ": ");
+        txt_put_s(&m, good);
         ect_pass(msg, t);
         return;
     }
-    ect_sb_s(&m, "; the first failure: ");
-    ect_sb_s(&m, scratch->first);
+    txt_put_s(&m, "; the first failure: ");
+    txt_put_s(&m, scratch->first);
     ect_fail_or_held(msg, scratch->bad == 0u, t);
 }
 
@@ -694,31 +676,31 @@ void ect_conduct_now(conduct_t *c)
 void ect_conduct_duty_figures(const conduct_t *c)
 {
     const duty_t *D = &ect_run.duty;
-    ect_sb_t fig = ect_figures();
-    ect_sb_s(&fig, "transfers judged over the whole run (RTR, the answer to EOM, the EC's words "
+    txt_buf_t fig = ect_figures();
+    txt_put_s(&fig, "transfers judged over the whole run (RTR, the answer to EOM, the EC's words "
                "after RTR): ");
-    ect_sb_u(&fig, D->judged);
-    ect_sb_s(&fig, "; failures of the EC's: ");
-    ect_sb_u(&fig, D->bad);
-    ect_sb_s(&fig, "; not judged, the host held the INS up: ");
-    ect_sb_u(&fig, D->held);
-    ect_sb_s(&fig, "; provoked by the cases: ");
-    ect_sb_u(&fig, D->provoked);
-    ect_sb_s(&fig, "\n");
+    txt_put_u(&fig, D->judged, 1u);
+    txt_put_s(&fig, "; failures of the EC's: ");
+    txt_put_u(&fig, D->bad, 1u);
+    txt_put_s(&fig, "; not judged, the host held the INS up: ");
+    txt_put_u(&fig, D->held, 1u);
+    txt_put_s(&fig, "; provoked by the cases: ");
+    txt_put_u(&fig, D->provoked, 1u);
+    txt_put_s(&fig, "\n");
     for (unsigned k = 0; k < (unsigned)D_KINDS; k++) {
-        ect_sb_s(&fig, "  ");
-        ect_sb_s(&fig, k_duty[k]);
-        ect_sb_s(&fig, ": ");
-        ect_sb_u(&fig, D->k[k]);
-        ect_sb_s(&fig, "\n");
+        txt_put_s(&fig, "  ");
+        txt_put_s(&fig, k_duty[k]);
+        txt_put_s(&fig, ": ");
+        txt_put_u(&fig, D->k[k], 1u);
+        txt_put_s(&fig, "\n");
     }
-    ect_sb_s(&fig, "the INS's counters over the run: T_RESP expiries ");
-    ect_sb_u(&fig, c->timeouts - ect_run.c0.timeouts);
-    ect_sb_s(&fig, ", retransmissions ");
-    ect_sb_u(&fig, c->retransmissions - ect_run.c0.retransmissions);
-    ect_sb_s(&fig, ", ATTN1 sent ");
-    ect_sb_u(&fig, c->attn1_sent - ect_run.c0.attn1_sent);
-    ect_sb_s(&fig, "\n");
+    txt_put_s(&fig, "the INS's counters over the run: T_RESP expiries ");
+    txt_put_u(&fig, c->timeouts - ect_run.c0.timeouts, 1u);
+    txt_put_s(&fig, ", retransmissions ");
+    txt_put_u(&fig, c->retransmissions - ect_run.c0.retransmissions, 1u);
+    txt_put_s(&fig, ", ATTN1 sent ");
+    txt_put_u(&fig, c->attn1_sent - ect_run.c0.attn1_sent, 1u);
+    txt_put_s(&fig, "\n");
 }
 
 /* the duties' part of conduct's evidence: a line per kind broken, then the
@@ -726,16 +708,16 @@ void ect_conduct_duty_figures(const conduct_t *c)
 void ect_conduct_duty_evidence(void)
 {
     const duty_t *D = &ect_run.duty;
-    ect_sb_t ev = ect_evidence();
+    txt_buf_t ev = ect_evidence();
     for (unsigned k = 0; k < (unsigned)D_KINDS; k++) {
         if (D->k[k] != 0u) {
-            ect_sb_s(&ev, k_duty[k]);
-            ect_sb_s(&ev, ": ");
-            ect_sb_u(&ev, D->k[k]);
-            ect_sb_s(&ev, "\n");
+            txt_put_s(&ev, k_duty[k]);
+            txt_put_s(&ev, ": ");
+            txt_put_u(&ev, D->k[k], 1u);
+            txt_put_s(&ev, "\n");
         }
     }
-    ect_sb_s(&ev, D->ev);
+    txt_put_s(&ev, D->ev);
 }
 
 /* The counters of the EC's misconduct since the run started, a line each
@@ -757,35 +739,35 @@ uint32_t ect_conduct_counters(const conduct_t *c, uint32_t *excused)
         c->stray_data - ect_run.c0.stray_data, c->excess_words - ect_run.c0.excess_words,
         c->naks_sent - ect_run.c0.naks_sent - ect_run.duty.test_naks, c->ignored - ect_run.c0.ignored,
     };
-    ect_sb_t fig = ect_figures();
-    ect_sb_t ev = ect_evidence();
+    txt_buf_t fig = ect_figures();
+    txt_buf_t ev = ect_evidence();
     uint32_t bad = 0;
     for (unsigned k = 0; k < sizeof d / sizeof d[0]; k++) {
-        ect_sb_s(&fig, k_names[k]);
-        ect_sb_s(&fig, ": ");
-        ect_sb_u(&fig, d[k]);
-        ect_sb_s(&fig, "\n");
+        txt_put_s(&fig, k_names[k]);
+        txt_put_s(&fig, ": ");
+        txt_put_u(&fig, d[k], 1u);
+        txt_put_s(&fig, "\n");
         if (d[k] != 0u) {
             bad++;
-            ect_sb_s(&ev, k_names[k]);
-            ect_sb_s(&ev, ": ");
-            ect_sb_u(&ev, d[k]);
-            ect_sb_s(&ev, "\n");
+            txt_put_s(&ev, k_names[k]);
+            txt_put_s(&ev, ": ");
+            txt_put_u(&ev, d[k], 1u);
+            txt_put_s(&ev, "\n");
         }
     }
-    ect_sb_s(&fig, "protocol errors while the host held the INS up (answers it read after its "
+    txt_put_s(&fig, "protocol errors while the host held the INS up (answers it read after its "
                "T_RESP ran out): ");
-    ect_sb_u(&fig, ect_run.unexpected_held);
-    ect_sb_s(&fig, " of ");
-    ect_sb_u(&fig, ect_run.unexpected);
-    ect_sb_s(&fig, " seen\nATTN2 received: ");
-    ect_sb_u(&fig, c->attn2 - ect_run.c0.attn2);
-    ect_sb_s(&fig, ", ATTN4 received: ");
-    ect_sb_u(&fig, c->attn4 - ect_run.c0.attn4);
-    ect_sb_s(&fig, ", words the test withheld: ");
-    ect_sb_u(&fig, c->withheld - ect_run.c0.withheld);
-    ect_sb_s(&fig, "\nobserved for ");
+    txt_put_u(&fig, ect_run.unexpected_held, 1u);
+    txt_put_s(&fig, " of ");
+    txt_put_u(&fig, ect_run.unexpected, 1u);
+    txt_put_s(&fig, " seen\nATTN2 received: ");
+    txt_put_u(&fig, c->attn2 - ect_run.c0.attn2, 1u);
+    txt_put_s(&fig, ", ATTN4 received: ");
+    txt_put_u(&fig, c->attn4 - ect_run.c0.attn4, 1u);
+    txt_put_s(&fig, ", words the test withheld: ");
+    txt_put_u(&fig, c->withheld - ect_run.c0.withheld, 1u);
+    txt_put_s(&fig, "\nobserved for ");
     ect_sb_fixed(&fig, (ect_run.now - ect_run.t0) / 1000u, 3);
-    ect_sb_s(&fig, " s\n");
+    txt_put_s(&fig, " s\n");
     return bad;
 }

@@ -267,9 +267,9 @@ void ect_take_events(void)
     } while (n == EV_BATCH && !ect_run.finished_all);
     if (lost != 0u && !ect_run.finished_all) {
         char msg[ECTEST_MSG_LEN] = "";
-        ect_sb_t m = ect_sb_of(msg, sizeof msg);
-        ect_sb_u(&m, lost);
-        ect_sb_s(&m, " protocol events lost (the log was full): the evidence is incomplete");
+        txt_buf_t m = ect_sb_of(msg, sizeof msg);
+        txt_put_u(&m, lost, 1u);
+        txt_put_s(&m, " protocol events lost (the log was full): the evidence is incomplete");
         ect_error(msg, ect_run.now);
     }
 }

@@ -10,50 +10,13 @@
 #include <string.h>
 
 #include "nav.h"
+#include "txt.h"
 
 #define FT_TO_M 0.3048
 #define KT_TO_KMH 1.852
 
-/* ---- a bounded writer ---- */
-
-typedef struct {
-    char *p, *end;      /* end: one past the last usable byte (NUL excluded) */
-    int overflow;
-} out_t;
-
-static void put_c(out_t *o, char c)
-{
-    if (o->p < o->end) {
-        *o->p++ = c;
-    } else {
-        o->overflow = 1;
-    }
-}
-
-static void put_s(out_t *o, const char *s)
-{
-    while (*s != '\0') {
-        put_c(o, *s++);
-    }
-}
-
-/* v in decimal, at least `digits` digits (zero padded) */
-static void put_u(out_t *o, uint64_t v, int digits)
-{
-    char d[20];
-    int n = 0;
-    do {
-        const uint64_t digit = v % 10u;
-        d[n++] = (char)('0' + (int)digit);
-        v /= 10u;
-    } while (v != 0u && n < 20);
-    while (n < digits && n < 20) {
-        d[n++] = '0';
-    }
-    while (n > 0) {
-        put_c(o, d[--n]);
-    }
-}
+/* ---- text: the bounded writer of txt.h (a sentence that does not fit is
+ * refused, never cut) ---- */
 
 static const uint64_t k_pow10[] = {1, 10, 100, 1000, 10000, 100000, 1000000};
 
@@ -65,24 +28,24 @@ static uint64_t counts(double v, int decimals)
 }
 
 /* Fixed-point v: "" if not finite (a null field). */
-static void put_fixed(out_t *o, double v, int decimals, int int_digits)
+static void put_fixed(txt_buf_t *o, double v, int decimals, int int_digits)
 {
     if (!isfinite(v) || fabs(v) > 1e12) {
         return;
     }
     uint64_t u = counts(v, decimals);
     if (v < 0.0 && u != 0u) {
-        put_c(o, '-');
+        txt_put_c(o, '-');
     }
-    put_u(o, u / k_pow10[decimals], int_digits);
+    txt_put_u(o, u / k_pow10[decimals], (unsigned)int_digits);
     if (decimals > 0) {
-        put_c(o, '.');
-        put_u(o, u % k_pow10[decimals], decimals);
+        txt_put_c(o, '.');
+        txt_put_u(o, u % k_pow10[decimals], (unsigned)decimals);
     }
 }
 
 /* An angle in [0, 360) to 0.01 deg: wrapped after rounding. */
-static void put_angle(out_t *o, double deg)
+static void put_angle(txt_buf_t *o, double deg)
 {
     if (!isfinite(deg)) {
         return;
@@ -95,55 +58,55 @@ static void put_angle(out_t *o, double deg)
     if (u >= 36000u) {
         u -= 36000u;
     }
-    put_u(o, u / 100u, 1);
-    put_c(o, '.');
-    put_u(o, u % 100u, 2);
+    txt_put_u(o, u / 100u, 1u);
+    txt_put_c(o, '.');
+    txt_put_u(o, u % 100u, 2u);
 }
 
 /* degrees to (d)ddmm.mmmmmm,H with the carry of rounding into degrees */
-static void put_latlon(out_t *o, double deg, int deg_digits, char pos, char neg)
+static void put_latlon(txt_buf_t *o, double deg, int deg_digits, char pos, char neg)
 {
     if (!isfinite(deg) || fabs(deg) > 360.0) {
-        put_c(o, ',');      /* both fields null */
+        txt_put_c(o, ',');      /* both fields null */
         return;
     }
     uint64_t u = (uint64_t)llround(fabs(deg) * 60e6);   /* 1e-6 minute */
-    put_u(o, u / 60000000u, deg_digits);
+    txt_put_u(o, u / 60000000u, (unsigned)deg_digits);
     uint64_t rem = u % 60000000u;
-    put_u(o, rem / 1000000u, 2);
-    put_c(o, '.');
-    put_u(o, rem % 1000000u, 6);
-    put_c(o, ',');
-    put_c(o, (char)(deg < 0.0 && u != 0u ? neg : pos));
+    txt_put_u(o, rem / 1000000u, 2u);
+    txt_put_c(o, '.');
+    txt_put_u(o, rem % 1000000u, 6u);
+    txt_put_c(o, ',');
+    txt_put_c(o, (char)(deg < 0.0 && u != 0u ? neg : pos));
 }
 
-static void put_time(out_t *o, uint32_t ms)
+static void put_time(txt_buf_t *o, uint32_t ms)
 {
     ms %= 86400000u;
-    put_u(o, ms / 3600000u, 2);
-    put_u(o, ms / 60000u % 60u, 2);
-    put_u(o, ms / 1000u % 60u, 2);
-    put_c(o, '.');
-    put_u(o, ms % 1000u, 3);
+    txt_put_u(o, ms / 3600000u, 2u);
+    txt_put_u(o, ms / 60000u % 60u, 2u);
+    txt_put_u(o, ms / 1000u % 60u, 2u);
+    txt_put_c(o, '.');
+    txt_put_u(o, ms % 1000u, 3u);
 }
 
 /* v with its sign always written ("+0.00" for a rounded zero: NovAtel's
  * PASHR form), "" if not finite */
-static void put_signed(out_t *o, double v, int decimals)
+static void put_signed(txt_buf_t *o, double v, int decimals)
 {
     if (!isfinite(v) || fabs(v) > 1e12) {
         return;
     }
     uint64_t u = counts(v, decimals);
-    put_c(o, (v < 0.0 && u != 0u) ? '-' : '+');
-    put_u(o, u / k_pow10[decimals], 1);
-    put_c(o, '.');
-    put_u(o, u % k_pow10[decimals], decimals);
+    txt_put_c(o, (v < 0.0 && u != 0u) ? '-' : '+');
+    txt_put_u(o, u / k_pow10[decimals], 1u);
+    txt_put_c(o, '.');
+    txt_put_u(o, u % k_pow10[decimals], (unsigned)decimals);
 }
 
 /* a PASHR accuracy: 0.000 to 9.999 deg (the field's width: a larger
  * sigma is written as 9.999, "at least") */
-static void put_sigma(out_t *o, double v)
+static void put_sigma(txt_buf_t *o, double v)
 {
     if (isfinite(v) != 0) {
         put_fixed(o, v < 0.0 ? 0.0 : (v > 9.999 ? 9.999 : v), 3, 1);
@@ -191,31 +154,27 @@ void nmea_civil_date(int32_t day, int *year, int *month, int *mday)
     *mday = (int)d;
 }
 
-static int finish_field(out_t *o, char *buf)
+static int finish_field(const txt_buf_t *o, char *buf)
 {
-    if (o->overflow != 0) {
+    if (o->cut) {
         buf[0] = '\0';
         return -ENOSPC;
     }
-    *o->p = '\0';
-    const ptrdiff_t n = o->p - buf;   /* below the buffer's size */
-    return (int)n;
+    return (int)o->len;     /* below the buffer's size */
 }
 
-static int field_out(char *buf, size_t len, out_t *o)
+static int field_out(char *buf, size_t len, txt_buf_t *o)
 {
     if (buf == NULL || len == 0u) {
         return -ENOSPC;
     }
-    o->p = buf;
-    o->end = buf + len - 1u;
-    o->overflow = 0;
+    txt_buf_init(o, buf, len);
     return 0;
 }
 
 int nmea_fmt_lat(char *buf, size_t len, double deg)
 {
-    out_t o;
+    txt_buf_t o;
     if (field_out(buf, len, &o) != 0) {
         return -ENOSPC;
     }
@@ -225,7 +184,7 @@ int nmea_fmt_lat(char *buf, size_t len, double deg)
 
 int nmea_fmt_lon(char *buf, size_t len, double deg)
 {
-    out_t o;
+    txt_buf_t o;
     if (field_out(buf, len, &o) != 0) {
         return -ENOSPC;
     }
@@ -235,7 +194,7 @@ int nmea_fmt_lon(char *buf, size_t len, double deg)
 
 int nmea_fmt_fixed(char *buf, size_t len, double v, int decimals)
 {
-    out_t o;
+    txt_buf_t o;
     if (decimals < 0 || decimals > 6 || field_out(buf, len, &o) != 0) {
         return -ENOSPC;
     }
@@ -245,7 +204,7 @@ int nmea_fmt_fixed(char *buf, size_t len, double v, int decimals)
 
 int nmea_fmt_angle(char *buf, size_t len, double deg)
 {
-    out_t o;
+    txt_buf_t o;
     if (field_out(buf, len, &o) != 0) {
         return -ENOSPC;
     }
@@ -288,7 +247,7 @@ int nmea_plan(const nmea_sample_t *s, nmea_id_t out[NMEA_COUNT])
 }
 
 /* GGA, RMC: the position sentences. */
-static void put_position(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+static void put_position(txt_buf_t *o, nmea_id_t id, const nmea_sample_t *s)
 {
     int y, mo, d;
     const nmea_mode_row_t *row = nmea_mode_row(s->nav_mode);
@@ -296,37 +255,37 @@ static void put_position(out_t *o, nmea_id_t id, const nmea_sample_t *s)
     case NMEA_GGA:
         /* the quality from the mode table; no satellites, no HDOP, no
          * altitude (an INS at sea has none to offer) */
-        put_s(o, "INGGA,");
+        txt_put_s(o, "INGGA,");
         put_time(o, s->gmt_ms);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_latlon(o, s->lat_deg, 2, 'N', 'S');
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_latlon(o, s->lon_deg, 3, 'E', 'W');
-        put_c(o, ',');
-        put_c(o, row->gga_quality);
-        put_s(o, ",00,,,M,,M,,");
+        txt_put_c(o, ',');
+        txt_put_c(o, row->gga_quality);
+        txt_put_s(o, ",00,,,M,,M,,");
         break;
     case NMEA_RMC:
         nmea_civil_date(s->day, &y, &mo, &d);
-        put_s(o, "INRMC,");
+        txt_put_s(o, "INRMC,");
         put_time(o, s->gmt_ms);
-        put_c(o, ',');
-        put_c(o, row->rmc_status);
-        put_c(o, ',');
+        txt_put_c(o, ',');
+        txt_put_c(o, row->rmc_status);
+        txt_put_c(o, ',');
         put_latlon(o, s->lat_deg, 2, 'N', 'S');
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_latlon(o, s->lon_deg, 3, 'E', 'W');
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_fixed(o, s->speed_kt, 2, 1);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_angle(o, s->course_deg);
-        put_c(o, ',');
-        put_u(o, (uint64_t)d, 2);
-        put_u(o, (uint64_t)mo, 2);
+        txt_put_c(o, ',');
+        txt_put_u(o, (uint64_t)d, 2u);
+        txt_put_u(o, (uint64_t)mo, 2u);
         const int yy = y % 100;
-        put_u(o, (uint64_t)yy, 2);
-        put_s(o, ",,,");       /* no magnetic variation */
-        put_c(o, row->faa_mode);
+        txt_put_u(o, (uint64_t)yy, 2u);
+        txt_put_s(o, ",,,");       /* no magnetic variation */
+        txt_put_c(o, row->faa_mode);
         break;
     default:
         break;
@@ -334,40 +293,40 @@ static void put_position(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 }
 
 /* VTG, ZDA, VHW: course and speed, the date, speed through the water. */
-static void put_course_time(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+static void put_course_time(txt_buf_t *o, nmea_id_t id, const nmea_sample_t *s)
 {
     int y, mo, d;
     switch (id) {
     case NMEA_VTG:
-        put_s(o, "INVTG,");
+        txt_put_s(o, "INVTG,");
         put_angle(o, s->course_deg);
-        put_s(o, ",T,,M,");
+        txt_put_s(o, ",T,,M,");
         put_fixed(o, s->speed_kt, 2, 1);
-        put_s(o, ",N,");
+        txt_put_s(o, ",N,");
         put_fixed(o, s->speed_kt * KT_TO_KMH, 2, 1);
-        put_s(o, ",K,");
-        put_c(o, nmea_mode_row(s->nav_mode)->faa_mode);
+        txt_put_s(o, ",K,");
+        txt_put_c(o, nmea_mode_row(s->nav_mode)->faa_mode);
         break;
     case NMEA_ZDA:
         nmea_civil_date(s->day, &y, &mo, &d);
-        put_s(o, "INZDA,");
+        txt_put_s(o, "INZDA,");
         put_time(o, s->gmt_ms);
-        put_c(o, ',');
-        put_u(o, (uint64_t)d, 2);
-        put_c(o, ',');
-        put_u(o, (uint64_t)mo, 2);
-        put_c(o, ',');
-        put_u(o, (uint64_t)(y < 0 ? 0 : y), 4);
-        put_s(o, ",00,00");    /* GMT: no local zone */
+        txt_put_c(o, ',');
+        txt_put_u(o, (uint64_t)d, 2u);
+        txt_put_c(o, ',');
+        txt_put_u(o, (uint64_t)mo, 2u);
+        txt_put_c(o, ',');
+        txt_put_u(o, (uint64_t)(y < 0 ? 0 : y), 4u);
+        txt_put_s(o, ",00,00");    /* GMT: no local zone */
         break;
     case NMEA_VHW:
-        put_s(o, "INVHW,");
+        txt_put_s(o, "INVHW,");
         put_angle(o, s->heading_deg);
-        put_s(o, ",T,,M,");
+        txt_put_s(o, ",T,,M,");
         put_fixed(o, s->speed_kt, 2, 1);
-        put_s(o, ",N,");
+        txt_put_s(o, ",N,");
         put_fixed(o, s->speed_kt * KT_TO_KMH, 2, 1);
-        put_s(o, ",K");
+        txt_put_s(o, ",K");
         break;
     default:
         break;
@@ -375,7 +334,7 @@ static void put_course_time(out_t *o, nmea_id_t id, const nmea_sample_t *s)
 }
 
 /* PASHR, HDT, ROT, PTNTHTM: heading, rate of turn, attitude. */
-static void put_attitude(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+static void put_attitude(txt_buf_t *o, nmea_id_t id, const nmea_sample_t *s)
 {
     const nmea_mode_row_t *row = nmea_mode_row(s->nav_mode);
     switch (id) {
@@ -385,55 +344,55 @@ static void put_attitude(out_t *o, nmea_id_t id, const nmea_sample_t *s)
          * roll, pitch, heave (m) each with its sign, the roll, pitch and
          * heading accuracies (deg, one sigma), the GNSS quality flag and
          * the INS status flag from the mode table */
-        put_s(o, "PASHR,");
+        txt_put_s(o, "PASHR,");
         put_time(o, s->gmt_ms);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_angle(o, s->heading_deg);
-        put_s(o, ",T,");
+        txt_put_s(o, ",T,");
         put_signed(o, s->roll_deg, 2);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_signed(o, s->pitch_deg, 2);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_signed(o, s->heave_ft * FT_TO_M, 2);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_sigma(o, s->roll_sigma_deg);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_sigma(o, s->pitch_sigma_deg);
-        put_c(o, ',');
+        txt_put_c(o, ',');
         put_sigma(o, s->hdg_sigma_deg);
-        put_c(o, ',');
-        put_c(o, row->pashr_gnss);
-        put_c(o, ',');
-        put_c(o, row->pashr_ins);
+        txt_put_c(o, ',');
+        txt_put_c(o, row->pashr_gnss);
+        txt_put_c(o, ',');
+        txt_put_c(o, row->pashr_ins);
         break;
     case NMEA_HDT:
-        put_s(o, "INHDT,");
+        txt_put_s(o, "INHDT,");
         put_angle(o, s->heading_deg);
-        put_s(o, ",T");
+        txt_put_s(o, ",T");
         break;
     case NMEA_ROT:
-        put_s(o, "INROT,");
+        txt_put_s(o, "INROT,");
         put_fixed(o, s->heading_rate_dps * 60.0, 2, 1);
-        put_c(o, ',');
-        put_c(o, row->rot_status);
+        txt_put_c(o, ',');
+        txt_put_c(o, row->rot_status);
         break;
     case NMEA_PTNTHTM:
         /* True North Technologies' HTM: true heading, status N (normal),
          * pitch, N, roll, N; dip and field strength null */
-        put_s(o, "PTNTHTM,");
+        txt_put_s(o, "PTNTHTM,");
         put_angle(o, s->heading_deg);
-        put_s(o, ",N,");
+        txt_put_s(o, ",N,");
         put_fixed(o, s->pitch_deg, 2, 1);
-        put_s(o, ",N,");
+        txt_put_s(o, ",N,");
         put_fixed(o, s->roll_deg, 2, 1);
-        put_s(o, ",N,,");
+        txt_put_s(o, ",N,,");
         break;
     default:
         break;
     }
 }
 
-static void put_body(out_t *o, nmea_id_t id, const nmea_sample_t *s)
+static void put_body(txt_buf_t *o, nmea_id_t id, const nmea_sample_t *s)
 {
     switch (id) {
     case NMEA_GGA:
@@ -460,21 +419,20 @@ int nmea_format(nmea_id_t id, const nmea_sample_t *s, char *buf, size_t len)
         return -EINVAL;
     }
     char tmp[128];
-    out_t o = {tmp, tmp + sizeof tmp - 1u, 0};
-    put_c(&o, '$');
+    txt_buf_t o;
+    txt_buf_init(&o, tmp, sizeof tmp);
+    txt_put_c(&o, '$');
     put_body(&o, id, s);
-    const ptrdiff_t head = o.p - tmp;   /* '$' and the body: 1..127 */
-    size_t body = (size_t)head - 1u;
+    size_t body = o.len - 1u;   /* o.len: '$' and the body, 1..127 */
     uint8_t x = nmea_checksum(tmp + 1, body);
     static const char k_hex[] = "0123456789ABCDEF";
-    put_c(&o, '*');
-    put_c(&o, k_hex[x >> 4]);
-    put_c(&o, k_hex[x & 0xFu]);
-    put_c(&o, '\r');
-    put_c(&o, '\n');
-    const ptrdiff_t whole = o.p - tmp;
-    size_t n = (size_t)whole;
-    if (o.overflow || n > NMEA_MAX_CHARS || buf == NULL || n + 1u > len) {
+    txt_put_c(&o, '*');
+    txt_put_c(&o, k_hex[x >> 4]);
+    txt_put_c(&o, k_hex[x & 0xFu]);
+    txt_put_c(&o, '\r');
+    txt_put_c(&o, '\n');
+    size_t n = o.len;
+    if (o.cut || n > NMEA_MAX_CHARS || buf == NULL || n + 1u > len) {
         if (buf != NULL && len > 0u) {
             buf[0] = '\0';
         }

@@ -161,18 +161,10 @@ bool txt_starts(const char *s, const char *prefix)
 
 size_t txt_copy(char *dst, size_t cap, const char *src)
 {
-    size_t k = 0;
-    if (cap == 0u) {
-        return 0;
-    }
-    if (src != NULL) {
-        while (src[k] != '\0' && k + 1u < cap) {
-            dst[k] = src[k];
-            k++;
-        }
-    }
-    dst[k] = '\0';
-    return k;
+    txt_buf_t b;
+    txt_buf_init(&b, dst, cap);
+    txt_put_s(&b, src);
+    return b.len;
 }
 
 bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line, size_t *n)
@@ -192,17 +184,75 @@ bool txt_next_line(const char *text, size_t len, size_t *pos, const char **line,
 
 size_t txt_fmt_uint(char *dst, size_t cap, uint64_t v)
 {
+    txt_buf_t b;
+    txt_buf_init(&b, dst, cap);
+    txt_put_u(&b, v, 1u);
+    return b.len;
+}
+
+/* ---- the bounded writer ---- */
+
+void txt_buf_init(txt_buf_t *b, char *p, size_t cap)
+{
+    b->p = p;
+    b->cap = cap;
+    b->len = 0;
+    b->cut = (cap == 0u);
+    if (cap > 0u) {
+        p[0] = '\0';
+    }
+}
+
+void txt_buf_append(txt_buf_t *b, char *p, size_t cap)
+{
+    b->p = p;
+    b->cap = cap;
+    b->len = 0;
+    b->cut = (cap == 0u);
+    if (cap > 0u) {
+        while (b->len + 1u < cap && p[b->len] != '\0') {
+            b->len++;
+        }
+        p[b->len] = '\0';
+    }
+}
+
+void txt_put_c(txt_buf_t *b, char c)
+{
+    if (b->len + 1u < b->cap) {
+        b->p[b->len] = c;
+        b->len++;
+        b->p[b->len] = '\0';
+    } else {
+        b->cut = true;
+    }
+}
+
+void txt_put_s(txt_buf_t *b, const char *s)
+{
+    if (s != NULL) {
+        for (size_t i = 0; s[i] != '\0' && !b->cut; i++) {
+            txt_put_c(b, s[i]);
+        }
+    }
+}
+
+void txt_put_u(txt_buf_t *b, uint64_t v, unsigned min_digits)
+{
     char rev[20];
     size_t n = 0;
     do {
         const uint64_t digit = v % 10u;
-        rev[n++] = (char)('0' + (int)digit);
+        rev[n] = (char)('0' + (int)digit);
+        n++;
         v /= 10u;
     } while (v != 0u && n < sizeof rev);
-    size_t k = 0;
-    while (n > 0u && k + 1u < cap) {
-        dst[k++] = rev[--n];
+    while (n < (size_t)min_digits && n < sizeof rev) {
+        rev[n] = '0';
+        n++;
     }
-    dst[k] = '\0';
-    return k;
+    while (n > 0u) {
+        n--;
+        txt_put_c(b, rev[n]);
+    }
 }

@@ -237,11 +237,86 @@ static void test_next_line(void)
     CHECK(!txt_next_line("", 0, &pos, &line, &n));
 }
 
+/* the bounded writer: what fits is kept, NUL terminated, the rest dropped
+ * and flagged; sizes checked byte by byte against a guard byte */
+static void test_buf(void)
+{
+    char m[8];
+    (void)memset(m, 'x', sizeof m);
+    txt_buf_t b;
+    txt_buf_init(&b, m, 6);
+    CHECK_STR(m, "");
+    CHECK(b.len == 0u && !b.cut);
+    txt_put_s(&b, "ab");
+    txt_put_c(&b, '-');
+    txt_put_u(&b, 7, 2);
+    CHECK_STR(m, "ab-07");
+    CHECK(b.len == 5u && !b.cut);
+    txt_put_c(&b, 'z');                 /* cap 6: no room past 5 */
+    CHECK_STR(m, "ab-07");
+    CHECK(b.cut && b.len == 5u);
+    CHECK(m[6] == 'x');                 /* nothing written past cap */
+    txt_put_s(&b, NULL);
+    CHECK(b.len == 5u);
+    /* a long string cut where the room ends */
+    txt_buf_init(&b, m, 4);
+    txt_put_s(&b, "abcdefgh");
+    CHECK_STR(m, "abc");
+    CHECK(b.cut && b.len == 3u);
+    /* numbers: the largest, zero, padding, the 20-digit cap on padding */
+    char w[32];
+    txt_buf_init(&b, w, sizeof w);
+    txt_put_u(&b, UINT64_MAX, 1);
+    CHECK_STR(w, "18446744073709551615");
+    txt_buf_init(&b, w, sizeof w);
+    txt_put_u(&b, 0, 0);
+    txt_put_c(&b, ' ');
+    txt_put_u(&b, 0, 3);
+    txt_put_c(&b, ' ');
+    txt_put_u(&b, 42, 30);
+    CHECK_STR(w, "0 000 00000000000000000042");
+    CHECK(!b.cut);
+    /* a number that does not fit: its most significant digits kept */
+    txt_buf_init(&b, w, 4);
+    txt_put_u(&b, 123456, 1);
+    CHECK_STR(w, "123");
+    CHECK(b.cut);
+    CHECK_EQ((int)txt_fmt_uint(w, 4, 98765), 3);
+    CHECK_STR(w, "987");
+    CHECK_EQ((int)txt_fmt_uint(w, sizeof w, 98765), 5);
+    CHECK_STR(w, "98765");
+    /* no room at all: nothing written, full from the start */
+    m[0] = 'q';
+    txt_buf_init(&b, m, 0);
+    CHECK(b.cut && b.len == 0u);
+    txt_put_c(&b, 'a');
+    CHECK(m[0] == 'q' && b.len == 0u);
+    txt_buf_append(&b, m, 0);
+    CHECK(b.cut && m[0] == 'q');
+    /* appending after the text already there */
+    (void)txt_copy(m, sizeof m, "ab");
+    txt_buf_append(&b, m, sizeof m);
+    CHECK(b.len == 2u && !b.cut);
+    txt_put_s(&b, "cdefghij");
+    CHECK_STR(m, "abcdefg");
+    CHECK(b.cut && b.len == 7u);
+    /* a full buffer stays full */
+    txt_buf_append(&b, m, sizeof m);
+    CHECK(b.len == 7u && !b.cut);
+    txt_put_c(&b, 'h');
+    CHECK(b.cut && b.len == 7u);
+    /* no NUL within cap: the last byte becomes one */
+    (void)memset(m, 'y', sizeof m);
+    txt_buf_append(&b, m, 4);
+    CHECK(b.len == 3u && m[3] == '\0' && m[4] == 'y');
+}
+
 int main(void)
 {
     test_normalize();
     test_numbers();
     test_starts_copy();
     test_next_line();
+    test_buf();
     return tcheck_done();
 }
