@@ -21,6 +21,9 @@ function(ins_add_c_tests suite)
 endfunction()
 
 ins_add_c_tests(unit)
+# the EC core of the instruments (tools/lib/ec): host code of the tools,
+# tested here, never linked into the INS
+target_link_libraries(unit_test_tl_ec PRIVATE tl_ec)
 ins_add_c_tests(conformance)
 
 # The preload beside libfiu's POSIX wrappers that fault_syscalls.sh uses

@@ -14,6 +14,14 @@ target_compile_definitions(toollib PRIVATE ${INS_POSIX_DEFS})
 target_include_directories(toollib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib
                            ${CMAKE_SOURCE_DIR}/include)
 
+# tools/lib/ec is the EC core of the two ECs of the host, ecsim and soak
+# (tl_ec.h): the 4.3 validation, the field checks, the INS's transfer being
+# received. The INS never links it (an oracle does not share the code it
+# judges); it links the interface code, as the INS does.
+add_library(tl_ec STATIC EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/lib/ec/tl_ec.c)
+target_include_directories(tl_ec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/ec)
+target_link_libraries(tl_ec PUBLIC ins_iface)
+
 # Every tools/<name>/ with C sources belongs to a group (or is elfcrc).
 file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${tool_dirs})
@@ -48,9 +56,9 @@ function(ins_tool name)
 endfunction()
 
 # INS_BUILD_TOOLS
-ins_tool(ecsim toollib ins_iface ins_posix_base)    # + the monotonic clock
+ins_tool(ecsim tl_ec toollib ins_iface ins_posix_base)    # + the monotonic clock
 ins_tool(insmon toollib ins_iface ins_posix_base)   # + a pty pair, the pcapng file
-ins_tool(soak toollib ins_iface)
+ins_tool(soak tl_ec toollib ins_iface)
 ins_tool(ins-demo toollib)                          # runs ins, ecsim, insmon
 if(TARGET ins-demo)   # its report at the end (docs/report.md)
   target_compile_definitions(ins-demo PRIVATE INS_REPORT_PATH="${CMAKE_SOURCE_DIR}/tools/ins-report")

@@ -15,6 +15,7 @@
 
 #include "msg.h"
 #include "pio_frame.h"
+#include "tl_ec.h"
 #include "toollib.h"
 
 /* ---- scripted faults (ecsim_fault.c) ---- */
@@ -157,17 +158,10 @@ typedef struct {
     uint32_t badtest_attempts_left;
     uint32_t pending_flood;
 
-    struct {
-        bool open;
-        uint16_t ef;
-        uint32_t no;        /* transfer number */
-        uint16_t w[MSG_MAX_WORDS];
-        uint32_t n;
-        uint64_t t_som_ns, deadline_ns;
-    } in;
+    tl_ec_in_t in;          /* the INS's transfer, the last valid message by type */
+    uint32_t in_no;         /* its transfer number */
+    uint64_t in_deadline_ns;    /* T_RESP for the INS's next word */
     uint32_t xfer_no;
-    msg_buf_t last[8];      /* last valid message of each type (retransmissions) */
-    bool have_last[8];
     bool acked_last[8]; /* last[type] was answered ACK */
 
     enum { O_IDLE = 0, O_WAIT_RTR, O_WAIT_ACK } out;

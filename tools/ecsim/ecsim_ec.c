@@ -139,10 +139,10 @@ void ecsim_ec_disconnected(ecsim_t *ec, uint64_t now)
 
 void ecsim_ec_tick(ecsim_t *ec, uint64_t now)
 {
-    if (ec->in.open && now >= ec->in.deadline_ns) {
-        ec->in.open = false;
+    if (ec->in.open && now >= ec->in_deadline_ns) {
+        tl_ec_in_abort(&ec->in);
         ec->ec_timeouts++;
-        ec_warn(ec, now, "#%u: T_RESP expired after %u words: ATTN1", ec->in.no, ec->in.n);
+        ec_warn(ec, now, "#%u: T_RESP expired after %u words: ATTN1", ec->in_no, ec->in.n);
         ec_send_ef(ec, PIO_EF_ATTN1);
     }
     if (ec->out != O_IDLE && now >= ec->out_deadline_ns) {
@@ -203,7 +203,7 @@ uint64_t ecsim_ec_next_event(const ecsim_t *ec, uint64_t now)
     uint64_t t = now + 10 * NS_PER_MS;
 #define EARLIER(x) do { if ((x) != 0 && (x) < t) { t = (x); } } while (0)
     if (ec->in.open) {
-        EARLIER(ec->in.deadline_ns);
+        EARLIER(ec->in_deadline_ns);
     }
     if (ec->out != O_IDLE) {
         EARLIER(ec->out_deadline_ns);

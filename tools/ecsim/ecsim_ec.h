@@ -57,9 +57,8 @@ void ec_became_enabled(ecsim_t *ec, uint64_t now);
 /* ---- ecsim_ec_in.c: the input machine ---- */
 void ec_in_abort(ecsim_t *ec);
 
-/* ---- ecsim_ec_check.c: the checks of every INS message ---- */
-/* 4.3 mirrored: NULL, or why the message is rejected. */
-const char *ec_validate(const ecsim_t *ec, msg_buf_t *m);
+/* ---- ecsim_ec_check.c: the checks of every valid INS message (4.3's
+ * validation itself: tools/lib/ec) ---- */
 void ec_on_message(ecsim_t *ec, const msg_buf_t *m, bool retrans, uint64_t now);
 
 /* ---- ecsim_ec_stats.c: period statistics ---- */

@@ -1,5 +1,5 @@
 /* ecsim_ec_in.c - the EC's input machine (INS -> EC): SOM/SOTM -> RTR,
- * words, EOM -> validate (4.3 mirrored, ecsim_ec_check.c) -> ACK or NAK;
+ * words, EOM -> validate (4.3 mirrored, tools/lib/ec) -> ACK or NAK;
  * the dispatch of every word the INS sends. */
 #include <string.h>
 
@@ -9,7 +9,7 @@
 
 void ec_in_abort(ecsim_t *ec)
 {
-    ec->in.open = false;
+    tl_ec_in_abort(&ec->in);
 }
 
 /* A word for the input machine while ecsim takes none: before the INS
@@ -39,31 +39,24 @@ static void on_start(ecsim_t *ec, uint16_t ef, uint64_t now)
     }
     if (ec->in.open) {
         ec->protocol_errors++;
-        ec_warn(ec, now, "%s while transfer #%u was open: abandoned", pio_ef_name(ef), ec->in.no);
+        ec_warn(ec, now, "%s while transfer #%u was open: abandoned", pio_ef_name(ef), ec->in_no);
     }
-    ec->in.open = false;
-    ec->in.ef = ef;
-    ec->in.no = ++ec->xfer_no;
-    ec->in.n = 0;
-    ec->in.t_som_ns = now;
-    if (ec_index_fault(ec, ECF_NORTR, ec->in.no) != NULL) {
-        ec_note(ec, now, "#%u fault nortr: %s not answered", ec->in.no, pio_ef_name(ef));
+    tl_ec_in_start(&ec->in, ef, now);
+    ec->in_no = ++ec->xfer_no;
+    if (ec_index_fault(ec, ECF_NORTR, ec->in_no) != NULL) {
+        tl_ec_in_abort(&ec->in);
+        ec_note(ec, now, "#%u fault nortr: %s not answered", ec->in_no, pio_ef_name(ef));
         ec_periods_break(ec);
         return;
     }
     ec_send_ef(ec, PIO_EF_RTR);
-    ec->in.open = true;
-    ec->in.deadline_ns = now + ec->t_resp_ns;
+    ec->in_deadline_ns = now + ec->t_resp_ns;
 }
 
 static void on_data(ecsim_t *ec, uint16_t w, uint64_t now)
 {
-    if (ec->in.open) {
-        if (ec->in.n < MSG_MAX_WORDS) {
-            ec->in.w[ec->in.n] = w;
-        }
-        ec->in.n++;
-        ec->in.deadline_ns = now + ec->t_resp_ns;
+    if (tl_ec_in_word(&ec->in, w)) {
+        ec->in_deadline_ns = now + ec->t_resp_ns;
         return;
     }
     if (in_ignoring(ec, now)) {
@@ -83,22 +76,19 @@ static void on_eom(ecsim_t *ec, uint64_t now)
         ec_warn(ec, now, "EOM with no transfer open");
         return;
     }
-    ec->in.open = false;
     msg_buf_t m;
-    const char *why = ec_validate(ec, &m);
-    if (why != NULL) {
+    tl_ec_verdict_t v = tl_ec_in_end(&ec->in, &m);
+    if (v != TL_EC_VALID) {
         ec->invalid_msgs++;
         ec_send_ef(ec, PIO_EF_NAK);
-        ec_warn(ec, now, "#%u rejected with NAK: %s (header 0x%04X, %u words)", ec->in.no, why,
+        ec_warn(ec, now, "#%u rejected with NAK: %s (header 0x%04X, %u words)", ec->in_no,
+                tl_ec_verdict_name(v),
                 ec->in.n ? ec->in.w[0] : 0, ec->in.n);
         return;
     }
     uint8_t type = (uint8_t)(m.w[0] >> 8);
     /* the test message is the same every time: never a "retransmission" */
-    bool retrans = type != MSG_TYPE_TEST && ec->have_last[type] &&
-                   memcmp(&ec->last[type], &m, sizeof m) == 0;
-    ec->last[type] = m;
-    ec->have_last[type] = true;
+    bool retrans = tl_ec_in_repeat(&ec->in, &m);
     if (retrans) {
         ec->retransmissions_seen++;
         ec_periods_break(ec);
@@ -107,22 +97,22 @@ static void on_eom(ecsim_t *ec, uint64_t now)
              * reached the INS after its T_RESP (a deadline missed in transit) */
             ec_warn(ec, now,
                     "#%u %s retransmitted although we ACKed it: our ACK reached the INS late",
-                    ec->in.no, tl_msg_tag(type));
+                    ec->in_no, tl_msg_tag(type));
         }
     }
     ec->acked_last[type] = false;
     const char *fault = NULL;
-    if (ec_index_fault(ec, ECF_NOACK, ec->in.no) != NULL) {
+    if (ec_index_fault(ec, ECF_NOACK, ec->in_no) != NULL) {
         fault = "noack: EOM not answered";
-    } else if (ec_index_fault(ec, ECF_NAK, ec->in.no) != NULL) {
+    } else if (ec_index_fault(ec, ECF_NAK, ec->in_no) != NULL) {
         ec_send_ef(ec, PIO_EF_NAK);
         fault = "nak: answered NAK";
-    } else if (ec_index_fault(ec, ECF_ATTN1, ec->in.no) != NULL) {
+    } else if (ec_index_fault(ec, ECF_ATTN1, ec->in_no) != NULL) {
         ec_send_ef(ec, PIO_EF_ATTN1);
         fault = "attn1: answered ATTN1";
     }
     if (fault != NULL) {
-        ec_note(ec, now, "#%u %s fault %s", ec->in.no, tl_msg_tag(type), fault);
+        ec_note(ec, now, "#%u %s fault %s", ec->in_no, tl_msg_tag(type), fault);
         ec_periods_break(ec);
         return;
     }

@@ -251,7 +251,7 @@ static int check_window(soak_ctx_t *c, char *why, size_t len)
      * Messages lost in failed transfers: 1 in 20 attitude messages, no
      * navigation message, or the window fails. */
     /* a transfer open at either end of the window is not a failure */
-    unsigned starts = ec->starts - (ec->in_open && ec->starts > 0 ? 1u : 0u);
+    unsigned starts = ec->starts - (ec->in.open && ec->starts > 0 ? 1u : 0u);
     unsigned failed = starts > ec->delivered ? starts - ec->delivered : 0;
     bool none_failed = failed == 0;
     unsigned a_nm = none_failed ? a.gaps : 0, n_nm = none_failed ? n.gaps : 0;

@@ -23,6 +23,7 @@
 
 #include "msg.h"
 #include "pio_frame.h"
+#include "tl_ec.h"
 #include "toollib.h"
 
 #define NS_PER_MS 1000000ull
@@ -97,13 +98,7 @@ typedef struct {
     bool event, stop_on_event;  /* soak_ec_poll returns early on an event */
 
     /* input machine (INS -> EC) */
-    bool in_open;
-    uint16_t in_ef;
-    uint16_t in_w[MSG_MAX_WORDS];
-    unsigned in_n;
-    uint64_t in_t_ns;
-    msg_buf_t last[8];      /* last message ACKed, by type */
-    bool have_last[8];
+    tl_ec_in_t in;          /* the INS's transfer, the last message ACKed by type */
 
     /* output machine (EC -> INS): one transfer of ours */
     soak_xf_t xf;

@@ -81,7 +81,7 @@ int soak_ec_open(soak_ec_t *ec)
     tcflush(fd, TCIFLUSH);
     ec->fd = fd;
     pio_dec_init(&ec->rx);
-    ec->in_open = false;
+    tl_ec_in_abort(&ec->in);
     return 0;
 }
 
@@ -94,7 +94,7 @@ void soak_ec_close(soak_ec_t *ec)
     /* frames waiting were never accepted by write(): not sent */
     ec->tx_refused += ec->outq.len;
     tl_bq_clear(&ec->outq);
-    ec->in_open = false;
+    tl_ec_in_abort(&ec->in);
     if (ec->xf == XF_WAIT_RTR || ec->xf == XF_WAIT_ACK) {
         ec->xf = XF_TIMEOUT;
     }
@@ -104,7 +104,7 @@ void soak_ec_reset(soak_ec_t *ec)
 {
     ec->tx_refused += ec->outq.len;
     tl_bq_clear(&ec->outq);
-    ec->in_open = false;
+    tl_ec_in_abort(&ec->in);
     ec->xf = XF_NONE;
     pio_dec_init(&ec->rx);
 }
@@ -259,39 +259,8 @@ static void send_ef(soak_ec_t *ec, uint16_t ef)
     soak_ec_word(ec, PIO_EF, ef);
 }
 
-/* 4.3 mirrored for INS -> EC: NULL, or why the message is rejected. */
-static const char *validate(const soak_ec_t *ec, msg_buf_t *m)
-{
-    const uint16_t *w = ec->in_w;
-    unsigned n = ec->in_n;
-    uint8_t type = n >= 1 ? (uint8_t)(w[0] >> 8) : 0;
-    bool fits = ec->in_ef == PIO_EF_SOTM ? type == MSG_TYPE_TEST
-                : (type == MSG_TYPE_ATTITUDE || type == MSG_TYPE_NAV ||
-                   type == MSG_TYPE_TIME_STATUS);
-    if (n < 1 || !fits) {
-        return "type does not fit the transfer";
-    }
-    unsigned N = msg_type_words(type);
-    if ((w[0] & 0xFFu) != N || n != N) {
-        return "word count";
-    }
-    memset(m, 0, sizeof *m);
-    memcpy(m->w, w, N * sizeof w[0]);
-    m->n = (uint8_t)N;
-    if (msg_check_frame(m, type) != 0) {
-        return "test words";
-    }
-    if (type == MSG_TYPE_TEST) {
-        for (unsigned i = 0; i < N; i++) {
-            if (w[i] != msg_test_word(i)) {
-                return "test pattern";
-            }
-        }
-    }
-    return NULL;
-}
-
-/* interface.md 6 ranges and the reserved bits of 3.6 */
+/* interface.md 6 ranges and the reserved bits of 3.6: the first field
+ * outside them, or NULL */
 static const char *bad_field(const msg_buf_t *m)
 {
     uint8_t type = (uint8_t)(m->w[0] >> 8);
@@ -301,14 +270,7 @@ static const char *bad_field(const msg_buf_t *m)
         if (f->type != type || msg_get_field(m, (msg_field_id_t)i, &v) != 0) {
             continue;
         }
-        if (f->bit_checked && (v < f->lo || (f->hi_open ? v >= f->hi : v > f->hi))) {
-            return f->name;
-        }
-        if ((i == MSG_F_NAV_STATUS || i == MSG_F_TS_STATUS) &&
-            ((unsigned)v & MSG_ST_RESERVED_MASK) != 0) {
-            return f->name;
-        }
-        if (i == MSG_F_BIT_WORD && ((unsigned)v & 0x7FE0u) != 0) {
+        if (tl_ec_field_bad((msg_field_id_t)i, v)) {
             return f->name;
         }
     }
@@ -340,11 +302,10 @@ static void on_message(soak_ec_t *ec, const msg_buf_t *m)
         }
         return;
     }
-    if (ec->have_last[type] && ec->last[type].n == m->n &&
-        memcmp(ec->last[type].w, m->w, m->n * sizeof m->w[0]) == 0) {
+    if (tl_ec_in_repeat(&ec->in, m)) {
         ec->retrans_seen++;         /* our ACK reached the INS too late, or was lost */
         uint64_t ack = ec->last_ack_ns[type];
-        double gap = ack != 0 && ec->in_t_ns > ack ? (double)(ec->in_t_ns - ack) / 1e6 : 0;
+        double gap = ack != 0 && ec->in.t_start_ns > ack ? (double)(ec->in.t_start_ns - ack) / 1e6 : 0;
         if (gap >= 9.0) {
             ec->ack_ignored_rt++;
             if (gap > ec->ignored_gap_ms_max) {
@@ -353,8 +314,6 @@ static void on_message(soak_ec_t *ec, const msg_buf_t *m)
         }
         return;
     }
-    ec->last[type] = *m;
-    ec->have_last[type] = true;
     ec->msgs[type]++;
     const char *bad = bad_field(m);
     if (bad != NULL) {
@@ -370,7 +329,7 @@ static void on_message(soak_ec_t *ec, const msg_buf_t *m)
         double tag;
         msg_field_id_t id = type == MSG_TYPE_ATTITUDE ? MSG_F_ATT_TIME_TAG : MSG_F_NAV_TIME_TAG;
         if (msg_get_field(m, id, &tag) == 0) {
-            add_sample(ec, type, ec->in_t_ns, (uint32_t)tag);
+            add_sample(ec, type, ec->in.t_start_ns, (uint32_t)tag);
         }
     }
 }
@@ -380,14 +339,7 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
     trace(ec, false, kind, w, now);
     if (kind == PIO_DATA) {
         ec->words_since_som++;
-        if (ec->in_open) {
-            if (ec->in_n < MSG_MAX_WORDS) {
-                ec->in_w[ec->in_n] = w;
-            }
-            if (ec->in_n < 1000) {
-                ec->in_n++;
-            }
-        } else {
+        if (!tl_ec_in_word(&ec->in, w)) {
             ec->stray++;
         }
         return;
@@ -395,7 +347,7 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
     switch (w) {
     case PIO_EF_SOM:
     case PIO_EF_SOTM:
-        ec->in_open = false;
+        tl_ec_in_abort(&ec->in);
         if (ec->prev_rtr && ec->words_since_som == 0 && now - ec->prev_som_ns < 100 * NS_PER_MS) {
             /* the INS started again as if our RTR had not come: at once
              * (frames run back to back after the host held the INS up) or
@@ -418,26 +370,22 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
         send_ef(ec, PIO_EF_RTR);
         ec->prev_rtr = ec->outq.len == 0;   /* it left at once */
         ec->prev_rtr_ns = now;
-        ec->in_open = true;
         ec->starts++;
-        ec->in_ef = w;
-        ec->in_n = 0;
-        ec->in_t_ns = now;
+        tl_ec_in_start(&ec->in, w, now);
         return;
     case PIO_EF_EOM: {
-        if (!ec->in_open) {
+        if (!ec->in.open) {
             ec->unexpected++;
             return;
         }
-        ec->in_open = false;
         msg_buf_t m;
-        const char *why = validate(ec, &m);
-        if (why != NULL) {
+        tl_ec_verdict_t v = tl_ec_in_end(&ec->in, &m);
+        if (v != TL_EC_VALID) {
             ec->invalid++;
             snprintf(ec->last_invalid, sizeof ec->last_invalid,
                      "a %s transfer of %u words (header 0x%04X) rejected: %s",
-                     ec->in_ef == PIO_EF_SOTM ? "SOTM" : "SOM", ec->in_n,
-                     ec->in_n ? ec->in_w[0] : 0, why);
+                     ec->in.ef == PIO_EF_SOTM ? "SOTM" : "SOM", (unsigned)ec->in.n,
+                     ec->in.n ? ec->in.w[0] : 0, tl_ec_verdict_name(v));
             send_ef(ec, PIO_EF_NAK);
             return;
         }
@@ -484,7 +432,7 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
         return;
     case PIO_EF_ATTN1:
         ec->attn1_rx++;
-        ec->in_open = false;
+        tl_ec_in_abort(&ec->in);
         if (ec->xf == XF_WAIT_RTR || ec->xf == XF_WAIT_ACK) {
             ec->xf = XF_ATTN1;
             ec->event = true;
@@ -524,8 +472,8 @@ static void timers(soak_ec_t *ec, uint64_t now)
         ec->xf = XF_TIMEOUT;
         ec->event = true;
     }
-    if (ec->in_open && now - ec->in_t_ns > IN_STALE_NS) {
-        ec->in_open = false;
+    if (ec->in.open && now - ec->in.t_start_ns > IN_STALE_NS) {
+        tl_ec_in_abort(&ec->in);
     }
 }
 
@@ -598,7 +546,7 @@ void soak_ec_clear_records(soak_ec_t *ec)
 {
     ec->nsamples = 0;
     memset(ec->msgs, 0, sizeof ec->msgs);
-    memset(ec->have_last, 0, sizeof ec->have_last);
+    tl_ec_in_forget(&ec->in);
     ec->invalid = ec->range_errors = ec->retrans_seen = 0;
     ec->attn1_rx = ec->naks_rx = ec->unexpected = ec->stray = 0;
     ec->max_late_ns = 0;
