@@ -213,6 +213,116 @@ static void analyse(const soak_ec_t *ec, uint8_t type, double nom, series_t *s)
  * failure (invalid messages, time tags); -2 enabling failed (reported);
  * a timing failure (counts, periods): 1 with signs that the host held an
  * end up, 2 without. */
+/* what one check window measured (check_window) */
+typedef struct {
+    series_t a, n;          /* attitude, navigation */
+    double win_ms, hold_ms, late_ms;
+    unsigned a_min, n_min;  /* due in the window */
+    unsigned starts, failed;    /* the INS's transfers, those that failed */
+    unsigned a_nm, n_nm;    /* never made (the INS's timer skipped frames) */
+    unsigned a_allow;       /* attitude messages that may be lost */
+} window_t;
+
+/* The figures of the window [t_sel, t_end), logged and added to the run's. */
+static void window_figures(soak_ctx_t *c, uint64_t t_sel, uint64_t t_end, window_t *w)
+{
+    soak_ec_t *ec = &c->ec;
+    analyse(ec, MSG_TYPE_ATTITUDE, ATT_MS, &w->a);
+    analyse(ec, MSG_TYPE_NAV, NAV_MS, &w->n);
+    w->win_ms = (double)(t_end - t_sel) / 1e6;
+    /* due in the window: floor(win / period) + 1, the last may be in flight */
+    w->a_min = (unsigned)floor(w->win_ms / ATT_MS);
+    w->n_min = (unsigned)floor(w->win_ms / NAV_MS);
+    /* Messages missing from the time tags, with no transfer of the INS
+     * failing in the window (every SOM it started ended in a message we
+     * ACKed), were never made: the INS's timer skips the frames a host
+     * held it up for (beyond 8 caught up), and a message due in a skipped
+     * frame is not made. Those are counted, not held against the link.
+     * Messages lost in failed transfers: 1 in 20 attitude messages, no
+     * navigation message, or the window fails. */
+    /* a transfer open at either end of the window is not a failure */
+    w->starts = ec->starts - (ec->in.open && ec->starts > 0 ? 1u : 0u);
+    w->failed = w->starts > ec->delivered ? w->starts - ec->delivered : 0;
+    bool none_failed = w->failed == 0;
+    w->a_nm = none_failed ? w->a.gaps : 0;
+    w->n_nm = none_failed ? w->n.gaps : 0;
+    w->a_allow = w->a_min / 20;
+    w->hold_ms = w->a.hold_ms > w->n.hold_ms ? w->a.hold_ms : w->n.hold_ms;
+    w->late_ms = (double)ec->max_late_ns / 1e6;
+    soak_log(c, "check: att %u msgs mean %.3f ms (lim %.3f) gaps %u, nav %u msgs mean %.2f ms "
+             "(lim %.2f) gaps %u, hold-up %.1f ms, soak late %.1f ms, retrans %u, attn1 %u, "
+             "invalid %u, range %u, TS %u; INS transfers %u, failed %u; our RTR ignored %u (%u "
+             ">= 9 ms), ACK ignored %u (>= 9 ms, up to %.1f ms)", w->a.n, w->a.mean_ms,
+             w->a.lim_ms, w->a.gaps, w->n.n, w->n.mean_ms, w->n.lim_ms, w->n.gaps, w->hold_ms,
+             w->late_ms, ec->retrans_seen, ec->attn1_rx, ec->invalid, ec->range_errors,
+             ec->msgs[MSG_TYPE_TIME_STATUS], w->starts, w->failed, ec->rtr_ignored,
+             ec->rtr_ignored_rt, ec->ack_ignored_rt, ec->ignored_gap_ms_max);
+    c->rtr_ignored_rt += ec->rtr_ignored_rt;
+    c->ack_ignored_rt += ec->ack_ignored_rt;
+    if (ec->max_late_ns > c->late_max_ns) {
+        c->late_max_ns = ec->max_late_ns;
+    }
+}
+
+/* The timing checks (retried when the host held either end up): NULL, or
+ * what failed, written in b. */
+static const char *window_timing(const window_t *w, char *b, size_t len)
+{
+    const series_t *a = &w->a, *n = &w->n;
+    if (a->n + w->a_nm + w->a_allow < w->a_min || n->n + w->n_nm < w->n_min) {
+        snprintf(b, len, "%u attitude and %u navigation messages in %.0f ms (%u and %u never "
+                 "made), want >= %u and >= %u", a->n, n->n, w->win_ms, w->a_nm, w->n_nm,
+                 w->a_min - w->a_allow, w->n_min);
+        return b;
+    }
+    if (a->gaps - w->a_nm > w->a_allow || n->gaps - w->n_nm > 0) {
+        snprintf(b, len, "%u attitude (%u allowed) and %u navigation messages lost in failed "
+                 "transfers (time tags; %u of the INS's %u transfers failed)", a->gaps - w->a_nm,
+                 w->a_allow, n->gaps - w->n_nm, w->failed, w->starts);
+        return b;
+    }
+    if (fabs(a->mean_ms - ATT_MS) > a->lim_ms || fabs(n->mean_ms - NAV_MS) > n->lim_ms) {
+        snprintf(b, len, "mean period attitude %.3f ms (%.2f +- %.3f), navigation %.2f ms "
+                 "(%.2f +- %.2f)", a->mean_ms, ATT_MS, a->lim_ms, n->mean_ms, NAV_MS, n->lim_ms);
+        return b;
+    }
+    return NULL;
+}
+
+/* A sound window: its periods and gaps go into the run's figures. */
+static void window_accept(soak_ctx_t *c, const window_t *w)
+{
+    c->att_sum_ms += w->a.span_ms;
+    c->att_k += w->a.k;
+    c->nav_sum_ms += w->n.span_ms;
+    c->nav_k += w->n.k;
+    c->att_gaps += w->a.gaps - w->a_nm;
+    c->nav_gaps += w->n.gaps - w->n_nm;
+    c->att_not_made += w->a_nm;
+    c->nav_not_made += w->n_nm;
+}
+
+/* A timing failure: whether the host held an end up (1, retried) or not
+ * (2), with why. */
+static int window_host(const soak_ec_t *ec, const window_t *w, const char *bad, char *why,
+                       size_t len)
+{
+    /* signs that the host held an end up: arrivals late against their
+     * time tags, soak's own wake-ups late, the INS retransmitting (our
+     * answer came late), the INS timing out our words (ATTN1), the INS
+     * starting a transfer again at once after our RTR (its frames ran
+     * back to back: it had been held up) */
+    unsigned catchup = ec->rtr_ignored - ec->rtr_ignored_rt;
+    bool host = w->hold_ms > (double)STALL_SIGN_NS / 1e6 || ec->max_late_ns > STALL_SIGN_NS / 2 ||
+                ec->retrans_seen > 0 || ec->attn1_rx > 0 || catchup > 0;
+    snprintf(why, len, "%s (%s: hold-up %.1f ms, soak late %.1f ms, retransmissions seen %u, "
+             "ATTN1 %u, SOM again < 9 ms after our RTR %u; our RTR ignored %u and ACK ignored %u with the "
+             "INS's T_RESP running >= 9 ms)", bad, host ? "host signs" : "NO host sign", w->hold_ms,
+             w->late_ms, ec->retrans_seen, ec->attn1_rx, catchup, ec->rtr_ignored_rt,
+             ec->ack_ignored_rt);
+    return host ? 1 : 2;
+}
+
 static int check_window(soak_ctx_t *c, char *why, size_t len)
 {
     soak_ec_t *ec = &c->ec;
@@ -237,99 +347,33 @@ static int check_window(soak_ctx_t *c, char *why, size_t len)
     ec->record = false;
     ec->trace_on = false;
 
-    series_t a, n;
-    analyse(ec, MSG_TYPE_ATTITUDE, ATT_MS, &a);
-    analyse(ec, MSG_TYPE_NAV, NAV_MS, &n);
-    double win_ms = (double)(t_end - t_sel) / 1e6;
-    /* due in the window: floor(win / period) + 1, the last may be in flight */
-    unsigned a_min = (unsigned)floor(win_ms / ATT_MS), n_min = (unsigned)floor(win_ms / NAV_MS);
-    /* Messages missing from the time tags, with no transfer of the INS
-     * failing in the window (every SOM it started ended in a message we
-     * ACKed), were never made: the INS's timer skips the frames a host
-     * held it up for (beyond 8 caught up), and a message due in a skipped
-     * frame is not made. Those are counted, not held against the link.
-     * Messages lost in failed transfers: 1 in 20 attitude messages, no
-     * navigation message, or the window fails. */
-    /* a transfer open at either end of the window is not a failure */
-    unsigned starts = ec->starts - (ec->in.open && ec->starts > 0 ? 1u : 0u);
-    unsigned failed = starts > ec->delivered ? starts - ec->delivered : 0;
-    bool none_failed = failed == 0;
-    unsigned a_nm = none_failed ? a.gaps : 0, n_nm = none_failed ? n.gaps : 0;
-    unsigned a_allow = a_min / 20;
-    double hold = a.hold_ms > n.hold_ms ? a.hold_ms : n.hold_ms;
-    double late = (double)ec->max_late_ns / 1e6;
-    soak_log(c, "check: att %u msgs mean %.3f ms (lim %.3f) gaps %u, nav %u msgs mean %.2f ms "
-             "(lim %.2f) gaps %u, hold-up %.1f ms, soak late %.1f ms, retrans %u, attn1 %u, "
-             "invalid %u, range %u, TS %u; INS transfers %u, failed %u; our RTR ignored %u (%u "
-             ">= 9 ms), ACK ignored %u (>= 9 ms, up to %.1f ms)", a.n, a.mean_ms, a.lim_ms,
-             a.gaps, n.n, n.mean_ms, n.lim_ms, n.gaps, hold, late, ec->retrans_seen, ec->attn1_rx,
-             ec->invalid, ec->range_errors, ec->msgs[MSG_TYPE_TIME_STATUS], starts,
-             failed, ec->rtr_ignored, ec->rtr_ignored_rt, ec->ack_ignored_rt,
-             ec->ignored_gap_ms_max);
-    c->rtr_ignored_rt += ec->rtr_ignored_rt;
-    c->ack_ignored_rt += ec->ack_ignored_rt;
-    if (ec->max_late_ns > c->late_max_ns) {
-        c->late_max_ns = ec->max_late_ns;
-    }
+    window_t w;
+    window_figures(c, t_sel, t_end, &w);
     /* hard: nothing the host does makes these */
     if (ec->invalid > 0 || ec->range_errors > 0) {
         snprintf(why, len, "%u invalid message(s), %u field(s) out of range: %s", ec->invalid,
                  ec->range_errors, ec->last_invalid);
         return -1;
     }
-    if (a.bad_tag[0] || n.bad_tag[0]) {
-        snprintf(why, len, "%s %s", a.bad_tag[0] ? "attitude" : "navigation",
-                 a.bad_tag[0] ? a.bad_tag : n.bad_tag);
+    if (w.a.bad_tag[0] || w.n.bad_tag[0]) {
+        snprintf(why, len, "%s %s", w.a.bad_tag[0] ? "attitude" : "navigation",
+                 w.a.bad_tag[0] ? w.a.bad_tag : w.n.bad_tag);
         return -1;
     }
-    if (hold > c->hold_max_ms) {
-        c->hold_max_ms = hold;      /* of windows with sound time tags */
+    if (w.hold_ms > c->hold_max_ms) {
+        c->hold_max_ms = w.hold_ms;     /* of windows with sound time tags */
     }
-    /* timing: retried when the host held either end up */
-    const char *bad = NULL;
     char b[300];
-    if (a.n + a_nm + a_allow < a_min || n.n + n_nm < n_min) {
-        snprintf(b, sizeof b, "%u attitude and %u navigation messages in %.0f ms (%u and %u never "
-                 "made), want >= %u and >= %u", a.n, n.n, win_ms, a_nm, n_nm, a_min - a_allow, n_min);
-        bad = b;
-    } else if (a.gaps - a_nm > a_allow || n.gaps - n_nm > 0) {
-        snprintf(b, sizeof b, "%u attitude (%u allowed) and %u navigation messages lost in failed "
-                 "transfers (time tags; %u of the INS's %u transfers failed)", a.gaps - a_nm,
-                 a_allow, n.gaps - n_nm, failed, starts);
-        bad = b;
-    } else if (fabs(a.mean_ms - ATT_MS) > a.lim_ms || fabs(n.mean_ms - NAV_MS) > n.lim_ms) {
-        snprintf(b, sizeof b, "mean period attitude %.3f ms (%.2f +- %.3f), navigation %.2f ms "
-                 "(%.2f +- %.2f)", a.mean_ms, ATT_MS, a.lim_ms, n.mean_ms, NAV_MS, n.lim_ms);
-        bad = b;
-    }
+    const char *bad = window_timing(&w, b, sizeof b);
     if (bad == NULL) {
-        c->att_sum_ms += a.span_ms;
-        c->att_k += a.k;
-        c->nav_sum_ms += n.span_ms;
-        c->nav_k += n.k;
-        c->att_gaps += a.gaps - a_nm;
-        c->nav_gaps += n.gaps - n_nm;
-        c->att_not_made += a_nm;
-        c->nav_not_made += n_nm;
+        window_accept(c, &w);
         return 0;
     }
-    /* signs that the host held an end up: arrivals late against their
-     * time tags, soak's own wake-ups late, the INS retransmitting (our
-     * answer came late), the INS timing out our words (ATTN1), the INS
-     * starting a transfer again at once after our RTR (its frames ran
-     * back to back: it had been held up) */
-    unsigned catchup = ec->rtr_ignored - ec->rtr_ignored_rt;
-    bool host = hold > (double)STALL_SIGN_NS / 1e6 || ec->max_late_ns > STALL_SIGN_NS / 2 ||
-                ec->retrans_seen > 0 || ec->attn1_rx > 0 || catchup > 0;
-    snprintf(why, len, "%s (%s: hold-up %.1f ms, soak late %.1f ms, retransmissions seen %u, "
-             "ATTN1 %u, SOM again < 9 ms after our RTR %u; our RTR ignored %u and ACK ignored %u with the "
-             "INS's T_RESP running >= 9 ms)", bad, host ? "host signs" : "NO host sign", hold,
-             late, ec->retrans_seen, ec->attn1_rx, catchup, ec->rtr_ignored_rt,
-             ec->ack_ignored_rt);
+    int rc = window_host(ec, &w, bad, why, len);
     if (c->log != NULL) {
         soak_ec_dump_trace(ec, c->log, t_trace0);
     }
-    return host ? 1 : 2;
+    return rc;
 }
 
 /* After every scenario: the INS alive, no sanitizer report, and a
@@ -550,7 +594,30 @@ static int finish(soak_ctx_t *c, soak_summary_t *sum)
     return rc;
 }
 
-int main(int argc, char **argv)
+/* the options of a run */
+typedef struct {
+    const char *ins_bin, *list, *log_path, *workdir;
+    double budget_s;
+    bool have_seed;
+    uint64_t seed;
+    char *extra[MAX_EXTRA];
+    int nextra;
+} opts_t;
+
+/* A number option: 0, or EXIT_USAGE after saying what it wants. */
+static int num_opt(const char *arg, double *v, double min, const char *what)
+{
+    char *end;
+    *v = strtod(arg, &end);
+    if (*end != '\0' || !(*v >= min)) {
+        fprintf(stderr, "soak: %s\n", what);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* getopt's loop: -1 to go on, else the exit status. */
+static int parse_opts(int argc, char **argv, soak_ctx_t *c, opts_t *op)
 {
     static const struct option lo[] = {
         {"ins", required_argument, NULL, 'i'},
@@ -569,36 +636,23 @@ int main(int argc, char **argv)
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
-    static soak_ctx_t ctx;
-    soak_ctx_t *c = &ctx;
-    const char *ins_bin = NULL, *list = NULL, *log_path = NULL, *workdir = NULL;
-    double budget_s = 60.0;
-    bool have_seed = false;
-    uint64_t seed = 0;
-    char *extra[MAX_EXTRA];
-    int nextra = 0;
-    c->check_s = 4.0;
-    c->scen_max_s = 3.0;
-    int o;
+    int o, rc = 0;
     char *end;
-    while ((o = getopt_long(argc, argv, "", lo, NULL)) != -1) {
+    while (rc == 0 && (o = getopt_long(argc, argv, "", lo, NULL)) != -1) {
         switch (o) {
-        case 'i': ins_bin = optarg; break;
-        case 's':
+        case 'i': op->ins_bin = optarg; break;
+        case 's': rc = num_opt(optarg, &op->budget_s, 0.0, "--seconds wants a number"); break;
         case 'm':
-            budget_s = strtod(optarg, &end) * (o == 'm' ? 60.0 : 1.0);
-            if (*end != '\0' || !(budget_s >= 0)) {
-                fprintf(stderr, "soak: --%s wants a number\n", o == 'm' ? "minutes" : "seconds");
-                return EXIT_USAGE;
-            }
+            rc = num_opt(optarg, &op->budget_s, 0.0, "--minutes wants a number");
+            op->budget_s *= 60.0;
             break;
         case 'S':
-            seed = strtoull(optarg, &end, 0);
+            op->seed = strtoull(optarg, &end, 0);
             if (*end != '\0') {
                 fprintf(stderr, "soak: --seed wants a number\n");
                 return EXIT_USAGE;
             }
-            have_seed = true;
+            op->have_seed = true;
             break;
         case 'c':
             if (strcmp(optarg, "list") == 0) {
@@ -607,30 +661,23 @@ int main(int argc, char **argv)
                 }
                 return 0;
             }
-            list = optarg;
+            op->list = optarg;
             break;
-        case 'l': log_path = optarg; break;
+        case 'l': op->log_path = optarg; break;
         case 'k':
-            c->check_s = strtod(optarg, &end);
-            if (*end != '\0' || c->check_s < 2.5) {
-                fprintf(stderr, "soak: --check-seconds wants >= 2.5 (3 navigation messages)\n");
-                return EXIT_USAGE;
-            }
+            rc = num_opt(optarg, &c->check_s, 2.5,
+                         "--check-seconds wants >= 2.5 (3 navigation messages)");
             break;
         case 'x':
-            c->scen_max_s = strtod(optarg, &end);
-            if (*end != '\0' || c->scen_max_s < 0.2) {
-                fprintf(stderr, "soak: --scenario-seconds wants >= 0.2\n");
-                return EXIT_USAGE;
-            }
+            rc = num_opt(optarg, &c->scen_max_s, 0.2, "--scenario-seconds wants >= 0.2");
             break;
-        case 'w': workdir = optarg; break;
+        case 'w': op->workdir = optarg; break;
         case 'a':
-            if (nextra == MAX_EXTRA) {
+            if (op->nextra == MAX_EXTRA) {
                 fprintf(stderr, "soak: too many --ins-arg\n");
                 return EXIT_USAGE;
             }
-            extra[nextra++] = optarg;
+            op->extra[op->nextra++] = optarg;
             break;
         case 'v': c->verbose = true; break;
         case 'd': c->dx_always = true; break;
@@ -639,25 +686,31 @@ int main(int argc, char **argv)
         default: usage(stderr); return EXIT_USAGE;
         }
     }
-    if (optind != argc || ins_bin == NULL) {
+    return rc != 0 ? rc : -1;
+}
+
+/* The checks of the options, the seed, the work directory and the log:
+ * -1 to go on, else the exit status. */
+static int prepare(int argc, soak_ctx_t *c, opts_t *op, bool on[64])
+{
+    if (optind != argc || op->ins_bin == NULL) {
         usage(stderr);
         return EXIT_USAGE;
     }
-    bool on[64];
-    if (pick_scenarios(list, on) != 0) {
+    if (pick_scenarios(op->list, on) != 0) {
         return EXIT_USAGE;
     }
-    if (access(ins_bin, X_OK) != 0) {
-        fprintf(stderr, "soak: %s: %s\n", ins_bin, strerror(errno));
+    if (access(op->ins_bin, X_OK) != 0) {
+        fprintf(stderr, "soak: %s: %s\n", op->ins_bin, strerror(errno));
         return EXIT_USAGE;
     }
-    if (!have_seed) {
-        seed = soak_now_ns() ^ ((uint64_t)getpid() << 32);
+    if (!op->have_seed) {
+        op->seed = soak_now_ns() ^ ((uint64_t)getpid() << 32);
     }
-    c->rng.s = seed;
-    c->ins_bin = ins_bin;
-    if (workdir != NULL) {
-        snprintf(c->dir, sizeof c->dir, "%s", workdir);
+    c->rng.s = op->seed;
+    c->ins_bin = op->ins_bin;
+    if (op->workdir != NULL) {
+        snprintf(c->dir, sizeof c->dir, "%s", op->workdir);
         mkdir(c->dir, 0700);
     } else {
         const char *tmp = getenv("TMPDIR");
@@ -667,35 +720,24 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    if (log_path != NULL) {
-        c->log = fopen(log_path, "w");
+    if (op->log_path != NULL) {
+        c->log = fopen(op->log_path, "w");
         if (c->log == NULL) {
-            fprintf(stderr, "soak: --log %s: %s\n", log_path, strerror(errno));
+            fprintf(stderr, "soak: --log %s: %s\n", op->log_path, strerror(errno));
             return EXIT_USAGE;
         }
     }
-    tl_catch_stop_signals();
-    s_t0 = soak_now_ns();
-    unsigned kinds[64], nk = 0;
-    for (unsigned i = 0; i < soak_nscenarios; i++) {
-        if (on[i]) {
-            kinds[nk++] = i;
-        }
-    }
-    say(c, "seed %llu, ins %s, budget %.0f s, check window %.1f s, scenarios up to %.1f s, "
-        "%u kinds, work directory %s", (unsigned long long)seed, ins_bin, budget_s, c->check_s,
-        c->scen_max_s, nk, c->dir);
-    if (c->log != NULL) {
-        fprintf(c->log, "# replay: --seed %llu%s%s\n", (unsigned long long)seed,
-                list ? " --scenarios " : "", list ? list : "");
-    }
+    return -1;
+}
 
-    soak_kind_stats_t ks[64];
-    memset(ks, 0, sizeof ks);
+/* The INS started and its pty link up, the machinery checked before any
+ * attack. *failed: that check's result. 0, or 1 (the INS did not start). */
+static int start_ins(soak_ctx_t *c, opts_t *op, int *failed)
+{
     soak_model_init(&c->model);
-    int rc = soak_ins_start(&c->ins, ins_bin, c->dir, extra, nextra);
+    int rc = soak_ins_start(&c->ins, op->ins_bin, c->dir, op->extra, op->nextra);
     if (rc != 0) {
-        fprintf(stderr, "soak: starting %s: %s\n", ins_bin, strerror(-rc));
+        fprintf(stderr, "soak: starting %s: %s\n", op->ins_bin, strerror(-rc));
         return 1;
     }
     soak_ec_init(&c->ec, c->ins.pty_path, &c->model);
@@ -705,18 +747,48 @@ int main(int argc, char **argv)
            soak_now_ns() - t_wait < 10 * NS_PER_S) {
         soak_sleep_ns(10 * NS_PER_MS);
     }
-    int failed = 0;
     if (lstat(c->ins.pty_path, &sb) != 0) {
-        failed = soak_fail(c, "the INS made no pty link %s within 10 s", c->ins.pty_path);
+        *failed = soak_fail(c, "the INS made no pty link %s within 10 s", c->ins.pty_path);
     } else {
         say(c, "ins pid %d, pty %s", (int)c->ins.pid, c->ins.pty_path);
         if (c->dx_always) {
             soak_ins_console(&c->ins, "DX ON soak.dx");
         }
-        failed = check_after(c);     /* the machinery works before any attack */
+        *failed = check_after(c);     /* the machinery works before any attack */
     }
+    return 0;
+}
 
-    /* the first round: every kind once, in a random order */
+/* One scenario of kind k and the check after it: 0, or the failure. */
+static int run_one(soak_ctx_t *c, unsigned k, soak_kind_stats_t *ks)
+{
+    c->cur = &soak_scenarios[k];
+    c->cur_stats = &ks[k];
+    soak_model_t before = c->model;
+    uint64_t t0 = soak_now_ns();
+    soak_log(c, "scenario #%u %s", c->scen_no, c->cur->name);
+    int r = c->cur->run(c);
+    ks[k].runs++;
+    ks[k].secs += (double)(soak_now_ns() - t0) / 1e9;
+    ks[k].bytes += c->model.bytes - before.bytes;
+    ks[k].good_words += c->model.words - before.words;
+    ks[k].bad_bytes += c->model.errors - before.errors;
+    soak_log(c, "scenario #%u %s: %llu bytes accepted, %llu words, %llu bad bytes, %.2f s",
+             c->scen_no, c->cur->name, (unsigned long long)(c->model.bytes - before.bytes),
+             (unsigned long long)(c->model.words - before.words),
+             (unsigned long long)(c->model.errors - before.errors),
+             (double)(soak_now_ns() - t0) / 1e9);
+    if (r == 0) {
+        r = check_after(c);
+    }
+    return r;
+}
+
+/* Every kind once in a random order, then kinds at random until the
+ * budget is spent (or a failure, or a stop signal). Returns failed. */
+static int run_scenarios(soak_ctx_t *c, const unsigned *kinds, unsigned nk,
+                         soak_kind_stats_t *ks, double budget_s, int failed)
+{
     unsigned order[64];
     for (unsigned i = 0; i < nk; i++) {
         order[i] = kinds[i];
@@ -737,26 +809,7 @@ int main(int argc, char **argv)
         }
         unsigned k = n < nk ? order[n] : kinds[soak_rnd_range(&c->rng, 0, nk - 1)];
         c->scen_no = n + 1;
-        c->cur = &soak_scenarios[k];
-        c->cur_stats = &ks[k];
-        soak_model_t before = c->model;
-        uint64_t t0 = soak_now_ns();
-        soak_log(c, "scenario #%u %s", c->scen_no, c->cur->name);
-        int r = c->cur->run(c);
-        ks[k].runs++;
-        ks[k].secs += (double)(soak_now_ns() - t0) / 1e9;
-        ks[k].bytes += c->model.bytes - before.bytes;
-        ks[k].good_words += c->model.words - before.words;
-        ks[k].bad_bytes += c->model.errors - before.errors;
-        soak_log(c, "scenario #%u %s: %llu bytes accepted, %llu words, %llu bad bytes, %.2f s",
-                 c->scen_no, c->cur->name, (unsigned long long)(c->model.bytes - before.bytes),
-                 (unsigned long long)(c->model.words - before.words),
-                 (unsigned long long)(c->model.errors - before.errors),
-                 (double)(soak_now_ns() - t0) / 1e9);
-        if (r == 0) {
-            r = check_after(c);
-        }
-        if (r != 0) {
+        if (run_one(c, k, ks) != 0) {
             failed = -1;
             if (c->keep_going && !soak_ins_dead(&c->ins)) {
                 failed = 0;     /* counted in nfail */
@@ -766,11 +819,13 @@ int main(int argc, char **argv)
             say(c, "%u scenarios done", c->scen_no);
         }
     }
-    bool interrupted = tl_stopped();
-    soak_summary_t sum;
-    int frc = finish(c, &sum);
-    double secs = (double)(soak_now_ns() - s_t0) / 1e9;
+    return failed;
+}
 
+static void print_summary(const soak_ctx_t *c, const soak_kind_stats_t *ks,
+                          const soak_summary_t *sum, uint64_t seed)
+{
+    double secs = (double)(soak_now_ns() - s_t0) / 1e9;
     printf("soak: seed %llu, %u scenarios in %.1f s (%.1f min), %u check windows (%u retried), "
            "%u enabling attempts (longest %.0f ms)\n", (unsigned long long)seed,
            c->scen_no, secs, secs / 60.0, c->checks, c->check_retries, c->enable_attempts,
@@ -786,22 +841,21 @@ int main(int argc, char **argv)
                c->nav_gaps, c->att_not_made, c->nav_not_made, c->hold_max_ms,
                (double)c->late_max_ns / 1e6);
     }
-    if (sum.have_link) {
+    if (sum->have_link) {
         printf("ins: state %s, words rx %lu tx %lu, link errors %lu, protocol errors %lu, "
                "NAK rx %lu tx %lu, timeouts %lu, retransmissions %lu, drops %lu, tx overflow %lu\n",
-               sum.state, sum.words_rx, sum.words_tx, sum.link_errors, sum.protocol_errors,
-               sum.naks_rx, sum.naks_tx, sum.timeouts, sum.retransmissions, sum.drops,
-               sum.tx_overflow);
+               sum->state, sum->words_rx, sum->words_tx, sum->link_errors, sum->protocol_errors,
+               sum->naks_rx, sum->naks_tx, sum->timeouts, sum->retransmissions, sum->drops,
+               sum->tx_overflow);
         printf("ins: %llu frames, %llu over 2.56 ms; timer slips %llu, skipped %llu, release "
-               "latency max %.0f us; events dropped %lu\n", sum.frames, sum.frames_over,
-               sum.slips, sum.skipped, sum.lat_max_us, sum.events_dropped);
+               "latency max %.0f us; events dropped %lu\n", sum->frames, sum->frames_over,
+               sum->slips, sum->skipped, sum->lat_max_us, sum->events_dropped);
         printf("model: %llu bytes accepted by the pty, %llu words, %llu link errors\n",
                (unsigned long long)c->model.bytes, (unsigned long long)c->model.words,
                (unsigned long long)c->model.errors);
     }
     if (c->log != NULL) {
         print_table(ks, c->log);
-        fclose(c->log);
     }
     if (c->unexplained > 0) {
         printf("note: %u check window(s) failed on timing with no sign of a host hold-up (passed "
@@ -812,14 +866,20 @@ int main(int argc, char **argv)
                "%u times (its SOM again >= 9 ms after our answer)\n", c->rtr_ignored_rt,
                c->ack_ignored_rt);
     }
-    if (failed != 0 || frc != 0 || c->failure[0] != '\0') {
+}
+
+/* The exit status, and the work directory removed after a PASS of soak's
+ * own making. */
+static int verdict(const soak_ctx_t *c, bool failed, bool interrupted, const opts_t *op)
+{
+    if (failed || c->failure[0] != '\0') {
         if (c->nfail > 1) {
             printf("FAIL: %u failures (%u of them timing with host signs); the first:\n", c->nfail,
                    c->nfail - c->nfail_hard);
         }
         printf("FAIL: %s\n", c->failure);
         printf("(INS output kept in %s; replay the choices with --seed %llu)\n", c->dir,
-               (unsigned long long)seed);
+               (unsigned long long)op->seed);
         /* 3: the only failure was timing, every window with signs that the
          * host held an end up, and everything else passed */
         return c->nfail_hard == 0 ? 3 : 1;
@@ -829,7 +889,7 @@ int main(int argc, char **argv)
         return 1;
     }
     printf("PASS\n");
-    if (workdir == NULL) {
+    if (op->workdir == NULL) {
         unlink(c->ins.err_path);
         unlink(c->ins.out_path);
         char dx[600];
@@ -838,4 +898,52 @@ int main(int argc, char **argv)
         rmdir(c->dir);
     }
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static soak_ctx_t ctx;
+    static opts_t opts;
+    soak_ctx_t *c = &ctx;
+    opts_t *op = &opts;
+    op->budget_s = 60.0;
+    c->check_s = 4.0;
+    c->scen_max_s = 3.0;
+    bool on[64];
+    int rc = parse_opts(argc, argv, c, op);
+    if (rc < 0) {
+        rc = prepare(argc, c, op, on);
+    }
+    if (rc >= 0) {
+        return rc;
+    }
+    tl_catch_stop_signals();
+    s_t0 = soak_now_ns();
+    unsigned kinds[64], nk = 0;
+    for (unsigned i = 0; i < soak_nscenarios; i++) {
+        if (on[i]) {
+            kinds[nk++] = i;
+        }
+    }
+    say(c, "seed %llu, ins %s, budget %.0f s, check window %.1f s, scenarios up to %.1f s, "
+        "%u kinds, work directory %s", (unsigned long long)op->seed, op->ins_bin, op->budget_s,
+        c->check_s, c->scen_max_s, nk, c->dir);
+    if (c->log != NULL) {
+        fprintf(c->log, "# replay: --seed %llu%s%s\n", (unsigned long long)op->seed,
+                op->list ? " --scenarios " : "", op->list ? op->list : "");
+    }
+    static soak_kind_stats_t ks[64];
+    int failed = 0;
+    if (start_ins(c, op, &failed) != 0) {
+        return 1;
+    }
+    failed = run_scenarios(c, kinds, nk, ks, op->budget_s, failed);
+    bool interrupted = tl_stopped();
+    soak_summary_t sum;
+    int frc = finish(c, &sum);
+    print_summary(c, ks, &sum, op->seed);
+    if (c->log != NULL) {
+        fclose(c->log);
+    }
+    return verdict(c, failed != 0 || frc != 0, interrupted, op);
 }

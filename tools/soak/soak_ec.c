@@ -334,82 +334,82 @@ static void on_message(soak_ec_t *ec, const msg_buf_t *m)
     }
 }
 
-static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
+/* the INS's SOM or SOTM: answered with RTR when soak answers */
+static void on_start(soak_ec_t *ec, uint16_t w, uint64_t now)
 {
-    trace(ec, false, kind, w, now);
-    if (kind == PIO_DATA) {
-        ec->words_since_som++;
-        if (!tl_ec_in_word(&ec->in, w)) {
-            ec->stray++;
-        }
-        return;
-    }
-    switch (w) {
-    case PIO_EF_SOM:
-    case PIO_EF_SOTM:
-        tl_ec_in_abort(&ec->in);
-        if (ec->prev_rtr && ec->words_since_som == 0 && now - ec->prev_som_ns < 100 * NS_PER_MS) {
-            /* the INS started again as if our RTR had not come: at once
-             * (frames run back to back after the host held the INS up) or
-             * after its T_RESP ran in real time with our RTR in its hands */
-            double gap = now > ec->prev_rtr_ns ? (double)(now - ec->prev_rtr_ns) / 1e6 : 0.0;
-            ec->rtr_ignored++;
-            if (gap >= 9.0) {
-                ec->rtr_ignored_rt++;
-                if (gap > ec->ignored_gap_ms_max) {
-                    ec->ignored_gap_ms_max = gap;
-                }
+    tl_ec_in_abort(&ec->in);
+    if (ec->prev_rtr && ec->words_since_som == 0 && now - ec->prev_som_ns < 100 * NS_PER_MS) {
+        /* the INS started again as if our RTR had not come: at once
+         * (frames run back to back after the host held the INS up) or
+         * after its T_RESP ran in real time with our RTR in its hands */
+        double gap = now > ec->prev_rtr_ns ? (double)(now - ec->prev_rtr_ns) / 1e6 : 0.0;
+        ec->rtr_ignored++;
+        if (gap >= 9.0) {
+            ec->rtr_ignored_rt++;
+            if (gap > ec->ignored_gap_ms_max) {
+                ec->ignored_gap_ms_max = gap;
             }
         }
-        ec->prev_som_ns = now;
-        ec->prev_rtr = false;
-        ec->words_since_som = 0;
-        if (!ec->answer) {
-            return;
-        }
-        send_ef(ec, PIO_EF_RTR);
-        ec->prev_rtr = ec->outq.len == 0;   /* it left at once */
-        ec->prev_rtr_ns = now;
-        ec->starts++;
-        tl_ec_in_start(&ec->in, w, now);
-        return;
-    case PIO_EF_EOM: {
-        if (!ec->in.open) {
-            ec->unexpected++;
-            return;
-        }
-        msg_buf_t m;
-        tl_ec_verdict_t v = tl_ec_in_end(&ec->in, &m);
-        if (v != TL_EC_VALID) {
-            ec->invalid++;
-            snprintf(ec->last_invalid, sizeof ec->last_invalid,
-                     "a %s transfer of %u words (header 0x%04X) rejected: %s",
-                     ec->in.ef == PIO_EF_SOTM ? "SOTM" : "SOM", (unsigned)ec->in.n,
-                     ec->in.n ? ec->in.w[0] : 0, tl_ec_verdict_name(v));
-            send_ef(ec, PIO_EF_NAK);
-            return;
-        }
-        send_ef(ec, PIO_EF_ACK);
-        ec->delivered++;
-        on_message(ec, &m);
-        if (ec->outq.len == 0) {
-            ec->last_ack_ns[(m.w[0] >> 8) & 7u] = now;
-        }
+    }
+    ec->prev_som_ns = now;
+    ec->prev_rtr = false;
+    ec->words_since_som = 0;
+    if (!ec->answer) {
         return;
     }
-    case PIO_EF_RTR:
-        if (ec->xf != XF_WAIT_RTR) {
-            ec->unexpected++;
-            return;
-        }
-        soak_ec_msg_words(ec, &ec->xf_msg);
-        for (; ec->xf_extra > 0; ec->xf_extra--) {
-            soak_ec_word(ec, PIO_DATA, 0x5555);     /* words beyond the message */
-        }
-        send_ef(ec, PIO_EF_EOM);
-        ec->xf = XF_WAIT_ACK;
-        ec->xf_deadline_ns = now + ec->t_resp_ns;
+    send_ef(ec, PIO_EF_RTR);
+    ec->prev_rtr = ec->outq.len == 0;   /* it left at once */
+    ec->prev_rtr_ns = now;
+    ec->starts++;
+    tl_ec_in_start(&ec->in, w, now);
+}
+
+/* the INS's EOM: its message validated (4.3), ACK or NAK */
+static void on_eom(soak_ec_t *ec, uint64_t now)
+{
+    if (!ec->in.open) {
+        ec->unexpected++;
         return;
+    }
+    msg_buf_t m;
+    tl_ec_verdict_t v = tl_ec_in_end(&ec->in, &m);
+    if (v != TL_EC_VALID) {
+        ec->invalid++;
+        snprintf(ec->last_invalid, sizeof ec->last_invalid,
+                 "a %s transfer of %u words (header 0x%04X) rejected: %s",
+                 ec->in.ef == PIO_EF_SOTM ? "SOTM" : "SOM", (unsigned)ec->in.n,
+                 ec->in.n ? ec->in.w[0] : 0, tl_ec_verdict_name(v));
+        send_ef(ec, PIO_EF_NAK);
+        return;
+    }
+    send_ef(ec, PIO_EF_ACK);
+    ec->delivered++;
+    on_message(ec, &m);
+    if (ec->outq.len == 0) {
+        ec->last_ack_ns[(m.w[0] >> 8) & 7u] = now;
+    }
+}
+
+/* the INS's RTR to our transfer: our words, EOM */
+static void on_rtr(soak_ec_t *ec, uint64_t now)
+{
+    if (ec->xf != XF_WAIT_RTR) {
+        ec->unexpected++;
+        return;
+    }
+    soak_ec_msg_words(ec, &ec->xf_msg);
+    for (; ec->xf_extra > 0; ec->xf_extra--) {
+        soak_ec_word(ec, PIO_DATA, 0x5555);     /* words beyond the message */
+    }
+    send_ef(ec, PIO_EF_EOM);
+    ec->xf = XF_WAIT_ACK;
+    ec->xf_deadline_ns = now + ec->t_resp_ns;
+}
+
+/* the INS's answers to our transfer that end it: ACK, NAK, ATTN1 */
+static void on_answer(soak_ec_t *ec, uint16_t w)
+{
+    switch (w) {
     case PIO_EF_ACK:
         if (ec->xf != XF_WAIT_ACK) {
             ec->unexpected++;
@@ -430,7 +430,7 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
             ec->unexpected++;
         }
         return;
-    case PIO_EF_ATTN1:
+    default:    /* PIO_EF_ATTN1 */
         ec->attn1_rx++;
         tl_ec_in_abort(&ec->in);
         if (ec->xf == XF_WAIT_RTR || ec->xf == XF_WAIT_ACK) {
@@ -438,9 +438,28 @@ static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
             ec->event = true;
         }
         return;
-    default:
-        ec->unexpected++;
+    }
+}
+
+static void on_word(soak_ec_t *ec, pio_kind_t kind, uint16_t w, uint64_t now)
+{
+    trace(ec, false, kind, w, now);
+    if (kind == PIO_DATA) {
+        ec->words_since_som++;
+        if (!tl_ec_in_word(&ec->in, w)) {
+            ec->stray++;
+        }
         return;
+    }
+    switch (w) {
+    case PIO_EF_SOM:
+    case PIO_EF_SOTM: on_start(ec, w, now); break;
+    case PIO_EF_EOM: on_eom(ec, now); break;
+    case PIO_EF_RTR: on_rtr(ec, now); break;
+    case PIO_EF_ACK:
+    case PIO_EF_NAK:
+    case PIO_EF_ATTN1: on_answer(ec, w); break;
+    default: ec->unexpected++; break;
     }
 }
 

@@ -353,20 +353,12 @@ static void make_bad(soak_ctx_t *c, unsigned i, msg_buf_t *m, unsigned *extra)
     }
 }
 
-static int sc_bad_messages(soak_ctx_t *c)
+/* The order of the bad-message cases: the select cases need ENABLED, all
+ * of them first (shuffled), then the test message cases (a SOTM restarts
+ * enabling; the INS stays DOWN). Returns how many select cases. */
+static unsigned bad_order(soak_ctx_t *c, unsigned order[NBAD])
 {
-    soak_ec_t *ec = &c->ec;
-    if (open_ec(c) != 0) {
-        return 0;
-    }
-    if (soak_enable(c, MSG_SEL_ATTITUDE | MSG_SEL_NAV) != 0) {
-        return -1;
-    }
-    long out0 = soak_ins_out_size(&c->ins);
-    unsigned want[3] = {0, 0, 0};
-    unsigned order[NBAD], nsel = 0, ntest = 0;
-    /* the select cases need ENABLED: all of them first, then the test
-     * message cases (a SOTM restarts enabling; the INS stays DOWN) */
+    unsigned nsel = 0, ntest = 0;
     for (unsigned i = 0; i < NBAD; i++) {
         if (!k_bad[i].sotm) {
             order[nsel++] = i;
@@ -382,6 +374,46 @@ static int sc_bad_messages(soak_ctx_t *c)
         order[i - 1] = order[j];
         order[j] = t;
     }
+    return nsel;
+}
+
+/* The alerts of the bad messages: the first failed check of 4.3 decides
+ * (the background prints them within a few ms). Checked only when every
+ * case was answered. */
+static int check_bad_alerts(soak_ctx_t *c, long out0, const unsigned want[3], bool complete)
+{
+    unsigned got[3] = {0, 0, 0};
+    uint64_t t0 = soak_now_ns();
+    do {
+        pump(c, 20 * NS_PER_MS);
+        for (int a = 0; a < 3; a++) {
+            got[a] = soak_ins_count_out(&c->ins, out0, k_alert[a]);
+        }
+    } while ((got[0] < want[0] || got[1] < want[1] || got[2] < want[2]) &&
+             soak_now_ns() - t0 < NS_PER_S);
+    soak_log(c, "  alerts: type %u/%u, count %u/%u, pattern %u/%u%s", got[0], want[0], got[1],
+             want[1], got[2], want[2], complete ? "" : " (not every case answered: not checked)");
+    if (complete && (got[0] != want[0] || got[1] != want[1] || got[2] != want[2])) {
+        return soak_fail(c, "validation alerts: Invalid Message Type %u (want %u), Invalid Number "
+                         "of Words %u (want %u), Invalid Test Pattern %u (want %u)",
+                         got[0], want[0], got[1], want[1], got[2], want[2]);
+    }
+    return 0;
+}
+
+static int sc_bad_messages(soak_ctx_t *c)
+{
+    soak_ec_t *ec = &c->ec;
+    if (open_ec(c) != 0) {
+        return 0;
+    }
+    if (soak_enable(c, MSG_SEL_ATTITUDE | MSG_SEL_NAV) != 0) {
+        return -1;
+    }
+    long out0 = soak_ins_out_size(&c->ins);
+    unsigned want[3] = {0, 0, 0};
+    unsigned order[NBAD];
+    unsigned nsel = bad_order(c, order);
     bool complete = true;
     for (unsigned n = 0; n < NBAD; n++) {
         unsigned i = order[n];
@@ -427,25 +459,7 @@ static int sc_bad_messages(soak_ctx_t *c)
             }
         }
     }
-    /* the alerts: the first failed check of 4.3 decides (the background
-     * prints them within a few ms) */
-    unsigned got[3] = {0, 0, 0};
-    uint64_t t0 = soak_now_ns();
-    do {
-        pump(c, 20 * NS_PER_MS);
-        for (int a = 0; a < 3; a++) {
-            got[a] = soak_ins_count_out(&c->ins, out0, k_alert[a]);
-        }
-    } while ((got[0] < want[0] || got[1] < want[1] || got[2] < want[2]) &&
-             soak_now_ns() - t0 < NS_PER_S);
-    soak_log(c, "  alerts: type %u/%u, count %u/%u, pattern %u/%u%s", got[0], want[0], got[1],
-             want[1], got[2], want[2], complete ? "" : " (not every case answered: not checked)");
-    if (complete && (got[0] != want[0] || got[1] != want[1] || got[2] != want[2])) {
-        return soak_fail(c, "validation alerts: Invalid Message Type %u (want %u), Invalid Number "
-                         "of Words %u (want %u), Invalid Test Pattern %u (want %u)",
-                         got[0], want[0], got[1], want[1], got[2], want[2]);
-    }
-    return 0;
+    return check_bad_alerts(c, out0, want, complete);
 }
 
 static int sc_sotm_storm(soak_ctx_t *c)
@@ -977,6 +991,70 @@ static int sc_console(soak_ctx_t *c)
 }
 
 /* a bit of everything, in short random steps (the mix of issue 8) */
+/* One step of sc_mixed (s: 0..13, the PRNG's choice; 13 a pause only). */
+static void mixed_step(soak_ctx_t *c, unsigned s)
+{
+    soak_ec_t *ec = &c->ec;
+    msg_buf_t m;
+    size_t n;
+    switch (s) {
+    case 0: n = gen_random(c, s_buf, rnd_in(c, 1, 2000), 0.1); soak_ec_raw(ec, s_buf, n, false); break;
+    case 1: n = gen_frames(c, s_buf, rnd_in(c, 1, 200)); soak_ec_raw(ec, s_buf, n, true); break;
+    case 2: n = gen_broken(c, s_buf, rnd_in(c, 1, 100)); soak_ec_raw(ec, s_buf, n, false); break;
+    case 3: {       /* a bad message, not waiting */
+        unsigned extra, i = rnd_in(c, 0, NBAD - 1);
+        make_bad(c, i, &m, &extra);
+        soak_ec_word(ec, PIO_EF, k_bad[i].sotm ? PIO_EF_SOTM : PIO_EF_SOM);
+        soak_ec_msg_words(ec, &m);
+        soak_ec_word(ec, PIO_EF, PIO_EF_EOM);
+        break;
+    }
+    case 4:         /* select data, not waiting */
+        msg_build_select(&m, (uint16_t)rnd_in(c, 0, 3));
+        soak_ec_word(ec, PIO_EF, PIO_EF_SOM);
+        soak_ec_msg_words(ec, &m);
+        soak_ec_word(ec, PIO_EF, PIO_EF_EOM);
+        break;
+    case 5:
+        for (unsigned i = rnd_in(c, 1, 20); i > 0; i--) {
+            soak_ec_word(ec, PIO_EF, PIO_EF_SOTM);
+        }
+        break;
+    case 6:
+        for (unsigned i = rnd_in(c, 1, 50); i > 0; i--) {
+            static const uint16_t a[] = {PIO_EF_ATTN1, PIO_EF_ATTN2, PIO_EF_ATTN4};
+            soak_ec_word(ec, PIO_EF, a[rnd_in(c, 0, 2)]);
+        }
+        break;
+    case 7:
+        for (unsigned i = rnd_in(c, 1, 50); i > 0; i--) {
+            static const uint16_t a[] = {PIO_EF_RTR, PIO_EF_ACK, PIO_EF_NAK, PIO_EF_EOM};
+            soak_ec_word(ec, PIO_EF, a[rnd_in(c, 0, 3)]);
+        }
+        break;
+    case 8: soak_ec_poll(ec, soak_now_ns() + rnd_in(c, 0, 500) * NS_PER_MS, false); break;
+    case 9:
+        soak_ec_drain_out(ec, 50 * NS_PER_MS);
+        soak_ec_close(ec);
+        soak_sleep_ns(rnd_in(c, 0, 50) * NS_PER_MS);
+        open_ec(c);
+        break;
+    case 10:
+        if (soak_ins_signal(&c->ins, SIGSTOP) == 0) {
+            stream(c, rnd_in(c, 0, 300) * NS_PER_MS, G_MIX, chance(c, 0.5), 0.1);
+            soak_ins_signal(&c->ins, SIGCONT);
+        }
+        break;
+    case 11: soak_ins_console(&c->ins, "RESET GYRO"); break;
+    case 12: {
+        char err[200];
+        (void)soak_ec_enable(ec, (uint16_t)rnd_in(c, 1, 3), 300 * NS_PER_MS, err, sizeof err);
+        break;
+    }
+    default: break;
+    }
+}
+
 static int sc_mixed(soak_ctx_t *c)
 {
     soak_ec_t *ec = &c->ec;
@@ -994,64 +1072,7 @@ static int sc_mixed(soak_ctx_t *c)
         unsigned s = rnd_in(c, 0, 13);
         steps[s]++;
         ec->answer = chance(c, 0.7);
-        msg_buf_t m;
-        size_t n;
-        switch (s) {
-        case 0: n = gen_random(c, s_buf, rnd_in(c, 1, 2000), 0.1); soak_ec_raw(ec, s_buf, n, false); break;
-        case 1: n = gen_frames(c, s_buf, rnd_in(c, 1, 200)); soak_ec_raw(ec, s_buf, n, true); break;
-        case 2: n = gen_broken(c, s_buf, rnd_in(c, 1, 100)); soak_ec_raw(ec, s_buf, n, false); break;
-        case 3: {       /* a bad message, not waiting */
-            unsigned extra, i = rnd_in(c, 0, NBAD - 1);
-            make_bad(c, i, &m, &extra);
-            soak_ec_word(ec, PIO_EF, k_bad[i].sotm ? PIO_EF_SOTM : PIO_EF_SOM);
-            soak_ec_msg_words(ec, &m);
-            soak_ec_word(ec, PIO_EF, PIO_EF_EOM);
-            break;
-        }
-        case 4:         /* select data, not waiting */
-            msg_build_select(&m, (uint16_t)rnd_in(c, 0, 3));
-            soak_ec_word(ec, PIO_EF, PIO_EF_SOM);
-            soak_ec_msg_words(ec, &m);
-            soak_ec_word(ec, PIO_EF, PIO_EF_EOM);
-            break;
-        case 5:
-            for (unsigned i = rnd_in(c, 1, 20); i > 0; i--) {
-                soak_ec_word(ec, PIO_EF, PIO_EF_SOTM);
-            }
-            break;
-        case 6:
-            for (unsigned i = rnd_in(c, 1, 50); i > 0; i--) {
-                static const uint16_t a[] = {PIO_EF_ATTN1, PIO_EF_ATTN2, PIO_EF_ATTN4};
-                soak_ec_word(ec, PIO_EF, a[rnd_in(c, 0, 2)]);
-            }
-            break;
-        case 7:
-            for (unsigned i = rnd_in(c, 1, 50); i > 0; i--) {
-                static const uint16_t a[] = {PIO_EF_RTR, PIO_EF_ACK, PIO_EF_NAK, PIO_EF_EOM};
-                soak_ec_word(ec, PIO_EF, a[rnd_in(c, 0, 3)]);
-            }
-            break;
-        case 8: soak_ec_poll(ec, soak_now_ns() + rnd_in(c, 0, 500) * NS_PER_MS, false); break;
-        case 9:
-            soak_ec_drain_out(ec, 50 * NS_PER_MS);
-            soak_ec_close(ec);
-            soak_sleep_ns(rnd_in(c, 0, 50) * NS_PER_MS);
-            open_ec(c);
-            break;
-        case 10:
-            if (soak_ins_signal(&c->ins, SIGSTOP) == 0) {
-                stream(c, rnd_in(c, 0, 300) * NS_PER_MS, G_MIX, chance(c, 0.5), 0.1);
-                soak_ins_signal(&c->ins, SIGCONT);
-            }
-            break;
-        case 11: soak_ins_console(&c->ins, "RESET GYRO"); break;
-        case 12: {
-            char err[200];
-            (void)soak_ec_enable(ec, (uint16_t)rnd_in(c, 1, 3), 300 * NS_PER_MS, err, sizeof err);
-            break;
-        }
-        default: break;
-        }
+        mixed_step(c, s);
         pump(c, rnd_in(c, 0, 50) * NS_PER_MS);
     }
     soak_log(c, "  steps: garbage %u frames %u broken %u badmsg %u select %u sotm %u attn %u "
