@@ -20,6 +20,61 @@ ecsim_fault_t *ec_index_fault(ecsim_t *ec, ecsim_fault_kind_t kind, uint32_t no)
     return NULL;
 }
 
+/* A select data the INS must refuse (badtype, badcount, badpattern: NAK
+ * expected) or never gets whole (stall: 3 words, then nothing). */
+static void send_bad_select(ecsim_t *ec, ecsim_fault_kind_t kind, uint64_t now)
+{
+    ecsim_xfer_t x;
+    memset(&x, 0, sizeof x);
+    x.purpose = OT_BAD;     /* no selection of ours: the INS never takes it */
+    x.ef = PIO_EF_SOM;
+    msg_build_select(&x.m, ec->sel_in_force);
+    if (kind == ECF_STALL) {
+        x.stall = true;
+        x.what = "select data (stalled after 3 words)";
+    } else {
+        x.expect_nak = true;
+        if (kind == ECF_BADTYPE) {
+            x.m.w[0] = 0x0704;          /* no such type */
+            x.what = "select data (header type 0x07)";
+        } else if (kind == ECF_BADCOUNT) {
+            x.m.w[0] = 0x0505;          /* says 5 words, 4 sent */
+            x.what = "select data (header count 5)";
+        } else {
+            x.m.w[1] = 0xAAAB;
+            x.what = "select data (test word 0xAAAB)";
+        }
+    }
+    ec_out_submit(ec, &x, now);
+}
+
+/* garbage: bytes that never form a frame (the shadow keeps ours whole);
+ * rawgarbage: anything, line codes included - it may form frames and
+ * break transfers; the shadow follows, so our own frames stay whole.
+ * Dropped (and counted) over the queue's soft cap. */
+static void send_garbage(ecsim_t *ec, const ecsim_fault_t *f)
+{
+    if (ecsim_link_pending(ec->link) > ECSIM_QUEUE_SOFT_CAP) {
+        ec->link->tx_dropped += f->count;
+        return;
+    }
+    if (f->kind == ECF_GARBAGE) {
+        for (uint32_t i = 0; i < f->count; i++) {
+            ec_queue_garbage_byte(ec, (uint8_t)ec_rnd(ec));
+        }
+        ec_shadow_flush(ec);
+        return;
+    }
+    for (uint32_t i = 0; i < f->count; i++) {
+        uint8_t b = (uint8_t)ec_rnd(ec);
+        pio_kind_t k;
+        uint16_t w;
+        (void)pio_dec_push(&ec->shadow, b, &k, &w);
+        ec_queue_raw(ec, &b, 1);
+    }
+    ec->rawgarbage_bytes += f->count;
+}
+
 void ec_fire(ecsim_t *ec, ecsim_fault_t *f, uint64_t now)
 {
     f->fired++;
@@ -39,55 +94,13 @@ void ec_fire(ecsim_t *ec, ecsim_fault_t *f, uint64_t now)
         break;
     case ECF_BADTYPE:
     case ECF_BADCOUNT:
-    case ECF_BADPATTERN: {
-        ecsim_xfer_t x;
-        memset(&x, 0, sizeof x);
-        x.purpose = OT_BAD;
-        x.ef = PIO_EF_SOM;
-        x.expect_nak = true;
-        msg_build_select(&x.m, ec->sel_in_force);
-        if (f->kind == ECF_BADTYPE) {
-            x.m.w[0] = 0x0704;          /* no such type */
-            x.what = "select data (header type 0x07)";
-        } else if (f->kind == ECF_BADCOUNT) {
-            x.m.w[0] = 0x0505;          /* says 5 words, 4 sent */
-            x.what = "select data (header count 5)";
-        } else {
-            x.m.w[1] = 0xAAAB;
-            x.what = "select data (test word 0xAAAB)";
-        }
-        ec_out_submit(ec, &x, now);
-        break;
-    }
+    case ECF_BADPATTERN:
+    case ECF_STALL: send_bad_select(ec, f->kind, now); break;
     case ECF_BADTEST:
         ec_enable_start(ec, now, false, true);
         break;
     case ECF_GARBAGE:
-        if (ecsim_link_pending(ec->link) > ECSIM_QUEUE_SOFT_CAP) {
-            ec->link->tx_dropped += f->count;
-            break;
-        }
-        for (uint32_t i = 0; i < f->count; i++) {
-            ec_queue_garbage_byte(ec, (uint8_t)ec_rnd(ec));
-        }
-        ec_shadow_flush(ec);
-        break;
-    case ECF_RAWGARBAGE:
-        /* anything, line codes included: it may form frames and break
-         * transfers; the shadow follows, so our own frames stay whole */
-        if (ecsim_link_pending(ec->link) > ECSIM_QUEUE_SOFT_CAP) {
-            ec->link->tx_dropped += f->count;
-            break;
-        }
-        for (uint32_t i = 0; i < f->count; i++) {
-            uint8_t b = (uint8_t)ec_rnd(ec);
-            pio_kind_t k;
-            uint16_t w;
-            (void)pio_dec_push(&ec->shadow, b, &k, &w);
-            ec_queue_raw(ec, &b, 1);
-        }
-        ec->rawgarbage_bytes += f->count;
-        break;
+    case ECF_RAWGARBAGE: send_garbage(ec, f); break;
     case ECF_HALFFRAME: {
         static const uint8_t half[2] = {PIO_LINE_DATA, 0xAA};
         ec_shadow_flush(ec);
@@ -126,17 +139,6 @@ void ec_fire(ecsim_t *ec, ecsim_fault_t *f, uint64_t now)
     case ECF_SOTM:
         ec_enable_start(ec, now, false, false);
         break;
-    case ECF_STALL: {
-        ecsim_xfer_t x;
-        memset(&x, 0, sizeof x);
-        x.purpose = OT_BAD;     /* no selection of ours: the INS never takes it */
-        x.ef = PIO_EF_SOM;
-        x.stall = true;
-        x.what = "select data (stalled after 3 words)";
-        msg_build_select(&x.m, ec->sel_in_force);
-        ec_out_submit(ec, &x, now);
-        break;
-    }
     default:
         break;
     }

@@ -113,76 +113,70 @@ static bool time_kind(ecsim_fault_kind_t k)
     return !index_kind(k) || k == ECF_ATTN1;
 }
 
-int ecsim_fault_parse(const char *spec, ecsim_fault_t *f, char *err, size_t errlen)
+/* WHEN after '@' (at p): a transfer number @N[/S] or a time @T[-T1/EVERY].
+ * Sets *end past it. 0, or -1 with err. */
+static int parse_at(const char *spec, ecsim_fault_t *f, const char *p, const char **end,
+                    char *err, size_t errlen)
 {
-    memset(f, 0, sizeof *f);
-    f->t1_s = -1.0;
-    f->reenable_s = -1.0;
-    snprintf(f->text, sizeof f->text, "%s", spec);
-    size_t nlen = strcspn(spec, "@:");
-    int kind = -1;
-    for (int i = 0; i < ECF_COUNT; i++) {
-        if (strlen(k_names[i]) == nlen && strncmp(spec, k_names[i], nlen) == 0) {
-            kind = i;
-        }
-    }
-    if (kind < 0) {
-        snprintf(err, errlen, "unknown fault '%.*s'", (int)nlen, spec);
-        return -1;
-    }
-    f->kind = (ecsim_fault_kind_t)kind;
-    const char *p = spec + nlen;
-    if (*p == '@') {
-        p++;
-        const char *e;
-        uint32_t n;
-        double t;
-        /* an index is digits not followed by a time unit */
-        if (parse_uint(p, &e, &n) == 0 && (*e == '\0' || *e == ':' || *e == '/')) {
-            if (!index_kind(f->kind) || n == 0) {
-                snprintf(err, errlen, "'%s': %s takes @TIME (e.g. @2s), not a transfer number",
-                         spec, k_names[kind]);
-                return -1;
-            }
-            f->by_index = true;
-            f->index = n;
-            f->stride = 1;
-            if (*e == '/' && (parse_uint(e + 1, &e, &f->stride) != 0 || f->stride == 0 ||
-                              (*e != '\0' && *e != ':'))) {
-                snprintf(err, errlen, "'%s': a stride is @N/S with S a positive whole number",
-                         spec);
-                return -1;
-            }
-            p = e;
-        } else if (parse_time(p, &e, &t) == 0) {
-            if (!time_kind(f->kind)) {
-                snprintf(err, errlen, "'%s': %s takes @N, the N-th transfer from the INS",
-                         spec, k_names[kind]);
-                return -1;
-            }
-            f->by_time = true;
-            f->t0_s = t;
-            p = e;
-            if (*p == '-') {
-                double t1, every;
-                if (parse_time(p + 1, &e, &t1) != 0 || *e != '/' ||
-                    parse_time(e + 1, &e, &every) != 0 || !(every >= 0.0005) || t1 < f->t0_s) {
-                    snprintf(err, errlen, "'%s': a repetition is @FROM-TO/EVERY, e.g. @2s-12s/10ms "
-                             "(EVERY at least 0.5 ms)", spec);
-                    return -1;
-                }
-                f->t1_s = t1;
-                f->every_s = every;
-                p = e;
-            }
-        } else {
-            snprintf(err, errlen, "'%s': bad WHEN after '@' (a transfer number, or a time "
-                     "like 2s or 300ms)", spec);
+    const char *e;
+    uint32_t n;
+    double t;
+    /* an index is digits not followed by a time unit */
+    if (parse_uint(p, &e, &n) == 0 && (*e == '\0' || *e == ':' || *e == '/')) {
+        if (!index_kind(f->kind) || n == 0) {
+            snprintf(err, errlen, "'%s': %s takes @TIME (e.g. @2s), not a transfer number",
+                     spec, k_names[f->kind]);
             return -1;
         }
-    } else if (index_kind(f->kind) && f->kind != ECF_ATTN1) {
+        f->by_index = true;
+        f->index = n;
+        f->stride = 1;
+        if (*e == '/' && (parse_uint(e + 1, &e, &f->stride) != 0 || f->stride == 0 ||
+                          (*e != '\0' && *e != ':'))) {
+            snprintf(err, errlen, "'%s': a stride is @N/S with S a positive whole number",
+                     spec);
+            return -1;
+        }
+        *end = e;
+    } else if (parse_time(p, &e, &t) == 0) {
+        if (!time_kind(f->kind)) {
+            snprintf(err, errlen, "'%s': %s takes @N, the N-th transfer from the INS",
+                     spec, k_names[f->kind]);
+            return -1;
+        }
+        f->by_time = true;
+        f->t0_s = t;
+        *end = e;
+        if (*e == '-') {
+            double t1, every;
+            if (parse_time(e + 1, &e, &t1) != 0 || *e != '/' ||
+                parse_time(e + 1, &e, &every) != 0 || !(every >= 0.0005) || t1 < f->t0_s) {
+                snprintf(err, errlen, "'%s': a repetition is @FROM-TO/EVERY, e.g. @2s-12s/10ms "
+                         "(EVERY at least 0.5 ms)", spec);
+                return -1;
+            }
+            f->t1_s = t1;
+            f->every_s = every;
+            *end = e;
+        }
+    } else {
+        snprintf(err, errlen, "'%s': bad WHEN after '@' (a transfer number, or a time "
+                 "like 2s or 300ms)", spec);
+        return -1;
+    }
+    return 0;
+}
+
+/* WHEN: after '@', or none (each kind's default). *p moves past it. */
+static int parse_when(const char *spec, ecsim_fault_t *f, const char **p, char *err,
+                      size_t errlen)
+{
+    if (**p == '@') {
+        return parse_at(spec, f, *p + 1, p, err, errlen);
+    }
+    if (index_kind(f->kind) && f->kind != ECF_ATTN1) {
         snprintf(err, errlen, "'%s': %s needs @N, the N-th transfer from the INS", spec,
-                 k_names[kind]);
+                 k_names[f->kind]);
         return -1;
     } else if (f->kind == ECF_ATTN1) {
         snprintf(err, errlen, "'%s': attn1 needs @N (answer that transfer with ATTN1) or @TIME",
@@ -192,16 +186,13 @@ int ecsim_fault_parse(const char *spec, ecsim_fault_t *f, char *err, size_t errl
         f->by_time = true;      /* no WHEN: as soon as the link is enabled */
         f->t0_s = 0.0;
     }
-    f->next_s = f->t0_s;
+    return 0;
+}
 
-    /* ARG */
-    const char *arg = NULL;
-    if (*p == ':') {
-        arg = p + 1;
-    } else if (*p != '\0') {
-        snprintf(err, errlen, "'%s': unexpected '%s'", spec, p);
-        return -1;
-    }
+/* ARG (after ':', NULL if none), as the kind takes it. */
+static int parse_arg(const char *spec, ecsim_fault_t *f, const char *arg, char *err,
+                     size_t errlen)
+{
     switch (f->kind) {
     case ECF_NORTR:
     case ECF_NOACK:
@@ -254,10 +245,45 @@ int ecsim_fault_parse(const char *spec, ecsim_fault_t *f, char *err, size_t errl
     }
     default:
         if (arg != NULL) {
-            snprintf(err, errlen, "'%s': %s takes no ARG", spec, k_names[kind]);
+            snprintf(err, errlen, "'%s': %s takes no ARG", spec, k_names[f->kind]);
             return -1;
         }
         break;
     }
     return 0;
+}
+
+int ecsim_fault_parse(const char *spec, ecsim_fault_t *f, char *err, size_t errlen)
+{
+    memset(f, 0, sizeof *f);
+    f->t1_s = -1.0;
+    f->reenable_s = -1.0;
+    snprintf(f->text, sizeof f->text, "%s", spec);
+    size_t nlen = strcspn(spec, "@:");
+    int kind = -1;
+    for (int i = 0; i < ECF_COUNT; i++) {
+        if (strlen(k_names[i]) == nlen && strncmp(spec, k_names[i], nlen) == 0) {
+            kind = i;
+        }
+    }
+    if (kind < 0) {
+        snprintf(err, errlen, "unknown fault '%.*s'", (int)nlen, spec);
+        return -1;
+    }
+    f->kind = (ecsim_fault_kind_t)kind;
+    const char *p = spec + nlen;
+    if (parse_when(spec, f, &p, err, errlen) != 0) {
+        return -1;
+    }
+    f->next_s = f->t0_s;
+
+    /* ARG */
+    const char *arg = NULL;
+    if (*p == ':') {
+        arg = p + 1;
+    } else if (*p != '\0') {
+        snprintf(err, errlen, "'%s': unexpected '%s'", spec, p);
+        return -1;
+    }
+    return parse_arg(spec, f, arg, err, errlen);
 }
