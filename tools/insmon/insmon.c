@@ -284,7 +284,28 @@ static void usage(FILE *f)
         "'insmon: ok' or 'insmon: FAILED: <why>'\n", INS_VERSION);
 }
 
-int main(int argc, char **argv)
+/* the options */
+typedef struct {
+    bool stay;
+    const char *ins_path, *ec_path, *log_path, *pcap_path;
+    double duration_s, connect_s;
+} opts_t;
+
+/* the relay's state */
+typedef struct {
+    const opts_t *o;
+    FILE *log;
+    int ins_fd;             /* -1: the INS side is closed */
+    pty_posix_t ec;
+    dir_t ie, ei;
+    tl_bq_t to_ec, to_ins;
+    uint64_t bytes_ie, bytes_ei, ins_reopens, ec_dropped;
+    int exit_code;
+    const char *why;        /* why exit_code is 1 */
+} relay_t;
+
+/* getopt's loop and the checks: -1 to go on, else the exit status */
+static int parse_opts(int argc, char **argv, opts_t *o)
 {
     static const struct option lo[] = {
         {"ins", required_argument, NULL, 'i'},
@@ -298,260 +319,318 @@ int main(int argc, char **argv)
         {"stay", no_argument, NULL, 'y'},
         {NULL, 0, NULL, 0},
     };
-    bool stay = false;
-    const char *why = "";
-    const char *ins_path = NULL, *ec_path = NULL, *log_path = NULL, *pcap_path = NULL;
-    double duration_s = 0, connect_s = 10;
     int c;
     char *end;
     opterr = 0;         /* one line of our own, not getopt's and the usage */
     while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
-        case 'i': ins_path = optarg; break;
-        case 'e': ec_path = optarg; break;
-        case 'l': log_path = optarg; break;
-        case 'p': pcap_path = optarg; break;
+        case 'i': o->ins_path = optarg; break;
+        case 'e': o->ec_path = optarg; break;
+        case 'l': o->log_path = optarg; break;
+        case 'p': o->pcap_path = optarg; break;
         case 'd':
-            duration_s = strtod(optarg, &end);
-            if (*end != '\0' || !(duration_s > 0)) {
+            o->duration_s = strtod(optarg, &end);
+            if (*end != '\0' || !(o->duration_s > 0)) {
                 fprintf(stderr, "insmon: --duration wants a positive number of seconds\n");
                 return EXIT_USAGE;
             }
             break;
         case 'c':
-            connect_s = strtod(optarg, &end);
-            if (*end != '\0' || !(connect_s >= 0)) {
+            o->connect_s = strtod(optarg, &end);
+            if (*end != '\0' || !(o->connect_s >= 0)) {
                 fprintf(stderr, "insmon: --connect-timeout wants a number of seconds\n");
                 return EXIT_USAGE;
             }
             break;
         case 'h': usage(stdout); return 0;
         case 'V': printf("insmon %s\n", INS_VERSION); return 0;
-        case 'y': stay = true; break;
+        case 'y': o->stay = true; break;
         default:
             fprintf(stderr, "insmon: %s '%s'; try --help\n",
                     c == ':' ? "a value is missing after" : "unknown option", argv[optind - 1]);
             return EXIT_USAGE;
         }
     }
-    if (ins_path == NULL || ec_path == NULL || optind != argc) {
+    if (o->ins_path == NULL || o->ec_path == NULL || optind != argc) {
         fprintf(stderr, "insmon: %s; try --help\n", optind != argc ? "unexpected argument"
                                                      : "--ins PATH and --ec PATH are required");
         return EXIT_USAGE;
     }
+    return -1;
+}
 
-    tl_catch_stop_signals();
-
-    FILE *log = stdout;
-    if (log_path != NULL) {
-        log = fopen(log_path, "w");
-        if (log == NULL) {
-            fprintf(stderr, "insmon: %s: %s\n", log_path, strerror(errno));
+/* The log (stdout by default) and the capture: -1 to go on, else the
+ * exit status. */
+static int open_outputs(const opts_t *o, FILE **log)
+{
+    *log = stdout;
+    if (o->log_path != NULL) {
+        *log = fopen(o->log_path, "w");
+        if (*log == NULL) {
+            fprintf(stderr, "insmon: %s: %s\n", o->log_path, strerror(errno));
             return failed("the log could not be opened");
         }
     }
     static char logbuf[1 << 16];
-    setvbuf(log, logbuf, _IOFBF, sizeof logbuf);
+    setvbuf(*log, logbuf, _IOFBF, sizeof logbuf);
     static pcap_posix_t pcap;
-    if (pcap_path != NULL) {
-        int prc = pcap_posix_open(&pcap, pcap_path, "insmon (INS simulator's monitor)");
+    if (o->pcap_path != NULL) {
+        int prc = pcap_posix_open(&pcap, o->pcap_path, "insmon (INS simulator's monitor)");
         if (prc != 0 && pcap.fd < 0) {
-            fprintf(stderr, "insmon: --pcap %s: %s\n", pcap_path, strerror(-prc));
+            fprintf(stderr, "insmon: --pcap %s: %s\n", o->pcap_path, strerror(-prc));
             return failed("the capture could not be opened");
         }
         s_pcap = &pcap;
         if (prc != 0) {
             s_pcap_err = prc;
             fprintf(stderr, "insmon: --pcap %s: %s (no capture, the relay goes on)\n",
-                    pcap_path, strerror(-prc));
+                    o->pcap_path, strerror(-prc));
         }
     }
+    return -1;
+}
 
-    uint64_t t0 = port_clock_ns();
+/* The INS's pty, waited for up to --connect-timeout from t0: the fd, or a
+ * negative errno (-EAGAIN: it did not appear). */
+static int connect_ins(const opts_t *o, uint64_t t0)
+{
     int ins_fd = -1;
     while (!tl_stopped()) {
-        ins_fd = open_ins(ins_path);
+        ins_fd = open_ins(o->ins_path);
         if (ins_fd >= 0 || ins_fd != -EAGAIN) {
             break;
         }
-        if (port_clock_ns() - t0 > (uint64_t)(connect_s * 1e9)) {
+        if (port_clock_ns() - t0 > (uint64_t)(o->connect_s * 1e9)) {
             break;
         }
         struct timespec ts = {0, 20000000};
         nanosleep(&ts, NULL);
     }
-    if (ins_fd < 0) {
-        fprintf(stderr, "insmon: %s: %s\n", ins_path,
-                ins_fd == -EAGAIN ? "did not appear" : strerror(-ins_fd));
-        return failed("the INS's pty could not be opened");
-    }
-    pty_posix_t ec;
-    /* "" would mean no link at all: there is no such path */
-    int rc = ec_path[0] != '\0' ? pty_posix_open(&ec, ec_path) : -ENOENT;
-    if (rc != 0) {
-        fprintf(stderr, "insmon: --ec %s: %s\n", ec_path, strerror(-rc));
-        close(ins_fd);
-        return failed("the EC's pty could not be made");
-    }
-    fprintf(stderr, "insmon: INS side %s, EC side pty %s <- %s\n", ins_path, ec.slave_name,
-            ec_path);
-    fprintf(log, "# insmon: INS side %s, EC side %s <- %s\n", ins_path, ec.slave_name, ec_path);
-    fprintf(log, "# t_us(CLOCK_MONOTONIC) dir(I>E: INS to EC, E>I: EC to INS) line value decode\n");
-    fflush(log);
+    return ins_fd;
+}
 
-    dir_t ie = {.name = "I>E", .pcap_dir = PCAPNG_DIR_OUTBOUND};
-    dir_t ei = {.name = "E>I", .pcap_dir = PCAPNG_DIR_INBOUND};
-    pio_dec_init(&ie.dec);
-    pio_dec_init(&ei.dec);
-    tl_bq_t to_ec = {0}, to_ins = {0};
-    uint64_t end_ns = duration_s > 0 ? t0 + (uint64_t)(duration_s * 1e9) : 0;
-    uint64_t last_flush = port_clock_ns();
-    uint64_t bytes_ie = 0, bytes_ei = 0, ins_reopens = 0, ec_dropped = 0;
-    int exit_code = 0;
-
-    while (!tl_stopped()) {
-        uint64_t now = port_clock_ns();
-        if (end_ns != 0 && now >= end_ns) {
-            break;
-        }
-        if (ins_fd < 0) {
-            /* the INS went away: wait for it to come back on the same path */
-            ins_fd = open_ins(ins_path);
-            if (ins_fd < 0) {
-                struct timespec ts = {0, 20000000};
-                nanosleep(&ts, NULL);
+/* What the INS sent, relayed to the EC and logged: 0, 1 the INS side is
+ * gone, -1 out of memory. */
+static int from_ins(relay_t *r)
+{
+    uint8_t buf[8192];
+    for (;;) {
+        ssize_t n = read(r->ins_fd, buf, sizeof buf);
+        if (n > 0) {
+            uint64_t t = port_clock_ns();
+            r->bytes_ie += (uint64_t)n;
+            if (r->to_ec.len > EC_QUEUE_CAP) {
+                /* no EC reads its side: what the INS sends is lost
+                 * on the wire, as it would be; logged all the same */
+                r->ec_dropped += (uint64_t)n;
+                log_bytes(r->log, &r->ie, buf, (size_t)n, t);
                 continue;
             }
-            ins_reopens++;
-            pio_dec_init(&ie.dec);
-            ie.open = false;
-            fprintf(log, "# %llu INS side reopened\n", (unsigned long long)(now / 1000u));
-        }
-        struct pollfd pf[2] = {
-            {ins_fd, (short)(POLLIN | (to_ins.len ? POLLOUT : 0)), 0},
-            {ec.master, (short)(POLLIN | (to_ec.len ? POLLOUT : 0)), 0},
-        };
-        int pr = poll(pf, 2, 20);
-        if (pr < 0) {
-            if (errno == EINTR) {
-                continue;
+            if (tl_bq_put(&r->to_ec, buf, (size_t)n) != 0) {
+                return -1;
             }
-            fprintf(stderr, "insmon: poll: %s\n", strerror(errno));
-            exit_code = 1;
-            why = "poll failed";
-            break;
+            /* relay first, log after: the log never delays a word */
+            tl_bq_flush(&r->to_ec, r->ec.master);
+            log_bytes(r->log, &r->ie, buf, (size_t)n, t);
+            continue;
         }
-        uint8_t buf[8192];
-        bool ins_gone = false;
-        if (pf[0].revents & (POLLIN | POLLHUP | POLLERR)) {
-            for (;;) {
-                ssize_t n = read(ins_fd, buf, sizeof buf);
-                if (n > 0) {
-                    uint64_t t = port_clock_ns();
-                    bytes_ie += (uint64_t)n;
-                    if (to_ec.len > EC_QUEUE_CAP) {
-                        /* no EC reads its side: what the INS sends is lost
-                         * on the wire, as it would be; logged all the same */
-                        ec_dropped += (uint64_t)n;
-                        log_bytes(log, &ie, buf, (size_t)n, t);
-                        continue;
-                    }
-                    if (tl_bq_put(&to_ec, buf, (size_t)n) != 0) {
-                        fprintf(stderr, "insmon: out of memory\n");
-                        return failed("out of memory");
-                    }
-                    /* relay first, log after: the log never delays a word */
-                    tl_bq_flush(&to_ec, ec.master);
-                    log_bytes(log, &ie, buf, (size_t)n, t);
-                    continue;
-                }
-                if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
-                    break;
-                }
-                ins_gone = true;
-                break;
-            }
+        if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
+            return 0;
         }
-        if (pf[1].revents & POLLIN) {
-            for (;;) {
-                ssize_t n = read(ec.master, buf, sizeof buf);
-                if (n > 0) {
-                    uint64_t t = port_clock_ns();
-                    bytes_ei += (uint64_t)n;
-                    if (tl_bq_put(&to_ins, buf, (size_t)n) != 0) {
-                        fprintf(stderr, "insmon: out of memory\n");
-                        return failed("out of memory");
-                    }
-                    if (ins_fd >= 0 && tl_bq_flush(&to_ins, ins_fd) != 0) {
-                        ins_gone = true;
-                    }
-                    log_bytes(log, &ei, buf, (size_t)n, t);
-                    continue;
-                }
-                break;  /* EAGAIN; the master never hangs up: we hold the slave */
-            }
-        }
-        if (!ins_gone && to_ins.len && tl_bq_flush(&to_ins, ins_fd) != 0) {
-            ins_gone = true;
-        }
-        if (to_ec.len) {
-            tl_bq_flush(&to_ec, ec.master);
-        }
-        if (ins_gone && !stay) {
-            fprintf(stderr, "insmon: the INS side closed: the session ended\n");
-            fprintf(log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
-            close(ins_fd);
-            ins_fd = -1;
-            break;
-        }
-        if (ins_gone) {
-            fprintf(stderr, "insmon: the INS side closed; waiting for it to come back\n");
-            fprintf(log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
-            close(ins_fd);
-            ins_fd = -1;
-            tl_bq_clear(&to_ins);
-        }
-        if (port_clock_ns() - last_flush > 100000000u) {
-            fflush(log);
-            last_flush = port_clock_ns();
-        }
+        return 1;
     }
+}
+
+/* What the EC sent, relayed to the INS and logged: as from_ins. */
+static int from_ec(relay_t *r)
+{
+    uint8_t buf[8192];
+    int gone = 0;
+    for (;;) {
+        ssize_t n = read(r->ec.master, buf, sizeof buf);
+        if (n <= 0) {
+            return gone;    /* EAGAIN; the master never hangs up: we hold the slave */
+        }
+        uint64_t t = port_clock_ns();
+        r->bytes_ei += (uint64_t)n;
+        if (tl_bq_put(&r->to_ins, buf, (size_t)n) != 0) {
+            return -1;
+        }
+        if (r->ins_fd >= 0 && tl_bq_flush(&r->to_ins, r->ins_fd) != 0) {
+            gone = 1;
+        }
+        log_bytes(r->log, &r->ei, buf, (size_t)n, t);
+    }
+}
+
+/* The INS side closed: the session ends (false), or with --stay the relay
+ * waits for it to come back (true). */
+static bool ins_closed(relay_t *r)
+{
+    bool stay = r->o->stay;
+    fprintf(stderr, stay ? "insmon: the INS side closed; waiting for it to come back\n"
+                         : "insmon: the INS side closed: the session ended\n");
+    fprintf(r->log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
+    close(r->ins_fd);
+    r->ins_fd = -1;
+    if (stay) {
+        tl_bq_clear(&r->to_ins);
+    }
+    return stay;
+}
+
+/* One round of the relay: false to stop (the exit code says why). */
+static bool relay_step(relay_t *r, uint64_t now)
+{
+    if (r->ins_fd < 0) {
+        /* the INS went away: wait for it to come back on the same path */
+        r->ins_fd = open_ins(r->o->ins_path);
+        if (r->ins_fd < 0) {
+            struct timespec ts = {0, 20000000};
+            nanosleep(&ts, NULL);
+            return true;
+        }
+        r->ins_reopens++;
+        pio_dec_init(&r->ie.dec);
+        r->ie.open = false;
+        fprintf(r->log, "# %llu INS side reopened\n", (unsigned long long)(now / 1000u));
+    }
+    struct pollfd pf[2] = {
+        {r->ins_fd, (short)(POLLIN | (r->to_ins.len ? POLLOUT : 0)), 0},
+        {r->ec.master, (short)(POLLIN | (r->to_ec.len ? POLLOUT : 0)), 0},
+    };
+    int pr = poll(pf, 2, 20);
+    if (pr < 0) {
+        if (errno == EINTR) {
+            return true;
+        }
+        fprintf(stderr, "insmon: poll: %s\n", strerror(errno));
+        r->exit_code = 1;
+        r->why = "poll failed";
+        return false;
+    }
+    int gone = 0, k = 0;
+    if (pf[0].revents & (POLLIN | POLLHUP | POLLERR)) {
+        gone = from_ins(r);
+    }
+    if (gone >= 0 && (pf[1].revents & POLLIN)) {
+        k = from_ec(r);
+        gone = k != 0 ? k : gone;
+    }
+    if (gone < 0) {
+        fprintf(stderr, "insmon: out of memory\n");
+        r->exit_code = -1;      /* said already (failed()) */
+        return false;
+    }
+    if (gone == 0 && r->to_ins.len && tl_bq_flush(&r->to_ins, r->ins_fd) != 0) {
+        gone = 1;
+    }
+    if (r->to_ec.len) {
+        tl_bq_flush(&r->to_ec, r->ec.master);
+    }
+    return gone == 0 || ins_closed(r);
+}
+/* The end: the totals (log, stderr), the capture closed. */
+static void wind_up(relay_t *r)
+{
+    FILE *log = r->log;
     fprintf(log, "# end: I>E %llu bytes %llu words %llu discarded; E>I %llu bytes %llu words "
-            "%llu discarded\n", (unsigned long long)bytes_ie, (unsigned long long)ie.words,
-            (unsigned long long)ie.bad_bytes, (unsigned long long)bytes_ei,
-            (unsigned long long)ei.words, (unsigned long long)ei.bad_bytes);
+            "%llu discarded\n", (unsigned long long)r->bytes_ie, (unsigned long long)r->ie.words,
+            (unsigned long long)r->ie.bad_bytes, (unsigned long long)r->bytes_ei,
+            (unsigned long long)r->ei.words, (unsigned long long)r->ei.bad_bytes);
     if (fflush(log) != 0 || (log != stdout && fclose(log) != 0)) {
         fprintf(stderr, "insmon: log write error\n");
-        exit_code = 1;
-        why = "log write error";
+        r->exit_code = 1;
+        r->why = "log write error";
     }
     fprintf(stderr, "insmon: I>E %llu words (%llu bytes discarded), E>I %llu words (%llu "
             "discarded), INS side reopened %llu times, %llu bytes for an absent EC dropped\n",
-            (unsigned long long)ie.words, (unsigned long long)ie.bad_bytes,
-            (unsigned long long)ei.words, (unsigned long long)ei.bad_bytes,
-            (unsigned long long)ins_reopens, (unsigned long long)ec_dropped);
+            (unsigned long long)r->ie.words, (unsigned long long)r->ie.bad_bytes,
+            (unsigned long long)r->ei.words, (unsigned long long)r->ei.bad_bytes,
+            (unsigned long long)r->ins_reopens, (unsigned long long)r->ec_dropped);
     if (s_pcap != NULL) {
         fprintf(stderr, "insmon: pcap %s: %llu packets, %llu lost\n", s_pcap->path,
                 (unsigned long long)s_pcap->w.packets, (unsigned long long)s_pcap->w.lost);
         if (pcap_posix_close(s_pcap) != 0) {
             fprintf(stderr, "insmon: pcap file incomplete\n");
-            exit_code = 1;
-            why = "pcap file incomplete";
+            r->exit_code = 1;
+            r->why = "pcap file incomplete";
         }
     }
-    if (ins_fd >= 0) {
-        close(ins_fd);
+}
+
+int main(int argc, char **argv)
+{
+    static opts_t o = {.connect_s = 10};
+    static relay_t r;
+    int rc = parse_opts(argc, argv, &o);
+    if (rc >= 0) {
+        return rc;
     }
-    unlink(ec_path);
-    close(ec.slave);
-    close(ec.master);
-    tl_bq_free(&to_ec);
-    tl_bq_free(&to_ins);
+    tl_catch_stop_signals();
+    r.o = &o;
+    r.why = "";
+    rc = open_outputs(&o, &r.log);
+    if (rc >= 0) {
+        return rc;
+    }
+    uint64_t t0 = port_clock_ns();
+    r.ins_fd = connect_ins(&o, t0);
+    if (r.ins_fd < 0) {
+        fprintf(stderr, "insmon: %s: %s\n", o.ins_path,
+                r.ins_fd == -EAGAIN ? "did not appear" : strerror(-r.ins_fd));
+        return failed("the INS's pty could not be opened");
+    }
+    /* "" would mean no link at all: there is no such path */
+    rc = o.ec_path[0] != '\0' ? pty_posix_open(&r.ec, o.ec_path) : -ENOENT;
+    if (rc != 0) {
+        fprintf(stderr, "insmon: --ec %s: %s\n", o.ec_path, strerror(-rc));
+        close(r.ins_fd);
+        return failed("the EC's pty could not be made");
+    }
+    fprintf(stderr, "insmon: INS side %s, EC side pty %s <- %s\n", o.ins_path, r.ec.slave_name,
+            o.ec_path);
+    fprintf(r.log, "# insmon: INS side %s, EC side %s <- %s\n", o.ins_path, r.ec.slave_name,
+            o.ec_path);
+    fprintf(r.log, "# t_us(CLOCK_MONOTONIC) dir(I>E: INS to EC, E>I: EC to INS) line value decode\n");
+    fflush(r.log);
+
+    r.ie = (dir_t){.name = "I>E", .pcap_dir = PCAPNG_DIR_OUTBOUND};
+    r.ei = (dir_t){.name = "E>I", .pcap_dir = PCAPNG_DIR_INBOUND};
+    pio_dec_init(&r.ie.dec);
+    pio_dec_init(&r.ei.dec);
+    uint64_t end_ns = o.duration_s > 0 ? t0 + (uint64_t)(o.duration_s * 1e9) : 0;
+    uint64_t last_flush = port_clock_ns();
+    while (!tl_stopped()) {
+        uint64_t now = port_clock_ns();
+        if (end_ns != 0 && now >= end_ns) {
+            break;
+        }
+        if (!relay_step(&r, now)) {
+            break;
+        }
+        if (port_clock_ns() - last_flush > 100000000u) {
+            fflush(r.log);
+            last_flush = port_clock_ns();
+        }
+    }
+    if (r.exit_code < 0) {
+        return failed("out of memory");
+    }
+    wind_up(&r);
+    if (r.ins_fd >= 0) {
+        close(r.ins_fd);
+    }
+    unlink(o.ec_path);
+    close(r.ec.slave);
+    close(r.ec.master);
+    tl_bq_free(&r.to_ec);
+    tl_bq_free(&r.to_ins);
     /* the last line: the verdict scripts read */
-    if (exit_code == 0) {
+    if (r.exit_code == 0) {
         fprintf(stderr, "insmon: ok\n");
     } else {
-        fprintf(stderr, "insmon: FAILED: %s\n", why);
+        fprintf(stderr, "insmon: FAILED: %s\n", r.why);
     }
-    return exit_code;
+    return r.exit_code;
 }
