@@ -359,16 +359,35 @@ static void usage(void)
                     "[--gmt HH:MM:SS] [--every N] [--frames N] [--verbose]\n");
 }
 
-int main(int argc, char **argv)
+/* the options */
+typedef struct {
+    const char *trace, *params, *gmt;
+    int sea, verbose;
+    unsigned long long every, frames;
+} opts_t;
+
+/* the check of the rows so far */
+typedef struct {
+    model_t m;
+    unsigned long long every;
+    double worst[NCOL + 1];             /* of the tolerance, by column */
+    unsigned long long worst_at[NCOL + 1];
+    unsigned long long rows, failures, gmt_bad, seq_bad;
+    unsigned long long expect, prev_n;
+    uint32_t gmt0;
+    int have_gmt0;
+    int lineno;
+} check_t;
+
+/* -1 to go on, else the exit status */
+static int parse_args(int argc, char **argv, opts_t *o)
 {
-    const char *trace = NULL, *params = NULL, *gmt = NULL;
-    int sea = 3, verbose = 0;
-    unsigned long long every = 0, frames = 0;
+    o->sea = 3;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--verbose") == 0) {
-            verbose = 1;
+            o->verbose = 1;
             continue;
         }
         if (v == NULL) {
@@ -377,217 +396,257 @@ int main(int argc, char **argv)
         }
         i++;
         if (strcmp(a, "--trace") == 0) {
-            trace = v;
+            o->trace = v;
         } else if (strcmp(a, "--params") == 0) {
-            params = v;
+            o->params = v;
         } else if (strcmp(a, "--gmt") == 0) {
-            gmt = v;
+            o->gmt = v;
         } else if (strcmp(a, "--sea-state") == 0) {
-            sea = atoi(v);
+            o->sea = atoi(v);
         } else if (strcmp(a, "--every") == 0) {
-            every = strtoull(v, NULL, 10);
+            o->every = strtoull(v, NULL, 10);
         } else if (strcmp(a, "--frames") == 0) {
-            frames = strtoull(v, NULL, 10);
+            o->frames = strtoull(v, NULL, 10);
         } else {
             usage();
             return 2;
         }
     }
-    if (trace == NULL || sea < 1 || sea > 7) {
+    if (o->trace == NULL || o->sea < 1 || o->sea > 7) {
         usage();
         return 2;
     }
-    double p[NPAR];
-    defaults(p, sea);
-    if (params != NULL && read_params(params, sea, p) != 0) {
-        return 2;
-    }
-    uint32_t gmt0 = 0;
-    int have_gmt0 = 0;
-    if (gmt != NULL) {
-        if (parse_gmt(gmt, &gmt0) != 0) {
-            usage();
-            return 2;
-        }
-        have_gmt0 = 1;
-    }
-    FILE *f = fopen(trace, "r");
-    if (f == NULL) {
+    return -1;
+}
+
+/* The trace opened and its header checked: -1 to go on (*f open), else
+ * the exit status. */
+static int open_trace(const char *trace, FILE **f, char *line, size_t len)
+{
+    *f = fopen(trace, "r");
+    if (*f == NULL) {
         fprintf(stderr, "tracecheck: %s: %s\n", trace, strerror(errno));
         return 2;
     }
-    static char line[4096];
-    if (fgets(line, sizeof line, f) == NULL) {
+    if (fgets(line, (int)len, *f) == NULL) {
         fprintf(stderr, "tracecheck: %s: empty\n", trace);
-        fclose(f);
+        fclose(*f);
         return 2;
     }
     line[strcspn(line, "\r\n")] = '\0';
     if (strcmp(line, k_header) != 0) {
         fprintf(stderr, "tracecheck: header is\n  %s\nnot\n  %s\n", line, k_header);
-        fclose(f);
+        fclose(*f);
         return 1;
     }
+    return -1;
+}
 
-    model_t m;
-    memset(&m, 0, sizeof m);
-    m.p = p;
-    m.course = p[COURSE] >= 360.0 ? 0.0 : p[COURSE];
-    m.lat = p[LAT] * D2R;
-    m.lon = (p[LON] >= 180.0 ? p[LON] - 360.0 : p[LON]) * D2R;
-
-    double worst[NCOL + 1] = {0};
-    unsigned long long worst_at[NCOL + 1] = {0};
-    unsigned long long rows = 0, failures = 0, gmt_bad = 0, seq_bad = 0;
-    unsigned long long expect = 0, prev_n = 0;
-    int lineno = 1;
-    while (fgets(line, sizeof line, f) != NULL) {
-        lineno++;
-        line[strcspn(line, "\r\n")] = '\0';
-        char *save = NULL;
-        char *tok = strtok_r(line, ",", &save);
-        char *fields[23];
-        int nf = 0;
-        while (tok != NULL && nf < 23) {
-            fields[nf++] = tok;
-            tok = strtok_r(NULL, ",", &save);
-        }
-        if (nf != 23 || tok != NULL) {
-            fprintf(stderr, "tracecheck: line %d: %d fields, not 23\n", lineno, nf);
-            failures++;
-            continue;
-        }
+/* A row's 23 fields, its mode word and its frame number in sequence:
+ * 0 (*n set), or -1 (a failure counted: the row is skipped). */
+static int row_frame(check_t *ck, char *line, char *fields[23], unsigned long long *n)
+{
+    char *save = NULL;
+    char *tok = strtok_r(line, ",", &save);
+    int nf = 0;
+    while (tok != NULL && nf < 23) {
+        fields[nf++] = tok;
+        tok = strtok_r(NULL, ",", &save);
+    }
+    const char *bad = NULL;
+    char *end = NULL;
+    if (nf != 23 || tok != NULL) {
+        fprintf(stderr, "tracecheck: line %d: %d fields, not 23\n", ck->lineno, nf);
+        bad = "";
+    } else if (strcmp(fields[22], "ALIGNING") != 0 && strcmp(fields[22], "AIDED") != 0 &&
+               strcmp(fields[22], "UNAIDED") != 0) {
         /* the navigation mode: one of its words (the model has no mode to
          * compare it with: the operator sets it) */
-        if (strcmp(fields[22], "ALIGNING") != 0 && strcmp(fields[22], "AIDED") != 0 &&
-            strcmp(fields[22], "UNAIDED") != 0) {
-            fprintf(stderr, "tracecheck: line %d: nav_mode %s\n", lineno, fields[22]);
-            failures++;
-            continue;
+        fprintf(stderr, "tracecheck: line %d: nav_mode %s\n", ck->lineno, fields[22]);
+        bad = "";
+    } else if ((*n = strtoull(fields[0], &end, 10), *end != '\0')) {
+        fprintf(stderr, "tracecheck: line %d: bad frame\n", ck->lineno);
+        bad = "";
+    } else if (ck->rows > 0 && *n <= ck->prev_n) {
+        fprintf(stderr, "tracecheck: line %d: frame %llu goes backwards\n", ck->lineno, *n);
+        bad = "";
+    }
+    if (bad != NULL) {
+        ck->failures++;
+        return -1;
+    }
+    if (ck->every != 0 && *n != ck->expect) {
+        if (ck->seq_bad < 5) {
+            fprintf(stderr, "tracecheck: line %d: frame %llu, expected %llu\n", ck->lineno,
+                    *n, ck->expect);
         }
+        ck->seq_bad++;
+    }
+    ck->expect = *n + (ck->every ? ck->every : 1);
+    ck->prev_n = *n;
+    ck->rows++;
+    return 0;
+}
+
+/* t from the counter, GMT = GMT0 + t to the nearest ms modulo 24 h:
+ * 0, or 2 (no GMT0 to compare with: the check cannot go on). */
+static int check_time(check_t *ck, unsigned long long n, char *const fields[23])
+{
+    char *end;
+    double t = strtod(fields[1], &end);
+    long double t_ref = (long double)n * 2.56e-3L;
+    if (*end != '\0' || fabsl((long double)t - t_ref) > 1e-11L * (1.0L + t_ref)) {
+        if (ck->failures < 10) {
+            fprintf(stderr, "tracecheck: frame %llu: t %s, want %.12Lg\n", n, fields[1], t_ref);
+        }
+        ck->failures++;
+    }
+    uint64_t t_ms = (n * 2560u + 500u) / 1000u;
+    if (!ck->have_gmt0) {
+        uint32_t g;
+        if (n != 0 || parse_gmt(fields[2], &g) != 0) {
+            fprintf(stderr, "tracecheck: no frame-0 row to take GMT0 from (or --gmt)\n");
+            return 2;
+        }
+        ck->gmt0 = g;
+        ck->have_gmt0 = 1;
+    }
+    char want_gmt[16];
+    fmt_gmt((uint32_t)((ck->gmt0 + t_ms) % DAY_MS), want_gmt, sizeof want_gmt);
+    if (strcmp(want_gmt, fields[2]) != 0) {
+        if (ck->gmt_bad < 5) {
+            fprintf(stderr, "tracecheck: frame %llu: GMT %s, want %s\n", n, fields[2], want_gmt);
+        }
+        ck->gmt_bad++;
+    }
+    return 0;
+}
+
+/* The row's values against the model's, each within its tolerance. */
+static void check_values(check_t *ck, unsigned long long n, char *const fields[23])
+{
+    row_t r;
+    model_row(&ck->m, n, &r);
+    const double ref[NCOL] = {r.roll, r.pitch, r.yaw, r.heading, r.course,
+                              r.roll_rate, r.pitch_rate, r.heading_rate, r.speed,
+                              r.surge, r.sway, r.heave, r.vn, r.ve, r.vz,
+                              r.vi_n, r.vi_e, r.lat_deg, r.lon_deg};
+    for (int c = 0; c < NCOL; c++) {
         char *end;
-        unsigned long long n = strtoull(fields[0], &end, 10);
-        if (*end != '\0') {
-            fprintf(stderr, "tracecheck: line %d: bad frame\n", lineno);
-            failures++;
+        double got = strtod(fields[3 + c], &end);
+        if (*end != '\0' || !isfinite(got)) {
+            fprintf(stderr, "tracecheck: frame %llu: %s is \"%s\"\n", n, k_col[c],
+                    fields[3 + c]);
+            ck->failures++;
             continue;
         }
-        if (rows > 0 && n <= prev_n) {
-            fprintf(stderr, "tracecheck: line %d: frame %llu goes backwards\n", lineno, n);
-            failures++;
-            continue;
+        double err = fabs(got - ref[c]);
+        if (c == 3 || c == 4 || c == 18) {
+            /* angles that wrap: heading, course, longitude */
+            err = fmod(err, 360.0);
+            if (err > 180.0) {
+                err = 360.0 - err;
+            }
         }
-        if (every != 0 && n != expect) {
-            if (seq_bad < 5) {
-                fprintf(stderr, "tracecheck: line %d: frame %llu, expected %llu\n", lineno,
-                        n, expect);
-            }
-            seq_bad++;
+        /* the printed 12 significant digits, plus the rounding of two
+         * independent computations (the integrals sum 2 million terms) */
+        double tol = 1e-9 + 2e-11 * fabs(ref[c]);
+        if (c == 15 || c == 16) {
+            tol = 1e-6 + 1e-10 * fabs(ref[c]);
         }
-        expect = n + (every ? every : 1);
-        prev_n = n;
-        rows++;
-
-        /* time, from the counter */
-        double t = strtod(fields[1], &end);
-        long double t_ref = (long double)n * 2.56e-3L;
-        if (*end != '\0' || fabsl((long double)t - t_ref) > 1e-11L * (1.0L + t_ref)) {
-            if (failures < 10) {
-                fprintf(stderr, "tracecheck: frame %llu: t %s, want %.12Lg\n", n, fields[1],
-                        t_ref);
-            }
-            failures++;
+        double rel = err / tol;
+        if (rel > ck->worst[c]) {
+            ck->worst[c] = rel;
+            ck->worst_at[c] = n;
         }
-        /* GMT = GMT0 + t to the nearest ms, modulo 24 h */
-        uint64_t t_ms = (n * 2560u + 500u) / 1000u;
-        if (!have_gmt0) {
-            uint32_t g;
-            if (n != 0 || parse_gmt(fields[2], &g) != 0) {
-                fprintf(stderr, "tracecheck: no frame-0 row to take GMT0 from (or --gmt)\n");
-                fclose(f);
-                return 2;
+        if (err > tol) {
+            if (ck->failures < 10) {
+                fprintf(stderr, "tracecheck: frame %llu: %s = %.12g, want %.12g (|d| %.3g > %.3g)\n",
+                        n, k_col[c], got, ref[c], err, tol);
             }
-            gmt0 = g;
-            have_gmt0 = 1;
-        }
-        char want_gmt[16];
-        fmt_gmt((uint32_t)((gmt0 + t_ms) % DAY_MS), want_gmt, sizeof want_gmt);
-        if (strcmp(want_gmt, fields[2]) != 0) {
-            if (gmt_bad < 5) {
-                fprintf(stderr, "tracecheck: frame %llu: GMT %s, want %s\n", n, fields[2],
-                        want_gmt);
-            }
-            gmt_bad++;
-        }
-
-        row_t r;
-        model_row(&m, n, &r);
-        const double ref[NCOL] = {r.roll, r.pitch, r.yaw, r.heading, r.course,
-                                  r.roll_rate, r.pitch_rate, r.heading_rate, r.speed,
-                                  r.surge, r.sway, r.heave, r.vn, r.ve, r.vz,
-                                  r.vi_n, r.vi_e, r.lat_deg, r.lon_deg};
-        for (int c = 0; c < NCOL; c++) {
-            double got = strtod(fields[3 + c], &end);
-            if (*end != '\0' || !isfinite(got)) {
-                fprintf(stderr, "tracecheck: frame %llu: %s is \"%s\"\n", n, k_col[c],
-                        fields[3 + c]);
-                failures++;
-                continue;
-            }
-            double err = fabs(got - ref[c]);
-            if (c == 3 || c == 4 || c == 18) {
-                /* angles that wrap: heading, course, longitude */
-                err = fmod(err, 360.0);
-                if (err > 180.0) {
-                    err = 360.0 - err;
-                }
-            }
-            /* the printed 12 significant digits, plus the rounding of two
-             * independent computations (the integrals sum 2 million terms) */
-            double tol = 1e-9 + 2e-11 * fabs(ref[c]);
-            if (c == 15 || c == 16) {
-                tol = 1e-6 + 1e-10 * fabs(ref[c]);
-            }
-            double rel = err / tol;
-            if (rel > worst[c]) {
-                worst[c] = rel;
-                worst_at[c] = n;
-            }
-            if (err > tol) {
-                if (failures < 10) {
-                    fprintf(stderr, "tracecheck: frame %llu: %s = %.12g, want %.12g (|d| %.3g > %.3g)\n",
-                            n, k_col[c], got, ref[c], err, tol);
-                }
-                failures++;
-            }
+            ck->failures++;
         }
     }
-    fclose(f);
-    if (frames != 0 && every != 0) {
-        unsigned long long want_rows = (frames + every - 1) / every;
-        if (rows != want_rows) {
+}
+
+/* The verdict over all rows: the exit status. */
+static int report(check_t *ck, const opts_t *o, const double *p)
+{
+    if (o->frames != 0 && o->every != 0) {
+        unsigned long long want_rows = (o->frames + o->every - 1) / o->every;
+        if (ck->rows != want_rows) {
             fprintf(stderr, "tracecheck: %llu rows, expected %llu (frames 0..%llu every %llu)\n",
-                    rows, want_rows, frames - 1, every);
-            seq_bad++;
+                    ck->rows, want_rows, o->frames - 1, o->every);
+            ck->seq_bad++;
         }
     }
-    if (rows == 0) {
+    if (ck->rows == 0) {
         fprintf(stderr, "tracecheck: no rows\n");
         return 1;
     }
     printf("tracecheck: %llu rows, last frame %llu; sea state %d, course %.10g, speed %.10g kt\n",
-           rows, prev_n, (int)p[SEA], m.course, p[SPEED]);
-    if (verbose) {
+           ck->rows, ck->prev_n, (int)p[SEA], ck->m.course, p[SPEED]);
+    if (o->verbose) {
         for (int c = 0; c < NCOL; c++) {
-            printf("  %-12s worst %.3f of tolerance (frame %llu)\n", k_col[c], worst[c],
-                   worst_at[c]);
+            printf("  %-12s worst %.3f of tolerance (frame %llu)\n", k_col[c], ck->worst[c],
+                   ck->worst_at[c]);
         }
     }
-    if (failures || gmt_bad || seq_bad) {
+    if (ck->failures || ck->gmt_bad || ck->seq_bad) {
         printf("tracecheck: FAIL: %llu value errors, %llu GMT errors, %llu sequence errors\n",
-               failures, gmt_bad, seq_bad);
+               ck->failures, ck->gmt_bad, ck->seq_bad);
         return 1;
     }
     printf("tracecheck: every row matches the equations\n");
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static opts_t o;
+    static check_t ck;
+    int rc = parse_args(argc, argv, &o);
+    if (rc >= 0) {
+        return rc;
+    }
+    double p[NPAR];
+    defaults(p, o.sea);
+    if (o.params != NULL && read_params(o.params, o.sea, p) != 0) {
+        return 2;
+    }
+    if (o.gmt != NULL) {
+        if (parse_gmt(o.gmt, &ck.gmt0) != 0) {
+            usage();
+            return 2;
+        }
+        ck.have_gmt0 = 1;
+    }
+    static char line[4096];
+    FILE *f;
+    rc = open_trace(o.trace, &f, line, sizeof line);
+    if (rc >= 0) {
+        return rc;
+    }
+    ck.m.p = p;
+    ck.m.course = p[COURSE] >= 360.0 ? 0.0 : p[COURSE];
+    ck.m.lat = p[LAT] * D2R;
+    ck.m.lon = (p[LON] >= 180.0 ? p[LON] - 360.0 : p[LON]) * D2R;
+    ck.every = o.every;
+    ck.lineno = 1;
+    while (fgets(line, sizeof line, f) != NULL) {
+        ck.lineno++;
+        line[strcspn(line, "\r\n")] = '\0';
+        char *fields[23];
+        unsigned long long n;
+        if (row_frame(&ck, line, fields, &n) != 0) {
+            continue;
+        }
+        if (check_time(&ck, n, fields) != 0) {
+            fclose(f);
+            return 2;
+        }
+        check_values(&ck, n, fields);
+    }
+    fclose(f);
+    return report(&ck, &o, p);
 }
