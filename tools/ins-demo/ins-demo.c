@@ -290,32 +290,46 @@ static int ins_has_console(const char *ins)
     return system(cmd) == 0;
 }
 
-int main(int argc, char **argv)
+/* the options, the programs and the files of one demo */
+typedef struct {
+    bool fifo, monitor, voyage, report;
+    bool own_start;         /* --params or --sea-state after -- */
+    int progress;           /* -1: decided by the terminal */
+    const char *duration, *select;
+    int ins_extra;          /* argv[ins_extra..]: the INS's own options */
+    char ins[PATH_MAX], ecsim[PATH_MAX], insmon[PATH_MAX];
+    char link_spec[PATH_MAX + 8], ins_path[PATH_MAX], ec_path[PATH_MAX], ec_spec[PATH_MAX + 8];
+    char ec_log[PATH_MAX], ec_sum[PATH_MAX], mon_log[PATH_MAX], mon_err[PATH_MAX];
+    char v_params[PATH_MAX], v_script[PATH_MAX], v_trace[PATH_MAX], v_pcap[PATH_MAX];
+} demo_t;
+
+/* -1 to go on, else the exit status */
+static int parse_args(int argc, char **argv, demo_t *d)
 {
-    bool fifo = false, monitor = false, voyage = true, report = true;
-    int progress = -1;
-    const char *duration = NULL, *select = "both";
-    int ins_extra = argc;
+    d->voyage = d->report = true;
+    d->progress = -1;
+    d->select = "both";
+    d->ins_extra = argc;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--") == 0) {
-            ins_extra = i + 1;
+            d->ins_extra = i + 1;
             break;
         } else if (strcmp(argv[i], "--fifo") == 0) {
-            fifo = true;
+            d->fifo = true;
         } else if (strcmp(argv[i], "--monitor") == 0) {
-            monitor = true;
+            d->monitor = true;
         } else if (strcmp(argv[i], "--progress") == 0) {
-            progress = 1;
+            d->progress = 1;
         } else if (strcmp(argv[i], "--no-progress") == 0) {
-            progress = 0;
+            d->progress = 0;
         } else if (strcmp(argv[i], "--stopped") == 0) {
-            voyage = false;
+            d->voyage = false;
         } else if (strcmp(argv[i], "--no-report") == 0) {
-            report = false;
+            d->report = false;
         } else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
-            duration = argv[++i];
+            d->duration = argv[++i];
         } else if (strcmp(argv[i], "--select") == 0 && i + 1 < argc) {
-            select = argv[++i];
+            d->select = argv[++i];
         } else if (strcmp(argv[i], "--help") == 0) {
             usage(stdout);
             return 0;
@@ -325,30 +339,39 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (fifo && monitor) {
+    if (d->fifo && d->monitor) {
         fprintf(stderr, "ins-demo: --monitor works over a pty only\n");
         return 2;
     }
+    return -1;
+}
 
+/* ins (INS_BIN or beside the tools), ecsim, insmon: 0, or 1 if missing */
+static int find_programs(demo_t *d)
+{
     self_dir();
-    char ins[PATH_MAX], ecsim[PATH_MAX], insmon[PATH_MAX];
     const char *env_ins = getenv("INS_BIN");
     if (env_ins != NULL && env_ins[0] != '\0') {
-        snprintf(ins, sizeof ins, "%s", env_ins);
+        snprintf(d->ins, sizeof d->ins, "%s", env_ins);
     } else {
-        snprintf(ins, sizeof ins, "%s/../ins", s_self_dir);
+        snprintf(d->ins, sizeof d->ins, "%s/../ins", s_self_dir);
     }
-    snprintf(ecsim, sizeof ecsim, "%s/ecsim", s_self_dir);
-    snprintf(insmon, sizeof insmon, "%s/insmon", s_self_dir);
-    if (!executable(ins) || !executable(ecsim) || (monitor && !executable(insmon))) {
+    snprintf(d->ecsim, sizeof d->ecsim, "%s/ecsim", s_self_dir);
+    snprintf(d->insmon, sizeof d->insmon, "%s/insmon", s_self_dir);
+    if (!executable(d->ins) || !executable(d->ecsim) || (d->monitor && !executable(d->insmon))) {
         fprintf(stderr, "ins-demo: cannot find %s, %s%s%s (build the host preset first)\n",
-                ins, ecsim, monitor ? " or " : "", monitor ? insmon : "");
+                d->ins, d->ecsim, d->monitor ? " or " : "", d->monitor ? d->insmon : "");
         return 1;
     }
-    if (progress < 0) {
-        progress = !(isatty(1) && isatty(0) && ins_has_console(ins));
+    if (d->progress < 0) {
+        d->progress = !(isatty(1) && isatty(0) && ins_has_console(d->ins));
     }
+    return 0;
+}
 
+/* The demo's directory, the paths in it, the voyage's files: 0 or 1. */
+static int make_files(demo_t *d)
+{
     const char *tmp = getenv("TMPDIR");
     if (tmp == NULL || tmp[0] == '\0' || strlen(tmp) > 1024) {
         tmp = "/tmp";
@@ -358,76 +381,82 @@ int main(int argc, char **argv)
         fprintf(stderr, "ins-demo: mkdtemp: %s\n", strerror(errno));
         return 1;
     }
-    char link_spec[PATH_MAX + 8], ins_path[PATH_MAX], ec_path[PATH_MAX], ec_spec[PATH_MAX + 8];
-    char ec_log[PATH_MAX], ec_sum[PATH_MAX], mon_log[PATH_MAX], mon_err[PATH_MAX];
-    if (fifo) {
-        snprintf(ins_path, sizeof ins_path, "%s/fifo/ins2ec", s_dir);
-        snprintf(link_spec, sizeof link_spec, "fifo:%s/fifo", s_dir);
-        snprintf(ec_spec, sizeof ec_spec, "%s", link_spec);
+    if (d->fifo) {
+        snprintf(d->ins_path, sizeof d->ins_path, "%s/fifo/ins2ec", s_dir);
+        snprintf(d->link_spec, sizeof d->link_spec, "fifo:%s/fifo", s_dir);
+        snprintf(d->ec_spec, sizeof d->ec_spec, "%s", d->link_spec);
     } else {
-        snprintf(ins_path, sizeof ins_path, "%s/ins.pty", s_dir);
-        snprintf(link_spec, sizeof link_spec, "pty:%s", ins_path);
-        snprintf(ec_path, sizeof ec_path, "%s/ec.pty", s_dir);
-        snprintf(ec_spec, sizeof ec_spec, "pty:%s", monitor ? ec_path : ins_path);
+        snprintf(d->ins_path, sizeof d->ins_path, "%s/ins.pty", s_dir);
+        snprintf(d->link_spec, sizeof d->link_spec, "pty:%s", d->ins_path);
+        snprintf(d->ec_path, sizeof d->ec_path, "%s/ec.pty", s_dir);
+        snprintf(d->ec_spec, sizeof d->ec_spec, "pty:%s", d->monitor ? d->ec_path : d->ins_path);
     }
-    snprintf(ec_log, sizeof ec_log, "%s/ecsim.log", s_dir);
-    snprintf(ec_sum, sizeof ec_sum, "%s/ecsim.summary", s_dir);
-    snprintf(mon_log, sizeof mon_log, "%s/insmon.log", s_dir);
-    snprintf(mon_err, sizeof mon_err, "%s/insmon.err", s_dir);
-    char v_params[PATH_MAX], v_script[PATH_MAX], v_trace[PATH_MAX], v_pcap[PATH_MAX];
-    snprintf(v_params, sizeof v_params, "%s/voyage.params", s_dir);
-    snprintf(v_script, sizeof v_script, "%s/voyage.script", s_dir);
-    snprintf(v_trace, sizeof v_trace, "%s/trace.csv", s_dir);
-    snprintf(v_pcap, sizeof v_pcap, "%s/link.pcapng", s_dir);
-    if (voyage && (!write_file(v_params, s_voyage_params) ||
-                   !write_file(v_script, s_voyage_script))) {
+    snprintf(d->ec_log, sizeof d->ec_log, "%s/ecsim.log", s_dir);
+    snprintf(d->ec_sum, sizeof d->ec_sum, "%s/ecsim.summary", s_dir);
+    snprintf(d->mon_log, sizeof d->mon_log, "%s/insmon.log", s_dir);
+    snprintf(d->mon_err, sizeof d->mon_err, "%s/insmon.err", s_dir);
+    snprintf(d->v_params, sizeof d->v_params, "%s/voyage.params", s_dir);
+    snprintf(d->v_script, sizeof d->v_script, "%s/voyage.script", s_dir);
+    snprintf(d->v_trace, sizeof d->v_trace, "%s/trace.csv", s_dir);
+    snprintf(d->v_pcap, sizeof d->v_pcap, "%s/link.pcapng", s_dir);
+    if (d->voyage && (!write_file(d->v_params, s_voyage_params) ||
+                      !write_file(d->v_script, s_voyage_script))) {
         fprintf(stderr, "ins-demo: cannot write the voyage into %s: %s\n", s_dir,
                 strerror(errno));
         return 1;
     }
+    return 0;
+}
 
+/* What the demo runs and where its logs are. */
+static void announce(demo_t *d, int argc, char **argv)
+{
     printf("ins-demo: the INS with tools/ecsim (the external computer) attached over %s%s.\n"
            "ins-demo: ecsim's log, one line per message: %s   (tail -f it)\n",
-           fifo ? "a FIFO pair" : "a pty", monitor ? ", through tools/insmon" : "", ec_log);
-    if (monitor) {
-        printf("ins-demo: insmon's word log: %s\n", mon_log);
+           d->fifo ? "a FIFO pair" : "a pty", d->monitor ? ", through tools/insmon" : "",
+           d->ec_log);
+    if (d->monitor) {
+        printf("ins-demo: insmon's word log: %s\n", d->mon_log);
     }
     /* the user's own --params or --sea-state (after --) replaces the
      * voyage's start; the script, trace and capture stay */
-    bool own_start = false;
-    for (int i = ins_extra; i < argc; i++) {
+    for (int i = d->ins_extra; i < argc; i++) {
         if (strcmp(argv[i], "--params") == 0 || strcmp(argv[i], "--sea-state") == 0) {
-            own_start = true;
+            d->own_start = true;
         }
     }
-    if (voyage && own_start) {
+    if (d->voyage && d->own_start) {
         printf("ins-demo: your start (--params / --sea-state); the script (%s) turns and "
-               "changes speed\n", v_script);
-    } else if (voyage) {
+               "changes speed\n", d->v_script);
+    } else if (d->voyage) {
         printf("ins-demo: under way off Cape Henry, 36.93 N 75.95 W, course 080, 16 kt, sea "
-               "state 5; the script (%s) turns and changes speed\n", v_script);
+               "state 5; the script (%s) turns and changes speed\n", d->v_script);
     }
-    printf("ins-demo: stop with QUIT or Ctrl-C%s.\n\n", duration ? " or wait" : "");
+    printf("ins-demo: stop with QUIT or Ctrl-C%s.\n\n", d->duration ? " or wait" : "");
     fflush(stdout);
+}
 
-    /* the INS: foreground, the terminal is its own */
+/* The INS: foreground, the terminal is its own. Its pid, or -1. */
+static pid_t start_ins(demo_t *d, int argc, char **argv)
+{
     char *iargv[MAX_ARGS];
     int ia = 0;
-    iargv[ia++] = ins;
+    iargv[ia++] = d->ins;
     iargv[ia++] = "--link";
-    iargv[ia++] = link_spec;
-    if (duration != NULL) {
+    iargv[ia++] = d->link_spec;
+    if (d->duration != NULL) {
         iargv[ia++] = "--duration";
-        iargv[ia++] = (char *)duration;
+        iargv[ia++] = (char *)d->duration;
     }
-    if (voyage) {
-        char *const vargs[] = {"--params", v_params, "--script", v_script, "--dx-dir", s_dir,
-                               "--trace", v_trace, "--trace-every", "16", "--pcap", v_pcap};
-        for (size_t k = own_start ? 2u : 0u; k < sizeof vargs / sizeof vargs[0]; k++) {
+    if (d->voyage) {
+        char *const vargs[] = {"--params", d->v_params, "--script", d->v_script, "--dx-dir",
+                               s_dir, "--trace", d->v_trace, "--trace-every", "16", "--pcap",
+                               d->v_pcap};
+        for (size_t k = d->own_start ? 2u : 0u; k < sizeof vargs / sizeof vargs[0]; k++) {
             iargv[ia++] = vargs[k];
         }
     }
-    for (int i = ins_extra; i < argc && ia < MAX_ARGS - 1; i++) {
+    for (int i = d->ins_extra; i < argc && ia < MAX_ARGS - 1; i++) {
         iargv[ia++] = argv[i];
     }
     iargv[ia] = NULL;
@@ -436,28 +465,13 @@ int main(int argc, char **argv)
     tl_catch_stop_signals();
     signal(SIGINT, SIG_IGN);    /* Ctrl-C is for the INS; we clean up after */
     signal(SIGQUIT, SIG_IGN);
-    pid_t ins_pid = spawn(iargv, NULL, false);
-    if (ins_pid < 0 || !wait_path(ins_path, ins_pid, 10)) {
-        fprintf(stderr, "ins-demo: the INS did not start (link %s)\n", link_spec);
-        stop(ins_pid);
-        return 1;
-    }
+    return spawn(iargv, NULL, false);
+}
 
-    pid_t mon_pid = -1;
-    if (monitor) {
-        char *margv[] = {insmon, "--ins", ins_path, "--ec", ec_path, "--log", mon_log, NULL};
-        mon_pid = spawn(margv, mon_err, true);
-        if (mon_pid < 0 || !wait_path(ec_path, mon_pid, 10)) {
-            fprintf(stderr, "ins-demo: insmon did not start (see %s)\n", mon_err);
-            stop(mon_pid);
-            stop(ins_pid);
-            return 1;
-        }
-    }
-    char *eargv[] = {ecsim, "--link", ec_spec, "--select", (char *)select, "--summary", ec_sum,
-                     NULL};
-    pid_t ec_pid = spawn(eargv, ec_log, true);
-
+/* Until the INS ends (told to on a stop signal), with ecsim's progress
+ * every 5 s if asked. Its wait status. */
+static int watch(const demo_t *d, pid_t ins_pid)
+{
     progress_t pr;
     memset(&pr, 0, sizeof pr);
     snprintf(pr.state, sizeof pr.state, "DOWN");
@@ -467,14 +481,14 @@ int main(int argc, char **argv)
     for (;;) {
         pid_t w = waitpid(ins_pid, &status, WNOHANG);
         if (w == ins_pid) {
-            break;
+            return status;
         }
         if (tl_stopped() && !ins_told) {
             kill(ins_pid, SIGTERM);     /* it prints its statistics and ends */
             ins_told = true;
         }
-        if (progress && time(NULL) >= next) {
-            scan_log(&pr, ec_log);
+        if (d->progress && time(NULL) >= next) {
+            scan_log(&pr, d->ec_log);
             printf("ins-demo: ecsim: link %s, %u attitude + %u navigation messages received, "
                    "%u anomalies\n", pr.state, pr.att, pr.nav, pr.warnings);
             fflush(stdout);
@@ -483,40 +497,81 @@ int main(int argc, char **argv)
         struct timespec ts = {0, 50000000};
         nanosleep(&ts, NULL);
     }
-    /* the INS ended: ecsim sees its link go; stop it for its summary */
-    stop(ec_pid);
-    stop(mon_pid);
+}
 
-    printf("\nins-demo: ecsim's summary (%s):\n", ec_sum);
-    FILE *f = fopen(ec_sum, "r");
-    if (f != NULL) {
-        char line[256];
-        bool disc = false;
-        static const char *const show[] = {
-            "enabled=", "enable_time_s=", "att_msgs=", "nav_msgs=", "att_period_mean_ms=",
-            "att_period_max_dev_ms=", "nav_period_mean_ms=", "nav_period_max_dev_ms=",
-            "naks_sent=", "naks_received=", "timeouts=", "link_errors=", "protocol_errors=",
-            "invalid_msgs=", "disconnects=", NULL};
-        while (fgets(line, sizeof line, f) != NULL) {
-            for (int i = 0; show[i] != NULL; i++) {
-                if (strncmp(line, show[i], strlen(show[i])) == 0) {
-                    printf("  %s", line);
-                    if (strncmp(line, "disconnects=", 12) == 0 && atoi(line + 12) != 0) {
-                        disc = true;
-                    }
+/* ecsim's summary, the keys that tell the run. */
+static void print_summary(const demo_t *d)
+{
+    printf("\nins-demo: ecsim's summary (%s):\n", d->ec_sum);
+    FILE *f = fopen(d->ec_sum, "r");
+    if (f == NULL) {
+        printf("  none: ecsim did not write one; see %s\n", d->ec_log);
+        return;
+    }
+    char line[256];
+    bool disc = false;
+    static const char *const show[] = {
+        "enabled=", "enable_time_s=", "att_msgs=", "nav_msgs=", "att_period_mean_ms=",
+        "att_period_max_dev_ms=", "nav_period_mean_ms=", "nav_period_max_dev_ms=",
+        "naks_sent=", "naks_received=", "timeouts=", "link_errors=", "protocol_errors=",
+        "invalid_msgs=", "disconnects=", NULL};
+    while (fgets(line, sizeof line, f) != NULL) {
+        for (int i = 0; show[i] != NULL; i++) {
+            if (strncmp(line, show[i], strlen(show[i])) == 0) {
+                printf("  %s", line);
+                if (strncmp(line, "disconnects=", 12) == 0 && atoi(line + 12) != 0) {
+                    disc = true;
                 }
             }
         }
-        fclose(f);
-        if (disc) {
-            printf("  (a disconnect at the end is the INS stopping before ecsim)\n");
-        }
-        printf("  full summary and logs in %s\n", s_dir);
-    } else {
-        printf("  none: ecsim did not write one; see %s\n", ec_log);
     }
-    if (voyage && report) {
-        make_report(s_dir, v_script);
+    fclose(f);
+    if (disc) {
+        printf("  (a disconnect at the end is the INS stopping before ecsim)\n");
+    }
+    printf("  full summary and logs in %s\n", s_dir);
+}
+
+int main(int argc, char **argv)
+{
+    static demo_t demo;
+    demo_t *d = &demo;
+    int rc = parse_args(argc, argv, d);
+    if (rc >= 0) {
+        return rc;
+    }
+    if (find_programs(d) != 0 || make_files(d) != 0) {
+        return 1;
+    }
+    announce(d, argc, argv);
+    pid_t ins_pid = start_ins(d, argc, argv);
+    if (ins_pid < 0 || !wait_path(d->ins_path, ins_pid, 10)) {
+        fprintf(stderr, "ins-demo: the INS did not start (link %s)\n", d->link_spec);
+        stop(ins_pid);
+        return 1;
+    }
+    pid_t mon_pid = -1;
+    if (d->monitor) {
+        char *margv[] = {d->insmon, "--ins", d->ins_path, "--ec", d->ec_path, "--log",
+                         d->mon_log, NULL};
+        mon_pid = spawn(margv, d->mon_err, true);
+        if (mon_pid < 0 || !wait_path(d->ec_path, mon_pid, 10)) {
+            fprintf(stderr, "ins-demo: insmon did not start (see %s)\n", d->mon_err);
+            stop(mon_pid);
+            stop(ins_pid);
+            return 1;
+        }
+    }
+    char *eargv[] = {d->ecsim, "--link", d->ec_spec, "--select", (char *)d->select,
+                     "--summary", d->ec_sum, NULL};
+    pid_t ec_pid = spawn(eargv, d->ec_log, true);
+    int status = watch(d, ins_pid);
+    /* the INS ended: ecsim sees its link go; stop it for its summary */
+    stop(ec_pid);
+    stop(mon_pid);
+    print_summary(d);
+    if (d->voyage && d->report) {
+        make_report(s_dir, d->v_script);
     }
     if (WIFEXITED(status)) {
         return WEXITSTATUS(status);
