@@ -47,46 +47,42 @@ static double percentile(const uint64_t *h, uint32_t n, uint64_t total, double q
     return (double)(n - 1);
 }
 
-int main(int argc, char **argv)
+typedef struct {
+    double seconds;
+    int prio, dma0;
+    const char *hist_path;
+} opts_t;
+
+/* -1 to go on, else the exit status */
+static int parse_args(int argc, char **argv, opts_t *o)
 {
-    double seconds = 60.0;
-    int prio = 0, dma0 = 0;
-    const char *hist_path = NULL;
+    o->seconds = 60.0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
-            seconds = atof(argv[++i]);
+            o->seconds = atof(argv[++i]);
         } else if (strcmp(argv[i], "--rt-priority") == 0 && i + 1 < argc) {
-            prio = atoi(argv[++i]);
+            o->prio = atoi(argv[++i]);
         } else if (strcmp(argv[i], "--dma-latency0") == 0) {
-            dma0 = 1;
+            o->dma0 = 1;
         } else if (strcmp(argv[i], "--hist") == 0 && i + 1 < argc) {
-            hist_path = argv[++i];
+            o->hist_path = argv[++i];
         } else {
             fprintf(stderr, "usage: core_latency [--seconds S] [--rt-priority P] "
                             "[--dma-latency0] [--hist FILE]\n");
             return 2;
         }
     }
-    if (!(seconds > 0.0)) {
+    if (!(o->seconds > 0.0)) {
         fprintf(stderr, "core_latency: --seconds must be positive\n");
         return 2;
     }
+    return -1;
+}
 
-    /* as ins: the background never takes the frame and link signals */
-    sigset_t irq;
-    posix_irq_sigset(&irq);
-    pthread_sigmask(SIG_BLOCK, &irq, NULL);
-
-    int dma_fd = -1;
-    if (dma0) {
-        dma_fd = open("/dev/cpu_dma_latency", O_WRONLY);
-        int32_t zero = 0;
-        if (dma_fd < 0 || write(dma_fd, &zero, sizeof zero) != (ssize_t)sizeof zero) {
-            fprintf(stderr, "core_latency: /dev/cpu_dma_latency: %s (going on)\n",
-                    strerror(errno));
-        }
-    }
-
+/* The INS's frames on the real-time timer for o->seconds, the background
+ * draining the events: 0, or 1 after saying why. */
+static int run_frames(const opts_t *o)
+{
     ins_config_t cfg;
     memset(&cfg, 0, sizeof cfg);
     cfg.sea_state = 7;
@@ -99,9 +95,9 @@ int main(int argc, char **argv)
     port_timer_cfg_t tc = {
         .period_us = EXEC_FRAME_US,
         .mode = PORT_TIMER_REAL,
-        .max_frames = simtime_frames(seconds),
+        .max_frames = simtime_frames(o->seconds),
         .max_catchup = 8,
-        .rt_priority = prio,
+        .rt_priority = o->prio,
         .fn = ins_frame,
         .ctx = NULL,
     };
@@ -126,10 +122,12 @@ int main(int argc, char **argv)
         return 1;
     }
     port_link_close();
-    if (dma_fd >= 0) {
-        close(dma_fd);
-    }
+    return 0;
+}
 
+/* The figures (key value lines) and the histogram file: 0 or 1. */
+static int report(const opts_t *o)
+{
     port_timer_stats_t ts;
     port_timer_get_stats(&ts);
     int nb = port_timer_latency_hist(s_hist, NBINS);
@@ -142,8 +140,8 @@ int main(int argc, char **argv)
     for (uint32_t i = 0; i < n; i++) {
         total += s_hist[i];
     }
-    if (hist_path != NULL) {
-        FILE *f = fopen(hist_path, "w");
+    if (o->hist_path != NULL) {
+        FILE *f = fopen(o->hist_path, "w");
         if (f != NULL) {
             for (uint32_t i = 0; i < n; i++) {
                 if (s_hist[i] != 0) {
@@ -155,8 +153,8 @@ int main(int argc, char **argv)
     }
     const exec_t *ex = ins_exec();
     double cpu = port_cycles_per_us();
-    printf("seconds %.3f\n", seconds);
-    printf("rt_priority %d\n", prio);
+    printf("seconds %.3f\n", o->seconds);
+    printf("rt_priority %d\n", o->prio);
     printf("frames %llu\n", (unsigned long long)ts.run);
     printf("samples %llu\n", (unsigned long long)total);
     printf("p50_us %.0f\n", percentile(s_hist, n, total, 0.50));
@@ -171,4 +169,34 @@ int main(int argc, char **argv)
     printf("frame_cpu_max_us %.3f\n", (double)ex->frame_max_cyc / cpu);
     printf("frame_overruns %llu\n", (unsigned long long)ex->frame_overruns);
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o = {0};
+    int rc = parse_args(argc, argv, &o);
+    if (rc >= 0) {
+        return rc;
+    }
+    /* as ins: the background never takes the frame and link signals */
+    sigset_t irq;
+    posix_irq_sigset(&irq);
+    pthread_sigmask(SIG_BLOCK, &irq, NULL);
+
+    int dma_fd = -1;
+    if (o.dma0) {
+        dma_fd = open("/dev/cpu_dma_latency", O_WRONLY);
+        int32_t zero = 0;
+        if (dma_fd < 0 || write(dma_fd, &zero, sizeof zero) != (ssize_t)sizeof zero) {
+            fprintf(stderr, "core_latency: /dev/cpu_dma_latency: %s (going on)\n",
+                    strerror(errno));
+        }
+    }
+    if (run_frames(&o) != 0) {
+        return 1;
+    }
+    if (dma_fd >= 0) {
+        close(dma_fd);
+    }
+    return report(&o);
 }

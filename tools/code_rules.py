@@ -2,7 +2,8 @@
 """tools/code_rules.py - the structural rules of the code base (issue 10),
 checked by the README's test command so that they stay true:
 
-  1. no function over 80 lines in src/, drivers/ or bit/;
+  1. no function over 80 lines in src/, drivers/ or bit/, nor in the
+     host tools and benchmarks (tools/, bench/: tool_functions);
   2. production code outside src/ins.c never calls ins_state() (tests may);
   3. no src/ file includes the header of a module whose file includes it
      back (no file-level circles between modules);
@@ -38,10 +39,10 @@ def rel(p):
     return os.path.relpath(p, ROOT)
 
 
-def long_functions():
+def long_functions(dirs=("src", "drivers", "bit")):
     """A definition: a line at column 0 ending in ')' and a '{' line next."""
     bad = []
-    for p in c_files("src", "drivers", "bit"):
+    for p in c_files(*dirs):
         lines = open(p, errors="replace").read().split("\n")
         i = 0
         while i < len(lines) - 1:
@@ -57,6 +58,15 @@ def long_functions():
                 i = j
             i += 1
     return bad
+
+
+# The host tools and the benchmarks keep the product's function rule (issue
+# 21): a list of their own, apart from the firmware's folders above.
+TOOL_DIRS = ("tools", "bench")
+
+
+def tool_functions():
+    return long_functions(TOOL_DIRS)
 
 
 def ins_state_calls():
@@ -137,6 +147,7 @@ def error_codes():
 
 def main():
     checks = [("functions of at most 80 lines", long_functions),
+              ("tools/ and bench/: functions of at most 80 lines", tool_functions),
               ("ins_state() only in src/ins.c", ins_state_calls),
               ("no include circles in src/", include_cycles),
               ("mains under 250 lines", long_mains),
