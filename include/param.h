@@ -48,8 +48,24 @@ typedef enum {
     PARAM_NAV_ROLL_SIGMA,
     PARAM_NAV_PITCH_SIGMA,
     PARAM_NAV_HEAVE_SIGMA,
+    /* the INS error model (errm.h; docs/errors.md): SET and the file */
+    PARAM_ERRORS,
+    PARAM_GYRO_DRIFT_N,
+    PARAM_GYRO_DRIFT_E,
+    PARAM_GYRO_DRIFT_V,
+    PARAM_ACCEL_BIAS_N,
+    PARAM_ACCEL_BIAS_E,
+    PARAM_GYRO_ARW,
+    PARAM_ACCEL_VRW,
+    PARAM_NAVSAT_INTERVAL,
+    PARAM_NAVSAT_ACCURACY,
+    PARAM_ALIGN_TIME,
+    PARAM_ERR_SEED,
     PARAM_COUNT
 } param_id_t;
+
+/* the stage's mask holds one bit a parameter */
+_Static_assert((int)PARAM_COUNT <= 64, "param_stage_t.mask: 64 parameters at most");
 
 #define PARAM_TABLE1_COUNT ((int)PARAM_YAW_PHASE + 1)
 

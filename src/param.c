@@ -48,6 +48,19 @@ static const param_info_t k_info[PARAM_COUNT] = {
     [PARAM_NAV_ROLL_SIGMA]  = {"NAV_ROLL_SIGMA", "DEG", 0.0, 9.999, S | F},
     [PARAM_NAV_PITCH_SIGMA] = {"NAV_PITCH_SIGMA", "DEG", 0.0, 9.999, S | F},
     [PARAM_NAV_HEAVE_SIGMA] = {"NAV_HEAVE_SIGMA", "M", 0.0, 10.0, S | F},
+    /* the error model (docs/errors.md, the parameters: ranges and why) */
+    [PARAM_ERRORS]          = {"ERRORS", "", 0.0, 1.0, S | F | PARAM_F_INT},
+    [PARAM_GYRO_DRIFT_N]    = {"GYRO_DRIFT_N", "DEG/H", -1.0, 1.0, S | F},
+    [PARAM_GYRO_DRIFT_E]    = {"GYRO_DRIFT_E", "DEG/H", -1.0, 1.0, S | F},
+    [PARAM_GYRO_DRIFT_V]    = {"GYRO_DRIFT_V", "DEG/H", -1.0, 1.0, S | F},
+    [PARAM_ACCEL_BIAS_N]    = {"ACCEL_BIAS_N", "UG", -1000.0, 1000.0, S | F},
+    [PARAM_ACCEL_BIAS_E]    = {"ACCEL_BIAS_E", "UG", -1000.0, 1000.0, S | F},
+    [PARAM_GYRO_ARW]        = {"GYRO_ARW", "DEG/RTH", 0.0, 0.1, S | F},
+    [PARAM_ACCEL_VRW]       = {"ACCEL_VRW", "FT/S/RTH", 0.0, 1.0, S | F},
+    [PARAM_NAVSAT_INTERVAL] = {"NAVSAT_INTERVAL", "S", 0.0, 86400.0, S | F},
+    [PARAM_NAVSAT_ACCURACY] = {"NAVSAT_ACCURACY", "FT", 0.0, 32808.0, S | F},
+    [PARAM_ALIGN_TIME]      = {"ALIGN_TIME", "S", 0.0, 86400.0, S | F},
+    [PARAM_ERR_SEED]        = {"ERR_SEED", "", 0.0, 4294967295.0, S | F | PARAM_F_INT},
 };
 
 /* NAV_MODE's words, by value */
@@ -72,6 +85,20 @@ static const struct {
     {PARAM_NAV_ROLL_SIGMA, 0.02},
     {PARAM_NAV_PITCH_SIGMA, 0.02},
     {PARAM_NAV_HEAVE_SIGMA, 0.05},
+    /* the error model: off; the figures of docs/errors.md (a navigation
+     * grade RLG INS: assumptions, not a published AN/WSN-5 datum) */
+    {PARAM_ERRORS, 0.0},
+    {PARAM_GYRO_DRIFT_N, 0.003},
+    {PARAM_GYRO_DRIFT_E, 0.003},
+    {PARAM_GYRO_DRIFT_V, 0.003},
+    {PARAM_ACCEL_BIAS_N, 25.0},
+    {PARAM_ACCEL_BIAS_E, 25.0},
+    {PARAM_GYRO_ARW, 0.001},
+    {PARAM_ACCEL_VRW, 0.001},
+    {PARAM_NAVSAT_INTERVAL, 0.0},
+    {PARAM_NAVSAT_ACCURACY, 30.0},
+    {PARAM_ALIGN_TIME, 600.0},
+    {PARAM_ERR_SEED, 1.0},
 };
 
 #undef S
@@ -132,7 +159,7 @@ int param_check(param_id_t id, double value)
     if (!(value >= pi->min && value <= pi->max)) {
         return PARAM_E_RANGE;
     }
-    if ((pi->flags & PARAM_F_INT) && value != (double)(long)value) {
+    if ((pi->flags & PARAM_F_INT) && value != (double)(int64_t)value) {
         return PARAM_E_RANGE;
     }
     return 0;

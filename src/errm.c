@@ -1,0 +1,278 @@
+/* errm.c - the INS error model (errm.h; the equations: docs/errors.md).
+ * Additions, multiplications, divisions and sqrt only (IEEE-754 rounds
+ * each exactly), the sines and cosines motion.c's own: the same bits on
+ * the host and the board. */
+#include "errm.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "motion.h"
+
+#define PI_D 3.14159265358979323846
+#define DEG2RAD (PI_D / 180.0)
+#define RAD2DEG (180.0 / PI_D)
+#define M_PER_FT 0.3048
+#define R_FT MOTION_RE_FT
+
+static double frames_s(uint64_t n)
+{
+    return (double)n * MOTION_FRAME_S;
+}
+
+uint64_t errm_rand(uint64_t *s)
+{
+    /* xorshift64* (Vigna 2016): 64-bit integer operations only */
+    uint64_t x = *s;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    *s = x;
+    return x * 0x2545F4914F6CDD1DULL;
+}
+
+double errm_normal(uint64_t *s)
+{
+    /* Irwin-Hall: four uniforms on [0, 1) have mean 2 and variance 1/3 */
+    double sum = 0.0;
+    for (int i = 0; i < 4; i++) {
+        const uint64_t r = errm_rand(s) >> 11;
+        sum += (double)r * 0x1p-53;
+    }
+    return (sum - 2.0) * 1.7320508075688772;
+}
+
+static uint64_t seed_state(double seed)
+{
+    const uint64_t k = (uint64_t)seed;
+    const uint64_t s = (k * 0x9E3779B97F4A7C15ULL) ^ 0xD1B54A32D192ED03ULL;
+    return s != 0u ? s : 1u;
+}
+
+void errm_configure(errm_t *e, const param_set_t *db, double lat_rad)
+{
+    const double dph = DEG2RAD / 3600.0;            /* deg/h -> rad/s */
+    const double ug = 1e-6 * ERRM_G_FPS2;           /* micro-g -> ft/s^2 */
+    const double arw = db->v[PARAM_GYRO_ARW] * DEG2RAD / 60.0;   /* rad/sqrt(s) */
+    const double vrw = db->v[PARAM_ACCEL_VRW] / 60.0;            /* ft/s/sqrt(s) */
+    double sl = 0.0, cl = 1.0;
+    e->on = db->v[PARAM_ERRORS] != 0.0;
+    e->eps_n = db->v[PARAM_GYRO_DRIFT_N] * dph;
+    e->eps_e = db->v[PARAM_GYRO_DRIFT_E] * dph;
+    e->eps_d = db->v[PARAM_GYRO_DRIFT_V] * dph;
+    e->b_n = db->v[PARAM_ACCEL_BIAS_N] * ug;
+    e->b_e = db->v[PARAM_ACCEL_BIAS_E] * ug;
+    e->arw2 = arw * arw;
+    e->vrw2 = vrw * vrw;
+    e->arw_step = arw * sqrt(ERRM_STEP_S);
+    e->vrw_step = vrw * sqrt(ERRM_STEP_S);
+    e->ws = sqrt(ERRM_G_FPS2 / R_FT);
+    motion_sincos_rad(lat_rad, &sl, &cl);
+    e->wsl = ERRM_WIE_RPS * sl;
+    e->wcl = ERRM_WIE_RPS * cl;
+    e->coslat = cl;
+    e->fix_ft = db->v[PARAM_NAVSAT_ACCURACY];
+    e->interval_s = db->v[PARAM_NAVSAT_INTERVAL];
+    e->align_s = db->v[PARAM_ALIGN_TIME];
+}
+
+static void restart(errm_t *e, double seed, uint64_t align_end)
+{
+    (void)memset(e->x, 0, sizeof e->x);
+    (void)memset(e->xm, 0, sizeof e->xm);
+    (void)memset(&e->d, 0, sizeof e->d);
+    e->mid_ok = false;
+    e->rng = seed_state(seed);
+    e->align_end = align_end;
+    e->fix_frame = align_end;
+    e->fix_sigma_ft = e->fix_ft;
+    e->fixed = false;
+    e->slice = 0;
+}
+
+void errm_init(errm_t *e, const param_set_t *db, double lat_rad, uint64_t frame)
+{
+    (void)memset(e, 0, sizeof *e);
+    errm_configure(e, db, lat_rad);
+    e->seed = db->v[PARAM_ERR_SEED];
+    restart(e, e->seed, frame);
+    e->nav.mode = PARAM_NAV_UNAIDED;
+    e->nav.pos_m = e->fix_ft * M_PER_FT;
+    e->nav.hdg_deg = ERRM_HDG0_DEG;
+    e->nav.tilt_deg = ERRM_TILT0_DEG;
+}
+
+void errm_align(errm_t *e, uint64_t frame)
+{
+    const double n = e->align_s / MOTION_FRAME_S;
+    restart(e, e->seed, frame + (uint64_t)n);
+    e->nav.mode = e->align_s > 0.0 ? PARAM_NAV_ALIGNING : PARAM_NAV_UNAIDED;
+}
+
+int errm_fix(errm_t *e, double acc_ft, uint64_t frame)
+{
+    const double acc = acc_ft < 0.0 ? e->fix_ft : acc_ft;
+    int rc = 0;
+    if (!(acc >= 0.0 && acc <= ERRM_ACC_MAX_FT)) {
+        rc = ERRM_E_ACCURACY;
+    } else {
+        /* a uniform point of the square inscribed in the accuracy's circle */
+        const double half = acc * 0.7071067811865476;
+        const double un = (double)(errm_rand(&e->rng) >> 11) * 0x1p-53;
+        const double ue = (double)(errm_rand(&e->rng) >> 11) * 0x1p-53;
+        e->x[ERRM_PN] = half * (2.0 * un - 1.0);
+        e->x[ERRM_PE] = half * (2.0 * ue - 1.0);
+        /* the outputs of the frame after have it (not the next report's) */
+        e->d.lat_rad = e->x[ERRM_PN] / R_FT;
+        e->d.lon_rad = e->x[ERRM_PE] / (R_FT * e->coslat);
+        e->fix_frame = frame;
+        e->fix_sigma_ft = acc;
+        e->fixed = true;
+    }
+    return rc;
+}
+
+void errm_damping(errm_t *e, bool on)
+{
+    e->damping = on;
+}
+
+/* The error dynamics (docs/errors.md, (1)-(7)): dx = f(x). */
+static void deriv(const errm_t *e, const double *x, double *dx)
+{
+    const double c = e->damping ? 2.0 * ERRM_DAMP_ZETA * e->ws : 0.0;
+    dx[ERRM_PN] = x[ERRM_VN];
+    dx[ERRM_PE] = x[ERRM_VE];
+    dx[ERRM_VN] = (ERRM_G_FPS2 * x[ERRM_TE]) + e->b_n - (2.0 * e->wsl * x[ERRM_VE]) -
+                  (c * x[ERRM_VN]);
+    dx[ERRM_VE] = (-ERRM_G_FPS2 * x[ERRM_TN]) + e->b_e + (2.0 * e->wsl * x[ERRM_VN]) -
+                  (c * x[ERRM_VE]);
+    dx[ERRM_TN] = (-e->wsl * x[ERRM_TE]) + (x[ERRM_VE] / R_FT) - (e->wsl * x[ERRM_PN] / R_FT) -
+                  e->eps_n;
+    dx[ERRM_TE] = (e->wsl * x[ERRM_TN]) + (e->wcl * x[ERRM_TD]) - (x[ERRM_VN] / R_FT) -
+                  e->eps_e;
+    dx[ERRM_TD] = (-e->wcl * x[ERRM_TE]) - (e->wcl * x[ERRM_PN] / R_FT) - e->eps_d;
+}
+
+/* slice 0: the midpoint of the step (explicit midpoint rule, 2nd order) */
+static void stage_mid(errm_t *e)
+{
+    double k1[ERRM_ND];
+    deriv(e, e->x, k1);
+    for (uint32_t i = 0; i < ERRM_ND; i++) {
+        e->xm[i] = e->x[i] + (0.5 * ERRM_STEP_S * k1[i]);
+    }
+    e->mid_ok = true;
+}
+
+/* slice 1: the whole step from the midpoint's slope, then the noise */
+static void stage_end(errm_t *e)
+{
+    double k2[ERRM_ND];
+    deriv(e, e->xm, k2);
+    for (uint32_t i = 0; i < ERRM_ND; i++) {
+        e->x[i] += ERRM_STEP_S * k2[i];
+    }
+    e->x[ERRM_VIN] += ERRM_STEP_S * e->xm[ERRM_VN];
+    e->x[ERRM_VIE] += ERRM_STEP_S * e->xm[ERRM_VE];
+    if (e->arw_step > 0.0) {
+        e->x[ERRM_TN] += e->arw_step * errm_normal(&e->rng);
+        e->x[ERRM_TE] += e->arw_step * errm_normal(&e->rng);
+        e->x[ERRM_TD] += e->arw_step * errm_normal(&e->rng);
+    }
+    if (e->vrw_step > 0.0) {
+        e->x[ERRM_VN] += e->vrw_step * errm_normal(&e->rng);
+        e->x[ERRM_VE] += e->vrw_step * errm_normal(&e->rng);
+    }
+    e->mid_ok = false;
+}
+
+static double cap(double v, double max)
+{
+    return v < max ? v : max;
+}
+
+/* The INS's own accuracy: a one-sigma envelope per axis from the
+ * parameters (docs/errors.md, the accuracies). */
+static void accuracies(errm_t *e, uint64_t frame)
+{
+    const double tp = frames_s(frame - e->fix_frame);
+    const double ta = frames_s(frame - e->align_end);
+    const double eh = sqrt(0.5 * ((e->eps_n * e->eps_n) + (e->eps_e * e->eps_e)));
+    const double bh = sqrt(0.5 * ((e->b_n * e->b_n) + (e->b_e * e->b_e)));
+    const double ws2 = e->ws * e->ws;
+    const double pd = R_FT * eh * tp;
+    const double pb = bh * cap(0.5 * tp * tp, 2.0 / ws2);
+    const double p2 = (e->fix_sigma_ft * e->fix_sigma_ft) + (pd * pd) + (pb * pb) +
+                      (e->vrw2 * tp * tp * tp / 3.0);
+    const double vd = R_FT * eh * cap(e->ws * tp, 2.0);
+    const double vb = bh * cap(tp, 1.0 / e->ws);
+    const double v2 = (vd * vd) + (vb * vb) + (e->vrw2 * tp);
+    const double hd = fabs(e->eps_d) * cap(ta, 1.0 / ERRM_WIE_RPS);
+    const double h0 = ERRM_HDG0_DEG * DEG2RAD;
+    const double h2 = (h0 * h0) + (hd * hd) + (e->arw2 * ta);
+    const double t0 = ERRM_TILT0_DEG * DEG2RAD;
+    const double tb = bh / ERRM_G_FPS2;
+    const double te = eh / e->ws;
+    const double t2 = (t0 * t0) + (tb * tb) + (te * te) + (e->arw2 * cap(ta, 1.0 / e->ws));
+    e->nav.pos_m = cap(sqrt(p2) * M_PER_FT, 10000.0);
+    e->nav.vel_mps = cap(sqrt(v2) * M_PER_FT, 100.0);
+    e->nav.hdg_deg = cap(sqrt(h2) * RAD2DEG, 9.999);
+    e->nav.tilt_deg = cap(sqrt(t2) * RAD2DEG, 9.999);
+}
+
+/* slice 2: the periodic fix, what the outputs add, the mode, the sigmas */
+static void stage_report(errm_t *e, uint64_t frame, double heading_deg, double lat_rad)
+{
+    double sh = 0.0, ch = 1.0, sl = 0.0, cl = 1.0;
+    const double win = e->interval_s > 0.0 ? e->interval_s : ERRM_MANUAL_WINDOW_S;
+    if (e->interval_s > 0.0 && frames_s(frame - e->fix_frame) >= e->interval_s) {
+        (void)errm_fix(e, -1.0, frame);   /* NAVSAT_ACCURACY is in range */
+    }
+    motion_sincos_deg(heading_deg, &sh, &ch);
+    motion_sincos_rad(lat_rad, &sl, &cl);
+    e->wsl = ERRM_WIE_RPS * sl;           /* the latitude of the step */
+    e->wcl = ERRM_WIE_RPS * cl;
+    e->coslat = cl;
+    const double *x = e->x;
+    e->d.lat_rad = x[ERRM_PN] / R_FT;
+    e->d.lon_rad = x[ERRM_PE] / (R_FT * cl);
+    e->d.vn_fps = x[ERRM_VN];
+    e->d.ve_fps = x[ERRM_VE];
+    e->d.vin_ft = x[ERRM_VIN];
+    e->d.vie_ft = x[ERRM_VIE];
+    /* reported - true is minus the computed frame's error angle */
+    e->d.hdg_deg = -x[ERRM_TD] * RAD2DEG;
+    e->d.roll_deg = -((x[ERRM_TN] * ch) + (x[ERRM_TE] * sh)) * RAD2DEG;
+    e->d.pitch_deg = -((x[ERRM_TE] * ch) - (x[ERRM_TN] * sh)) * RAD2DEG;
+    e->d.speed_kt = ((x[ERRM_VN] * ch) + (x[ERRM_VE] * sh)) / MOTION_FPS_PER_KT;
+    e->nav.mode = (e->fixed && frames_s(frame - e->fix_frame) <= win + ERRM_STEP_S)
+                      ? PARAM_NAV_AIDED : PARAM_NAV_UNAIDED;
+    accuracies(e, frame);
+}
+
+void errm_slice(errm_t *e, uint32_t k, uint64_t frame, double heading_deg, double lat_rad)
+{
+    if (frame < e->align_end) {
+        e->mid_ok = false;   /* aligning: the errors stay as they restarted */
+    } else if (k == 0u) {
+        stage_mid(e);
+    } else if (k == 1u) {
+        if (e->mid_ok) {
+            stage_end(e);
+        }
+    } else {
+        stage_report(e, frame, heading_deg, lat_rad);
+    }
+}
+
+void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, double lat_rad)
+{
+    uint64_t n = frame;
+    for (uint32_t i = 0; i < steps; i++) {
+        for (uint32_t k = 0; k < ERRM_SLICES; k++) {
+            errm_slice(e, k, n + k, heading_deg, lat_rad);
+        }
+        n += ERRM_STEP_FRAMES;
+    }
+}
