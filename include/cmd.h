@@ -47,6 +47,11 @@ typedef struct {
     /* RESET GYRO at this frame: TGR, the velocity integrals, one more time
      * and status message */
     void (*reset_gyro)(uint64_t frame);
+    /* NAVSAT FIX [accuracy ft] at this frame (acc_ft < 0: NAVSAT_ACCURACY):
+     * 0 or ERRM_E_ACCURACY (errm.h) */
+    int (*navsat_fix)(double acc_ft, uint64_t frame);
+    /* EMLOG ON / OFF: the EM-log's velocity damps the Schuler loop */
+    void (*emlog)(bool on);
     /* the value SHOW reports: live course, position, speed, sea state */
     double (*value)(param_id_t id);
 } cmd_app_t;

@@ -96,7 +96,8 @@ void errm_align(errm_t *e, uint64_t frame);
 int errm_fix(errm_t *e, double acc_ft, uint64_t frame);
 void errm_damping(errm_t *e, bool on);
 /* One slice of the step; slice k runs in the frame n with
- * n % ERRM_STEP_FRAMES == ERRM_STEP_OFFSET + k (ins_sched.c). The truth's
+ * n % ERRM_STEP_FRAMES == ERRM_STEP_OFFSET + ERRM_SLICE_FRAMES k
+ * (ins_sched.c). The truth's
  * heading (deg) and latitude (rad) project the errors onto the outputs. */
 void errm_slice(errm_t *e, uint32_t k, uint64_t frame, double heading_deg, double lat_rad);
 /* Whole steps, slices in order (tests, tools): n steps from frame. */
@@ -106,6 +107,7 @@ void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, dou
 uint64_t errm_rand(uint64_t *s);
 double errm_normal(uint64_t *s);
 
-#define ERRM_STEP_OFFSET 6u
+#define ERRM_STEP_OFFSET 5u             /* the frame of slice 0 in the step */
+#define ERRM_SLICE_FRAMES 16u           /* frames from one slice to the next */
 
 #endif

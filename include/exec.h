@@ -9,7 +9,7 @@
 #include <stdint.h>
 
 #define EXEC_FRAME_US 2560u          /* minor frame, us */
-#define EXEC_MAX_ROWS 16u           /* the table has 15 rows; each row costs 40 B of RAM */
+#define EXEC_MAX_ROWS 17u           /* the table has 17 rows; each row costs 48 B of RAM */
 
 typedef void (*exec_task_fn_t)(uint64_t frame);
 

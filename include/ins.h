@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "cmd.h"
+#include "errm.h"
 #include "exec.h"
 #include "motion.h"
 #include "msg.h"
@@ -66,6 +67,7 @@ typedef struct {
     ins_config_t cfg;
     param_set_t db;
     motion_t motion;
+    errm_t errm;                /* the error model (ERRORS = 1): reported - true */
     exec_t exec;
     int sea_state;
     uint32_t gmt0_ms;

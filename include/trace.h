@@ -6,21 +6,37 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* The truth of the quantities the error model changes (ERRORS = 1): the
+ * true_ columns. */
+typedef struct {
+    double roll_deg, pitch_deg, heading_deg, course_deg, speed_kt;
+    double vel_n_fps, vel_e_fps, vi_n_ft, vi_e_ft, lat_deg, lon_deg;
+} trace_true_t;
+#define TRACE_TRUE_N 11u   /* the true_ columns */
+
 typedef struct {
     uint64_t frame;
     double t_s;
     uint32_t gmt_ms;
     uint8_t nav_mode;   /* nav_mode_t (nav.h): in gmt_ms's padding, no RAM */
+    uint8_t has_true;   /* 1: truth holds the true_ twins (the padding too) */
     double roll_deg, pitch_deg, yaw_deg, heading_deg, course_deg;
     double roll_rate_dps, pitch_rate_dps, heading_rate_dps;
     double speed_kt, surge_ft, sway_ft, heave_ft;
     double vel_n_fps, vel_e_fps, vel_z_fps, vi_n_ft, vi_e_ft;
     double lat_deg, lon_deg;
+    trace_true_t truth;  /* reported columns above, the truth here */
 } trace_sample_t;
 
 /* The CSV header line, with a newline. The last column, nav_mode, is the
  * navigation mode's word (ALIGNING, AIDED, UNAIDED) in both forms. */
 const char *trace_header(void);
+/* The header of a run with the error model on (ERRORS = 1 at the start):
+ * the same columns, then the true_ twins of the reported quantities
+ * (true_roll ... true_longitude). A row with has_true set has them. */
+const char *trace_header_errors(void);
+/* The header for a run: trace_header_errors() if errors, else trace_header(). */
+const char *trace_header_for(int errors);
 /* Format one row (with newline) into buf; numbers with 12 significant
  * digits; when exact is set, t and every value as its IEEE-754 bits in 16
  * hex digits, formatted without stdio (same bytes on every target).

@@ -14,6 +14,7 @@
 
 #include "alert.h"
 #include "dx.h"
+#include "errm.h"
 #include "evt.h"
 #include "linkstat.h"
 #include "pio.h"
@@ -699,19 +700,21 @@ static bool cmd_show(const char *s, why_t *w)
         }
         return true;
     }
-    if (s_dry && (strcmp(s, "ALL") == 0 || strcmp(s, "NAV") == 0)) {
+    const bool all = strcmp(s, "ALL") == 0, nav = strcmp(s, "NAV") == 0;
+    const bool errs = strcmp(s, "ERRORS") == 0;
+    if (s_dry && (all || nav || errs)) {
         return true;    /* the dry run: valid, and nothing shown */
     }
     /* SHOW ALL: the specification's parameters (Table 1 and the initial
      * conditions); SHOW NAV: the navigation state's. Apart, so that each
-     * burst of replies fits the board's event queue (32 events: 29 and 8).
-     * The full screen draws either as the parameter page (con_screen.c),
-     * whose last row is the navigation state. */
-    const bool all = strcmp(s, "ALL") == 0, nav = strcmp(s, "NAV") == 0;
-    if (all || nav) {
+     * burst of replies fits the board's event queue (32 events: 29 and 8);
+     * SHOW ERRORS: the error model's (13). The full screen draws each as
+     * the parameter page (con_screen.c), whose last row is the navigation
+     * state. */
+    if (all || nav || errs) {
         (void)evt_simple(EVT_CONSOLE, EVT_CON_SHOW_ALL, NULL);
-        const int first = all ? 0 : (int)PARAM_NAV_MODE;
-        const int end = all ? (int)PARAM_NAV_MODE : (int)PARAM_COUNT;
+        const int first = all ? 0 : (nav ? (int)PARAM_NAV_MODE : (int)PARAM_ERRORS);
+        const int end = all ? (int)PARAM_NAV_MODE : (nav ? (int)PARAM_ERRORS : (int)PARAM_COUNT);
         for (int i = first; i < end; i++) {
             const param_info_t *pi = param_info((param_id_t)i);
             const double v = current_value((param_id_t)i);
@@ -872,6 +875,43 @@ static void reset_gyro(uint64_t frame)
     s_app->reset_gyro(frame);
 }
 
+/* ---- NAVSAT FIX [accuracy], EMLOG ON / OFF (the error model, errm.h) ---- */
+
+/* s: "" (the fix at NAVSAT_ACCURACY) or the accuracy in ft. */
+static bool cmd_navsat(const char *s, uint64_t frame, why_t *w)
+{
+    double acc = -1.0;
+    bool ok = true;
+    if (take(&s, "FIX") != 0) {
+        why_text(w, "expected NAVSAT FIX [<accuracy ft>]");
+        ok = reject(w, ALERT_INVALID_ENTRY);
+    } else if (*s != '\0' && whole_number(s, &acc) != 0) {
+        why_text(w, "accuracy not a number");
+        ok = reject(w, ALERT_INVALID_ENTRY);
+    } else if (*s != '\0' && !(acc >= 0.0 && acc <= ERRM_ACC_MAX_FT)) {
+        (void)txt_copy(w->name, sizeof w->name, "ACCURACY");
+        why_value(w, acc);
+        why_text(w, "not in [0, 32808] ft");
+        ok = reject(w, ALERT_INVALID_ENTRY);
+    } else if (!s_dry) {
+        (void)s_app->navsat_fix(acc, frame);   /* the range was checked above */
+    } else { /* the dry run: checked, no effect */ }
+    return ok;
+}
+
+static bool cmd_emlog(const char *s, why_t *w)
+{
+    const bool on = strcmp(s, "ON") == 0;
+    bool ok = true;
+    if (!on && strcmp(s, "OFF") != 0) {
+        why_text(w, "expected EMLOG ON or EMLOG OFF");
+        ok = reject(w, ALERT_INVALID_ENTRY);
+    } else if (!s_dry) {
+        s_app->emlog(on);
+    } else { /* the dry run: checked, no effect */ }
+    return ok;
+}
+
 /* ---- DX ON / DX OFF ---- */
 
 static void post_dx_ctrl(evt_dx_ctrl_t what, const char *name)
@@ -946,6 +986,8 @@ static const cmd_help_t k_help[] = {
     {"INCREASE", "INCREASE SPEED TO <kt>", "IN <minutes>"},
     {"DECREASE", "DECREASE SPEED TO <kt>", "IN <minutes>"},
     {"RESET", "RESET GYRO", "TGR, velocity integrals to 0"},
+    {"NAVSAT", "NAVSAT FIX [<ft>]", "position fix: error to accuracy"},
+    {"EMLOG", "EMLOG ON|OFF", "EM-log damps the Schuler loop"},
     {"DX", "DX ON <file>", "or DX OFF: data extraction"},
     {"RESUME", "RESUME", "the status page after SHOW ALL"},
     {"QUIT", "QUIT", "ends the program"},
@@ -961,6 +1003,7 @@ static bool cmd_help(const char *s, why_t *w)
         post_reply(CMD_REPLY_SHOW, "commands:", "SET FAULT SHOW ENTER CANCEL DX TURN", false, 0.0);
         post_reply(CMD_REPLY_SHOW, "INCREASE DECREASE", "RESET GYRO RESUME QUIT; HELP <word>",
                    false, 0.0);
+        post_reply(CMD_REPLY_SHOW, "error model:", "NAVSAT FIX, EMLOG ON|OFF", false, 0.0);
         return true;
     }
     for (size_t i = 0; i < CMD_HELP_N; i++) {
@@ -1059,6 +1102,10 @@ __attribute__((always_inline)) static inline bool cmd_execute_line(const char *l
         ok = cmd_dx(s, w);
     } else if (take(&s, "HELP") == 0) {
         ok = cmd_help(s, w);
+    } else if (take(&s, "NAVSAT") == 0) {
+        ok = cmd_navsat(s, frame, w);
+    } else if (take(&s, "EMLOG") == 0) {
+        ok = cmd_emlog(s, w);
     } else {
         /* the line as typed is the best description of what is wrong */
         entry_text(w, line);

@@ -271,7 +271,7 @@ void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, dou
     uint64_t n = frame;
     for (uint32_t i = 0; i < steps; i++) {
         for (uint32_t k = 0; k < ERRM_SLICES; k++) {
-            errm_slice(e, k, n + k, heading_deg, lat_rad);
+            errm_slice(e, k, n + ((uint64_t)k * ERRM_SLICE_FRAMES), heading_deg, lat_rad);
         }
         n += ERRM_STEP_FRAMES;
     }

@@ -55,6 +55,87 @@ const exec_t *ins_exec(void)
     return &g.exec;
 }
 
+/* ---- what the INS reports: the truth, and the error model's error ---- */
+
+/* The one place the outputs take the ship's state from (the EC messages,
+ * NMEA, the trace's reported columns, the console's snapshot and SHOW):
+ * the quantities an INS computes, the truth plus the model's error of its
+ * last step (errm.h) when ERRORS = 1, the truth itself (copied, bit for
+ * bit) when 0. Rates, displacements and the vertical channel carry no
+ * error (docs/errors.md, what the error reaches): the outputs read them
+ * from the truth. A few values, not a whole motion_state_t: the board's
+ * stack. */
+typedef struct {
+    double lat_deg, lon_deg;
+    double roll_deg, pitch_deg, heading_deg, course_deg;
+    double speed_kt, vel_n_fps, vel_e_fps, vi_n_ft, vi_e_ft;
+} ins_reported_t;
+
+#define INS_PI 3.14159265358979323846
+
+static double wrap_lon_rad(double x)
+{
+    double r = x;
+    if (r >= INS_PI) {
+        r -= 2.0 * INS_PI;
+    } else if (r < -INS_PI) {
+        r += 2.0 * INS_PI;
+    } else { /* in range */ }
+    return r;
+}
+
+/* m with the error added in place (a copy of the truth). */
+static void add_error(motion_state_t *m)
+{
+    const errm_delta_t *d = &g.errm.d;
+    m->lat_rad += d->lat_rad;
+    m->lon_rad = wrap_lon_rad(m->lon_rad + d->lon_rad);
+    m->vel_n_fps += d->vn_fps;
+    m->vel_e_fps += d->ve_fps;
+    m->vi_n_ft += d->vin_ft;
+    m->vi_e_ft += d->vie_ft;
+    m->heading_deg = motion_wrap360(m->heading_deg + d->hdg_deg);
+    m->course_deg = motion_wrap360(m->course_deg + d->hdg_deg);
+    m->roll_deg += d->roll_deg;
+    m->pitch_deg += d->pitch_deg;
+    m->speed_kt += d->speed_kt;
+}
+
+static void reported_of(const motion_state_t *m, ins_reported_t *r)
+{
+    r->lat_deg = m->lat_rad * (180.0 / INS_PI);
+    r->lon_deg = m->lon_rad * (180.0 / INS_PI);
+    r->roll_deg = m->roll_deg;
+    r->pitch_deg = m->pitch_deg;
+    r->heading_deg = m->heading_deg;
+    r->course_deg = m->course_deg;
+    r->speed_kt = m->speed_kt;
+    r->vel_n_fps = m->vel_n_fps;
+    r->vel_e_fps = m->vel_e_fps;
+    r->vi_n_ft = m->vi_n_ft;
+    r->vi_e_ft = m->vi_e_ft;
+}
+
+static void reported(ins_reported_t *r)
+{
+    const motion_state_t *m = &g.motion.s;
+    const errm_delta_t *d = &g.errm.d;
+    reported_of(m, r);
+    if (g.errm.on) {
+        r->lat_deg = (m->lat_rad + d->lat_rad) * (180.0 / INS_PI);
+        r->lon_deg = wrap_lon_rad(m->lon_rad + d->lon_rad) * (180.0 / INS_PI);
+        r->roll_deg += d->roll_deg;
+        r->pitch_deg += d->pitch_deg;
+        r->heading_deg = motion_wrap360(r->heading_deg + d->hdg_deg);
+        r->course_deg = motion_wrap360(r->course_deg + d->hdg_deg);
+        r->speed_kt += d->speed_kt;
+        r->vel_n_fps += d->vn_fps;
+        r->vel_e_fps += d->ve_fps;
+        r->vi_n_ft += d->vin_ft;
+        r->vi_e_ft += d->vie_ft;
+    }
+}
+
 /* ---- status ---- */
 
 uint16_t ins_status_word(void)
@@ -93,29 +174,31 @@ static int sample_message(void *ctx, uint8_t type)
 {
     (void)ctx;
     const motion_state_t *m = &g.motion.s;
+    ins_reported_t r;
+    reported(&r);
     double *v = g.sample;
     uint32_t gmt = simtime_gmt_ms(g.gmt0_ms, g.frame);
     uint16_t status = ins_status_word();
     switch (type) {
     case MSG_TYPE_ATTITUDE:
         v[MSG_F_ATT_TIME_TAG] = gmt;
-        v[MSG_F_ROLL] = m->roll_deg;
-        v[MSG_F_PITCH] = m->pitch_deg;
-        v[MSG_F_HEADING] = m->heading_deg;
+        v[MSG_F_ROLL] = r.roll_deg;
+        v[MSG_F_PITCH] = r.pitch_deg;
+        v[MSG_F_HEADING] = r.heading_deg;
         v[MSG_F_ROLL_RATE] = m->roll_rate_dps;
         v[MSG_F_PITCH_RATE] = m->pitch_rate_dps;
         v[MSG_F_HEADING_RATE] = m->heading_rate_dps;
-        v[MSG_F_VEL_NORTH] = m->vel_n_fps;
-        v[MSG_F_VEL_EAST] = m->vel_e_fps;
+        v[MSG_F_VEL_NORTH] = r.vel_n_fps;
+        v[MSG_F_VEL_EAST] = r.vel_e_fps;
         v[MSG_F_VEL_VERTICAL] = m->vel_z_fps;
         break;
     case MSG_TYPE_NAV:
         v[MSG_F_NAV_TIME_TAG] = gmt;
-        v[MSG_F_LATITUDE] = motion_lat_deg(&g.motion);
-        v[MSG_F_LONGITUDE] = motion_lon_deg(&g.motion);
-        v[MSG_F_VEL_INT_NORTH] = m->vi_n_ft;
-        v[MSG_F_VEL_INT_EAST] = m->vi_e_ft;
-        v[MSG_F_SPEED] = m->speed_kt;
+        v[MSG_F_LATITUDE] = r.lat_deg;
+        v[MSG_F_LONGITUDE] = r.lon_deg;
+        v[MSG_F_VEL_INT_NORTH] = r.vi_n_ft;
+        v[MSG_F_VEL_INT_EAST] = r.vi_e_ft;
+        v[MSG_F_SPEED] = r.speed_kt;
         v[MSG_F_NAV_STATUS] = status;
         break;
     case MSG_TYPE_TIME_STATUS:
@@ -189,7 +272,15 @@ static int app_speed_change(motion_speed_dir_t dir, double kt, double minutes, u
 static int app_commit(param_stage_t *stage, param_cb_t on_change, param_cb_t on_reject,
                       void *ctx)
 {
-    return param_commit(&g.db, stage, on_change, on_reject, ctx);
+    const bool was_on = g.errm.on;
+    const int n = param_commit(&g.db, stage, on_change, on_reject, ctx);
+    if (!was_on && g.db.v[PARAM_ERRORS] != 0.0) {
+        /* turned on: errors from zero, now, with the seed in force */
+        errm_init(&g.errm, &g.db, g.motion.s.lat_rad, g.frame);
+    } else {
+        errm_configure(&g.errm, &g.db, g.motion.s.lat_rad);
+    }
+    return n;
 }
 
 static void app_set_course(double course_deg)
@@ -201,15 +292,31 @@ static void app_reset_gyro(uint64_t frame)
 {
     g.tgr_ms = simtime_gmt_ms(g.gmt0_ms, frame);
     motion_reset_gyro(&g.motion);
+    errm_align(&g.errm, frame);   /* aligning for ALIGN_TIME, errors restart */
+    if (g.errm.on) {
+        g.db.v[PARAM_NAV_MODE] = (double)g.errm.nav.mode;
+    }
     proto_request_time_status();
+}
+
+static int app_navsat_fix(double acc_ft, uint64_t frame)
+{
+    return errm_fix(&g.errm, acc_ft, frame);
+}
+
+static void app_emlog(bool on)
+{
+    errm_damping(&g.errm, on);
 }
 
 static double app_value(param_id_t id)
 {
+    ins_reported_t r;
+    reported(&r);       /* SHOW: the INS's position, as SHOW ALL */
     switch (id) {
     case PARAM_SHIP_COURSE: return g.motion.s.course_deg;
-    case PARAM_LATITUDE: return motion_lat_deg(&g.motion);
-    case PARAM_LONGITUDE: return motion_lon_deg(&g.motion);
+    case PARAM_LATITUDE: return r.lat_deg;
+    case PARAM_LONGITUDE: return r.lon_deg;
     case PARAM_SPEED: return g.motion.s.speed_kt;
     case PARAM_SEA_STATE: return (double)g.sea_state;
     default: return g.db.v[id];
@@ -222,6 +329,8 @@ static const cmd_app_t k_cmd_app = {
     .commit = app_commit,
     .set_course = app_set_course,
     .reset_gyro = app_reset_gyro,
+    .navsat_fix = app_navsat_fix,
+    .emlog = app_emlog,
     .value = app_value,
 };
 
@@ -310,6 +419,7 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     }
     g.sea_state = (int)g.db.v[PARAM_SEA_STATE];
     motion_init(&g.motion, &g.db);
+    errm_init(&g.errm, &g.db, g.motion.s.lat_rad, 0u);
     /* spec 3.1: the time of gyro reset is the clock time at initialization */
     g.tgr_ms = g.gmt0_ms;
     if (exec_init(&g.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
@@ -451,6 +561,9 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->gmt_ms = simtime_gmt_ms(g.gmt0_ms, g.frame);
     s->tgr_ms = g.tgr_ms;
     s->motion = g.motion.s;
+    if (g.errm.on) {
+        add_error(&s->motion);
+    }
     s->sea_state = g.sea_state;
     port_crit_t c = port_crit_enter();
     s->link = proto_link_state();
@@ -478,18 +591,32 @@ void ins_task_trace(uint64_t frame)
 {
     if (g.cfg.trace_every != 0u && frame % g.cfg.trace_every == 0u) {
         const motion_state_t *m = &g.motion.s;
+        ins_reported_t r;
+        reported(&r);
         trace_sample_t t = {
             .frame = frame, .t_s = simtime_s(frame),
             .gmt_ms = simtime_gmt_ms(g.gmt0_ms, frame),
-            .roll_deg = m->roll_deg, .pitch_deg = m->pitch_deg, .yaw_deg = m->yaw_deg,
-            .heading_deg = m->heading_deg, .course_deg = m->course_deg,
+            .roll_deg = r.roll_deg, .pitch_deg = r.pitch_deg, .yaw_deg = m->yaw_deg,
+            .heading_deg = r.heading_deg, .course_deg = r.course_deg,
             .roll_rate_dps = m->roll_rate_dps, .pitch_rate_dps = m->pitch_rate_dps,
-            .heading_rate_dps = m->heading_rate_dps, .speed_kt = m->speed_kt,
+            .heading_rate_dps = m->heading_rate_dps, .speed_kt = r.speed_kt,
             .surge_ft = m->surge_ft, .sway_ft = m->sway_ft, .heave_ft = m->heave_ft,
-            .vel_n_fps = m->vel_n_fps, .vel_e_fps = m->vel_e_fps, .vel_z_fps = m->vel_z_fps,
-            .vi_n_ft = m->vi_n_ft, .vi_e_ft = m->vi_e_ft,
-            .lat_deg = motion_lat_deg(&g.motion), .lon_deg = motion_lon_deg(&g.motion),
+            .vel_n_fps = r.vel_n_fps, .vel_e_fps = r.vel_e_fps, .vel_z_fps = m->vel_z_fps,
+            .vi_n_ft = r.vi_n_ft, .vi_e_ft = r.vi_e_ft,
+            .lat_deg = r.lat_deg, .lon_deg = r.lon_deg,
         };
+        if (g.errm.on) {
+            /* the true_ twins: the truth of the same quantities */
+            reported_of(m, &r);
+            t.has_true = 1u;
+            t.truth = (trace_true_t){
+                .roll_deg = r.roll_deg, .pitch_deg = r.pitch_deg,
+                .heading_deg = r.heading_deg, .course_deg = r.course_deg,
+                .speed_kt = r.speed_kt, .vel_n_fps = r.vel_n_fps, .vel_e_fps = r.vel_e_fps,
+                .vi_n_ft = r.vi_n_ft, .vi_e_ft = r.vi_e_ft,
+                .lat_deg = r.lat_deg, .lon_deg = r.lon_deg,
+            };
+        }
         nav_state_t nav;
         (void)nav_state(&g.db, &nav);   /* an impossible mode reads as ALIGNING */
         t.nav_mode = (uint8_t)nav.mode;
@@ -509,18 +636,20 @@ void ins_task_nmea(uint64_t frame)
         return;
     }
     const motion_state_t *m = &g.motion.s;
+    ins_reported_t r;
+    reported(&r);
     nmea_sample_t s;
     (void)memset(&s, 0, sizeof s);
     s.frame = frame;
     s.rate = rate;
-    s.lat_deg = motion_lat_deg(&g.motion);
-    s.lon_deg = motion_lon_deg(&g.motion);
-    s.speed_kt = m->speed_kt;
-    s.course_deg = m->course_deg;
-    s.heading_deg = m->heading_deg;
+    s.lat_deg = r.lat_deg;
+    s.lon_deg = r.lon_deg;
+    s.speed_kt = r.speed_kt;
+    s.course_deg = r.course_deg;
+    s.heading_deg = r.heading_deg;
     s.heading_rate_dps = m->heading_rate_dps;
-    s.roll_deg = m->roll_deg;
-    s.pitch_deg = m->pitch_deg;
+    s.roll_deg = r.roll_deg;
+    s.pitch_deg = r.pitch_deg;
     s.heave_ft = m->heave_ft;
     /* the navigation state in force (nav.h): the validity of every sentence */
     nav_state_t nav;
@@ -637,4 +766,26 @@ bool ins_trace_pop(trace_sample_t *out)
 uint32_t ins_trace_dropped(void)
 {
     return ring_dropped(&s_trace);
+}
+
+/* ---- the error model's step (errm.h), ERRORS = 1 only ---- */
+
+/* The report also drives the navigation state (nav.h): with the model on,
+ * NAV_MODE and the NAV_*_SIGMA of position, velocity, heading and tilt are
+ * the model's (a SET of them lasts until the next step). */
+void ins_task_errm(uint64_t frame)
+{
+    const uint64_t k = (frame % ERRM_STEP_FRAMES) / ERRM_SLICE_FRAMES;  /* the row: 5 mod 16 */
+    if (g.errm.on && k < ERRM_SLICES) {
+        errm_slice(&g.errm, (uint32_t)k, frame, g.motion.s.heading_deg, g.motion.s.lat_rad);
+    }
+    if (g.errm.on && k == ERRM_SLICES - 1u) {
+        const errm_nav_t *n = &g.errm.nav;
+        g.db.v[PARAM_NAV_MODE] = (double)n->mode;
+        g.db.v[PARAM_NAV_POS_SIGMA] = n->pos_m;
+        g.db.v[PARAM_NAV_VEL_SIGMA] = n->vel_mps;
+        g.db.v[PARAM_NAV_HDG_SIGMA] = n->hdg_deg;
+        g.db.v[PARAM_NAV_ROLL_SIGMA] = n->tilt_deg;
+        g.db.v[PARAM_NAV_PITCH_SIGMA] = n->tilt_deg;
+    }
 }

@@ -18,6 +18,20 @@ const char *trace_header(void)
            "latitude,longitude,nav_mode\n";
 }
 
+const char *trace_header_errors(void)
+{
+    return "frame,t,gmt,roll,pitch,yaw,heading,course,roll_rate,pitch_rate,"
+           "heading_rate,speed,surge,sway,heave,v_n,v_e,v_z,vi_n,vi_e,"
+           "latitude,longitude,nav_mode,true_roll,true_pitch,true_heading,true_course,"
+           "true_speed,true_v_n,true_v_e,true_vi_n,true_vi_e,true_latitude,"
+           "true_longitude\n";
+}
+
+const char *trace_header_for(int errors)
+{
+    return errors != 0 ? trace_header_errors() : trace_header();
+}
+
 /* "," and the IEEE-754 bits of v as 16 hex digits: 17 bytes at p. */
 static char *put_bits(char *p, double v)
 {
@@ -32,13 +46,37 @@ static char *put_bits(char *p, double v)
     return p + 16;
 }
 
+/* the true_ twins, in the header's order */
+static size_t true_values(const trace_sample_t *s, double *tv)
+{
+    const trace_true_t *t = &s->truth;
+    size_t n = 0;
+    if (s->has_true != 0u) {
+        tv[0] = t->roll_deg;
+        tv[1] = t->pitch_deg;
+        tv[2] = t->heading_deg;
+        tv[3] = t->course_deg;
+        tv[4] = t->speed_kt;
+        tv[5] = t->vel_n_fps;
+        tv[6] = t->vel_e_fps;
+        tv[7] = t->vi_n_ft;
+        tv[8] = t->vi_e_ft;
+        tv[9] = t->lat_deg;
+        tv[10] = t->lon_deg;
+        n = TRACE_TRUE_N;
+    }
+    return n;
+}
+
 static int format_exact(const trace_sample_t *s, const double *v, size_t nv, char *buf,
                         size_t len)
 {
     /* frame (<= 20 digits), t, gmt (12), the values, the mode (",?" to
-     * ",ALIGNING": at most 9), newline, NUL */
+     * ",ALIGNING": at most 9), the true_ twins, newline, NUL */
     const char *mode = nav_mode_name((nav_mode_t)s->nav_mode);
-    if (len < 20u + 17u + 13u + 17u * nv + 9u + 2u) {
+    double tv[TRACE_TRUE_N];
+    const size_t nt = true_values(s, tv);
+    if (len < 20u + 17u + 13u + 17u * (nv + nt) + 9u + 2u) {
         return -ENOSPC;
     }
     char digits[20];
@@ -64,6 +102,9 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     while (*mode != '\0') {
         *p++ = *mode++;
     }
+    for (size_t i = 0; i < nt; i++) {
+        p = put_bits(p, tv[i]);
+    }
     *p++ = '\n';
     *p = '\0';
     const ptrdiff_t used = p - buf;   /* below the buffer's size */
@@ -84,12 +125,17 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
     (void)simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     /* the frame as %.0f: exact below 2^53; newlib-nano has no %llu */
     int n = snprintf(buf, len, "%.0f,%.12g,%s", (double)s->frame, s->t_s, gmt);
-    /* the values, then the mode's word */
+    /* the values, then the mode's word, then the true_ twins */
     const size_t nv = sizeof v / sizeof v[0];
     for (size_t i = 0; i <= nv && n >= 0 && (size_t)n < len; i++) {
         n += i < nv ? snprintf(buf + n, len - (size_t)n, ",%.12g", v[i])
                     : snprintf(buf + n, len - (size_t)n, ",%s",
                                nav_mode_name((nav_mode_t)s->nav_mode));
+    }
+    double tv[TRACE_TRUE_N];
+    const size_t nt = true_values(s, tv);
+    for (size_t i = 0; i < nt && n >= 0 && (size_t)n < len; i++) {
+        n += snprintf(buf + n, len - (size_t)n, ",%.12g", tv[i]);
     }
     if (n < 0 || (size_t)n + 1u >= len) {
         return -ENOSPC;

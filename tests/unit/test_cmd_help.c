@@ -41,10 +41,17 @@ static void test_help(void)
     collect();
     CHECK_EQ(cmd_execute("HELP", 1, NULL), 0);
     collect();
-    CHECK_EQ(s_nreply, 2);
+    CHECK_EQ(s_nreply, 3);
     CHECK_EQ(s_nalert, 0);
     CHECK_STR(s_reply[0], "commands: SET FAULT SHOW ENTER CANCEL DX TURN");
     CHECK_STR(s_reply[1], "INCREASE DECREASE RESET GYRO RESUME QUIT; HELP <word>");
+    CHECK_STR(s_reply[2], "error model: NAVSAT FIX, EMLOG ON|OFF");
+    CHECK_EQ(cmd_execute("HELP NAVSAT", 1, NULL), 0);
+    collect();
+    CHECK_STR(s_reply[0], "NAVSAT FIX [<ft>] position fix: error to accuracy");
+    CHECK_EQ(cmd_execute("HELP EMLOG", 1, NULL), 0);
+    collect();
+    CHECK_STR(s_reply[0], "EMLOG ON|OFF EM-log damps the Schuler loop");
     CHECK_EQ(cmd_execute("help turn", 1, NULL), 0);
     collect();
     CHECK_EQ(s_nreply, 1);

@@ -418,10 +418,10 @@ static void test_console_lines(void)
     kit_boot(&kit_lines_port, 0);
     kit_run(2);
     CHECK(kit_find_line("00:00:00.000 ALERT Parameter Initialization Complete", NULL) >= 0);
-    kit_type("SHOW ALL\nSHOW NAV\nSET FOO = 1\n\x1b");
+    kit_type("SHOW ALL\nSHOW NAV\nSHOW ERRORS\nSET FOO = 1\n\x1b");
     kit_run(3);
     /* SHOW ALL the specification's parameters, SHOW NAV the navigation
-     * state's: every parameter printed */
+     * state's, SHOW ERRORS the error model's: every parameter printed */
     for (int i = 0; i < PARAM_COUNT; i++) {
         if (kit_find_line(param_info((param_id_t)i)->name, " = ") < 0) {
             tcheck_fail(__FILE__, __LINE__, "SHOW ALL printed no %s line",
