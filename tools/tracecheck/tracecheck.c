@@ -14,7 +14,11 @@
  * the time since the previous one (the first: since frame 0; none in frame 0).
  * Without --gmt, GMT at frame 0 is read from the frame-0 row. With --every
  * and --frames the rows must be exactly the frames 0, N, 2N, ... below the
- * frame count. Exit 0: every row within tolerance; 1: a row is not; 2: usage
+ * frame count. A run with the error model on (ERRORS = 1, docs/errors.md)
+ * has the true_ twins after nav_mode: then the twins are judged against the
+ * equations, and each reported column with a twin must be a finite number
+ * (its difference from the twin, the INS's error, is printed with
+ * --verbose; tests/unit/test_errm.c judges the error itself). Exit 0: every row within tolerance; 1: a row is not; 2: usage
  * or unreadable input. */
 #include <ctype.h>
 #include <errno.h>
@@ -107,8 +111,12 @@ static int read_params(const char *path, int sea_default, double *p)
             }
         }
         buf[k] = '\0';
-        /* blank, or the navigation state (NAV_*): nothing the motion uses */
-        if (k == 0 || strncmp(buf, "NAV_", 4) == 0) {
+        /* blank, the navigation state (NAV_*) or the error model's
+         * parameters: nothing the motion uses */
+        if (k == 0 || strncmp(buf, "NAV_", 4) == 0 || strncmp(buf, "ERRORS=", 7) == 0 ||
+            strncmp(buf, "GYRO_", 5) == 0 || strncmp(buf, "ACCEL_", 6) == 0 ||
+            strncmp(buf, "NAVSAT_", 7) == 0 || strncmp(buf, "ALIGN_TIME=", 11) == 0 ||
+            strncmp(buf, "ERR_SEED=", 9) == 0) {
             continue;
         }
         char *eq = strchr(buf, '=');
@@ -329,6 +337,13 @@ static const char k_header[] =
     "frame,t,gmt,roll,pitch,yaw,heading,course,roll_rate,pitch_rate,heading_rate,speed,"
     "surge,sway,heave,v_n,v_e,v_z,vi_n,vi_e,latitude,longitude,nav_mode";
 
+static const char k_true_cols[] =
+    ",true_roll,true_pitch,true_heading,true_course,true_speed,true_v_n,true_v_e,"
+    "true_vi_n,true_vi_e,true_latitude,true_longitude";
+#define NTRUE 11
+/* each column's true_ twin (its index after nav_mode), -1: none */
+static const int k_twin[] = {0, 1, -1, 2, 3, -1, -1, -1, 4, -1, -1, -1, 5, 6, -1, 7, 8, 9, 10};
+
 #define NCOL 19
 static const char *k_col[NCOL] = {"roll", "pitch", "yaw", "heading", "course",
                                   "roll_rate", "pitch_rate", "heading_rate", "speed",
@@ -423,11 +438,16 @@ int main(int argc, char **argv)
         return 2;
     }
     line[strcspn(line, "\r\n")] = '\0';
-    if (strcmp(line, k_header) != 0) {
-        fprintf(stderr, "tracecheck: header is\n  %s\nnot\n  %s\n", line, k_header);
+    const size_t hl = strlen(k_header);
+    const int has_true = strncmp(line, k_header, hl) == 0 && strcmp(line + hl, k_true_cols) == 0;
+    if (strcmp(line, k_header) != 0 && !has_true) {
+        fprintf(stderr, "tracecheck: header is\n  %s\nnot\n  %s\n(or that%s)\n", line,
+                k_header, k_true_cols);
         fclose(f);
         return 1;
     }
+    const int want_nf = 23 + (has_true ? NTRUE : 0);
+    double err_max[NCOL] = {0};
 
     model_t m;
     memset(&m, 0, sizeof m);
@@ -446,14 +466,14 @@ int main(int argc, char **argv)
         line[strcspn(line, "\r\n")] = '\0';
         char *save = NULL;
         char *tok = strtok_r(line, ",", &save);
-        char *fields[23];
+        char *fields[23 + NTRUE];
         int nf = 0;
-        while (tok != NULL && nf < 23) {
+        while (tok != NULL && nf < want_nf) {
             fields[nf++] = tok;
             tok = strtok_r(NULL, ",", &save);
         }
-        if (nf != 23 || tok != NULL) {
-            fprintf(stderr, "tracecheck: line %d: %d fields, not 23\n", lineno, nf);
+        if (nf != want_nf || tok != NULL) {
+            fprintf(stderr, "tracecheck: line %d: %d fields, not %d\n", lineno, nf, want_nf);
             failures++;
             continue;
         }
@@ -534,6 +554,19 @@ int main(int argc, char **argv)
                 failures++;
                 continue;
             }
+            if (has_true && k_twin[c] >= 0) {
+                /* the reported value is the INS's (truth + error): judge the twin */
+                const char *tw = fields[23 + k_twin[c]];
+                double truth = strtod(tw, &end);
+                if (*end != '\0' || !isfinite(truth)) {
+                    fprintf(stderr, "tracecheck: frame %llu: true_%s is \"%s\"\n", n,
+                            k_col[c], tw);
+                    failures++;
+                    continue;
+                }
+                err_max[c] = fmax(err_max[c], fabs(got - truth));
+                got = truth;
+            }
             double err = fabs(got - ref[c]);
             if (c == 3 || c == 4 || c == 18) {
                 /* angles that wrap: heading, course, longitude */
@@ -581,6 +614,9 @@ int main(int argc, char **argv)
         for (int c = 0; c < NCOL; c++) {
             printf("  %-12s worst %.3f of tolerance (frame %llu)\n", k_col[c], worst[c],
                    worst_at[c]);
+            if (has_true && k_twin[c] >= 0) {
+                printf("  %-12s largest |reported - true| %.6g\n", k_col[c], err_max[c]);
+            }
         }
     }
     if (failures || gmt_bad || seq_bad) {
