@@ -41,6 +41,15 @@ target_compile_definitions(ins_core PUBLIC ${INS_BOARD_DEFS})
 # each object's frame sizes (.su next to the object), read by
 # tests/board/stack_usage.py for the worst-case stack
 target_compile_options(ins_core PUBLIC -fstack-usage)
+# Flash (128 KiB) is nearly full: the code that runs at an operator's pace
+# or once a second is built for size (docs/board.md, "Budgets"): the
+# command interpreter, the parameter database, the console (background)
+# and the error model's step
+# (three slices of a few dozen operations, 1 Hz).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/cmd.c ${CMAKE_SOURCE_DIR}/src/errm.c
+                            ${CMAKE_SOURCE_DIR}/src/con.c ${CMAKE_SOURCE_DIR}/src/con_screen.c
+                            ${CMAKE_SOURCE_DIR}/src/param.c
+                            PROPERTIES COMPILE_OPTIONS -Os)
 
 # ---- the host side: elfcrc (post-link), and what the tests compare with ----
 include(ExternalProject)

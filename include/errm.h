@@ -80,13 +80,17 @@ typedef struct {
 } errm_t;
 
 /* Configure from the database (ERRORS, GYRO_*, ACCEL_*, NAVSAT_*,
- * ALIGN_TIME, ERR_SEED) at latitude lat_rad.
- * The state is kept (a parameter change mid-run acts from the next step);
- * the seed is taken only by errm_init and errm_align. */
-void errm_configure(errm_t *e, const param_set_t *db, double lat_rad);
-/* At ins_init: configure, errors zero, aligned at frame (no alignment at
- * start: the INS was aligned before the run began). */
+ * ALIGN_TIME). The state is kept (a parameter change mid-run acts from the
+ * next step); the latitude's terms are the last report's (no sine here:
+ * ENTER's frame, the board's stack). */
+void errm_configure(errm_t *e, const param_set_t *db);
+/* At ins_init: configure at latitude lat_rad, errors zero, aligned at
+ * frame (no alignment at start: the INS was aligned before the run
+ * began), the seed ERR_SEED. */
 void errm_init(errm_t *e, const param_set_t *db, double lat_rad, uint64_t frame);
+/* ERRORS turned on at frame: configure, the errors from zero, ERR_SEED
+ * again; the latitude's terms kept. */
+void errm_start(errm_t *e, const param_set_t *db, uint64_t frame);
 /* RESET GYRO at frame: the errors restart from zero, the seed again, the
  * INS aligning for ALIGN_TIME s. */
 void errm_align(errm_t *e, uint64_t frame);

@@ -7,12 +7,13 @@
 #include <stdint.h>
 
 /* The truth of the quantities the error model changes (ERRORS = 1): the
- * true_ columns. */
+ * true_ columns, in the header's order. */
+enum { TRACE_T_ROLL, TRACE_T_PITCH, TRACE_T_HEADING, TRACE_T_COURSE, TRACE_T_SPEED,
+       TRACE_T_VEL_N, TRACE_T_VEL_E, TRACE_T_VI_N, TRACE_T_VI_E, TRACE_T_LAT, TRACE_T_LON,
+       TRACE_TRUE_N };
 typedef struct {
-    double roll_deg, pitch_deg, heading_deg, course_deg, speed_kt;
-    double vel_n_fps, vel_e_fps, vi_n_ft, vi_e_ft, lat_deg, lon_deg;
+    double v[TRACE_TRUE_N];   /* deg, kt, ft/s, ft, deg */
 } trace_true_t;
-#define TRACE_TRUE_N 11u   /* the true_ columns */
 
 typedef struct {
     uint64_t frame;

@@ -49,13 +49,12 @@ static uint64_t seed_state(double seed)
     return s != 0u ? s : 1u;
 }
 
-void errm_configure(errm_t *e, const param_set_t *db, double lat_rad)
+void errm_configure(errm_t *e, const param_set_t *db)
 {
     const double dph = DEG2RAD / 3600.0;            /* deg/h -> rad/s */
     const double ug = 1e-6 * ERRM_G_FPS2;           /* micro-g -> ft/s^2 */
     const double arw = db->v[PARAM_GYRO_ARW] * DEG2RAD / 60.0;   /* rad/sqrt(s) */
     const double vrw = db->v[PARAM_ACCEL_VRW] / 60.0;            /* ft/s/sqrt(s) */
-    double sl = 0.0, cl = 1.0;
     e->on = db->v[PARAM_ERRORS] != 0.0;
     e->eps_n = db->v[PARAM_GYRO_DRIFT_N] * dph;
     e->eps_e = db->v[PARAM_GYRO_DRIFT_E] * dph;
@@ -67,10 +66,6 @@ void errm_configure(errm_t *e, const param_set_t *db, double lat_rad)
     e->arw_step = arw * sqrt(ERRM_STEP_S);
     e->vrw_step = vrw * sqrt(ERRM_STEP_S);
     e->ws = sqrt(ERRM_G_FPS2 / R_FT);
-    motion_sincos_rad(lat_rad, &sl, &cl);
-    e->wsl = ERRM_WIE_RPS * sl;
-    e->wcl = ERRM_WIE_RPS * cl;
-    e->coslat = cl;
     e->fix_ft = db->v[PARAM_NAVSAT_ACCURACY];
     e->interval_s = db->v[PARAM_NAVSAT_INTERVAL];
     e->align_s = db->v[PARAM_ALIGN_TIME];
@@ -90,16 +85,26 @@ static void restart(errm_t *e, double seed, uint64_t align_end)
     e->slice = 0;
 }
 
-void errm_init(errm_t *e, const param_set_t *db, double lat_rad, uint64_t frame)
+void errm_start(errm_t *e, const param_set_t *db, uint64_t frame)
 {
-    (void)memset(e, 0, sizeof *e);
-    errm_configure(e, db, lat_rad);
+    errm_configure(e, db);
     e->seed = db->v[PARAM_ERR_SEED];
     restart(e, e->seed, frame);
     e->nav.mode = PARAM_NAV_UNAIDED;
     e->nav.pos_m = e->fix_ft * M_PER_FT;
     e->nav.hdg_deg = ERRM_HDG0_DEG;
     e->nav.tilt_deg = ERRM_TILT0_DEG;
+}
+
+void errm_init(errm_t *e, const param_set_t *db, double lat_rad, uint64_t frame)
+{
+    double sl = 0.0, cl = 1.0;
+    (void)memset(e, 0, sizeof *e);
+    motion_sincos_rad(lat_rad, &sl, &cl);
+    e->wsl = ERRM_WIE_RPS * sl;
+    e->wcl = ERRM_WIE_RPS * cl;
+    e->coslat = cl;
+    errm_start(e, db, frame);
 }
 
 void errm_align(errm_t *e, uint64_t frame)

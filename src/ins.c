@@ -73,6 +73,18 @@ typedef struct {
 
 #define INS_PI 3.14159265358979323846
 
+/* an angle within a turn of [0, 360) back into it (the error is small) */
+static double wrap_deg(double x)
+{
+    double r = x;
+    if (r >= 360.0) {
+        r -= 360.0;
+    } else if (r < 0.0) {
+        r += 360.0;
+    } else { /* in range */ }
+    return r;
+}
+
 static double wrap_lon_rad(double x)
 {
     double r = x;
@@ -94,8 +106,8 @@ static void add_error(motion_state_t *m)
     m->vel_e_fps += d->ve_fps;
     m->vi_n_ft += d->vin_ft;
     m->vi_e_ft += d->vie_ft;
-    m->heading_deg = motion_wrap360(m->heading_deg + d->hdg_deg);
-    m->course_deg = motion_wrap360(m->course_deg + d->hdg_deg);
+    m->heading_deg = wrap_deg(m->heading_deg + d->hdg_deg);
+    m->course_deg = wrap_deg(m->course_deg + d->hdg_deg);
     m->roll_deg += d->roll_deg;
     m->pitch_deg += d->pitch_deg;
     m->speed_kt += d->speed_kt;
@@ -126,8 +138,8 @@ static void reported(ins_reported_t *r)
         r->lon_deg = wrap_lon_rad(m->lon_rad + d->lon_rad) * (180.0 / INS_PI);
         r->roll_deg += d->roll_deg;
         r->pitch_deg += d->pitch_deg;
-        r->heading_deg = motion_wrap360(r->heading_deg + d->hdg_deg);
-        r->course_deg = motion_wrap360(r->course_deg + d->hdg_deg);
+        r->heading_deg = wrap_deg(r->heading_deg + d->hdg_deg);
+        r->course_deg = wrap_deg(r->course_deg + d->hdg_deg);
         r->speed_kt += d->speed_kt;
         r->vel_n_fps += d->vn_fps;
         r->vel_e_fps += d->ve_fps;
@@ -276,9 +288,9 @@ static int app_commit(param_stage_t *stage, param_cb_t on_change, param_cb_t on_
     const int n = param_commit(&g.db, stage, on_change, on_reject, ctx);
     if (!was_on && g.db.v[PARAM_ERRORS] != 0.0) {
         /* turned on: errors from zero, now, with the seed in force */
-        errm_init(&g.errm, &g.db, g.motion.s.lat_rad, g.frame);
+        errm_start(&g.errm, &g.db, g.frame);
     } else {
-        errm_configure(&g.errm, &g.db, g.motion.s.lat_rad);
+        errm_configure(&g.errm, &g.db);
     }
     return n;
 }
@@ -609,13 +621,18 @@ void ins_task_trace(uint64_t frame)
             /* the true_ twins: the truth of the same quantities */
             reported_of(m, &r);
             t.has_true = 1u;
-            t.truth = (trace_true_t){
-                .roll_deg = r.roll_deg, .pitch_deg = r.pitch_deg,
-                .heading_deg = r.heading_deg, .course_deg = r.course_deg,
-                .speed_kt = r.speed_kt, .vel_n_fps = r.vel_n_fps, .vel_e_fps = r.vel_e_fps,
-                .vi_n_ft = r.vi_n_ft, .vi_e_ft = r.vi_e_ft,
-                .lat_deg = r.lat_deg, .lon_deg = r.lon_deg,
-            };
+            double *v = t.truth.v;
+            v[TRACE_T_ROLL] = r.roll_deg;
+            v[TRACE_T_PITCH] = r.pitch_deg;
+            v[TRACE_T_HEADING] = r.heading_deg;
+            v[TRACE_T_COURSE] = r.course_deg;
+            v[TRACE_T_SPEED] = r.speed_kt;
+            v[TRACE_T_VEL_N] = r.vel_n_fps;
+            v[TRACE_T_VEL_E] = r.vel_e_fps;
+            v[TRACE_T_VI_N] = r.vi_n_ft;
+            v[TRACE_T_VI_E] = r.vi_e_ft;
+            v[TRACE_T_LAT] = r.lat_deg;
+            v[TRACE_T_LON] = r.lon_deg;
         }
         nav_state_t nav;
         (void)nav_state(&g.db, &nav);   /* an impossible mode reads as ALIGNING */

@@ -46,26 +46,10 @@ static char *put_bits(char *p, double v)
     return p + 16;
 }
 
-/* the true_ twins, in the header's order */
-static size_t true_values(const trace_sample_t *s, double *tv)
+/* the true_ twins: how many the row has */
+static size_t true_count(const trace_sample_t *s)
 {
-    const trace_true_t *t = &s->truth;
-    size_t n = 0;
-    if (s->has_true != 0u) {
-        tv[0] = t->roll_deg;
-        tv[1] = t->pitch_deg;
-        tv[2] = t->heading_deg;
-        tv[3] = t->course_deg;
-        tv[4] = t->speed_kt;
-        tv[5] = t->vel_n_fps;
-        tv[6] = t->vel_e_fps;
-        tv[7] = t->vi_n_ft;
-        tv[8] = t->vi_e_ft;
-        tv[9] = t->lat_deg;
-        tv[10] = t->lon_deg;
-        n = TRACE_TRUE_N;
-    }
-    return n;
+    return s->has_true != 0u ? (size_t)TRACE_TRUE_N : 0u;
 }
 
 static int format_exact(const trace_sample_t *s, const double *v, size_t nv, char *buf,
@@ -74,8 +58,8 @@ static int format_exact(const trace_sample_t *s, const double *v, size_t nv, cha
     /* frame (<= 20 digits), t, gmt (12), the values, the mode (",?" to
      * ",ALIGNING": at most 9), the true_ twins, newline, NUL */
     const char *mode = nav_mode_name((nav_mode_t)s->nav_mode);
-    double tv[TRACE_TRUE_N];
-    const size_t nt = true_values(s, tv);
+    const double *tv = s->truth.v;
+    const size_t nt = true_count(s);
     if (len < 20u + 17u + 13u + 17u * (nv + nt) + 9u + 2u) {
         return -ENOSPC;
     }
@@ -132,8 +116,8 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
                     : snprintf(buf + n, len - (size_t)n, ",%s",
                                nav_mode_name((nav_mode_t)s->nav_mode));
     }
-    double tv[TRACE_TRUE_N];
-    const size_t nt = true_values(s, tv);
+    const double *tv = s->truth.v;
+    const size_t nt = true_count(s);
     for (size_t i = 0; i < nt && n >= 0 && (size_t)n < len; i++) {
         n += snprintf(buf + n, len - (size_t)n, ",%.12g", tv[i]);
     }

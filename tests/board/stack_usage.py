@@ -60,8 +60,10 @@ RULES = [
     (r"^(cmd_enter.*)$", r"^app_commit$"),
     (r"^(on_param_change.*)$", r"^app_set_course$"),
     (r"^(reset_gyro.*)$", r"^app_reset_gyro$"),
+    (r"^(cmd_navsat.*)$", r"^app_navsat_fix$"),
+    (r"^(cmd_emlog.*)$", r"^app_emlog$"),
     (r"^(current_value.*|cmd_show.*)$", r"^app_value$"),
-    (r"^(cmd_execute.*)$", r"^app_(turn|speed_change|commit|reset_gyro|value)$"),
+    (r"^(cmd_execute.*)$", r"^app_(turn|speed_change|commit|reset_gyro|value|navsat_fix|emlog)$"),
     (r"^(con_\w+|emit.*|add_alert.*|notice.*|raise_dx_failures.*|next_alert.*|"
      r"dx_write_out.*|reply.*)$", r"^(uc_\w+|bd_\w+)$"),
     (r"^(dx_\w+)$", r"^bd_\w+$"),

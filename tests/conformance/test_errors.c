@@ -104,15 +104,15 @@ static void messages_reported_trace_true(void)
             const double h = field(&m, MSG_F_HEADING);
             double dh = fabs(h - t->heading_deg);
             CHECK(fmin(dh, 360.0 - dh) <= hdg_lsb);                 /* the reported */
-            dh = fabs(h - t->truth.heading_deg);
+            dh = fabs(h - t->truth.v[TRACE_T_HEADING]);
             CHECK(fmin(dh, 360.0 - dh) > 4.0 * hdg_lsb);            /* not the truth */
             att++;
         } else {
             const double lat = field(&m, MSG_F_LATITUDE);
             CHECK(fabs(lat - t->lat_deg) <= lat_lsb);
             /* 1000 micro-g for 100 s: b t^2 / 2 = 161 ft, 4.4e-4 deg */
-            CHECK(fabs(lat - t->truth.lat_deg) > 1000.0 * lat_lsb);
-            CHECK_NEAR(t->lat_deg - t->truth.lat_deg, 4.4e-4, 0.3e-4);
+            CHECK(fabs(lat - t->truth.v[TRACE_T_LAT]) > 1000.0 * lat_lsb);
+            CHECK_NEAR(t->lat_deg - t->truth.v[TRACE_T_LAT], 4.4e-4, 0.3e-4);
             nav++;
         }
     }
@@ -124,9 +124,9 @@ static void messages_reported_trace_true(void)
     drain_trace();
     CHECK(s_nrows >= 1u);
     const trace_sample_t *t = &s_rows[s_nrows - 1u];
-    const double dn = (t->lat_deg - t->truth.lat_deg) * 3.14159265358979 / 180.0 * 20925646.3;
+    const double dn = (t->lat_deg - t->truth.v[TRACE_T_LAT]) * 3.14159265358979 / 180.0 * 20925646.3;
     CHECK(fabs(dn) <= 20.0);
-    CHECK(fabs(t->lat_deg - t->truth.lat_deg) > 0.0 || fabs(dn) <= 20.0);
+    CHECK(fabs(t->lat_deg - t->truth.v[TRACE_T_LAT]) > 0.0 || fabs(dn) <= 20.0);
     /* wrong accuracy: refused, nothing changed */
     alert_id_t a = ALERT_COUNT;
     CHECK_EQ(cmd_execute("NAVSAT FIX 99999", h_now(), &a), CMD_E_REJECTED);
@@ -147,7 +147,7 @@ static void messages_reported_trace_true(void)
     run_frames(800u);
     CHECK_EQ((int)ins_state()->db.v[PARAM_NAV_MODE], PARAM_NAV_ALIGNING);
     t = &s_rows[s_nrows - 1u];
-    CHECK(t->lat_deg == t->truth.lat_deg && t->heading_deg == t->truth.heading_deg);
+    CHECK(t->lat_deg == t->truth.v[TRACE_T_LAT] && t->heading_deg == t->truth.v[TRACE_T_HEADING]);
     CHECK_EQ(t->nav_mode, PARAM_NAV_ALIGNING);
 }
 

@@ -284,7 +284,7 @@ static void test_align(void)
     CHECK(e.d.hdg_deg > 0.0);
     /* no alignment time: navigating at once */
     db.v[PARAM_ALIGN_TIME] = 0.0;
-    errm_configure(&e, &db, 0.5);
+    errm_configure(&e, &db);
     errm_align(&e, at);
     CHECK_EQ(e.nav.mode, PARAM_NAV_UNAIDED);
 }
