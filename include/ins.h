@@ -100,6 +100,10 @@ extern const uint32_t ins_schedule_rows;
 extern const exec_rate_t ins_required_rates[];
 extern const uint32_t ins_required_rate_count;
 
+/* The error model is on (ERRORS = 1): the trace has the true_ twins
+ * (trace_header_for). */
+bool ins_errors_on(void);
+
 /* Current STATUS word and BIT_WORD (interface.md 3.6). */
 uint16_t ins_status_word(void);
 uint16_t ins_bit_word(void);

@@ -111,7 +111,11 @@ void errm_align(errm_t *e, uint64_t frame)
 {
     const double n = e->align_s / MOTION_FRAME_S;
     restart(e, e->seed, frame + (uint64_t)n);
-    e->nav.mode = e->align_s > 0.0 ? PARAM_NAV_ALIGNING : PARAM_NAV_UNAIDED;
+    if (e->align_s > 0.0) {
+        e->nav.mode = PARAM_NAV_ALIGNING;
+    } else {
+        e->nav.mode = PARAM_NAV_UNAIDED;
+    }
 }
 
 int errm_fix(errm_t *e, double acc_ft, uint64_t frame)
@@ -231,7 +235,8 @@ static void stage_report(errm_t *e, uint64_t frame, double heading_deg, double l
 {
     double sh = 0.0, ch = 1.0, sl = 0.0, cl = 1.0;
     const double win = e->interval_s > 0.0 ? e->interval_s : ERRM_MANUAL_WINDOW_S;
-    if (e->interval_s > 0.0 && frames_s(frame - e->fix_frame) >= e->interval_s) {
+    /* the periodic fixes: the first in the first step after the alignment */
+    if (e->interval_s > 0.0 && (!e->fixed || frames_s(frame - e->fix_frame) >= e->interval_s)) {
         (void)errm_fix(e, -1.0, frame);   /* NAVSAT_ACCURACY is in range */
     }
     motion_sincos_deg(heading_deg, &sh, &ch);
@@ -251,8 +256,11 @@ static void stage_report(errm_t *e, uint64_t frame, double heading_deg, double l
     e->d.roll_deg = -((x[ERRM_TN] * ch) + (x[ERRM_TE] * sh)) * RAD2DEG;
     e->d.pitch_deg = -((x[ERRM_TE] * ch) - (x[ERRM_TN] * sh)) * RAD2DEG;
     e->d.speed_kt = ((x[ERRM_VN] * ch) + (x[ERRM_VE] * sh)) / MOTION_FPS_PER_KT;
-    e->nav.mode = (e->fixed && frames_s(frame - e->fix_frame) <= win + ERRM_STEP_S)
-                      ? PARAM_NAV_AIDED : PARAM_NAV_UNAIDED;
+    if (e->fixed && frames_s(frame - e->fix_frame) <= win + ERRM_STEP_S) {
+        e->nav.mode = PARAM_NAV_AIDED;
+    } else {
+        e->nav.mode = PARAM_NAV_UNAIDED;
+    }
     accuracies(e, frame);
 }
 

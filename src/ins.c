@@ -55,6 +55,11 @@ const exec_t *ins_exec(void)
     return &g.exec;
 }
 
+bool ins_errors_on(void)
+{
+    return g.errm.on;
+}
+
 /* ---- what the INS reports: the truth, and the error model's error ---- */
 
 /* The one place the outputs take the ship's state from (the EC messages,
@@ -289,6 +294,7 @@ static int app_commit(param_stage_t *stage, param_cb_t on_change, param_cb_t on_
     if (!was_on && g.db.v[PARAM_ERRORS] != 0.0) {
         /* turned on: errors from zero, now, with the seed in force */
         errm_start(&g.errm, &g.db, g.frame);
+        ins_errm_started();
     } else {
         errm_configure(&g.errm, &g.db);
     }
@@ -305,9 +311,7 @@ static void app_reset_gyro(uint64_t frame)
     g.tgr_ms = simtime_gmt_ms(g.gmt0_ms, frame);
     motion_reset_gyro(&g.motion);
     errm_align(&g.errm, frame);   /* aligning for ALIGN_TIME, errors restart */
-    if (g.errm.on) {
-        g.db.v[PARAM_NAV_MODE] = (double)g.errm.nav.mode;
-    }
+    ins_errm_started();
     proto_request_time_status();
 }
 
@@ -432,6 +436,7 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     g.sea_state = (int)g.db.v[PARAM_SEA_STATE];
     motion_init(&g.motion, &g.db);
     errm_init(&g.errm, &g.db, g.motion.s.lat_rad, 0u);
+    ins_errm_started();
     /* spec 3.1: the time of gyro reset is the clock time at initialization */
     g.tgr_ms = g.gmt0_ms;
     if (exec_init(&g.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
@@ -790,6 +795,17 @@ uint32_t ins_trace_dropped(void)
 /* The report also drives the navigation state (nav.h): with the model on,
  * NAV_MODE and the NAV_*_SIGMA of position, velocity, heading and tilt are
  * the model's (a SET of them lasts until the next step). */
+static void nav_from_model(void)
+{
+    const errm_nav_t *n = &g.errm.nav;
+    g.db.v[PARAM_NAV_MODE] = (double)n->mode;
+    g.db.v[PARAM_NAV_POS_SIGMA] = n->pos_m;
+    g.db.v[PARAM_NAV_VEL_SIGMA] = n->vel_mps;
+    g.db.v[PARAM_NAV_HDG_SIGMA] = n->hdg_deg;
+    g.db.v[PARAM_NAV_ROLL_SIGMA] = n->tilt_deg;
+    g.db.v[PARAM_NAV_PITCH_SIGMA] = n->tilt_deg;
+}
+
 void ins_task_errm(uint64_t frame)
 {
     const uint64_t k = (frame % ERRM_STEP_FRAMES) / ERRM_SLICE_FRAMES;  /* the row: 5 mod 16 */
@@ -797,12 +813,13 @@ void ins_task_errm(uint64_t frame)
         errm_slice(&g.errm, (uint32_t)k, frame, g.motion.s.heading_deg, g.motion.s.lat_rad);
     }
     if (g.errm.on && k == ERRM_SLICES - 1u) {
-        const errm_nav_t *n = &g.errm.nav;
-        g.db.v[PARAM_NAV_MODE] = (double)n->mode;
-        g.db.v[PARAM_NAV_POS_SIGMA] = n->pos_m;
-        g.db.v[PARAM_NAV_VEL_SIGMA] = n->vel_mps;
-        g.db.v[PARAM_NAV_HDG_SIGMA] = n->hdg_deg;
-        g.db.v[PARAM_NAV_ROLL_SIGMA] = n->tilt_deg;
-        g.db.v[PARAM_NAV_PITCH_SIGMA] = n->tilt_deg;
+        nav_from_model();
+    }
+}
+
+void ins_errm_started(void)
+{
+    if (g.errm.on) {
+        nav_from_model();   /* from frame 0 (or the ENTER), not the first step */
     }
 }

@@ -22,5 +22,8 @@ void ins_task_nmea(uint64_t frame);
 void ins_task_motion_ahead(uint64_t frame);
 /* the error model's step, in three slices (errm.h) */
 void ins_task_errm(uint64_t frame);
+/* The navigation state from the model now (init, ERRORS turned on, RESET
+ * GYRO): ins.c. */
+void ins_errm_started(void);
 
 #endif

@@ -51,7 +51,7 @@ static int b_open(void *ctx)
     board_con_printf("ins: link %s\n", port_link_describe());
     if (s_opts.trace_every != 0u) {
         board_con_write("TRACE ", 6);
-        board_con_puts(trace_header_for(ins_state()->errm.on ? 1 : 0));
+        board_con_puts(trace_header_for(ins_errors_on() ? 1 : 0));
     }
     if (s_opts.fault_test != 0) {
         /* a read where the AN385 has no memory: a precise BusFault,

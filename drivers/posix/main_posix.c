@@ -82,7 +82,7 @@ static int h_open(void *ctx)
             fprintf(stderr, "ins: --trace %s: %s\n", o->trace, strerror(errno));
             return RUN_EXIT_ERROR;
         }
-        fputs(trace_header_for(ins_state()->errm.on ? 1 : 0), h->trace);
+        fputs(trace_header_for(ins_errors_on() ? 1 : 0), h->trace);
     }
     return ectest_posix_begin() == 0 ? 0 : RUN_EXIT_ERROR;    /* --ec-test */
 }
