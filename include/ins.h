@@ -68,6 +68,7 @@ typedef struct {
     param_set_t db;
     motion_t motion;
     errm_t errm;                /* the error model (ERRORS = 1): reported - true */
+    bool trace_true;            /* ERRORS = 1 at the start: the trace has true_ twins */
     exec_t exec;
     int sea_state;
     uint32_t gmt0_ms;
@@ -100,8 +101,9 @@ extern const uint32_t ins_schedule_rows;
 extern const exec_rate_t ins_required_rates[];
 extern const uint32_t ins_required_rate_count;
 
-/* The error model is on (ERRORS = 1): the trace has the true_ twins
- * (trace_header_for). */
+/* The error model was on at the start (ERRORS = 1 in the parameters): the
+ * trace has the true_ twins for the whole run (trace_header_for), equal
+ * to the reported values while the model is off. */
 bool ins_errors_on(void);
 
 /* Current STATUS word and BIT_WORD (interface.md 3.6). */

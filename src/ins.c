@@ -57,7 +57,7 @@ const exec_t *ins_exec(void)
 
 bool ins_errors_on(void)
 {
-    return g.errm.on;
+    return g.trace_true;
 }
 
 /* ---- what the INS reports: the truth, and the error model's error ---- */
@@ -436,6 +436,7 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     g.sea_state = (int)g.db.v[PARAM_SEA_STATE];
     motion_init(&g.motion, &g.db);
     errm_init(&g.errm, &g.db, g.motion.s.lat_rad, 0u);
+    g.trace_true = g.errm.on;   /* the trace's columns are the start's */
     ins_errm_started();
     /* spec 3.1: the time of gyro reset is the clock time at initialization */
     g.tgr_ms = g.gmt0_ms;
@@ -622,7 +623,7 @@ void ins_task_trace(uint64_t frame)
             .vi_n_ft = r.vi_n_ft, .vi_e_ft = r.vi_e_ft,
             .lat_deg = r.lat_deg, .lon_deg = r.lon_deg,
         };
-        if (g.errm.on) {
+        if (g.trace_true) {
             /* the true_ twins: the truth of the same quantities */
             reported_of(m, &r);
             t.has_true = 1u;

@@ -7,15 +7,16 @@
 
 /* events: an ENTER of every parameter posts 25 at once */
 #define INS_EVT_QUEUE_LEN 32u
-/* trace rows: the background empties the queue every frame it gets (4
- * rows: 10 ms at a row every frame, 164 ms at boot_motion's row every 16
- * frames). 4, not 8: a row grew by the error model's true_ twins (88 B)
- * and the RAM had 8 bytes left (docs/board.md, "Budgets") */
-#define INS_TRACE_QUEUE_LEN 4u
-/* command lines from the UART console: a typed line takes 10 ms at 115200
- * baud and the frame takes 4 lines a frame, so 4 queued lines are never
- * full; 4, not 8: the error model's RAM (512 B) */
-#define INS_CMD_QUEUE_LEN 4u
+/* trace rows: the background empties the queue every pass it gets (2
+ * rows: 82 ms at boot_motion's row every 16 frames; QEMU's UART takes a
+ * row at once, hardware at 115200 baud would not keep up at that rate in
+ * any case, docs/board.md). 2, not 8: a row grew by the error model's
+ * true_ twins (88 B) and the RAM had 8 bytes left (docs/board.md, "Not
+ * done / limits", the error model) */
+#define INS_TRACE_QUEUE_LEN 2u
+/* command lines from the UART console: QEMU hands a pasted burst over at
+ * once (board.console types 7 lines), the frame takes 4 a frame */
+#define INS_CMD_QUEUE_LEN 8u
 /* transmit: 128 words, where the protocol has one message in flight at a
  * time (at most 15 words and its EOM) besides its replies */
 #define PIO_TX_QUEUE_BYTES 512u

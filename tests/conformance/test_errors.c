@@ -78,6 +78,7 @@ static void messages_reported_trace_true(void)
 {
     h_init();
     ins_state()->cfg.trace_every = 1u;       /* a trace row every frame */
+    ins_state()->trace_true = true;          /* as if ERRORS = 1 at the start */
     CHECK_EQ(cmd_execute("SET ERRORS = 1", h_now(), NULL), 0);
     CHECK_EQ(cmd_execute("SET GYRO_DRIFT_V = 1", h_now(), NULL), 0);
     CHECK_EQ(cmd_execute("SET ACCEL_BIAS_N = 1000", h_now(), NULL), 0);

@@ -208,6 +208,7 @@ static void test_period(void)
     CHECK(crossings >= 4);
     const double period = (last - first) / (double)(crossings - 1);
     const double want = 2.0 * PI_D * sqrt(R_FT / G_FPS2);
+    fprintf(stderr, "period: %.4f s measured, %.4f s = 2 pi sqrt(R/g)\n", period, want);
     CHECK_NEAR(want / 60.0, 84.4, 0.1);
     CHECK_NEAR(period, want, 1e-3 * want);
 }
