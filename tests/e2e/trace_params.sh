@@ -57,6 +57,25 @@ PAR
     || fail "pole.par trace does not match the equations"
 tail -1 q.csv | awk -F, '{ if ($21 != 89.99) exit 1 }' || fail "latitude not held at 89.99"
 
+# the error model on (docs/errors.md): the trace has the true_ twins, they
+# match the equations, the reported columns differ from them
+cat >err.par <<'PAR'
+SEA_STATE = 4
+SPEED = 15
+ERRORS = 1
+GYRO_DRIFT_V = 0.5
+ACCEL_BIAS_N = 500
+NAVSAT_INTERVAL = 3600
+PAR
+"$INS_BIN" --virtual-time --duration 300 --params err.par --gmt 12:00:00 \
+    --trace e.csv --trace-every 384 >out.txt 2>err.txt || fail "ins exited $?: $(cat err.txt)"
+head -1 e.csv | grep -q ',nav_mode,true_roll,.*,true_longitude$' || fail "no true_ twins"
+"$TC" --trace e.csv --params err.par --gmt 12:00:00 --every 384 --frames 117188 \
+    || fail "err.par's true_ twins do not match the equations"
+# heading (7) against true_heading (26), latitude (21) against true_latitude (33)
+tail -1 e.csv | awk -F, '{ d = $7 - $26; if (d < 0) d = -d; if (d < 0.03 || $21 == $33) exit 1 }' \
+    || fail "the reported heading or latitude is the truth"
+
 # ---- parameter file errors: exit 3, line number, the parameter named ----
 expect_param_error() {   # file-text expected-stderr-pattern
     printf '%b' "$1" >bad.par
