@@ -13,6 +13,7 @@
 #include "echarness.h"
 #include "ins.h"
 #include "msg.h"
+#include "nmea_feed.h"
 #include "pio.h"
 #include "tcheck.h"
 
@@ -118,6 +119,32 @@ static void messages_reported_trace_true(void)
         }
     }
     CHECK(att >= 2 && nav >= 1);
+    /* NMEA: the reported values, the model's navigation mode */
+    static nmea_sample_t store[16];
+    CHECK_EQ(nmea_feed_init(store, 16, 20000), 0);
+    s_nrows = 0;
+    int nmea = 0;
+    for (int i = 0; i < 60; i++) {
+        h_frames(1);
+        drain_trace();
+        nmea_sample_t ns;
+        while (nmea_feed_pop(&ns)) {
+            const trace_sample_t *t = &s_rows[s_nrows - 1u];
+            CHECK(t->frame == ns.frame);
+            CHECK(ns.heading_deg == t->heading_deg && ns.lat_deg == t->lat_deg);
+            CHECK(ns.heading_deg != t->truth.v[TRACE_T_HEADING]);
+            CHECK_EQ(ns.nav_mode, PARAM_NAV_UNAIDED);   /* no fix yet */
+            nmea++;
+        }
+    }
+    CHECK(nmea >= 1);
+    /* the console's snapshot and SHOW: the reported values too */
+    static ins_snapshot_t snap;
+    ins_snapshot_take(&snap);
+    const ins_t *g = ins_state();
+    CHECK_NEAR(snap.motion.lat_rad, g->motion.s.lat_rad + g->errm.d.lat_rad, 1e-15);
+    CHECK(snap.motion.heading_deg != g->motion.s.heading_deg);
+    CHECK(snap.motion.roll_rate_dps == g->motion.s.roll_rate_dps);   /* no error in the rates */
     /* a fix: the frame after, the position error within its accuracy */
     CHECK_EQ(cmd_execute("NAVSAT FIX 20", h_now(), NULL), 0);
     s_nrows = 0;
@@ -152,8 +179,46 @@ static void messages_reported_trace_true(void)
     CHECK_EQ(t->nav_mode, PARAM_NAV_ALIGNING);
 }
 
+/* The reported angles wrap: a heading error across north, a longitude
+ * error across the antimeridian (the error set by hand: the truth's state
+ * and the model's are the test's to set). */
+static void wraps(void)
+{
+    h_init();
+    ins_t *g = ins_state();
+    CHECK_EQ(cmd_execute("SET ERRORS = 1", h_now(), NULL), 0);
+    CHECK_EQ(cmd_execute("ENTER", h_now(), NULL), 0);
+    static ins_snapshot_t snap;
+    const double pi = 3.14159265358979323846;
+    g->motion.s.heading_deg = 359.99;
+    g->motion.s.course_deg = 0.005;
+    g->motion.s.lon_rad = pi - 1e-9;
+    g->errm.d.hdg_deg = 0.02;
+    g->errm.d.lon_rad = 2e-9;
+    ins_snapshot_take(&snap);
+    CHECK_NEAR(snap.motion.heading_deg, 0.01, 1e-9);
+    CHECK_NEAR(snap.motion.course_deg, 0.025, 1e-9);
+    CHECK_NEAR(snap.motion.lon_rad, -pi + 1e-9, 1e-12);
+    g->errm.d.hdg_deg = -0.02;
+    g->errm.d.lon_rad = -2e-9;
+    g->motion.s.lon_rad = -pi + 1e-9;
+    ins_snapshot_take(&snap);
+    CHECK_NEAR(snap.motion.heading_deg, 359.97, 1e-9);
+    CHECK_NEAR(snap.motion.course_deg, 359.985, 1e-9);
+    CHECK_NEAR(snap.motion.lon_rad, pi - 1e-9, 1e-12);
+    /* SHOW LONGITUDE: the reported one */
+    CHECK_EQ(cmd_execute("SHOW LONGITUDE", h_now(), NULL), 0);
+    /* turned off again: the truth, bit for bit */
+    CHECK_EQ(cmd_execute("SET ERRORS = 0", h_now(), NULL), 0);
+    CHECK_EQ(cmd_execute("ENTER", h_now(), NULL), 0);
+    ins_snapshot_take(&snap);
+    CHECK(snap.motion.heading_deg == g->motion.s.heading_deg &&
+          snap.motion.lon_rad == g->motion.s.lon_rad);
+}
+
 int main(void)
 {
     messages_reported_trace_true();
+    wraps();
     return tcheck_done();
 }

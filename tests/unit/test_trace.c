@@ -144,10 +144,53 @@ static void test_exact(void)
     CHECK_EQ(trace_format(&s, 1, buf, need), n);
 }
 
+/* The error model's true_ twins (ERRORS = 1): the header's extra columns,
+ * and a row with has_true ends with the eleven twins, in both forms; a
+ * row without keeps its 23 fields. */
+static void test_true_twins(void)
+{
+    const char *h = trace_header_errors();
+    CHECK(strncmp(h, trace_header(), strlen(trace_header()) - 1u) == 0);
+    CHECK(strstr(h, ",nav_mode,true_roll,true_pitch,true_heading,true_course,true_speed,"
+                    "true_v_n,true_v_e,true_vi_n,true_vi_e,true_latitude,true_longitude\n") != NULL);
+    CHECK_STR(trace_header_for(0), trace_header());
+    CHECK_STR(trace_header_for(1), h);
+    trace_sample_t s = sample();
+    s.has_true = 1u;
+    for (int i = 0; i < TRACE_TRUE_N; i++) {
+        s.truth.v[i] = 100.0 + i;
+    }
+    char buf[640];
+    int n = trace_format(&s, 0, buf, sizeof buf);
+    CHECK(n > 0 && strstr(buf, ",UNAIDED,100,101,102,103,104,105,106,107,108,109,110\n") != NULL);
+    n = trace_format(&s, 1, buf, sizeof buf);
+    CHECK(n > 0);
+    const char *p = strstr(buf, ",UNAIDED");
+    CHECK(p != NULL);
+    if (p != NULL) {
+        p += 8;
+        int same = 1;
+        for (int i = 0; i < TRACE_TRUE_N; i++) {
+            uint64_t b = 0;
+            same &= hex_field(&p, &b) && b == bits(100.0 + i);
+        }
+        CHECK(same);
+        CHECK_STR(p, "\n");
+    }
+    /* the exact form's room counts the twins */
+    const size_t need = 20u + 17u + 13u + 17u * (NVAL + TRACE_TRUE_N) + 9u + 2u;
+    CHECK_EQ(trace_format(&s, 1, buf, need - 1), -ENOSPC);
+    CHECK(trace_format(&s, 1, buf, need) > 0);
+    s.has_true = 0u;
+    n = trace_format(&s, 0, buf, sizeof buf);
+    CHECK(n > 0 && strstr(buf, ",UNAIDED\n") != NULL);
+}
+
 int main(void)
 {
     test_header();
     test_decimal();
     test_exact();
+    test_true_twins();
     return tcheck_done();
 }
