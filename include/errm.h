@@ -9,8 +9,9 @@
  *
  * Units: position error ft (north, east), velocity error ft/s, angles rad
  * inside the state (deg in the reports), time s. One step of
- * ERRM_STEP_FRAMES frames (1.024 s), done in ERRM_SLICES slices in
- * consecutive frames (errm_slice) so that no frame carries a whole step.
+ * ERRM_STEP_FRAMES frames (1.024 s), done in ERRM_SLICES slices, one in
+ * each of the model's row calls that is not busy (errm_slice), so that no
+ * frame carries more than a few dozen soft-float operations of it.
  * The frame context owns the state. */
 #ifndef ERRM_H
 #define ERRM_H
@@ -22,7 +23,7 @@
 
 #define ERRM_STEP_FRAMES 400u           /* frames of one step: 1.024 s */
 #define ERRM_STEP_S      1.024
-#define ERRM_SLICES      3u             /* frames a step is spread over */
+#define ERRM_SLICES      10u            /* row calls a step is spread over */
 #define ERRM_G_FPS2      32.174         /* gravity at sea level, ft/s^2 */
 #define ERRM_WIE_RPS     7.292115e-5    /* the Earth's rate, rad/s (WGS-84) */
 #define ERRM_DAMP_ZETA   0.5            /* EM-log damping ratio of the Schuler loop */
@@ -61,13 +62,14 @@ typedef struct {
     double b_n, b_e;                    /* accelerometer biases, ft/s^2 */
     double arw_step, vrw_step;          /* one step's noise sigma: rad, ft/s */
     double arw2, vrw2;                  /* ARW^2 rad^2/s, VRW^2 ft^2/s^3 */
+    double eh, bh;                      /* rms of the horizontal drifts, biases */
     double ws, wsl, wcl;                /* Schuler rate; Earth rate sin L, cos L */
     double coslat;                      /* cos L of the last report (the longitude) */
     double fix_ft, interval_s, align_s; /* NAVSAT_ACCURACY, NAVSAT_INTERVAL, ALIGN_TIME */
     /* the state and the step in progress */
     double x[ERRM_NX];
     double xm[ERRM_ND];                 /* the midpoint state (slice 0 -> 1) */
-    bool mid_ok;                        /* xm belongs to the step in progress */
+    uint64_t next_start;                /* the frame the next step may start */
     double seed;                        /* ERR_SEED as errm_init took it */
     uint64_t rng;                       /* xorshift64* state, never 0 */
     uint64_t align_end;                 /* frame the alignment ends (or ended) */
@@ -99,19 +101,21 @@ void errm_align(errm_t *e, uint64_t frame);
  * 0 or ERRM_E_ACCURACY (nothing changed). */
 int errm_fix(errm_t *e, double acc_ft, uint64_t frame);
 void errm_damping(errm_t *e, bool on);
-/* One slice of the step; slice k runs in the frame n with
- * n % ERRM_STEP_FRAMES == ERRM_STEP_OFFSET + ERRM_SLICE_FRAMES k
- * (ins_sched.c). The truth's
+/* The model's row (ins_sched.c: every ERRM_SLICE_FRAMES frames), when the
+ * frame is not busy: the next slice of the step in progress, or the first
+ * of the next step once its frame (a step every ERRM_STEP_FRAMES frames
+ * from the alignment's end) has come; nothing while aligning. The truth's
  * heading (deg) and latitude (rad) project the errors onto the outputs. */
-void errm_slice(errm_t *e, uint32_t k, uint64_t frame, double heading_deg, double lat_rad);
-/* Whole steps, slices in order (tests, tools): n steps from frame. */
+void errm_slice(errm_t *e, uint64_t frame, double heading_deg, double lat_rad);
+/* Whole steps, slices in order (tests, tools): n steps from frame, the
+ * row's calls every ERRM_SLICE_FRAMES frames of each. */
 void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, double lat_rad);
 /* The model's PRNG: the next value, and a unit normal (a sum of four
  * uniforms, scaled). */
 uint64_t errm_rand(uint64_t *s);
 double errm_normal(uint64_t *s);
 
-#define ERRM_STEP_OFFSET 5u             /* the frame of slice 0 in the step */
-#define ERRM_SLICE_FRAMES 16u           /* frames from one slice to the next */
+#define ERRM_STEP_OFFSET 5u             /* the row's frame in each 16 (ins_sched.c) */
+#define ERRM_SLICE_FRAMES 16u           /* the row's period: frames between slices */
 
 #endif

@@ -33,13 +33,13 @@ uint64_t errm_rand(uint64_t *s)
 
 double errm_normal(uint64_t *s)
 {
-    /* Irwin-Hall: four uniforms on [0, 1) have mean 2 and variance 1/3 */
-    double sum = 0.0;
+    /* Irwin-Hall: four uniforms on [0, 1) have mean 2 and variance 1/3;
+     * summed as 53-bit integers (exact), one conversion */
+    uint64_t sum = 0;
     for (int i = 0; i < 4; i++) {
-        const uint64_t r = errm_rand(s) >> 11;
-        sum += (double)r * 0x1p-53;
+        sum += errm_rand(s) >> 11;
     }
-    return (sum - 2.0) * 1.7320508075688772;
+    return (((double)sum * 0x1p-53) - 2.0) * 1.7320508075688772;
 }
 
 static uint64_t seed_state(double seed)
@@ -66,6 +66,8 @@ void errm_configure(errm_t *e, const param_set_t *db)
     e->arw_step = arw * sqrt(ERRM_STEP_S);
     e->vrw_step = vrw * sqrt(ERRM_STEP_S);
     e->ws = sqrt(ERRM_G_FPS2 / R_FT);
+    e->eh = sqrt(0.5 * ((e->eps_n * e->eps_n) + (e->eps_e * e->eps_e)));
+    e->bh = sqrt(0.5 * ((e->b_n * e->b_n) + (e->b_e * e->b_e)));
     e->fix_ft = db->v[PARAM_NAVSAT_ACCURACY];
     e->interval_s = db->v[PARAM_NAVSAT_INTERVAL];
     e->align_s = db->v[PARAM_ALIGN_TIME];
@@ -76,7 +78,7 @@ static void restart(errm_t *e, double seed, uint64_t align_end)
     (void)memset(e->x, 0, sizeof e->x);
     (void)memset(e->xm, 0, sizeof e->xm);
     (void)memset(&e->d, 0, sizeof e->d);
-    e->mid_ok = false;
+    e->next_start = align_end;
     e->rng = seed_state(seed);
     e->align_end = align_end;
     e->fix_frame = align_end;
@@ -146,42 +148,54 @@ void errm_damping(errm_t *e, bool on)
     e->damping = on;
 }
 
-/* The error dynamics (docs/errors.md, (1)-(7)): dx = f(x). */
-static void deriv(const errm_t *e, const double *x, double *dx)
+/* One row of the error dynamics (docs/errors.md, (1)-(7)): dx_i = f_i(x). */
+static double deriv_row(const errm_t *e, const double *x, uint32_t i)
 {
     const double c = e->damping ? 2.0 * ERRM_DAMP_ZETA * e->ws : 0.0;
-    dx[ERRM_PN] = x[ERRM_VN];
-    dx[ERRM_PE] = x[ERRM_VE];
-    dx[ERRM_VN] = (ERRM_G_FPS2 * x[ERRM_TE]) + e->b_n - (2.0 * e->wsl * x[ERRM_VE]) -
-                  (c * x[ERRM_VN]);
-    dx[ERRM_VE] = (-ERRM_G_FPS2 * x[ERRM_TN]) + e->b_e + (2.0 * e->wsl * x[ERRM_VN]) -
-                  (c * x[ERRM_VE]);
-    dx[ERRM_TN] = (-e->wsl * x[ERRM_TE]) + (x[ERRM_VE] / R_FT) - (e->wsl * x[ERRM_PN] / R_FT) -
-                  e->eps_n;
-    dx[ERRM_TE] = (e->wsl * x[ERRM_TN]) + (e->wcl * x[ERRM_TD]) - (x[ERRM_VN] / R_FT) -
-                  e->eps_e;
-    dx[ERRM_TD] = (-e->wcl * x[ERRM_TE]) - (e->wcl * x[ERRM_PN] / R_FT) - e->eps_d;
+    double d;
+    switch (i) {
+    case ERRM_PN: d = x[ERRM_VN]; break;
+    case ERRM_PE: d = x[ERRM_VE]; break;
+    case ERRM_VN:
+        d = (ERRM_G_FPS2 * x[ERRM_TE]) + e->b_n - (2.0 * e->wsl * x[ERRM_VE]) - (c * x[ERRM_VN]);
+        break;
+    case ERRM_VE:
+        d = (-ERRM_G_FPS2 * x[ERRM_TN]) + e->b_e + (2.0 * e->wsl * x[ERRM_VN]) - (c * x[ERRM_VE]);
+        break;
+    case ERRM_TN:
+        d = (-e->wsl * x[ERRM_TE]) + (x[ERRM_VE] / R_FT) - (e->wsl * x[ERRM_PN] / R_FT) - e->eps_n;
+        break;
+    case ERRM_TE:
+        d = (e->wsl * x[ERRM_TN]) + (e->wcl * x[ERRM_TD]) - (x[ERRM_VN] / R_FT) - e->eps_e;
+        break;
+    default:    /* ERRM_TD */
+        d = (-e->wcl * x[ERRM_TE]) - (e->wcl * x[ERRM_PN] / R_FT) - e->eps_d;
+        break;
+    }
+    return d;
 }
 
-/* slice 0: the midpoint of the step (explicit midpoint rule, 2nd order) */
-static void stage_mid(errm_t *e)
+/* The midpoint of the step (explicit midpoint rule, 2nd order) for the
+ * rows [a, b): xm = x + dt/2 f(x). x is not changed while the rows are
+ * done, so any split of them gives the same bits. */
+static void mid_rows(errm_t *e, uint32_t a, uint32_t b)
 {
-    double k1[ERRM_ND];
-    deriv(e, e->x, k1);
-    for (uint32_t i = 0; i < ERRM_ND; i++) {
-        e->xm[i] = e->x[i] + (0.5 * ERRM_STEP_S * k1[i]);
+    for (uint32_t i = a; i < b; i++) {
+        e->xm[i] = e->x[i] + (0.5 * ERRM_STEP_S * deriv_row(e, e->x, i));
     }
-    e->mid_ok = true;
 }
 
-/* slice 1: the whole step from the midpoint's slope, then the noise */
-static void stage_end(errm_t *e)
+/* The step's end for the rows [a, b): x += dt f(xm) (each row writes only
+ * its own x, which the others do not read). */
+static void end_rows(errm_t *e, uint32_t a, uint32_t b)
 {
-    double k2[ERRM_ND];
-    deriv(e, e->xm, k2);
-    for (uint32_t i = 0; i < ERRM_ND; i++) {
-        e->x[i] += ERRM_STEP_S * k2[i];
+    for (uint32_t i = a; i < b; i++) {
+        e->x[i] += ERRM_STEP_S * deriv_row(e, e->xm, i);
     }
+}
+
+static void noise(errm_t *e)
+{
     e->x[ERRM_VIN] += ERRM_STEP_S * e->xm[ERRM_VN];
     e->x[ERRM_VIE] += ERRM_STEP_S * e->xm[ERRM_VE];
     if (e->arw_step > 0.0) {
@@ -193,7 +207,6 @@ static void stage_end(errm_t *e)
         e->x[ERRM_VN] += e->vrw_step * errm_normal(&e->rng);
         e->x[ERRM_VE] += e->vrw_step * errm_normal(&e->rng);
     }
-    e->mid_ok = false;
 }
 
 static double cap(double v, double max)
@@ -202,81 +215,112 @@ static double cap(double v, double max)
 }
 
 /* The INS's own accuracy: a one-sigma envelope per axis from the
- * parameters (docs/errors.md, the accuracies). */
-static void accuracies(errm_t *e, uint64_t frame)
+ * parameters (docs/errors.md, the accuracies): position and velocity. */
+static void sigma_pv(errm_t *e, uint64_t frame)
 {
     const double tp = frames_s(frame - e->fix_frame);
-    const double ta = frames_s(frame - e->align_end);
-    const double eh = sqrt(0.5 * ((e->eps_n * e->eps_n) + (e->eps_e * e->eps_e)));
-    const double bh = sqrt(0.5 * ((e->b_n * e->b_n) + (e->b_e * e->b_e)));
     const double ws2 = e->ws * e->ws;
-    const double pd = R_FT * eh * tp;
-    const double pb = bh * cap(0.5 * tp * tp, 2.0 / ws2);
+    const double pd = R_FT * e->eh * tp;
+    const double pb = e->bh * cap(0.5 * tp * tp, 2.0 / ws2);
     const double p2 = (e->fix_sigma_ft * e->fix_sigma_ft) + (pd * pd) + (pb * pb) +
                       (e->vrw2 * tp * tp * tp / 3.0);
-    const double vd = R_FT * eh * cap(e->ws * tp, 2.0);
-    const double vb = bh * cap(tp, 1.0 / e->ws);
+    const double vd = R_FT * e->eh * cap(e->ws * tp, 2.0);
+    const double vb = e->bh * cap(tp, 1.0 / e->ws);
     const double v2 = (vd * vd) + (vb * vb) + (e->vrw2 * tp);
+    e->nav.pos_m = cap(sqrt(p2) * M_PER_FT, 10000.0);
+    e->nav.vel_mps = cap(sqrt(v2) * M_PER_FT, 100.0);
+}
+
+/* heading and tilt */
+static void sigma_ht(errm_t *e, uint64_t frame)
+{
+    const double ta = frames_s(frame - e->align_end);
     const double hd = fabs(e->eps_d) * cap(ta, 1.0 / ERRM_WIE_RPS);
     const double h0 = ERRM_HDG0_DEG * DEG2RAD;
     const double h2 = (h0 * h0) + (hd * hd) + (e->arw2 * ta);
     const double t0 = ERRM_TILT0_DEG * DEG2RAD;
-    const double tb = bh / ERRM_G_FPS2;
-    const double te = eh / e->ws;
+    const double tb = e->bh / ERRM_G_FPS2;
+    const double te = e->eh / e->ws;
     const double t2 = (t0 * t0) + (tb * tb) + (te * te) + (e->arw2 * cap(ta, 1.0 / e->ws));
-    e->nav.pos_m = cap(sqrt(p2) * M_PER_FT, 10000.0);
-    e->nav.vel_mps = cap(sqrt(v2) * M_PER_FT, 100.0);
     e->nav.hdg_deg = cap(sqrt(h2) * RAD2DEG, 9.999);
     e->nav.tilt_deg = cap(sqrt(t2) * RAD2DEG, 9.999);
 }
 
-/* slice 2: the periodic fix, what the outputs add, the mode, the sigmas */
-static void stage_report(errm_t *e, uint64_t frame, double heading_deg, double lat_rad)
+/* the attitude and speed errors the outputs add, at the heading now */
+static void delta_att(errm_t *e, double heading_deg)
 {
-    double sh = 0.0, ch = 1.0, sl = 0.0, cl = 1.0;
-    const double win = e->interval_s > 0.0 ? e->interval_s : ERRM_MANUAL_WINDOW_S;
-    /* the periodic fixes: the first in the first step after the alignment */
-    if (e->interval_s > 0.0 && (!e->fixed || frames_s(frame - e->fix_frame) >= e->interval_s)) {
-        (void)errm_fix(e, -1.0, frame);   /* NAVSAT_ACCURACY is in range */
-    }
+    double sh = 0.0, ch = 1.0;
+    const double *x = e->x;
     motion_sincos_deg(heading_deg, &sh, &ch);
+    /* reported - true is minus the computed frame's error angle */
+    e->d.hdg_deg = -x[ERRM_TD] * RAD2DEG;
+    e->d.roll_deg = -((x[ERRM_TN] * ch) + (x[ERRM_TE] * sh)) * RAD2DEG;
+    e->d.pitch_deg = -((x[ERRM_TE] * ch) - (x[ERRM_TN] * sh)) * RAD2DEG;
+    e->d.speed_kt = ((x[ERRM_VN] * ch) + (x[ERRM_VE] * sh)) / MOTION_FPS_PER_KT;
+}
+
+/* the position and velocity errors, at the latitude now (also the
+ * latitude terms of the next step) */
+static void delta_pos(errm_t *e, double lat_rad)
+{
+    double sl = 0.0, cl = 1.0;
+    const double *x = e->x;
     motion_sincos_rad(lat_rad, &sl, &cl);
-    e->wsl = ERRM_WIE_RPS * sl;           /* the latitude of the step */
+    e->wsl = ERRM_WIE_RPS * sl;
     e->wcl = ERRM_WIE_RPS * cl;
     e->coslat = cl;
-    const double *x = e->x;
     e->d.lat_rad = x[ERRM_PN] / R_FT;
     e->d.lon_rad = x[ERRM_PE] / (R_FT * cl);
     e->d.vn_fps = x[ERRM_VN];
     e->d.ve_fps = x[ERRM_VE];
     e->d.vin_ft = x[ERRM_VIN];
     e->d.vie_ft = x[ERRM_VIE];
-    /* reported - true is minus the computed frame's error angle */
-    e->d.hdg_deg = -x[ERRM_TD] * RAD2DEG;
-    e->d.roll_deg = -((x[ERRM_TN] * ch) + (x[ERRM_TE] * sh)) * RAD2DEG;
-    e->d.pitch_deg = -((x[ERRM_TE] * ch) - (x[ERRM_TN] * sh)) * RAD2DEG;
-    e->d.speed_kt = ((x[ERRM_VN] * ch) + (x[ERRM_VE] * sh)) / MOTION_FPS_PER_KT;
+}
+
+/* the periodic fix (the first in the first step after the alignment) and
+ * the mode */
+static void fix_and_mode(errm_t *e, uint64_t frame)
+{
+    const double win = e->interval_s > 0.0 ? e->interval_s : ERRM_MANUAL_WINDOW_S;
+    if (e->interval_s > 0.0 && (!e->fixed || frames_s(frame - e->fix_frame) >= e->interval_s)) {
+        (void)errm_fix(e, -1.0, frame);   /* NAVSAT_ACCURACY is in range */
+    }
     if (e->fixed && frames_s(frame - e->fix_frame) <= win + ERRM_STEP_S) {
         e->nav.mode = PARAM_NAV_AIDED;
     } else {
         e->nav.mode = PARAM_NAV_UNAIDED;
     }
-    accuracies(e, frame);
 }
 
-void errm_slice(errm_t *e, uint32_t k, uint64_t frame, double heading_deg, double lat_rad)
+/* One slice k of the step: a few dozen soft-float operations at most (the
+ * board's frame), in this order. */
+static void slice_work(errm_t *e, uint32_t k, uint64_t frame, double heading_deg, double lat_rad)
+{
+    switch (k) {
+    case 0u: mid_rows(e, ERRM_PN, ERRM_TN); break;
+    case 1u: mid_rows(e, ERRM_TN, ERRM_ND); break;
+    case 2u: end_rows(e, ERRM_PN, ERRM_TN); break;
+    case 3u: end_rows(e, ERRM_TN, ERRM_ND); break;
+    case 4u: noise(e); break;
+    case 5u: fix_and_mode(e, frame); break;
+    case 6u: delta_pos(e, lat_rad); break;
+    case 7u: delta_att(e, heading_deg); break;
+    case 8u: sigma_pv(e, frame); break;
+    default: sigma_ht(e, frame); break;
+    }
+}
+
+void errm_slice(errm_t *e, uint64_t frame, double heading_deg, double lat_rad)
 {
     if (frame < e->align_end) {
-        e->mid_ok = false;   /* aligning: the errors stay as they restarted */
-    } else if (k == 0u) {
-        stage_mid(e);
-    } else if (k == 1u) {
-        if (e->mid_ok) {
-            stage_end(e);
+        e->slice = 0;       /* aligning: the errors stay as they restarted */
+    } else if (e->slice != 0u || frame >= e->next_start) {
+        if (e->slice == 0u) {
+            e->next_start += ERRM_STEP_FRAMES;   /* a step every 1.024 s */
         }
-    } else {
-        stage_report(e, frame, heading_deg, lat_rad);
-    }
+        slice_work(e, e->slice, frame, heading_deg, lat_rad);
+        e->slice = (e->slice + 1u) % ERRM_SLICES;
+    } else { /* the step is done: wait for the next */ }
 }
 
 void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, double lat_rad)
@@ -284,7 +328,7 @@ void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, dou
     uint64_t n = frame;
     for (uint32_t i = 0; i < steps; i++) {
         for (uint32_t k = 0; k < ERRM_SLICES; k++) {
-            errm_slice(e, k, n + ((uint64_t)k * ERRM_SLICE_FRAMES), heading_deg, lat_rad);
+            errm_slice(e, n + ((uint64_t)k * ERRM_SLICE_FRAMES), heading_deg, lat_rad);
         }
         n += ERRM_STEP_FRAMES;
     }

@@ -807,13 +807,15 @@ static void nav_from_model(void)
     g.db.v[PARAM_NAV_PITCH_SIGMA] = n->tilt_deg;
 }
 
+/* A slice of the model's step, but not in a frame that built a message (a
+ * message and a slice together would not fit the board's frame; runtime
+ * BIT and the snapshot never share the row's frames, ins_sched.c). By the
+ * frame's own work, not a time: the same frames on the host and the board
+ * for the same run, so the same bits. */
 void ins_task_errm(uint64_t frame)
 {
-    const uint64_t k = (frame % ERRM_STEP_FRAMES) / ERRM_SLICE_FRAMES;  /* the row: 5 mod 16 */
-    if (g.errm.on && k < ERRM_SLICES) {
-        errm_slice(&g.errm, (uint32_t)k, frame, g.motion.s.heading_deg, g.motion.s.lat_rad);
-    }
-    if (g.errm.on && k == ERRM_SLICES - 1u) {
+    if (g.errm.on && g.built_frame != frame) {
+        errm_slice(&g.errm, frame, g.motion.s.heading_deg, g.motion.s.lat_rad);
         nav_from_model();
     }
 }

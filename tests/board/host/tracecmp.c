@@ -30,7 +30,7 @@
 typedef struct {
     char *fixed;             /* frame,t,gmt */
     uint64_t v[MAX_COLS];
-    char tail[16];           /* the last column when it is a word: nav_mode */
+    char tail[32];           /* the columns that are words (nav_mode), '|' before each */
 } row_t;
 
 typedef struct {
@@ -61,14 +61,22 @@ static int parse_row(char *line, row_t *r, int *ncols)
     r->tail[0] = '\0';
     while (*p != '\0' && n < MAX_COLS) {
         char *end;
-        /* the last field may be a word (trace.h: the navigation mode),
-         * compared as text */
-        if (strchr(p, ',') == NULL && strlen(p) != 16u) {
-            if (strlen(p) >= sizeof r->tail) {
+        /* a field that is no 16 hex digits is a word (trace.h: the
+         * navigation mode, before the error model's true_ twins), compared
+         * as text */
+        const char *comma = strchr(p, ',');
+        const size_t flen = comma != NULL ? (size_t)(comma - p) : strlen(p);
+        if (flen != 16u) {
+            const size_t have = strlen(r->tail);
+            if (have + flen + 2u > sizeof r->tail) {
                 return -1;
             }
-            memcpy(r->tail, p, strlen(p) + 1u);
-            break;
+            r->tail[have] = '|';
+            memcpy(r->tail + have + 1u, p, flen);
+            r->tail[have + 1u + flen] = '\0';
+            p += flen;
+            p += *p == ',' ? 1 : 0;
+            continue;
         }
         errno = 0;
         unsigned long long b = strtoull(p, &end, 16);
