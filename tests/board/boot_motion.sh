@@ -33,4 +33,20 @@ check "board and host motion agree (same code, same numbers)" test "${PIPESTATUS
 
 echo "--- the board's executive over the run (-icount $BOARD_ICOUNT):"
 sed -n '/^executive:/,/^board:/p' "$tmp/console"
+
+# the error model on (docs/errors.md): its errors, noise and periodic fixes,
+# the reported values and their true_ twins, the same on both
+{ cat "$params"; printf 'ERRORS = 1\nGYRO_DRIFT_V = 0.01\nACCEL_BIAS_N = 50\nGYRO_ARW = 0.001\n'
+  printf 'ACCEL_VRW = 0.001\nNAVSAT_INTERVAL = 10\n'; } >"$tmp/errors.params"
+eargs="--duration 20 --gmt 12:00:00 --quiet --trace-every 16 --trace-exact --params $tmp/errors.params"
+qemu_run "$INS_ELF" "$tmp/econsole" null "$eargs"
+check "the board ran the error model to the end (exit $qemu_rc)" test "$qemu_rc" -eq 0
+check "its trace has the true_ twins" grep -q "^TRACE frame,.*,nav_mode,true_roll,.*,true_longitude" "$tmp/econsole"
+"$INS_HOST_DIR/ins" --virtual-time ${eargs/--trace-every/--trace $tmp/ehost.csv --trace-every} \
+    >"$tmp/ehost.out" 2>&1
+check "the host ran the error model (exit $?)" test -s "$tmp/ehost.csv"
+"$INS_HOST_DIR/tests/board/host/board_tracecmp" --max-ulps 0 "$tmp/ehost.csv" "$tmp/econsole" \
+    | tee "$tmp/ecmp"
+check "board and host error models agree to the bit" test "${PIPESTATUS[0]}" -eq 0
+grep -E "^  errm " "$tmp/econsole"
 finish
