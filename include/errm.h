@@ -10,8 +10,9 @@
  * Units: position error ft (north, east), velocity error ft/s, angles rad
  * inside the state (deg in the reports), time s. One step of
  * ERRM_STEP_FRAMES frames (1.024 s), done in ERRM_SLICES slices, one in
- * each of the model's row calls that is not busy (errm_slice), so that no
- * frame carries more than a few dozen soft-float operations of it.
+ * each call of the model's row (errm_slice; ins.c skips a frame that built
+ * a message), so that no frame carries more than a few dozen soft-float
+ * operations of it.
  * The frame context owns the state. */
 #ifndef ERRM_H
 #define ERRM_H
@@ -101,8 +102,8 @@ void errm_align(errm_t *e, uint64_t frame);
  * 0 or ERRM_E_ACCURACY (nothing changed). */
 int errm_fix(errm_t *e, double acc_ft, uint64_t frame);
 void errm_damping(errm_t *e, bool on);
-/* The model's row (ins_sched.c: every ERRM_SLICE_FRAMES frames), when the
- * frame is not busy: the next slice of the step in progress, or the first
+/* The model's row (ins_sched.c: every ERRM_SLICE_FRAMES frames, none in a
+ * frame that built a message): the next slice of the step in progress, or the first
  * of the next step once its frame (a step every ERRM_STEP_FRAMES frames
  * from the alignment's end) has come; nothing while aligning. The truth's
  * heading (deg) and latitude (rad) project the errors onto the outputs. */
