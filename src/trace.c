@@ -109,17 +109,17 @@ int trace_format(const trace_sample_t *s, int exact, char *buf, size_t len)
     (void)simtime_fmt_gmt(s->gmt_ms, gmt, sizeof gmt);
     /* the frame as %.0f: exact below 2^53; newlib-nano has no %llu */
     int n = snprintf(buf, len, "%.0f,%.12g,%s", (double)s->frame, s->t_s, gmt);
-    /* the values, then the mode's word, then the true_ twins */
+    /* the values, then the mode's word, then the true_ twins (if any) */
     const size_t nv = sizeof v / sizeof v[0];
-    for (size_t i = 0; i <= nv && n >= 0 && (size_t)n < len; i++) {
-        n += i < nv ? snprintf(buf + n, len - (size_t)n, ",%.12g", v[i])
-                    : snprintf(buf + n, len - (size_t)n, ",%s",
-                               nav_mode_name((nav_mode_t)s->nav_mode));
-    }
-    const double *tv = s->truth.v;
     const size_t nt = true_count(s);
-    for (size_t i = 0; i < nt && n >= 0 && (size_t)n < len; i++) {
-        n += snprintf(buf + n, len - (size_t)n, ",%.12g", tv[i]);
+    for (size_t i = 0; i <= nv + nt && n >= 0 && (size_t)n < len; i++) {
+        if (i < nv) {
+            n += snprintf(buf + n, len - (size_t)n, ",%.12g", v[i]);
+        } else if (i == nv) {
+            n += snprintf(buf + n, len - (size_t)n, ",%s", nav_mode_name((nav_mode_t)s->nav_mode));
+        } else {
+            n += snprintf(buf + n, len - (size_t)n, ",%.12g", s->truth.v[i - nv - 1u]);
+        }
     }
     if (n < 0 || (size_t)n + 1u >= len) {
         return -ENOSPC;

@@ -177,6 +177,10 @@ static void test_true_twins(void)
         CHECK(same);
         CHECK_STR(p, "\n");
     }
+    /* the decimal form: a buffer that holds the row but not its twins */
+    n = trace_format(&s, 0, buf, sizeof buf);
+    CHECK_EQ(trace_format(&s, 0, buf, (size_t)n - 20u), -ENOSPC);
+    CHECK_EQ(trace_format(&s, 0, buf, (size_t)n + 1u), n);
     /* the exact form's room counts the twins */
     const size_t need = 20u + 17u + 13u + 17u * (NVAL + TRACE_TRUE_N) + 9u + 2u;
     CHECK_EQ(trace_format(&s, 1, buf, need - 1), -ENOSPC);
