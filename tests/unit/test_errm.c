@@ -238,6 +238,12 @@ static void test_fixes(void)
     errm_run(&e, 3001u * (uint64_t)ERRM_STEP_FRAMES, 1u, 0.0, 0.0);
     CHECK_EQ(e.nav.mode, PARAM_NAV_AIDED);
     CHECK_NEAR(e.nav.pos_m, 3.048, 0.1);              /* the fix's 10 ft, grown a little */
+    /* no periodic fix: a manual one aids for 600 s, then UNAIDED again */
+    errm_run(&e, 3002u * (uint64_t)ERRM_STEP_FRAMES, 580u, 0.0, 0.0);
+    CHECK_EQ(e.nav.mode, PARAM_NAV_AIDED);
+    errm_run(&e, 3582u * (uint64_t)ERRM_STEP_FRAMES, 20u, 0.0, 0.0);
+    CHECK_EQ(e.nav.mode, PARAM_NAV_UNAIDED);
+    CHECK(e.nav.pos_m > 3.048);
 
     /* hourly: the growth of an hour is at most the largest velocity error
      * of the closed forms (2 R eps + b/ws) times the time since the fix */
