@@ -24,7 +24,7 @@
 
 #define ERRM_STEP_FRAMES 400u           /* frames of one step: 1.024 s */
 #define ERRM_STEP_S      1.024
-#define ERRM_SLICES      10u            /* row calls a step is spread over */
+#define ERRM_SLICES      12u            /* row calls a step is spread over */
 #define ERRM_G_FPS2      32.174         /* gravity at sea level, ft/s^2 */
 #define ERRM_WIE_RPS     7.292115e-5    /* the Earth's rate, rad/s (WGS-84) */
 #define ERRM_DAMP_ZETA   0.5            /* EM-log damping ratio of the Schuler loop */
@@ -65,13 +65,11 @@ typedef struct {
     double arw2, vrw2;                  /* ARW^2 rad^2/s, VRW^2 ft^2/s^3 */
     double eh, bh;                      /* rms of the horizontal drifts, biases */
     double ws, wsl, wcl;                /* Schuler rate; Earth rate sin L, cos L */
-    double coslat;                      /* cos L of the last report (the longitude) */
-    double fix_ft, interval_s, align_s; /* NAVSAT_ACCURACY, NAVSAT_INTERVAL, ALIGN_TIME */
+    const param_set_t *db;              /* NAVSAT_*, ALIGN_TIME, ERR_SEED read here */
     /* the state and the step in progress */
     double x[ERRM_NX];
     double xm[ERRM_ND];                 /* the midpoint state (slice 0 -> 1) */
     uint64_t next_start;                /* the frame the next step may start */
-    double seed;                        /* ERR_SEED as errm_init took it */
     uint64_t rng;                       /* xorshift64* state, never 0 */
     uint64_t align_end;                 /* frame the alignment ends (or ended) */
     uint64_t fix_frame;                 /* frame of the last fix */
@@ -79,11 +77,13 @@ typedef struct {
     bool fixed;                         /* a fix since the alignment */
     uint32_t slice;                     /* next slice of the step: 0..ERRM_SLICES-1 */
     errm_delta_t d;                     /* the error the outputs add */
+    double rep_lat_deg, rep_lon_deg;    /* reported position (errm_position) */
     errm_nav_t nav;
 } errm_t;
 
-/* Configure from the database (ERRORS, GYRO_*, ACCEL_*, NAVSAT_*,
- * ALIGN_TIME). The state is kept (a parameter change mid-run acts from the
+/* Configure from the database (ERRORS, GYRO_*, ACCEL_*; NAVSAT_*,
+ * ALIGN_TIME and ERR_SEED are read from db when used: db must outlive e).
+ * The state is kept (a parameter change mid-run acts from the
  * next step); the latitude's terms are the last report's (no sine here:
  * ENTER's frame, the board's stack). */
 void errm_configure(errm_t *e, const param_set_t *db);
@@ -111,6 +111,10 @@ void errm_slice(errm_t *e, uint64_t frame, double heading_deg, double lat_rad);
 /* Whole steps, slices in order (tests, tools): n steps from frame, the
  * row's calls every ERRM_SLICE_FRAMES frames of each. */
 void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, double lat_rad);
+/* The reported latitude and longitude (deg: truth + error) again, after
+ * the truth's position step (ins_task_position) and the model's own
+ * changes: the navigation message copies them (the board's frame). */
+void errm_position(errm_t *e, double lat_rad, double lon_rad);
 /* The model's PRNG: the next value, and a unit normal (a sum of four
  * uniforms, scaled). */
 uint64_t errm_rand(uint64_t *s);

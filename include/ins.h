@@ -84,6 +84,7 @@ typedef struct {
     bool out_att_valid, out_nav_valid;
     uint64_t built_frame;       /* the last frame that built one of them */
     bool rtbit_deferred;        /* runtime BIT's pass moved to the next frame */
+    bool sampled_now;           /* this frame sampled a message (ins_task_errm) */
 } ins_t;
 
 /* Initialize: initial BIT (bit.h) result given, parameters, motion at frame

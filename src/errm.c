@@ -68,9 +68,7 @@ void errm_configure(errm_t *e, const param_set_t *db)
     e->ws = sqrt(ERRM_G_FPS2 / R_FT);
     e->eh = sqrt(0.5 * ((e->eps_n * e->eps_n) + (e->eps_e * e->eps_e)));
     e->bh = sqrt(0.5 * ((e->b_n * e->b_n) + (e->b_e * e->b_e)));
-    e->fix_ft = db->v[PARAM_NAVSAT_ACCURACY];
-    e->interval_s = db->v[PARAM_NAVSAT_INTERVAL];
-    e->align_s = db->v[PARAM_ALIGN_TIME];
+    e->db = db;
 }
 
 static void restart(errm_t *e, double seed, uint64_t align_end)
@@ -82,7 +80,7 @@ static void restart(errm_t *e, double seed, uint64_t align_end)
     e->rng = seed_state(seed);
     e->align_end = align_end;
     e->fix_frame = align_end;
-    e->fix_sigma_ft = e->fix_ft;
+    e->fix_sigma_ft = e->db->v[PARAM_NAVSAT_ACCURACY];
     e->fixed = false;
     e->slice = 0;
 }
@@ -90,10 +88,9 @@ static void restart(errm_t *e, double seed, uint64_t align_end)
 void errm_start(errm_t *e, const param_set_t *db, uint64_t frame)
 {
     errm_configure(e, db);
-    e->seed = db->v[PARAM_ERR_SEED];
-    restart(e, e->seed, frame);
+    restart(e, db->v[PARAM_ERR_SEED], frame);
     e->nav.mode = PARAM_NAV_UNAIDED;
-    e->nav.pos_m = e->fix_ft * M_PER_FT;
+    e->nav.pos_m = e->fix_sigma_ft * M_PER_FT;
     e->nav.hdg_deg = ERRM_HDG0_DEG;
     e->nav.tilt_deg = ERRM_TILT0_DEG;
 }
@@ -105,15 +102,15 @@ void errm_init(errm_t *e, const param_set_t *db, double lat_rad, uint64_t frame)
     motion_sincos_rad(lat_rad, &sl, &cl);
     e->wsl = ERRM_WIE_RPS * sl;
     e->wcl = ERRM_WIE_RPS * cl;
-    e->coslat = cl;
     errm_start(e, db, frame);
 }
 
 void errm_align(errm_t *e, uint64_t frame)
 {
-    const double n = e->align_s / MOTION_FRAME_S;
-    restart(e, e->seed, frame + (uint64_t)n);
-    if (e->align_s > 0.0) {
+    const double align_s = e->db->v[PARAM_ALIGN_TIME];
+    const double n = align_s / MOTION_FRAME_S;
+    restart(e, e->db->v[PARAM_ERR_SEED], frame + (uint64_t)n);
+    if (align_s > 0.0) {
         e->nav.mode = PARAM_NAV_ALIGNING;
     } else {
         e->nav.mode = PARAM_NAV_UNAIDED;
@@ -122,7 +119,7 @@ void errm_align(errm_t *e, uint64_t frame)
 
 int errm_fix(errm_t *e, double acc_ft, uint64_t frame)
 {
-    const double acc = acc_ft < 0.0 ? e->fix_ft : acc_ft;
+    const double acc = acc_ft < 0.0 ? e->db->v[PARAM_NAVSAT_ACCURACY] : acc_ft;
     int rc = 0;
     if (!(acc >= 0.0 && acc <= ERRM_ACC_MAX_FT)) {
         rc = ERRM_E_ACCURACY;
@@ -135,7 +132,7 @@ int errm_fix(errm_t *e, double acc_ft, uint64_t frame)
         e->x[ERRM_PE] = half * (2.0 * ue - 1.0);
         /* the outputs of the frame after have it (not the next report's) */
         e->d.lat_rad = e->x[ERRM_PN] / R_FT;
-        e->d.lon_rad = e->x[ERRM_PE] / (R_FT * e->coslat);
+        e->d.lon_rad = e->x[ERRM_PE] * ERRM_WIE_RPS / (R_FT * e->wcl);   /* wcl = W cos L */
         e->fix_frame = frame;
         e->fix_sigma_ft = acc;
         e->fixed = true;
@@ -215,8 +212,9 @@ static double cap(double v, double max)
 }
 
 /* The INS's own accuracy: a one-sigma envelope per axis from the
- * parameters (docs/errors.md, the accuracies): position and velocity. */
-static void sigma_pv(errm_t *e, uint64_t frame)
+ * parameters (docs/errors.md, the accuracies), one square root a slice:
+ * position, velocity, heading, tilt. */
+static void sigma_pos(errm_t *e, uint64_t frame)
 {
     const double tp = frames_s(frame - e->fix_frame);
     const double ws2 = e->ws * e->ws;
@@ -224,25 +222,34 @@ static void sigma_pv(errm_t *e, uint64_t frame)
     const double pb = e->bh * cap(0.5 * tp * tp, 2.0 / ws2);
     const double p2 = (e->fix_sigma_ft * e->fix_sigma_ft) + (pd * pd) + (pb * pb) +
                       (e->vrw2 * tp * tp * tp / 3.0);
+    e->nav.pos_m = cap(sqrt(p2) * M_PER_FT, 10000.0);
+}
+
+static void sigma_vel(errm_t *e, uint64_t frame)
+{
+    const double tp = frames_s(frame - e->fix_frame);
     const double vd = R_FT * e->eh * cap(e->ws * tp, 2.0);
     const double vb = e->bh * cap(tp, 1.0 / e->ws);
     const double v2 = (vd * vd) + (vb * vb) + (e->vrw2 * tp);
-    e->nav.pos_m = cap(sqrt(p2) * M_PER_FT, 10000.0);
     e->nav.vel_mps = cap(sqrt(v2) * M_PER_FT, 100.0);
 }
 
-/* heading and tilt */
-static void sigma_ht(errm_t *e, uint64_t frame)
+static void sigma_hdg(errm_t *e, uint64_t frame)
 {
     const double ta = frames_s(frame - e->align_end);
     const double hd = fabs(e->eps_d) * cap(ta, 1.0 / ERRM_WIE_RPS);
     const double h0 = ERRM_HDG0_DEG * DEG2RAD;
     const double h2 = (h0 * h0) + (hd * hd) + (e->arw2 * ta);
+    e->nav.hdg_deg = cap(sqrt(h2) * RAD2DEG, 9.999);
+}
+
+static void sigma_tilt(errm_t *e, uint64_t frame)
+{
+    const double ta = frames_s(frame - e->align_end);
     const double t0 = ERRM_TILT0_DEG * DEG2RAD;
     const double tb = e->bh / ERRM_G_FPS2;
     const double te = e->eh / e->ws;
     const double t2 = (t0 * t0) + (tb * tb) + (te * te) + (e->arw2 * cap(ta, 1.0 / e->ws));
-    e->nav.hdg_deg = cap(sqrt(h2) * RAD2DEG, 9.999);
     e->nav.tilt_deg = cap(sqrt(t2) * RAD2DEG, 9.999);
 }
 
@@ -268,7 +275,6 @@ static void delta_pos(errm_t *e, double lat_rad)
     motion_sincos_rad(lat_rad, &sl, &cl);
     e->wsl = ERRM_WIE_RPS * sl;
     e->wcl = ERRM_WIE_RPS * cl;
-    e->coslat = cl;
     e->d.lat_rad = x[ERRM_PN] / R_FT;
     e->d.lon_rad = x[ERRM_PE] / (R_FT * cl);
     e->d.vn_fps = x[ERRM_VN];
@@ -281,8 +287,9 @@ static void delta_pos(errm_t *e, double lat_rad)
  * the mode */
 static void fix_and_mode(errm_t *e, uint64_t frame)
 {
-    const double win = e->interval_s > 0.0 ? e->interval_s : ERRM_MANUAL_WINDOW_S;
-    if (e->interval_s > 0.0 && (!e->fixed || frames_s(frame - e->fix_frame) >= e->interval_s)) {
+    const double interval_s = e->db->v[PARAM_NAVSAT_INTERVAL];
+    const double win = interval_s > 0.0 ? interval_s : ERRM_MANUAL_WINDOW_S;
+    if (interval_s > 0.0 && (!e->fixed || frames_s(frame - e->fix_frame) >= interval_s)) {
         (void)errm_fix(e, -1.0, frame);   /* NAVSAT_ACCURACY is in range */
     }
     if (e->fixed && frames_s(frame - e->fix_frame) <= win + ERRM_STEP_S) {
@@ -305,8 +312,10 @@ static void slice_work(errm_t *e, uint32_t k, uint64_t frame, double heading_deg
     case 5u: fix_and_mode(e, frame); break;
     case 6u: delta_pos(e, lat_rad); break;
     case 7u: delta_att(e, heading_deg); break;
-    case 8u: sigma_pv(e, frame); break;
-    default: sigma_ht(e, frame); break;
+    case 8u: sigma_pos(e, frame); break;
+    case 9u: sigma_vel(e, frame); break;
+    case 10u: sigma_hdg(e, frame); break;
+    default: sigma_tilt(e, frame); break;
     }
 }
 
@@ -332,4 +341,17 @@ void errm_run(errm_t *e, uint64_t frame, uint32_t steps, double heading_deg, dou
         }
         n += ERRM_STEP_FRAMES;
     }
+}
+
+void errm_position(errm_t *e, double lat_rad, double lon_rad)
+{
+    const double pi = 3.14159265358979323846;
+    double lon = lon_rad + e->d.lon_rad;
+    if (lon >= pi) {
+        lon -= 2.0 * pi;
+    } else if (lon < -pi) {
+        lon += 2.0 * pi;
+    } else { /* in range */ }
+    e->rep_lat_deg = (lat_rad + e->d.lat_rad) * (180.0 / pi);
+    e->rep_lon_deg = lon * (180.0 / pi);
 }

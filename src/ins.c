@@ -78,14 +78,20 @@ typedef struct {
 
 #define INS_PI 3.14159265358979323846
 
-/* an angle within a turn of [0, 360) back into it (the error is small) */
+/* an angle within a turn of [0, 360) back into it (the error is small);
+ * compared on its bits (the board's soft compares cost more than an add):
+ * for x >= 0 the bits order as the values */
 static double wrap_deg(double x)
 {
+    static const double k_turn = 360.0;
     double r = x;
-    if (r >= 360.0) {
+    uint64_t b, turn;
+    (void)memcpy(&b, &x, sizeof b);
+    (void)memcpy(&turn, &k_turn, sizeof turn);
+    if ((b >> 63) != 0u && (b << 1) != 0u) {
+        r += 360.0;     /* below 0 (not -0.0, which is 0) */
+    } else if ((b >> 63) == 0u && b >= turn) {
         r -= 360.0;
-    } else if (r < 0.0) {
-        r += 360.0;
     } else { /* in range */ }
     return r;
 }
@@ -139,8 +145,8 @@ static void reported(ins_reported_t *r)
     const errm_delta_t *d = &g.errm.d;
     reported_of(m, r);
     if (g.errm.on) {
-        r->lat_deg = (m->lat_rad + d->lat_rad) * (180.0 / INS_PI);
-        r->lon_deg = wrap_lon_rad(m->lon_rad + d->lon_rad) * (180.0 / INS_PI);
+        r->lat_deg = g.errm.rep_lat_deg;
+        r->lon_deg = g.errm.rep_lon_deg;
         r->roll_deg += d->roll_deg;
         r->pitch_deg += d->pitch_deg;
         r->heading_deg = wrap_deg(r->heading_deg + d->hdg_deg);
@@ -185,37 +191,64 @@ uint16_t ins_status_word(void)
 
 /* ---- messages: sampled in the frame they fall due, built later ---- */
 
+/* The error added to a message's own fields, in place (ERRORS = 1): the
+ * same sums as reported(), no more (the board's frame). */
+static void reported_att_fields(double *v)
+{
+    const errm_delta_t *d = &g.errm.d;
+    v[MSG_F_ROLL] += d->roll_deg;
+    v[MSG_F_PITCH] += d->pitch_deg;
+    v[MSG_F_HEADING] = wrap_deg(v[MSG_F_HEADING] + d->hdg_deg);
+    v[MSG_F_VEL_NORTH] += d->vn_fps;
+    v[MSG_F_VEL_EAST] += d->ve_fps;
+}
+
+static void reported_nav_fields(double *v)
+{
+    const errm_delta_t *d = &g.errm.d;
+    v[MSG_F_LATITUDE] = g.errm.rep_lat_deg;     /* errm_position: kept current */
+    v[MSG_F_LONGITUDE] = g.errm.rep_lon_deg;
+    v[MSG_F_VEL_INT_NORTH] += d->vin_ft;
+    v[MSG_F_VEL_INT_EAST] += d->vie_ft;
+    v[MSG_F_SPEED] += d->speed_kt;
+}
+
 /* The data of the current frame for a message of this type (proto's
  * sample hook: the frame it falls due, interface.md 4.5). */
 static int sample_message(void *ctx, uint8_t type)
 {
     (void)ctx;
     const motion_state_t *m = &g.motion.s;
-    ins_reported_t r;
-    reported(&r);
+    g.sampled_now = true;
     double *v = g.sample;
     uint32_t gmt = simtime_gmt_ms(g.gmt0_ms, g.frame);
     uint16_t status = ins_status_word();
     switch (type) {
     case MSG_TYPE_ATTITUDE:
         v[MSG_F_ATT_TIME_TAG] = gmt;
-        v[MSG_F_ROLL] = r.roll_deg;
-        v[MSG_F_PITCH] = r.pitch_deg;
-        v[MSG_F_HEADING] = r.heading_deg;
+        v[MSG_F_ROLL] = m->roll_deg;
+        v[MSG_F_PITCH] = m->pitch_deg;
+        v[MSG_F_HEADING] = m->heading_deg;
         v[MSG_F_ROLL_RATE] = m->roll_rate_dps;
         v[MSG_F_PITCH_RATE] = m->pitch_rate_dps;
         v[MSG_F_HEADING_RATE] = m->heading_rate_dps;
-        v[MSG_F_VEL_NORTH] = r.vel_n_fps;
-        v[MSG_F_VEL_EAST] = r.vel_e_fps;
+        v[MSG_F_VEL_NORTH] = m->vel_n_fps;
+        v[MSG_F_VEL_EAST] = m->vel_e_fps;
         v[MSG_F_VEL_VERTICAL] = m->vel_z_fps;
+        if (g.errm.on) {
+            reported_att_fields(v);
+        }
         break;
     case MSG_TYPE_NAV:
         v[MSG_F_NAV_TIME_TAG] = gmt;
-        v[MSG_F_LATITUDE] = r.lat_deg;
-        v[MSG_F_LONGITUDE] = r.lon_deg;
-        v[MSG_F_VEL_INT_NORTH] = r.vi_n_ft;
-        v[MSG_F_VEL_INT_EAST] = r.vi_e_ft;
-        v[MSG_F_SPEED] = r.speed_kt;
+        v[MSG_F_LATITUDE] = motion_lat_deg(&g.motion);   /* replaced when ERRORS = 1 */
+        v[MSG_F_LONGITUDE] = motion_lon_deg(&g.motion);
+        v[MSG_F_VEL_INT_NORTH] = m->vi_n_ft;
+        v[MSG_F_VEL_INT_EAST] = m->vi_e_ft;
+        v[MSG_F_SPEED] = m->speed_kt;
+        if (g.errm.on) {
+            reported_nav_fields(v);
+        }
         v[MSG_F_NAV_STATUS] = status;
         break;
     case MSG_TYPE_TIME_STATUS:
@@ -317,7 +350,9 @@ static void app_reset_gyro(uint64_t frame)
 
 static int app_navsat_fix(double acc_ft, uint64_t frame)
 {
-    return errm_fix(&g.errm, acc_ft, frame);
+    const int rc = errm_fix(&g.errm, acc_ft, frame);
+    errm_position(&g.errm, g.motion.s.lat_rad, g.motion.s.lon_rad);
+    return rc;
 }
 
 static void app_emlog(bool on)
@@ -467,6 +502,7 @@ void ins_frame(void *ctx, uint64_t frame)
 {
     (void)ctx;
     g.frame = frame;
+    g.sampled_now = false;
     simtime_set_now(frame, simtime_gmt_ms(g.gmt0_ms, frame));
     exec_frame(&g.exec, frame);
 }
@@ -509,6 +545,9 @@ void ins_task_velocity(uint64_t frame)
 void ins_task_position(uint64_t frame)
 {
     motion_position_frame(&g.motion, frame);
+    if (g.errm.on) {
+        errm_position(&g.errm, g.motion.s.lat_rad, g.motion.s.lon_rad);
+    }
 }
 
 /* First in the frame: input already arrived is taken before any deadline
@@ -807,21 +846,24 @@ static void nav_from_model(void)
     g.db.v[PARAM_NAV_PITCH_SIGMA] = n->tilt_deg;
 }
 
-/* A slice of the model's step, but not in a frame that built a message (a
- * message and a slice together would not fit the board's frame; runtime
+/* A slice of the model's step, but not in a frame that sampled or built a
+ * message (a message and a slice together would not fit the board's
+ * frame; runtime
  * BIT and the snapshot never share the row's frames, ins_sched.c). By the
  * frame's own work, not a time: the same frames on the host and the board
  * for the same run, so the same bits. */
 void ins_task_errm(uint64_t frame)
 {
-    if (g.errm.on && g.built_frame != frame) {
+    if (g.errm.on && g.built_frame != frame && !g.sampled_now) {
         errm_slice(&g.errm, frame, g.motion.s.heading_deg, g.motion.s.lat_rad);
+        errm_position(&g.errm, g.motion.s.lat_rad, g.motion.s.lon_rad);
         nav_from_model();
     }
 }
 
 void ins_errm_started(void)
 {
+    errm_position(&g.errm, g.motion.s.lat_rad, g.motion.s.lon_rad);
     if (g.errm.on) {
         nav_from_model();   /* from frame 0 (or the ENTER), not the first step */
     }
