@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "cmd.h"
+#include "errm.h"
 #include "exec.h"
 #include "motion.h"
 #include "msg.h"
@@ -66,6 +67,8 @@ typedef struct {
     ins_config_t cfg;
     param_set_t db;
     motion_t motion;
+    errm_t errm;                /* the error model (ERRORS = 1): reported - true */
+    bool trace_true;            /* ERRORS = 1 at the start: the trace has true_ twins */
     exec_t exec;
     int sea_state;
     uint32_t gmt0_ms;
@@ -81,6 +84,7 @@ typedef struct {
     bool out_att_valid, out_nav_valid;
     uint64_t built_frame;       /* the last frame that built one of them */
     bool rtbit_deferred;        /* runtime BIT's pass moved to the next frame */
+    bool sampled_now;           /* this frame sampled a message (ins_task_errm) */
 } ins_t;
 
 /* Initialize: initial BIT (bit.h) result given, parameters, motion at frame
@@ -97,6 +101,11 @@ extern const exec_row_t ins_schedule[];
 extern const uint32_t ins_schedule_rows;
 extern const exec_rate_t ins_required_rates[];
 extern const uint32_t ins_required_rate_count;
+
+/* The error model was on at the start (ERRORS = 1 in the parameters): the
+ * trace has the true_ twins for the whole run (trace_header_for), equal
+ * to the reported values while the model is off. */
+bool ins_errors_on(void);
 
 /* Current STATUS word and BIT_WORD (interface.md 3.6). */
 uint16_t ins_status_word(void);

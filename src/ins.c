@@ -55,6 +55,110 @@ const exec_t *ins_exec(void)
     return &ins_mod.exec;
 }
 
+bool ins_errors_on(void)
+{
+    return ins_mod.trace_true;
+}
+
+/* ---- what the INS reports: the truth, and the error model's error ---- */
+
+/* The one place the outputs take the ship's state from (the EC messages,
+ * NMEA, the trace's reported columns, the console's snapshot and SHOW):
+ * the quantities an INS computes, the truth plus the model's error of its
+ * last step (errm.h) when ERRORS = 1, the truth itself (copied, bit for
+ * bit) when 0. Rates, displacements and the vertical channel carry no
+ * error (docs/errors.md, what the error reaches): the outputs read them
+ * from the truth. A few values, not a whole motion_state_t: the board's
+ * stack. */
+typedef struct {
+    double lat_deg, lon_deg;
+    double roll_deg, pitch_deg, heading_deg, course_deg;
+    double speed_kt, vel_n_fps, vel_e_fps, vi_n_ft, vi_e_ft;
+} ins_reported_t;
+
+#define INS_PI 3.14159265358979323846
+
+/* an angle within a turn of [0, 360) back into it (the error is small);
+ * compared on its bits (the board's soft compares cost more than an add):
+ * for x >= 0 the bits order as the values */
+static double wrap_deg(double x)
+{
+    static const double k_turn = 360.0;
+    double r = x;
+    uint64_t b, turn;
+    (void)memcpy(&b, &x, sizeof b);
+    (void)memcpy(&turn, &k_turn, sizeof turn);
+    if ((b >> 63) != 0u && (b << 1) != 0u) {
+        r += 360.0;     /* below 0 (not -0.0, which is 0) */
+    } else if ((b >> 63) == 0u && b >= turn) {
+        r -= 360.0;
+    } else { /* in range */ }
+    return r;
+}
+
+static double wrap_lon_rad(double x)
+{
+    double r = x;
+    if (r >= INS_PI) {
+        r -= 2.0 * INS_PI;
+    } else if (r < -INS_PI) {
+        r += 2.0 * INS_PI;
+    } else { /* in range */ }
+    return r;
+}
+
+/* m with the error added in place (a copy of the truth). */
+static void add_error(motion_state_t *m)
+{
+    const errm_delta_t *d = &ins_mod.errm.d;
+    m->lat_rad += d->lat_rad;
+    m->lon_rad = wrap_lon_rad(m->lon_rad + d->lon_rad);
+    m->vel_n_fps += d->vn_fps;
+    m->vel_e_fps += d->ve_fps;
+    m->vi_n_ft += d->vin_ft;
+    m->vi_e_ft += d->vie_ft;
+    m->heading_deg = wrap_deg(m->heading_deg + d->hdg_deg);
+    m->course_deg = wrap_deg(m->course_deg + d->hdg_deg);
+    m->roll_deg += d->roll_deg;
+    m->pitch_deg += d->pitch_deg;
+    m->speed_kt += d->speed_kt;
+}
+
+static void reported_of(const motion_state_t *m, ins_reported_t *r)
+{
+    r->lat_deg = m->lat_rad * (180.0 / INS_PI);
+    r->lon_deg = m->lon_rad * (180.0 / INS_PI);
+    r->roll_deg = m->roll_deg;
+    r->pitch_deg = m->pitch_deg;
+    r->heading_deg = m->heading_deg;
+    r->course_deg = m->course_deg;
+    r->speed_kt = m->speed_kt;
+    r->vel_n_fps = m->vel_n_fps;
+    r->vel_e_fps = m->vel_e_fps;
+    r->vi_n_ft = m->vi_n_ft;
+    r->vi_e_ft = m->vi_e_ft;
+}
+
+static void reported(ins_reported_t *r)
+{
+    const motion_state_t *m = &ins_mod.motion.s;
+    const errm_delta_t *d = &ins_mod.errm.d;
+    reported_of(m, r);
+    if (ins_mod.errm.on) {
+        r->lat_deg = ins_mod.errm.rep_lat_deg;
+        r->lon_deg = ins_mod.errm.rep_lon_deg;
+        r->roll_deg += d->roll_deg;
+        r->pitch_deg += d->pitch_deg;
+        r->heading_deg = wrap_deg(r->heading_deg + d->hdg_deg);
+        r->course_deg = wrap_deg(r->course_deg + d->hdg_deg);
+        r->speed_kt += d->speed_kt;
+        r->vel_n_fps += d->vn_fps;
+        r->vel_e_fps += d->ve_fps;
+        r->vi_n_ft += d->vin_ft;
+        r->vi_e_ft += d->vie_ft;
+    }
+}
+
 /* ---- status ---- */
 
 uint16_t ins_status_word(void)
@@ -87,12 +191,35 @@ uint16_t ins_status_word(void)
 
 /* ---- messages: sampled in the frame they fall due, built later ---- */
 
+/* The error added to a message's own fields, in place (ERRORS = 1): the
+ * same sums as reported(), no more (the board's frame). */
+static void reported_att_fields(double *v)
+{
+    const errm_delta_t *d = &ins_mod.errm.d;
+    v[MSG_F_ROLL] += d->roll_deg;
+    v[MSG_F_PITCH] += d->pitch_deg;
+    v[MSG_F_HEADING] = wrap_deg(v[MSG_F_HEADING] + d->hdg_deg);
+    v[MSG_F_VEL_NORTH] += d->vn_fps;
+    v[MSG_F_VEL_EAST] += d->ve_fps;
+}
+
+static void reported_nav_fields(double *v)
+{
+    const errm_delta_t *d = &ins_mod.errm.d;
+    v[MSG_F_LATITUDE] = ins_mod.errm.rep_lat_deg;     /* errm_position: kept current */
+    v[MSG_F_LONGITUDE] = ins_mod.errm.rep_lon_deg;
+    v[MSG_F_VEL_INT_NORTH] += d->vin_ft;
+    v[MSG_F_VEL_INT_EAST] += d->vie_ft;
+    v[MSG_F_SPEED] += d->speed_kt;
+}
+
 /* The data of the current frame for a message of this type (proto's
  * sample hook: the frame it falls due, interface.md 4.5). */
 static int sample_message(void *ctx, uint8_t type)
 {
     (void)ctx;
     const motion_state_t *m = &ins_mod.motion.s;
+    ins_mod.sampled_now = true;
     double *v = ins_mod.sample;
     uint32_t gmt = simtime_gmt_ms(ins_mod.gmt0_ms, ins_mod.frame);
     uint16_t status = ins_status_word();
@@ -108,14 +235,20 @@ static int sample_message(void *ctx, uint8_t type)
         v[MSG_F_VEL_NORTH] = m->vel_n_fps;
         v[MSG_F_VEL_EAST] = m->vel_e_fps;
         v[MSG_F_VEL_VERTICAL] = m->vel_z_fps;
+        if (ins_mod.errm.on) {
+            reported_att_fields(v);
+        }
         break;
     case MSG_TYPE_NAV:
         v[MSG_F_NAV_TIME_TAG] = gmt;
-        v[MSG_F_LATITUDE] = motion_lat_deg(&ins_mod.motion);
+        v[MSG_F_LATITUDE] = motion_lat_deg(&ins_mod.motion);   /* replaced when ERRORS = 1 */
         v[MSG_F_LONGITUDE] = motion_lon_deg(&ins_mod.motion);
         v[MSG_F_VEL_INT_NORTH] = m->vi_n_ft;
         v[MSG_F_VEL_INT_EAST] = m->vi_e_ft;
         v[MSG_F_SPEED] = m->speed_kt;
+        if (ins_mod.errm.on) {
+            reported_nav_fields(v);
+        }
         v[MSG_F_NAV_STATUS] = status;
         break;
     case MSG_TYPE_TIME_STATUS:
@@ -189,7 +322,16 @@ static int app_speed_change(motion_speed_dir_t dir, double kt, double minutes, u
 static int app_commit(param_stage_t *stage, param_cb_t on_change, param_cb_t on_reject,
                       void *ctx)
 {
-    return param_commit(&ins_mod.db, stage, on_change, on_reject, ctx);
+    const bool was_on = ins_mod.errm.on;
+    const int n = param_commit(&ins_mod.db, stage, on_change, on_reject, ctx);
+    if (!was_on && ins_mod.db.v[PARAM_ERRORS] != 0.0) {
+        /* turned on: errors from zero, now, with the seed in force */
+        errm_start(&ins_mod.errm, &ins_mod.db, ins_mod.frame);
+        ins_errm_started();
+    } else {
+        errm_configure(&ins_mod.errm, &ins_mod.db);
+    }
+    return n;
 }
 
 static void app_set_course(double course_deg)
@@ -201,15 +343,31 @@ static void app_reset_gyro(uint64_t frame)
 {
     ins_mod.tgr_ms = simtime_gmt_ms(ins_mod.gmt0_ms, frame);
     motion_reset_gyro(&ins_mod.motion);
+    errm_align(&ins_mod.errm, frame);   /* aligning for ALIGN_TIME, errors restart */
+    ins_errm_started();
     proto_request_time_status();
+}
+
+static int app_navsat_fix(double acc_ft, uint64_t frame)
+{
+    const int rc = errm_fix(&ins_mod.errm, acc_ft, frame);
+    errm_position(&ins_mod.errm, ins_mod.motion.s.lat_rad, ins_mod.motion.s.lon_rad);
+    return rc;
+}
+
+static void app_emlog(bool on)
+{
+    errm_damping(&ins_mod.errm, on);
 }
 
 static double app_value(param_id_t id)
 {
+    ins_reported_t r;
+    reported(&r);       /* SHOW: the INS's position, as SHOW ALL */
     switch (id) {
     case PARAM_SHIP_COURSE: return ins_mod.motion.s.course_deg;
-    case PARAM_LATITUDE: return motion_lat_deg(&ins_mod.motion);
-    case PARAM_LONGITUDE: return motion_lon_deg(&ins_mod.motion);
+    case PARAM_LATITUDE: return r.lat_deg;
+    case PARAM_LONGITUDE: return r.lon_deg;
     case PARAM_SPEED: return ins_mod.motion.s.speed_kt;
     case PARAM_SEA_STATE: return (double)ins_mod.sea_state;
     default: return ins_mod.db.v[id];
@@ -222,6 +380,8 @@ static const cmd_app_t k_cmd_app = {
     .commit = app_commit,
     .set_course = app_set_course,
     .reset_gyro = app_reset_gyro,
+    .navsat_fix = app_navsat_fix,
+    .emlog = app_emlog,
     .value = app_value,
 };
 
@@ -310,6 +470,9 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     }
     ins_mod.sea_state = (int)ins_mod.db.v[PARAM_SEA_STATE];
     motion_init(&ins_mod.motion, &ins_mod.db);
+    errm_init(&ins_mod.errm, &ins_mod.db, ins_mod.motion.s.lat_rad, 0u);
+    ins_mod.trace_true = ins_mod.errm.on;   /* the trace's columns are the start's */
+    ins_errm_started();
     /* spec 3.1: the time of gyro reset is the clock time at initialization */
     ins_mod.tgr_ms = ins_mod.gmt0_ms;
     if (exec_init(&ins_mod.exec, ins_schedule, ins_schedule_rows, ins_required_rates,
@@ -339,6 +502,7 @@ void ins_frame(void *ctx, uint64_t frame)
 {
     (void)ctx;
     ins_mod.frame = frame;
+    ins_mod.sampled_now = false;
     simtime_set_now(frame, simtime_gmt_ms(ins_mod.gmt0_ms, frame));
     exec_frame(&ins_mod.exec, frame);
 }
@@ -381,6 +545,9 @@ void ins_task_velocity(uint64_t frame)
 void ins_task_position(uint64_t frame)
 {
     motion_position_frame(&ins_mod.motion, frame);
+    if (ins_mod.errm.on) {
+        errm_position(&ins_mod.errm, ins_mod.motion.s.lat_rad, ins_mod.motion.s.lon_rad);
+    }
 }
 
 /* First in the frame: input already arrived is taken before any deadline
@@ -451,6 +618,9 @@ static void fill_snapshot(ins_snapshot_t *s)
     s->gmt_ms = simtime_gmt_ms(ins_mod.gmt0_ms, ins_mod.frame);
     s->tgr_ms = ins_mod.tgr_ms;
     s->motion = ins_mod.motion.s;
+    if (ins_mod.errm.on) {
+        add_error(&s->motion);
+    }
     s->sea_state = ins_mod.sea_state;
     port_crit_t c = port_crit_enter();
     s->link = proto_link_state();
@@ -478,18 +648,37 @@ void ins_task_trace(uint64_t frame)
 {
     if (ins_mod.cfg.trace_every != 0u && frame % ins_mod.cfg.trace_every == 0u) {
         const motion_state_t *m = &ins_mod.motion.s;
+        ins_reported_t r;
+        reported(&r);
         trace_sample_t t = {
             .frame = frame, .t_s = simtime_s(frame),
             .gmt_ms = simtime_gmt_ms(ins_mod.gmt0_ms, frame),
-            .roll_deg = m->roll_deg, .pitch_deg = m->pitch_deg, .yaw_deg = m->yaw_deg,
-            .heading_deg = m->heading_deg, .course_deg = m->course_deg,
+            .roll_deg = r.roll_deg, .pitch_deg = r.pitch_deg, .yaw_deg = m->yaw_deg,
+            .heading_deg = r.heading_deg, .course_deg = r.course_deg,
             .roll_rate_dps = m->roll_rate_dps, .pitch_rate_dps = m->pitch_rate_dps,
-            .heading_rate_dps = m->heading_rate_dps, .speed_kt = m->speed_kt,
+            .heading_rate_dps = m->heading_rate_dps, .speed_kt = r.speed_kt,
             .surge_ft = m->surge_ft, .sway_ft = m->sway_ft, .heave_ft = m->heave_ft,
-            .vel_n_fps = m->vel_n_fps, .vel_e_fps = m->vel_e_fps, .vel_z_fps = m->vel_z_fps,
-            .vi_n_ft = m->vi_n_ft, .vi_e_ft = m->vi_e_ft,
-            .lat_deg = motion_lat_deg(&ins_mod.motion), .lon_deg = motion_lon_deg(&ins_mod.motion),
+            .vel_n_fps = r.vel_n_fps, .vel_e_fps = r.vel_e_fps, .vel_z_fps = m->vel_z_fps,
+            .vi_n_ft = r.vi_n_ft, .vi_e_ft = r.vi_e_ft,
+            .lat_deg = r.lat_deg, .lon_deg = r.lon_deg,
         };
+        if (ins_mod.trace_true) {
+            /* the true_ twins: the truth of the same quantities */
+            reported_of(m, &r);
+            t.has_true = 1u;
+            double *v = t.truth.v;
+            v[TRACE_T_ROLL] = r.roll_deg;
+            v[TRACE_T_PITCH] = r.pitch_deg;
+            v[TRACE_T_HEADING] = r.heading_deg;
+            v[TRACE_T_COURSE] = r.course_deg;
+            v[TRACE_T_SPEED] = r.speed_kt;
+            v[TRACE_T_VEL_N] = r.vel_n_fps;
+            v[TRACE_T_VEL_E] = r.vel_e_fps;
+            v[TRACE_T_VI_N] = r.vi_n_ft;
+            v[TRACE_T_VI_E] = r.vi_e_ft;
+            v[TRACE_T_LAT] = r.lat_deg;
+            v[TRACE_T_LON] = r.lon_deg;
+        }
         nav_state_t nav;
         (void)nav_state(&ins_mod.db, &nav);   /* an impossible mode reads as ALIGNING */
         t.nav_mode = (uint8_t)nav.mode;
@@ -509,18 +698,20 @@ void ins_task_nmea(uint64_t frame)
         return;
     }
     const motion_state_t *m = &ins_mod.motion.s;
+    ins_reported_t r;
+    reported(&r);
     nmea_sample_t s;
     (void)memset(&s, 0, sizeof s);
     s.frame = frame;
     s.rate = rate;
-    s.lat_deg = motion_lat_deg(&ins_mod.motion);
-    s.lon_deg = motion_lon_deg(&ins_mod.motion);
-    s.speed_kt = m->speed_kt;
-    s.course_deg = m->course_deg;
-    s.heading_deg = m->heading_deg;
+    s.lat_deg = r.lat_deg;
+    s.lon_deg = r.lon_deg;
+    s.speed_kt = r.speed_kt;
+    s.course_deg = r.course_deg;
+    s.heading_deg = r.heading_deg;
     s.heading_rate_dps = m->heading_rate_dps;
-    s.roll_deg = m->roll_deg;
-    s.pitch_deg = m->pitch_deg;
+    s.roll_deg = r.roll_deg;
+    s.pitch_deg = r.pitch_deg;
     s.heave_ft = m->heave_ft;
     /* the navigation state in force (nav.h): the validity of every sentence */
     nav_state_t nav;
@@ -637,4 +828,43 @@ bool ins_trace_pop(trace_sample_t *out)
 uint32_t ins_trace_dropped(void)
 {
     return ring_dropped(&s_trace);
+}
+
+/* ---- the error model's step (errm.h), ERRORS = 1 only ---- */
+
+/* The report also drives the navigation state (nav.h): with the model on,
+ * NAV_MODE and the NAV_*_SIGMA of position, velocity, heading and tilt are
+ * the model's (a SET of them lasts until the next step). */
+static void nav_from_model(void)
+{
+    const errm_nav_t *n = &ins_mod.errm.nav;
+    ins_mod.db.v[PARAM_NAV_MODE] = (double)n->mode;
+    ins_mod.db.v[PARAM_NAV_POS_SIGMA] = n->pos_m;
+    ins_mod.db.v[PARAM_NAV_VEL_SIGMA] = n->vel_mps;
+    ins_mod.db.v[PARAM_NAV_HDG_SIGMA] = n->hdg_deg;
+    ins_mod.db.v[PARAM_NAV_ROLL_SIGMA] = n->tilt_deg;
+    ins_mod.db.v[PARAM_NAV_PITCH_SIGMA] = n->tilt_deg;
+}
+
+/* A slice of the model's step, but not in a frame that sampled or built a
+ * message (a message and a slice together would not fit the board's
+ * frame; runtime
+ * BIT and the snapshot never share the row's frames, ins_sched.c). By the
+ * frame's own work, not a time: the same frames on the host and the board
+ * for the same run, so the same bits. */
+void ins_task_errm(uint64_t frame)
+{
+    if (ins_mod.errm.on && ins_mod.built_frame != frame && !ins_mod.sampled_now) {
+        errm_slice(&ins_mod.errm, frame, ins_mod.motion.s.heading_deg, ins_mod.motion.s.lat_rad);
+        errm_position(&ins_mod.errm, ins_mod.motion.s.lat_rad, ins_mod.motion.s.lon_rad);
+        nav_from_model();
+    }
+}
+
+void ins_errm_started(void)
+{
+    errm_position(&ins_mod.errm, ins_mod.motion.s.lat_rad, ins_mod.motion.s.lon_rad);
+    if (ins_mod.errm.on) {
+        nav_from_model();   /* from frame 0 (or the ENTER), not the first step */
+    }
 }

@@ -14,7 +14,11 @@
  * the time since the previous one (the first: since frame 0; none in frame 0).
  * Without --gmt, GMT at frame 0 is read from the frame-0 row. With --every
  * and --frames the rows must be exactly the frames 0, N, 2N, ... below the
- * frame count. Exit 0: every row within tolerance; 1: a row is not; 2: usage
+ * frame count. A run with the error model on (ERRORS = 1, docs/errors.md)
+ * has the true_ twins after nav_mode: then the twins are judged against the
+ * equations, and each reported column with a twin must be a finite number
+ * (its difference from the twin, the INS's error, is printed with
+ * --verbose; tests/unit/test_errm.c judges the error itself). Exit 0: every row within tolerance; 1: a row is not; 2: usage
  * or unreadable input. */
 #include <ctype.h>
 #include <errno.h>
@@ -107,8 +111,12 @@ static int read_params(const char *path, int sea_default, double *p)
             }
         }
         buf[k] = '\0';
-        /* blank, or the navigation state (NAV_*): nothing the motion uses */
-        if (k == 0 || strncmp(buf, "NAV_", 4) == 0) {
+        /* blank, the navigation state (NAV_*) or the error model's
+         * parameters: nothing the motion uses */
+        if (k == 0 || strncmp(buf, "NAV_", 4) == 0 || strncmp(buf, "ERRORS=", 7) == 0 ||
+            strncmp(buf, "GYRO_", 5) == 0 || strncmp(buf, "ACCEL_", 6) == 0 ||
+            strncmp(buf, "NAVSAT_", 7) == 0 || strncmp(buf, "ALIGN_TIME=", 11) == 0 ||
+            strncmp(buf, "ERR_SEED=", 9) == 0) {
             continue;
         }
         char *eq = strchr(buf, '=');
@@ -329,6 +337,13 @@ static const char k_header[] =
     "frame,t,gmt,roll,pitch,yaw,heading,course,roll_rate,pitch_rate,heading_rate,speed,"
     "surge,sway,heave,v_n,v_e,v_z,vi_n,vi_e,latitude,longitude,nav_mode";
 
+static const char k_true_cols[] =
+    ",true_roll,true_pitch,true_heading,true_course,true_speed,true_v_n,true_v_e,"
+    "true_vi_n,true_vi_e,true_latitude,true_longitude";
+#define NTRUE 11
+/* each column's true_ twin (its index after nav_mode), -1: none */
+static const int k_twin[] = {0, 1, -1, 2, 3, -1, -1, -1, 4, -1, -1, -1, 5, 6, -1, 7, 8, 9, 10};
+
 #define NCOL 19
 static const char *k_col[NCOL] = {"roll", "pitch", "yaw", "heading", "course",
                                   "roll_rate", "pitch_rate", "heading_rate", "speed",
@@ -377,6 +392,9 @@ typedef struct {
     uint32_t gmt0;
     int have_gmt0;
     int lineno;
+    int has_true;                       /* the error model's true_ twins follow */
+    int want_nf;                        /* fields in a row: 23, or 23 + NTRUE */
+    double err_max[NCOL];               /* largest |reported - true| by column */
 } check_t;
 
 /* -1 to go on, else the exit status */
@@ -421,7 +439,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
 
 /* The trace opened and its header checked: -1 to go on (*f open), else
  * the exit status. */
-static int open_trace(const char *trace, FILE **f, char *line, size_t len)
+static int open_trace(check_t *ck, const char *trace, FILE **f, char *line, size_t len)
 {
     *f = fopen(trace, "r");
     if (*f == NULL) {
@@ -434,29 +452,35 @@ static int open_trace(const char *trace, FILE **f, char *line, size_t len)
         return 2;
     }
     line[strcspn(line, "\r\n")] = '\0';
-    if (strcmp(line, k_header) != 0) {
-        fprintf(stderr, "tracecheck: header is\n  %s\nnot\n  %s\n", line, k_header);
+    const size_t hl = strlen(k_header);
+    ck->has_true = strncmp(line, k_header, hl) == 0 && strcmp(line + hl, k_true_cols) == 0;
+    if (strcmp(line, k_header) != 0 && !ck->has_true) {
+        fprintf(stderr, "tracecheck: header is\n  %s\nnot\n  %s\n(or that%s)\n", line,
+                k_header, k_true_cols);
         fclose(*f);
         return 1;
     }
+    ck->want_nf = 23 + (ck->has_true ? NTRUE : 0);
     return -1;
 }
 
-/* A row's 23 fields, its mode word and its frame number in sequence:
- * 0 (*n set), or -1 (a failure counted: the row is skipped). */
-static int row_frame(check_t *ck, char *line, char *fields[23], unsigned long long *n)
+/* A row's 23 fields (and the true_ twins), its mode word and its frame
+ * number in sequence: 0 (*n set), or -1 (a failure counted: the row is
+ * skipped). */
+static int row_frame(check_t *ck, char *line, char *fields[23 + NTRUE], unsigned long long *n)
 {
     char *save = NULL;
     char *tok = strtok_r(line, ",", &save);
     int nf = 0;
-    while (tok != NULL && nf < 23) {
+    while (tok != NULL && nf < ck->want_nf) {
         fields[nf++] = tok;
         tok = strtok_r(NULL, ",", &save);
     }
     const char *bad = NULL;
     char *end = NULL;
-    if (nf != 23 || tok != NULL) {
-        fprintf(stderr, "tracecheck: line %d: %d fields, not 23\n", ck->lineno, nf);
+    if (nf != ck->want_nf || tok != NULL) {
+        fprintf(stderr, "tracecheck: line %d: %d fields, not %d\n", ck->lineno, nf,
+                ck->want_nf);
         bad = "";
     } else if (strcmp(fields[22], "ALIGNING") != 0 && strcmp(fields[22], "AIDED") != 0 &&
                strcmp(fields[22], "UNAIDED") != 0) {
@@ -523,7 +547,7 @@ static int check_time(check_t *ck, unsigned long long n, char *const fields[23])
 }
 
 /* The row's values against the model's, each within its tolerance. */
-static void check_values(check_t *ck, unsigned long long n, char *const fields[23])
+static void check_values(check_t *ck, unsigned long long n, char *const fields[23 + NTRUE])
 {
     row_t r;
     model_row(&ck->m, n, &r);
@@ -539,6 +563,18 @@ static void check_values(check_t *ck, unsigned long long n, char *const fields[2
                     fields[3 + c]);
             ck->failures++;
             continue;
+        }
+        if (ck->has_true && k_twin[c] >= 0) {
+            /* the reported value is the INS's (truth + error): judge the twin */
+            const char *tw = fields[23 + k_twin[c]];
+            double truth = strtod(tw, &end);
+            if (*end != '\0' || !isfinite(truth)) {
+                fprintf(stderr, "tracecheck: frame %llu: true_%s is \"%s\"\n", n, k_col[c], tw);
+                ck->failures++;
+                continue;
+            }
+            ck->err_max[c] = fmax(ck->err_max[c], fabs(got - truth));
+            got = truth;
         }
         double err = fabs(got - ref[c]);
         if (c == 3 || c == 4 || c == 18) {
@@ -590,6 +626,9 @@ static int report(check_t *ck, const opts_t *o, const double *p)
         for (int c = 0; c < NCOL; c++) {
             printf("  %-12s worst %.3f of tolerance (frame %llu)\n", k_col[c], ck->worst[c],
                    ck->worst_at[c]);
+            if (ck->has_true && k_twin[c] >= 0) {
+                printf("  %-12s largest |reported - true| %.6g\n", k_col[c], ck->err_max[c]);
+            }
         }
     }
     if (ck->failures || ck->gmt_bad || ck->seq_bad) {
@@ -623,7 +662,7 @@ int main(int argc, char **argv)
     }
     static char line[4096];
     FILE *f;
-    rc = open_trace(o.trace, &f, line, sizeof line);
+    rc = open_trace(&ck, o.trace, &f, line, sizeof line);
     if (rc >= 0) {
         return rc;
     }
@@ -636,7 +675,7 @@ int main(int argc, char **argv)
     while (fgets(line, sizeof line, f) != NULL) {
         ck.lineno++;
         line[strcspn(line, "\r\n")] = '\0';
-        char *fields[23];
+        char *fields[23 + NTRUE];
         unsigned long long n;
         if (row_frame(&ck, line, fields, &n) != 0) {
             continue;
