@@ -108,6 +108,21 @@ int ins_rtbit_pass(void);
 /* Queue an operator command line for the frame context. Returns 0 or
  * -ENOSPC (queue full: the line is refused, counted). */
 int ins_submit_line(const char *line);
+/* The same, and the line's number in the order of queueing (every line
+ * queued, from any source, counts), for ins_line_result. */
+int ins_submit_line_seq(const char *line, uint32_t *seq);
+/* How the frame took queued line seq: its cmd_execute result, the alert
+ * of a rejection (ALERT_COUNT when accepted), the frame. Returns 0,
+ * -EAGAIN (not executed yet) or -ENOENT (executed too long ago: the last
+ * INS_LINE_RESULTS results are kept). Background. */
+#define INS_LINE_RESULTS 64u
+typedef struct {
+    uint32_t seq;
+    int rc;                     /* 0 or CMD_E_REJECTED */
+    alert_id_t alert;
+    uint64_t frame;
+} ins_line_result_t;
+int ins_line_result(uint32_t seq, ins_line_result_t *out);
 /* Frame side: take the next queued line (the command task). */
 bool ins_take_line(char *buf, size_t len);
 /* Ask for a snapshot; returns true with *out filled once the frame context

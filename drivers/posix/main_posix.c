@@ -24,7 +24,9 @@
 #include "bit.h"
 #include "cmd.h"
 #include "con.h"
+#include "ctl_posix.h"
 #include "dx_posix.h"
+#include "lockstep_posix.h"
 #include "ectest_posix.h"
 #include "opts_posix.h"
 #include "out_posix.h"
@@ -71,6 +73,12 @@ static int h_open(void *ctx)
         return rc == -EINVAL ? RUN_EXIT_USAGE : RUN_EXIT_ERROR;
     }
     printf("ins: link %s\n", port_link_describe());
+    if (o->lockstep) {
+        posix_lockstep_enable();      /* before the timer starts: frame 0 waits */
+    }
+    if (ctl_posix_open() != 0) {
+        return RUN_EXIT_ERROR;
+    }
     char oerr[400];
     if (out_posix_open(oerr, sizeof oerr) != 0) {
         fprintf(stderr, "ins: %s\n", oerr);
@@ -112,7 +120,13 @@ static bool h_step(void *ctx, con_t *con)
         con_raise(con, ALERT_DX_WRITE_ERROR, omsg, port_clock_ns());
     }
     port_link_poll();
-    return false;
+    return ctl_posix_step(con);
+}
+
+static void h_tap(void *ctx, const evt_t *e)
+{
+    (void)ctx;
+    ctl_posix_tap(e);
 }
 
 /* 5 ms between passes; SIGWINCH resizes the screen; SIGINT/SIGTERM come
@@ -133,6 +147,7 @@ static int h_close(void *ctx)
 {
     host_t *h = ctx;
     int st = 0;
+    ctl_posix_close();
     fflush(stdout);
     if (h->trace != NULL && (fclose(h->trace) != 0 || h->trace_error != 0)) {
         fprintf(stderr, "ins: trace file incomplete\n");
@@ -154,9 +169,15 @@ static int h_close(void *ctx)
 
 static void h_stats(void *ctx, con_t *con)
 {
-    (void)ctx;
+    const host_t *h = ctx;
     (void)con;
     out_posix_print_stats(stderr);
+    if (ctl_posix_wanted()) {
+        uint32_t acc, drp, ref;
+        ctl_posix_stats(&acc, &drp, &ref);
+        fprintf(stderr, "control: %s; clients %lu, dropped (not reading) %lu, lines refused %lu\n",
+                h->o->control, (unsigned long)acc, (unsigned long)drp, (unsigned long)ref);
+    }
 }
 
 static void signals_setup(host_t *h)
@@ -233,6 +254,7 @@ int main(int argc, char **argv)
         .wait = h_wait,
         .close = h_close,
         .stats = h_stats,
+        .tap = o.control != NULL ? h_tap : NULL,
     };
     st = run_ins(&pf, &r, bit_word);
     if (h.trace != NULL) {

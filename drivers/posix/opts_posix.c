@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cmd.h"
+#include "ctl_posix.h"
 #include "ectest_posix.h"
 #include "ins_version.h"
 #include "out_posix.h"
@@ -43,6 +44,11 @@ void opts_posix_usage(FILE *f)
         "  --script-lenient      a script line the INS refuses as it runs is only an\n"
         "                        alert (default: exit status 6 at the end)\n"
         "  --dx-dir DIR          directory of DX files (default: the working directory)\n"
+        "  --control SPEC        control port for test harnesses (docs/control.md):\n"
+        "                        unix:PATH (mode 0600) | tcp:ADDR:PORT (loopback only)\n"
+        "  --control-any-address let --control tcp: bind a non-loopback address\n"
+        "  --lockstep            with --virtual-time --control: start paused at frame 0,\n"
+        "                        frames run only on STEP / RUN from the control port\n"
         "  --ec-test list|all|NAME,NAME  acceptance run of the EC (docs/ec-acceptance.md)\n"
         "  --junit FILE          its JUnit XML report\n"
         "  --ec-wait S           wait this long for the EC to enable the link (default 30)\n"
@@ -122,6 +128,9 @@ static int apply_opt(opts_t *o, int c, const char *arg)
     case 'S': o->script = arg; return 0;
     case 'L': o->script_lenient = 1; return 0;
     case 'D': o->dx_dir = arg; return 0;
+    case 'C': o->control = arg; return 0;
+    case 'A': o->control_any = 1; return 0;
+    case 'K': o->lockstep = 1; return 0;
     case 'h': opts_posix_usage(stdout); exit(0);
     case 'V': printf("ins %s\n", INS_VERSION); exit(0);
     default: return -1;
@@ -149,6 +158,9 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         {"script", required_argument, NULL, 'S'},
         {"script-lenient", no_argument, NULL, 'L'},
         {"dx-dir", required_argument, NULL, 'D'},
+        {"control", required_argument, NULL, 'C'},
+        {"control-any-address", no_argument, NULL, 'A'},
+        {"lockstep", no_argument, NULL, 'K'},
         {"ec-test", required_argument, NULL, 'E'},
         {"junit", required_argument, NULL, 'E'},
         {"ec-wait", required_argument, NULL, 'E'},
@@ -181,8 +193,16 @@ int opts_posix_parse(int argc, char **argv, opts_t *o)
         fprintf(stderr, "ins: unexpected argument '%s'\n", argv[optind]);
         return -1;
     }
-    if (o->virtual_time && o->duration_s == 0.0) {
-        fprintf(stderr, "ins: --virtual-time needs --duration\n");
+    if (o->virtual_time && o->duration_s == 0.0 && !o->lockstep) {
+        fprintf(stderr, "ins: --virtual-time needs --duration (or --lockstep)\n");
+        return -1;
+    }
+    if (o->lockstep && (!o->virtual_time || o->control == NULL || strcmp(o->link, "none") != 0)) {
+        fprintf(stderr, "ins: --lockstep needs --virtual-time and --control, and no --link "
+                "(an EC attached keeps real time)\n");
+        return -1;
+    }
+    if (ctl_posix_option(o->control, o->control_any != 0) != 0) {
         return -1;
     }
     if (ectest_posix_listing()) {

@@ -30,6 +30,9 @@ typedef struct {
     const char *script;
     int script_lenient;
     const char *dx_dir;
+    const char *control;        /* --control unix:PATH | tcp:ADDR:PORT */
+    int control_any;            /* --control-any-address */
+    int lockstep;               /* --lockstep */
 } opts_t;
 
 /* Parse argv into o (defaults first); --help prints the usage and exits.

@@ -19,6 +19,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "lockstep_posix.h"
 #include "port_clock.h"
 #include "port_timer.h"
 #include "posix_irq.h"
@@ -50,13 +51,70 @@ static void tick_isr(int sig, siginfo_t *si, void *uc)
     errno = saved;
 }
 
+/* Lockstep (lockstep_posix.h): virtual time, each frame waits until the
+ * background allowed it. The frame thread sleeps on the condition between
+ * steps; nothing else of the INS runs then, so a paused state is still. */
+static pthread_mutex_t s_ls_mu = PTHREAD_MUTEX_INITIALIZER;
+static pthread_cond_t s_ls_cv = PTHREAD_COND_INITIALIZER;
+static bool s_lockstep;
+static uint64_t s_ls_allowed;            /* under s_ls_mu */
+static atomic_uint_fast64_t s_ls_ran;
+
+void posix_lockstep_enable(void)
+{
+    s_lockstep = true;
+}
+
+bool posix_lockstep_on(void)
+{
+    return s_lockstep;
+}
+
+void posix_lockstep_allow(uint64_t frames)
+{
+    (void)pthread_mutex_lock(&s_ls_mu);
+    if (frames > s_ls_allowed) {
+        s_ls_allowed = frames;
+    }
+    (void)pthread_cond_broadcast(&s_ls_cv);
+    (void)pthread_mutex_unlock(&s_ls_mu);
+}
+
+bool posix_lockstep_paused(void)
+{
+    (void)pthread_mutex_lock(&s_ls_mu);
+    bool paused = atomic_load_explicit(&s_ls_ran, memory_order_acquire) >= s_ls_allowed;
+    (void)pthread_mutex_unlock(&s_ls_mu);
+    return paused;
+}
+
+uint64_t posix_lockstep_ran(void)
+{
+    return atomic_load_explicit(&s_ls_ran, memory_order_acquire);
+}
+
+/* Lockstep: until frame n may run or a stop. Returns false on a stop. */
+static bool lockstep_gate(uint64_t n)
+{
+    (void)pthread_mutex_lock(&s_ls_mu);
+    while (!atomic_load(&s_stop) && n >= s_ls_allowed) {
+        (void)pthread_cond_wait(&s_ls_cv, &s_ls_mu);
+    }
+    (void)pthread_mutex_unlock(&s_ls_mu);
+    return !atomic_load(&s_stop);
+}
+
 static void run_virtual(void)
 {
     for (uint64_t n = 0; !atomic_load(&s_stop) &&
                          (s_cfg.max_frames == 0 || n < s_cfg.max_frames); n++) {
+        if (s_lockstep && !lockstep_gate(n)) {
+            break;
+        }
         s_cfg.fn(s_cfg.ctx, n);
         s_stats.run++;
         s_stats.released++;
+        atomic_store_explicit(&s_ls_ran, n + 1u, memory_order_release);
     }
 }
 
@@ -234,6 +292,12 @@ void port_timer_stop(void)
 {
     atomic_store(&s_stop, true);
     sem_post(&s_sem);
+    if (s_lockstep) {
+        /* the frame thread may sleep at the gate (never a signal handler here) */
+        (void)pthread_mutex_lock(&s_ls_mu);
+        (void)pthread_cond_broadcast(&s_ls_cv);
+        (void)pthread_mutex_unlock(&s_ls_mu);
+    }
 }
 
 bool port_timer_done(void)
