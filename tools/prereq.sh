@@ -101,6 +101,9 @@ check() {
     # python3 earlier in PATH, pyenv or a venv, may not have it)
     /usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1 ||
         need python3-matplotlib "matplotlib for /usr/bin/python3 (tools/ins-report)"
+    # the control port's harness example and flood case (tests/e2e/control_pytest.sh)
+    /usr/bin/python3 -c 'import pytest' >/dev/null 2>&1 ||
+        need python3-pytest "pytest for /usr/bin/python3 (tools/python, e2e.control_pytest)"
     prog chromium chromium                      # the report in a browser (e2e)
     if command -v clang >/dev/null 2>&1; then
         local fz
