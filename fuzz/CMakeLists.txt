@@ -15,7 +15,7 @@ target_compile_definitions(ins_fuzzcore PRIVATE ${INS_POSIX_DEFS})
 target_compile_options(ins_fuzzcore PRIVATE ${INS_FUZZ_FLAGS})
 target_link_libraries(ins_fuzzcore PUBLIC m)
 
-foreach(name fuzz_cmd fuzz_param fuzz_proto)
+foreach(name fuzz_cmd fuzz_param fuzz_proto fuzz_ctl)
   add_executable(${name} ${name}.c)
   target_compile_definitions(${name} PRIVATE ${INS_POSIX_DEFS})
   target_compile_options(${name} PRIVATE ${INS_FUZZ_FLAGS})

@@ -303,7 +303,7 @@ void ctl_json_begin(ctl_json_t *j, char *buf, size_t cap)
     j->buf = buf;
     j->cap = cap;
     j->len = 0;
-    j->overflow = cap < 3u;     /* "{}\n" at least */
+    j->overflow = cap < 4u;     /* "{}\n" and the NUL at least */
     j->depth = 0;
     j->first[0] = true;
     if (!j->overflow) {
@@ -313,11 +313,10 @@ void ctl_json_begin(ctl_json_t *j, char *buf, size_t cap)
     }
 }
 
-static void put(ctl_json_t *j, const char *s, size_t n)
+/* s (n bytes) appended, keeping room for keep bytes after it. */
+static void put_keep(ctl_json_t *j, const char *s, size_t n, size_t keep)
 {
-    /* one byte kept for the NUL, two for the closing "}\n" of each level */
-    size_t reserve = 1u + (2u * ((size_t)j->depth + 1u));
-    if (j->overflow || n > j->cap || (j->cap - n) < (j->len + reserve)) {
+    if (j->overflow || n > j->cap || (j->cap - n) < (j->len + keep)) {
         j->overflow = true;
         return;
     }
@@ -326,10 +325,16 @@ static void put(ctl_json_t *j, const char *s, size_t n)
     j->buf[j->len] = '\0';
 }
 
+/* Room kept for what closes the object: a '}' per open level, "}\n", the NUL. */
+static void put(ctl_json_t *j, const char *s, size_t n)
+{
+    put_keep(j, s, n, (size_t)j->depth + 3u);
+}
+
 static void put_str(ctl_json_t *j, const char *s)
 {
     char esc[8];
-    (void)put(j, "\"", 1u);
+    put(j, "\"", 1u);
     for (const char *p = s; *p != '\0'; p++) {
         unsigned char c = (unsigned char)*p;
         if (c == (unsigned char)'"' || c == (unsigned char)'\\') {
@@ -425,7 +430,7 @@ int ctl_json_end(ctl_json_t *j)
     while (j->depth > 0) {
         ctl_json_close(j);
     }
-    put(j, "}\n", 2u);
+    put_keep(j, "}\n", 2u, 1u);
     if (j->overflow) {
         static const char k_err[] = "{\"class\":\"ERROR\",\"error\":\"object too long\"}\n";
         if (j->cap >= sizeof k_err) {

@@ -83,6 +83,7 @@ run() {
 run fuzz_cmd -dict=fuzz/cmd.dict -max_len=2048
 run fuzz_param -max_len=1024
 run fuzz_proto -dict=fuzz/proto.dict -max_len=4096
+run fuzz_ctl -dict=fuzz/ctl.dict -max_len=4096
 
 if [ $failed -ne 0 ]; then
     echo "fuzz-smoke: FAIL (see above)"

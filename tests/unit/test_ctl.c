@@ -1,0 +1,361 @@
+/* test_ctl.c - the control port's portable half (ctl.h): every kind of
+ * line and every refusal of the parser, the JSON writer (escapes, numbers,
+ * nesting, an object that does not fit), the objects (STATUS, PARAMS,
+ * LINK, each event class, a refused line), and the two hooks the port
+ * uses in the INS: the console's event tap (con_cfg_t.tap) and the typed
+ * lines' results (ins_submit_line_seq, ins_line_result). */
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+#include "con_testkit.h"
+#include "ctl.h"
+#include "simtime.h"
+#include "tcheck.h"
+
+static ctl_line_t L;
+
+static int parse(const char *s)
+{
+    return ctl_parse(s, strlen(s), &L);
+}
+
+static void refused(const char *s, const char *why)
+{
+    CHECK_EQ(parse(s), -EINVAL);
+    CHECK_EQ(L.kind, CTL_L_ERROR);
+    CHECK(L.error != NULL && strstr(L.error, why) != NULL);
+}
+
+static void test_parse_kinds(void)
+{
+    CHECK_EQ(parse(""), 0);
+    CHECK_EQ(L.kind, CTL_L_EMPTY);
+    CHECK_EQ(parse("  \t \r"), 0);
+    CHECK_EQ(L.kind, CTL_L_EMPTY);
+    CHECK_EQ(parse("SET ROLL_AMP = 3"), 0);
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK_EQ(parse("  show sea_state  \r"), 0);
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK_EQ(parse("?STATUS"), 0);
+    CHECK_EQ(L.kind, CTL_L_STATUS);
+    CHECK_EQ(parse("?STATUS;"), 0);          /* gpsd's terminator */
+    CHECK_EQ(L.kind, CTL_L_STATUS);
+    CHECK_EQ(parse("?PARAMS"), 0);
+    CHECK_EQ(L.kind, CTL_L_PARAMS);
+    CHECK_EQ(parse("?LINK"), 0);
+    CHECK_EQ(L.kind, CTL_L_LINK);
+    CHECK_EQ(parse("?VERSION"), 0);
+    CHECK_EQ(L.kind, CTL_L_VERSION);
+    CHECK_EQ(parse("step 10"), 0);
+    CHECK(L.kind == CTL_L_STEP && L.frames == 10u);
+    CHECK_EQ(parse("STEP 100000000"), 0);
+    CHECK_EQ(parse("RUN FOR 5 s"), 0);
+    CHECK(L.kind == CTL_L_RUN_FOR && L.frames == simtime_frames(5.0));
+    CHECK_EQ(parse("run for 0.0256 S"), 0);
+    CHECK(L.kind == CTL_L_RUN_FOR && L.frames == 10u);
+    CHECK_EQ(parse("RUN UNTIL 00:10:00"), 0);
+    CHECK(L.kind == CTL_L_RUN_UNTIL && L.frames == 234375u);   /* 600 s / 2.56 ms exactly */
+    CHECK_EQ(parse("RUN UNTIL 00:00:05"), 0);
+    CHECK_EQ(L.frames, 1954u);          /* frame 1953 starts at 4.99968 s, before 5 s */
+    CHECK_EQ(parse("RUN UNTIL 00:00:00.000"), 0);
+    CHECK_EQ(L.frames, 0u);
+    CHECK_EQ(parse("EC TEST all"), 0);
+    CHECK_EQ(L.kind, CTL_L_EC_TEST);
+    CHECK_EQ(parse("ec test"), 0);
+    CHECK_EQ(L.kind, CTL_L_EC_TEST);
+    CHECK_EQ(parse("ECHO"), 0);             /* a word that starts like one */
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK_EQ(parse("EC TESTS"), 0);
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK_EQ(parse("STEPS 3"), 0);
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK_EQ(parse("RUNNING"), 0);
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
+}
+
+static void test_parse_refusals(void)
+{
+    char big[CTL_LINE_MAX + 2u];
+    memset(big, 'x', sizeof big);
+    CHECK_EQ(ctl_parse(big, CTL_LINE_MAX + 1u, &L), -EINVAL);
+    CHECK_STR(L.error, "line too long");
+    CHECK_EQ(ctl_parse(big, CTL_LINE_MAX, &L), -EINVAL);      /* fits, but not a command */
+    CHECK(strstr(L.error, "console's line") != NULL);
+    CHECK_EQ(ctl_parse(big, CMD_LINE_MAX, &L), 0);
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK_EQ(ctl_parse("SHOW\0X", 6u, &L), -EINVAL);
+    refused("SHOW\rX", "control byte");
+    refused("?NOPE", "unknown query");
+    refused("?STATUSX", "unknown query");
+    refused("?STATUS now", "no argument");
+    refused("?STATUS;;", "no argument");
+    refused("STEP", "STEP wants");
+    refused("STEP 0", "STEP wants");
+    refused("STEP -1", "STEP wants");
+    refused("STEP 100000001", "STEP wants");
+    refused("STEP 1234567890123", "STEP wants");
+    refused("STEP 1 2", "STEP wants");
+    refused("RUN", "RUN wants");
+    refused("RUN SOON", "RUN wants");
+    refused("RUN FOR", "RUN wants");
+    refused("RUN FOR 12345678901234567890123456789012345 s", "RUN wants");
+    refused("RUN FOR 5", "RUN FOR wants");
+    refused("RUN FOR 5 min", "RUN FOR wants");
+    refused("RUN FOR -1 s", "RUN FOR wants");
+    refused("RUN FOR nan s", "RUN FOR wants");
+    refused("RUN FOR 86401 s", "RUN FOR wants");
+    refused("RUN FOR 5x s", "RUN FOR wants");
+    refused("RUN UNTIL 25:00:00", "RUN UNTIL wants");
+    refused("RUN UNTIL 00:00:01 s", "RUN UNTIL wants");
+}
+
+static void test_parse_watch(void)
+{
+    CHECK_EQ(parse("?WATCH"), 0);
+    CHECK(L.kind == CTL_L_WATCH && L.watch_on && L.watch == CTL_W_ALL);
+    CHECK_EQ(parse("?WATCH={}"), 0);
+    CHECK(L.watch_on && L.watch == CTL_W_ALL);
+    CHECK_EQ(parse("?WATCH={\"enable\":true}"), 0);
+    CHECK(L.watch_on && L.watch == CTL_W_ALL);
+    CHECK_EQ(parse("?WATCH={\"enable\":false}"), 0);
+    CHECK(!L.watch_on && L.watch == 0u);
+    CHECK_EQ(parse("?WATCH={ \"alert\" : true , \"link\":true, \"dx\":false }"), 0);
+    CHECK(L.watch_on && L.watch == (CTL_W_ALERT | CTL_W_LINK));
+    CHECK_EQ(parse("?WATCH={\"select\":true,\"reply\":true,\"ectest\":true,\"alert\":false}"), 0);
+    CHECK_EQ(L.watch, CTL_W_SELECT | CTL_W_REPLY | CTL_W_ECTEST);
+    refused("?WATCH=", "?WATCH wants");
+    refused("?WATCH={", "?WATCH wants");
+    refused("?WATCH=[]", "?WATCH wants");
+    refused("?WATCH={\"alert\"}", "?WATCH wants");
+    refused("?WATCH={\"alert\":1}", "?WATCH wants");
+    refused("?WATCH={\"alert:true}", "?WATCH wants");
+    refused("?WATCH={alert:true}", "?WATCH wants");
+    refused("?WATCH={\"nope\":true}", "?WATCH wants");
+    refused("?WATCH={\"alert\":true,}", "?WATCH wants");
+    refused("?WATCH={\"alert\":true} x", "?WATCH wants");
+    refused("?WATCH={\"alert\":true", "?WATCH wants");
+    refused("?WATCH={\"alert\" true}", "?WATCH wants");
+    refused("?WATCH={\"alert\":tru}", "?WATCH wants");
+}
+
+static void test_json(void)
+{
+    char b[256];
+    ctl_json_t j;
+    ctl_json_begin(&j, b, sizeof b);
+    ctl_json_str(&j, "s", "a\"b\\c\n\x01\xc3\xa9");
+    ctl_json_str(&j, "null", NULL);
+    ctl_json_num(&j, "x", 0.1);
+    ctl_json_num(&j, "inf", INFINITY);
+    ctl_json_num(&j, "nan", NAN);
+    ctl_json_int(&j, "i", -5);
+    ctl_json_uint(&j, "u", 18446744073709551615ull);
+    ctl_json_bool(&j, "t", true);
+    ctl_json_bool(&j, "f", false);
+    ctl_json_open(&j, "o");
+    ctl_json_open(&j, "p");
+    ctl_json_uint(&j, "k", 1);
+    ctl_json_close(&j);
+    ctl_json_open(&j, "q");                   /* closed by the end */
+    int n = ctl_json_end(&j);
+    CHECK_STR(b, "{\"s\":\"a\\\"b\\\\c\\u000a\\u0001\\u00c3\\u00a9\",\"null\":\"\","
+                 "\"x\":0.10000000000000001,\"inf\":null,\"nan\":null,\"i\":-5,"
+                 "\"u\":18446744073709551615,\"t\":true,\"f\":false,"
+                 "\"o\":{\"p\":{\"k\":1},\"q\":{}}}\n");
+    CHECK_EQ(n, (int)strlen(b));
+    ctl_json_close(&j);                       /* nothing open: nothing happens */
+
+    /* too deep: unusable */
+    ctl_json_begin(&j, b, sizeof b);
+    ctl_json_open(&j, "a");
+    ctl_json_open(&j, "b");
+    ctl_json_open(&j, "c");
+    ctl_json_open(&j, "d");
+    CHECK(j.overflow);
+    CHECK_EQ(ctl_json_end(&j), -ENOSPC);
+    CHECK(strstr(b, "object too long") != NULL);
+
+    /* too long: the error object instead, or nothing in a tiny buffer */
+    char small[60];
+    ctl_json_begin(&j, small, sizeof small);
+    ctl_json_str(&j, "k", "a long value that cannot fit in sixty bytes with its key");
+    CHECK_EQ(ctl_json_end(&j), -ENOSPC);
+    CHECK_STR(small, "{\"class\":\"ERROR\",\"error\":\"object too long\"}\n");
+    char tiny[8] = "unused";
+    ctl_json_begin(&j, tiny, 2u);
+    CHECK(j.overflow);
+    CHECK_EQ(ctl_json_end(&j), -ENOSPC);
+    CHECK_STR(tiny, "unused");
+    /* exactly full: "{}\n" in 4 bytes */
+    ctl_json_begin(&j, tiny, 4u);
+    CHECK_EQ(ctl_json_end(&j), 3);
+    CHECK_STR(tiny, "{}\n");
+}
+
+static ins_snapshot_t S;
+
+static void test_objects(void)
+{
+    char b[CTL_JSON_MAX];
+    kit_boot(&kit_lines_port, 12u * 3600000u);
+    kit_run(3);
+    ins_snapshot_take(&S);
+    int n = ctl_fmt_status(b, sizeof b, &S, 2u);
+    CHECK(n > 0 && b[n - 1] == '\n');
+    CHECK(strstr(b, "{\"class\":\"STATUS\",\"frame\":2,") == b);
+    CHECK(strstr(b, "\"gmt\":\"12:00:00.005\"") != NULL);
+    CHECK(strstr(b, "\"alerts_pending\":2,") != NULL);
+    CHECK(strstr(b, "\"nav_mode\":\"AIDED\"") != NULL);
+    CHECK(strstr(b, "\"sea_state\":3,") != NULL);
+    CHECK(strstr(b, "\"link\":\"DOWN\"") != NULL);
+    CHECK(strstr(b, "\"dx\":\"OFF\"") != NULL);
+    CHECK(strstr(b, "\"counters\":{\"BYTES RX\":0,") != NULL);
+    S.dx = (cmd_dx_state_t)7;                 /* out of range: ERROR, not past the table */
+    S.sea_state = -1;
+    S.db.v[PARAM_NAV_MODE] = 99.0;
+    CHECK(ctl_fmt_status(b, sizeof b, &S, 0u) > 0);
+    CHECK(strstr(b, "\"dx\":\"ERROR\"") != NULL && strstr(b, "\"sea_state\":0,") != NULL);
+    CHECK(strstr(b, "\"nav_mode\":\"?\"") != NULL);
+    CHECK_EQ(ctl_fmt_status(b, 200u, &S, 0u), -ENOSPC);
+
+    n = ctl_fmt_params(b, sizeof b, &S);
+    CHECK(n > 0 && strstr(b, "{\"class\":\"PARAMS\",") == b);
+    CHECK(strstr(b, "\"params\":{\"HEAVE_AMP\":") != NULL);
+    CHECK(strstr(b, "\"NAV_HEAVE_SIGMA\":") != NULL);
+    n = ctl_fmt_link(b, sizeof b, &S);
+    CHECK(n > 0 && strstr(b, "{\"class\":\"LINK\",") == b);
+    CHECK(strstr(b, "\"state\":\"DOWN\",\"data_id\":0,\"counters\":{") != NULL);
+
+    n = ctl_fmt_error(b, sizeof b, "why", "SHOW\"X", 6u);
+    CHECK_STR(b, "{\"class\":\"REPLY\",\"ok\":false,\"error\":\"why\",\"line\":\"SHOW\\\"X\"}\n");
+    char big[CTL_LINE_MAX + 10u];
+    memset(big, 'y', sizeof big);
+    CHECK(ctl_fmt_error(b, sizeof b, "long", big, sizeof big) > (int)CTL_LINE_MAX);
+    con_close(&kit_con);
+}
+
+static void test_events(void)
+{
+    char b[CTL_JSON_MAX];
+    uint32_t cls = 99u;
+    evt_t e;
+    memset(&e, 0, sizeof e);
+    e.frame = 5;
+    e.gmt_ms = 1000;
+    e.kind = EVT_ALERT;
+    e.code = ALERT_NAK_RECEIVED;
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 0, &cls) > 0);
+    CHECK_EQ(cls, CTL_W_ALERT);
+    CHECK_STR(b, "{\"class\":\"ALERT\",\"frame\":5,\"sim_s\":0.012800000000000001,"
+                 "\"gmt\":\"00:00:01.000\",\"alert\":\"NAK Received from EC\",\"detail\":\"\"}\n");
+    CHECK_EQ(ctl_fmt_event(b, sizeof b, &e, 1, &cls), 0);     /* no second object */
+    CHECK_EQ(cls, 0u);
+    e.code = 999;                                             /* beyond the table */
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 0, &cls) > 0);
+    CHECK(strstr(b, "\"alert\":\"Invalid Entry\"") != NULL);
+    e.code = ALERT_SELECT_RECEIVED;
+    e.has_value = 1;
+    e.value = 3.0;
+    (void)snprintf(e.name, sizeof e.name, "DATA_ID");
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 0, &cls) > 0 && cls == CTL_W_ALERT);
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 1, &cls) > 0 && cls == CTL_W_SELECT);
+    CHECK(strstr(b, "{\"class\":\"SELECT\",") == b && strstr(b, "\"data_id\":3}") != NULL);
+    e.has_value = 0;
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 1, &cls) > 0 && strstr(b, "\"data_id\":0}") != NULL);
+
+    memset(&e, 0, sizeof e);
+    e.kind = EVT_DX;
+    e.code = DX_EV_COMMS;
+    (void)snprintf(e.text, sizeof e.text, "ENABLED");
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 0, &cls) > 0 && cls == CTL_W_LINK);
+    CHECK(strstr(b, "{\"class\":\"LINK_STATE\",") == b && strstr(b, "\"state\":\"ENABLED\"}") != NULL);
+    e.code = DX_EV_PARAM;                                     /* a DX record: not streamed */
+    CHECK_EQ(ctl_fmt_event(b, sizeof b, &e, 0, &cls), 0);
+    CHECK_EQ(cls, 0u);
+    e.kind = EVT_DX_CTRL;
+    e.code = EVT_DX_ON;
+    (void)snprintf(e.text, sizeof e.text, "dx1.csv");
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 0, &cls) > 0 && cls == CTL_W_DX);
+    CHECK(strstr(b, "\"state\":\"ON\",\"file\":\"dx1.csv\"}") != NULL);
+    e.code = EVT_DX_OFF;
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 0, &cls) > 0 && strstr(b, "\"state\":\"OFF\"") != NULL);
+    e.kind = EVT_REPLY;
+    e.code = CMD_REPLY_SHOW;
+    e.has_value = 1;
+    e.value = 6.0;
+    (void)snprintf(e.name, sizeof e.name, "SEA_STATE");
+    e.text[0] = '\0';
+    CHECK(ctl_fmt_event(b, sizeof b, &e, 0, &cls) > 0 && cls == CTL_W_REPLY);
+    CHECK(strstr(b, "{\"class\":\"ANSWER\",") == b && strstr(b, "\"text\":\"SEA_STATE = 6") != NULL);
+    e.kind = EVT_CONSOLE;
+    CHECK_EQ(ctl_fmt_event(b, sizeof b, &e, 0, &cls), 0);
+    CHECK_EQ(ctl_fmt_event(b, 20u, &e, 0, &cls), 0);
+    e.kind = EVT_ALERT;
+    CHECK_EQ(ctl_fmt_event(b, 20u, &e, 0, &cls), -ENOSPC);
+}
+
+/* ---- the INS's hooks ---- */
+
+static int s_tapped, s_tapped_alerts;
+
+static void tap(void *ctx, const evt_t *e)
+{
+    CHECK(ctx == &s_tapped);
+    s_tapped++;
+    s_tapped_alerts += e->kind == (uint8_t)EVT_ALERT ? 1 : 0;
+}
+
+static void test_results_and_tap(void)
+{
+    kit_boot(&kit_lines_port, 0u);
+    kit_con.cfg.tap = tap;
+    kit_con.cfg.tap_ctx = &s_tapped;
+    uint32_t a = 0, b = 0;
+    ins_line_result_t r;
+    CHECK_EQ(ins_submit_line_seq("SHOW SEA_STATE", &a), 0);
+    CHECK_EQ(ins_submit_line_seq("SHOW NOPE", &b), 0);
+    CHECK_EQ(b, a + 1u);
+    CHECK_EQ(ins_line_result(a, &r), -EAGAIN);
+    CHECK_EQ(ins_line_result(a + 1000u, &r), -EAGAIN);      /* not even queued */
+    kit_run(1);
+    CHECK_EQ(ins_line_result(a, &r), 0);
+    CHECK(r.seq == a && r.rc == 0 && r.alert == ALERT_COUNT && r.frame == 0u);
+    CHECK_EQ(ins_line_result(b, &r), 0);
+    CHECK(r.rc == CMD_E_REJECTED && r.alert == ALERT_INVALID_SHOW);
+    CHECK(s_tapped >= 2 && s_tapped_alerts >= 1);    /* every event drained went by the tap */
+    /* the console's own lines count in the same order */
+    CHECK_EQ(ins_submit_line("SHOW SEA_STATE"), 0);
+    uint32_t c = 0;
+    CHECK_EQ(ins_submit_line_seq("SHOW SEA_STATE", &c), 0);
+    CHECK_EQ(c, b + 2u);
+    /* a full queue: refused, no number taken */
+    int full = 0;
+    uint32_t d = 0;
+    for (int i = 0; i < 40 && full == 0; i++) {
+        full = ins_submit_line_seq("SHOW SEA_STATE", &d) == -ENOSPC ? 1 : 0;
+    }
+    CHECK_EQ(full, 1);
+    for (int i = 0; i < 40; i++) {       /* 4 lines a frame: run them all, and more */
+        kit_run(1);
+        for (int k = 0; k < 4; k++) {
+            (void)ins_submit_line_seq("SHOW SEA_STATE", &d);
+        }
+    }
+    kit_run(20);
+    CHECK_EQ(ins_line_result(c, &r), -ENOENT);      /* long gone: more than 64 after it */
+    CHECK_EQ(ins_line_result(d, &r), 0);
+    con_close(&kit_con);
+}
+
+int main(void)
+{
+    test_parse_kinds();
+    test_parse_refusals();
+    test_parse_watch();
+    test_json();
+    test_objects();
+    test_events();
+    test_results_and_tap();
+    return tcheck_done();
+}
