@@ -205,8 +205,11 @@ static int open_tcp(const char *spec)
     return fd;
 }
 
-int ctl_posix_open(void)
+int ctl_posix_open(bool lockstep)
 {
+    if (lockstep) {
+        posix_lockstep_enable();      /* frame 0 waits for the first STEP / RUN */
+    }
     for (int i = 0; i < CTL_POSIX_MAX_CLIENTS; i++) {
         S.cl[i].fd = -1;
     }
@@ -294,15 +297,17 @@ static void reply_head(ctl_json_t *j, const char *line, bool ok)
     ctl_json_str(j, "line", line);
 }
 
-/* After `frames` frames ran: "frame" the last one run (a snapshot's
- * frame; 0 before any), its time, and "frames_run". */
+/* After `frames` frames ran (the frames paused or over): "frame" the last
+ * one run (a snapshot's frame; 0 before any), its time, and "frames_run". */
 static void time_now(ctl_json_t *j, uint64_t frames)
 {
     char g[16];
-    uint64_t last = frames > 0u ? frames - 1u : 0u;
+    uint64_t last;
+    uint32_t gmt;
+    simtime_now(&last, &gmt);       /* set by the last frame (ins_init: frame 0) */
     ctl_json_uint(j, "frame", last);
     ctl_json_num(j, "sim_s", simtime_s(last));
-    (void)simtime_fmt_gmt(simtime_gmt_ms(ins_state()->gmt0_ms, last), g, sizeof g);
+    (void)simtime_fmt_gmt(gmt, g, sizeof g);
     ctl_json_str(j, "gmt", g);
     ctl_json_uint(j, "frames_run", frames);
 }
@@ -315,8 +320,9 @@ static void reply_error(client_t *c, const char *why, const char *line)
 
 /* ---- events ---- */
 
-void ctl_posix_tap(const evt_t *e)
+void ctl_posix_tap(void *ctx, const evt_t *e)
 {
+    (void)ctx;
     if (e->kind == (uint8_t)EVT_REPLY && S.inflight >= 0) {
         char r[CON_COLS + 40];
         con_fmt_reply(r, sizeof r, e);
@@ -743,4 +749,13 @@ void ctl_posix_stats(uint32_t *accepted, uint32_t *dropped, uint32_t *refused)
     *accepted = S.accepted;
     *dropped = S.dropped;
     *refused = S.refused;
+}
+
+void ctl_posix_print_stats(FILE *f)
+{
+    if (S.spec != NULL) {
+        fprintf(f, "control: %s; clients %lu, dropped (not reading) %lu, lines refused %lu\n",
+                S.spec, (unsigned long)S.accepted, (unsigned long)S.dropped,
+                (unsigned long)S.refused);
+    }
 }

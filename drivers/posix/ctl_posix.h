@@ -10,6 +10,7 @@
 
 #include <stdbool.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "con.h"
 #include "evt.h"
@@ -22,16 +23,20 @@
  * after saying why on stderr. */
 int ctl_posix_option(const char *spec, bool any_address);
 bool ctl_posix_wanted(void);
-/* Create the socket (after ins_init). 0 or -errno (said on stderr). */
-int ctl_posix_open(void);
+/* Create the socket (after ins_init); lockstep: the frames wait for the
+ * port (lockstep_posix.h; before the timer starts). 0 or -errno (said on
+ * stderr). */
+int ctl_posix_open(bool lockstep);
 /* One background pass: accept, read, answer, write. Returns true if it did something. */
 bool ctl_posix_step(con_t *con);
-/* An event the console drains (run_platform_t.tap). */
-void ctl_posix_tap(const evt_t *e);
+/* An event the console drains (run_platform_t.tap; ctx unused). */
+void ctl_posix_tap(void *ctx, const evt_t *e);
 /* After the frames: an END object to every client, then closed; the Unix
  * socket removed. */
 void ctl_posix_close(void);
-/* Clients dropped for not reading, lines refused (the statistics). */
+/* Clients accepted, dropped for not reading, lines refused (the statistics). */
 void ctl_posix_stats(uint32_t *accepted, uint32_t *dropped, uint32_t *refused);
+/* Those as one "control:" line, when --control was given. */
+void ctl_posix_print_stats(FILE *f);
 
 #endif

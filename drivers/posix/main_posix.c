@@ -1,16 +1,13 @@
 /* main_posix.c - the ins program on the host: the options, initial BIT,
  * and the host's side of the run (run.h): the curses screen or the line
  * console, the signals (SIGWINCH here, SIGINT/SIGTERM by the stop thread),
- * the script, the DX directory, the link, the NMEA and pcap outputs, the
- * trace file. The sequence itself - start-up, the BIT-stopped mode, the
- * background loop, the statistics - is src/run.c, the board's too. The
- * frames run on the frame thread (timer_posix.c); this thread is the
- * background and never holds them up.
+ * the script, the DX directory, the link, the control port, the NMEA and
+ * pcap outputs, the trace file. The sequence itself is src/run.c, the
+ * board's too. The frames run on the frame thread (timer_posix.c); this
+ * thread is the background and never holds them up.
  *
- * Console: the curses screen when stdin and stdout are a terminal and ins
- * is its foreground job, else (or with --headless) plain lines: commands from stdin, alerts, replies
- * and the status on stdout. Scripts (--script) are executed by the frame
- * context at their frames (cmd.h), so virtual-time runs repeat exactly. */
+ * Console: the curses screen on a terminal ins has in the foreground, else
+ * (or --headless) lines: commands from stdin, the rest on stdout. */
 #include <errno.h>
 #include <pthread.h>
 #include <signal.h>
@@ -26,7 +23,6 @@
 #include "con.h"
 #include "ctl_posix.h"
 #include "dx_posix.h"
-#include "lockstep_posix.h"
 #include "ectest_posix.h"
 #include "opts_posix.h"
 #include "out_posix.h"
@@ -35,7 +31,6 @@
 #include "posix_irq.h"
 #include "run.h"
 #include "stop_posix.h"
-
 
 /* ---- the platform (run.h) ---- */
 
@@ -73,12 +68,6 @@ static int h_open(void *ctx)
         return rc == -EINVAL ? RUN_EXIT_USAGE : RUN_EXIT_ERROR;
     }
     printf("ins: link %s\n", port_link_describe());
-    if (o->lockstep) {
-        posix_lockstep_enable();      /* before the timer starts: frame 0 waits */
-    }
-    if (ctl_posix_open() != 0) {
-        return RUN_EXIT_ERROR;
-    }
     char oerr[400];
     if (out_posix_open(oerr, sizeof oerr) != 0) {
         fprintf(stderr, "ins: %s\n", oerr);
@@ -92,7 +81,8 @@ static int h_open(void *ctx)
         }
         fputs(trace_header(), h->trace);
     }
-    return ectest_posix_begin() == 0 ? 0 : RUN_EXIT_ERROR;    /* --ec-test */
+    /* --control (--lockstep), --ec-test */
+    return ctl_posix_open(o->lockstep != 0) == 0 && ectest_posix_begin() == 0 ? 0 : RUN_EXIT_ERROR;
 }
 
 static void h_trace(void *ctx, const char *row, size_t len, con_t *con)
@@ -121,12 +111,6 @@ static bool h_step(void *ctx, con_t *con)
     }
     port_link_poll();
     return ctl_posix_step(con);
-}
-
-static void h_tap(void *ctx, const evt_t *e)
-{
-    (void)ctx;
-    ctl_posix_tap(e);
 }
 
 /* 5 ms between passes; SIGWINCH resizes the screen; SIGINT/SIGTERM come
@@ -169,15 +153,10 @@ static int h_close(void *ctx)
 
 static void h_stats(void *ctx, con_t *con)
 {
-    const host_t *h = ctx;
+    (void)ctx;
     (void)con;
     out_posix_print_stats(stderr);
-    if (ctl_posix_wanted()) {
-        uint32_t acc, drp, ref;
-        ctl_posix_stats(&acc, &drp, &ref);
-        fprintf(stderr, "control: %s; clients %lu, dropped (not reading) %lu, lines refused %lu\n",
-                h->o->control, (unsigned long)acc, (unsigned long)drp, (unsigned long)ref);
-    }
+    ctl_posix_print_stats(stderr);
 }
 
 static void signals_setup(host_t *h)
@@ -254,7 +233,7 @@ int main(int argc, char **argv)
         .wait = h_wait,
         .close = h_close,
         .stats = h_stats,
-        .tap = o.control != NULL ? h_tap : NULL,
+        .tap = ctl_posix_wanted() ? ctl_posix_tap : NULL,
     };
     st = run_ins(&pf, &r, bit_word);
     if (h.trace != NULL) {
