@@ -3,7 +3,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -14,6 +13,7 @@
 #include "param.h"
 #include "proto.h"
 #include "simtime.h"
+#include "txt.h"
 
 /* ---- the parser ---- */
 
@@ -24,7 +24,21 @@ static bool is_blank(char c)
 
 static char upper(char c)
 {
-    return (c >= 'a' && c <= 'z') ? (char)(c - ('a' - 'A')) : c;
+    char u = c;
+    if (u >= 'a' && u <= 'z') {
+        u += 'A' - 'a';
+    }
+    return u;
+}
+
+/* n bytes of a and b equal (no library compare: MISRA 21.14, 21.16) */
+static bool same(const char *a, const char *b, size_t n)
+{
+    bool eq = true;
+    for (size_t i = 0; i < n && eq; i++) {
+        eq = a[i] == b[i];
+    }
+    return eq;
 }
 
 /* s (n bytes) starts with the word w (case-insensitive), then a blank or
@@ -33,7 +47,11 @@ static size_t word(const char *s, size_t n, const char *w)
 {
     size_t k = 0;
     while (w[k] != '\0') {
-        if (k >= n || upper(s[k]) != w[k]) {
+        if (k >= n) {
+            return 0;
+        }
+        const char c = upper(s[k]);
+        if (c != w[k]) {
             return 0;
         }
         k++;
@@ -58,7 +76,8 @@ static int whole(const char *s, size_t n, uint64_t max, uint64_t *out)
         if (s[i] < '0' || s[i] > '9') {
             return -EINVAL;
         }
-        v = (v * 10u) + (uint64_t)(s[i] - '0');
+        const uint64_t d = (uint64_t)(unsigned char)s[i] - 48u;   /* '0' */
+        v = (v * 10u) + d;
     }
     if (v > max) {
         return -EINVAL;
@@ -109,9 +128,8 @@ static int parse_run(const char *s, size_t n, ctl_line_t *out)
         out->frames = (((uint64_t)ms * 1000u) + (EXEC_FRAME_US - 1u)) / EXEC_FRAME_US;
         return 0;
     }
-    char *end = NULL;
-    double sec = strtod(tmp, &end);
-    if (end != &tmp[m] || !(sec >= 0.0) || sec > CTL_RUN_FOR_MAX_S ||
+    double sec = -1.0;
+    if (txt_parse_number(tmp, m, &sec) != 0 || !(sec >= 0.0) || sec > CTL_RUN_FOR_MAX_S ||
         word(&s[rest], n - rest, "S") != (n - rest) || rest == n) {
         return refuse(out, "RUN FOR wants <seconds> s, 0 to 86400");
     }
@@ -160,17 +178,17 @@ static int watch_member(const char *s, size_t n, size_t *i, ctl_line_t *out, uin
     }
     k = skip_ws(s, n, k + 1u);
     bool val = false;
-    if ((n - k) >= 4u && memcmp(&s[k], "true", 4) == 0) {
+    if ((n - k) >= 4u && same(&s[k], "true", 4u)) {
         val = true;
         k += 4u;
-    } else if ((n - k) >= 5u && memcmp(&s[k], "false", 5) == 0) {
+    } else if ((n - k) >= 5u && same(&s[k], "false", 5u)) {
         k += 5u;
     } else {
         return -EINVAL;
     }
     int found = -1;
     for (size_t w = 0; w < (sizeof k_watch_keys / sizeof k_watch_keys[0]); w++) {
-        if (strlen(k_watch_keys[w].key) == klen && memcmp(k_watch_keys[w].key, &s[key0], klen) == 0) {
+        if (strlen(k_watch_keys[w].key) == klen && same(k_watch_keys[w].key, &s[key0], klen)) {
             found = (int)w;
         }
     }
@@ -228,12 +246,12 @@ static int parse_query(const char *s, size_t n, ctl_line_t *out)
     while (k < n && s[k] != '=' && s[k] != ';' && !is_blank(s[k])) {
         k++;
     }
-    if (k == 6u && memcmp(s, "?WATCH", 6) == 0) {
+    if (k == 6u && same(s, "?WATCH", 6u)) {
         return (k < n && s[k] == '=') ? parse_watch(&s[k + 1u], n - k - 1u, out)
                                       : parse_watch("{}", 2u, out);
     }
     for (size_t q = 0; q < (sizeof k_q / sizeof k_q[0]); q++) {
-        if (strlen(k_q[q].name) == k && memcmp(k_q[q].name, s, k) == 0) {
+        if (strlen(k_q[q].name) == k && same(k_q[q].name, s, k)) {
             bool tail_ok = (k == n) || (s[k] == ';' && (k + 1u) == n);
             if (!tail_ok) {
                 return refuse(out, "a query takes no argument");
@@ -378,7 +396,7 @@ static void raw(ctl_json_t *j, const char *k, const char *text)
 void ctl_json_num(ctl_json_t *j, const char *k, double val)
 {
     char t[32];
-    if (isfinite(val)) {
+    if (isfinite(val) != 0) {
         (void)snprintf(t, sizeof t, "%.17g", val);   /* exact: a rerun compares bits */
     } else {
         (void)snprintf(t, sizeof t, "null");
