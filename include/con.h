@@ -44,10 +44,6 @@ typedef struct {
      * cannot take now waits (and the input with it) instead of being
      * refused, so that a piped script loses nothing. */
     bool input_waits;
-    /* Every event drained, before the console takes it (the host's
-     * control port streams them); NULL: none. */
-    void (*tap)(void *ctx, const evt_t *e);
-    void *tap_ctx;
 } con_cfg_t;
 
 typedef struct {

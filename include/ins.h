@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "cmd.h"
+#include "evt.h"
 #include "exec.h"
 #include "motion.h"
 #include "msg.h"
@@ -109,20 +110,23 @@ int ins_rtbit_pass(void);
  * -ENOSPC (queue full: the line is refused, counted). */
 int ins_submit_line(const char *line);
 /* The same, and the line's number in the order of queueing (every line
- * queued, from any source, counts), for ins_line_result. */
+ * queued, from any source, counts: the queue's own count of pushes). */
 int ins_submit_line_seq(const char *line, uint32_t *seq);
-/* How the frame took queued line seq: its cmd_execute result, the alert
- * of a rejection (ALERT_COUNT when accepted), the frame. Returns 0,
- * -EAGAIN (not executed yet) or -ENOENT (executed too long ago: the last
- * INS_LINE_RESULTS results are kept). Background. */
-#define INS_LINE_RESULTS 64u
+/* An observer of the INS (the host's control port, ctl_posix.c; one
+ * pointer of RAM, the board has none):
+ *   line_done - told by the frame of every typed line it executed, in the
+ *               order they were queued: cmd_execute's result, the alert of
+ *               a rejection (ALERT_COUNT when accepted), the frame. Frame
+ *               context: it may only store.
+ *   event     - every event the console drains, before the console takes
+ *               it (background context).
+ * Either may be NULL. Set before the frames start; NULL: none. */
 typedef struct {
-    uint32_t seq;
-    int rc;                     /* 0 or CMD_E_REJECTED */
-    alert_id_t alert;
-    uint64_t frame;
-} ins_line_result_t;
-int ins_line_result(uint32_t seq, ins_line_result_t *out);
+    void (*line_done)(int rc, alert_id_t alert, uint64_t frame);
+    void (*event)(const evt_t *e);
+} ins_observer_t;
+void ins_set_observer(const ins_observer_t *obs);
+const ins_observer_t *ins_observer(void);
 /* Frame side: take the next queued line (the command task). */
 bool ins_take_line(char *buf, size_t len);
 /* Ask for a snapshot; returns true with *out filled once the frame context

@@ -82,8 +82,6 @@ typedef struct {
     int (*close)(void *ctx);
     /* The platform's own lines at the end of the statistics. */
     void (*stats)(void *ctx, con_t *con);
-    /* Every event the console drains, first (con_cfg_t.tap). */
-    void (*tap)(void *ctx, const evt_t *e);
 } run_platform_t;
 
 /* The whole sequence. Returns the exit status (RUN_EXIT_*). */

@@ -254,8 +254,9 @@ static void reply(con_t *c, const evt_t *e)
 
 void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
 {
-    if (c->cfg.tap != NULL) {
-        c->cfg.tap(c->cfg.tap_ctx, e);
+    const ins_observer_t *obs = ins_observer();   /* the host's control port */
+    if (obs != NULL && obs->event != NULL) {
+        obs->event(e);
     }
     switch (e->kind) {
     case EVT_ALERT: {

@@ -32,12 +32,8 @@ typedef struct {
 } line_t;
 static line_t s_cmd_store[INS_CMD_QUEUE_LEN];
 static ring_t s_cmd;
-/* the typed lines' results, by the order they were queued (FIFO): the
- * background counts what it queued, the frame what it executed; a slot is
- * read only after s_lines_done passed it (release / acquire) */
-static uint32_t s_lines_queued;
-static atomic_uint s_lines_done;
-static ins_line_result_t s_line_res[INS_LINE_RESULTS];
+/* told of every typed line executed and every event (ins_set_observer) */
+static const ins_observer_t *s_observer;
 
 /* snapshot hand-over: the background raises req, the frame fills buf, clears
  * req and bumps seq; the background reads buf only after seq moved. */
@@ -302,8 +298,6 @@ int ins_init(const ins_config_t *cfg, uint16_t bit_word, param_file_error_t *per
     evt_init(cfg->block_when_full);
     (void)ring_init(&s_trace, s_trace_store, sizeof s_trace_store[0], INS_TRACE_QUEUE_LEN);
     (void)ring_init(&s_cmd, s_cmd_store, sizeof s_cmd_store[0], INS_CMD_QUEUE_LEN);
-    s_lines_queued = 0u;
-    atomic_store(&s_lines_done, 0u);
     atomic_store(&s_snap_req, 0);
     atomic_store(&s_snap_seq, 0);
     s_snap_seen = 0;
@@ -357,15 +351,11 @@ void ins_task_commands(uint64_t frame)
     cmd_frame(frame);   /* DX session reports, script lines due now */
     /* a few lines per frame at most, so that a burst cannot overrun it */
     for (uint32_t i = 0; i < CMD_TYPED_PER_FRAME && ins_take_line(line, sizeof line); i++) {
-        alert_id_t why = ALERT_INVALID_ENTRY;
+        alert_id_t why = ALERT_COUNT;
         int rc = cmd_execute(line, frame, &why);   /* a rejection raised its alert */
-        unsigned done = atomic_load_explicit(&s_lines_done, memory_order_relaxed);
-        ins_line_result_t *r = &s_line_res[done % INS_LINE_RESULTS];
-        r->seq = (uint32_t)done;
-        r->rc = rc;
-        r->alert = rc != 0 ? why : ALERT_COUNT;
-        r->frame = frame;
-        atomic_store_explicit(&s_lines_done, done + 1u, memory_order_release);
+        if (s_observer != NULL && s_observer->line_done != NULL) {
+            s_observer->line_done(rc, rc != 0 ? why : ALERT_COUNT, frame);
+        }
     }
 }
 
@@ -621,23 +611,24 @@ int ins_submit_line_seq(const char *line, uint32_t *seq)
 {
     line_t l;
     (void)txt_copy(l.text, sizeof l.text, line);
+    /* the background is the queue's only producer: the count of lines
+     * queued so far is this line's number */
+    const uint32_t n = atomic_load_explicit(&s_cmd.head, memory_order_relaxed);
     if (!ring_push(&s_cmd, &l)) {
         return -ENOSPC;
     }
-    *seq = s_lines_queued;
-    s_lines_queued++;
+    *seq = n;
     return 0;
 }
 
-int ins_line_result(uint32_t seq, ins_line_result_t *out)
+void ins_set_observer(const ins_observer_t *obs)
 {
-    unsigned done = atomic_load_explicit(&s_lines_done, memory_order_acquire);
-    uint32_t ahead = (uint32_t)done - seq;     /* lines executed since seq, wrapping */
-    if (ahead == 0u || ahead > 0x80000000u) {
-        return -EAGAIN;                        /* not executed yet */
-    }
-    *out = s_line_res[seq % INS_LINE_RESULTS];
-    return (ahead <= INS_LINE_RESULTS && out->seq == seq) ? 0 : -ENOENT;
+    s_observer = obs;
+}
+
+const ins_observer_t *ins_observer(void)
+{
+    return s_observer;
 }
 
 bool ins_take_line(char *buf, size_t len)

@@ -70,8 +70,6 @@ static int open_console(const run_platform_t *pf, const run_opts_t *o, bool stop
         .link_desc = stopped ? "not opened (simulation stopped)" : port_link_describe(),
         .status_lines = !stopped && o->mode == PORT_TIMER_REAL && !o->quiet,
         .input_waits = pf->input_waits,
-        .tap = stopped ? NULL : pf->tap,
-        .tap_ctx = pf->ctx,
     };
     int rc = -ENOTTY;
     if (pf->screen != NULL) {

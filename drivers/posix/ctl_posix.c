@@ -16,6 +16,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,6 +26,7 @@
 #include <unistd.h>
 
 #include "alert.h"
+#include "cmd.h"
 #include "ctl.h"
 #include "run.h"
 #include "ins.h"
@@ -64,6 +66,50 @@ typedef struct {
     char result_line[RESULTS_MAX][CMD_LINE_MAX + 1u];
     uint32_t nresults;
 } client_t;
+
+/* ---- the typed lines' results (ins_set_line_hook) ----
+ * The frame tells every line it executed, in the order they were queued
+ * (a line's number is ins_submit_line_seq's; ins_observer_t); the background reads a slot
+ * only after s_done passed it (release / acquire), and only while the
+ * frame is at least two frames' lines away from writing it again. */
+#define RESULTS 64u
+#define RESULTS_MARGIN (2u * CMD_TYPED_PER_FRAME)
+
+typedef struct {
+    uint32_t seq;
+    int rc;                          /* 0 or CMD_E_REJECTED */
+    alert_id_t alert;                /* of a rejection; ALERT_COUNT when accepted */
+    uint64_t frame;
+} line_result_t;
+
+static line_result_t s_res[RESULTS];
+static atomic_uint s_done;
+
+/* Frame context: stores only. */
+static void line_hook(int rc, alert_id_t alert, uint64_t frame)
+{
+    unsigned d = atomic_load_explicit(&s_done, memory_order_relaxed);
+    line_result_t *r = &s_res[d % RESULTS];
+    r->seq = (uint32_t)d;
+    r->rc = rc;
+    r->alert = alert;
+    r->frame = frame;
+    atomic_store_explicit(&s_done, d + 1u, memory_order_release);
+}
+
+/* Line seq's result: 0, -EAGAIN (not executed yet) or -ENOENT (too long ago). */
+static int line_result(uint32_t seq, line_result_t *out)
+{
+    uint32_t ahead = (uint32_t)atomic_load_explicit(&s_done, memory_order_acquire) - seq;
+    if (ahead == 0u || ahead > 0x80000000u) {
+        return -EAGAIN;
+    }
+    if (ahead + RESULTS_MARGIN > RESULTS) {
+        return -ENOENT;
+    }
+    *out = s_res[seq % RESULTS];
+    return out->seq == seq ? 0 : -ENOENT;
+}
 
 static struct {
     const char *spec;
@@ -216,6 +262,8 @@ int ctl_posix_open(bool lockstep)
     if (S.spec == NULL) {
         return 0;
     }
+    static const ins_observer_t k_obs = {.line_done = line_hook, .event = ctl_posix_tap};
+    ins_set_observer(&k_obs);
     int fd = strncmp(S.spec, "unix:", 5) == 0 ? open_unix(S.spec + 5) : open_tcp(S.spec + 4);
     if (fd < 0) {
         return fd;
@@ -320,9 +368,8 @@ static void reply_error(client_t *c, const char *why, const char *line)
 
 /* ---- events ---- */
 
-void ctl_posix_tap(void *ctx, const evt_t *e)
+void ctl_posix_tap(const evt_t *e)
 {
-    (void)ctx;
     if (e->kind == (uint8_t)EVT_REPLY && S.inflight >= 0) {
         char r[CON_COLS + 40];
         con_fmt_reply(r, sizeof r, e);
@@ -462,7 +509,7 @@ static bool next_line(client_t *c)
 
 /* ---- the waits ---- */
 
-static void reply_result(client_t *c, const char *line, const ins_line_result_t *r)
+static void reply_result(client_t *c, const char *line, const line_result_t *r)
 {
     ctl_json_t j;
     reply_head(&j, line, r->rc == 0);
@@ -478,7 +525,7 @@ static void reply_result(client_t *c, const char *line, const ins_line_result_t 
 }
 
 /* A RESULT object (lockstep): class first, then the same members. */
-static void send_result(client_t *c, const char *line, const ins_line_result_t *r)
+static void send_result(client_t *c, const char *line, const line_result_t *r)
 {
     ctl_json_t j;
     ctl_json_begin(&j, S.obj, sizeof S.obj);
@@ -536,8 +583,8 @@ static void try_submit(client_t *c)
 
 static void check_cmd(client_t *c)
 {
-    ins_line_result_t r;
-    int rc = ins_line_result(c->seq, &r);
+    line_result_t r;
+    int rc = line_result(c->seq, &r);
     if (rc == -EAGAIN) {
         return;
     }
@@ -554,8 +601,8 @@ static void check_results(client_t *c)
 {
     uint32_t k = 0;
     for (uint32_t i = 0; i < c->nresults; i++) {
-        ins_line_result_t r;
-        int rc = ins_line_result(c->results[i], &r);
+        line_result_t r;
+        int rc = line_result(c->results[i], &r);
         if (rc == 0) {
             send_result(c, c->result_line[i], &r);
         } else if (rc == -EAGAIN) {
@@ -751,11 +798,44 @@ void ctl_posix_stats(uint32_t *accepted, uint32_t *dropped, uint32_t *refused)
     *refused = S.refused;
 }
 
+/* The release latency's percentiles (port_timer_latency_hist, 1 us bins):
+ * what a client costs the frames (bench/control_cost.sh reads them). */
+static void print_release(FILE *f)
+{
+    static uint64_t hist[4096];
+    int nb = port_timer_latency_hist(hist, 4096u);
+    if (nb <= 0) {
+        return;
+    }
+    uint32_t bins = (uint32_t)nb < 4096u ? (uint32_t)nb : 4096u;
+    uint64_t total = 0;
+    for (uint32_t i = 0; i < bins; i++) {
+        total += hist[i];
+    }
+    const double q[3] = {0.50, 0.99, 0.999};
+    uint32_t at[3] = {0, 0, 0};
+    for (int k = 0; k < 3; k++) {
+        uint64_t need = (uint64_t)(q[k] * (double)total + 0.5), acc = 0;
+        uint32_t i = 0;
+        while (i + 1u < bins && acc + hist[i] < need) {
+            acc += hist[i];
+            i++;
+        }
+        at[k] = i;
+    }
+    if (total == 0u) {
+        return;         /* virtual time: no release measured */
+    }
+    fprintf(f, "control: frame release latency p50 %u us, p99 %u us, p99.9 %u us (%.0f frames)\n",
+            at[0], at[1], at[2], (double)total);
+}
+
 void ctl_posix_print_stats(FILE *f)
 {
     if (S.spec != NULL) {
         fprintf(f, "control: %s; clients %lu, dropped (not reading) %lu, lines refused %lu\n",
                 S.spec, (unsigned long)S.accepted, (unsigned long)S.dropped,
                 (unsigned long)S.refused);
+        print_release(f);
     }
 }

@@ -29,8 +29,8 @@ bool ctl_posix_wanted(void);
 int ctl_posix_open(bool lockstep);
 /* One background pass: accept, read, answer, write. Returns true if it did something. */
 bool ctl_posix_step(con_t *con);
-/* An event the console drains (run_platform_t.tap; ctx unused). */
-void ctl_posix_tap(void *ctx, const evt_t *e);
+/* An event the console drains (ins_observer_t.event; ctl_posix_open sets it). */
+void ctl_posix_tap(const evt_t *e);
 /* After the frames: an END object to every client, then closed; the Unix
  * socket removed. */
 void ctl_posix_close(void);

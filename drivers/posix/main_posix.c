@@ -233,7 +233,6 @@ int main(int argc, char **argv)
         .wait = h_wait,
         .close = h_close,
         .stats = h_stats,
-        .tap = ctl_posix_wanted() ? ctl_posix_tap : NULL,
     };
     st = run_ins(&pf, &r, bit_word);
     if (h.trace != NULL) {

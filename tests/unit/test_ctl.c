@@ -2,8 +2,8 @@
  * line and every refusal of the parser, the JSON writer (escapes, numbers,
  * nesting, an object that does not fit), the objects (STATUS, PARAMS,
  * LINK, each event class, a refused line), and the two hooks the port
- * uses in the INS: the console's event tap (con_cfg_t.tap) and the typed
- * lines' results (ins_submit_line_seq, ins_line_result). */
+ * uses in the INS (ins_observer_t): the events the console drains and the
+ * typed lines' results, numbered by ins_submit_line_seq. */
 #include <errno.h>
 #include <math.h>
 #include <string.h>
@@ -299,52 +299,69 @@ static void test_events(void)
 
 static int s_tapped, s_tapped_alerts;
 
-static void tap(void *ctx, const evt_t *e)
+static void tap(const evt_t *e)
 {
-    CHECK(ctx == &s_tapped);
     s_tapped++;
     s_tapped_alerts += e->kind == (uint8_t)EVT_ALERT ? 1 : 0;
+}
+
+static int s_hooked, s_hook_rc[8], s_hook_alert[8];
+static uint64_t s_hook_frame[8];
+
+static void hook(int rc, alert_id_t alert, uint64_t frame)
+{
+    if (s_hooked < 8) {
+        s_hook_rc[s_hooked] = rc;
+        s_hook_alert[s_hooked] = (int)alert;
+        s_hook_frame[s_hooked] = frame;
+    }
+    s_hooked++;
 }
 
 static void test_results_and_tap(void)
 {
     kit_boot(&kit_lines_port, 0u);
-    kit_con.cfg.tap = tap;
-    kit_con.cfg.tap_ctx = &s_tapped;
-    uint32_t a = 0, b = 0;
-    ins_line_result_t r;
+    static const ins_observer_t k_obs = {.line_done = hook, .event = tap};
+    static const ins_observer_t k_none = {.line_done = NULL, .event = NULL};
+    ins_set_observer(&k_obs);
+    uint32_t a = 99, b = 99;
     CHECK_EQ(ins_submit_line_seq("SHOW SEA_STATE", &a), 0);
     CHECK_EQ(ins_submit_line_seq("SHOW NOPE", &b), 0);
-    CHECK_EQ(b, a + 1u);
-    CHECK_EQ(ins_line_result(a, &r), -EAGAIN);
-    CHECK_EQ(ins_line_result(a + 1000u, &r), -EAGAIN);      /* not even queued */
+    CHECK_EQ(a, 0u);                 /* numbered from ins_init */
+    CHECK_EQ(b, 1u);
+    CHECK_EQ(s_hooked, 0);
     kit_run(1);
-    CHECK_EQ(ins_line_result(a, &r), 0);
-    CHECK(r.seq == a && r.rc == 0 && r.alert == ALERT_COUNT && r.frame == 0u);
-    CHECK_EQ(ins_line_result(b, &r), 0);
-    CHECK(r.rc == CMD_E_REJECTED && r.alert == ALERT_INVALID_SHOW);
+    CHECK_EQ(s_hooked, 2);           /* in the order queued, at the frame that ran them */
+    CHECK(s_hook_rc[0] == 0 && s_hook_alert[0] == (int)ALERT_COUNT && s_hook_frame[0] == 0u);
+    CHECK(s_hook_rc[1] == CMD_E_REJECTED && s_hook_alert[1] == (int)ALERT_INVALID_SHOW);
     CHECK(s_tapped >= 2 && s_tapped_alerts >= 1);    /* every event drained went by the tap */
     /* the console's own lines count in the same order */
     CHECK_EQ(ins_submit_line("SHOW SEA_STATE"), 0);
     uint32_t c = 0;
     CHECK_EQ(ins_submit_line_seq("SHOW SEA_STATE", &c), 0);
-    CHECK_EQ(c, b + 2u);
+    CHECK_EQ(c, 3u);
     /* a full queue: refused, no number taken */
     int full = 0;
-    uint32_t d = 0;
+    uint32_t d = 0, last = 0;
     for (int i = 0; i < 40 && full == 0; i++) {
         full = ins_submit_line_seq("SHOW SEA_STATE", &d) == -ENOSPC ? 1 : 0;
+        last = full == 0 ? d : last;
     }
     CHECK_EQ(full, 1);
-    for (int i = 0; i < 40; i++) {       /* 4 lines a frame: run them all, and more */
-        kit_run(1);
-        for (int k = 0; k < 4; k++) {
-            (void)ins_submit_line_seq("SHOW SEA_STATE", &d);
-        }
-    }
-    kit_run(20);
-    CHECK_EQ(ins_line_result(c, &r), -ENOENT);      /* long gone: more than 64 after it */
-    CHECK_EQ(ins_line_result(d, &r), 0);
+    kit_run(10);
+    CHECK_EQ(s_hooked, (int)last + 1);
+    CHECK_EQ(ins_submit_line_seq("SHOW SEA_STATE", &d), 0);
+    CHECK_EQ(d, last + 1u);
+    ins_set_observer(&k_none);       /* nobody told: the lines still run */
+    int tapped = s_tapped;
+    CHECK_EQ(ins_submit_line_seq("SHOW SEA_STATE", &d), 0);
+    kit_run(1);
+    CHECK_EQ(s_hooked, (int)last + 1);
+    CHECK_EQ(s_tapped, tapped);
+    ins_set_observer(NULL);
+    CHECK_EQ(ins_submit_line_seq("SHOW SEA_STATE", &d), 0);
+    kit_run(1);
+    CHECK(ins_observer() == NULL);
     con_close(&kit_con);
 }
 
