@@ -16,7 +16,7 @@ rounds=${3:-3}
 ins="$build/ins"
 [ -x "$ins" ] || { echo "no $ins: build the host preset first" >&2; exit 2; }
 tmp=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
 
 clients() {     # SOCKET SECONDS: 8 watching clients, python3 stdlib only
     python3 - "$1" "$2" <<'PY'
@@ -80,4 +80,4 @@ done
 med() { sort -n "$1" | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
 a=$(med "$tmp/p99.none")
 b=$(med "$tmp/p99.eight")
-echo "median p99: none $a us, 8 clients $b us, ratio $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.2f", a > 0 ? b / a : 0 }')"
+echo "median p99: none $a us, 8 clients $b us, ratio $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.2f", (a > 0 ? b / a : 0) }')"

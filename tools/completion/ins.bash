@@ -11,11 +11,12 @@ _ins_sim_complete()
         opts="--sea-state --params --gmt --virtual-time --duration --trace --trace-every
               --trace-exact --link --nmea --pcap --rt-priority --ignore-bit --quiet --headless
               --script --script-lenient --dx-dir --ec-test --junit --ec-wait --ec-period
-              -h --help --version"
+              --control --control-any-address --lockstep -h --help --version"
         case $prev in
         --sea-state) COMPREPLY=($(compgen -W "1 2 3 4 5 6 7" -- "$cur")); return ;;
         --link) COMPREPLY=($(compgen -W "pty: fifo: none" -- "$cur")); compopt -o nospace; return ;;
         --nmea) COMPREPLY=($(compgen -W "pty: udp:" -- "$cur")); compopt -o nospace; return ;;
+        --control) COMPREPLY=($(compgen -W "unix: tcp:127.0.0.1:" -- "$cur")); compopt -o nospace; return ;;
         --ec-test) COMPREPLY=($(compgen -W "list all" -- "$cur")); return ;;
         --dx-dir) COMPREPLY=($(compgen -d -- "$cur")); return ;;
         --params|--trace|--pcap|--script|--junit) COMPREPLY=($(compgen -f -- "$cur")); return ;;
