@@ -47,6 +47,7 @@ typedef struct {
     bool watch_on;               /* ?WATCH: "enable" (default true) */
     uint32_t watch;              /* ?WATCH: CTL_W_* (default all when enabled) */
     const char *error;           /* CTL_L_ERROR: why (a constant string) */
+    size_t start, len;           /* the line without its leading and trailing blanks */
 } ctl_line_t;
 
 /* Parse one line (len bytes, no newline; need not be NUL terminated; a

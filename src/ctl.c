@@ -278,6 +278,8 @@ int ctl_parse(const char *line, size_t len, ctl_line_t *out)
     }
     const char *s = &line[b];
     n -= b;
+    out->start = b;
+    out->len = n;
     for (size_t i = 0; i < n; i++) {
         if (s[i] == '\0' || s[i] == '\n' || s[i] == '\r') {
             return refuse(out, "a control byte in the line");

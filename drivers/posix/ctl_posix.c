@@ -499,7 +499,12 @@ static bool next_line(client_t *c)
         c->discarding = false;
     } else {
         (void)ctl_parse(c->in, n, &c->what);
-        snprintf(c->line, sizeof c->line, "%.*s", (int)(n < CTL_LINE_MAX ? n : 32u), c->in);
+        if (c->what.kind == CTL_L_COMMAND) {
+            /* the command as the console would take it: without its blanks */
+            snprintf(c->line, sizeof c->line, "%.*s", (int)c->what.len, c->in + c->what.start);
+        } else {
+            snprintf(c->line, sizeof c->line, "%.*s", (int)(n < CTL_LINE_MAX ? n : 32u), c->in);
+        }
         take_line(c);
     }
     memmove(c->in, nl + 1, c->in_n - n - 1u);
@@ -770,16 +775,21 @@ void ctl_posix_close(void)
     if (S.lfd < 0) {
         return;
     }
+    for (int i = 0; i < CTL_POSIX_MAX_CLIENTS; i++) {
+        if (S.cl[i].fd >= 0) {
+            check_wait(&S.cl[i]);       /* what waits for the end is answered first */
+        }
+    }
+    char end[256];
     ctl_json_t j;
-    ctl_json_begin(&j, S.obj, sizeof S.obj);
+    ctl_json_begin(&j, end, sizeof end);
     ctl_json_str(&j, "class", "END");
     time_now(&j, ins_exec()->frames);
     int n = ctl_json_end(&j);
     for (int i = 0; i < CTL_POSIX_MAX_CLIENTS; i++) {
         client_t *c = &S.cl[i];
         if (c->fd >= 0) {
-            check_wait(c);
-            send_obj(c, S.obj, n);
+            send_obj(c, end, n);
             (void)flush_out(c);     /* as far as it reads now; never waits */
             drop(c);
         }

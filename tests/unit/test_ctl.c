@@ -37,6 +37,7 @@ static void test_parse_kinds(void)
     CHECK_EQ(L.kind, CTL_L_COMMAND);
     CHECK_EQ(parse("  show sea_state  \r"), 0);
     CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK(L.start == 2u && L.len == 14u);      /* "show sea_state" */
     CHECK_EQ(parse("?STATUS"), 0);
     CHECK_EQ(L.kind, CTL_L_STATUS);
     CHECK_EQ(parse("?STATUS;"), 0);          /* gpsd's terminator */

@@ -2,8 +2,6 @@
 (docs/control.md, "A worked harness example"): copy it and the two files
 beside it. Run: python3 -m pytest tools/python (ctest: e2e.control_pytest)."""
 
-import re
-
 import pytest
 
 from insctl import CtlError
@@ -66,14 +64,3 @@ def test_lockstep_exact_frame(ins):
     for k in ("attitude", "rates", "velocity", "position", "gmt"):
         assert a[k] == b[k]
     assert a["attitude"]["roll_deg"] != 0.0
-
-
-def test_refused_lines(ins):
-    c = ins(lockstep=True)
-    for line, why in [("?NOPE", "unknown query"), ("STEP x", "STEP wants"),
-                      ("RUN FOR 5", "RUN FOR wants"), ("x" * 300, "line too long"),
-                      ("EC TEST all", "command line only")]:
-        r = c.request(line, check=False)
-        assert r["ok"] is False and why in r["error"], (line, r)
-    assert c.request("?VERSION")["lockstep"] is True
-    assert re.match(r"^\d\d:\d\d:\d\d\.\d\d\d$", c.status()["gmt"])

@@ -1,0 +1,93 @@
+"""control_protocol_test.py - the control port's rules (docs/control.md):
+refusals, the command as the console takes it, the socket's mode, TCP on
+loopback only, the client limit, the END of a run, QUIT in lockstep. Run
+by tests/e2e/control_pytest.sh."""
+
+import os
+import re
+import socket
+import stat
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "tools", "python"))
+import insctl  # noqa: E402
+from conftest import _program, ins, ins_run  # noqa: E402,F401  (the fixtures)
+
+
+def test_refused_lines(ins):
+    c = ins(lockstep=True)
+    for line, why in [("?NOPE", "unknown query"), ("STEP x", "STEP wants"),
+                      ("RUN FOR 5", "RUN FOR wants"), ("x" * 300, "line too long"),
+                      ("EC TEST all", "command line only"), ("?STATUS now", "no argument"),
+                      ("?WATCH={\"nope\":true}", "?WATCH wants"),
+                      ("S" * 200, "console's line")]:
+        r = c.request(line, check=False)
+        assert r["ok"] is False and why in r["error"], (line, r)
+    assert c.request("?VERSION")["lockstep"] is True
+    assert re.match(r"^\d\d:\d\d:\d\d\.\d\d\d$", c.status()["gmt"])
+    # a command with blanks around it, as the console takes it
+    r = c.request("   SHOW SEA_STATE" + " " * 150)
+    assert r["queued"] and r["line"] == "SHOW SEA_STATE"
+    c.step(1)
+    assert c.result()["ok"] is True
+    # outside a line's rules: blank lines get no reply, the next one does
+    c.send("")
+    c.send("   ")
+    assert c.request("?VERSION")["class"] == "REPLY"
+
+
+def test_quit_in_lockstep_and_end(ins, ins_run):
+    c = ins(lockstep=True)
+    c.step(5)
+    assert c.command("QUIT")["queued"]
+    r = c.request("STEP 10", check=False)       # QUIT runs at frame 5: the run ends
+    assert r["ok"] is False and "ended" in r["error"] and r["frames_run"] == 6
+    end = c.wait_event(lambda e: e["class"] == "END", timeout=10)
+    assert end["frames_run"] == 6
+    assert ins_run.stop()["ins"] == 0
+
+
+def test_socket_mode_and_client_limit(ins, ins_run):
+    c = ins(lockstep=True)
+    mode = os.stat(ins_run.dir / "ins.ctl").st_mode
+    assert stat.S_ISSOCK(mode) and stat.S_IMODE(mode) == 0o600
+    more = [ins_run.connect() for _ in range(15)]          # 16 in all
+    for k in more:
+        assert k.version()["clients_max"] == 16
+    extra = socket.socket(socket.AF_UNIX)
+    extra.connect(str(ins_run.dir / "ins.ctl"))
+    extra.settimeout(5)
+    assert b"too many clients" in extra.recv(4096)
+    extra.close()
+    assert c.version()["ok"]
+
+
+def test_tcp_loopback_only(tmp_path):
+    ins_bin = _program("INS_BIN", "ins")
+    p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep",
+                        "--control", "tcp:0.0.0.0:0"], stdin=subprocess.DEVNULL,
+                       capture_output=True, text=True, timeout=20, cwd=str(tmp_path))
+    assert p.returncode != 0 and "not a loopback address" in p.stderr
+    p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep"],
+                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=20)
+    assert p.returncode == 2 and "--lockstep needs" in p.stderr
+    proc = subprocess.Popen([ins_bin, "--headless", "--quiet", "--virtual-time", "--lockstep",
+                             "--control", "tcp:127.0.0.1:0"], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=str(tmp_path))
+    try:
+        port = None
+        deadline = time.monotonic() + 10
+        while port is None and time.monotonic() < deadline:
+            m = re.match(r"ins: control tcp:127\.0\.0\.1:(\d+)", proc.stdout.readline())
+            port = int(m.group(1)) if m else None
+        assert port
+        with insctl.Client("tcp:127.0.0.1:%d" % port) as c:
+            assert c.step(3)["frames_run"] == 3
+            assert c.status()["frame"] == 2
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
