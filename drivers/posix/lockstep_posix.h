@@ -13,8 +13,9 @@ void posix_lockstep_enable(void);
 bool posix_lockstep_on(void);
 /* Frames 0 .. frames-1 may run (an allowance never shrinks). */
 void posix_lockstep_allow(uint64_t frames);
-/* Every frame allowed has run: the frame thread waits at its gate (or
- * will, touching nothing of the INS), so the state may be read. */
+/* Every frame allowed has run and the frame thread waits at its gate: no
+ * frame runs until the background allows more, so it may read the state
+ * (and take critical sections) meanwhile. */
 bool posix_lockstep_paused(void);
 /* Frames run so far (the next frame's number). */
 uint64_t posix_lockstep_ran(void);

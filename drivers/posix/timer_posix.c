@@ -58,6 +58,7 @@ static pthread_mutex_t s_ls_mu = PTHREAD_MUTEX_INITIALIZER;
 static pthread_cond_t s_ls_cv = PTHREAD_COND_INITIALIZER;
 static bool s_lockstep;
 static uint64_t s_ls_allowed;            /* under s_ls_mu */
+static bool s_ls_waiting;                /* under s_ls_mu: the frame thread is at the gate */
 static atomic_uint_fast64_t s_ls_ran;
 
 void posix_lockstep_enable(void)
@@ -83,7 +84,7 @@ void posix_lockstep_allow(uint64_t frames)
 bool posix_lockstep_paused(void)
 {
     (void)pthread_mutex_lock(&s_ls_mu);
-    bool paused = atomic_load_explicit(&s_ls_ran, memory_order_acquire) >= s_ls_allowed;
+    bool paused = s_ls_waiting;
     (void)pthread_mutex_unlock(&s_ls_mu);
     return paused;
 }
@@ -97,8 +98,17 @@ uint64_t posix_lockstep_ran(void)
 static bool lockstep_gate(uint64_t n)
 {
     (void)pthread_mutex_lock(&s_ls_mu);
-    while (!atomic_load(&s_stop) && n >= s_ls_allowed) {
-        (void)pthread_cond_wait(&s_ls_cv, &s_ls_mu);
+    if (!atomic_load(&s_stop) && n >= s_ls_allowed) {
+        /* at the gate no frame runs: the background may read the state
+         * and enter critical sections (crit_posix.c) until it allows more,
+         * which it alone does, so never while it reads */
+        s_ls_waiting = true;
+        posix_crit_frames_running(false);
+        while (!atomic_load(&s_stop) && n >= s_ls_allowed) {
+            (void)pthread_cond_wait(&s_ls_cv, &s_ls_mu);
+        }
+        posix_crit_frames_running(true);
+        s_ls_waiting = false;
     }
     (void)pthread_mutex_unlock(&s_ls_mu);
     return !atomic_load(&s_stop);
