@@ -28,6 +28,8 @@
 #include "alert.h"
 #include "cmd.h"
 #include "ctl.h"
+#include "ectest.h"
+#include "ectest_posix.h"
 #include "run.h"
 #include "ins.h"
 #include "ins_version.h"
@@ -121,6 +123,9 @@ static struct {
     int inflight;                    /* client of the command in flight, -1 none */
     char answer[512];                /* what the frame answered it (EVT_REPLY texts) */
     uint32_t accepted, dropped, refused;
+    unsigned ec_reported;            /* acceptance-run cases streamed (ECTEST) */
+    uint32_t ec_prompt_seq;
+    bool ec_done_sent;
     char obj[CTL_JSON_MAX];          /* one object being formatted */
     ins_snapshot_t snap;
 } S = {.lfd = -1, .inflight = -1};
@@ -368,6 +373,8 @@ static void reply_error(client_t *c, const char *why, const char *line)
 
 /* ---- events ---- */
 
+static void send_watchers(uint32_t cls, const char *obj, int n);
+
 void ctl_posix_tap(const evt_t *e)
 {
     if (e->kind == (uint8_t)EVT_REPLY && S.inflight >= 0) {
@@ -379,11 +386,7 @@ void ctl_posix_tap(const evt_t *e)
     for (int part = 0; part < 2; part++) {
         uint32_t cls = 0;
         int n = ctl_fmt_event(S.obj, sizeof S.obj, e, part, &cls);
-        for (int i = 0; n > 0 && i < CTL_POSIX_MAX_CLIENTS; i++) {
-            if (S.cl[i].fd >= 0 && (S.cl[i].watch & cls) != 0u) {
-                send_obj(&S.cl[i], S.obj, n);
-            }
-        }
+        send_watchers(cls, S.obj, n);
     }
 }
 
@@ -680,6 +683,69 @@ static void check_snap(client_t *c)
     c->wait = W_NONE;
 }
 
+/* ---- the acceptance run's progress (ins --ec-test; watch class ectest) ---- */
+
+static void send_watchers(uint32_t cls, const char *obj, int n)
+{
+    for (int i = 0; n > 0 && i < CTL_POSIX_MAX_CLIENTS; i++) {
+        if (S.cl[i].fd >= 0 && (S.cl[i].watch & cls) != 0u) {
+            send_obj(&S.cl[i], obj, n);
+        }
+    }
+}
+
+static void ectest_case_event(unsigned i, const ectest_result_t *r)
+{
+    static const char *const k_verdict[] = {"NOT_RUN", "PASS", "FAIL", "ERROR"};
+    ctl_json_t j;
+    ctl_json_begin(&j, S.obj, sizeof S.obj);
+    ctl_json_str(&j, "class", "ECTEST");
+    ctl_json_str(&j, "case", ectest_case(i)->name);
+    ctl_json_str(&j, "clause", ectest_case(i)->clause);
+    ctl_json_str(&j, "verdict", k_verdict[r->verdict < 4u ? r->verdict : 3u]);
+    ctl_json_num(&j, "t_start_s", (double)r->t_start_us / 1e6);
+    ctl_json_num(&j, "t_end_s", (double)r->t_end_us / 1e6);
+    ctl_json_str(&j, "message", r->message);
+    send_watchers(CTL_W_ECTEST, S.obj, ctl_json_end(&j));
+}
+
+/* New verdicts, a new prompt, the end of the run: as ECTEST events. */
+static void ectest_events(void)
+{
+    if (!ectest_posix_on()) {
+        return;
+    }
+    for (unsigned upto = ectest_finished(); S.ec_reported < upto && S.ec_reported < ectest_count();
+         S.ec_reported++) {
+        const ectest_result_t *r = ectest_result(S.ec_reported);
+        if (r->verdict != (uint8_t)ECTEST_NOT_RUN) {
+            ectest_case_event(S.ec_reported, r);
+        }
+    }
+    ctl_json_t j;
+    uint32_t seq = 0;
+    const char *p = ectest_prompt(&seq);
+    if (seq != S.ec_prompt_seq) {
+        S.ec_prompt_seq = seq;
+        ctl_json_begin(&j, S.obj, sizeof S.obj);
+        ctl_json_str(&j, "class", "ECTEST");
+        ctl_json_str(&j, "prompt", p != NULL ? p : "");
+        send_watchers(CTL_W_ECTEST, S.obj, ctl_json_end(&j));
+    }
+    if (ectest_done() && !S.ec_done_sent) {
+        S.ec_done_sent = true;
+        unsigned run = 0, failed = 0, errors = 0;
+        ectest_totals(&run, &failed, &errors);
+        ctl_json_begin(&j, S.obj, sizeof S.obj);
+        ctl_json_str(&j, "class", "ECTEST");
+        ctl_json_bool(&j, "done", true);
+        ctl_json_uint(&j, "run", run);
+        ctl_json_uint(&j, "failed", failed);
+        ctl_json_uint(&j, "errors", errors);
+        send_watchers(CTL_W_ECTEST, S.obj, ctl_json_end(&j));
+    }
+}
+
 /* ---- the pass ---- */
 
 static void accept_clients(void)
@@ -756,6 +822,7 @@ bool ctl_posix_step(con_t *con)
     /* the events the frames posted so far first (the console's own
      * drain), so that a command's answers and alerts precede its REPLY */
     (void)con_drain(con, port_clock_ns());
+    ectest_events();
     bool did = false;
     for (int i = 0; i < CTL_POSIX_MAX_CLIENTS; i++) {
         client_t *c = &S.cl[i];

@@ -91,3 +91,20 @@ def test_tcp_loopback_only(tmp_path):
     finally:
         proc.terminate()
         proc.wait(timeout=10)
+
+
+def test_acceptance_run_progress(ins, ins_run):
+    """ins --ec-test from the command line: its verdicts stream as ECTEST
+    events (the control port cannot start the run itself)."""
+    c = ins(ec=True, args=["--ec-test", "enable,range_field", "--ec-repeat", "2"])
+    c.watch(ectest=True)
+    cases = []
+    while True:
+        e = c.wait_event(lambda e: e["class"] == "ECTEST" and "prompt" not in e, timeout=60)
+        if e.get("done"):
+            break
+        cases.append((e["case"], e["verdict"]))
+    assert cases == [("enable", "PASS"), ("range_field", "PASS")]
+    assert (e["run"], e["failed"], e["errors"]) == (2, 0, 0)
+    c.wait_event(lambda e: e["class"] == "END", timeout=10)
+    assert ins_run.stop()["ins"] == 0
