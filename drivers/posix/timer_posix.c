@@ -56,19 +56,19 @@ static void tick_isr(int sig, siginfo_t *si, void *uc)
  * steps; nothing else of the INS runs then, so a paused state is still. */
 static pthread_mutex_t s_ls_mu = PTHREAD_MUTEX_INITIALIZER;
 static pthread_cond_t s_ls_cv = PTHREAD_COND_INITIALIZER;
-static bool s_lockstep;
+static atomic_bool s_lockstep;             /* set at start-up, read by the stop thread too */
 static uint64_t s_ls_allowed;            /* under s_ls_mu */
 static bool s_ls_waiting;                /* under s_ls_mu: the frame thread is at the gate */
 static atomic_uint_fast64_t s_ls_ran;
 
 void posix_lockstep_enable(void)
 {
-    s_lockstep = true;
+    atomic_store(&s_lockstep, true);
 }
 
 bool posix_lockstep_on(void)
 {
-    return s_lockstep;
+    return atomic_load(&s_lockstep);
 }
 
 void posix_lockstep_allow(uint64_t frames)
@@ -118,7 +118,7 @@ static void run_virtual(void)
 {
     for (uint64_t n = 0; !atomic_load(&s_stop) &&
                          (s_cfg.max_frames == 0 || n < s_cfg.max_frames); n++) {
-        if (s_lockstep && !lockstep_gate(n)) {
+        if (posix_lockstep_on() && !lockstep_gate(n)) {
             break;
         }
         s_cfg.fn(s_cfg.ctx, n);
@@ -302,7 +302,7 @@ void port_timer_stop(void)
 {
     atomic_store(&s_stop, true);
     sem_post(&s_sem);
-    if (s_lockstep) {
+    if (posix_lockstep_on()) {
         /* the frame thread may sleep at the gate (never a signal handler here) */
         (void)pthread_mutex_lock(&s_ls_mu);
         (void)pthread_cond_broadcast(&s_ls_cv);
