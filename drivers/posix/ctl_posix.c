@@ -843,8 +843,22 @@ void ctl_posix_close(void)
         return;
     }
     for (int i = 0; i < CTL_POSIX_MAX_CLIENTS; i++) {
-        if (S.cl[i].fd >= 0) {
-            check_wait(&S.cl[i]);       /* what waits for the end is answered first */
+        client_t *c = &S.cl[i];
+        if (c->fd >= 0) {
+            check_wait(c);              /* what waits for the end is answered first */
+            check_results(c);
+        }
+        if (c->fd >= 0 && c->wait != W_NONE) {
+            reply_error(c, "the run ended before the line was answered", c->line);
+        }
+        for (uint32_t k = 0; c->fd >= 0 && k < c->nresults; k++) {
+            ctl_json_t j;
+            ctl_json_begin(&j, S.obj, sizeof S.obj);
+            ctl_json_str(&j, "class", "RESULT");
+            ctl_json_bool(&j, "ok", false);
+            ctl_json_str(&j, "line", c->result_line[k]);
+            ctl_json_str(&j, "error", "the run ended before the line ran");
+            send_obj(c, S.obj, ctl_json_end(&j));
         }
     }
     char end[256];

@@ -43,10 +43,16 @@ def test_quit_in_lockstep_and_end(ins, ins_run):
     c = ins(lockstep=True)
     c.step(5)
     assert c.command("QUIT")["queued"]
+    for i in range(5):                          # a frame runs 4 typed lines at most
+        assert c.command("SHOW SEA_STATE")["queued"]
     r = c.request("STEP 10", check=False)       # QUIT runs at frame 5: the run ends
     assert r["ok"] is False and "ended" in r["error"] and r["frames_run"] == 6
     end = c.wait_event(lambda e: e["class"] == "END", timeout=10)
     assert end["frames_run"] == 6
+    res = [e for e in c.events if e["class"] == "RESULT"]
+    assert [(e["line"], e["ok"]) for e in res] == \
+        [("QUIT", True)] + [("SHOW SEA_STATE", True)] * 3 + [("SHOW SEA_STATE", False)] * 2
+    assert all(e["frame"] == 5 for e in res[:4]) and "ended before" in res[5]["error"]
     assert ins_run.stop()["ins"] == 0
 
 
