@@ -13,6 +13,9 @@ directory (`python3 -m pytest tools/python`).
         c.step(1000)
         assert c.status()["frame"] == 999
 
+    def test_defaults(ins_ec):                # or ins_lockstep: started, a client
+        ins_ec.wait_link("ENABLED", timeout=10)
+
 The programs: $INS_BIN and $ECSIM_BIN, else $INS_BUILD_DIR/{ins,tools/ecsim},
 else build/host/ of this checkout. Each run's stdout and stderr are in the
 test's tmp_path (NAME.out, NAME.err, NAME.ecsim.out, NAME.ecsim.err, NAME.ecsim.summary;
@@ -123,3 +126,15 @@ def ins_run(tmp_path):
 def ins(ins_run):
     """start(...) -> insctl.Client: the INS (and ecsim with ec=True) started."""
     return ins_run.start
+
+
+@pytest.fixture
+def ins_ec(ins_run):
+    """The INS with ecsim attached (real time, over a pty), started: its client."""
+    yield ins_run.start(ec=True)
+
+
+@pytest.fixture
+def ins_lockstep(ins_run):
+    """The INS in lockstep virtual time (paused at frame 0), started: its client."""
+    yield ins_run.start(lockstep=True)

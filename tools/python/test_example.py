@@ -64,3 +64,9 @@ def test_lockstep_exact_frame(ins):
     for k in ("attitude", "rates", "velocity", "position", "gmt"):
         assert a[k] == b[k]
     assert a["attitude"]["roll_deg"] != 0.0
+
+
+def test_the_plain_fixtures(ins_lockstep):
+    """ins_lockstep (and ins_ec) start the INS with the defaults and yield a client."""
+    assert ins_lockstep.step(384)["sim_s"] == pytest.approx(383 * 0.00256)
+    assert ins_lockstep.params()["SEA_STATE"] == 3
