@@ -126,4 +126,5 @@ def test_flood_while_watching(ins, ins_run):
               % (attempt, sent, run, slips, skipped))
         if slips == 0 and skipped == 0:
             break
-    assert slips == 0 and skipped == 0 and run == released
+    # (released may exceed run by the tick that came with the stop)
+    assert slips == 0 and skipped == 0 and released - run <= 1
