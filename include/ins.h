@@ -13,6 +13,7 @@
 
 #include "cmd.h"
 #include "errm.h"
+#include "evt.h"
 #include "exec.h"
 #include "motion.h"
 #include "msg.h"
@@ -117,6 +118,24 @@ int ins_rtbit_pass(void);
 /* Queue an operator command line for the frame context. Returns 0 or
  * -ENOSPC (queue full: the line is refused, counted). */
 int ins_submit_line(const char *line);
+/* The same, and the line's number in the order of queueing (every line
+ * queued, from any source, counts: the queue's own count of pushes). */
+int ins_submit_line_seq(const char *line, uint32_t *seq);
+/* An observer of the INS (the host's control port, ctl_posix.c; one
+ * pointer of RAM, the board has none):
+ *   line_done - told by the frame of every typed line it executed, in the
+ *               order they were queued: cmd_execute's result, the alert of
+ *               a rejection (ALERT_COUNT when accepted), the frame. Frame
+ *               context: it may only store.
+ *   event     - every event the console drains, before the console takes
+ *               it (background context).
+ * Either may be NULL. Set before the frames start; NULL: none. */
+typedef struct {
+    void (*line_done)(int rc, alert_id_t alert, uint64_t frame);
+    void (*event)(const evt_t *e);
+} ins_observer_t;
+void ins_set_observer(const ins_observer_t *obs);
+const ins_observer_t *ins_observer(void);
 /* Frame side: take the next queued line (the command task). */
 bool ins_take_line(char *buf, size_t len);
 /* Ask for a snapshot; returns true with *out filled once the frame context

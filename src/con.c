@@ -254,6 +254,10 @@ static void reply(con_t *c, const evt_t *e)
 
 void con_event(con_t *c, const evt_t *e, uint64_t now_ns)
 {
+    const ins_observer_t *obs = ins_observer();   /* the host's control port */
+    if (obs != NULL && obs->event != NULL) {
+        obs->event(e);
+    }
     switch (e->kind) {
     case EVT_ALERT: {
         alert_t a;

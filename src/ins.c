@@ -32,6 +32,8 @@ typedef struct {
 } line_t;
 static line_t s_cmd_store[INS_CMD_QUEUE_LEN];
 static ring_t s_cmd;
+/* told of every typed line executed and every event (ins_set_observer) */
+static const ins_observer_t *s_observer;
 
 /* snapshot hand-over: the background raises req, the frame fills buf, clears
  * req and bumps seq; the background reads buf only after seq moved. */
@@ -513,7 +515,11 @@ void ins_task_commands(uint64_t frame)
     cmd_frame(frame);   /* DX session reports, script lines due now */
     /* a few lines per frame at most, so that a burst cannot overrun it */
     for (uint32_t i = 0; i < CMD_TYPED_PER_FRAME && ins_take_line(line, sizeof line); i++) {
-        (void)cmd_execute(line, frame, NULL);   /* a rejection raised its alert */
+        alert_id_t why = ALERT_COUNT;
+        int rc = cmd_execute(line, frame, &why);   /* a rejection raised its alert */
+        if (s_observer != NULL && s_observer->line_done != NULL) {
+            s_observer->line_done(rc, rc != 0 ? why : ALERT_COUNT, frame);
+        }
     }
 }
 
@@ -788,9 +794,32 @@ void ins_task_snapshot(uint64_t frame)
 
 int ins_submit_line(const char *line)
 {
+    uint32_t seq = 0;
+    return ins_submit_line_seq(line, &seq);
+}
+
+int ins_submit_line_seq(const char *line, uint32_t *seq)
+{
     line_t l;
     (void)txt_copy(l.text, sizeof l.text, line);
-    return ring_push(&s_cmd, &l) ? 0 : -ENOSPC;
+    /* the background is the queue's only producer: the count of lines
+     * queued so far is this line's number */
+    const uint32_t n = atomic_load_explicit(&s_cmd.head, memory_order_relaxed);
+    if (!ring_push(&s_cmd, &l)) {
+        return -ENOSPC;
+    }
+    *seq = n;
+    return 0;
+}
+
+void ins_set_observer(const ins_observer_t *obs)
+{
+    s_observer = obs;
+}
+
+const ins_observer_t *ins_observer(void)
+{
+    return s_observer;
 }
 
 bool ins_take_line(char *buf, size_t len)

@@ -1,16 +1,13 @@
 /* main_posix.c - the ins program on the host: the options, initial BIT,
  * and the host's side of the run (run.h): the curses screen or the line
  * console, the signals (SIGWINCH here, SIGINT/SIGTERM by the stop thread),
- * the script, the DX directory, the link, the NMEA and pcap outputs, the
- * trace file. The sequence itself - start-up, the BIT-stopped mode, the
- * background loop, the statistics - is src/run.c, the board's too. The
- * frames run on the frame thread (timer_posix.c); this thread is the
- * background and never holds them up.
+ * the script, the DX directory, the link, the control port, the NMEA and
+ * pcap outputs, the trace file. The sequence itself is src/run.c, the
+ * board's too. The frames run on the frame thread (timer_posix.c); this
+ * thread is the background and never holds them up.
  *
- * Console: the curses screen when stdin and stdout are a terminal and ins
- * is its foreground job, else (or with --headless) plain lines: commands from stdin, alerts, replies
- * and the status on stdout. Scripts (--script) are executed by the frame
- * context at their frames (cmd.h), so virtual-time runs repeat exactly. */
+ * Console: the curses screen on a terminal ins has in the foreground, else
+ * (or --headless) lines: commands from stdin, the rest on stdout. */
 #include <errno.h>
 #include <pthread.h>
 #include <signal.h>
@@ -24,6 +21,7 @@
 #include "bit.h"
 #include "cmd.h"
 #include "con.h"
+#include "ctl_posix.h"
 #include "dx_posix.h"
 #include "ectest_posix.h"
 #include "opts_posix.h"
@@ -33,7 +31,6 @@
 #include "posix_irq.h"
 #include "run.h"
 #include "stop_posix.h"
-
 
 /* ---- the platform (run.h) ---- */
 
@@ -84,7 +81,8 @@ static int h_open(void *ctx)
         }
         fputs(trace_header_for(ins_errors_on() ? 1 : 0), h->trace);
     }
-    return ectest_posix_begin() == 0 ? 0 : RUN_EXIT_ERROR;    /* --ec-test */
+    /* --control (--lockstep), --ec-test */
+    return ctl_posix_open(o->lockstep != 0) == 0 && ectest_posix_begin() == 0 ? 0 : RUN_EXIT_ERROR;
 }
 
 static void h_trace(void *ctx, const char *row, size_t len, con_t *con)
@@ -112,7 +110,7 @@ static bool h_step(void *ctx, con_t *con)
         con_raise(con, ALERT_DX_WRITE_ERROR, omsg, port_clock_ns());
     }
     port_link_poll();
-    return false;
+    return ctl_posix_step(con);
 }
 
 /* 5 ms between passes; SIGWINCH resizes the screen; SIGINT/SIGTERM come
@@ -133,6 +131,7 @@ static int h_close(void *ctx)
 {
     host_t *h = ctx;
     int st = 0;
+    ctl_posix_close();
     fflush(stdout);
     if (h->trace != NULL && (fclose(h->trace) != 0 || h->trace_error != 0)) {
         fprintf(stderr, "ins: trace file incomplete\n");
@@ -157,6 +156,7 @@ static void h_stats(void *ctx, con_t *con)
     (void)ctx;
     (void)con;
     out_posix_print_stats(stderr);
+    ctl_posix_print_stats(stderr);
 }
 
 static void signals_setup(host_t *h)
