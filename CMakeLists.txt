@@ -20,29 +20,41 @@ option(INS_BUILD_ORACLES "Build tools/tracecheck" ON)
 option(INS_BUILD_BENCH "Build bench/" ON)
 include(cmake/ins_groups.cmake)
 
-add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
-                    -Wmissing-prototypes -Wno-unused-parameter)
+# ---- compile options: one INTERFACE target, linked PRIVATE by every target
+# of the project (firmware, ports, tools, tests, fuzz, bench): no global
+# add_compile_options. ins_build carries the warnings and the build mode
+# (sanitizers, coverage's -O0); a new target links it.
+add_library(ins_build INTERFACE)
+target_compile_options(ins_build INTERFACE -Wall -Wextra -Werror -Wshadow
+                       -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter)
 if(INS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  target_compile_options(ins_build INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(ins_build INTERFACE -fsanitize=address,undefined)
 endif()
 if(INS_TSAN)
   if(INS_SANITIZE)
     message(FATAL_ERROR "INS_TSAN and INS_SANITIZE cannot be combined")
   endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=thread)
+  target_compile_options(ins_build INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(ins_build INTERFACE -fsanitize=thread)
 endif()
 
-include(cmake/ins_sources.cmake)
+if(INS_FUZZ)
+  # libFuzzer (fuzz/, clang only): the whole build is instrumented for the
+  # fuzzer's coverage with ASan + UBSan; fuzz/ links -fsanitize=fuzzer
+  target_compile_options(ins_build INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  target_link_options(ins_build INTERFACE -fsanitize=address,undefined)
+endif()
 
 # ---- coverage (preset coverage, tools/coverage-report.sh) -------------------
-# Only the firmware (ins_core and ins_iface: src/, bit/) is instrumented; every program
-# links libgcov. -O0 keeps one branch per source condition.
+# Only the firmware (the libraries of src/ and bit/) is instrumented; every
+# program links libgcov. -O0 keeps one branch per source condition.
 if(INS_COVERAGE)
-  add_compile_options(-O0)
-  add_link_options(--coverage -Wl,-T,${CMAKE_SOURCE_DIR}/cmake/coverage_march.ld)
+  target_compile_options(ins_build INTERFACE -O0)
+  target_link_options(ins_build INTERFACE --coverage
+                      -Wl,-T,${CMAKE_SOURCE_DIR}/cmake/coverage_march.ld)
 endif()
 function(ins_coverage_instrument target)
   if(INS_COVERAGE)
@@ -50,6 +62,17 @@ function(ins_coverage_instrument target)
   endif()
 endfunction()
 # ---- end coverage -----------------------------------------------------------
+
+if(INS_TARGET STREQUAL "board")
+  # the board's sizes for 24 KiB of RAM: drivers/board/ins_config_board.h,
+  # the overlay of ins_config.h (read first by every user of it)
+  set(INS_BOARD_DEFS
+      "INS_CONFIG_OVERLAY=\"${CMAKE_SOURCE_DIR}/drivers/board/ins_config_board.h\"")
+endif()
+
+# ---- the firmware's libraries (src/CMakeLists.txt, bit/CMakeLists.txt) ----
+add_subdirectory(src)
+add_subdirectory(bit)
 
 if(INS_TARGET STREQUAL "board")
   include(cmake/board.cmake)
@@ -60,25 +83,13 @@ endif()
 # POSIX feature set for the drivers and tools (src/ stays plain C11).
 set(INS_POSIX_DEFS _POSIX_C_SOURCE=200809L _DEFAULT_SOURCE _GNU_SOURCE)
 
-# ---- libraries (docs/architecture.md, "Layers") ----------------------------
-# ins_iface: the interface code (frames, messages, the capture format;
-# cmake/ins_sources.cmake), linked by ins_core and by the tools.
-add_library(ins_iface STATIC ${INS_IFACE_SOURCES})
-target_include_directories(ins_iface PUBLIC include)
-target_link_libraries(ins_iface PUBLIC m)
-
-add_library(ins_core STATIC ${INS_APP_SOURCES})
-target_include_directories(ins_core PUBLIC include)
-target_link_libraries(ins_core PUBLIC ins_iface m)
-# the firmware is ins_core and ins_iface together (src/, bit/)
-ins_coverage_instrument(ins_iface)
-ins_coverage_instrument(ins_core)
-
-# ins_core calls the port headers and the port calls back into ins_core
-# (pio_rx_isr): link each program with the pair as one rescanned group.
+# A program of the INS links the whole firmware and one port. The port's
+# objects go into the program itself (an OBJECT library): the firmware
+# calls the port (port_*.h) and the port calls the link layer back
+# (pio_rx_isr, declared in port_link.h), and objects linked ahead of the
+# archives need no rescanned link group.
 function(ins_link_port target port)
-  target_link_libraries(${target} PRIVATE "$<LINK_GROUP:RESCAN,ins_core,${port}>" m)
-  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(${target} PRIVATE ins_build ins_firmware ${port} m)
 endfunction()
 
 # ins_posix_base: the host port's pieces without threads, signals or curses,
@@ -93,14 +104,25 @@ else()
 endif()
 add_library(ins_posix_base STATIC ${INS_POSIX_BASE_SOURCES})
 target_compile_definitions(ins_posix_base PRIVATE ${INS_POSIX_DEFS})
-target_include_directories(ins_posix_base PUBLIC include drivers/posix)
-target_link_libraries(ins_posix_base PUBLIC ins_iface)
+target_include_directories(ins_posix_base PUBLIC drivers/posix)
+target_link_libraries(ins_posix_base PUBLIC ins_port_api ins_iface PRIVATE ins_build)
 
-# ins_posix: the rest of the host port (timer and frame thread, mask, link,
-# console, DX files, outputs).
-file(GLOB INS_POSIX_SOURCES CONFIGURE_DEPENDS drivers/posix/*.c)
-list(FILTER INS_POSIX_SOURCES EXCLUDE REGEX
-     ".*/(main_posix|cycles_[a-z0-9_]+|clock_posix|pty_posix|pcap_posix)\\.c$")
+# ins_posix: the rest of the host port (port_*.h: timer and frame thread,
+# mask, link, console back ends). It sees include/port/ and the port's own
+# headers only. A NEW host port file goes in this list.
+add_library(ins_posix OBJECT
+  drivers/posix/crit_posix.c drivers/posix/timer_posix.c drivers/posix/link_posix.c
+  drivers/posix/con_curses.c drivers/posix/con_headless.c)
+target_compile_definitions(ins_posix PRIVATE ${INS_POSIX_DEFS})
+target_include_directories(ins_posix PUBLIC drivers/posix)
+target_link_libraries(ins_posix PUBLIC ins_posix_base ins_port_api pthread rt PRIVATE ins_build)
+find_package(Curses)
+if(CURSES_FOUND)
+  target_include_directories(ins_posix PRIVATE ${CURSES_INCLUDE_DIRS})
+  target_link_libraries(ins_posix PUBLIC ${CURSES_LIBRARIES})
+  target_compile_definitions(ins_posix PRIVATE INS_HAVE_CURSES=1)
+endif()
+
 # --version of ins, ecsim, insmon: git describe at every build
 # (cmake/version.cmake), into generated/ins_version.h
 set(INS_VERSION_DIR ${CMAKE_BINARY_DIR}/generated)
@@ -109,25 +131,34 @@ add_custom_target(ins_version
           -DFALLBACK=${PROJECT_VERSION}-nogit -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${INS_VERSION_DIR}/ins_version.h
   COMMENT "version: git describe")
-add_library(ins_posix STATIC ${INS_POSIX_SOURCES})
-add_dependencies(ins_posix ins_version)
-target_include_directories(ins_posix PRIVATE ${INS_VERSION_DIR})
-target_compile_definitions(ins_posix PRIVATE ${INS_POSIX_DEFS})
-target_include_directories(ins_posix PUBLIC include drivers/posix)
-target_link_libraries(ins_posix PUBLIC ins_posix_base pthread rt)
-find_package(Curses)
-if(CURSES_FOUND)
-  target_include_directories(ins_posix PRIVATE ${CURSES_INCLUDE_DIRS})
-  target_link_libraries(ins_posix PUBLIC ${CURSES_LIBRARIES})
-  target_compile_definitions(ins_posix PRIVATE INS_HAVE_CURSES=1)
-endif()
+
+# ins_posix_app: the host program's platform code above the firmware (options,
+# outputs, the acceptance run's driver, DX files, the stop): it sees the
+# whole firmware and the host port. A NEW host-only file above the
+# firmware goes in this list.
+add_library(ins_posix_app STATIC
+  drivers/posix/opts_posix.c drivers/posix/out_posix.c drivers/posix/ectest_posix.c
+  drivers/posix/dx_file_posix.c drivers/posix/stop_posix.c)
+add_dependencies(ins_posix_app ins_version)
+target_include_directories(ins_posix_app PRIVATE ${INS_VERSION_DIR})
+target_compile_definitions(ins_posix_app PRIVATE ${INS_POSIX_DEFS})
+target_include_directories(ins_posix_app PUBLIC drivers/posix)
+target_link_libraries(ins_posix_app PUBLIC ins_firmware ins_posix_base PRIVATE ins_build)
 
 add_executable(ins drivers/posix/main_posix.c)
 target_compile_definitions(ins PRIVATE ${INS_POSIX_DEFS})
 # PIE keeps the mapped text identical to the file, so the BIT CRC matches.
 set_target_properties(ins PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(ins PRIVATE ins_posix_app)
 ins_link_port(ins ins_posix)
 include(cmake/ins_postlink.cmake OPTIONAL)
+
+# the test port (port_*.h without devices; the unit, conformance and fuzz
+# programs): a NEW test port file goes in this list
+add_library(ins_testport OBJECT drivers/test/port_test.c)
+target_include_directories(ins_testport PUBLIC drivers/test)
+target_link_libraries(ins_testport PUBLIC ins_port_api PRIVATE ins_build)
+target_compile_definitions(ins_testport PRIVATE ${INS_POSIX_DEFS})
 
 add_subdirectory(tools)
 include(cmake/ins_install.cmake)       # cmake --install, cpack -G DEB
@@ -140,9 +171,5 @@ endif()
 
 if(INS_TESTS)
   enable_testing()
-  file(GLOB INS_TESTPORT_SOURCES CONFIGURE_DEPENDS drivers/test/*.c)
-  add_library(ins_testport STATIC ${INS_TESTPORT_SOURCES})
-  target_include_directories(ins_testport PUBLIC include drivers/test)
-  target_compile_definitions(ins_testport PRIVATE ${INS_POSIX_DEFS})
   add_subdirectory(tests)
 endif()

@@ -1,5 +1,5 @@
 # The board build (INS_TARGET=board; cmake --preset board): the same
-# src/ and bit/ (INS_CORE_SOURCES) with drivers/board/ for the QEMU
+# src/ and bit/ libraries (src/CMakeLists.txt) with drivers/board/ for the QEMU
 # mps2-an385, linked with linker/mps2_an385.ld, stamped with initial BIT's
 # reference checksum and sized. Included by the top CMakeLists.txt.
 #
@@ -22,25 +22,12 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_C_COMPILER MATCHES "arm
                       "cmake --preset board (cmake/arm-none-eabi.cmake)")
 endif()
 
-# The board's sizes for 24 KiB of RAM are the overlay of include/ins_config.h,
-# drivers/board/ins_config_board.h (the defaults there are the host's); the
-# whole build sees them, as ins_config.h is read first by every user.
-set(INS_BOARD_DEFS "INS_CONFIG_OVERLAY=\"ins_config_board.h\"")
-
-# The acceptance run of the EC (src/ectest*.c, ins --ec-test) needs over
-# 100 KiB of RAM for its evidence and 20 KiB of flash: not in this 32 KiB /
-# 128 KiB image. drivers/board/ectest_board.c gives its schedule row a body
-# that does nothing (docs/ec-acceptance.md).
-set(INS_BOARD_CORE_SOURCES ${INS_CORE_SOURCES})
-list(FILTER INS_BOARD_CORE_SOURCES EXCLUDE REGEX ".*/src/ectest[a-z_]*\\.c$")
-list(APPEND INS_BOARD_CORE_SOURCES ${CMAKE_SOURCE_DIR}/drivers/board/ectest_board.c)
-add_library(ins_core STATIC ${INS_BOARD_CORE_SOURCES})
-target_include_directories(ins_core PUBLIC ${CMAKE_SOURCE_DIR}/include
-                                           ${CMAKE_SOURCE_DIR}/drivers/board)
-target_compile_definitions(ins_core PUBLIC ${INS_BOARD_DEFS})
-# each object's frame sizes (.su next to the object), read by
-# tests/board/stack_usage.py for the worst-case stack
-target_compile_options(ins_core PUBLIC -fstack-usage)
+# The firmware's libraries are the host's (src/CMakeLists.txt): the board's
+# sizes for 24 KiB of RAM are the overlay of ins_config.h
+# (drivers/board/ins_config_board.h, INS_BOARD_DEFS in the top
+# CMakeLists.txt), each object is built with -fstack-usage for
+# tests/board/stack_usage.py, and ins_ectest is drivers/board/ectest_board.c
+# (the acceptance run does not fit this image; docs/ec-acceptance.md).
 
 # ---- the host side: elfcrc (post-link), and what the tests compare with ----
 include(ExternalProject)
@@ -59,11 +46,18 @@ ExternalProject_Add(ins_host
   BUILD_BYPRODUCTS ${INS_ELFCRC})
 
 # ---- the images ----
-file(GLOB INS_BOARD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/drivers/board/*.c)
+# drivers/board/: the board's port and platform, compiled into each image
+# (the composition root); a NEW board file goes in this list.
+# ectest_board.c is ins_ectest's board body (src/CMakeLists.txt).
+set(INS_BOARD_SOURCES)
+foreach(_f main_board startup_board syscalls_board semihost_board crit_board timer_board
+           link_board console_board dx_board opts_board report_board ddiv_board)
+  list(APPEND INS_BOARD_SOURCES ${CMAKE_SOURCE_DIR}/drivers/board/${_f}.c)
+endforeach()
 set(INS_BOARD_LD ${CMAKE_SOURCE_DIR}/linker/mps2_an385.ld)
 find_program(INS_ARM_SIZE NAMES arm-none-eabi-size REQUIRED)
 
-# An image of the board: drivers/board/ and ins_core with the linker script.
+# An image of the board: drivers/board/ and the firmware with the linker script.
 # Double division by drivers/board/ddiv_board.c (a third of libgcc's
 # instructions, the same bits): the linker sends every call of
 # __aeabi_ddiv, the firmware's and the libraries', there.
@@ -76,7 +70,8 @@ function(ins_board_link name)
     -Wl,--print-memory-usage
     -Wl,--wrap=__aeabi_ddiv
     -u _printf_float)            # the console prints doubles (newlib-nano)
-  target_link_libraries(${name} PRIVATE ins_core m)
+  target_link_libraries(${name} PRIVATE ins_build ins_firmware m)
+  target_compile_options(${name} PRIVATE -fstack-usage)
 endfunction()
 
 function(ins_board_image name)

@@ -12,7 +12,9 @@
 # (bit/bit_crc.c) and nothing else of the INS.
 add_executable(elfcrc tools/elfcrc/elfcrc.c bit/bit_crc.c)
 target_compile_definitions(elfcrc PRIVATE ${INS_POSIX_DEFS})
-target_include_directories(elfcrc PRIVATE include)
+# bit.h and ins_config.h, headers only (the CRC is bit_crc.c alone)
+target_include_directories(elfcrc PRIVATE bit/include src/core/include)
+target_link_libraries(elfcrc PRIVATE ins_build)
 set_target_properties(elfcrc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 
 function(ins_stamp_crc target)
@@ -37,6 +39,7 @@ if(INS_TESTS OR INS_BOARD_HOST_HELPERS)
     add_executable(${_t} drivers/posix/main_posix.c bit/inject/bit_inject.c)
     target_compile_definitions(${_t} PRIVATE ${INS_POSIX_DEFS} BIT_INJECT=${_n})
     set_target_properties(${_t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_link_libraries(${_t} PRIVATE ins_posix_app)
     ins_link_port(${_t} ins_posix)
     ins_stamp_crc(${_t})
     math(EXPR _n "${_n} + 1")

@@ -2,10 +2,11 @@
 # <suite> (unit, conformance); tests/e2e/*.sh run the real programs (e2e).
 add_library(tcheck STATIC common/tcheck.c)
 target_include_directories(tcheck PUBLIC common)
+target_link_libraries(tcheck PRIVATE ins_build)
 # the scripted external computer of the conformance suite
 add_library(tharness STATIC common/echarness.c)
-target_include_directories(tharness PUBLIC common ${CMAKE_SOURCE_DIR}/include
-                           ${CMAKE_SOURCE_DIR}/drivers/test)
+target_include_directories(tharness PUBLIC common ${CMAKE_SOURCE_DIR}/drivers/test)
+target_link_libraries(tharness PUBLIC ins_firmware PRIVATE ins_build)
 
 function(ins_add_c_tests suite)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/test_*.c)
@@ -31,6 +32,7 @@ find_path(INS_FIU_INC fiu-control.h)
 if(INS_FIU_LIB AND INS_FIU_INC)
   add_library(fault_shim MODULE e2e/fault_shim.c)
   target_include_directories(fault_shim PRIVATE ${INS_FIU_INC})
+  target_link_libraries(fault_shim PRIVATE ins_build)
   target_compile_options(fault_shim PRIVATE -fno-sanitize=all)
   target_link_options(fault_shim PRIVATE -fno-sanitize=all)
   target_link_libraries(fault_shim PRIVATE ${INS_FIU_LIB} ${CMAKE_DL_LIBS})

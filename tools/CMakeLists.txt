@@ -10,9 +10,9 @@
 # host code, never in the firmware); built only when one of them is.
 file(GLOB toollib_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.c)
 add_library(toollib STATIC EXCLUDE_FROM_ALL ${toollib_srcs})
+target_link_libraries(toollib PUBLIC ins_iface PRIVATE ins_build)
 target_compile_definitions(toollib PRIVATE ${INS_POSIX_DEFS})
-target_include_directories(toollib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib
-                           ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(toollib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 
 # Every tools/<name>/ with C sources belongs to a group (or is elfcrc).
 file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -40,7 +40,7 @@ function(ins_tool name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.c)
   add_executable(${name} ${srcs})
   target_compile_definitions(${name} PRIVATE ${INS_POSIX_DEFS})
-  target_link_libraries(${name} PRIVATE ${ARGN})
+  target_link_libraries(${name} PRIVATE ins_build ${ARGN})
   if(TARGET ins_version)          # --version (cmake/version.cmake)
     add_dependencies(${name} ins_version)
     target_include_directories(${name} PRIVATE ${INS_VERSION_DIR})

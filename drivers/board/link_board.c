@@ -9,7 +9,6 @@
 #include <string.h>
 
 #include "board.h"
-#include "pio.h"
 #include "port_crit.h"
 #include "port_link.h"
 

@@ -28,7 +28,6 @@
 #include <unistd.h>
 
 #include "link_posix.h"
-#include "pio.h"
 #include "port_link.h"
 #include "posix_irq.h"
 #include "pty_posix.h"

@@ -3,7 +3,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "pio.h"
 #include "port_clock.h"
 #include "port_crit.h"
 #include "port_link.h"

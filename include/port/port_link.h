@@ -28,6 +28,16 @@ int port_link_write(const uint8_t *buf, size_t len);
 void port_link_service(void);
 /* Background housekeeping: reopen a peer that went away. Never blocks. */
 void port_link_poll(void);
+/* ---- implemented by the link layer (src/link/pio.c), called by the port ----
+ * Declared here, with the port, so that a port needs no header above it:
+ * the port library compiles against include/port/ alone. */
+/* Receive handler: bytes from the link (link interrupt masked). */
+void pio_rx_isr(const uint8_t *bytes, size_t n);
+/* Push queued bytes to the link (also done by pio_tx_word). */
+void pio_tx_kick(void);
+/* Bytes queued and not yet accepted by port_link_write(). */
+uint32_t pio_tx_pending(void);
+
 /* Human-readable description ("pty /dev/pts/3 -> /tmp/ins.pty"). */
 const char *port_link_describe(void);
 

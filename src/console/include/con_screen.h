@@ -15,9 +15,7 @@
 #include "dx.h"
 #include "evt.h"
 #include "ins.h"
-
-#define CON_ROWS 24
-#define CON_COLS 80
+#include "port_console.h"   /* con_screen_t, CON_ROWS, CON_COLS */
 
 /* The four areas, top to bottom (rows, 0-based). */
 #define CON_STATUS_ROW 0          /* status display area, 12 rows */
@@ -36,14 +34,6 @@
 #define CON_HELP_ROW 23
 
 #define CON_PROMPT "> "
-
-typedef struct {
-    char row[CON_ROWS][CON_COLS + 1];   /* each exactly CON_COLS wide, blank padded */
-    uint32_t dirty;                     /* bit r: row r changed since the last draw */
-    int cur_row, cur_col;               /* where the cursor stands */
-    bool small;                         /* the terminal is smaller than 80 x 24 */
-    char small_msg[CON_COLS + 1];       /* what to show then */
-} con_screen_t;
 
 void con_screen_init(con_screen_t *s);
 /* Set row r to text (cut at 80 columns, blank padded); marks it dirty only

@@ -11,6 +11,7 @@
 #include <stdint.h>
 
 #include "pio_frame.h"
+#include "port_link.h"   /* pio_rx_isr, pio_tx_kick, pio_tx_pending: declared there */
 
 #include "ins_config.h"      /* PIO_TX_QUEUE_BYTES */
 
@@ -26,17 +27,15 @@ typedef struct {
 } pio_counters_t;
 
 void pio_init(void);
-/* Receive handler: bytes from the link. */
-void pio_rx_isr(const uint8_t *bytes, size_t n);
+/* pio_rx_isr(): the receive handler, declared in port_link.h (the port
+ * calls it; this layer implements it). */
 /* Queue one word and push what the link takes. Returns 0 or -ENOSPC. */
 int pio_tx_word(pio_kind_t kind, uint16_t word);
 /* The same with a wrong check byte (pio_frame_spoil_check): the peer loses
  * this word alone. For the acceptance test. Returns 0, -EINVAL (the word's
  * bytes do not allow it; nothing queued) or -ENOSPC. */
 int pio_tx_word_bad_check(pio_kind_t kind, uint16_t word);
-/* Push queued bytes to the link (also done by pio_tx_word). */
-void pio_tx_kick(void);
-uint32_t pio_tx_pending(void);
+/* pio_tx_kick(), pio_tx_pending(): in port_link.h as well. */
 const pio_counters_t *pio_counters(void);
 
 #endif
