@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""motion_poly.py - the constants of src/motion.c's sine and cosine
+"""motion_poly.py - the constants of src/model/motion.c's sine and cosine
 (motion_sincos_rad, motion_sincos_deg), and the error of those functions.
 
     bench/motion_poly.py            # needs python3-mpmath; about a minute

@@ -57,7 +57,7 @@ if(TARGET ins-demo)   # its report at the end (docs/report.md)
 endif()
 
 # INS_BUILD_ORACLES
-# tracecheck reads the INS's own schedule table (src/ins_sched.c), whose
+# tracecheck reads the INS's own schedule table (src/app/ins_sched.c), whose
 # rows name the application's tasks: it links the whole core, and with it
 # the host port (never run: it only reads the table).
 ins_tool(tracecheck)

@@ -3,13 +3,14 @@
 checked by the README's test command so that they stay true:
 
   1. no function over 80 lines in src/, drivers/ or bit/;
-  2. production code outside src/ins.c never calls ins_state() (tests may);
-  3. no src/ file includes the header of a module whose file includes it
+  2. production code outside src/app/ins.c never calls ins_state() (tests may);
+  3. no src/ file (any subsystem folder) includes the header of a module whose file includes it
      back (no file-level circles between modules);
   4. both mains (drivers/*/main_*.c) are under 250 lines;
   5. nothing in src/ include/ drivers/ bit/ tools/ docs/ README.md points
      at the specification's folder outside the repository ("shared/");
-  6. error codes (`#define PREFIX_E_NAME (-N)` in include/ and drivers/):
+  6. error codes (`#define PREFIX_E_NAME (-N)` in headers of include/, src/,
+     bit/ and drivers/):
      every value is used once, and each prefix keeps to its own thousand
      (exec -1000, param -2000, ...), so a code names its module.
 
@@ -62,25 +63,27 @@ def long_functions():
 def ins_state_calls():
     bad = []
     for p in c_files("src", "drivers", "bit", "tools", "bench"):
-        if rel(p) == os.path.join("src", "ins.c"):
+        if rel(p) == os.path.join("src", "app", "ins.c"):
             continue
         for k, line in enumerate(open(p, errors="replace"), 1):
             if re.search(r"\bins_state\s*\(\s*\)", line):
-                bad.append(f"{rel(p)}:{k}: ins_state() outside src/ins.c (tests only)")
+                bad.append(f"{rel(p)}:{k}: ins_state() outside src/app/ins.c (tests only)")
     return bad
 
 
 def include_cycles():
     mods = {}
-    for p in c_files("src"):
+    where = {}
+    for p in c_files("src"):            # every subsystem folder (os.walk)
         m = os.path.basename(p)[:-2]
+        where[m] = rel(p)
         inc = set(re.findall(r'#include "([a-z_0-9]+)\.h"', open(p, errors="replace").read()))
         mods[m] = inc - {m}
     bad = []
     for a in sorted(mods):
         for b in sorted(mods[a]):
             if b in mods and a in mods[b] and a < b:
-                bad.append(f"src/{a}.c includes {b}.h and src/{b}.c includes {a}.h")
+                bad.append(f"{where[a]} includes {b}.h and {where[b]} includes {a}.h")
     return bad
 
 
@@ -111,7 +114,7 @@ def error_codes():
     seen = {}
     ranges = {}
     bad = []
-    for d in ("include", "drivers", "src"):
+    for d in ("include", "drivers", "src", "bit"):
         for dp, _, fn in os.walk(os.path.join(ROOT, d)):
             for f in sorted(fn):
                 if not f.endswith(".h"):
@@ -137,7 +140,7 @@ def error_codes():
 
 def main():
     checks = [("functions of at most 80 lines", long_functions),
-              ("ins_state() only in src/ins.c", ins_state_calls),
+              ("ins_state() only in src/app/ins.c", ins_state_calls),
               ("no include circles in src/", include_cycles),
               ("mains under 250 lines", long_mains),
               ("no ../shared references", shared_refs),

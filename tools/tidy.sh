@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# tools/tidy.sh - clang-tidy over the firmware (src/, bit/, drivers/board/
-# and, through them, include/) with the check set in .clang-tidy; part of
+# tools/tidy.sh - clang-tidy over the firmware (src/*/, bit/, drivers/board/
+# and, through them, their include/ folders) with the check set in .clang-tidy; part of
 # the README's test command. 0 findings or exit 1. docs/misra.md,
 # "clang-tidy", says which checks and why some are left out.
 #
@@ -14,15 +14,18 @@ cd "$(dirname "$0")/.."
 TIDY=${CLANG_TIDY:-clang-tidy}
 command -v "$TIDY" >/dev/null 2>&1 || { echo "tidy: $TIDY not found (tools/prereq.sh)" >&2; exit 1; }
 
-# the board's sizes: its overlay of include/ins_config.h, as cmake/board.cmake
-# names it (drivers/board/ins_config_board.h)
+# the board's sizes: its overlay of src/core/include/ins_config.h, as the top
+# CMakeLists.txt names it (drivers/board/ins_config_board.h)
 BOARD_DEFS='-DINS_CONFIG_OVERLAY="ins_config_board.h"'
 ARM_INC=$(arm-none-eabi-gcc -print-sysroot 2>/dev/null)/include
 [ -d "$ARM_INC" ] || ARM_INC=/usr/lib/arm-none-eabi/include
 
 if [ $# -gt 0 ]; then files=("$@"); else
-    files=(src/*.c bit/*.c drivers/board/*.c)
+    files=(src/*/*.c bit/*.c drivers/board/*.c)
 fi
+# every public include folder; private headers are found beside the sources
+INC_FLAGS=$(for d in include/port src/*/include bit/include; do printf -- '-I%s ' "$d"; done)
+export INC_FLAGS
 out=$(mktemp); trap 'rm -f "$out"' EXIT
 start=$(date +%s)
 printf '%s\n' "${files[@]}" | nice -n 10 xargs -P 2 -I{} sh -c '
@@ -32,7 +35,7 @@ printf '%s\n' "${files[@]}" | nice -n 10 xargs -P 2 -I{} sh -c '
                             -isystem "$1" -Idrivers/board $2 ;;
     *) set -- ;;
     esac
-    "$0" --quiet "$f" -- -std=c11 -Iinclude "$@" 2>/dev/null |
+    "$0" --quiet "$f" -- -std=c11 $INC_FLAGS "$@" 2>/dev/null |
         grep -E "^[^ ].*:[0-9]+:[0-9]+: (warning|error):" || true
 ' "$TIDY" "$ARM_INC" "$BOARD_DEFS" | sort -u >"$out"
 n=$(wc -l <"$out")

@@ -1,7 +1,7 @@
 /* console_board.c - the operator's terminal on UART0.
  *
  * port_console.h, line mode (port_con_lines): the same console as the
- * host's headless one (src/con.c) - typed lines in, alerts, replies,
+ * host's headless one (src/console/con.c) - typed lines in, alerts, replies,
  * notices and status lines out. Typed characters come in by the RX
  * interrupt into a bounded queue; getkey() takes them in the background
  * and echoes them (the UART is a raw line: nothing else would show what is

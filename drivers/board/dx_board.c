@@ -1,7 +1,7 @@
 /* dx_board.c - DX files on the board (dx.h's sink): the board has no file
  * system, so DX ON creates the file on the host through semihosting
  * (SYS_OPEN "wb", SYS_WRITE, SYS_CLOSE), in the directory given by
- * --dx-dir (default: QEMU's working directory). The writer (src/dx.c)
+ * --dx-dir (default: QEMU's working directory). The writer (src/outputs/dx.c)
  * calls these from the background only, with whole buffers (at most
  * DX_BUF_LEN, written out every background pass); each call is one BKPT
  * that QEMU serves before the next instruction. A failed open carries the

@@ -3,7 +3,7 @@
  * UART1's link, the trace rows on the console, WFI while idle, DX files
  * on the host by semihosting (dx_board.c), the stack's high-water marks.
  * The sequence itself - start-up, the BIT-stopped mode, the background
- * loop, the statistics - is src/run.c, the host's too. Frames run in the
+ * loop, the statistics - is src/run/run.c, the host's too. Frames run in the
  * SysTick handler (timer_board.c); this loop is the background.
  *
  * Options (QEMU: -append "..."): opts_board.h. Exit status (semihosting):

@@ -1,7 +1,7 @@
 /* ectest_posix.h - ins --ec-test on the host (private to drivers/posix): the
  * options, the start of the run, its progress lines, and at the end the
  * JUnit file and the summary table (docs/ec-acceptance.md). The run itself
- * is src/ectest.c, in the frame context; this is the background side. */
+ * is src/ectest/ectest.c, in the frame context; this is the background side. */
 #ifndef ECTEST_POSIX_H
 #define ECTEST_POSIX_H
 

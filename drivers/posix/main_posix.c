@@ -3,7 +3,7 @@
  * console, the signals (SIGWINCH here, SIGINT/SIGTERM by the stop thread),
  * the script, the DX directory, the link, the NMEA and pcap outputs, the
  * trace file. The sequence itself - start-up, the BIT-stopped mode, the
- * background loop, the statistics - is src/run.c, the board's too. The
+ * background loop, the statistics - is src/run/run.c, the board's too. The
  * frames run on the frame thread (timer_posix.c); this thread is the
  * background and never holds them up.
  *

@@ -1,5 +1,5 @@
 #!/bin/bash
-# The board's operator console on UART0: the host's console (src/con.c) in
+# The board's operator console on UART0: the host's console (src/console/con.c) in
 # line mode, as the headless console prints it. Typed lines are echoed and
 # go to the frame's command task; a bad line raises Invalid Entry; a turn
 # turns the ship (the 1 s status lines show the course); SET / ENTER, SHOW,

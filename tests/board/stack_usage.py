@@ -43,7 +43,7 @@ RULES = [
     # the acceptance run's event log (proto.c tev*, and set_link which
     # inlines it): only the clock hook for its time tag
     (r"^(tev.*|set_link.*)$", r"^clock_us$"),
-    # the run (src/run.c) and the board's platform hooks (main_board.c):
+    # the run (src/run/run.c) and the board's platform hooks (main_board.c):
     # each call site its own hook
     (r"^(run_printf.*|param_error.*|stats_\w+|open_console.*|run_start.*)$", r"^b_print$"),
     (r"^(trace_rows.*)$", r"^b_trace$"),

@@ -1,4 +1,4 @@
-/* Conformance: the acceptance run itself (src/ectest.c,
+/* Conformance: the acceptance run itself (src/ectest/ectest.c,
  * docs/ec-acceptance.md) in virtual time, against an EC scripted here that
  * does its duties as docs/ec-acceptance.md reads interface.md: every case
  * passes. Then against ECs that each break one duty: exactly the cases of

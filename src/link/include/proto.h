@@ -105,7 +105,7 @@ uint16_t proto_data_id(void);
 const proto_counters_t *proto_counters(void);
 const char *proto_link_name(proto_link_t s);
 
-/* ---- the acceptance test's interface (src/ectest.c, docs/ec-acceptance.md)
+/* ---- the acceptance test's interface (src/ectest/ectest.c, docs/ec-acceptance.md)
  * Off by default: until the frame arms something, nothing here changes
  * what the protocol does, and the cost is a test of a flag or two per word.
  * The frame arms with proto_test_set() (which masks the handler itself); the
