@@ -1,4 +1,4 @@
-/* ectest_int.h - inside the acceptance run (src/ectest/*.c only; the rest
+/* ectest_int.h - inside the acceptance run (src/ectest/ectest*.c only; the rest
  * of the INS sees ectest.h): its constants, the transfers as rebuilt, the
  * case's scratch, the state of the run, and what each of its three files
  * gives the others. Frame context, all of it. */
