@@ -56,3 +56,24 @@ if(TEST e2e.ectest_faults)
 endif()
 
 include(coverage.cmake)   # the coverage preset: zero the counters first
+
+# The layers as the compiler sees them (tests/layers/layers.sh,
+# docs/architecture.md): each library's include path, as CMake compiles it,
+# into layers/<lib>.inc; the script checks it against the layer rule.
+set(_layer_libs ins_port_api ins_iface ins_core ins_link ins_model ins_outputs
+    ins_ectest ins_app ins_console ins_run ins_bit ins_posix ins_testport)
+foreach(_l ${_layer_libs})
+  if(_l STREQUAL "ins_port_api")
+    set(_p INTERFACE_INCLUDE_DIRECTORIES)
+  else()
+    set(_p INCLUDE_DIRECTORIES)
+  endif()
+  file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/layers/${_l}.inc
+       CONTENT "$<JOIN:$<TARGET_PROPERTY:${_l},${_p}>,\n>\n")
+endforeach()
+foreach(_case matrix example)
+  add_test(NAME layers.${_case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/layers.sh ${CMAKE_C_COMPILER}
+                   ${CMAKE_BINARY_DIR}/layers ${CMAKE_SOURCE_DIR} ${_case})
+  set_tests_properties(layers.${_case} PROPERTIES LABELS "layers" TIMEOUT 120)
+endforeach()
