@@ -51,9 +51,26 @@ if [ -z "${ram:-}" ] || [ "$ram" -gt "$RAM_BUDGET" ]; then
 else
     echo "ok: RAM within its budget ($((RAM_BUDGET - ram)) bytes left)"
 fi
+# the firmware's objects (the libraries of src/ and bit/, src/CMakeLists.txt)
+# and the image's own (drivers/board/): each must have its -fstack-usage
+# file, or stack_usage.py would fall back to counting pushes for it
+su_dirs=("$INS_BOARD_DIR/src" "$INS_BOARD_DIR/bit" "$INS_BOARD_DIR/CMakeFiles/ins.dir")
+nobj=0 nosu=0
+while IFS= read -r o; do
+    nobj=$((nobj + 1))
+    su=${o%.o}; su=${su%.obj}.su          # alert.c.obj -> alert.c.su
+    [ -e "$su" ] || { echo "FAIL: $o has no -fstack-usage file ($su)"; nosu=$((nosu + 1)); }
+done < <(find "${su_dirs[@]}" \( -name '*.c.obj' -o -name '*.c.o' \) 2>/dev/null)
+if [ "$nobj" -lt 30 ] || [ "$nosu" -ne 0 ]; then
+    echo "FAIL: stack figures: $nobj objects of the image found, $nosu without a .su file"
+    budget_fails=1
+else
+    echo "ok: stack figures: $nobj objects of the image, every one with its .su file"
+fi
 echo "stack, from the code (tests/board/stack_usage.py):"
-python3 "$here/stack_usage.py" --su-dir "$INS_BOARD_DIR/CMakeFiles/ins_core.dir" \
-    --su-dir "$INS_BOARD_DIR/CMakeFiles/ins.dir" "$INS_ELF" >"$tmpb/stack" 2>&1
+su_args=()
+for d in "${su_dirs[@]}"; do su_args+=(--su-dir "$d"); done
+python3 "$here/stack_usage.py" "${su_args[@]}" "$INS_ELF" >"$tmpb/stack" 2>&1
 sed 's/^/  /' "$tmpb/stack"
 # the stack the linker script reserves must hold the worst case from the code
 worst=$(sed -n 's/^stack_usage: worst case \([0-9]*\) bytes$/\1/p' "$tmpb/stack")
