@@ -6,8 +6,8 @@ SECTIONS
 {
   .gcov_march (NOLOAD) :
   {
-    *libins_core.a:bit_march.c.o(.bss .bss.*)
-    *libins_core.a:bit_hooks.c.o(.bss .bss.*)
+    *libins_bit.a:bit_march.c.o(.bss .bss.*)
+    *libins_bit.a:bit_hooks.c.o(.bss .bss.*)
   }
 }
 INSERT BEFORE .data;

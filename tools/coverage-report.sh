@@ -86,7 +86,10 @@ for d in $COV_DIRS; do
         skip=0
         for x in $COV_EXCLUDE_FILES; do [ "$f" = "$x" ] && skip=1; done
         [ $skip -eq 1 ] && continue
-        if grep -q "/$f\.gcno\$" "$tmp/gcno"; then
+        # the object lies under its library's directory (src/CMakeFiles/
+        # ins_app.dir/app/ins_sched.c.gcno): matched by the file's name,
+        # which is unique in src/ and bit/ (one module, one name)
+        if grep -q "/$(basename "$f")\.gcno\$" "$tmp/gcno"; then
             expected+=("$f")
         else
             expected+=("!$f")
