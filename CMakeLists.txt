@@ -20,13 +20,17 @@ option(INS_BUILD_ORACLES "Build tools/tracecheck" ON)
 option(INS_BUILD_BENCH "Build bench/" ON)
 include(cmake/ins_groups.cmake)
 
-# ---- compile options: one INTERFACE target, linked PRIVATE by every target
-# of the project (firmware, ports, tools, tests, fuzz, bench): no global
-# add_compile_options. ins_build carries the warnings and the build mode
-# (sanitizers, coverage's -O0); a new target links it.
-add_library(ins_build INTERFACE)
-target_compile_options(ins_build INTERFACE -Wall -Wextra -Werror -Wshadow
+# ---- compile options: INTERFACE targets, linked PRIVATE by every target of
+# the project (firmware, ports, tools, tests, fuzz, bench): no global
+# add_compile_options. ins_warnings is the warnings; ins_build is those and
+# the build mode (sanitizers, coverage's -O0, the fuzzer's instrumentation).
+# A new target links ins_build (ins_warnings alone only where the mode must
+# stay out: the fault shim preloaded into the INS).
+add_library(ins_warnings INTERFACE)
+target_compile_options(ins_warnings INTERFACE -Wall -Wextra -Werror -Wshadow
                        -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter)
+add_library(ins_build INTERFACE)
+target_link_libraries(ins_build INTERFACE ins_warnings)
 if(INS_SANITIZE)
   target_compile_options(ins_build INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=all -fno-omit-frame-pointer)

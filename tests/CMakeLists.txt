@@ -32,7 +32,7 @@ find_path(INS_FIU_INC fiu-control.h)
 if(INS_FIU_LIB AND INS_FIU_INC)
   add_library(fault_shim MODULE e2e/fault_shim.c)
   target_include_directories(fault_shim PRIVATE ${INS_FIU_INC})
-  target_link_libraries(fault_shim PRIVATE ins_build)
+  target_link_libraries(fault_shim PRIVATE ins_warnings)   # no sanitizer: see above
   target_compile_options(fault_shim PRIVATE -fno-sanitize=all)
   target_link_options(fault_shim PRIVATE -fno-sanitize=all)
   target_link_libraries(fault_shim PRIVATE ${INS_FIU_LIB} ${CMAKE_DL_LIBS})
