@@ -91,6 +91,9 @@ typedef enum {
     MSG_F_COUNT
 } msg_field_id_t;
 
+/* The fields in the table's reading order (msg.c's k_fields, positional):
+ * 16 bytes of padding each, kept for the table's legibility. */
+/* NOLINTNEXTLINE(clang-analyzer-optin.performance.Padding) */
 typedef struct {
     const char *name;      /* FAULT name; TIME_TAG and STATUS appear twice */
     uint8_t type;          /* message type */
