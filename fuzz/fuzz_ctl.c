@@ -1,5 +1,5 @@
 /* fuzz_ctl - libFuzzer target for the control port's line parser and JSON
- * writer (src/ctl.c; docs/control.md). The input's lines are parsed as a
+ * writer (src/control/ctl.c; docs/control.md). The input's lines are parsed as a
  * client's (any bytes, any length); each line's bytes also fill an event,
  * the members of a snapshot and the size of the output buffer, and every
  * object written is checked: valid JSON (a strict checker below), one

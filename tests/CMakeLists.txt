@@ -2,10 +2,11 @@
 # <suite> (unit, conformance); tests/e2e/*.sh run the real programs (e2e).
 add_library(tcheck STATIC common/tcheck.c)
 target_include_directories(tcheck PUBLIC common)
+target_link_libraries(tcheck PRIVATE ins_build)
 # the scripted external computer of the conformance suite
 add_library(tharness STATIC common/echarness.c)
-target_include_directories(tharness PUBLIC common ${CMAKE_SOURCE_DIR}/include
-                           ${CMAKE_SOURCE_DIR}/drivers/test)
+target_include_directories(tharness PUBLIC common ${CMAKE_SOURCE_DIR}/drivers/test)
+target_link_libraries(tharness PUBLIC ins_firmware PRIVATE ins_build)
 
 function(ins_add_c_tests suite)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/test_*.c)
@@ -34,6 +35,7 @@ find_path(INS_FIU_INC fiu-control.h)
 if(INS_FIU_LIB AND INS_FIU_INC)
   add_library(fault_shim MODULE e2e/fault_shim.c)
   target_include_directories(fault_shim PRIVATE ${INS_FIU_INC})
+  target_link_libraries(fault_shim PRIVATE ins_warnings)   # no sanitizer: see above
   target_compile_options(fault_shim PRIVATE -fno-sanitize=all)
   target_link_options(fault_shim PRIVATE -fno-sanitize=all)
   target_link_libraries(fault_shim PRIVATE ${INS_FIU_LIB} ${CMAKE_DL_LIBS})
@@ -57,3 +59,24 @@ if(TEST e2e.ectest_faults)
 endif()
 
 include(coverage.cmake)   # the coverage preset: zero the counters first
+
+# The layers as the compiler sees them (tests/layers/layers.sh,
+# docs/architecture.md): each library's include path, as CMake compiles it,
+# into layers/<lib>.inc; the script checks it against the layer rule.
+set(_layer_libs ins_port_api ins_iface ins_core ins_link ins_model ins_outputs
+    ins_ectest ins_app ins_console ins_run ins_control ins_bit ins_posix ins_testport)
+foreach(_l ${_layer_libs})
+  if(_l STREQUAL "ins_port_api")
+    set(_p INTERFACE_INCLUDE_DIRECTORIES)
+  else()
+    set(_p INCLUDE_DIRECTORIES)
+  endif()
+  file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/layers/${_l}.inc
+       CONTENT "$<JOIN:$<TARGET_PROPERTY:${_l},${_p}>,\n>\n")
+endforeach()
+foreach(_case matrix example)
+  add_test(NAME layers.${_case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/layers.sh ${CMAKE_C_COMPILER}
+                   ${CMAKE_BINARY_DIR}/layers ${CMAKE_SOURCE_DIR} ${_case})
+  set_tests_properties(layers.${_case} PROPERTIES LABELS "layers" TIMEOUT 120)
+endforeach()

@@ -10,9 +10,9 @@
 # host code, never in the firmware); built only when one of them is.
 file(GLOB toollib_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.c)
 add_library(toollib STATIC EXCLUDE_FROM_ALL ${toollib_srcs})
+target_link_libraries(toollib PUBLIC ins_iface PRIVATE ins_build)
 target_compile_definitions(toollib PRIVATE ${INS_POSIX_DEFS})
-target_include_directories(toollib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib
-                           ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(toollib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 
 # tools/lib/ec is the EC core of the two ECs of the host, ecsim and soak
 # (tl_ec.h): the 4.3 validation, the field checks, the INS's transfer being
@@ -48,7 +48,7 @@ function(ins_tool name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.c)
   add_executable(${name} ${srcs})
   target_compile_definitions(${name} PRIVATE ${INS_POSIX_DEFS})
-  target_link_libraries(${name} PRIVATE ${ARGN})
+  target_link_libraries(${name} PRIVATE ins_build ${ARGN})
   if(TARGET ins_version)          # --version (cmake/version.cmake)
     add_dependencies(${name} ins_version)
     target_include_directories(${name} PRIVATE ${INS_VERSION_DIR})
@@ -65,7 +65,7 @@ if(TARGET ins-demo)   # its report at the end (docs/report.md)
 endif()
 
 # INS_BUILD_ORACLES
-# tracecheck reads the INS's own schedule table (src/ins_sched.c), whose
+# tracecheck reads the INS's own schedule table (src/app/ins_sched.c), whose
 # rows name the application's tasks: it links the whole core, and with it
 # the host port (never run: it only reads the table).
 ins_tool(tracecheck)

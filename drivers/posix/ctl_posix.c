@@ -1,5 +1,5 @@
 /* ctl_posix.c - the control port's sockets and clients (see ctl_posix.h;
- * the protocol is docs/control.md, the parser and the JSON src/ctl.c).
+ * the protocol is docs/control.md, the parser and the JSON src/control/ctl.c).
  *
  * Background context only: the listening socket and every client socket
  * are non-blocking and served once per background pass. A client's lines

@@ -2,7 +2,7 @@
  * and the host's side of the run (run.h): the curses screen or the line
  * console, the signals (SIGWINCH here, SIGINT/SIGTERM by the stop thread),
  * the script, the DX directory, the link, the control port, the NMEA and
- * pcap outputs, the trace file. The sequence itself is src/run.c, the
+ * pcap outputs, the trace file. The sequence itself is src/run/run.c, the
  * board's too. The frames run on the frame thread (timer_posix.c); this
  * thread is the background and never holds them up.
  *
