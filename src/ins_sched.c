@@ -49,7 +49,7 @@ const exec_row_t ins_schedule[] = {
     {"snapshot",     ins_task_snapshot,     16,   4, BUDGET(100)},
     {"motion_ahead", ins_task_motion_ahead,  1,   0, BUDGET(100)},
     /* the error model (errm.h): a slice of its step of 400 frames (1.024 s,
-     * 10 slices) every 16 frames, at 5 mod 16 - never a 16-frame row (0),
+     * 12 slices) every 16 frames, at 5 mod 16 - never a 16-frame row (0),
      * the snapshot (4) or runtime BIT (8, 9) - and none in a frame that
      * built a message. Nothing when ERRORS = 0. */
     {"errm",         ins_task_errm,         16, ERRM_STEP_OFFSET, BUDGET(50)},

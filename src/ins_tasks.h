@@ -20,7 +20,7 @@ void ins_task_snapshot(uint64_t frame);
 /* nmea_feed.c: the NMEA samples (10 Hz, when ins --nmea is on) */
 void ins_task_nmea(uint64_t frame);
 void ins_task_motion_ahead(uint64_t frame);
-/* the error model's step, in three slices (errm.h) */
+/* the error model's step, a slice a call (errm.h) */
 void ins_task_errm(uint64_t frame);
 /* The navigation state from the model now (init, ERRORS turned on, RESET
  * GYRO): ins.c. */
