@@ -211,4 +211,18 @@ int ecsim_ec_exit_status(const ecsim_t *ec);
 int ecsim_ec_verdict(const ecsim_t *ec, char *why, size_t cap);
 void ecsim_ec_free(ecsim_t *ec);
 
+/* ---- ecsim_opts.c: the command line ---- */
+typedef struct {
+    const char *link;
+    double duration_s;
+    double connect_timeout_s;
+    const char *summary;
+    bool stay;          /* --stay: the INS may go away and come back */
+} ecsim_opts_t;
+/* The options into o and ec: 0, or -1 after saying in one line what is
+ * wrong (--help and --version exit 0). */
+int ecsim_parse_opts(int argc, char **argv, ecsim_opts_t *o, ecsim_t *ec);
+/* --link pty:PATH or fifo:DIR as a link (not opened): 0 or -1. */
+int ecsim_link_from_spec(const char *spec, ecsim_link_t *l);
+
 #endif
