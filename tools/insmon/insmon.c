@@ -26,14 +26,10 @@
  * word frame, inbound = E>I, the bytes the resynchronisation discards as
  * packets of their own; tools/wireshark/inslink.lua dissects it. */
 #include <errno.h>
-#include <fcntl.h>
 #include <getopt.h>
-#include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <termios.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "ins_version.h"
@@ -42,221 +38,11 @@
 #include "pio_frame.h"
 #include "port_clock.h"
 #include "pty_posix.h"
+#include "insmon.h"
 #include "toollib.h"
 
 #define EXIT_USAGE 2
-#define EC_QUEUE_CAP (1u << 20)     /* bytes waiting for an absent EC */
 
-/* ---- one direction's decoder and message tracker ---- */
-
-typedef struct {
-    const char *name;        /* "I>E" or "E>I" */
-    uint32_t pcap_dir;       /* PCAPNG_DIR_OUTBOUND (from the INS) or _INBOUND */
-    pio_dec_t dec;
-    uint8_t junk[8];         /* discarded bytes not yet in the capture */
-    unsigned njunk;
-    bool open;               /* between SOM/SOTM and EOM */
-    unsigned idx;            /* words of the open transfer so far */
-    uint8_t type;
-    msg_buf_t m;
-    uint64_t words, bad_bytes;
-} dir_t;
-
-/* The decode column of a data word: word i (1-based) of the open transfer. */
-static void decode_data(dir_t *d, uint16_t w, char *out, size_t len)
-{
-    if (!d->open) {
-        snprintf(out, len, "stray (no transfer open)");
-        return;
-    }
-    unsigned i = ++d->idx;
-    if (i <= MSG_MAX_WORDS) {
-        d->m.w[i - 1] = w;
-        d->m.n = (uint8_t)i;
-    }
-    if (i == 1) {
-        d->type = (uint8_t)(w >> 8);
-        unsigned n = msg_type_words(d->type);
-        snprintf(out, len, "w1 header %s n=%u%s", tl_msg_tag(d->type), w & 0xFFu,
-                 n != 0 && (w & 0xFFu) == n ? "" : " (bad)");
-        return;
-    }
-    unsigned N = msg_type_words(d->type);
-    if (i == 2) {
-        snprintf(out, len, "w2 test%s", w == MSG_TEST_WORD_FIRST ? "" : " (bad)");
-        return;
-    }
-    if (N != 0 && i == N) {
-        snprintf(out, len, "w%u test%s", i, w == MSG_TEST_WORD_LAST ? "" : " (bad)");
-        return;
-    }
-    if (N == 0 || i > N) {
-        snprintf(out, len, "w%u (beyond the message)", i);
-        return;
-    }
-    if (d->type == MSG_TYPE_TEST) {
-        snprintf(out, len, "w%u pattern%s", i, w == msg_test_word(i - 1) ? "" : " (bad)");
-        return;
-    }
-    if (d->type == MSG_TYPE_SELECT) {
-        snprintf(out, len, "w%u DATA_ID=0x%04X", i, w);
-        return;
-    }
-    for (int f = 0; f < MSG_F_COUNT; f++) {
-        const msg_field_t *fd = msg_field((msg_field_id_t)f);
-        if (fd->type != d->type) {
-            continue;
-        }
-        unsigned nw = msg_enc_words(fd->enc);
-        if (i == fd->word && nw == 2) {
-            snprintf(out, len, "w%u %s (msw)", i, fd->name);
-            return;
-        }
-        if (i == fd->word + nw - 1) {
-            /* the field is complete: decode it from the words so far */
-            msg_buf_t full = d->m;
-            full.n = (uint8_t)N;
-            double v;
-            char vb[40] = "?";
-            if (msg_get_field(&full, (msg_field_id_t)f, &v) == 0) {
-                tl_fmt_field(vb, sizeof vb, fd->enc, v);
-            }
-            snprintf(out, len, "w%u %s=%s", i, fd->name, vb);
-            return;
-        }
-    }
-    snprintf(out, len, "w%u", i);
-}
-
-static void decode_ef(dir_t *d, uint16_t w, char *out, size_t len)
-{
-    const char *name = pio_ef_name(w);
-    if (w == PIO_EF_SOM || w == PIO_EF_SOTM) {
-        d->open = true;
-        d->idx = 0;
-        d->type = 0;
-        memset(&d->m, 0, sizeof d->m);
-        snprintf(out, len, "%s", name);
-    } else if (w == PIO_EF_EOM) {
-        if (d->open) {
-            snprintf(out, len, "EOM (%s, %u words)", tl_msg_tag(d->type), d->idx);
-        } else {
-            snprintf(out, len, "EOM (no transfer open)");
-        }
-        d->open = false;
-    } else if (w == PIO_EF_ATTN1 || w == PIO_EF_ATTN2 || w == PIO_EF_ATTN4) {
-        d->open = false;
-        snprintf(out, len, "%s", name);
-    } else if (name != NULL) {
-        snprintf(out, len, "%s", name);
-    } else {
-        snprintf(out, len, "unknown EF");
-    }
-}
-
-/* the capture (NULL: none) and its first write error, reported once */
-static pcap_posix_t *s_pcap;
-static int s_pcap_err;
-
-static void cap(const dir_t *d, uint64_t t_ns, const uint8_t *b, unsigned n)
-{
-    if (s_pcap != NULL) {
-        int rc = pcap_posix_packet(s_pcap, t_ns, d->pcap_dir, b, n);
-        if (rc != 0 && s_pcap_err == 0) {
-            s_pcap_err = rc;
-            fprintf(stderr, "insmon: --pcap %s: %s (the capture stops, the relay goes on)\n",
-                    s_pcap->path, strerror(-rc));
-        }
-    }
-}
-
-static void cap_junk_flush(dir_t *d, uint64_t t_ns)
-{
-    if (d->njunk > 0) {
-        cap(d, t_ns, d->junk, d->njunk);
-        d->njunk = 0;
-    }
-}
-
-/* The decoder discards from the front of what it holds: the k bytes it
- * dropped on one push are the first k of its buffer before the push and
- * the byte pushed. */
-static void cap_discarded(dir_t *d, const uint8_t *held, unsigned nheld, uint8_t byte,
-                          unsigned k, uint64_t t_ns)
-{
-    for (unsigned i = 0; i < k; i++) {
-        d->junk[d->njunk++] = i < nheld ? held[i] : byte;
-        if (d->njunk == sizeof d->junk) {
-            cap_junk_flush(d, t_ns);
-        }
-    }
-}
-
-/* Bytes passed in one direction at time t: log every completed word. */
-static void log_bytes(FILE *log, dir_t *d, const uint8_t *b, size_t n, uint64_t t_ns)
-{
-    uint64_t us = t_ns / 1000u;
-    uint32_t before = d->dec.discarded;
-    for (size_t i = 0; i < n; i++) {
-        pio_kind_t kind;
-        uint16_t w;
-        uint32_t disc = d->dec.discarded;
-        uint8_t held[PIO_FRAME_BYTES];
-        unsigned nheld = d->dec.n;
-        memcpy(held, d->dec.buf, nheld);
-        bool done = pio_dec_push(&d->dec, b[i], &kind, &w);
-        cap_discarded(d, held, nheld, b[i], d->dec.discarded - disc, t_ns);
-        if (!done) {
-            continue;
-        }
-        cap_junk_flush(d, t_ns);
-        uint8_t fr[PIO_FRAME_BYTES];
-        pio_frame_encode(fr, kind, w);
-        cap(d, t_ns, fr, PIO_FRAME_BYTES);
-        if (d->dec.discarded != disc && log != NULL) {
-            /* garbage right before this word: keep the order in the log */
-            fprintf(log, "%llu %s BAD %u\n", (unsigned long long)us, d->name,
-                    d->dec.discarded - before);
-            before = d->dec.discarded;
-        }
-        d->words++;
-        char dec[160];
-        if (kind == PIO_EF) {
-            decode_ef(d, w, dec, sizeof dec);
-        } else {
-            decode_data(d, w, dec, sizeof dec);
-        }
-        if (log != NULL) {
-            fprintf(log, "%llu %s %s 0x%04X %s\n", (unsigned long long)us, d->name,
-                    kind == PIO_EF ? "EF" : "D", w, dec);
-        }
-    }
-    if (d->dec.discarded != before && log != NULL) {
-        fprintf(log, "%llu %s BAD %u\n", (unsigned long long)us, d->name,
-                d->dec.discarded - before);
-    }
-    cap_junk_flush(d, t_ns);
-    d->bad_bytes = d->dec.discarded;
-}
-
-/* ---- ports ---- */
-
-/* The INS side: the INS's pty slave. -EAGAIN: not there yet. */
-static int open_ins(const char *path)
-{
-    int fd = open(path, O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (fd < 0) {
-        return errno == ENOENT || errno == EIO || errno == ENXIO ? -EAGAIN : -errno;
-    }
-    if (!isatty(fd) || tl_tty_raw(fd, NULL) != 0) {
-        close(fd);
-        return -ENOTTY;
-    }
-    tcflush(fd, TCIOFLUSH);
-    return fd;
-}
-
-/* The verdict line of a run that ends early (1). */
 static int failed(const char *why)
 {
     fprintf(stderr, "insmon: FAILED: %s\n", why);
@@ -284,28 +70,8 @@ static void usage(FILE *f)
         "'insmon: ok' or 'insmon: FAILED: <why>'\n", INS_VERSION);
 }
 
-/* the options */
-typedef struct {
-    bool stay;
-    const char *ins_path, *ec_path, *log_path, *pcap_path;
-    double duration_s, connect_s;
-} opts_t;
-
-/* the relay's state */
-typedef struct {
-    const opts_t *o;
-    FILE *log;
-    int ins_fd;             /* -1: the INS side is closed */
-    pty_posix_t ec;
-    dir_t ie, ei;
-    tl_bq_t to_ec, to_ins;
-    uint64_t bytes_ie, bytes_ei, ins_reopens, ec_dropped;
-    int exit_code;
-    const char *why;        /* why exit_code is 1 */
-} relay_t;
-
 /* getopt's loop and the checks: -1 to go on, else the exit status */
-static int parse_opts(int argc, char **argv, opts_t *o)
+static int parse_opts(int argc, char **argv, insmon_opts_t *o)
 {
     static const struct option lo[] = {
         {"ins", required_argument, NULL, 'i'},
@@ -361,7 +127,7 @@ static int parse_opts(int argc, char **argv, opts_t *o)
 
 /* The log (stdout by default) and the capture: -1 to go on, else the
  * exit status. */
-static int open_outputs(const opts_t *o, FILE **log)
+static int open_outputs(const insmon_opts_t *o, FILE **log)
 {
     *log = stdout;
     if (o->log_path != NULL) {
@@ -380,9 +146,9 @@ static int open_outputs(const opts_t *o, FILE **log)
             fprintf(stderr, "insmon: --pcap %s: %s\n", o->pcap_path, strerror(-prc));
             return failed("the capture could not be opened");
         }
-        s_pcap = &pcap;
+        insmon_pcap = &pcap;
         if (prc != 0) {
-            s_pcap_err = prc;
+            insmon_pcap_err = prc;
             fprintf(stderr, "insmon: --pcap %s: %s (no capture, the relay goes on)\n",
                     o->pcap_path, strerror(-prc));
         }
@@ -390,179 +156,10 @@ static int open_outputs(const opts_t *o, FILE **log)
     return -1;
 }
 
-/* The INS's pty, waited for up to --connect-timeout from t0: the fd, or a
- * negative errno (-EAGAIN: it did not appear). */
-static int connect_ins(const opts_t *o, uint64_t t0)
-{
-    int ins_fd = -1;
-    while (!tl_stopped()) {
-        ins_fd = open_ins(o->ins_path);
-        if (ins_fd >= 0 || ins_fd != -EAGAIN) {
-            break;
-        }
-        if (port_clock_ns() - t0 > (uint64_t)(o->connect_s * 1e9)) {
-            break;
-        }
-        struct timespec ts = {0, 20000000};
-        nanosleep(&ts, NULL);
-    }
-    return ins_fd;
-}
-
-/* What the INS sent, relayed to the EC and logged: 0, 1 the INS side is
- * gone, -1 out of memory. */
-static int from_ins(relay_t *r)
-{
-    uint8_t buf[8192];
-    for (;;) {
-        ssize_t n = read(r->ins_fd, buf, sizeof buf);
-        if (n > 0) {
-            uint64_t t = port_clock_ns();
-            r->bytes_ie += (uint64_t)n;
-            if (r->to_ec.len > EC_QUEUE_CAP) {
-                /* no EC reads its side: what the INS sends is lost
-                 * on the wire, as it would be; logged all the same */
-                r->ec_dropped += (uint64_t)n;
-                log_bytes(r->log, &r->ie, buf, (size_t)n, t);
-                continue;
-            }
-            if (tl_bq_put(&r->to_ec, buf, (size_t)n) != 0) {
-                return -1;
-            }
-            /* relay first, log after: the log never delays a word */
-            tl_bq_flush(&r->to_ec, r->ec.master);
-            log_bytes(r->log, &r->ie, buf, (size_t)n, t);
-            continue;
-        }
-        if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
-            return 0;
-        }
-        return 1;
-    }
-}
-
-/* What the EC sent, relayed to the INS and logged: as from_ins. */
-static int from_ec(relay_t *r)
-{
-    uint8_t buf[8192];
-    int gone = 0;
-    for (;;) {
-        ssize_t n = read(r->ec.master, buf, sizeof buf);
-        if (n <= 0) {
-            return gone;    /* EAGAIN; the master never hangs up: we hold the slave */
-        }
-        uint64_t t = port_clock_ns();
-        r->bytes_ei += (uint64_t)n;
-        if (tl_bq_put(&r->to_ins, buf, (size_t)n) != 0) {
-            return -1;
-        }
-        if (r->ins_fd >= 0 && tl_bq_flush(&r->to_ins, r->ins_fd) != 0) {
-            gone = 1;
-        }
-        log_bytes(r->log, &r->ei, buf, (size_t)n, t);
-    }
-}
-
-/* The INS side closed: the session ends (false), or with --stay the relay
- * waits for it to come back (true). */
-static bool ins_closed(relay_t *r)
-{
-    bool stay = r->o->stay;
-    fprintf(stderr, stay ? "insmon: the INS side closed; waiting for it to come back\n"
-                         : "insmon: the INS side closed: the session ended\n");
-    fprintf(r->log, "# %llu INS side closed\n", (unsigned long long)(port_clock_ns() / 1000u));
-    close(r->ins_fd);
-    r->ins_fd = -1;
-    if (stay) {
-        tl_bq_clear(&r->to_ins);
-    }
-    return stay;
-}
-
-/* One round of the relay: false to stop (the exit code says why). */
-static bool relay_step(relay_t *r, uint64_t now)
-{
-    if (r->ins_fd < 0) {
-        /* the INS went away: wait for it to come back on the same path */
-        r->ins_fd = open_ins(r->o->ins_path);
-        if (r->ins_fd < 0) {
-            struct timespec ts = {0, 20000000};
-            nanosleep(&ts, NULL);
-            return true;
-        }
-        r->ins_reopens++;
-        pio_dec_init(&r->ie.dec);
-        r->ie.open = false;
-        fprintf(r->log, "# %llu INS side reopened\n", (unsigned long long)(now / 1000u));
-    }
-    struct pollfd pf[2] = {
-        {r->ins_fd, (short)(POLLIN | (r->to_ins.len ? POLLOUT : 0)), 0},
-        {r->ec.master, (short)(POLLIN | (r->to_ec.len ? POLLOUT : 0)), 0},
-    };
-    int pr = poll(pf, 2, 20);
-    if (pr < 0) {
-        if (errno == EINTR) {
-            return true;
-        }
-        fprintf(stderr, "insmon: poll: %s\n", strerror(errno));
-        r->exit_code = 1;
-        r->why = "poll failed";
-        return false;
-    }
-    int gone = 0, k = 0;
-    if (pf[0].revents & (POLLIN | POLLHUP | POLLERR)) {
-        gone = from_ins(r);
-    }
-    if (gone >= 0 && (pf[1].revents & POLLIN)) {
-        k = from_ec(r);
-        gone = k != 0 ? k : gone;
-    }
-    if (gone < 0) {
-        fprintf(stderr, "insmon: out of memory\n");
-        r->exit_code = -1;      /* said already (failed()) */
-        return false;
-    }
-    if (gone == 0 && r->to_ins.len && tl_bq_flush(&r->to_ins, r->ins_fd) != 0) {
-        gone = 1;
-    }
-    if (r->to_ec.len) {
-        tl_bq_flush(&r->to_ec, r->ec.master);
-    }
-    return gone == 0 || ins_closed(r);
-}
-/* The end: the totals (log, stderr), the capture closed. */
-static void wind_up(relay_t *r)
-{
-    FILE *log = r->log;
-    fprintf(log, "# end: I>E %llu bytes %llu words %llu discarded; E>I %llu bytes %llu words "
-            "%llu discarded\n", (unsigned long long)r->bytes_ie, (unsigned long long)r->ie.words,
-            (unsigned long long)r->ie.bad_bytes, (unsigned long long)r->bytes_ei,
-            (unsigned long long)r->ei.words, (unsigned long long)r->ei.bad_bytes);
-    if (fflush(log) != 0 || (log != stdout && fclose(log) != 0)) {
-        fprintf(stderr, "insmon: log write error\n");
-        r->exit_code = 1;
-        r->why = "log write error";
-    }
-    fprintf(stderr, "insmon: I>E %llu words (%llu bytes discarded), E>I %llu words (%llu "
-            "discarded), INS side reopened %llu times, %llu bytes for an absent EC dropped\n",
-            (unsigned long long)r->ie.words, (unsigned long long)r->ie.bad_bytes,
-            (unsigned long long)r->ei.words, (unsigned long long)r->ei.bad_bytes,
-            (unsigned long long)r->ins_reopens, (unsigned long long)r->ec_dropped);
-    if (s_pcap != NULL) {
-        fprintf(stderr, "insmon: pcap %s: %llu packets, %llu lost\n", s_pcap->path,
-                (unsigned long long)s_pcap->w.packets, (unsigned long long)s_pcap->w.lost);
-        if (pcap_posix_close(s_pcap) != 0) {
-            fprintf(stderr, "insmon: pcap file incomplete\n");
-            r->exit_code = 1;
-            r->why = "pcap file incomplete";
-        }
-    }
-}
-
 int main(int argc, char **argv)
 {
-    static opts_t o = {.connect_s = 10};
-    static relay_t r;
+    static insmon_opts_t o = {.connect_s = 10};
+    static insmon_relay_t r;
     int rc = parse_opts(argc, argv, &o);
     if (rc >= 0) {
         return rc;
@@ -575,7 +172,7 @@ int main(int argc, char **argv)
         return rc;
     }
     uint64_t t0 = port_clock_ns();
-    r.ins_fd = connect_ins(&o, t0);
+    r.ins_fd = insmon_connect_ins(&o, t0);
     if (r.ins_fd < 0) {
         fprintf(stderr, "insmon: %s: %s\n", o.ins_path,
                 r.ins_fd == -EAGAIN ? "did not appear" : strerror(-r.ins_fd));
@@ -595,8 +192,8 @@ int main(int argc, char **argv)
     fprintf(r.log, "# t_us(CLOCK_MONOTONIC) dir(I>E: INS to EC, E>I: EC to INS) line value decode\n");
     fflush(r.log);
 
-    r.ie = (dir_t){.name = "I>E", .pcap_dir = PCAPNG_DIR_OUTBOUND};
-    r.ei = (dir_t){.name = "E>I", .pcap_dir = PCAPNG_DIR_INBOUND};
+    r.ie = (insmon_dir_t){.name = "I>E", .pcap_dir = PCAPNG_DIR_OUTBOUND};
+    r.ei = (insmon_dir_t){.name = "E>I", .pcap_dir = PCAPNG_DIR_INBOUND};
     pio_dec_init(&r.ie.dec);
     pio_dec_init(&r.ei.dec);
     uint64_t end_ns = o.duration_s > 0 ? t0 + (uint64_t)(o.duration_s * 1e9) : 0;
@@ -606,7 +203,7 @@ int main(int argc, char **argv)
         if (end_ns != 0 && now >= end_ns) {
             break;
         }
-        if (!relay_step(&r, now)) {
+        if (!insmon_relay_step(&r, now)) {
             break;
         }
         if (port_clock_ns() - last_flush > 100000000u) {
@@ -617,7 +214,7 @@ int main(int argc, char **argv)
     if (r.exit_code < 0) {
         return failed("out of memory");
     }
-    wind_up(&r);
+    insmon_wind_up(&r);
     if (r.ins_fd >= 0) {
         close(r.ins_fd);
     }
