@@ -32,7 +32,7 @@
 uint64_t soak_now_ns(void);
 void soak_sleep_ns(uint64_t ns);
 
-/* ---- PRNG (soak.c): splitmix64, so a seed replays the same choices ---- */
+/* ---- PRNG (soak_log.c): splitmix64, so a seed replays the same choices ---- */
 
 typedef struct {
     uint64_t s;
@@ -285,5 +285,57 @@ uint64_t soak_scen_ns(soak_ctx_t *c, double lo_s, double hi_s);
 /* The EC well-behaved and enabled with selection sel (both: 3); -1 after
  * soak_fail if the INS does not enable within a few attempts. */
 int soak_enable(soak_ctx_t *c, uint16_t sel);
+
+
+/* ---- soak's figures (shared by soak's files) ---- */
+
+#define EXIT_USAGE 2
+#define ATT_MS 61.44
+#define NAV_MS 983.04
+#define TAG_TOL_MS 1.5          /* a time tag is GMT rounded to 1 ms */
+#define HOLD_NS (20 * NS_PER_MS)  /* the hold-up one arrival may have (host) */
+#define STALL_SIGN_NS (10 * NS_PER_MS)
+#define CHECK_ATTEMPTS 3         /* windows in a row, one without host signs among them */
+#define CHECK_ATTEMPTS_HOST 5    /* windows in a row, all with host signs */
+#define ENABLE_ATTEMPTS 4
+#define TERM_TIMEOUT_NS (2 * NS_PER_S)
+#define MAX_EXTRA 32
+#define DAY_MS 86400000u
+
+extern uint64_t soak_t0_ns;     /* when the run started */
+/* A line on stdout (and in the log). */
+void soak_say(soak_ctx_t *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* ---- soak_check.c ---- */
+/* After every scenario: the INS alive, no sanitizer report, and a check
+ * window passed. 0, or -1 after soak_fail. */
+int soak_check_after(soak_ctx_t *c);
+
+/* ---- soak_opts.c ---- */
+/* the options of a run */
+typedef struct {
+    const char *ins_bin, *list, *log_path, *workdir;
+    double budget_s;
+    bool have_seed;
+    uint64_t seed;
+    char *extra[MAX_EXTRA];
+    int nextra;
+} soak_opts_t;
+void soak_usage(FILE *f);
+/* getopt's loop: -1 to go on, else the exit status. */
+int soak_parse_opts(int argc, char **argv, soak_ctx_t *c, soak_opts_t *op);
+/* The checks of the options, the seed, the work directory and the log:
+ * -1 to go on, else the exit status. */
+int soak_prepare(int argc, soak_ctx_t *c, soak_opts_t *op, bool on[64]);
+
+/* ---- soak_end.c ---- */
+/* ATTN4, SIGTERM, the INS's exact counters against the model's: 0 or -1. */
+int soak_finish(soak_ctx_t *c, soak_summary_t *sum);
+void soak_print_table(const soak_kind_stats_t *ks, FILE *f);
+void soak_print_summary(const soak_ctx_t *c, const soak_kind_stats_t *ks,
+                        const soak_summary_t *sum, uint64_t seed);
+/* The exit status, and the work directory removed after a PASS of soak's
+ * own making. */
+int soak_verdict(const soak_ctx_t *c, bool failed, bool interrupted, const soak_opts_t *op);
 
 #endif
