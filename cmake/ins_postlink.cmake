@@ -10,7 +10,7 @@
 # is, whatever the INS_BUILD_* options say (cmake/ins_groups.cmake), into
 # tools/ of the build tree beside the tools. It links the BIT's own CRC
 # (bit/bit_crc.c) and nothing else of the INS.
-add_executable(elfcrc tools/elfcrc/elfcrc.c bit/bit_crc.c)
+add_executable(elfcrc tools/elfcrc/elfcrc.c tools/elfcrc/elfcrc_elf.c bit/bit_crc.c)
 target_compile_definitions(elfcrc PRIVATE ${INS_POSIX_DEFS})
 target_include_directories(elfcrc PRIVATE include)
 set_target_properties(elfcrc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
