@@ -7,7 +7,8 @@ checked by the README's test command so that they stay true:
   2. production code outside src/ins.c never calls ins_state() (tests may);
   3. no src/ file includes the header of a module whose file includes it
      back (no file-level circles between modules);
-  4. both mains (drivers/*/main_*.c) are under 250 lines;
+  4. both mains (drivers/*/main_*.c) are under 250 lines, and so is the
+     file that holds a tool's main() (tools/*/: tool_mains);
   5. nothing in src/ include/ drivers/ bit/ tools/ docs/ README.md points
      at the specification's folder outside the repository ("shared/");
   6. error codes (`#define PREFIX_E_NAME (-N)` in include/ and drivers/):
@@ -67,6 +68,19 @@ TOOL_DIRS = ("tools", "bench")
 
 def tool_functions():
     return long_functions(TOOL_DIRS)
+
+
+def tool_mains():
+    """The file with a tool's main() under MAIN_MAX lines, as the product's
+    mains (bench/ has one file a program: the function rule only)."""
+    bad = []
+    for p in c_files("tools"):
+        text = open(p, errors="replace").read()
+        if re.search(r"^int main\(", text, re.M):
+            n = len(text.rstrip("\n").split("\n"))
+            if n >= MAIN_MAX:
+                bad.append(f"{rel(p)}: {n} lines (under {MAIN_MAX}: the main of a tool)")
+    return bad
 
 
 def ins_state_calls():
@@ -151,6 +165,7 @@ def main():
               ("ins_state() only in src/ins.c", ins_state_calls),
               ("no include circles in src/", include_cycles),
               ("mains under 250 lines", long_mains),
+              ("tools/: the file of main() under 250 lines", tool_mains),
               ("no ../shared references", shared_refs),
               ("error codes distinct, a range per module", error_codes)]
     failed = 0
