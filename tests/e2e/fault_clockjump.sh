@@ -107,7 +107,8 @@ jump_case() {
         fail "GMT at frame 0 $g0, the host clock said $(date -u -d "@$start_s" +%T)"
     j=$("${JUDGE[@]}" dx "$WORK/dx.csv") && pass "DX time tags never go backwards (${j//$'\n'/ })" ||
         fail "dx.csv: $j"
-    awk -F, -v g="$g0" 'NR > 1 { split($1, a, ":"); ms = ((a[1] * 60 + a[2]) * 60 + a[3]) * 1000
+    # whole ms, rounded: "19.329" * 1000 is 19328.999... in floating point
+    awk -F, -v g="$g0" 'NR > 1 { split($1, a, ":"); ms = int(((a[1] * 60 + a[2]) * 60 + a[3]) * 1000 + 0.5)
             split($2, b, "."); t = b[1] * 1000 + b[2]
             if (z == "") z = ms - t
             if (((ms - t - z) % 86400000) != 0) { print "FAIL: " $0; bad++ }
