@@ -47,6 +47,8 @@ typedef enum {
     W_CMD,         /* a command queued: its result */
     W_STEP,        /* STEP / RUN: until the frames ran */
     W_SNAP,        /* ?STATUS ?PARAMS ?LINK: until a snapshot came */
+    W_ECTEST,      /* EC TEST: until the frame started the run */
+    W_ECSTOP,      /* EC TEST STOP: until the frame stopped it */
 } wait_t;
 
 typedef struct {
@@ -62,6 +64,7 @@ typedef struct {
     char line[CTL_LINE_MAX + 1u];    /* the line waiting */
     uint32_t seq;                    /* W_CMD: its queue number */
     uint64_t target;                 /* W_STEP: frames to have run */
+    uint32_t ec_id;                  /* W_ECTEST, W_ECSTOP: the acceptance run */
     bool snap_had;                   /* W_SNAP: the console had a snapshot at the request, */
     uint64_t snap_frame;             /* of this frame */
     uint32_t results[RESULTS_MAX];   /* lockstep: queued commands, RESULT owed */
@@ -123,12 +126,14 @@ static struct {
     int inflight;                    /* client of the command in flight, -1 none */
     char answer[512];                /* what the frame answered it (EVT_REPLY texts) */
     uint32_t accepted, dropped, refused;
-    unsigned ec_reported;            /* acceptance-run cases streamed (ECTEST) */
+    uint32_t ec_id;                  /* the acceptance run streamed (ECTEST), 0 none yet */
+    unsigned ec_reported;            /* its cases streamed */
     uint32_t ec_prompt_seq;
     bool ec_done_sent;
+    int ec_owner;                    /* the client that started it (EC TEST), -1 none */
     char obj[CTL_JSON_MAX];          /* one object being formatted */
     ins_snapshot_t snap;
-} S = {.lfd = -1, .inflight = -1};
+} S = {.lfd = -1, .inflight = -1, .ec_owner = -1};
 
 /* ---- options and the listening socket ---- */
 
@@ -297,6 +302,9 @@ static void drop(client_t *c)
     if (S.inflight == idx) {
         S.inflight = -1;       /* its command still runs; nobody waits for its result */
     }
+    if (S.ec_owner == idx) {
+        S.ec_owner = -1;       /* its run goes on, for the watchers */
+    }
 }
 
 /* Queue one object (n bytes) to c; a client whose queue cannot take it is
@@ -436,6 +444,39 @@ static void start_step(client_t *c)
     c->wait = W_STEP;
 }
 
+/* EC TEST ...: handed to the frame (ectest_posix_request), answered when
+ * the frame started it; EC TEST STOP: answered when it stopped. */
+static void start_ectest(client_t *c)
+{
+    const char *why = NULL;
+    const ctl_ectest_t *e = &c->what.ect;
+    if (e->stop) {
+        if (ectest_posix_stop(&why) != 0) {
+            reply_error(c, why, c->line);
+            return;
+        }
+        c->ec_id = ectest_run_id();
+        c->wait = W_ECSTOP;
+        return;
+    }
+    ectest_posix_req_t r = {
+        .cases = e->cases,
+        .junit = e->junit[0] != '\0' ? e->junit : NULL,
+        .wait_s = e->wait_s,
+        .period_s = e->period_s,
+        .repeat = e->repeat,
+        .repeat_nav = e->repeat_nav,
+    };
+    uint32_t id = 0;
+    if (ectest_posix_request(&r, &id, &why) != 0) {
+        reply_error(c, why, c->line);
+        return;
+    }
+    c->ec_id = id;
+    c->wait = W_ECTEST;
+    S.ec_owner = (int)(c - S.cl);
+}
+
 /* One line of c, parsed into c->what. */
 static void take_line(client_t *c)
 {
@@ -469,8 +510,7 @@ static void take_line(client_t *c)
         }
         break;
     case CTL_L_EC_TEST:
-        reply_error(c, "the acceptance run starts from the command line only (ins --ec-test); "
-                    "the control port does not start it", c->line);
+        start_ectest(c);
         break;
     case CTL_L_COMMAND:
     default:
@@ -641,6 +681,43 @@ static void check_step(client_t *c)
     c->wait = W_NONE;
 }
 
+/* The frame started the run (W_ECTEST) or stopped it (W_ECSTOP). */
+static void check_ectest(client_t *c)
+{
+    bool started = ectest_run_id() == c->ec_id;
+    bool over = c->wait == W_ECSTOP ? (ectest_done() || port_timer_done())
+                                    : (started || port_timer_done());
+    if (!over) {
+        return;
+    }
+    ctl_json_t j;
+    reply_head(&j, c->line, started);
+    if (!started) {
+        ctl_json_str(&j, "error", "the run ended before the acceptance run started");
+    }
+    ctl_json_uint(&j, "run_id", c->ec_id);
+    uint64_t f = ectest_start_frame();
+    if (c->wait == W_ECSTOP) {
+        uint32_t gmt;
+        simtime_now(&f, &gmt);         /* the last frame run */
+        ctl_json_uint(&j, "frame", f);
+        ctl_json_num(&j, "sim_s", simtime_s(f));
+    } else if (started) {
+        unsigned n = 0;
+        for (unsigned i = 0; i < ectest_count(); i++) {
+            n += (c->what.ect.cases >> i) & 1u;
+        }
+        ctl_json_uint(&j, "frame", f);
+        ctl_json_num(&j, "sim_s", simtime_s(f));
+        ctl_json_uint(&j, "cases", n);
+        if (c->what.ect.junit[0] != '\0') {
+            ctl_json_str(&j, "junit", c->what.ect.junit);
+        }
+    }
+    send_obj(c, S.obj, ctl_json_end(&j));
+    c->wait = W_NONE;
+}
+
 /* A snapshot after the request: the frame's answer, or the console's
  * (which polls the same hand-over); lockstep paused: the state itself
  * (the frame thread is at its gate, nothing moves). */
@@ -694,26 +771,78 @@ static void send_watchers(uint32_t cls, const char *obj, int n)
     }
 }
 
+/* An ECTEST event: to the watchers of its class, and to the client that
+ * started the run (it gets its run's events without ?WATCH). */
+static void send_ectest(int n)
+{
+    for (int i = 0; n > 0 && i < CTL_POSIX_MAX_CLIENTS; i++) {
+        if (S.cl[i].fd >= 0 && ((S.cl[i].watch & CTL_W_ECTEST) != 0u || i == S.ec_owner)) {
+            send_obj(&S.cl[i], S.obj, n);
+        }
+    }
+}
+
 static void ectest_case_event(unsigned i, const ectest_result_t *r)
 {
     static const char *const k_verdict[] = {"NOT_RUN", "PASS", "FAIL", "ERROR"};
     ctl_json_t j;
     ctl_json_begin(&j, S.obj, sizeof S.obj);
     ctl_json_str(&j, "class", "ECTEST");
+    ctl_json_uint(&j, "run_id", S.ec_id);
     ctl_json_str(&j, "case", ectest_case(i)->name);
     ctl_json_str(&j, "clause", ectest_case(i)->clause);
     ctl_json_str(&j, "verdict", k_verdict[r->verdict < 4u ? r->verdict : 3u]);
     ctl_json_num(&j, "t_start_s", (double)r->t_start_us / 1e6);
     ctl_json_num(&j, "t_end_s", (double)r->t_end_us / 1e6);
     ctl_json_str(&j, "message", r->message);
-    send_watchers(CTL_W_ECTEST, S.obj, ctl_json_end(&j));
+    send_ectest(ctl_json_end(&j));
+}
+
+/* The run's end: its totals and verdict; a run of the control port once
+ * its report is written (with the report's name, or why it was not). */
+static bool ectest_done_event(void)
+{
+    ectest_posix_end_t end;
+    bool port = ectest_posix_ended(S.ec_id, &end);
+    if (!port) {
+        if (!ectest_posix_on() || !ectest_done()) {
+            return false;       /* (a port run: its report first) */
+        }
+        end.verdict = ectest_posix_verdict();    /* --ec-test's: its report comes at the end */
+        ectest_totals(&end.run, &end.failed, &end.errors);
+        end.junit = end.junit_error = NULL;
+    }
+    ctl_json_t j;
+    ctl_json_begin(&j, S.obj, sizeof S.obj);
+    ctl_json_str(&j, "class", "ECTEST");
+    ctl_json_uint(&j, "run_id", S.ec_id);
+    ctl_json_bool(&j, "done", true);
+    ctl_json_uint(&j, "run", end.run);
+    ctl_json_uint(&j, "failed", end.failed);
+    ctl_json_uint(&j, "errors", end.errors);
+    ctl_json_str(&j, "verdict", end.verdict);
+    if (end.junit != NULL && end.junit_error == NULL) {
+        ctl_json_str(&j, "junit", end.junit);
+    }
+    if (end.junit_error != NULL) {
+        ctl_json_str(&j, "junit_error", end.junit_error);
+    }
+    send_ectest(ctl_json_end(&j));
+    S.ec_owner = -1;
+    return true;
 }
 
 /* New verdicts, a new prompt, the end of the run: as ECTEST events. */
 static void ectest_events(void)
 {
-    if (!ectest_posix_on()) {
+    uint32_t id = ectest_run_id();     /* first: a new run's counts restart */
+    if (id == 0u) {
         return;
+    }
+    if (id != S.ec_id) {
+        S.ec_id = id;
+        S.ec_reported = 0;
+        S.ec_done_sent = false;
     }
     for (unsigned upto = ectest_finished(); S.ec_reported < upto && S.ec_reported < ectest_count();
          S.ec_reported++) {
@@ -729,20 +858,12 @@ static void ectest_events(void)
         S.ec_prompt_seq = seq;
         ctl_json_begin(&j, S.obj, sizeof S.obj);
         ctl_json_str(&j, "class", "ECTEST");
+        ctl_json_uint(&j, "run_id", S.ec_id);
         ctl_json_str(&j, "prompt", p != NULL ? p : "");
-        send_watchers(CTL_W_ECTEST, S.obj, ctl_json_end(&j));
+        send_ectest(ctl_json_end(&j));
     }
-    if (ectest_done() && !S.ec_done_sent) {
-        S.ec_done_sent = true;
-        unsigned run = 0, failed = 0, errors = 0;
-        ectest_totals(&run, &failed, &errors);
-        ctl_json_begin(&j, S.obj, sizeof S.obj);
-        ctl_json_str(&j, "class", "ECTEST");
-        ctl_json_bool(&j, "done", true);
-        ctl_json_uint(&j, "run", run);
-        ctl_json_uint(&j, "failed", failed);
-        ctl_json_uint(&j, "errors", errors);
-        send_watchers(CTL_W_ECTEST, S.obj, ctl_json_end(&j));
+    if (!S.ec_done_sent && ectest_done()) {
+        S.ec_done_sent = ectest_done_event();
     }
 }
 
@@ -804,6 +925,8 @@ static void check_wait(client_t *c)
     case W_CMD: check_cmd(c); break;
     case W_STEP: check_step(c); break;
     case W_SNAP: check_snap(c); break;
+    case W_ECTEST:
+    case W_ECSTOP: check_ectest(c); break;
     case W_NONE:
     default:
         if (c->nresults > 0u) {
@@ -842,6 +965,10 @@ void ctl_posix_close(void)
     if (S.lfd < 0) {
         return;
     }
+    /* the port's acceptance run still going: stopped, reported, its
+     * verdicts and end sent before the END */
+    ectest_posix_port_close(run_console());
+    ectest_events();
     for (int i = 0; i < CTL_POSIX_MAX_CLIENTS; i++) {
         client_t *c = &S.cl[i];
         if (c->fd >= 0) {

@@ -48,6 +48,11 @@ const char *dx_posix_dir(void)
     return s_dir;
 }
 
+int dx_posix_dir_fd(void)
+{
+    return s_dirfd;
+}
+
 static int px_open(void *ctx, const char *name)
 {
     (void)ctx;

@@ -12,5 +12,8 @@ int dx_posix_open_dir(const char *dir);
 void dx_posix_close_dir(void);
 const dx_sink_t *dx_posix_sink(void);
 const char *dx_posix_dir(void);
+/* The directory's descriptor (for other files of the run kept in it: the
+ * JUnit report of EC TEST), or -1 before dx_posix_open_dir. */
+int dx_posix_dir_fd(void);
 
 #endif

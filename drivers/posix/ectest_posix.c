@@ -2,14 +2,19 @@
 #include "ectest_posix.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "dx.h"
+#include "dx_posix.h"
 #include "ectest.h"
 #include "port_clock.h"
+#include "port_link.h"
 #include "run.h"
 
 #define EC_WAIT_DEFAULT_S 30u
@@ -24,10 +29,24 @@ static struct {
     uint32_t mask;
     bool list;
     unsigned reported;      /* cases whose progress line was printed */
+    uint32_t reported_id;   /* of this run (ectest_run_id) */
     uint32_t prompt_seq;
     char started[24];       /* the run's start, UTC, for the JUnit timestamp */
+    bool virtual_time;      /* the INS runs in virtual time (EC TEST refused) */
+    bool no_link;           /* --link none (EC TEST refused) */
 } E = {NULL, NULL, EC_WAIT_DEFAULT_S, EC_PERIOD_DEFAULT_S, ECTEST_REPEAT_DEFAULT,
-     ECTEST_REPEAT_NAV_DEFAULT, 0, false, 0, 0, ""};
+     ECTEST_REPEAT_NAV_DEFAULT, 0, false, 0, 0, 0, "", false, false};
+
+/* The control port's run (EC TEST), the last one: its number, and once
+ * its end was handled, the report's outcome. */
+static struct {
+    uint32_t id;            /* 0: none yet */
+    bool ended;
+    bool never;             /* ended before the frame started it */
+    char junit[DX_NAME_MAX + 1u];   /* "": no report asked for */
+    char junit_error[200];  /* "": written (or not asked for) */
+    char started[24];
+} P;
 
 static int seconds(const char *opt, const char *arg, uint32_t lo, uint32_t hi, uint32_t *out)
 {
@@ -107,6 +126,8 @@ bool ectest_posix_on(void)
 
 int ectest_posix_check(const char *link, bool virtual_time)
 {
+    E.virtual_time = virtual_time;
+    E.no_link = link == NULL || strcmp(link, "none") == 0;
     if (!ectest_posix_on()) {
         if (E.junit != NULL) {
             fprintf(stderr, "ins: --junit goes with --ec-test\n");
@@ -132,6 +153,18 @@ static uint64_t clock_us(void *ctx)
     return port_clock_ns() / 1000u;
 }
 
+/* The host's wall clock, read once: when the run was made (the INS's
+ * simulated GMT may be anything); "" if unknown. */
+static void stamp(char *out, size_t cap)
+{
+    time_t now = time(NULL);
+    struct tm tm;
+    if (now == (time_t)-1 || gmtime_r(&now, &tm) == NULL ||
+        strftime(out, cap, "%Y-%m-%dT%H:%M:%S", &tm) == 0) {
+        out[0] = '\0';
+    }
+}
+
 int ectest_posix_begin(void)
 {
     if (!ectest_posix_on()) {
@@ -146,14 +179,7 @@ int ectest_posix_begin(void)
         .now_us = clock_us,
         .ctx = NULL,
     };
-    /* the host's wall clock, read once: when the run was made (the INS's
-     * simulated GMT may be anything) */
-    time_t now = time(NULL);
-    struct tm tm;
-    if (now == (time_t)-1 || gmtime_r(&now, &tm) == NULL ||
-        strftime(E.started, sizeof E.started, "%Y-%m-%dT%H:%M:%S", &tm) == 0) {
-        E.started[0] = '\0';
-    }
+    stamp(E.started, sizeof E.started);
     return ectest_start(&cfg);
 }
 
@@ -166,8 +192,16 @@ static void say(con_t *con, const char *line)
     }
 }
 
-static void report_new(con_t *con, unsigned upto)
+/* The progress lines of the run going: the cases final since the last
+ * pass (the run's number read first: a new run's count restarts at 0). */
+static void report_new(con_t *con)
 {
+    uint32_t id = ectest_run_id();
+    if (id != E.reported_id) {
+        E.reported_id = id;
+        E.reported = 0;
+    }
+    unsigned upto = ectest_finished();
     for (; E.reported < upto && E.reported < ectest_count(); E.reported++) {
         const ectest_result_t *r = ectest_result(E.reported);
         if (r->verdict == ECTEST_NOT_RUN) {
@@ -184,10 +218,10 @@ static void report_new(con_t *con, unsigned upto)
 
 bool ectest_posix_poll(con_t *con)
 {
-    if (!ectest_posix_on()) {
-        return false;
+    if (ectest_run_id() == 0u) {
+        return false;       /* no run yet */
     }
-    report_new(con, ectest_finished());
+    report_new(con);
     uint32_t seq;
     const char *p = ectest_prompt(&seq);
     if (seq != E.prompt_seq) {
@@ -198,7 +232,198 @@ bool ectest_posix_poll(con_t *con)
             say(con, line);
         }
     }
-    return ectest_done();
+    ectest_posix_service(con);
+    return ectest_posix_on() && ectest_done();     /* --ec-test: the program's end */
+}
+
+const char *ectest_posix_verdict(void)
+{
+    unsigned run, failed, errors;
+    ectest_totals(&run, &failed, &errors);
+    return failed != 0u ? "FAILED" : (errors != 0u || run == 0u) ? "INCONCLUSIVE" : "PASSED";
+}
+
+/* ---- runs from the control port (EC TEST) ---- */
+
+int ectest_posix_request(const ectest_posix_req_t *r, uint32_t *id, const char **why)
+{
+    if (ectest_posix_on()) {
+        *why = "the run of --ec-test owns the link until the program ends";
+        return -EBUSY;
+    }
+    if (E.virtual_time) {
+        *why = "EC TEST runs in real time (it times a real EC's answers): not with --virtual-time";
+        return -EPERM;
+    }
+    if (E.no_link) {
+        *why = "EC TEST needs the EC's link (ins --link pty:PATH or fifo:DIR)";
+        return -EPERM;
+    }
+    if (P.id != 0u && !P.ended) {
+        *why = "an acceptance run is going (EC TEST STOP ends it)";
+        return -EBUSY;
+    }
+    ectest_cfg_t cfg = {
+        .cases = r->cases,
+        .ec_wait_s = r->wait_s != 0u ? r->wait_s : E.wait_s,
+        .period_s = r->period_s != 0u ? r->period_s : E.period_s,
+        .repeat = r->repeat != 0u ? r->repeat : E.repeat,
+        .repeat_nav = r->repeat_nav != 0u ? r->repeat_nav : E.repeat_nav,
+        .now_us = clock_us,
+        .ctx = NULL,
+        .drop_first = true,
+    };
+    uint32_t got = 0;
+    int rc = ectest_request(&cfg, &got);
+    if (rc != 0) {
+        *why = rc == -EBUSY ? "an acceptance run is going (EC TEST STOP ends it)"
+                            : "the run's settings are out of range";
+        return rc;
+    }
+    P.id = got;
+    P.ended = false;
+    P.never = false;
+    P.junit_error[0] = '\0';
+    (void)snprintf(P.junit, sizeof P.junit, "%s", r->junit != NULL ? r->junit : "");
+    stamp(P.started, sizeof P.started);
+    *id = got;
+    return 0;
+}
+
+int ectest_posix_stop(const char **why)
+{
+    if (P.id == 0u || P.ended || ectest_request_stop() != 0) {
+        *why = ectest_posix_on() ? "the run of --ec-test is stopped by ending the program"
+                                 : "no acceptance run of the control port is going";
+        return -ESRCH;
+    }
+    return 0;
+}
+
+bool ectest_posix_ended(uint32_t id, ectest_posix_end_t *out)
+{
+    if (id == 0u || id != P.id || !P.ended) {
+        return false;
+    }
+    if (P.never) {
+        out->verdict = "INCONCLUSIVE";
+        out->run = out->failed = out->errors = 0;
+    } else {
+        out->verdict = ectest_posix_verdict();
+        ectest_totals(&out->run, &out->failed, &out->errors);
+    }
+    out->junit = P.junit[0] != '\0' ? P.junit : NULL;
+    out->junit_error = P.junit_error[0] != '\0' ? P.junit_error : NULL;
+    return true;
+}
+
+/* The JUnit report of the port's run, NAME in the DX directory: written
+ * as NAME.tmp, then renamed (a reader never sees half a report); only a
+ * regular file is replaced. 0, or -errno with P.junit_error said. */
+static int write_port_junit(const char *link_desc)
+{
+    char tmp[DX_NAME_MAX + 8u];
+    (void)snprintf(tmp, sizeof tmp, "%s.tmp", P.junit);
+    int dfd = dx_posix_dir_fd();
+    int fd = dfd < 0 ? -1 : openat(dfd, tmp, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW |
+                                            O_NONBLOCK | O_NOCTTY | O_CLOEXEC, 0644);
+    struct stat st;
+    const char *bad = NULL;
+    int e = 0;
+    if (fd < 0) {
+        e = dfd < 0 ? ENOENT : errno;
+    } else if (fstat(fd, &st) != 0) {
+        e = errno;
+    } else if (!S_ISREG(st.st_mode)) {
+        e = EINVAL;
+        bad = "not a regular file";
+    } else { /* otherwise a file to write */ }
+    if (e != 0) {
+        (void)snprintf(P.junit_error, sizeof P.junit_error, "%s/%s: %s", dx_posix_dir(), tmp,
+                       bad != NULL ? bad : strerror(e));
+        if (fd >= 0) {
+            close(fd);
+        }
+        return -e;
+    }
+    FILE *j = fdopen(fd, "w");
+    if (j == NULL) {
+        e = errno;
+        close(fd);
+        (void)snprintf(P.junit_error, sizeof P.junit_error, "%s/%s: %s", dx_posix_dir(), tmp,
+                       strerror(e));
+        return -e;
+    }
+    char host[256];
+    if (gethostname(host, sizeof host) != 0) {
+        host[0] = '\0';
+    }
+    host[sizeof host - 1u] = '\0';
+    const ectest_junit_meta_t meta = {
+        .link_desc = link_desc,
+        .timestamp = P.started[0] != '\0' ? P.started : NULL,
+        .hostname = host,
+    };
+    int wr = ectest_write_junit(file_sink, j, &meta);
+    int cl = fclose(j);
+    if (wr != 0 || cl != 0 || renameat(dfd, tmp, dfd, P.junit) != 0) {
+        (void)snprintf(P.junit_error, sizeof P.junit_error, "%s/%s: write error", dx_posix_dir(),
+                       P.junit);
+        (void)unlinkat(dfd, tmp, 0);
+        return -EIO;
+    }
+    return 0;
+}
+
+/* The port's run is over: its report (JUnit if asked, the summary table
+ * on stdout unless the screen is up, the verdict line). */
+static void end_port_run(con_t *con)
+{
+    P.ended = true;
+    bool screen = con != NULL && con->port != NULL && con->port->screen;
+    if (P.junit[0] != '\0') {
+        (void)write_port_junit(port_link_describe());
+    }
+    if (!screen) {
+        printf("--- EC acceptance, run %u of the control port (interface.md; "
+               "docs/ec-acceptance.md) ---\n", (unsigned)P.id);
+        (void)ectest_write_summary(file_sink, stdout);
+        fflush(stdout);
+    }
+    unsigned run, failed, errors;
+    ectest_totals(&run, &failed, &errors);
+    char line[400];
+    (void)snprintf(line, sizeof line, "ectest: run %u: %s (%u cases, %u failed, %u not judged)%s%s%s%s",
+                   (unsigned)P.id, ectest_posix_verdict(), run, failed, errors,
+                   P.junit[0] != '\0' && P.junit_error[0] == '\0' ? "; JUnit report " : "",
+                   P.junit[0] != '\0' && P.junit_error[0] == '\0' ? P.junit : "",
+                   P.junit_error[0] != '\0' ? "; JUnit report NOT written: " : "",
+                   P.junit_error);
+    say(con, line);
+}
+
+void ectest_posix_service(con_t *con)
+{
+    if (P.id != 0u && !P.ended && ectest_run_id() == P.id && ectest_done()) {
+        report_new(con);            /* every case's line before the verdict */
+        end_port_run(con);
+    }
+}
+
+void ectest_posix_port_close(con_t *con)
+{
+    if (P.id == 0u || P.ended) {
+        return;
+    }
+    if (ectest_run_id() != P.id) {
+        /* asked for, never started (the frames ended first): nothing ran */
+        P.ended = true;
+        P.never = true;
+        (void)snprintf(P.junit_error, sizeof P.junit_error, "the run never started");
+        return;
+    }
+    ectest_abandon();           /* the frames are over: the rest is not judged */
+    ectest_posix_service(con);
 }
 
 int ectest_posix_finish(FILE *f, const char *link_desc)

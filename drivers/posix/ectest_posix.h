@@ -6,6 +6,7 @@
 #define ECTEST_POSIX_H
 
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "con.h"
@@ -22,9 +23,10 @@ bool ectest_posix_on(void);
 int ectest_posix_check(const char *link, bool virtual_time);
 /* Arm the run, before the frames start. Returns 0 or a negative errno. */
 int ectest_posix_begin(void);
-/* Background, every pass: new progress lines and prompts (the console's
- * notice on the screen, else stderr). Returns true once the run is over
- * (the caller stops the frames). */
+/* Background, every pass: new progress lines and prompts of any run (the
+ * console's notice on the screen, else stderr). Returns true once the run
+ * of --ec-test is over (the caller stops the frames); a run of the control
+ * port ends without stopping anything. */
 bool ectest_posix_poll(con_t *con);
 /* After the frames stopped: the JUnit file (--junit), the summary table on
  * f. Returns the exit status: RUN_EXIT_OK when every case passed,
@@ -32,5 +34,41 @@ bool ectest_posix_poll(con_t *con);
  * not be written, RUN_EXIT_INCONCLUSIVE when no case failed but one could
  * not judge (or none ran). */
 int ectest_posix_finish(FILE *f, const char *link_desc);
+/* The verdict of the totals of the last run: "PASSED" (every case run
+ * passed), "FAILED" (one failed: the EC's fault), "INCONCLUSIVE" (none
+ * failed, one could not judge, or none ran). */
+const char *ectest_posix_verdict(void);
+
+/* ---- runs started by the control port (EC TEST, docs/control.md) ----
+ * Background context. One run at a time; the settings not given are the
+ * command line's (--ec-wait, --ec-period, --ec-repeat, --ec-repeat-nav) or
+ * their defaults; the run starts by dropping the link (ectest_cfg_t). */
+typedef struct {
+    uint32_t cases;              /* ectest_parse's mask (not 0) */
+    const char *junit;           /* the JUnit file, a name in the DX directory
+                                  * (dx_name_check'd), or NULL: none */
+    uint32_t wait_s, period_s, repeat, repeat_nav;   /* 0: the command line's */
+} ectest_posix_req_t;
+/* Ask for a run. Returns 0 with *id its number, or a negative errno with
+ * *why (a constant sentence): -EBUSY (one is going, or --ec-test's), -EPERM
+ * (virtual time, no link), -EINVAL. */
+int ectest_posix_request(const ectest_posix_req_t *r, uint32_t *id, const char **why);
+/* Stop the port's run going. 0, or -ESRCH with *why. */
+int ectest_posix_stop(const char **why);
+typedef struct {
+    const char *verdict;         /* as ectest_posix_verdict */
+    unsigned run, failed, errors;
+    const char *junit;           /* the report's name in the DX directory, or NULL */
+    const char *junit_error;     /* why it was not written, or NULL */
+} ectest_posix_end_t;
+/* Run id (of the port) is over and its report written: true, *out filled. */
+bool ectest_posix_ended(uint32_t id, ectest_posix_end_t *out);
+/* Every pass (ectest_posix_poll calls it): the port's run, once done,
+ * gets its report: the JUnit file, the summary on stdout (not under the
+ * screen), the verdict line on the console. */
+void ectest_posix_service(con_t *con);
+/* After the frames: the port's run still going is abandoned (what was
+ * left is not judged) and reported. */
+void ectest_posix_port_close(con_t *con);
 
 #endif

@@ -8,6 +8,8 @@
 
 #include "alert.h"
 #include "con_screen.h"
+#include "dx.h"
+#include "ectest.h"
 #include "exec.h"
 #include "linkstat.h"
 #include "param.h"
@@ -263,6 +265,118 @@ static int parse_query(const char *s, size_t n, ctl_line_t *out)
     return refuse(out, "unknown query (?STATUS ?PARAMS ?LINK ?VERSION ?WATCH={...})");
 }
 
+/* ---- EC TEST: the acceptance run (docs/control.md) ---- */
+
+/* The next blank-separated token of s (n bytes) from *i: its start and
+ * length (0 at the end); *i goes past it and the blanks after. */
+static size_t token(const char *s, size_t n, size_t *i, size_t *at)
+{
+    size_t k = *i;
+    while (k < n && is_blank(s[k])) {
+        k++;
+    }
+    *at = k;
+    size_t m = 0;
+    while ((k + m) < n && !is_blank(s[k + m])) {
+        m++;
+    }
+    *i = k + m;
+    return m;
+}
+
+/* t (m bytes) is the keyword w, any case */
+static bool is_kw(const char *t, size_t m, const char *w)
+{
+    size_t k = 0;
+    while (k < m && w[k] != '\0' && upper(t[k]) == w[k]) {
+        k++;
+    }
+    return k == m && w[k] == '\0';
+}
+
+static int setting(const char *t, size_t m, uint64_t lo, uint64_t hi, uint32_t *out)
+{
+    uint64_t v = 0;
+    if (whole(t, m, hi, &v) != 0 || v < lo) {
+        return -EINVAL;
+    }
+    *out = (uint32_t)v;
+    return 0;
+}
+
+#define EC_NAMES_MAX 400u        /* the spec of every case by name, commas included */
+
+static int parse_ectest(const char *s, size_t n, ctl_line_t *out)
+{
+    ctl_ectest_t *e = &out->ect;
+    out->kind = CTL_L_EC_TEST;
+    size_t i = 0, at = 0;
+    size_t m = token(s, n, &i, &at);
+    if (m == 0u) {
+        return refuse(out, "EC TEST wants all, case names (comma separated, ins --ec-test "
+                           "list) or STOP");
+    }
+    if (is_kw(&s[at], m, "STOP")) {
+        e->stop = true;
+        return token(s, n, &i, &at) == 0u ? 0 : refuse(out, "EC TEST STOP takes nothing more");
+    }
+    char spec[EC_NAMES_MAX + 1u];
+    char bad[24];
+    if (m > EC_NAMES_MAX) {
+        return refuse(out, "EC TEST: an unknown case name (all, or names of ins --ec-test "
+                           "list, comma separated; or STOP)");
+    }
+    for (size_t k = 0; k < m; k++) {
+        char c = s[at + k];
+        spec[k] = (c >= 'A' && c <= 'Z') ? (char)(c + ('a' - 'A')) : c;
+    }
+    spec[m] = '\0';
+    if (ectest_parse(spec, &e->cases, bad, sizeof bad) != 0) {
+        return refuse(out, "EC TEST: an unknown case name (all, or names of ins --ec-test "
+                           "list, comma separated; or STOP)");
+    }
+    for (;;) {
+        size_t kat = 0, vat = 0;
+        size_t km = token(s, n, &i, &kat);
+        if (km == 0u) {
+            return 0;
+        }
+        size_t vm = token(s, n, &i, &vat);
+        const char *k = &s[kat], *v = &s[vat];
+        int rc = vm == 0u ? -EINVAL : 0;
+        if (rc != 0) {
+            /* (a setting without its value) */
+        } else if (is_kw(k, km, "JUNIT")) {
+            char name[DX_NAME_MAX + 2u];
+            rc = vm <= DX_NAME_MAX ? 0 : -EINVAL;
+            if (rc == 0) {
+                (void)memcpy(name, v, vm);
+                name[vm] = '\0';
+                rc = dx_name_check(name, e->junit, sizeof e->junit);
+            }
+            if (rc != 0) {
+                return refuse(out, "EC TEST: JUNIT wants a file name of 1-32 letters, digits, "
+                                   "_ - . (not starting with .), made in --dx-dir");
+            }
+        } else if (is_kw(k, km, "WAIT")) {
+            rc = setting(v, vm, 1u, 86400u, &e->wait_s);
+        } else if (is_kw(k, km, "PERIOD")) {
+            rc = setting(v, vm, 1u, 3600u, &e->period_s);
+        } else if (is_kw(k, km, "REPEAT")) {
+            rc = setting(v, vm, 1u, ECTEST_REPEAT_MAX, &e->repeat);
+        } else if (is_kw(k, km, "REPEAT_NAV")) {
+            rc = setting(v, vm, 1u, ECTEST_REPEAT_MAX, &e->repeat_nav);
+        } else {
+            return refuse(out, "EC TEST: settings are JUNIT NAME, WAIT S, PERIOD S, REPEAT N, "
+                               "REPEAT_NAV N");
+        }
+        if (rc != 0) {
+            return refuse(out, "EC TEST: WAIT 1-86400 s, PERIOD 1-3600 s, REPEAT and "
+                               "REPEAT_NAV 1-1000, each with its value");
+        }
+    }
+}
+
 int ctl_parse(const char *line, size_t len, ctl_line_t *out)
 {
     (void)memset(out, 0, sizeof *out);
@@ -305,9 +419,9 @@ int ctl_parse(const char *line, size_t len, ctl_line_t *out)
         return parse_run(&s[k], n - k, out);
     }
     size_t e = word(s, n, "EC");
-    if (e > 0u && word(&s[e], n - e, "TEST") > 0u) {
-        out->kind = CTL_L_EC_TEST;
-        return 0;
+    size_t t = e > 0u ? word(&s[e], n - e, "TEST") : 0u;
+    if (t > 0u) {
+        return parse_ectest(&s[e + t], n - e - t, out);
     }
     if (n > CMD_LINE_MAX) {
         return refuse(out, "command longer than the console's line");

@@ -195,20 +195,35 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
 
 static atomic_uint s_finished;
 static atomic_bool s_done;
-static atomic_uint s_prompt_seq;
+static atomic_uint s_prompt_seq;        /* never reset: a watcher sees every change */
 static const char *_Atomic s_prompt;
+/* the run started last, and its first frame (written by whoever arms it:
+ * ectest_start before the frames, else the frame) */
+static atomic_uint s_run_id;
+static atomic_ullong s_start_frame;
+/* a run asked for while the frames run: the background writes s_req_cfg,
+ * then s_req (release); the frame reads s_req_cfg after s_req (acquire)
+ * and clears s_req once the run is armed. The background writes
+ * s_req_cfg only while s_req is 0. */
+static ectest_cfg_t s_req_cfg;
+static atomic_uint s_req;
+static atomic_bool s_stop_req;
 
 bool ectest_active(void)
 {
     return ect_run.active;
 }
 
-int ectest_start(const ectest_cfg_t *cfg)
+static bool cfg_ok(const ectest_cfg_t *cfg)
 {
-    if (cfg == NULL || (cfg->cases & (((uint32_t)1u << (unsigned)C_COUNT) - 1u)) == 0u ||
-        cfg->period_s == 0u || cfg->repeat > ECTEST_REPEAT_MAX) {
-        return -EINVAL;     /* no case of the table, no period, or too many probes */
-    }
+    return cfg != NULL && (cfg->cases & (((uint32_t)1u << (unsigned)C_COUNT) - 1u)) != 0u &&
+           cfg->period_s != 0u && cfg->repeat <= ECTEST_REPEAT_MAX &&
+           cfg->repeat_nav <= ECTEST_REPEAT_MAX;
+}
+
+/* The run armed: everything of the last one forgotten. */
+static void arm_run(const ectest_cfg_t *cfg, uint32_t id, uint64_t frame)
+{
     (void)memset(&ect_run, 0, sizeof ect_run);
     ect_run.cfg = *cfg;
     ect_run.cfg.cases &= ((uint32_t)1u << (unsigned)C_COUNT) - 1u;
@@ -216,8 +231,61 @@ int ectest_start(const ectest_cfg_t *cfg)
     ect_run.cur = 0;
     atomic_store(&s_finished, 0);
     atomic_store(&s_done, false);
-    atomic_store(&s_prompt_seq, 0);
     atomic_store(&s_prompt, NULL);
+    atomic_store(&s_start_frame, frame);
+    atomic_store_explicit(&s_run_id, id, memory_order_release);
+}
+
+int ectest_start(const ectest_cfg_t *cfg)
+{
+    if (!cfg_ok(cfg)) {
+        return -EINVAL;     /* no case of the table, no period, or too many probes */
+    }
+    arm_run(cfg, atomic_load(&s_run_id) + 1u, 0u);
+    return 0;
+}
+
+uint32_t ectest_run_id(void)
+{
+    return atomic_load_explicit(&s_run_id, memory_order_acquire);
+}
+
+uint64_t ectest_start_frame(void)
+{
+    return atomic_load_explicit(&s_start_frame, memory_order_acquire);
+}
+
+/* a run asked for, or started and not done */
+static bool going(void)
+{
+    return atomic_load_explicit(&s_req, memory_order_acquire) != 0u ||
+           (ectest_run_id() != 0u && !atomic_load_explicit(&s_done, memory_order_acquire));
+}
+
+int ectest_request(const ectest_cfg_t *cfg, uint32_t *id)
+{
+    if (!cfg_ok(cfg)) {
+        return -EINVAL;
+    }
+    if (going()) {
+        return -EBUSY;
+    }
+    uint32_t next = ectest_run_id() + 1u;
+    s_req_cfg = *cfg;
+    atomic_store_explicit(&s_stop_req, false, memory_order_relaxed);
+    atomic_store_explicit(&s_req, next, memory_order_release);
+    if (id != NULL) {
+        *id = next;
+    }
+    return 0;
+}
+
+int ectest_request_stop(void)
+{
+    if (!going()) {
+        return -ESRCH;
+    }
+    atomic_store_explicit(&s_stop_req, true, memory_order_release);
     return 0;
 }
 
@@ -1510,26 +1578,92 @@ void ect_dispatch(const ce_t *e)
     k_fn[ect_run.cur](e);
 }
 
+/* The first frame of the run: its clock, the link as it is, the counters
+ * conduct starts from, the first case; a run started while the INS runs
+ * then drops the link (ectest_cfg_t.drop_first), after the case's own
+ * arms, so that the EC's next enabling is the one judged. */
+static void first_frame(void)
+{
+    ect_run.started = true;
+    ect_run.t0 = ect_run.now;
+    ect_run.link = proto_link_state();
+    ect_run.ever_enabled = ect_run.link == PROTO_ENABLED && !ect_run.cfg.drop_first;
+    ect_conduct_now(&ect_run.c0);
+    ect_arms_off();
+    /* the first case selected (ectest_start wants one at least) */
+    ect_run.cur = 0;
+    while ((ect_run.cfg.cases & (1u << ect_run.cur)) == 0u) {
+        ect_run.cur++;
+    }
+    atomic_store_explicit(&s_finished, ect_run.cur, memory_order_release);
+    ect_start_case(ect_run.cur, ect_run.now);
+    if (ect_run.cfg.drop_first) {
+        proto_test_t a;
+        (void)memset(&a, 0, sizeof a);
+        a.mute = true;
+        arm(&a);
+        ect_run.i.st = XI_NONE;
+        set_prompt("the INS dropped the link to start the run: waiting for the EC to notice "
+                   "and enable it (SOTM + test message)");
+    }
+}
+
+/* The case running and those not run yet: ERROR, and the run over. */
+static void abandon_now(const char *why_running, const char *why_not_run)
+{
+    for (unsigned c = ect_run.cur; c < C_COUNT; c++) {
+        if ((ect_run.cfg.cases & ((uint32_t)1u << c)) == 0u) {
+            continue;
+        }
+        ectest_result_t *r = &ect_run.res[c];
+        if (c != ect_run.cur) {
+            (void)memset(r, 0, sizeof *r);
+        }
+        r->verdict = ECTEST_ERROR;
+        r->t_end_us = ect_rel(ect_run.now);
+        (void)txt_copy(r->message, sizeof r->message, c == ect_run.cur ? why_running : why_not_run);
+    }
+    ect_run.finished_all = true;
+    ect_run.cur = C_COUNT;
+    set_prompt(NULL);
+    atomic_store_explicit(&s_finished, C_COUNT, memory_order_release);
+    atomic_store_explicit(&s_done, true, memory_order_release);
+}
+
+/* A run asked for (ectest_request): armed now, in the frame; one asked to
+ * stop: stopped, its arms off. */
+static void requests(uint64_t frame)
+{
+    uint32_t req = atomic_load_explicit(&s_req, memory_order_acquire);
+    if (req != 0u) {
+        if (ect_run.active && !ect_run.finished_all) {   /* (the background waits for done) */
+            abandon_now("the run stopped before the case ended",
+                        "not run: the run stopped before its turn");
+        }
+        arm_run(&s_req_cfg, req, frame);
+        atomic_store_explicit(&s_req, 0u, memory_order_release);
+    }
+    if (atomic_load_explicit(&s_stop_req, memory_order_acquire)) {
+        atomic_store_explicit(&s_stop_req, false, memory_order_relaxed);
+        if (ect_run.active && !ect_run.finished_all) {
+            proto_test_t off;
+            (void)memset(&off, 0, sizeof off);
+            proto_test_set(&off);
+            abandon_now("stopped before the case ended (EC TEST STOP)",
+                        "not run: the run was stopped before its turn (EC TEST STOP)");
+        }
+    }
+}
+
 void ectest_frame(uint64_t frame)
 {
+    requests(frame);
     if (!ect_run.active || ect_run.finished_all) {
         return;
     }
     ect_frame_clock(frame);
     if (!ect_run.started) {
-        ect_run.started = true;
-        ect_run.t0 = ect_run.now;
-        ect_run.link = proto_link_state();
-        ect_run.ever_enabled = ect_run.link == PROTO_ENABLED;
-        ect_conduct_now(&ect_run.c0);
-        ect_arms_off();
-        /* the first case selected (ectest_start wants one at least) */
-        ect_run.cur = 0;
-        while ((ect_run.cfg.cases & (1u << ect_run.cur)) == 0u) {
-            ect_run.cur++;
-        }
-        atomic_store_explicit(&s_finished, ect_run.cur, memory_order_release);
-        ect_start_case(ect_run.cur, ect_run.now);
+        first_frame();
     }
     ect_take_events();
     if (ect_run.finished_all) {
@@ -1544,21 +1678,5 @@ void ectest_abandon(void)
     if (!ect_run.active || ect_run.finished_all) {
         return;
     }
-    for (unsigned c = ect_run.cur; c < C_COUNT; c++) {
-        if ((ect_run.cfg.cases & ((uint32_t)1u << c)) == 0u) {
-            continue;
-        }
-        ectest_result_t *r = &ect_run.res[c];
-        if (c != ect_run.cur) {
-            (void)memset(r, 0, sizeof *r);
-        }
-        r->verdict = ECTEST_ERROR;
-        r->t_end_us = ect_rel(ect_run.now);
-        (void)txt_copy(r->message, sizeof r->message,
-                       c == ect_run.cur ? "the run stopped before the case ended"
-                                                   : "not run: the run stopped before its turn");
-    }
-    ect_run.finished_all = true;
-    atomic_store_explicit(&s_finished, C_COUNT, memory_order_release);
-    atomic_store_explicit(&s_done, true, memory_order_release);
+    abandon_now("the run stopped before the case ended", "not run: the run stopped before its turn");
 }

@@ -988,6 +988,98 @@ static void stopped_run_and_report(void)
     }
 }
 
+/* frames with the EC at work (run()'s loop, no hold-up), n of them or
+ * until the run is done when until_done */
+static void ec_frames(uint64_t n, bool until_done)
+{
+    for (uint64_t f = 0; f < n && !(until_done && ectest_done()); f++) {
+        h_frames(1);
+        ec_react();
+        ec_tick();
+        ec_react();
+        h_events();
+    }
+}
+
+/* A run asked for while the INS runs (the control port's EC TEST,
+ * ectest_request): the EC has enabled the link and selected; the frame
+ * starts the run at its next row and drops the link first, the EC enables
+ * again, and that enabling is what the enable case judges. A second
+ * request meanwhile is refused; a stop ends a run with the rest not
+ * judged; a faulty EC fails as from frame 0; runs follow one another. */
+static void runtime_start(void)
+{
+    h_init();
+    memset(&E, 0, sizeof E);
+    E.retry_at = 10;
+    E.bad.no_script = true;
+    ec_frames(3u * FRAMES_PER_S, false);
+    CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+    uint32_t mask = 0, id = 0;
+    char bad_name[16];
+    CHECK_EQ(ectest_parse("enable,rtr_ack,nak_header,link_drop,conduct", &mask, bad_name,
+                          sizeof bad_name), 0);
+    ectest_cfg_t cfg = {.cases = mask, .ec_wait_s = 5, .period_s = 5, .drop_first = true};
+    const uint32_t id0 = ectest_run_id();
+    CHECK(!ectest_done() || id0 != 0u);
+    CHECK_EQ(ectest_request(NULL, &id), -EINVAL);
+    CHECK_EQ(ectest_request(&cfg, &id), 0);
+    CHECK_EQ(id, id0 + 1u);
+    CHECK_EQ(ectest_request(&cfg, &id), -EBUSY);    /* one at a time */
+    CHECK_EQ(ectest_run_id(), id0);                 /* the frame starts it */
+    uint64_t asked = h_now();
+    ec_frames(1, false);
+    CHECK_EQ(ectest_run_id(), id0 + 1u);
+    CHECK(ectest_start_frame() >= asked && ectest_start_frame() <= asked + 1u);
+    CHECK(!ectest_done());
+    CHECK_EQ(proto_link_state(), PROTO_DOWN);       /* dropped at the start */
+    ec_frames(200u * FRAMES_PER_S, true);
+    CHECK(ectest_done());
+    expect_case("enable", ECTEST_PASS, "enabled");
+    expect_case("rtr_ack", ECTEST_PASS, "0 of 100");
+    expect_case("nak_header", ECTEST_PASS, "probes passed");
+    expect_case("link_drop", ECTEST_PASS, "");
+    expect_case("conduct", ECTEST_PASS, "");
+    unsigned n, failed, errors;
+    ectest_totals(&n, &failed, &errors);
+    CHECK_EQ(n, 5u);
+    CHECK_EQ(failed + errors, 0u);
+    CHECK_EQ(ectest_request_stop(), -ESRCH);        /* nothing going */
+
+    /* stopped: the case running and the rest are not judged */
+    cfg.cases = ((uint32_t)1u << ectest_count()) - 1u;
+    CHECK_EQ(ectest_request(&cfg, &id), 0);
+    ec_frames(2u * FRAMES_PER_S, false);
+    CHECK(!ectest_done());
+    CHECK_EQ(ectest_request_stop(), 0);
+    ec_frames(1, false);
+    CHECK(ectest_done());
+    CHECK_EQ(ectest_run_id(), id0 + 2u);
+    expect_case("enable", ECTEST_PASS, "enabled");
+    expect_case("select", ECTEST_ERROR, "stopped before the case ended (EC TEST STOP)");
+    expect_case("conduct", ECTEST_ERROR, "not run: the run was stopped");
+    ectest_totals(&n, &failed, &errors);
+    CHECK_EQ(failed, 0u);
+    CHECK_EQ(errors, ectest_count() - 1u);
+
+    /* an EC that ACKs everything, tested while it runs: fails 4.3 */
+    E.bad.ack_everything = true;
+    CHECK_EQ(ectest_parse("nak_header,range_field,conduct", &cfg.cases, bad_name,
+                          sizeof bad_name), 0);
+    CHECK_EQ(ectest_request(&cfg, &id), 0);
+    CHECK_EQ(id, id0 + 3u);
+    CHECK(ectest_done());           /* still the last run's: the frame starts this one */
+    ec_frames(1, false);
+    CHECK(!ectest_done() && ectest_run_id() == id);
+    ec_frames(200u * FRAMES_PER_S, true);
+    CHECK(ectest_done());
+    expect_case("nak_header", ECTEST_FAIL, "");
+    expect_case("range_field", ECTEST_PASS, "");
+    ectest_totals(&n, &failed, &errors);
+    CHECK_EQ(n, 3u);
+    CHECK(failed >= 1u);
+}
+
 static void bad_arguments(void)
 {
     ectest_cfg_t cfg = {.cases = 0, .ec_wait_s = 5, .period_s = 5};
@@ -1041,5 +1133,6 @@ int main(void)
     host_stall_and_refusals();
     host_stall_shortfall();
     stopped_run_and_report();
+    runtime_start();
     return tcheck_done();
 }

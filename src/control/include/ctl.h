@@ -10,6 +10,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "dx.h"
 #include "evt.h"
 #include "ins.h"
 
@@ -41,11 +42,22 @@ typedef enum {
 #define CTL_W_ECTEST 0x20u       /* acceptance run progress and verdicts */
 #define CTL_W_ALL    0x3Fu
 
+/* EC TEST SPEC [JUNIT NAME] [WAIT S] [PERIOD S] [REPEAT N] [REPEAT_NAV N],
+ * or EC TEST STOP (docs/control.md). */
+typedef struct {
+    bool stop;                   /* EC TEST STOP */
+    uint32_t cases;              /* ectest_parse's mask of SPEC */
+    char junit[DX_NAME_MAX + 1u];    /* the report's name (lower case), "" none */
+    uint32_t wait_s, period_s;   /* seconds, 0: not given */
+    uint32_t repeat, repeat_nav; /* probes, 0: not given */
+} ctl_ectest_t;
+
 typedef struct {
     ctl_kind_t kind;
     uint64_t frames;             /* STEP, RUN UNTIL, RUN FOR */
     bool watch_on;               /* ?WATCH: "enable" (default true) */
     uint32_t watch;              /* ?WATCH: CTL_W_* (default all when enabled) */
+    ctl_ectest_t ect;            /* EC TEST */
     const char *error;           /* CTL_L_ERROR: why (a constant string) */
     size_t start, len;           /* the line without its leading and trailing blanks */
 } ctl_line_t;

@@ -9,7 +9,9 @@
  * results: a case's result is final once ectest_finished() counts it
  * (release/acquire), and everything is final once ectest_done() is true;
  * the report (JUnit XML, the summary table) is written from there
- * (ectest_report.c). Off unless ectest_start() was called. */
+ * (ectest_report.c). Off unless a run was armed: before the frames start
+ * (ectest_start, ins --ec-test), or while they run (ectest_request, the
+ * control port's EC TEST: the frame starts it at its next `ectest` row). */
 #ifndef ECTEST_H
 #define ECTEST_H
 
@@ -60,6 +62,12 @@ typedef struct {
     /* real time in microseconds, or NULL: frame time (virtual time, tests) */
     uint64_t (*now_us)(void *ctx);
     void *ctx;
+    /* The run's first frame drops the link (DOWN, every word ignored until
+     * the EC's next SOTM, as link_drop does), so that the run starts as at
+     * the INS's start whatever the link was doing: the EC enables it, and
+     * the enable case judges that enabling. A run started while the INS
+     * runs (ectest_request) wants it; one armed before frame 0 does not. */
+    bool drop_first;
 } ectest_cfg_t;
 
 /* Error codes: the -7000 range is the acceptance run's (exec -1000, param -2000,
@@ -75,11 +83,32 @@ int ectest_find(const char *name, size_t len);
  * with the offending name copied to bad (cap bytes). */
 int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap);
 
-/* Arm a run (before the frames start). Returns 0 or -EINVAL. */
+/* Arm a run (before the frames start). Returns 0 or -EINVAL. It is run 1
+ * (ectest_run_id). */
 int ectest_start(const ectest_cfg_t *cfg);
+/* Frame context (the state of the run is the frame's). */
 bool ectest_active(void);
-/* The schedule row (frame context, every frame; nothing when not active). */
+/* The schedule row (frame context, every frame; nothing when not active):
+ * starts a requested run, stops one asked to stop, then runs the case. */
 void ectest_frame(uint64_t frame);
+
+/* ---- a run started and stopped while the frames run (background) ----
+ * The background hands the configuration over and the frame starts the
+ * run at its next `ectest` row: the run's state stays the frame's. */
+/* Ask for a run. Returns 0 with *id the number the run will have
+ * (ectest_run_id() reaches it when the frame started it), -EBUSY while a
+ * run is requested or going (not ectest_done), or -EINVAL (as
+ * ectest_start). The caller must be done reading the last run's results. */
+int ectest_request(const ectest_cfg_t *cfg, uint32_t *id);
+/* Ask the frame to stop the run going: the case running and those not yet
+ * run become ERROR ("the run was stopped"); ectest_done() follows. Returns
+ * 0, or -ESRCH when no run is going. */
+int ectest_request_stop(void);
+/* The run started last (0: none yet), and the frame it started in.
+ * ectest_done(), ectest_finished() and the results are that run's: until
+ * the frame starts a run requested, they are still the last one's. */
+uint32_t ectest_run_id(void);
+uint64_t ectest_start_frame(void);
 
 /* ---- background ---- */
 bool ectest_done(void);
