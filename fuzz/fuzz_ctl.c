@@ -6,7 +6,9 @@
  * line ending in its newline, printable ASCII only, the length returned;
  * an object that does not fit returns -ENOSPC. The parser's promises: a
  * refusal says why and is CTL_L_ERROR, nothing else is; a line longer
- * than CTL_LINE_MAX is always refused; STEP counts at least one frame. */
+ * than CTL_LINE_MAX is always refused; STEP counts at least one frame;
+ * EC TEST names cases of the table, settings in range, a JUnit file
+ * that is not a path. */
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -14,6 +16,7 @@
 #include <string.h>
 
 #include "ctl.h"
+#include "ectest.h"
 #include "ins.h"
 
 #define INVARIANT(c)                                                              \
@@ -213,6 +216,17 @@ static void line(const char *l, size_t n)
     INVARIANT(n <= CTL_LINE_MAX || rc != 0);
     INVARIANT(out.kind != CTL_L_STEP || out.frames >= 1u);
     INVARIANT(out.kind != CTL_L_WATCH || (out.watch & ~CTL_W_ALL) == 0u);
+    /* EC TEST: STOP, or a mask of the table's cases with the settings in
+     * their ranges and a JUnit name that is never a path */
+    if (out.kind == CTL_L_EC_TEST) {
+        const ctl_ectest_t *e = &out.ect;
+        INVARIANT(e->stop ? e->cases == 0u
+                          : (e->cases != 0u && (e->cases >> ectest_count()) == 0u));
+        INVARIANT(e->wait_s <= 86400u && e->period_s <= 3600u);
+        INVARIANT(e->repeat <= ECTEST_REPEAT_MAX && e->repeat_nav <= ECTEST_REPEAT_MAX);
+        INVARIANT(strlen(e->junit) <= DX_NAME_MAX && strchr(e->junit, '/') == NULL &&
+                  e->junit[0] != '.');
+    }
     static char buf[CTL_JSON_MAX];
     const char *why = out.error != NULL ? out.error : "accepted";
     check_obj(buf, sizeof buf, ctl_fmt_error(buf, sizeof buf, why, l, n));

@@ -10,6 +10,7 @@
 
 #include "con_testkit.h"
 #include "ctl.h"
+#include "ectest.h"
 #include "simtime.h"
 #include "tcheck.h"
 
@@ -63,8 +64,7 @@ static void test_parse_kinds(void)
     CHECK_EQ(L.frames, 0u);
     CHECK_EQ(parse("EC TEST all"), 0);
     CHECK_EQ(L.kind, CTL_L_EC_TEST);
-    CHECK_EQ(parse("ec test"), 0);
-    CHECK_EQ(L.kind, CTL_L_EC_TEST);
+    CHECK_EQ(L.ect.cases, (1u << ectest_count()) - 1u);
     CHECK_EQ(parse("ECHO"), 0);             /* a word that starts like one */
     CHECK_EQ(L.kind, CTL_L_COMMAND);
     CHECK_EQ(parse("EC TESTS"), 0);
@@ -366,11 +366,55 @@ static void test_results_and_tap(void)
     con_close(&kit_con);
 }
 
+/* EC TEST SPEC [settings] and EC TEST STOP: the mask, the settings and
+ * every refusal */
+static void test_parse_ectest(void)
+{
+    CHECK_EQ(parse("ec test ENABLE,rtr_ack"), 0);
+    CHECK_EQ(L.kind, CTL_L_EC_TEST);
+    CHECK_EQ(L.ect.cases, (1u << (unsigned)ectest_find("enable", 6)) |
+                          (1u << (unsigned)ectest_find("rtr_ack", 7)));
+    CHECK(!L.ect.stop && L.ect.junit[0] == '\0' && L.ect.wait_s == 0u && L.ect.repeat == 0u);
+    CHECK_EQ(parse("EC TEST all JUNIT Run-1.xml wait 20  PERIOD 5 REPEAT 3 REPEAT_NAV 1 "), 0);
+    CHECK_STR(L.ect.junit, "run-1.xml");        /* folded as DX names are */
+    CHECK(L.ect.wait_s == 20u && L.ect.period_s == 5u && L.ect.repeat == 3u &&
+          L.ect.repeat_nav == 1u);
+    CHECK_EQ(parse("EC TEST all WAIT 1 WAIT 86400 PERIOD 3600 REPEAT 1000"), 0);
+    CHECK(L.ect.wait_s == 86400u && L.ect.period_s == 3600u && L.ect.repeat == 1000u);
+    CHECK_EQ(parse("EC TEST stop"), 0);
+    CHECK(L.kind == CTL_L_EC_TEST && L.ect.stop);
+    refused("EC TEST", "EC TEST wants all, case names");
+    refused("EC TEST   \t", "EC TEST wants all, case names");
+    refused("EC TEST STOP now", "EC TEST STOP takes nothing more");
+    refused("EC TEST nosuch", "an unknown case name");
+    refused("EC TEST enable,", "an unknown case name");
+    refused("EC TEST enable,,rtr_ack", "an unknown case name");
+    char many[600];
+    (void)memset(many, 'a', sizeof many);
+    (void)memcpy(many, "EC TEST ", 8);
+    many[250] = '\0';
+    refused(many, "an unknown case name");
+    refused("EC TEST all JUNIT ../x.xml", "JUNIT wants a file name");
+    refused("EC TEST all JUNIT .hidden", "JUNIT wants a file name");
+    refused("EC TEST all JUNIT /tmp/x", "JUNIT wants a file name");
+    refused("EC TEST all JUNIT abcdefghijabcdefghijabcdefghijabc", "JUNIT wants a file name");
+    refused("EC TEST all JUNIT", "each with its value");
+    refused("EC TEST all WAIT 0", "WAIT 1-86400 s");
+    refused("EC TEST all WAIT 86401", "WAIT 1-86400 s");
+    refused("EC TEST all PERIOD 3601", "PERIOD 1-3600 s");
+    refused("EC TEST all REPEAT 1001", "REPEAT");
+    refused("EC TEST all REPEAT_NAV 0", "REPEAT");
+    refused("EC TEST all WAIT 2x", "WAIT 1-86400 s");
+    refused("EC TEST all WAIT -1", "WAIT 1-86400 s");
+    refused("EC TEST all LOUDLY 3", "settings are JUNIT NAME");
+}
+
 int main(void)
 {
     test_parse_kinds();
     test_parse_refusals();
     test_parse_watch();
+    test_parse_ectest();
     test_json();
     test_objects();
     test_events();

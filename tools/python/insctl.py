@@ -11,8 +11,14 @@ library only.
 
 Every line sent gets exactly one reply object, in order (class REPLY, or
 STATUS / PARAMS / LINK for those queries); every other object is an event
-(ALERT, LINK_STATE, DX, SELECT, ANSWER, RESULT, END, ERROR), kept in
-Client.events in arrival order until a wait takes it.
+(ALERT, LINK_STATE, DX, SELECT, ANSWER, ECTEST, RESULT, END, ERROR), kept
+in Client.events in arrival order until a wait takes it.
+
+The acceptance run of the EC attached, from the harness:
+
+        r = c.ec_test("enable,rtr_ack,conduct", junit="acc.xml")
+        done, cases = c.wait_ec_test(r["run_id"], timeout=120)
+        assert done["verdict"] == "PASSED", cases
 """
 
 import json
@@ -183,6 +189,44 @@ class Client:
         """Lockstep: the RESULT of a queued command (the next one, or of that line)."""
         return self.wait_event(lambda e: e.get("class") == "RESULT" and
                                (line is None or e.get("line") == line), timeout)
+
+    # ---- the acceptance run of the EC (EC TEST) ----
+
+    def ec_test(self, cases="all", junit=None, wait=None, period=None, repeat=None,
+                repeat_nav=None, timeout=None):
+        """EC TEST: start an acceptance run of the EC attached (cases: "all"
+        or names, comma separated, or a list); its REPLY once the INS started
+        it (run_id, frame, cases, junit). Progress and the end follow as
+        ECTEST events (this client gets its run's without ?WATCH)."""
+        if not isinstance(cases, str):
+            cases = ",".join(cases)
+        line = "EC TEST " + cases
+        for key, val in (("JUNIT", junit), ("WAIT", wait), ("PERIOD", period),
+                         ("REPEAT", repeat), ("REPEAT_NAV", repeat_nav)):
+            if val is not None:
+                line += " %s %s" % (key, val)
+        return self.request(line, timeout)
+
+    def ec_test_stop(self, timeout=None):
+        """EC TEST STOP: the run going ends (what was left is not judged)."""
+        return self.request("EC TEST STOP", timeout)
+
+    def wait_ec_test(self, run_id=None, timeout=None):
+        """The ECTEST events of a run until its end: (done, cases), done the
+        event with the verdict ("PASSED", "FAILED", "INCONCLUSIVE"), the
+        totals and the JUnit file's name, cases {name: event} of each case
+        judged (verdict PASS, FAIL or ERROR, message)."""
+        cases = {}
+        deadline = time.monotonic() + (self.timeout if timeout is None else timeout)
+
+        def ours(e):
+            return e.get("class") == "ECTEST" and (run_id is None or e.get("run_id") == run_id)
+        while True:
+            ev = self.wait_event(ours, max(0.0, deadline - time.monotonic()))
+            if ev.get("done"):
+                return ev, cases
+            if "case" in ev:
+                cases[ev["case"]] = ev
 
     def wait_state(self, predicate, timeout=None, poll=0.05):
         """?STATUS until predicate(status) is true; returns that status."""
