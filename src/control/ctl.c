@@ -33,6 +33,15 @@ static char upper(char c)
     return u;
 }
 
+static char lower(char c)
+{
+    char l = c;
+    if (l >= 'A' && l <= 'Z') {
+        l += 'a' - 'A';
+    }
+    return l;
+}
+
 /* n bytes of a and b equal (no library compare: MISRA 21.14, 21.16) */
 static bool same(const char *a, const char *b, size_t n)
 {
@@ -288,10 +297,13 @@ static size_t token(const char *s, size_t n, size_t *i, size_t *at)
 static bool is_kw(const char *t, size_t m, const char *w)
 {
     size_t k = 0;
-    while (k < m && w[k] != '\0' && upper(t[k]) == w[k]) {
-        k++;
+    bool eq = true;
+    while (eq && k < m && w[k] != '\0') {
+        const char c = upper(t[k]);
+        eq = c == w[k];
+        k += eq ? 1u : 0u;
     }
-    return k == m && w[k] == '\0';
+    return eq && k == m && w[k] == '\0';
 }
 
 static int setting(const char *t, size_t m, uint64_t lo, uint64_t hi, uint32_t *out)
@@ -327,8 +339,7 @@ static int parse_ectest(const char *s, size_t n, ctl_line_t *out)
                            "list, comma separated; or STOP)");
     }
     for (size_t k = 0; k < m; k++) {
-        char c = s[at + k];
-        spec[k] = (c >= 'A' && c <= 'Z') ? (char)(c + ('a' - 'A')) : c;
+        spec[k] = lower(s[at + k]);
     }
     spec[m] = '\0';
     if (ectest_parse(spec, &e->cases, bad, sizeof bad) != 0) {

@@ -1643,7 +1643,8 @@ static void requests(uint64_t frame)
         arm_run(&s_req_cfg, req, frame);
         atomic_store_explicit(&s_req, 0u, memory_order_release);
     }
-    if (atomic_load_explicit(&s_stop_req, memory_order_acquire)) {
+    const bool stop = atomic_load_explicit(&s_stop_req, memory_order_acquire);
+    if (stop) {
         atomic_store_explicit(&s_stop_req, false, memory_order_relaxed);
         if (ect_run.active && !ect_run.finished_all) {
             proto_test_t off;
