@@ -21,7 +21,7 @@ def test_refused_lines(ins):
     c = ins(lockstep=True)
     for line, why in [("?NOPE", "unknown query"), ("STEP x", "STEP wants"),
                       ("RUN FOR 5", "RUN FOR wants"), ("x" * 300, "line too long"),
-                      ("EC TEST all", "command line only"), ("?STATUS now", "no argument"),
+                      ("EC TEST all", "not with --virtual-time"), ("?STATUS now", "no argument"),
                       ("?WATCH={\"nope\":true}", "?WATCH wants"),
                       ("S" * 200, "console's line")]:
         r = c.request(line, check=False)
@@ -37,6 +37,16 @@ def test_refused_lines(ins):
     c.send("")
     c.send("   ")
     assert c.request("?VERSION")["class"] == "REPLY"
+
+
+def test_ec_test_needs_a_link(ins):
+    # EC TEST judges a real EC: without a link it is refused, and says why
+    c = ins(args=["--link", "none"])
+    r = c.request("EC TEST all", check=False)
+    assert r["ok"] is False and "needs the EC's link" in r["error"], r
+    r = c.request("EC TEST STOP", check=False)
+    assert r["ok"] is False and "no acceptance run" in r["error"], r
+    assert c.request("EC TEST nope", check=False)["error"].startswith("EC TEST: an unknown case")
 
 
 def test_quit_in_lockstep_and_end(ins, ins_run):
