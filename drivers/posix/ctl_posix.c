@@ -15,6 +15,7 @@
 #include <arpa/inet.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <netdb.h>
 #include <netinet/in.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -141,7 +142,8 @@ int ctl_posix_option(const char *spec, bool any_address)
 {
     if (spec != NULL && !((strncmp(spec, "unix:", 5) == 0 && spec[5] != '\0') ||
                           (strncmp(spec, "tcp:", 4) == 0 && spec[4] != '\0'))) {
-        fprintf(stderr, "ins: --control %s: wants unix:PATH or tcp:ADDR:PORT\n", spec);
+        fprintf(stderr, "ins: --control %s: wants unix:PATH, tcp:ADDR:PORT or tcp:[ADDR]:PORT\n",
+                spec);
         return -1;
     }
     S.spec = spec;
@@ -214,49 +216,114 @@ static int open_unix(const char *path)
     return fd;
 }
 
-/* tcp:ADDR:PORT (IPv4): bound to ADDR only; not a loopback address only
- * with --control-any-address. Port 0: the kernel's choice, printed. */
+/* The address of tcp:ADDR:PORT (IPv4) or tcp:[ADDR]:PORT (IPv6, in
+ * brackets as URLs write it; a zone as fe80::1%lo is taken) into *a and
+ * *al; host: ADDR as written, without the brackets. 0 or -EINVAL (said
+ * why on stderr). An IPv6 address without brackets is refused: in
+ * "::1:5025" the port cannot be told from the address. */
+static int tcp_address(const char *spec, char *host, size_t hcap, struct sockaddr_storage *a,
+                       socklen_t *al)
+{
+    const bool v6 = spec[0] == '[';
+    const char *h = v6 ? spec + 1 : spec;
+    const char *rb = v6 ? strchr(spec, ']') : NULL;
+    const char *colon = v6 ? ((rb != NULL && rb[1] == ':') ? rb + 1 : NULL) : strrchr(spec, ':');
+    char *end = NULL;
+    long port = colon != NULL ? strtol(colon + 1, &end, 10) : -1;
+    size_t hl = colon != NULL ? (size_t)((v6 ? rb : colon) - h) : 0u;
+    if (colon == NULL || hl == 0u || hl >= hcap || end == colon + 1 || *end != '\0' ||
+        port < 0 || port > 65535) {
+        fprintf(stderr, "ins: --control tcp:%s: wants tcp:ADDR:PORT (IPv4) or tcp:[ADDR]:PORT "
+                "(IPv6), port 0-65535\n", spec);
+        return -EINVAL;
+    }
+    memcpy(host, h, hl);
+    host[hl] = '\0';
+    memset(a, 0, sizeof *a);
+    if (!v6) {
+        struct sockaddr_in *a4 = (struct sockaddr_in *)a;
+        a4->sin_family = AF_INET;
+        a4->sin_port = htons((uint16_t)port);
+        *al = sizeof *a4;
+        if (inet_pton(AF_INET, host, &a4->sin_addr) == 1) {
+            return 0;
+        }
+        if (strchr(host, ':') != NULL) {
+            fprintf(stderr, "ins: --control tcp:%s: an IPv6 address goes in brackets: "
+                    "tcp:[ADDR]:PORT\n", spec);
+        } else {
+            fprintf(stderr, "ins: --control tcp:%s: %s is not an IPv4 address\n", spec, host);
+        }
+        return -EINVAL;
+    }
+    /* numeric only (no name lookup); AF_INET6 only: [127.0.0.1] is refused */
+    const struct addrinfo hints = {.ai_family = AF_INET6, .ai_socktype = SOCK_STREAM,
+                                   .ai_flags = AI_NUMERICHOST | AI_NUMERICSERV};
+    struct addrinfo *ai = NULL;
+    char ps[8];
+    snprintf(ps, sizeof ps, "%ld", port);
+    if (getaddrinfo(host, ps, &hints, &ai) != 0 || ai == NULL ||
+        ai->ai_addrlen > sizeof *a) {
+        fprintf(stderr, "ins: --control tcp:%s: %s is not an IPv6 address\n", spec, host);
+        if (ai != NULL) {
+            freeaddrinfo(ai);
+        }
+        return -EINVAL;
+    }
+    memcpy(a, ai->ai_addr, ai->ai_addrlen);
+    *al = ai->ai_addrlen;
+    freeaddrinfo(ai);
+    return 0;
+}
+
+/* 127.0.0.0/8, ::1 or an IPv4-mapped ::ffff:127.x.y.z */
+static bool tcp_loopback(const struct sockaddr_storage *a)
+{
+    if (a->ss_family == AF_INET) {
+        return (ntohl(((const struct sockaddr_in *)a)->sin_addr.s_addr) >> 24) == 127u;
+    }
+    const struct in6_addr *x = &((const struct sockaddr_in6 *)a)->sin6_addr;
+    return IN6_IS_ADDR_LOOPBACK(x) || (IN6_IS_ADDR_V4MAPPED(x) && x->s6_addr[12] == 127u);
+}
+
+/* tcp:ADDR:PORT, tcp:[ADDR]:PORT: bound to ADDR only (an IPv6 socket is
+ * IPV6_V6ONLY unless ADDR is IPv4-mapped, so [::] is not also every IPv4
+ * address); not a loopback address only with --control-any-address.
+ * Port 0: the kernel's choice, printed. */
 static int open_tcp(const char *spec)
 {
     char host[64];
-    const char *colon = strrchr(spec, ':');
-    char *end = NULL;
-    long port = colon != NULL ? strtol(colon + 1, &end, 10) : -1;
-    size_t hl = colon != NULL ? (size_t)(colon - spec) : 0u;
-    struct sockaddr_in a;
-    memset(&a, 0, sizeof a);
-    a.sin_family = AF_INET;
-    if (colon == NULL || hl == 0u || hl >= sizeof host || end == colon + 1 || *end != '\0' ||
-        port < 0 || port > 65535) {
-        fprintf(stderr, "ins: --control tcp:%s: wants tcp:ADDR:PORT (IPv4, port 0-65535)\n", spec);
-        return -EINVAL;
+    struct sockaddr_storage a;
+    socklen_t al = 0;
+    int rc = tcp_address(spec, host, sizeof host, &a, &al);
+    if (rc != 0) {
+        return rc;
     }
-    memcpy(host, spec, hl);
-    host[hl] = '\0';
-    if (inet_pton(AF_INET, host, &a.sin_addr) != 1) {
-        fprintf(stderr, "ins: --control tcp:%s: %s is not an IPv4 address\n", spec, host);
-        return -EINVAL;
-    }
-    if ((ntohl(a.sin_addr.s_addr) >> 24) != 127u && !S.any) {
+    if (!tcp_loopback(&a) && !S.any) {
         fprintf(stderr, "ins: --control tcp:%s: not a loopback address; anyone on that network "
                 "could drive the INS (--control-any-address allows it)\n", spec);
         return -EACCES;
     }
-    a.sin_port = htons((uint16_t)port);
-    int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const bool v6 = a.ss_family == AF_INET6;
+    int v6only = v6 && !IN6_IS_ADDR_V4MAPPED(&((struct sockaddr_in6 *)&a)->sin6_addr) ? 1 : 0;
+    int fd = socket(a.ss_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
     int one = 1;
     if (fd < 0 || setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
-        bind(fd, (struct sockaddr *)&a, sizeof a) != 0 || listen(fd, 8) != 0) {
-        int rc = -errno;
+        (v6 && setsockopt(fd, IPPROTO_IPV6, IPV6_V6ONLY, &v6only, sizeof v6only) != 0) ||
+        bind(fd, (struct sockaddr *)&a, al) != 0 || listen(fd, 8) != 0) {
+        rc = -errno;
         fprintf(stderr, "ins: --control tcp:%s: %s\n", spec, strerror(-rc));
         if (fd >= 0) {
             close(fd);
         }
         return rc;
     }
-    socklen_t al = sizeof a;
+    al = sizeof a;
     if (getsockname(fd, (struct sockaddr *)&a, &al) == 0) {
-        printf("ins: control tcp:%s:%u\n", host, (unsigned)ntohs(a.sin_port));
+        uint16_t p = v6 ? ((struct sockaddr_in6 *)&a)->sin6_port
+                        : ((struct sockaddr_in *)&a)->sin_port;
+        printf("ins: control tcp:%s%s%s:%u\n", v6 ? "[" : "", host, v6 ? "]" : "",
+               (unsigned)ntohs(p));
     }
     return fd;
 }

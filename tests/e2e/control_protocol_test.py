@@ -1,7 +1,7 @@
 """control_protocol_test.py - the control port's rules (docs/control.md):
 refusals, the command as the console takes it, the socket's mode, TCP on
-loopback only, the client limit, the END of a run, QUIT in lockstep. Run
-by tests/e2e/control_pytest.sh."""
+loopback only (IPv4 and IPv6), ESC of an alert, the client limit, the END
+of a run, QUIT in lockstep. Run by tests/e2e/control_pytest.sh."""
 
 import os
 import re
@@ -10,6 +10,8 @@ import stat
 import subprocess
 import sys
 import time
+
+import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "tools", "python"))
@@ -94,6 +96,51 @@ def test_tcp_loopback_only(tmp_path):
         with insctl.Client("tcp:127.0.0.1:%d" % port) as c:
             assert c.step(3)["frames_run"] == 3
             assert c.status()["frame"] == 2
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+def _has_ipv6_loopback():
+    try:
+        with socket.socket(socket.AF_INET6, socket.SOCK_STREAM) as s:
+            s.bind(("::1", 0))
+        return True
+    except OSError:
+        return False
+
+
+def test_tcp_ipv6(tmp_path):
+    ins_bin = _program("INS_BIN", "ins")
+    # a non-loopback IPv6 address: refused before any bind, with the reason
+    for spec in ["tcp:[2001:db8::1]:0", "tcp:[::]:0"]:
+        p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep",
+                            "--control", spec], stdin=subprocess.DEVNULL,
+                           capture_output=True, text=True, timeout=20, cwd=str(tmp_path))
+        assert p.returncode != 0 and "not a loopback address" in p.stderr, (spec, p.stderr)
+        assert "--control-any-address allows it" in p.stderr
+    # an IPv6 address without its brackets: the port cannot be told from it
+    p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep",
+                        "--control", "tcp:::1:0"], stdin=subprocess.DEVNULL,
+                       capture_output=True, text=True, timeout=20, cwd=str(tmp_path))
+    assert p.returncode != 0 and "goes in brackets" in p.stderr, p.stderr
+    if not _has_ipv6_loopback():
+        pytest.skip("this machine has no IPv6 loopback (::1 cannot be bound)")
+    proc = subprocess.Popen([ins_bin, "--headless", "--quiet", "--virtual-time", "--lockstep",
+                             "--control", "tcp:[::1]:0"], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=str(tmp_path))
+    try:
+        port = None
+        deadline = time.monotonic() + 10
+        while port is None and time.monotonic() < deadline:
+            m = re.match(r"ins: control tcp:\[::1\]:(\d+)$", proc.stdout.readline())
+            port = int(m.group(1)) if m else None
+        assert port
+        with insctl.Client("tcp:[::1]:%d" % port) as c:
+            assert c._sock.family == socket.AF_INET6
+            v = c.version()
+            assert v["ok"] is True and v["lockstep"] is True and v["line"] == "?VERSION"
     finally:
         proc.terminate()
         proc.wait(timeout=10)

@@ -31,7 +31,8 @@ class CtlError(Exception):
 
 
 class Client:
-    """One connection to `ins --control ADDRESS` (unix:PATH or tcp:HOST:PORT)."""
+    """One connection to `ins --control ADDRESS` (unix:PATH, tcp:HOST:PORT or
+    tcp:[ADDR6]:PORT)."""
 
     def __init__(self, address, connect_timeout=10.0, timeout=30.0):
         self.address = address
@@ -46,9 +47,13 @@ class Client:
             family, target = socket.AF_UNIX, address[5:]
         elif address.startswith("tcp:"):
             host, _, port = address[4:].rpartition(":")
-            family, target = socket.AF_INET, (host, int(port))
+            if host.startswith("[") and host.endswith("]"):     # tcp:[::1]:PORT, IPv6
+                family, target = socket.AF_INET6, (host[1:-1], int(port))
+            else:
+                family, target = socket.AF_INET, (host, int(port))
         else:
-            raise ValueError("address wants unix:PATH or tcp:HOST:PORT: " + address)
+            raise ValueError("address wants unix:PATH, tcp:HOST:PORT or tcp:[ADDR6]:PORT: " +
+                             address)
         deadline = time.monotonic() + connect_timeout
         while True:
             s = socket.socket(family, socket.SOCK_STREAM)
