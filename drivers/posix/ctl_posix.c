@@ -496,6 +496,24 @@ static void reply_watch(client_t *c, const char *line)
     send_obj(c, S.obj, ctl_json_end(&j));
 }
 
+/* ESC: the console's ESC key. The control port runs in the background
+ * context, the console's own, so it may call the console's key function
+ * itself: the alert displayed is removed (its ALERT_REMOVED DX record and
+ * the console's "ESC: ..." line as for the operator's key) and the next
+ * pending one displayed. "removed": its text, "" when none was displayed. */
+static void reply_esc(client_t *c, const char *line)
+{
+    con_t *con = run_console();
+    const alert_t *shown = alert_list_displayed(con_alerts(con));
+    const char *removed = shown != NULL ? alert_text(shown->id) : "";   /* a constant */
+    con_key(con, CON_KEY_ESC, port_clock_ns());
+    ctl_json_t j;
+    reply_head(&j, line, true);
+    ctl_json_str(&j, "removed", removed);
+    ctl_json_uint(&j, "alerts_pending", alert_list_pending(con_alerts(con)));
+    send_obj(c, S.obj, ctl_json_end(&j));
+}
+
 /* Frames that may still run: lockstep STEP / RUN. */
 static void start_step(client_t *c)
 {
@@ -558,6 +576,9 @@ static void take_line(client_t *c)
         break;
     case CTL_L_WATCH:
         reply_watch(c, c->line);
+        break;
+    case CTL_L_ESC:
+        reply_esc(c, c->line);
         break;
     case CTL_L_STATUS:
     case CTL_L_PARAMS:

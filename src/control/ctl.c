@@ -418,6 +418,12 @@ int ctl_parse(const char *line, size_t len, ctl_line_t *out)
     if (k > 0u) {
         return parse_run(&s[k], n - k, out);
     }
+    k = word(s, n, "ESC");
+    if (k > 0u) {
+        /* the key, not a command of the console's language: nothing after it */
+        out->kind = CTL_L_ESC;
+        return (k == n) ? 0 : refuse(out, "ESC takes nothing after it");
+    }
     size_t e = word(s, n, "EC");
     size_t t = e > 0u ? word(&s[e], n - e, "TEST") : 0u;
     if (t > 0u) {

@@ -58,6 +58,37 @@ def test_quit_in_lockstep_and_end(ins, ins_run):
     assert ins_run.stop()["ins"] == 0
 
 
+def test_esc_of_an_alert(ins, ins_run):
+    """ESC from the port is the console's ESC key: the alert displayed is
+    removed, the next pending one displayed (one fewer pending)."""
+    c = ins()
+    c.watch(alert=True)
+    for _ in range(2):                          # two alerts: one at least pending
+        r = c.command("SET NOPE = 1", check=False)
+        assert r["ok"] is False and r["error"] == "Invalid Set Parameter Change Request", r
+        c.wait_alert("Invalid Set Parameter Change Request", timeout=10)
+    before = c.status()["alerts_pending"]
+    assert before >= 1
+    first = c.esc()
+    assert first["class"] == "REPLY" and first["ok"] is True and first["line"] == "ESC", first
+    assert first["removed"] != "" and first["alerts_pending"] == before - 1, (before, first)
+    assert c.status()["alerts_pending"] == before - 1
+    r = c.request("esc now", check=False)       # the key takes nothing after it
+    assert r["ok"] is False and "ESC takes nothing" in r["error"]
+    assert c.status()["alerts_pending"] == before - 1
+    removed = [first["removed"]]
+    for left in range(before - 1, -1, -1):      # the one now shown, each pending one
+        r = c.request("  esc ")
+        assert r["removed"] != "" and r["alerts_pending"] == max(left - 1, 0), (left, r)
+        removed.append(r["removed"])
+    assert removed.count("Invalid Set Parameter Change Request") == 2, removed
+    r = c.esc()                                 # none displayed any more
+    assert r["ok"] is True and r["removed"] == "" and r["alerts_pending"] == 0, r
+    ins_run.stop()
+    out = (ins_run.dir / "ins.out").read_text()
+    assert "ESC: Invalid Set Parameter Change Request removed" in out
+
+
 def test_socket_mode_and_client_limit(ins, ins_run):
     c = ins(lockstep=True)
     mode = os.stat(ins_run.dir / "ins.ctl").st_mode

@@ -73,6 +73,14 @@ static void test_parse_kinds(void)
     CHECK_EQ(L.kind, CTL_L_COMMAND);
     CHECK_EQ(parse("RUNNING"), 0);
     CHECK_EQ(L.kind, CTL_L_COMMAND);
+    CHECK_EQ(parse("ESC"), 0);
+    CHECK_EQ(L.kind, CTL_L_ESC);
+    CHECK_EQ(parse(" \tesc  \r"), 0);       /* any case, blanks around it */
+    CHECK(L.kind == CTL_L_ESC && L.start == 2u && L.len == 3u);
+    CHECK_EQ(parse("Esc"), 0);
+    CHECK_EQ(L.kind, CTL_L_ESC);
+    CHECK_EQ(parse("ESCAPE"), 0);           /* a word that starts like it */
+    CHECK_EQ(L.kind, CTL_L_COMMAND);
 }
 
 static void test_parse_refusals(void)
@@ -109,6 +117,8 @@ static void test_parse_refusals(void)
     refused("RUN FOR 5x s", "RUN FOR wants");
     refused("RUN UNTIL 25:00:00", "RUN UNTIL wants");
     refused("RUN UNTIL 00:00:01 s", "RUN UNTIL wants");
+    refused("ESC 1", "ESC takes nothing");
+    refused("esc now", "ESC takes nothing");
 }
 
 static void test_parse_watch(void)

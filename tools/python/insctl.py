@@ -141,6 +141,12 @@ class Client:
     def version(self):
         return self.request("?VERSION")
 
+    def esc(self):
+        """ESC, the console's key: removes the alert displayed (its text in
+        "removed", "" when none was) and displays the next pending one
+        ("alerts_pending": how many still wait)."""
+        return self.request("ESC")
+
     def watch(self, enable=True, **classes):
         """?WATCH: every class when none is named, else e.g. alert=True, link=True."""
         obj = {"enable": bool(enable)}

@@ -30,6 +30,7 @@ typedef enum {
     CTL_L_RUN_UNTIL,   /* RUN UNTIL hh:mm:ss[.mmm]: frames = those starting before it */
     CTL_L_RUN_FOR,     /* RUN FOR X s: frames = simtime_frames(X) */
     CTL_L_EC_TEST,     /* EC TEST ...: the acceptance run */
+    CTL_L_ESC,         /* ESC: the console's ESC key (the alert displayed removed) */
     CTL_L_ERROR,       /* refused: error says why */
 } ctl_kind_t;
 
