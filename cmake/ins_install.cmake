@@ -10,6 +10,9 @@
 #                             folder (Debian: /usr/lib/x86_64-linux-gnu/
 #                             wireshark/plugins; Lua plugins load from it)
 #   share/doc/ins-sim/        README.md and docs/*.md
+#   share/ins/python/         insctl.py, conftest.py, test_example.py: the
+#                             control port's Python client, its pytest
+#                             fixtures and the example (docs/control.md)
 # The programs are installed as built: no RPATH to rewrite (they link only
 # system libraries), so the bytes initial BIT's checksum covers stay.
 set(CMAKE_INSTALL_DOCDIR share/doc/ins-sim CACHE PATH "documentation (ins-sim)")
@@ -33,6 +36,8 @@ else()
 endif()
 set(INS_WIRESHARK_PLUGIN_DIR ${_ws} CACHE PATH "Wireshark's global plugin folder, under the prefix")
 install(FILES tools/wireshark/inslink.lua DESTINATION ${INS_WIRESHARK_PLUGIN_DIR})
+install(FILES tools/python/insctl.py tools/python/conftest.py tools/python/test_example.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/ins/python)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
 

@@ -1,7 +1,8 @@
 #!/bin/bash
 # install - what a Linux user gets (issue 26): `cmake --install` into a
 # DESTDIR puts the programs, man pages, bash completion, the Wireshark
-# dissector and the docs in their places, and the installed programs run
+# dissector, the docs and the control port's Python client (share/ins/python)
+# in their places, insctl imports from there, and the installed programs run
 # (ins --version, a short ins run with initial BIT, ecsim --help, insmon
 # --version); `cpack -G DEB` makes a package whose files (dpkg -x) run the
 # same way and whose control names its dependencies.
@@ -17,11 +18,16 @@ check_tree() { # root of an installed /usr
     for f in bin/ins bin/ecsim bin/insmon share/man/man1/ins.1 share/man/man1/ecsim.1 \
              share/man/man1/insmon.1 share/bash-completion/completions/ins \
              share/bash-completion/completions/ecsim share/bash-completion/completions/insmon \
-             share/doc/ins-sim/README.md share/doc/ins-sim/console.md; do
+             share/doc/ins-sim/README.md share/doc/ins-sim/console.md \
+             share/ins/python/insctl.py share/ins/python/conftest.py \
+             share/ins/python/test_example.py; do
         [[ -e $u/$f ]] || fail "$what: no $f"
     done
     [[ -n $(find "$u/lib" -path '*/wireshark/plugins/inslink.lua') ]] \
         || fail "$what: no Wireshark dissector"
+    # the control port's Python client imports from where it is installed
+    python3 -B -c "import sys; sys.path.insert(0, sys.argv[1]); import insctl; insctl.Client" \
+        "$u/share/ins/python" || fail "$what: import insctl from share/ins/python"
     "$u/bin/ins" --version | grep -Eq '^ins [0-9a-zA-Z._+-]+$' || fail "$what: ins --version"
     # initial BIT checks the installed program's own bytes: they are unchanged
     (cd "$tmp" && "$u/bin/ins" --headless --virtual-time --duration 1 --quiet \

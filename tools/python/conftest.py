@@ -17,13 +17,15 @@ directory (`python3 -m pytest tools/python`).
         ins_ec.wait_link("ENABLED", timeout=10)
 
 The programs: $INS_BIN and $ECSIM_BIN, else $INS_BUILD_DIR/{ins,tools/ecsim},
-else build/host/ of this checkout. Each run's stdout and stderr are in the
+else build/host/ of this checkout, else (installed: share/ins/python) ins
+and ecsim on the PATH. Each run's stdout and stderr are in the
 test's tmp_path (NAME.out, NAME.err, NAME.ecsim.out, NAME.ecsim.err, NAME.ecsim.summary;
 NAME "ins" unless given), kept by pytest.
 """
 
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -38,8 +40,13 @@ _ROOT = pathlib.Path(__file__).resolve().parents[2]
 def _program(env, rel):
     if os.environ.get(env):
         return os.environ[env]
-    build = pathlib.Path(os.environ.get("INS_BUILD_DIR", _ROOT / "build" / "host"))
-    return str(build / rel)
+    if os.environ.get("INS_BUILD_DIR"):
+        return str(pathlib.Path(os.environ["INS_BUILD_DIR"]) / rel)
+    built = _ROOT / "build" / "host" / rel
+    if built.exists():
+        return str(built)
+    # installed (share/ins/python): the programs installed beside it, on the PATH
+    return shutil.which(os.path.basename(rel)) or str(built)
 
 
 class InsRun:
