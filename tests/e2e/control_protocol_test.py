@@ -1,7 +1,7 @@
 """control_protocol_test.py - the control port's rules (docs/control.md):
 refusals, the command as the console takes it, the socket's mode, TCP on
-loopback only, the client limit, the END of a run, QUIT in lockstep. Run
-by tests/e2e/control_pytest.sh."""
+loopback only (IPv4 and IPv6), ESC of an alert, the client limit, the END
+of a run, QUIT in lockstep. Run by tests/e2e/control_pytest.sh."""
 
 import os
 import re
@@ -10,6 +10,8 @@ import stat
 import subprocess
 import sys
 import time
+
+import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "tools", "python"))
@@ -66,6 +68,37 @@ def test_quit_in_lockstep_and_end(ins, ins_run):
     assert ins_run.stop()["ins"] == 0
 
 
+def test_esc_of_an_alert(ins, ins_run):
+    """ESC from the port is the console's ESC key: the alert displayed is
+    removed, the next pending one displayed (one fewer pending)."""
+    c = ins()
+    c.watch(alert=True)
+    for _ in range(2):                          # two alerts: one at least pending
+        r = c.command("SET NOPE = 1", check=False)
+        assert r["ok"] is False and r["error"] == "Invalid Set Parameter Change Request", r
+        c.wait_alert("Invalid Set Parameter Change Request", timeout=10)
+    before = c.status()["alerts_pending"]
+    assert before >= 1
+    first = c.esc()
+    assert first["class"] == "REPLY" and first["ok"] is True and first["line"] == "ESC", first
+    assert first["removed"] != "" and first["alerts_pending"] == before - 1, (before, first)
+    assert c.status()["alerts_pending"] == before - 1
+    r = c.request("esc now", check=False)       # the key takes nothing after it
+    assert r["ok"] is False and "ESC takes nothing" in r["error"]
+    assert c.status()["alerts_pending"] == before - 1
+    removed = [first["removed"]]
+    for left in range(before - 1, -1, -1):      # the one now shown, each pending one
+        r = c.request("  esc ")
+        assert r["removed"] != "" and r["alerts_pending"] == max(left - 1, 0), (left, r)
+        removed.append(r["removed"])
+    assert removed.count("Invalid Set Parameter Change Request") == 2, removed
+    r = c.esc()                                 # none displayed any more
+    assert r["ok"] is True and r["removed"] == "" and r["alerts_pending"] == 0, r
+    ins_run.stop()
+    out = (ins_run.dir / "ins.out").read_text()
+    assert "ESC: Invalid Set Parameter Change Request removed" in out
+
+
 def test_socket_mode_and_client_limit(ins, ins_run):
     c = ins(lockstep=True)
     mode = os.stat(ins_run.dir / "ins.ctl").st_mode
@@ -104,6 +137,51 @@ def test_tcp_loopback_only(tmp_path):
         with insctl.Client("tcp:127.0.0.1:%d" % port) as c:
             assert c.step(3)["frames_run"] == 3
             assert c.status()["frame"] == 2
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+def _has_ipv6_loopback():
+    try:
+        with socket.socket(socket.AF_INET6, socket.SOCK_STREAM) as s:
+            s.bind(("::1", 0))
+        return True
+    except OSError:
+        return False
+
+
+def test_tcp_ipv6(tmp_path):
+    ins_bin = _program("INS_BIN", "ins")
+    # a non-loopback IPv6 address: refused before any bind, with the reason
+    for spec in ["tcp:[2001:db8::1]:0", "tcp:[::]:0"]:
+        p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep",
+                            "--control", spec], stdin=subprocess.DEVNULL,
+                           capture_output=True, text=True, timeout=20, cwd=str(tmp_path))
+        assert p.returncode != 0 and "not a loopback address" in p.stderr, (spec, p.stderr)
+        assert "--control-any-address allows it" in p.stderr
+    # an IPv6 address without its brackets: the port cannot be told from it
+    p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep",
+                        "--control", "tcp:::1:0"], stdin=subprocess.DEVNULL,
+                       capture_output=True, text=True, timeout=20, cwd=str(tmp_path))
+    assert p.returncode != 0 and "goes in brackets" in p.stderr, p.stderr
+    if not _has_ipv6_loopback():
+        pytest.skip("this machine has no IPv6 loopback (::1 cannot be bound)")
+    proc = subprocess.Popen([ins_bin, "--headless", "--quiet", "--virtual-time", "--lockstep",
+                             "--control", "tcp:[::1]:0"], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=str(tmp_path))
+    try:
+        port = None
+        deadline = time.monotonic() + 10
+        while port is None and time.monotonic() < deadline:
+            m = re.match(r"ins: control tcp:\[::1\]:(\d+)$", proc.stdout.readline())
+            port = int(m.group(1)) if m else None
+        assert port
+        with insctl.Client("tcp:[::1]:%d" % port) as c:
+            assert c._sock.family == socket.AF_INET6
+            v = c.version()
+            assert v["ok"] is True and v["lockstep"] is True and v["line"] == "?VERSION"
     finally:
         proc.terminate()
         proc.wait(timeout=10)
