@@ -536,11 +536,10 @@ static void start_ectest(client_t *c)
     const char *why = NULL;
     const ctl_ectest_t *e = &c->what.ect;
     if (e->stop) {
-        if (ectest_posix_stop(&why) != 0) {
+        if (ectest_posix_stop(&c->ec_id, &why) != 0) {
             reply_error(c, why, c->line);
             return;
         }
-        c->ec_id = ectest_run_id();
         c->wait = W_ECSTOP;
         return;
     }
@@ -769,22 +768,31 @@ static void check_step(client_t *c)
     c->wait = W_NONE;
 }
 
+/* Run id is armed (or a later one: it was, and is over) and done. */
+static bool ec_run_over(uint32_t id)
+{
+    uint32_t ahead = ectest_run_id() - id;      /* (modulo 2^32) */
+    return ahead < 0x80000000u && (ahead > 0u || ectest_done());
+}
+
 /* The frame started the run (W_ECTEST) or stopped it (W_ECSTOP). */
 static void check_ectest(client_t *c)
 {
-    bool started = ectest_run_id() == c->ec_id;
-    bool over = c->wait == W_ECSTOP ? (ectest_done() || port_timer_done())
+    uint64_t f = 0;
+    bool started = ectest_posix_started(c->ec_id, &f);
+    bool over = c->wait == W_ECSTOP ? (ec_run_over(c->ec_id) || port_timer_done())
                                     : (started || port_timer_done());
     if (!over) {
         return;
     }
+    bool ok = c->wait == W_ECSTOP ? ec_run_over(c->ec_id) : started;
     ctl_json_t j;
-    reply_head(&j, c->line, started);
-    if (!started) {
-        ctl_json_str(&j, "error", "the run ended before the acceptance run started");
+    reply_head(&j, c->line, ok);
+    if (!ok) {
+        ctl_json_str(&j, "error", c->wait == W_ECSTOP ? "the run ended before the stop was done"
+                                  : "the run ended before the acceptance run started");
     }
     ctl_json_uint(&j, "run_id", c->ec_id);
-    uint64_t f = ectest_start_frame();
     if (c->wait == W_ECSTOP) {
         uint32_t gmt;
         simtime_now(&f, &gmt);         /* the last frame run */
@@ -801,7 +809,7 @@ static void check_ectest(client_t *c)
         if (c->what.ect.junit[0] != '\0') {
             ctl_json_str(&j, "junit", c->what.ect.junit);
         }
-    }
+    } else { /* not started: the error said it */ }
     send_obj(c, S.obj, ctl_json_end(&j));
     c->wait = W_NONE;
 }
@@ -920,10 +928,13 @@ static bool ectest_done_event(void)
     return true;
 }
 
-/* New verdicts, a new prompt, the end of the run: as ECTEST events. */
+/* New verdicts, a new prompt, the end of the run: as ECTEST events. The
+ * run's number first (a new run's counts restart), the end before the
+ * count of cases final (the last case is final before the end: its event
+ * goes first), the number again before a prompt (it is that run's). */
 static void ectest_events(void)
 {
-    uint32_t id = ectest_run_id();     /* first: a new run's counts restart */
+    uint32_t id = ectest_run_id();
     if (id == 0u) {
         return;
     }
@@ -932,6 +943,7 @@ static void ectest_events(void)
         S.ec_reported = 0;
         S.ec_done_sent = false;
     }
+    const bool done = ectest_done();
     for (unsigned upto = ectest_finished(); S.ec_reported < upto && S.ec_reported < ectest_count();
          S.ec_reported++) {
         const ectest_result_t *r = ectest_result(S.ec_reported);
@@ -942,6 +954,9 @@ static void ectest_events(void)
     ctl_json_t j;
     uint32_t seq = 0;
     const char *p = ectest_prompt(&seq);
+    if (ectest_run_id() != id) {
+        return;                 /* a new run meanwhile: its prompt next pass */
+    }
     if (seq != S.ec_prompt_seq) {
         S.ec_prompt_seq = seq;
         ctl_json_begin(&j, S.obj, sizeof S.obj);
@@ -950,7 +965,7 @@ static void ectest_events(void)
         ctl_json_str(&j, "prompt", p != NULL ? p : "");
         send_ectest(ctl_json_end(&j));
     }
-    if (!S.ec_done_sent && ectest_done()) {
+    if (!S.ec_done_sent && done) {
         S.ec_done_sent = ectest_done_event();
     }
 }
@@ -1055,7 +1070,7 @@ void ctl_posix_close(void)
     }
     /* the port's acceptance run still going: stopped, reported, its
      * verdicts and end sent before the END */
-    ectest_posix_port_close(run_console());
+    ectest_posix_port_close(NULL);     /* (the console is closed: stdout, stderr) */
     ectest_events();
     for (int i = 0; i < CTL_POSIX_MAX_CLIENTS; i++) {
         client_t *c = &S.cl[i];

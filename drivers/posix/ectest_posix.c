@@ -43,6 +43,8 @@ static struct {
     uint32_t id;            /* 0: none yet */
     bool ended;
     bool never;             /* ended before the frame started it */
+    bool armed;             /* the frame started it, in start_frame */
+    uint64_t start_frame;
     char junit[DX_NAME_MAX + 1u];   /* "": no report asked for */
     char junit_error[200];  /* "": written (or not asked for) */
     char started[24];
@@ -245,6 +247,33 @@ const char *ectest_posix_verdict(void)
 
 /* ---- runs from the control port (EC TEST) ---- */
 
+/* NAME may take the JUnit report: not the DX file recorded (or last
+ * recorded: the report would replace the recording), and if it exists, a
+ * regular file (never a link, a FIFO, a device, a directory). 0, or 1 / 2
+ * for those two reasons (k_junit_why). */
+static const char *const k_junit_why[3][2] = {
+    {NULL, NULL},
+    {"EC TEST: JUNIT names the DX file of this run: choose another name",
+     "it is the DX file of this run"},
+    {"EC TEST: JUNIT names something in --dx-dir that is not a regular file",
+     "exists and is not a regular file"},
+};
+
+static int junit_target(const char *name)
+{
+    const con_t *con = run_console();
+    const dx_writer_t *dxw = con != NULL ? con_dx(con) : NULL;
+    if (dxw != NULL && dxw->name[0] != '\0' && strcmp(dxw->name, name) == 0) {
+        return 1;
+    }
+    struct stat st;
+    int dfd = dx_posix_dir_fd();
+    if (dfd >= 0 && fstatat(dfd, name, &st, AT_SYMLINK_NOFOLLOW) == 0 && !S_ISREG(st.st_mode)) {
+        return 2;
+    }
+    return 0;
+}
+
 int ectest_posix_request(const ectest_posix_req_t *r, uint32_t *id, const char **why)
 {
     if (ectest_posix_on()) {
@@ -262,6 +291,13 @@ int ectest_posix_request(const ectest_posix_req_t *r, uint32_t *id, const char *
     if (P.id != 0u && !P.ended) {
         *why = "an acceptance run is going (EC TEST STOP ends it)";
         return -EBUSY;
+    }
+    if (r->junit != NULL) {
+        int bad = junit_target(r->junit);
+        if (bad != 0) {
+            *why = k_junit_why[bad][0];
+            return -EEXIST;
+        }
     }
     ectest_cfg_t cfg = {
         .cases = r->cases,
@@ -283,6 +319,7 @@ int ectest_posix_request(const ectest_posix_req_t *r, uint32_t *id, const char *
     P.id = got;
     P.ended = false;
     P.never = false;
+    P.armed = false;
     P.junit_error[0] = '\0';
     (void)snprintf(P.junit, sizeof P.junit, "%s", r->junit != NULL ? r->junit : "");
     stamp(P.started, sizeof P.started);
@@ -290,14 +327,43 @@ int ectest_posix_request(const ectest_posix_req_t *r, uint32_t *id, const char *
     return 0;
 }
 
-int ectest_posix_stop(const char **why)
+int ectest_posix_stop(uint32_t *id, const char **why)
 {
-    if (P.id == 0u || P.ended || ectest_request_stop() != 0) {
+    if (P.id == 0u || P.ended) {
         *why = ectest_posix_on() ? "the run of --ec-test is stopped by ending the program"
                                  : "no acceptance run of the control port is going";
         return -ESRCH;
     }
+    /* refused only when the run is over already: then its end comes anyway */
+    if (ectest_request_stop(P.id) != 0 && !(ectest_run_id() == P.id && ectest_done())) {
+        *why = "no acceptance run of the control port is going";
+        return -ESRCH;
+    }
+    *id = P.id;
     return 0;
+}
+
+/* The port's run was seen started: its first frame kept (ectest_start_frame
+ * is the latest run's), the run's number read again to be sure it is its. */
+static void note_start(void)
+{
+    if (P.id != 0u && !P.armed && ectest_run_id() == P.id) {
+        uint64_t f = ectest_start_frame();
+        if (ectest_run_id() == P.id) {
+            P.start_frame = f;
+            P.armed = true;
+        }
+    }
+}
+
+bool ectest_posix_started(uint32_t id, uint64_t *frame)
+{
+    note_start();
+    if (id == 0u || id != P.id || !P.armed) {
+        return false;
+    }
+    *frame = P.start_frame;
+    return true;
 }
 
 bool ectest_posix_ended(uint32_t id, ectest_posix_end_t *out)
@@ -324,9 +390,16 @@ static int write_port_junit(const char *link_desc)
 {
     char tmp[DX_NAME_MAX + 8u];
     (void)snprintf(tmp, sizeof tmp, "%s.tmp", P.junit);
+    int why = junit_target(P.junit);
+    if (why != 0) {
+        (void)snprintf(P.junit_error, sizeof P.junit_error, "%s/%s: %s", dx_posix_dir(),
+                       P.junit, k_junit_why[why][1]);
+        return -EEXIST;
+    }
     int dfd = dx_posix_dir_fd();
-    int fd = dfd < 0 ? -1 : openat(dfd, tmp, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW |
-                                            O_NONBLOCK | O_NOCTTY | O_CLOEXEC, 0644);
+    /* not O_TRUNC: only a regular file is emptied (below), as DX files are */
+    int fd = dfd < 0 ? -1 : openat(dfd, tmp, O_WRONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK |
+                                            O_NOCTTY | O_CLOEXEC, 0644);
     struct stat st;
     const char *bad = NULL;
     int e = 0;
@@ -337,6 +410,8 @@ static int write_port_junit(const char *link_desc)
     } else if (!S_ISREG(st.st_mode)) {
         e = EINVAL;
         bad = "not a regular file";
+    } else if (ftruncate(fd, 0) != 0) {
+        e = errno;
     } else { /* otherwise a file to write */ }
     if (e != 0) {
         (void)snprintf(P.junit_error, sizeof P.junit_error, "%s/%s: %s", dx_posix_dir(), tmp,
@@ -404,7 +479,8 @@ static void end_port_run(con_t *con)
 
 void ectest_posix_service(con_t *con)
 {
-    if (P.id != 0u && !P.ended && ectest_run_id() == P.id && ectest_done()) {
+    note_start();           /* before its end: a started run always has its frame */
+    if (P.id != 0u && !P.ended && P.armed && ectest_run_id() == P.id && ectest_done()) {
         report_new(con);            /* every case's line before the verdict */
         end_port_run(con);
     }

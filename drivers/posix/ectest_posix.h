@@ -53,8 +53,11 @@ typedef struct {
  * *why (a constant sentence): -EBUSY (one is going, or --ec-test's), -EPERM
  * (virtual time, no link), -EINVAL. */
 int ectest_posix_request(const ectest_posix_req_t *r, uint32_t *id, const char **why);
-/* Stop the port's run going. 0, or -ESRCH with *why. */
-int ectest_posix_stop(const char **why);
+/* Stop the port's run (asked for or going): 0 with *id its number (its
+ * end follows, also when it was just over), or -ESRCH with *why. */
+int ectest_posix_stop(uint32_t *id, const char **why);
+/* The port's run id was started by the frame: true, with its first frame. */
+bool ectest_posix_started(uint32_t id, uint64_t *frame);
 typedef struct {
     const char *verdict;         /* as ectest_posix_verdict */
     unsigned run, failed, errors;

@@ -354,10 +354,21 @@ static int parse_ectest(const char *s, size_t n, ctl_line_t *out)
         }
         size_t vm = token(s, n, &i, &vat);
         const char *k = &s[kat], *v = &s[vat];
-        int rc = vm == 0u ? -EINVAL : 0;
-        if (rc != 0) {
-            /* (a setting without its value) */
-        } else if (is_kw(k, km, "JUNIT")) {
+        static const char *const k_kw[] = {"JUNIT", "WAIT", "PERIOD", "REPEAT", "REPEAT_NAV"};
+        size_t w = 0;
+        while (w < 5u && !is_kw(k, km, k_kw[w])) {
+            w++;
+        }
+        if (w == 5u) {
+            return refuse(out, "EC TEST: settings are JUNIT NAME, WAIT S, PERIOD S, REPEAT N, "
+                               "REPEAT_NAV N");
+        }
+        if (vm == 0u) {
+            return refuse(out, "EC TEST: a setting without its value (JUNIT NAME, WAIT S, "
+                               "PERIOD S, REPEAT N, REPEAT_NAV N)");
+        }
+        int rc;
+        if (w == 0u) {
             char name[DX_NAME_MAX + 2u];
             rc = vm <= DX_NAME_MAX ? 0 : -EINVAL;
             if (rc == 0) {
@@ -369,21 +380,18 @@ static int parse_ectest(const char *s, size_t n, ctl_line_t *out)
                 return refuse(out, "EC TEST: JUNIT wants a file name of 1-32 letters, digits, "
                                    "_ - . (not starting with .), made in --dx-dir");
             }
-        } else if (is_kw(k, km, "WAIT")) {
+        } else if (w == 1u) {
             rc = setting(v, vm, 1u, 86400u, &e->wait_s);
-        } else if (is_kw(k, km, "PERIOD")) {
+        } else if (w == 2u) {
             rc = setting(v, vm, 1u, 3600u, &e->period_s);
-        } else if (is_kw(k, km, "REPEAT")) {
+        } else if (w == 3u) {
             rc = setting(v, vm, 1u, ECTEST_REPEAT_MAX, &e->repeat);
-        } else if (is_kw(k, km, "REPEAT_NAV")) {
-            rc = setting(v, vm, 1u, ECTEST_REPEAT_MAX, &e->repeat_nav);
         } else {
-            return refuse(out, "EC TEST: settings are JUNIT NAME, WAIT S, PERIOD S, REPEAT N, "
-                               "REPEAT_NAV N");
+            rc = setting(v, vm, 1u, ECTEST_REPEAT_MAX, &e->repeat_nav);
         }
         if (rc != 0) {
             return refuse(out, "EC TEST: WAIT 1-86400 s, PERIOD 1-3600 s, REPEAT and "
-                               "REPEAT_NAV 1-1000, each with its value");
+                               "REPEAT_NAV 1-1000");
         }
     }
 }

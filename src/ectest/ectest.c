@@ -194,7 +194,7 @@ int ectest_parse(const char *spec, uint32_t *mask, char *bad, size_t cap)
 /* ---- the state of the run ---- */
 
 static atomic_uint s_finished;
-static atomic_bool s_done;
+static atomic_bool s_done = true;       /* no run yet: nothing going */
 static atomic_uint s_prompt_seq;        /* never reset: a watcher sees every change */
 static const char *_Atomic s_prompt;
 /* the run started last, and its first frame (written by whoever arms it:
@@ -207,7 +207,9 @@ static atomic_ullong s_start_frame;
  * s_req_cfg only while s_req is 0. */
 static ectest_cfg_t s_req_cfg;
 static atomic_uint s_req;
-static atomic_bool s_stop_req;
+/* the run asked to stop (its number, 0 none): acted on when it is the
+ * run armed, kept while it is one still to be armed, dropped when older */
+static atomic_uint s_stop_id;
 
 bool ectest_active(void)
 {
@@ -259,7 +261,7 @@ uint64_t ectest_start_frame(void)
 static bool going(void)
 {
     return atomic_load_explicit(&s_req, memory_order_acquire) != 0u ||
-           (ectest_run_id() != 0u && !atomic_load_explicit(&s_done, memory_order_acquire));
+           !atomic_load_explicit(&s_done, memory_order_acquire);
 }
 
 int ectest_request(const ectest_cfg_t *cfg, uint32_t *id)
@@ -272,7 +274,6 @@ int ectest_request(const ectest_cfg_t *cfg, uint32_t *id)
     }
     uint32_t next = ectest_run_id() + 1u;
     s_req_cfg = *cfg;
-    atomic_store_explicit(&s_stop_req, false, memory_order_relaxed);
     atomic_store_explicit(&s_req, next, memory_order_release);
     if (id != NULL) {
         *id = next;
@@ -280,12 +281,14 @@ int ectest_request(const ectest_cfg_t *cfg, uint32_t *id)
     return 0;
 }
 
-int ectest_request_stop(void)
+int ectest_request_stop(uint32_t id)
 {
-    if (!going()) {
+    uint32_t req = atomic_load_explicit(&s_req, memory_order_acquire);
+    bool armed_going = ectest_run_id() == id && !atomic_load_explicit(&s_done, memory_order_acquire);
+    if (id == 0u || (req != id && !armed_going)) {
         return -ESRCH;
     }
-    atomic_store_explicit(&s_stop_req, true, memory_order_release);
+    atomic_store_explicit(&s_stop_id, id, memory_order_release);
     return 0;
 }
 
@@ -1588,6 +1591,10 @@ static void first_frame(void)
     ect_run.t0 = ect_run.now;
     ect_run.link = proto_link_state();
     ect_run.ever_enabled = ect_run.link == PROTO_ENABLED && !ect_run.cfg.drop_first;
+    /* the selection in force when the run starts on an ENABLED link (its
+     * select data came before the run's log) */
+    ect_run.sel = ect_run.link == PROTO_ENABLED ? proto_data_id() : 0u;
+    ect_run.sel_t = ect_run.now;
     ect_conduct_now(&ect_run.c0);
     ect_arms_off();
     /* the first case selected (ectest_start wants one at least) */
@@ -1598,8 +1605,12 @@ static void first_frame(void)
     atomic_store_explicit(&s_finished, ect_run.cur, memory_order_release);
     ect_start_case(ect_run.cur, ect_run.now);
     if (ect_run.cfg.drop_first) {
+        /* the log off, then on with the drop, in one proto_test_set: what
+         * the EC said before the drop is forgotten with the transfer it
+         * belonged to, never judged */
         proto_test_t a;
         (void)memset(&a, 0, sizeof a);
+        proto_test_set(&a);
         a.mute = true;
         arm(&a);
         ect_run.i.st = XI_NONE;
@@ -1636,17 +1647,18 @@ static void requests(uint64_t frame)
 {
     uint32_t req = atomic_load_explicit(&s_req, memory_order_acquire);
     if (req != 0u) {
-        if (ect_run.active && !ect_run.finished_all) {   /* (the background waits for done) */
-            abandon_now("the run stopped before the case ended",
-                        "not run: the run stopped before its turn");
-        }
+        /* (none is going: ectest_request refuses while one is) */
         arm_run(&s_req_cfg, req, frame);
         atomic_store_explicit(&s_req, 0u, memory_order_release);
     }
-    const bool stop = atomic_load_explicit(&s_stop_req, memory_order_acquire);
-    if (stop) {
-        atomic_store_explicit(&s_stop_req, false, memory_order_relaxed);
-        if (ect_run.active && !ect_run.finished_all) {
+    uint32_t stop = atomic_load_explicit(&s_stop_id, memory_order_acquire);
+    uint32_t ahead = stop - atomic_load_explicit(&s_run_id, memory_order_relaxed);
+    /* ahead (modulo 2^32) 0: the run armed; beyond 2^31: an older run's
+     * (spent); else a run still to be armed (kept for it) */
+    if (stop != 0u && (ahead - 1u) >= 0x7FFFFFFFu) {
+        uint32_t want = stop;
+        (void)atomic_compare_exchange_strong(&s_stop_id, &want, 0u);
+        if (ahead == 0u) {      /* (a run over already: abandon_now changes nothing) */
             proto_test_t off;
             (void)memset(&off, 0, sizeof off);
             proto_test_set(&off);

@@ -1021,7 +1021,6 @@ static void runtime_start(void)
                           sizeof bad_name), 0);
     ectest_cfg_t cfg = {.cases = mask, .ec_wait_s = 5, .period_s = 5, .drop_first = true};
     const uint32_t id0 = ectest_run_id();
-    CHECK(!ectest_done() || id0 != 0u);
     CHECK_EQ(ectest_request(NULL, &id), -EINVAL);
     CHECK_EQ(ectest_request(&cfg, &id), 0);
     CHECK_EQ(id, id0 + 1u);
@@ -1044,14 +1043,16 @@ static void runtime_start(void)
     ectest_totals(&n, &failed, &errors);
     CHECK_EQ(n, 5u);
     CHECK_EQ(failed + errors, 0u);
-    CHECK_EQ(ectest_request_stop(), -ESRCH);        /* nothing going */
+    CHECK_EQ(ectest_request_stop(id), -ESRCH);      /* nothing going */
+    CHECK_EQ(ectest_request_stop(0), -ESRCH);
 
     /* stopped: the case running and the rest are not judged */
     cfg.cases = ((uint32_t)1u << ectest_count()) - 1u;
     CHECK_EQ(ectest_request(&cfg, &id), 0);
     ec_frames(2u * FRAMES_PER_S, false);
     CHECK(!ectest_done());
-    CHECK_EQ(ectest_request_stop(), 0);
+    CHECK_EQ(ectest_request_stop(id + 1u), -ESRCH);  /* not this run's number */
+    CHECK_EQ(ectest_request_stop(id), 0);
     ec_frames(1, false);
     CHECK(ectest_done());
     CHECK_EQ(ectest_run_id(), id0 + 2u);
@@ -1062,12 +1063,43 @@ static void runtime_start(void)
     CHECK_EQ(failed, 0u);
     CHECK_EQ(errors, ectest_count() - 1u);
 
+    /* asked for and stopped before its first frame: armed and stopped in
+     * that frame, nothing judged; the stop is spent with it, so the next
+     * run goes to its end */
+    CHECK_EQ(ectest_parse("enable,nak_count,conduct", &cfg.cases, bad_name, sizeof bad_name), 0);
+    CHECK_EQ(ectest_request(&cfg, &id), 0);
+    CHECK_EQ(ectest_request_stop(id), 0);
+    ec_frames(1, false);
+    CHECK(ectest_run_id() == id && ectest_done());
+    expect_case("enable", ECTEST_ERROR, "(EC TEST STOP)");
+    expect_case("conduct", ECTEST_ERROR, "not run: the run was stopped");
+    ectest_totals(&n, &failed, &errors);
+    CHECK(n == 3u && errors == 3u);
+    CHECK_EQ(ectest_parse("enable,conduct", &cfg.cases, bad_name, sizeof bad_name), 0);
+    CHECK_EQ(ectest_request(&cfg, &id), 0);
+    ec_frames(1, false);
+    ec_frames(200u * FRAMES_PER_S, true);
+    CHECK(ectest_run_id() == id && ectest_done());
+    expect_case("enable", ECTEST_PASS, "enabled");
+    expect_case("conduct", ECTEST_PASS, "");
+    /* without the drop (the link stays as it is: a run that does not
+     * judge enabling), on the ENABLED link */
+    CHECK_EQ(proto_link_state(), PROTO_ENABLED);
+    cfg.drop_first = false;
+    CHECK_EQ(ectest_parse("rtr_ack", &cfg.cases, bad_name, sizeof bad_name), 0);
+    CHECK_EQ(ectest_request(&cfg, &id), 0);
+    ec_frames(1, false);
+    CHECK_EQ(proto_link_state(), PROTO_ENABLED);    /* not dropped */
+    ec_frames(200u * FRAMES_PER_S, true);
+    expect_case("rtr_ack", ECTEST_PASS, "0 of 100");
+    cfg.drop_first = true;
+
     /* an EC that ACKs everything, tested while it runs: fails 4.3 */
     E.bad.ack_everything = true;
     CHECK_EQ(ectest_parse("nak_header,range_field,conduct", &cfg.cases, bad_name,
                           sizeof bad_name), 0);
     CHECK_EQ(ectest_request(&cfg, &id), 0);
-    CHECK_EQ(id, id0 + 3u);
+    CHECK_EQ(id, id0 + 6u);
     CHECK(ectest_done());           /* still the last run's: the frame starts this one */
     ec_frames(1, false);
     CHECK(!ectest_done() && ectest_run_id() == id);
@@ -1083,6 +1115,12 @@ static void runtime_start(void)
 static void bad_arguments(void)
 {
     ectest_cfg_t cfg = {.cases = 0, .ec_wait_s = 5, .period_s = 5};
+    /* before any run: nothing going, nothing to stop or abandon */
+    CHECK_EQ(ectest_run_id(), 0u);
+    CHECK(ectest_done());
+    CHECK_EQ(ectest_request_stop(1), -ESRCH);
+    ectest_abandon();
+    CHECK_EQ(ectest_finished(), 0u);
     CHECK_EQ(ectest_start(NULL), -EINVAL);
     CHECK_EQ(ectest_start(&cfg), -EINVAL);
     cfg.cases = 1u << 31;           /* no case of the table */
@@ -1090,6 +1128,14 @@ static void bad_arguments(void)
     cfg.cases = 1;
     cfg.period_s = 0;
     CHECK_EQ(ectest_start(&cfg), -EINVAL);
+    cfg.period_s = 5;
+    cfg.repeat_nav = ECTEST_REPEAT_MAX + 1u;
+    CHECK_EQ(ectest_start(&cfg), -EINVAL);
+    CHECK_EQ(ectest_request(&cfg, NULL), -EINVAL);
+    cfg.repeat_nav = 0;
+    cfg.repeat = ECTEST_REPEAT_MAX + 1u;
+    CHECK_EQ(ectest_request(&cfg, NULL), -EINVAL);
+    CHECK_EQ(ectest_run_id(), 0u);
     CHECK(ectest_case(ectest_count()) == NULL);
     CHECK(ectest_result(ectest_count()) == NULL);
     CHECK(ectest_find("enabl", 5) < 0);

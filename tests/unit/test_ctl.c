@@ -408,7 +408,9 @@ static void test_parse_ectest(void)
     refused("EC TEST all JUNIT .hidden", "JUNIT wants a file name");
     refused("EC TEST all JUNIT /tmp/x", "JUNIT wants a file name");
     refused("EC TEST all JUNIT abcdefghijabcdefghijabcdefghijabc", "JUNIT wants a file name");
-    refused("EC TEST all JUNIT", "each with its value");
+    refused("EC TEST all JUNIT", "a setting without its value");
+    refused("EC TEST all REPEAT", "a setting without its value");
+    refused("EC TEST all LOUDLY", "settings are JUNIT NAME");
     refused("EC TEST all WAIT 0", "WAIT 1-86400 s");
     refused("EC TEST all WAIT 86401", "WAIT 1-86400 s");
     refused("EC TEST all PERIOD 3601", "PERIOD 1-3600 s");

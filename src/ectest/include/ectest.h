@@ -100,10 +100,12 @@ void ectest_frame(uint64_t frame);
  * run is requested or going (not ectest_done), or -EINVAL (as
  * ectest_start). The caller must be done reading the last run's results. */
 int ectest_request(const ectest_cfg_t *cfg, uint32_t *id);
-/* Ask the frame to stop the run going: the case running and those not yet
- * run become ERROR ("the run was stopped"); ectest_done() follows. Returns
- * 0, or -ESRCH when no run is going. */
-int ectest_request_stop(void);
+/* Ask the frame to stop run id (requested or going): the case running and
+ * those not yet run become ERROR ("stopped ... (EC TEST STOP)"); once
+ * ectest_run_id() is id, ectest_done() follows. A run requested and
+ * stopped before its first frame is armed and stopped in that frame.
+ * Returns 0, or -ESRCH when id is neither requested nor going. */
+int ectest_request_stop(uint32_t id);
 /* The run started last (0: none yet), and the frame it started in.
  * ectest_done(), ectest_finished() and the results are that run's: until
  * the frame starts a run requested, they are still the last one's. */
