@@ -68,6 +68,12 @@ good_case() {
         fail "STOP with no run not refused"
     has good '^refused: EC TEST all JUNIT \.\./good\.xml: EC TEST: JUNIT wants a file name' &&
         pass "a JUnit path outside --dx-dir: refused" || fail "JUNIT ../good.xml not refused"
+    has good '^refused: EC TEST all JUNIT good.pty: EC TEST: JUNIT names something in --dx-dir that is not a regular file' &&
+        pass "a JUnit name that is a link: refused" || fail "JUNIT good.pty (a link) not refused"
+    has good '^refused: EC TEST all JUNIT rec1.csv: EC TEST: JUNIT names the DX file' &&
+        pass "the DX file as the JUnit name: refused" || fail "JUNIT rec1.csv (the DX file) not refused"
+    [ "$(head -1 "$WORK/rec1.csv" 2>/dev/null)" = "gmt,sim_time_s,event,name,value" ] &&
+        pass "the recording rec1.csv is a DX file still" || fail "rec1.csv is not the DX recording"
     has good '^refused: EC TEST nosuch: EC TEST: an unknown case name' &&
         pass "an unknown case: refused" || fail "EC TEST nosuch not refused"
     has good '^refused: EC TEST all: an acceptance run is going' &&

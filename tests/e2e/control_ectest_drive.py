@@ -61,6 +61,9 @@ def good(c):
     c.wait_state(lambda s: s["link"] == "ENABLED", timeout=20)
     refused(c, "EC TEST STOP")
     refused(c, "EC TEST all JUNIT ../good.xml")
+    refused(c, "EC TEST all JUNIT good.pty")        # the INS's pty: a symbolic link
+    c.command("DX ON rec1.csv")
+    refused(c, "EC TEST all JUNIT rec1.csv")        # the recording
     refused(c, "EC TEST nosuch")
     r = one_run(c, "enable,rtr_ack,nak_count,conduct", "good.xml", repeat=3, wait=20)
     refused(c, "EC TEST all")
