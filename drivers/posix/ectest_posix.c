@@ -247,6 +247,23 @@ const char *ectest_posix_verdict(void)
 
 /* ---- runs from the control port (EC TEST) ---- */
 
+/* The JUnit report to j: where (the link), when (started, "" unknown)
+ * and on which host the run was made. 0 or the sink's error. */
+static int junit_write(FILE *j, const char *link_desc, const char *started)
+{
+    char host[256];
+    if (gethostname(host, sizeof host) != 0) {
+        host[0] = '\0';
+    }
+    host[sizeof host - 1u] = '\0';
+    const ectest_junit_meta_t meta = {
+        .link_desc = link_desc,
+        .timestamp = started[0] != '\0' ? started : NULL,
+        .hostname = host,
+    };
+    return ectest_write_junit(file_sink, j, &meta);
+}
+
 /* NAME may take the JUnit report: not the DX file recorded (or last
  * recorded: the report would replace the recording), and if it exists, a
  * regular file (never a link, a FIFO, a device, a directory). 0, or 1 / 2
@@ -429,17 +446,7 @@ static int write_port_junit(const char *link_desc)
                        strerror(e));
         return -e;
     }
-    char host[256];
-    if (gethostname(host, sizeof host) != 0) {
-        host[0] = '\0';
-    }
-    host[sizeof host - 1u] = '\0';
-    const ectest_junit_meta_t meta = {
-        .link_desc = link_desc,
-        .timestamp = P.started[0] != '\0' ? P.started : NULL,
-        .hostname = host,
-    };
-    int wr = ectest_write_junit(file_sink, j, &meta);
+    int wr = junit_write(j, link_desc, P.started);
     int cl = fclose(j);
     if (wr != 0 || cl != 0 || renameat(dfd, tmp, dfd, P.junit) != 0) {
         (void)snprintf(P.junit_error, sizeof P.junit_error, "%s/%s: write error", dx_posix_dir(),
@@ -517,17 +524,7 @@ int ectest_posix_finish(FILE *f, const char *link_desc)
             fprintf(stderr, "ins: --junit %s: %s\n", tmp, strerror(errno));
             rc = 1;
         } else {
-            char host[256];
-            if (gethostname(host, sizeof host) != 0) {
-                host[0] = '\0';
-            }
-            host[sizeof host - 1u] = '\0';
-            const ectest_junit_meta_t meta = {
-                .link_desc = link_desc,
-                .timestamp = E.started[0] != '\0' ? E.started : NULL,
-                .hostname = host,
-            };
-            int wr = ectest_write_junit(file_sink, j, &meta);
+            int wr = junit_write(j, link_desc, E.started);
             if (fclose(j) != 0 || wr != 0 || rename(tmp, E.junit) != 0) {
                 fprintf(stderr, "ins: --junit %s: write error\n", E.junit);
                 remove(tmp);

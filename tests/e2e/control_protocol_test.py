@@ -3,6 +3,7 @@ refusals, the command as the console takes it, the socket's mode, TCP on
 loopback only (IPv4 and IPv6), ESC of an alert, the client limit, the END
 of a run, QUIT in lockstep. Run by tests/e2e/control_pytest.sh."""
 
+import contextlib
 import os
 import re
 import socket
@@ -114,6 +115,29 @@ def test_socket_mode_and_client_limit(ins, ins_run):
     assert c.version()["ok"]
 
 
+@contextlib.contextmanager
+def _lockstep_on_tcp(ins_bin, tmp_path, host, address):
+    """ins in lockstep on tcp:HOST:0; the port it printed read from its
+    stdout; a client of ADDRESS % port yielded; ins stopped at the end."""
+    proc = subprocess.Popen([ins_bin, "--headless", "--quiet", "--virtual-time", "--lockstep",
+                             "--control", "tcp:%s:0" % host], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=str(tmp_path))
+    try:
+        port = None
+        deadline = time.monotonic() + 10
+        pattern = r"ins: control tcp:%s:(\d+)$" % re.escape(host)
+        while port is None and time.monotonic() < deadline:
+            m = re.match(pattern, proc.stdout.readline().rstrip("\n"))
+            port = int(m.group(1)) if m else None
+        assert port
+        with insctl.Client(address % port) as c:
+            yield c
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
 def test_tcp_loopback_only(tmp_path):
     ins_bin = _program("INS_BIN", "ins")
     p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep",
@@ -123,23 +147,9 @@ def test_tcp_loopback_only(tmp_path):
     p = subprocess.run([ins_bin, "--headless", "--virtual-time", "--lockstep"],
                        stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=20)
     assert p.returncode == 2 and "--lockstep needs" in p.stderr
-    proc = subprocess.Popen([ins_bin, "--headless", "--quiet", "--virtual-time", "--lockstep",
-                             "--control", "tcp:127.0.0.1:0"], stdin=subprocess.DEVNULL,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=str(tmp_path))
-    try:
-        port = None
-        deadline = time.monotonic() + 10
-        while port is None and time.monotonic() < deadline:
-            m = re.match(r"ins: control tcp:127\.0\.0\.1:(\d+)", proc.stdout.readline())
-            port = int(m.group(1)) if m else None
-        assert port
-        with insctl.Client("tcp:127.0.0.1:%d" % port) as c:
-            assert c.step(3)["frames_run"] == 3
-            assert c.status()["frame"] == 2
-    finally:
-        proc.terminate()
-        proc.wait(timeout=10)
+    with _lockstep_on_tcp(ins_bin, tmp_path, "127.0.0.1", "tcp:127.0.0.1:%d") as c:
+        assert c.step(3)["frames_run"] == 3
+        assert c.status()["frame"] == 2
 
 
 def _has_ipv6_loopback():
@@ -167,29 +177,15 @@ def test_tcp_ipv6(tmp_path):
     assert p.returncode != 0 and "goes in brackets" in p.stderr, p.stderr
     if not _has_ipv6_loopback():
         pytest.skip("this machine has no IPv6 loopback (::1 cannot be bound)")
-    proc = subprocess.Popen([ins_bin, "--headless", "--quiet", "--virtual-time", "--lockstep",
-                             "--control", "tcp:[::1]:0"], stdin=subprocess.DEVNULL,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=str(tmp_path))
-    try:
-        port = None
-        deadline = time.monotonic() + 10
-        while port is None and time.monotonic() < deadline:
-            m = re.match(r"ins: control tcp:\[::1\]:(\d+)$", proc.stdout.readline())
-            port = int(m.group(1)) if m else None
-        assert port
-        with insctl.Client("tcp:[::1]:%d" % port) as c:
-            assert c._sock.family == socket.AF_INET6
-            v = c.version()
-            assert v["ok"] is True and v["lockstep"] is True and v["line"] == "?VERSION"
-    finally:
-        proc.terminate()
-        proc.wait(timeout=10)
+    with _lockstep_on_tcp(ins_bin, tmp_path, "[::1]", "tcp:[::1]:%d") as c:
+        assert c._sock.family == socket.AF_INET6
+        v = c.version()
+        assert v["ok"] is True and v["lockstep"] is True and v["line"] == "?VERSION"
 
 
 def test_acceptance_run_progress(ins, ins_run):
     """ins --ec-test from the command line: its verdicts stream as ECTEST
-    events (the control port cannot start the run itself)."""
+    events (EC TEST from the port: tests/e2e/control_ectest.sh)."""
     c = ins(ec=True, args=["--ec-test", "enable,range_field", "--ec-repeat", "2"])
     c.watch(ectest=True)
     cases = []
