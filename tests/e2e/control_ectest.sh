@@ -107,8 +107,9 @@ good_case() {
         pass "run 3: the cases after the stop are not judged, and say why" ||
         fail "run 3: conduct's ERROR after the stop missing"
     frames_went_on good
-    grep -q "ectest: run 1: PASSED" "$WORK/good.err" && pass "the console said run 1's verdict" ||
-        rfail "no verdict line of run 1 on the console"
+    # the console's verdict line is the done event's (whatever it was)
+    grep -q "ectest: run 1: ${d1%% *} " "$WORK/good.err" && pass "the console said run 1's verdict" ||
+        fail "the console's verdict line of run 1 is not '${d1%% *}'"
 }
 
 faulty_case() {
